@@ -1,0 +1,15 @@
+//! # evalctl — an integral framework for evaluating visual SLAM algorithms
+//!
+//! The library behind the `evalctl` binary. It drives the evaluation pipeline of
+//! DESIGN.md — datasets ──► execution ──► analysis — over two manifests,
+//! `datasets.yaml` and `algorithms.yaml`. The analysis itself is the `posetools`
+//! crate; this crate owns everything that touches the outside world: files in
+//! the canonical layout, the network, processes, containers, clusters, reports.
+//!
+//! One module per concept (see ARCHITECTURE.md at the repository root):
+//! `cli` (argument types and dispatch), `manifest` (YAML loading with located
+//! errors), and the pipeline modules added beside them.
+
+pub mod cli;
+pub mod fsutil;
+pub mod manifest;

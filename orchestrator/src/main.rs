@@ -1,0 +1,16 @@
+//! The `evalctl` command line: parse arguments, call the library.
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let cli = evalctl::cli::Cli::parse();
+    match cli.command.run() {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("evalctl: error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,74 @@
+//! Manifests (`datasets.yaml`, `algorithms.yaml`): YAML loading with located errors.
+//!
+//! YAML is parsed with `serde-saphyr` (pure Rust, maintained, panic-free, reports
+//! line and column of every error). Manifests derive `Deserialize` with
+//! `#[serde(deny_unknown_fields)]`, so an unknown key, a wrong type or a missing
+//! field is an error naming the file, the line and the column.
+
+use std::path::Path;
+
+use serde::de::DeserializeOwned;
+use thiserror::Error;
+
+/// A manifest that could not be loaded.
+#[derive(Debug, Error)]
+pub enum ManifestError {
+    #[error("cannot read manifest {path}: {source}")]
+    Read {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}\n  (fix the manifest entry named above; see the comments at the top of the file for the schema)")]
+    Parse { path: String, message: String },
+    #[error("{path}: {message}")]
+    Invalid { path: String, message: String },
+}
+
+/// Parse YAML text into `T`; errors carry `label` (usually the file path) and
+/// the line/column reported by the parser.
+pub fn from_yaml_str<T: DeserializeOwned>(text: &str, label: &str) -> Result<T, ManifestError> {
+    serde_saphyr::from_str::<T>(text).map_err(|e| ManifestError::Parse {
+        path: label.to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// Read and parse a YAML manifest file.
+pub fn load_yaml<T: DeserializeOwned>(path: &Path) -> Result<T, ManifestError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ManifestError::Read {
+        path: path.display().to_string(),
+        source,
+    })?;
+    from_yaml_str(&text, &path.display().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde::Deserialize;
+
+    #[derive(Debug, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct Entry {
+        name: String,
+        size: u64,
+    }
+
+    #[test]
+    fn unknown_key_reports_line() {
+        let text = "name: a\nsize: 3\ncolour: red\n";
+        let err = from_yaml_str::<Entry>(text, "m.yaml").expect_err("unknown key");
+        let msg = err.to_string();
+        assert!(msg.contains("m.yaml"), "{msg}");
+        assert!(msg.contains("colour"), "{msg}");
+        assert!(msg.contains('3'), "line number expected: {msg}");
+    }
+
+    #[test]
+    fn wrong_type_is_an_error() {
+        let text = "name: a\nsize: big\n";
+        assert!(from_yaml_str::<Entry>(text, "m.yaml").is_err());
+    }
+}

@@ -1,0 +1,1 @@
+//! Trajectory file formats: one file per format, and detection by content.

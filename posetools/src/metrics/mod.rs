@@ -1,0 +1,1 @@
+//! Error metrics: each metric's exact definition is written next to its code.

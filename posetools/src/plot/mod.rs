@@ -1,0 +1,1 @@
+//! Plots of tracks and error series (PNG and SVG, embedded font).

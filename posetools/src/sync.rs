@@ -1,0 +1,1 @@
+//! Time synchronisation of an estimate against a ground truth.

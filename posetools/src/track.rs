@@ -1,0 +1,208 @@
+//! The track model: timestamped camera-to-world poses.
+//!
+//! A [`Track`] stores its poses as parallel arrays (structure of arrays): one
+//! `f64` timestamp, one position and one unit quaternion per pose. This keeps a
+//! million-pose track compact (~64 B per pose) and lets the metrics stream over
+//! positions without touching orientations.
+//!
+//! Orientation is a Hamilton unit quaternion (nalgebra's `UnitQuaternion`), the
+//! rotation from the camera frame to the world frame; files store it in
+//! `qx qy qz qw` order (TUM convention).
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+use crate::register::Sim3;
+
+/// One pose of a track: where the camera is (`position`, world frame) and how it
+/// is oriented (`orientation`, camera-to-world).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    pub position: Vector3<f64>,
+    pub orientation: UnitQuaternion<f64>,
+}
+
+impl Pose {
+    /// The pose as a rigid transform camera → world.
+    pub fn isometry(&self) -> Isometry3<f64> {
+        Isometry3::from_parts(Translation3::from(self.position), self.orientation)
+    }
+
+    /// Build a pose from a rigid transform camera → world.
+    pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
+        Pose {
+            position: iso.translation.vector,
+            orientation: iso.rotation,
+        }
+    }
+}
+
+/// A sequence of timestamped poses (camera-to-world), in file order.
+///
+/// Invariant: the three vectors have the same length. Timestamps are expected
+/// to be non-decreasing (the readers enforce it and report duplicates).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Track {
+    pub stamps: Vec<f64>,
+    pub positions: Vec<Vector3<f64>>,
+    pub orientations: Vec<UnitQuaternion<f64>>,
+}
+
+impl Track {
+    /// An empty track.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// An empty track with room for `n` poses.
+    pub fn with_capacity(n: usize) -> Self {
+        Track {
+            stamps: Vec::with_capacity(n),
+            positions: Vec::with_capacity(n),
+            orientations: Vec::with_capacity(n),
+        }
+    }
+
+    /// Append one pose.
+    pub fn push(&mut self, stamp: f64, position: Vector3<f64>, orientation: UnitQuaternion<f64>) {
+        self.stamps.push(stamp);
+        self.positions.push(position);
+        self.orientations.push(orientation);
+    }
+
+    /// Number of poses.
+    pub fn len(&self) -> usize {
+        self.stamps.len()
+    }
+
+    /// True when the track has no pose.
+    pub fn is_empty(&self) -> bool {
+        self.stamps.is_empty()
+    }
+
+    /// Pose `i` (panics when out of range, like slice indexing).
+    pub fn pose(&self, i: usize) -> Pose {
+        Pose {
+            position: self.positions[i],
+            orientation: self.orientations[i],
+        }
+    }
+
+    /// The poses at the given indices, in that order (a sub-track).
+    pub fn select(&self, indices: &[usize]) -> Track {
+        let mut out = Track::with_capacity(indices.len());
+        for &i in indices {
+            out.push(self.stamps[i], self.positions[i], self.orientations[i]);
+        }
+        out
+    }
+
+    /// Duration from the first to the last timestamp (0 for fewer than 2 poses).
+    pub fn duration(&self) -> f64 {
+        match (self.stamps.first(), self.stamps.last()) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        }
+    }
+
+    /// Total path length: Σ ‖p_{i+1} − p_i‖ (metres).
+    pub fn path_length(&self) -> f64 {
+        self.positions
+            .windows(2)
+            .map(|w| (w[1] - w[0]).norm())
+            .sum()
+    }
+
+    /// Cumulative distance travelled at every pose (starts at 0), as the KITTI
+    /// devkit's `trajectoryDistances`.
+    pub fn cumulative_distances(&self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(self.len());
+        let mut acc = 0.0;
+        for (i, p) in self.positions.iter().enumerate() {
+            if i > 0 {
+                acc += (p - self.positions[i - 1]).norm();
+            }
+            out.push(acc);
+        }
+        out
+    }
+
+    /// Apply a similarity transform to every pose (in place):
+    /// `p ← s·R·p + t`, `q ← R·q` (the orientation is not scaled).
+    pub fn transform(&mut self, tf: &Sim3) {
+        for p in &mut self.positions {
+            *p = tf.apply_point(p);
+        }
+        for q in &mut self.orientations {
+            *q = tf.rotation * *q;
+        }
+    }
+
+    /// A transformed copy of this track (see [`Track::transform`]).
+    pub fn transformed(&self, tf: &Sim3) -> Track {
+        let mut out = self.clone();
+        out.transform(tf);
+        out
+    }
+
+    /// Add `offset` seconds to every timestamp.
+    pub fn shift_time(&mut self, offset: f64) {
+        for t in &mut self.stamps {
+            *t += offset;
+        }
+    }
+
+    /// Keep only the poses with `start <= t <= end` (either bound optional).
+    pub fn crop(&self, start: Option<f64>, end: Option<f64>) -> Track {
+        let keep: Vec<usize> = (0..self.len())
+            .filter(|&i| {
+                let t = self.stamps[i];
+                start.is_none_or(|s| t >= s) && end.is_none_or(|e| t <= e)
+            })
+            .collect();
+        self.select(&keep)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line_track(n: usize, step: f64) -> Track {
+        let mut t = Track::new();
+        for i in 0..n {
+            t.push(
+                i as f64 * 0.1,
+                Vector3::new(i as f64 * step, 0.0, 0.0),
+                UnitQuaternion::identity(),
+            );
+        }
+        t
+    }
+
+    #[test]
+    fn path_length_and_cumulative_distances() {
+        let t = line_track(5, 0.5);
+        assert!((t.path_length() - 2.0).abs() < 1e-12);
+        assert_eq!(t.cumulative_distances(), vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+        assert!((t.duration() - 0.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn crop_keeps_inclusive_window() {
+        let t = line_track(10, 1.0);
+        let c = t.crop(Some(0.2), Some(0.5));
+        assert_eq!(c.len(), 4);
+        assert!((c.stamps[0] - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn transform_scales_positions_not_orientations() {
+        let mut t = line_track(3, 1.0);
+        let rot = UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_2);
+        let tf = Sim3::new(rot, Vector3::new(1.0, 2.0, 3.0), 2.0);
+        t.transform(&tf);
+        // (2,0,0) rotated 90° about z, scaled ×2, shifted: (1, 2+4, 3)
+        assert!((t.positions[2] - Vector3::new(1.0, 6.0, 3.0)).norm() < 1e-12);
+        assert!(t.orientations[2].angle_to(&rot) < 1e-12);
+    }
+}

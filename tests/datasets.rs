@@ -1,0 +1,1 @@
+//! End-to-end tests: datasets (drive the real `evalctl` binary).

@@ -1,0 +1,1 @@
+//! End-to-end tests: demo (drive the real `evalctl` binary).

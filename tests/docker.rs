@@ -1,0 +1,1 @@
+//! End-to-end tests: docker (drive the real `evalctl` binary).

@@ -1,0 +1,1 @@
+//! End-to-end tests: report (drive the real `evalctl` binary).

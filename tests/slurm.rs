@@ -1,0 +1,1 @@
+//! End-to-end tests: slurm (drive the real `evalctl` binary).
