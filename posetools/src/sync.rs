@@ -1,1 +1,535 @@
 //! Time synchronisation of an estimate against a ground truth.
+//!
+//! Every method produces an [`Association`]: two tracks of equal length, pair
+//! `k` being ground-truth pose `reference[k]` and estimate pose `estimate[k]`,
+//! plus the indices they came from. An `offset` (seconds) is added to the
+//! estimate's stamps *for matching only*; the returned estimate keeps its own
+//! stamps (as evo does).
+//!
+//! ## Methods
+//! - [`SyncMethod::Nearest`] — **exactly evo's `sync.associate_trajectories`**
+//!   (`matching_time_indices`): take the track with fewer poses (the estimate
+//!   when both have the same count); for each of its stamps `s`, the pose of the
+//!   other track with the smallest `|t_other + off − s|` (numpy `argmin`, i.e.
+//!   the first one on ties) is its match if that difference is `≤ max_diff`.
+//!   Several poses of the shorter track may share one pose of the longer one.
+//!   `off` is `+offset` on the estimate's side, `−offset` on the ground truth's,
+//!   with the same floating-point operations as evo (the shifted array is
+//!   computed first, then the difference), so match counts agree exactly.
+//!   Implemented with binary search: O((n + m) log m) instead of evo's O(n·m).
+//! - [`SyncMethod::OneToOne`] — the TUM benchmark's `associate.py` (used by
+//!   `evaluate_ate.py`): all pairs with `|t_gt − (t_est + offset)| < max_diff`
+//!   (strict), sorted by `(|dt|, t_gt, t_est)`, taken greedily so that each
+//!   pose is used at most once; pairs are returned in ground-truth order.
+//!   Difference: associate.py keys poses by timestamp in a dict, so duplicate
+//!   stamps collapse to the last row; we keep every row.
+//! - [`SyncMethod::Interpolate`] — the estimate poses that evo's nearest rule
+//!   would match (a ground-truth stamp within `max_diff`) are kept, and the
+//!   ground truth is *interpolated* at `t_est + offset`: positions linearly,
+//!   orientations by slerp — the same as evo's `--sync_method interpolation`
+//!   when the ground truth is the denser track (the usual case; evo
+//!   interpolates whichever track is denser, we always interpolate the ground
+//!   truth, the thesis's choice, ch. 7.1). In addition, an estimate whose
+//!   bracketing ground-truth poses are more than `max_gap` apart is dropped: we
+//!   never interpolate across a gap in the ground truth (evo does). Estimates
+//!   outside the ground truth's time span are dropped (never extrapolated).
+
+use nalgebra::{UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::track::Track;
+
+/// How to pair estimate poses with ground-truth poses (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SyncMethod {
+    /// evo's nearest-timestamp association (default).
+    #[default]
+    Nearest,
+    /// TUM `associate.py`: greedy, each pose used once.
+    OneToOne,
+    /// Interpolate the ground truth at the estimate's stamps.
+    Interpolate,
+}
+
+/// The default association tolerance, as evo's `--t_max_diff` (seconds).
+pub const DEFAULT_MAX_DIFF: f64 = 0.01;
+
+/// Options of [`associate`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SyncOptions {
+    pub method: SyncMethod,
+    /// Largest accepted |Δt| between matched stamps (seconds).
+    pub max_diff: f64,
+    /// Added to the estimate's stamps before matching (seconds).
+    pub offset: f64,
+    /// Interpolation only: largest ground-truth gap to interpolate across
+    /// (seconds). `None`: 4 × the median ground-truth sampling interval.
+    pub max_gap: Option<f64>,
+}
+
+impl Default for SyncOptions {
+    fn default() -> Self {
+        SyncOptions {
+            method: SyncMethod::Nearest,
+            max_diff: DEFAULT_MAX_DIFF,
+            offset: 0.0,
+            max_gap: None,
+        }
+    }
+}
+
+/// The result of a synchronisation: matched pose pairs.
+///
+/// Invariant: `reference`, `estimate`, `reference_indices`, `estimate_indices`
+/// have the same length, in pair order (see each method for the order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Association {
+    /// Ground-truth pose of each pair (interpolated for [`SyncMethod::Interpolate`];
+    /// its stamp is then `t_est + offset`).
+    pub reference: Track,
+    /// Estimate pose of each pair, with the estimate's own stamps.
+    pub estimate: Track,
+    /// Index into the ground truth of each pair (for interpolation: the pose at
+    /// or before the interpolated stamp).
+    pub reference_indices: Vec<usize>,
+    /// Index into the estimate of each pair.
+    pub estimate_indices: Vec<usize>,
+    /// The options used.
+    pub options: SyncOptions,
+}
+
+impl Association {
+    /// Number of matched pairs.
+    pub fn len(&self) -> usize {
+        self.estimate_indices.len()
+    }
+
+    /// True when nothing matched (never returned by [`associate`], which errs instead).
+    pub fn is_empty(&self) -> bool {
+        self.estimate_indices.is_empty()
+    }
+
+    /// Keep only the pairs at the given positions (e.g. a time window or the
+    /// first N), in that order.
+    pub fn select(&self, keep: &[usize]) -> Association {
+        Association {
+            reference: self.reference.select(keep),
+            estimate: self.estimate.select(keep),
+            reference_indices: keep.iter().map(|&k| self.reference_indices[k]).collect(),
+            estimate_indices: keep.iter().map(|&k| self.estimate_indices[k]).collect(),
+            options: self.options,
+        }
+    }
+}
+
+/// Why two tracks could not be synchronised.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SyncError {
+    #[error("the {which} track is empty")]
+    EmptyTrack { which: &'static str },
+    #[error(
+        "found no matching timestamps between the ground truth ({gt_start} … {gt_end} s, \
+         {gt_len} poses) and the estimate ({est_start} … {est_end} s, {est_len} poses) with \
+         max. time difference {max_diff} s and offset {offset} s{hint}"
+    )]
+    NoMatches {
+        gt_start: f64,
+        gt_end: f64,
+        gt_len: usize,
+        est_start: f64,
+        est_end: f64,
+        est_len: usize,
+        max_diff: f64,
+        offset: f64,
+        /// A diagnosis (e.g. nanoseconds vs seconds), starting with "; ".
+        hint: String,
+    },
+}
+
+/// Synchronise `est` against `gt` (both sorted by time, as the readers ensure).
+pub fn associate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Association, SyncError> {
+    if gt.is_empty() {
+        return Err(SyncError::EmptyTrack {
+            which: "ground-truth",
+        });
+    }
+    if est.is_empty() {
+        return Err(SyncError::EmptyTrack { which: "estimate" });
+    }
+    let (ri, ei) = match opts.method {
+        SyncMethod::Nearest => nearest_pairs(&gt.stamps, &est.stamps, opts.max_diff, opts.offset),
+        SyncMethod::OneToOne => {
+            one_to_one_pairs(&gt.stamps, &est.stamps, opts.max_diff, opts.offset)
+        }
+        SyncMethod::Interpolate => {
+            return interpolate(gt, est, opts);
+        }
+    };
+    if ei.is_empty() {
+        return Err(no_matches(gt, est, opts));
+    }
+    Ok(Association {
+        reference: gt.select(&ri),
+        estimate: est.select(&ei),
+        reference_indices: ri,
+        estimate_indices: ei,
+        options: *opts,
+    })
+}
+
+fn no_matches(gt: &Track, est: &Track, opts: &SyncOptions) -> SyncError {
+    let g0 = gt.stamps[0];
+    let g1 = gt.stamps[gt.len() - 1];
+    let e0 = est.stamps[0];
+    let e1 = est.stamps[est.len() - 1];
+    SyncError::NoMatches {
+        gt_start: g0,
+        gt_end: g1,
+        gt_len: gt.len(),
+        est_start: e0,
+        est_end: e1,
+        est_len: est.len(),
+        max_diff: opts.max_diff,
+        offset: opts.offset,
+        hint: diagnose_units(g0, g1, e0 + opts.offset, e1 + opts.offset),
+    }
+}
+
+/// Explain a failed association from the two time ranges: a ratio of ~1e9
+/// between the stamps means one file is in nanoseconds (EuRoC) and the other in
+/// seconds; ~1e3/1e6 milli/microseconds; otherwise report disjoint ranges.
+pub fn diagnose_units(g0: f64, g1: f64, e0: f64, e1: f64) -> String {
+    let mag = |a: f64, b: f64| a.abs().max(b.abs());
+    let (mg, me) = (mag(g0, g1), mag(e0, e1));
+    if mg > 0.0 && me > 0.0 {
+        let r = (mg / me).log10();
+        for (exp, unit) in [
+            (9.0, "nanoseconds"),
+            (6.0, "microseconds"),
+            (3.0, "milliseconds"),
+        ] {
+            if (r.abs() - exp).abs() < 0.7 {
+                let (big, small) = if r > 0.0 {
+                    ("ground truth", "estimate")
+                } else {
+                    ("estimate", "ground truth")
+                };
+                return format!(
+                    "; the {big}'s stamps are ~1e{exp} times larger than the {small}'s: \
+                     one of them is probably in {unit} and the other in seconds \
+                     (read EuRoC files with --format euroc, which converts ns to s)"
+                );
+            }
+        }
+    }
+    if e1 < g0 || e0 > g1 {
+        return format!(
+            "; the time ranges do not overlap (estimate starts {:.3} s {} the ground truth): \
+             check --offset or that both files belong to the same sequence",
+            if e0 > g1 { e0 - g1 } else { g0 - e1 },
+            if e0 > g1 {
+                "after the end of"
+            } else {
+                "before the start of"
+            }
+        );
+    }
+    "; the ranges overlap but no stamps are close enough: try a larger --max-diff".into()
+}
+
+/// evo's `matching_time_indices(short, long + off)`: for each `short` stamp the
+/// first `long` index minimising `|long[j] + off − s|`, kept when `≤ max_diff`.
+/// Returns (short indices, long indices).
+fn evo_matching(short: &[f64], long: &[f64], max_diff: f64, off: f64) -> (Vec<usize>, Vec<usize>) {
+    // numpy: stamps_2 += offset_2 (elementwise), then |stamps_2 - stamp|.
+    let shifted: Vec<f64> = long.iter().map(|t| t + off).collect();
+    let mut si = Vec::with_capacity(short.len());
+    let mut li = Vec::with_capacity(short.len());
+    let n = shifted.len();
+    for (i, &s) in short.iter().enumerate() {
+        let k = shifted.partition_point(|&t| t < s);
+        // Candidates: k-1 (last < s) and k (first >= s).
+        let best = if k == 0 {
+            0
+        } else if k == n {
+            first_equal(&shifted, n - 1)
+        } else {
+            let da = (shifted[k - 1] - s).abs();
+            let db = (shifted[k] - s).abs();
+            if da <= db {
+                first_equal(&shifted, k - 1)
+            } else {
+                k
+            }
+        };
+        if (shifted[best] - s).abs() <= max_diff {
+            si.push(i);
+            li.push(best);
+        }
+    }
+    (si, li)
+}
+
+/// The first index holding the same value as `v[j]` (numpy argmin takes the
+/// first of equal minima).
+fn first_equal(v: &[f64], mut j: usize) -> usize {
+    while j > 0 && v[j - 1] == v[j] {
+        j -= 1;
+    }
+    j
+}
+
+/// evo's nearest association; returns (gt indices, est indices) in the order of
+/// the shorter track.
+fn nearest_pairs(gt: &[f64], est: &[f64], max_diff: f64, offset: f64) -> (Vec<usize>, Vec<usize>) {
+    // evo: second_longer = len(est) > len(gt); the shorter one drives.
+    if est.len() > gt.len() {
+        let (g, e) = evo_matching(gt, est, max_diff, offset);
+        (g, e)
+    } else {
+        let (e, g) = evo_matching(est, gt, max_diff, -offset);
+        (g, e)
+    }
+}
+
+/// TUM associate.py's greedy one-to-one association; pairs in GT order.
+fn one_to_one_pairs(
+    gt: &[f64],
+    est: &[f64],
+    max_diff: f64,
+    offset: f64,
+) -> (Vec<usize>, Vec<usize>) {
+    // Candidates (|a - (b + offset)|, a, b) with diff < max_diff, a = gt, b = est.
+    let mut cand: Vec<(f64, usize, usize)> = Vec::new();
+    for (j, &b) in est.iter().enumerate() {
+        let bo = b + offset;
+        // Window on the gt stamps (slightly widened; the exact test follows).
+        let lo = gt.partition_point(|&a| a < bo - max_diff * 1.000_001 - 1e-12);
+        let mut i = lo;
+        while i < gt.len() && gt[i] <= bo + max_diff * 1.000_001 + 1e-12 {
+            let d = (gt[i] - bo).abs();
+            if d < max_diff {
+                cand.push((d, i, j));
+            }
+            i += 1;
+        }
+    }
+    // Python sorts the tuples (diff, a, b): by diff, then stamps; index as last tie-break.
+    cand.sort_by(|x, y| {
+        x.0.total_cmp(&y.0)
+            .then(gt[x.1].total_cmp(&gt[y.1]))
+            .then(est[x.2].total_cmp(&est[y.2]))
+            .then(x.1.cmp(&y.1))
+            .then(x.2.cmp(&y.2))
+    });
+    let mut gt_used = vec![false; gt.len()];
+    let mut est_used = vec![false; est.len()];
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    for (_, i, j) in cand {
+        if !gt_used[i] && !est_used[j] {
+            gt_used[i] = true;
+            est_used[j] = true;
+            pairs.push((i, j));
+        }
+    }
+    // associate.py: matches.sort() — by gt stamp, then est stamp.
+    pairs.sort_unstable();
+    pairs.into_iter().unzip()
+}
+
+/// Median of the positive sampling intervals of a sorted stamp series.
+fn median_interval(stamps: &[f64]) -> Option<f64> {
+    let d: Vec<f64> = stamps
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
+    if d.is_empty() {
+        None
+    } else {
+        Some(crate::stats::median(&d))
+    }
+}
+
+/// Spherical linear interpolation on the shorter arc.
+pub fn slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, t: f64) -> UnitQuaternion<f64> {
+    let qa = a.quaternion().coords;
+    let mut qb = b.quaternion().coords;
+    let mut dot = qa.dot(&qb);
+    if dot < 0.0 {
+        qb = -qb;
+        dot = -dot;
+    }
+    let v = if dot > 0.999_999_999 {
+        qa + (qb - qa) * t // nearly equal: linear, renormalised below
+    } else {
+        let theta = dot.min(1.0).acos();
+        let s = theta.sin();
+        qa * (((1.0 - t) * theta).sin() / s) + qb * ((t * theta).sin() / s)
+    };
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::from(v))
+}
+
+/// Interpolate `track` at stamp `t` between poses `i` and `i+1`
+/// (`track.stamps[i] <= t <= track.stamps[i+1]`).
+pub fn interpolate_pose(track: &Track, i: usize, t: f64) -> (Vector3<f64>, UnitQuaternion<f64>) {
+    let (t0, t1) = (track.stamps[i], track.stamps[i + 1]);
+    if t == t0 || t1 <= t0 {
+        return (track.positions[i], track.orientations[i]);
+    }
+    if t == t1 {
+        return (track.positions[i + 1], track.orientations[i + 1]);
+    }
+    // numpy.interp: slope * (x - xp[j]) + fp[j]
+    let f = (t - t0) / (t1 - t0);
+    let p0 = track.positions[i];
+    let p1 = track.positions[i + 1];
+    let p = (p1 - p0) / (t1 - t0) * (t - t0) + p0;
+    (
+        p,
+        slerp(&track.orientations[i], &track.orientations[i + 1], f),
+    )
+}
+
+fn interpolate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Association, SyncError> {
+    let max_gap = opts
+        .max_gap
+        .or_else(|| median_interval(&gt.stamps).map(|m| 4.0 * m))
+        .unwrap_or(f64::INFINITY);
+    // Which estimates evo would keep (a gt stamp within max_diff).
+    let (_, kept) = {
+        let (e, g) = evo_matching(&est.stamps, &gt.stamps, opts.max_diff, -opts.offset);
+        (g, e)
+    };
+    let n = gt.len();
+    let mut reference = Track::with_capacity(kept.len());
+    let mut ri = Vec::with_capacity(kept.len());
+    let mut ei = Vec::with_capacity(kept.len());
+    for j in kept {
+        let t = est.stamps[j] + opts.offset;
+        if t < gt.stamps[0] || t > gt.stamps[n - 1] {
+            continue;
+        }
+        // i: last gt pose with stamp <= t.
+        let k = gt.stamps.partition_point(|&g| g <= t);
+        let i = k.saturating_sub(1);
+        let (p, q) = if i + 1 >= n {
+            (gt.positions[i], gt.orientations[i])
+        } else {
+            if gt.stamps[i] < t && gt.stamps[i + 1] - gt.stamps[i] > max_gap {
+                continue;
+            }
+            interpolate_pose(gt, i, t)
+        };
+        reference.push(t, p, q);
+        ri.push(i);
+        ei.push(j);
+    }
+    if ei.is_empty() {
+        return Err(no_matches(gt, est, opts));
+    }
+    Ok(Association {
+        reference,
+        estimate: est.select(&ei),
+        reference_indices: ri,
+        estimate_indices: ei,
+        options: *opts,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn track(stamps: &[f64]) -> Track {
+        let mut t = Track::new();
+        for (i, &s) in stamps.iter().enumerate() {
+            t.push(
+                s,
+                Vector3::new(i as f64, 0.0, 0.0),
+                UnitQuaternion::from_euler_angles(0.0, 0.0, 0.1 * i as f64),
+            );
+        }
+        t
+    }
+
+    #[test]
+    fn nearest_lets_estimates_share_a_gt_pose() {
+        let gt = track(&[0.0, 1.0, 2.0]);
+        let est = track(&[0.995, 1.004]);
+        let a = associate(&gt, &est, &SyncOptions::default()).expect("matches");
+        assert_eq!(a.reference_indices, vec![1, 1]);
+        assert_eq!(a.estimate_indices, vec![0, 1]);
+    }
+
+    #[test]
+    fn nearest_with_longer_estimate_is_driven_by_gt() {
+        let gt = track(&[1.0, 2.0]);
+        let est = track(&[0.999, 1.0, 1.001, 1.5, 2.002]);
+        let a = associate(&gt, &est, &SyncOptions::default()).expect("matches");
+        // For each gt stamp, the nearest estimate (first on ties).
+        assert_eq!(a.reference_indices, vec![0, 1]);
+        assert_eq!(a.estimate_indices, vec![1, 4]);
+    }
+
+    #[test]
+    fn ties_take_the_first_index_and_bound_is_inclusive() {
+        let gt = track(&[0.0, 0.5, 0.5, 1.0]);
+        let est = track(&[0.25, 0.5]);
+        let o = SyncOptions {
+            max_diff: 0.25,
+            ..Default::default()
+        };
+        let a = associate(&gt, &est, &o).expect("matches");
+        assert_eq!(a.reference_indices, vec![0, 1]);
+    }
+
+    #[test]
+    fn one_to_one_is_greedy_by_dt() {
+        let gt = track(&[0.0, 0.010, 0.020]);
+        let est = track(&[0.004, 0.009]);
+        let o = SyncOptions {
+            method: SyncMethod::OneToOne,
+            max_diff: 0.02,
+            ..Default::default()
+        };
+        let a = associate(&gt, &est, &o).expect("matches");
+        // (0.001, gt1, est1) first, then est0 takes gt0 (0.004).
+        assert_eq!(a.reference_indices, vec![0, 1]);
+        assert_eq!(a.estimate_indices, vec![0, 1]);
+    }
+
+    #[test]
+    fn interpolation_is_linear_and_respects_gaps() {
+        let gt = track(&[0.0, 1.0, 5.0, 6.0]);
+        let est = track(&[0.25, 3.0, 5.5]);
+        let o = SyncOptions {
+            method: SyncMethod::Interpolate,
+            max_diff: 10.0,
+            max_gap: Some(2.0),
+            ..Default::default()
+        };
+        let a = associate(&gt, &est, &o).expect("matches");
+        assert_eq!(a.estimate_indices, vec![0, 2]); // 3.0 lies in a 4 s gap
+        assert!((a.reference.positions[0].x - 0.25).abs() < 1e-12);
+        assert!((a.reference.positions[1].x - 2.5).abs() < 1e-12);
+        let yaw = a.reference.orientations[1].euler_angles().2;
+        assert!((yaw - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn diagnoses_nanoseconds() {
+        let gt = track(&[1.4e9, 1.4e9 + 1.0]);
+        let est = track(&[1.4e18, 1.4e18 + 1e9]);
+        let e = associate(&gt, &est, &SyncOptions::default()).expect_err("no match");
+        let msg = e.to_string();
+        assert!(msg.contains("nanoseconds"), "{msg}");
+        let est = track(&[10.0, 11.0]);
+        let msg = associate(&track(&[100.0, 101.0]), &est, &SyncOptions::default())
+            .expect_err("no match")
+            .to_string();
+        assert!(msg.contains("do not overlap"), "{msg}");
+    }
+}

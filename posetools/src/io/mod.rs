@@ -1,1 +1,430 @@
 //! Trajectory file formats: one file per format, and detection by content.
+//!
+//! | format | file | rows | time | orientation |
+//! |---|---|---|---|---|
+//! | [`tum`] | `groundtruth.txt`, `poses.txt` | `t tx ty tz qx qy qz qw` (space, comma or tab separated, `#` comments) | seconds | Hamilton quaternion, `x y z w` |
+//! | [`kitti`] | `poses/07.txt` | `r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz` (3×4, row-major) | `times.txt` if given, else the frame index | rotation matrix |
+//! | [`euroc`] | `state_groundtruth_estimate0/data.csv` (17 columns) and its 8-column cousins | `t[ns], px, py, pz, qw, qx, qy, qz, …` | nanoseconds (integers) | quaternion, `w x y z` |
+//!
+//! Every reader returns a [`Loaded`] track plus [`Warning`]s (the library never
+//! prints), or a [`ReadError`] naming the file, the line and the reason:
+//! wrong column count, a field that is not a number, NaN/inf, a zero-norm
+//! quaternion, a timestamp earlier than the previous one. A non-unit quaternion
+//! is normalised and reported as a warning; duplicate timestamps are kept and
+//! reported. (evo silently accepts unsorted or duplicate stamps; we refuse the
+//! first because every association below assumes sorted time.)
+//!
+//! ## Speed
+//! Files are read whole, validated as UTF-8 once, split into lines and fields by
+//! hand (no regex, no per-line allocation) and numbers are parsed with the
+//! standard library's `f64::from_str`, which since Rust 1.55 implements the
+//! Eisel–Lemire algorithm (the same as the `fast-float` crates), so no extra
+//! dependency buys speed here. See the README for measured figures.
+
+pub mod euroc;
+pub mod kitti;
+pub mod tum;
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::track::Track;
+
+/// A trajectory file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    Tum,
+    Kitti,
+    Euroc,
+}
+
+impl Format {
+    /// Lower-case name (`tum`, `kitti`, `euroc`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Tum => "tum",
+            Format::Kitti => "kitti",
+            Format::Euroc => "euroc",
+        }
+    }
+}
+
+impl std::fmt::Display for Format {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A track read from a file, with what the reader noticed but accepted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Loaded {
+    pub track: Track,
+    pub format: Format,
+    pub warnings: Vec<Warning>,
+}
+
+/// Something a reader accepted but the caller should hear about. Aggregated per
+/// kind so a million-row file yields one warning, not a million.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Warning {
+    /// Quaternions whose norm differs from 1 by more than [`QUAT_NORM_TOL`]; normalised.
+    NonUnitQuaternions {
+        count: usize,
+        first_line: usize,
+        max_deviation: f64,
+    },
+    /// Rows whose timestamp equals the previous row's; kept.
+    DuplicateTimestamps {
+        count: usize,
+        first_line: usize,
+        stamp: f64,
+    },
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Warning::NonUnitQuaternions {
+                count,
+                first_line,
+                max_deviation,
+            } => write!(
+                f,
+                "{count} non-unit quaternion(s) normalised (first at line {first_line}, \
+                 largest | |q| - 1 | = {max_deviation:.3e})"
+            ),
+            Warning::DuplicateTimestamps {
+                count,
+                first_line,
+                stamp,
+            } => write!(
+                f,
+                "{count} duplicate timestamp(s) kept (first at line {first_line}: {stamp})"
+            ),
+        }
+    }
+}
+
+/// Quaternions with `| |q| − 1 | > QUAT_NORM_TOL` are reported as non-unit. Files
+/// that print quaternions with 4 decimals (TUM ground truth) stay below it.
+pub const QUAT_NORM_TOL: f64 = 1e-3;
+
+/// Why one row of a file was refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum RowError {
+    #[error("found {found} columns, expected {expected}")]
+    ColumnCount {
+        expected: &'static str,
+        found: usize,
+    },
+    #[error("column {column}: {text:?} is not a number")]
+    NotANumber { column: usize, text: String },
+    #[error("column {column}: {text:?} is not finite (NaN or infinity are not allowed)")]
+    NonFinite { column: usize, text: String },
+    #[error("zero-norm quaternion: the orientation is undefined (fix or drop this row)")]
+    ZeroQuaternion,
+    #[error(
+        "timestamp {stamp} is earlier than {previous} on line {previous_line}: \
+         timestamps must not go backwards (sort the file by time)"
+    )]
+    TimeBackwards {
+        stamp: f64,
+        previous: f64,
+        previous_line: usize,
+    },
+    #[error("KITTI times file has {times} entries but the poses file has {poses} rows")]
+    TimesMismatch { times: usize, poses: usize },
+}
+
+/// Why a trajectory file could not be read.
+#[derive(Debug, Error)]
+pub enum ReadError {
+    #[error("cannot read {}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}:{line}: {kind}")]
+    Row {
+        file: String,
+        line: usize,
+        kind: RowError,
+    },
+    #[error("{file}: {reason}")]
+    Format { file: String, reason: String },
+}
+
+/// Read a file whole as UTF-8 text.
+pub(crate) fn read_text(path: &Path) -> Result<String, ReadError> {
+    std::fs::read_to_string(path).map_err(|source| ReadError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Read a trajectory in the given format (`None`: detect by content).
+/// KITTI files are read without a times file (time = frame index); use
+/// [`kitti::read_with_times`] to give one.
+pub fn read(path: &Path, format: Option<Format>) -> Result<Loaded, ReadError> {
+    let text = read_text(path)?;
+    let name = path.display().to_string();
+    let format = match format {
+        Some(f) => f,
+        None => detect(&text).ok_or_else(|| ReadError::Format {
+            file: name.clone(),
+            reason: "cannot detect the format: expected rows of 8 numbers (TUM), \
+                     12 (KITTI) or a EuRoC csv (nanosecond stamps, 8 or 17 columns); \
+                     pass --format"
+                .into(),
+        })?,
+    };
+    parse(&text, &name, format)
+}
+
+/// Parse text in the given format; `name` is used in error messages.
+pub fn parse(text: &str, name: &str, format: Format) -> Result<Loaded, ReadError> {
+    match format {
+        Format::Tum => tum::parse(text, name),
+        Format::Kitti => kitti::parse(text, name, None),
+        Format::Euroc => euroc::parse(text, name),
+    }
+}
+
+/// Serialise a track in the given format.
+pub fn to_string(track: &Track, format: Format) -> String {
+    match format {
+        Format::Tum => tum::to_string(track),
+        Format::Kitti => kitti::to_string(track),
+        Format::Euroc => euroc::to_string(track),
+    }
+}
+
+/// Detect the format from the first data row (and a EuRoC header if present):
+/// 12 columns → KITTI; 17 columns, or 8 columns with an integer first field of
+/// at least 13 digits (nanoseconds since the epoch) → EuRoC; 8 columns → TUM.
+pub fn detect(text: &str) -> Option<Format> {
+    let mut header_ns = false;
+    for line in text.lines() {
+        let t = line.trim();
+        if t.is_empty() {
+            continue;
+        }
+        if t.starts_with('#') || t.starts_with('%') {
+            if t.contains("[ns]") {
+                header_ns = true;
+            }
+            continue;
+        }
+        let mut toks = [""; MAX_COLS];
+        let n = split_fields(t, &mut toks);
+        let first_is_ns = toks[0].len() >= 13 && toks[0].bytes().all(|b| b.is_ascii_digit());
+        return match n {
+            12 => Some(Format::Kitti),
+            17 => Some(Format::Euroc),
+            8 if header_ns || first_is_ns => Some(Format::Euroc),
+            8 => Some(Format::Tum),
+            _ => None,
+        };
+    }
+    None
+}
+
+/// Most columns any reader accepts (EuRoC ground truth has 17).
+pub(crate) const MAX_COLS: usize = 17;
+
+#[inline]
+fn is_sep(b: u8) -> bool {
+    b == b' ' || b == b',' || b == b'\t' || b == b'\r'
+}
+
+/// Split a line into fields separated by runs of space, comma or tab. Fills
+/// `out` with up to `MAX_COLS` fields and returns the total count (which may
+/// exceed `MAX_COLS`, for the error message).
+#[inline]
+pub(crate) fn split_fields<'a>(line: &'a str, out: &mut [&'a str; MAX_COLS]) -> usize {
+    let bytes = line.as_bytes();
+    let mut n = 0;
+    let mut i = 0;
+    let len = bytes.len();
+    while i < len {
+        while i < len && is_sep(bytes[i]) {
+            i += 1;
+        }
+        if i >= len {
+            break;
+        }
+        let start = i;
+        while i < len && !is_sep(bytes[i]) {
+            i += 1;
+        }
+        if n < MAX_COLS {
+            // Separators are ASCII, so these are char boundaries.
+            out[n] = &line[start..i];
+        }
+        n += 1;
+    }
+    n
+}
+
+/// Parse one field as a finite `f64` (`column` is 1-based, for messages).
+#[inline]
+pub(crate) fn parse_f64(tok: &str, column: usize) -> Result<f64, RowError> {
+    match tok.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(RowError::NonFinite {
+            column,
+            text: tok.to_string(),
+        }),
+        Err(_) => Err(RowError::NotANumber {
+            column,
+            text: tok.to_string(),
+        }),
+    }
+}
+
+/// Iterate over the data rows of a text: skips blank lines and `#` comments,
+/// calls `f(line_number, fields, n_fields)`; the first error aborts with the
+/// file name and line attached.
+pub(crate) fn for_each_row<F>(text: &str, name: &str, mut f: F) -> Result<(), ReadError>
+where
+    F: FnMut(usize, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
+{
+    let mut toks = [""; MAX_COLS];
+    for (idx, line) in text.split('\n').enumerate() {
+        let b = line.as_bytes();
+        // Fast skip of blank and comment lines.
+        let first = b.iter().position(|&c| !is_sep(c));
+        let Some(first) = first else { continue };
+        if b[first] == b'#' {
+            continue;
+        }
+        let n = split_fields(line, &mut toks);
+        f(idx + 1, &toks, n).map_err(|kind| ReadError::Row {
+            file: name.to_string(),
+            line: idx + 1,
+            kind,
+        })?;
+    }
+    Ok(())
+}
+
+/// Builds a [`Track`] row by row, enforcing the shared rules (time order,
+/// quaternion validity) and collecting warnings.
+pub(crate) struct TrackBuilder {
+    pub track: Track,
+    prev_stamp: f64,
+    prev_line: usize,
+    non_unit: Option<(usize, usize, f64)>,
+    duplicates: Option<(usize, usize, f64)>,
+}
+
+impl TrackBuilder {
+    pub fn with_capacity(n: usize) -> Self {
+        TrackBuilder {
+            track: Track::with_capacity(n),
+            prev_stamp: f64::NEG_INFINITY,
+            prev_line: 0,
+            non_unit: None,
+            duplicates: None,
+        }
+    }
+
+    /// Append a row; `q` is `(w, x, y, z)` as read (any norm).
+    #[inline]
+    pub fn push(
+        &mut self,
+        line: usize,
+        stamp: f64,
+        p: Vector3<f64>,
+        q: Quaternion<f64>,
+    ) -> Result<(), RowError> {
+        if stamp < self.prev_stamp {
+            return Err(RowError::TimeBackwards {
+                stamp,
+                previous: self.prev_stamp,
+                previous_line: self.prev_line,
+            });
+        }
+        if stamp == self.prev_stamp {
+            let d = self.duplicates.get_or_insert((0, line, stamp));
+            d.0 += 1;
+        }
+        let norm = q.norm();
+        if norm <= 1e-12 {
+            return Err(RowError::ZeroQuaternion);
+        }
+        let dev = (norm - 1.0).abs();
+        if dev > QUAT_NORM_TOL {
+            let w = self.non_unit.get_or_insert((0, line, 0.0));
+            w.0 += 1;
+            w.2 = w.2.max(dev);
+        }
+        self.prev_stamp = stamp;
+        self.prev_line = line;
+        self.track
+            .push(stamp, p, UnitQuaternion::new_unchecked(q / norm));
+        Ok(())
+    }
+
+    pub fn finish(self, format: Format) -> Loaded {
+        let mut warnings = Vec::new();
+        if let Some((count, first_line, max_deviation)) = self.non_unit {
+            warnings.push(Warning::NonUnitQuaternions {
+                count,
+                first_line,
+                max_deviation,
+            });
+        }
+        if let Some((count, first_line, stamp)) = self.duplicates {
+            warnings.push(Warning::DuplicateTimestamps {
+                count,
+                first_line,
+                stamp,
+            });
+        }
+        Loaded {
+            track: self.track,
+            format,
+            warnings,
+        }
+    }
+}
+
+/// A rough count of rows (newlines) to pre-size vectors.
+pub(crate) fn estimate_rows(text: &str) -> usize {
+    // Sampling is enough; over-reserving a little is harmless.
+    text.len() / 40 + 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn detect_by_content() {
+        assert_eq!(detect("# c\n1.0 0 0 0 0 0 0 1\n"), Some(Format::Tum));
+        assert_eq!(detect("1 0 0 0 0 1 0 0 0 0 1 0\n"), Some(Format::Kitti));
+        assert_eq!(
+            detect(
+                "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n1403636579758555392,0,0,0,1,0,0,0\n"
+            ),
+            Some(Format::Euroc)
+        );
+        assert_eq!(detect("1 2 3\n"), None);
+        assert_eq!(detect(""), None);
+    }
+
+    #[test]
+    fn split_handles_mixed_separators() {
+        let mut t = [""; MAX_COLS];
+        let n = split_fields(" 1,2\t 3  4\r", &mut t);
+        assert_eq!(n, 4);
+        assert_eq!(&t[..4], &["1", "2", "3", "4"]);
+    }
+}

@@ -1,0 +1,108 @@
+//! EuRoC MAV csv trajectories: `state_groundtruth_estimate0/data.csv`
+//! (17 columns: `#timestamp [ns], p_RS_R_x [m], p_RS_R_y, p_RS_R_z,
+//! q_RS_w [], q_RS_x, q_RS_y, q_RS_z, v_RS_R_x …, b_w_RS_S_x …, b_a_RS_S_x …`)
+//! and its 8-column cousins (`leica0`-free estimate dumps, `vicon0` with a
+//! quaternion): time in integer nanoseconds, quaternion in **`w x y z`** order.
+//! Only the first 8 columns are used (the rest are velocities and IMU biases).
+//!
+//! Timestamps are parsed as integers and converted as `sec + nsec·1e-9` so that
+//! the 19-digit stamps lose no more precision than an `f64` of seconds must.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::{Quaternion, Vector3};
+
+use super::{
+    estimate_rows, for_each_row, parse_f64, read_text, Format, Loaded, ReadError, RowError,
+    TrackBuilder,
+};
+use crate::track::Track;
+
+/// Read a EuRoC csv file.
+pub fn read(path: &Path) -> Result<Loaded, ReadError> {
+    let text = read_text(path)?;
+    parse(&text, &path.display().to_string())
+}
+
+/// Parse a nanosecond stamp into seconds (integers exactly; a decimal number of
+/// nanoseconds is accepted too).
+fn parse_ns(tok: &str) -> Result<f64, RowError> {
+    if let Ok(ns) = tok.parse::<i64>() {
+        let sec = ns.div_euclid(1_000_000_000);
+        let rem = ns.rem_euclid(1_000_000_000);
+        return Ok(sec as f64 + rem as f64 * 1e-9);
+    }
+    Ok(parse_f64(tok, 1)? * 1e-9)
+}
+
+/// Parse EuRoC csv text; `name` appears in error messages.
+pub fn parse(text: &str, name: &str) -> Result<Loaded, ReadError> {
+    let mut b = TrackBuilder::with_capacity(estimate_rows(text) / 3);
+    for_each_row(text, name, |line, f, n| {
+        if n != 8 && n != 17 {
+            return Err(RowError::ColumnCount {
+                expected: "8 or 17 (timestamp [ns], p x y z, q w x y z, ...)",
+                found: n,
+            });
+        }
+        let t = parse_ns(f[0])?;
+        let mut v = [0.0f64; 8];
+        for (i, slot) in v.iter_mut().enumerate().skip(1) {
+            *slot = parse_f64(f[i], i + 1)?;
+        }
+        b.push(
+            line,
+            t,
+            Vector3::new(v[1], v[2], v[3]),
+            Quaternion::new(v[4], v[5], v[6], v[7]),
+        )
+    })?;
+    Ok(b.finish(Format::Euroc))
+}
+
+/// Serialise as an 8-column EuRoC csv (stamps rounded to whole nanoseconds).
+pub fn to_string(track: &Track) -> String {
+    let mut s = String::with_capacity(track.len() * 110 + 120);
+    s.push_str(
+        "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n",
+    );
+    for i in 0..track.len() {
+        let t = track.stamps[i];
+        let sec = t.floor();
+        let ns = (sec as i64) * 1_000_000_000 + ((t - sec) * 1e9).round() as i64;
+        let p = &track.positions[i];
+        let q = track.orientations[i].quaternion();
+        let _ = writeln!(
+            s,
+            "{ns},{},{},{},{},{},{},{}",
+            p.x, p.y, p.z, q.w, q.i, q.j, q.k
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_17_and_8_columns_with_wxyz() {
+        let text = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],b_w_RS_S_z [rad s^-1],b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]\n\
+1403636579758555392,4.688319,-1.786938,0.783338,0.534108,-0.153029,-0.827383,-0.082152,-0.027876,0.033207,0.800006,-0.003172,0.021267,0.078502,-0.025266,0.136696,0.075593\n\
+1403636579763555584,4.688177,-1.786770,0.787350,0.534640,-0.152990,-0.826976,-0.082863,-0.029272,0.033992,0.804771,-0.003172,0.021267,0.078502,-0.025266,0.136696,0.075593\n";
+        let l = parse(text, "data.csv").expect("valid");
+        assert_eq!(l.track.len(), 2);
+        assert!((l.track.stamps[0] - 1_403_636_579.758_555_4).abs() < 1e-6);
+        assert!((l.track.stamps[1] - l.track.stamps[0] - 0.005000192).abs() < 1e-6);
+        let q = l.track.orientations[0].quaternion();
+        assert!((q.w - 0.534108).abs() < 1e-5 && (q.k + 0.082152).abs() < 1e-5);
+        let back = parse(&to_string(&l.track), "b").expect("round trip");
+        assert!((back.track.stamps[1] - l.track.stamps[1]).abs() < 1e-6);
+        assert!(back.track.orientations[1].angle_to(&l.track.orientations[1]) < 1e-12);
+        let e = parse("1403636579758555392,1,2\n", "d.csv")
+            .expect_err("short")
+            .to_string();
+        assert!(e.contains("d.csv:1: found 3 columns, expected 8 or 17"));
+    }
+}
