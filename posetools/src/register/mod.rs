@@ -5,6 +5,10 @@
 //! `s = 1`. The closed form (Umeyama 1991, the SVD form of Horn's method) lives in
 //! [`umeyama`]; robust variants build on it.
 
+pub mod presets;
+pub mod ransac;
+pub mod robust;
+pub mod scale;
 pub mod umeyama;
 
 use nalgebra::{Matrix3, Matrix4, UnitQuaternion, Vector3};

@@ -1,0 +1,343 @@
+//! Named registration methods: every method of the thesis's appendix A.
+//!
+//! | CLI name              | thesis name      | what it is |
+//! |-----------------------|------------------|------------|
+//! | `ls`                  | LS               | closed-form least squares on all pairs (Umeyama) |
+//! | `ls-star`             | LS*              | LS, one Mahalanobis/IQR-fence (k = 1.5) filter pass, LS again |
+//! | `ls-2star`            | LS**             | the filter pass iterated until nothing is dropped (≤ 50 rounds) |
+//! | `gransac-5cm`         | gRANSAC(5cm)     | RANSAC, inlier-count fitness (7.13), τ = 5 cm |
+//! | `gransac-25pct`       | gRANSAC(25%)     | the same, τ = 25th percentile of the LS residuals |
+//! | `gransac-star-25pct`  | gRANSAC*(25%)    | gRANSAC(25%) + LS* filter on the consensus set |
+//! | `gransac2-5cm`        | gRANSAC²(5cm)    | truncated squared error (7.14), τ = 5 cm |
+//! | `ncransac-5cm-1m`     | ncRANSAC(5cm/1m) | exponential fitness (7.16), kernel 5 cm, cut at 1 m |
+//! | `gransac22-5cm-1m`    | gRANSAC²'²(5cm/1m) | double threshold (7.17): squared error truncated at 1 m, consensus 5 cm |
+//! | `gransac2-star-25pct` | gRANSAC²*(25%)   | truncated squared error, τ = 25th percentile, + LS* filter |
+//!
+//! The mapping of the names to the fitness equations is our reading of the
+//! thesis (its text is not available here): "g" is the generic RANSAC of
+//! [`super::ransac`], "²" a squared-error fitness, "*" the LS* star, a
+//! percentile an adaptive threshold, two distances a double threshold.
+//! The star filter and LS*/LS** use the Mahalanobis distance and Tukey's inner
+//! fence (1.5); the outer fence (3) and the Euclidean distance are available
+//! through [`Method`] for custom methods.
+//!
+//! Every preset is deterministic for a given seed (only RANSAC draws numbers).
+
+use std::fmt;
+use std::str::FromStr;
+
+use nalgebra::Vector3;
+
+use super::ransac::{Fitness, RansacConfig, Threshold};
+use super::robust::{filtered_least_squares, least_squares, OutlierFilter, Registration};
+use super::scale::Fit;
+use super::umeyama::RegistrationError;
+
+/// Round limit of LS**.
+pub const LS2STAR_MAX_ROUNDS: usize = 50;
+
+/// The ten methods of the thesis's appendix A.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Preset {
+    Ls,
+    LsStar,
+    Ls2Star,
+    GRansac5cm,
+    GRansac25pct,
+    GRansacStar25pct,
+    GRansac2_5cm,
+    NcRansac5cm1m,
+    GRansac22_5cm1m,
+    GRansac2Star25pct,
+}
+
+impl Preset {
+    /// All presets, in the appendix's order.
+    pub const ALL: [Preset; 10] = [
+        Preset::Ls,
+        Preset::LsStar,
+        Preset::Ls2Star,
+        Preset::GRansac5cm,
+        Preset::GRansac25pct,
+        Preset::GRansacStar25pct,
+        Preset::GRansac2_5cm,
+        Preset::NcRansac5cm1m,
+        Preset::GRansac22_5cm1m,
+        Preset::GRansac2Star25pct,
+    ];
+
+    /// The ASCII name used on the command line.
+    pub fn cli_name(&self) -> &'static str {
+        match self {
+            Preset::Ls => "ls",
+            Preset::LsStar => "ls-star",
+            Preset::Ls2Star => "ls-2star",
+            Preset::GRansac5cm => "gransac-5cm",
+            Preset::GRansac25pct => "gransac-25pct",
+            Preset::GRansacStar25pct => "gransac-star-25pct",
+            Preset::GRansac2_5cm => "gransac2-5cm",
+            Preset::NcRansac5cm1m => "ncransac-5cm-1m",
+            Preset::GRansac22_5cm1m => "gransac22-5cm-1m",
+            Preset::GRansac2Star25pct => "gransac2-star-25pct",
+        }
+    }
+
+    /// The name as the thesis writes it.
+    pub fn thesis_name(&self) -> &'static str {
+        match self {
+            Preset::Ls => "LS",
+            Preset::LsStar => "LS*",
+            Preset::Ls2Star => "LS**",
+            Preset::GRansac5cm => "gRANSAC(5cm)",
+            Preset::GRansac25pct => "gRANSAC(25%)",
+            Preset::GRansacStar25pct => "gRANSAC*(25%)",
+            Preset::GRansac2_5cm => "gRANSAC²(5cm)",
+            Preset::NcRansac5cm1m => "ncRANSAC(5cm/1m)",
+            Preset::GRansac22_5cm1m => "gRANSAC²'²(5cm/1m)",
+            Preset::GRansac2Star25pct => "gRANSAC²*(25%)",
+        }
+    }
+
+    /// True for the methods whose threshold is a percentile of the LS residuals.
+    pub fn is_adaptive(&self) -> bool {
+        matches!(
+            self,
+            Preset::GRansac25pct | Preset::GRansacStar25pct | Preset::GRansac2Star25pct
+        )
+    }
+
+    /// The method this preset names.
+    pub fn method(&self) -> Method {
+        let star = OutlierFilter::default();
+        let adaptive = Threshold::Adaptive { percentile: 25.0 };
+        let five_cm = Threshold::Fixed(0.05);
+        let one_m = Threshold::Fixed(1.0);
+        match self {
+            Preset::Ls => Method::LeastSquares,
+            Preset::LsStar => Method::Filtered {
+                filter: star,
+                max_rounds: 1,
+            },
+            Preset::Ls2Star => Method::Filtered {
+                filter: star,
+                max_rounds: LS2STAR_MAX_ROUNDS,
+            },
+            Preset::GRansac5cm => Method::Ransac(RansacConfig::new(Fitness::InlierCount, five_cm)),
+            Preset::GRansac25pct => {
+                Method::Ransac(RansacConfig::new(Fitness::InlierCount, adaptive))
+            }
+            Preset::GRansacStar25pct => {
+                Method::Ransac(RansacConfig::new(Fitness::InlierCount, adaptive).starred(star))
+            }
+            Preset::GRansac2_5cm => {
+                Method::Ransac(RansacConfig::new(Fitness::TruncatedSquared, five_cm))
+            }
+            Preset::NcRansac5cm1m => Method::Ransac(RansacConfig::new(
+                Fitness::Exponential { cut: one_m },
+                five_cm,
+            )),
+            Preset::GRansac22_5cm1m => Method::Ransac(RansacConfig::new(
+                Fitness::DoubleThreshold { outer: one_m },
+                five_cm,
+            )),
+            Preset::GRansac2Star25pct => {
+                Method::Ransac(RansacConfig::new(Fitness::TruncatedSquared, adaptive).starred(star))
+            }
+        }
+    }
+
+    /// Register `src` (estimate positions) onto `dst` (matched ground truth).
+    pub fn register(
+        &self,
+        src: &[Vector3<f64>],
+        dst: &[Vector3<f64>],
+        fit: &Fit,
+        seed: u64,
+    ) -> Result<Registration, RegistrationError> {
+        self.method().register(src, dst, fit, seed)
+    }
+}
+
+impl fmt::Display for Preset {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.cli_name())
+    }
+}
+
+impl FromStr for Preset {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Preset::ALL
+            .iter()
+            .find(|p| p.cli_name() == s || p.thesis_name() == s)
+            .copied()
+            .ok_or_else(|| {
+                let names: Vec<&str> = Preset::ALL.iter().map(|p| p.cli_name()).collect();
+                format!(
+                    "unknown registration method '{s}': use one of {}",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+/// A registration method: plain LS, filtered LS, or a RANSAC.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    LeastSquares,
+    Filtered {
+        filter: OutlierFilter,
+        max_rounds: usize,
+    },
+    Ransac(RansacConfig),
+}
+
+impl Method {
+    /// Register `src` onto `dst`; `seed` drives RANSAC's sampling.
+    pub fn register(
+        &self,
+        src: &[Vector3<f64>],
+        dst: &[Vector3<f64>],
+        fit: &Fit,
+        seed: u64,
+    ) -> Result<Registration, RegistrationError> {
+        match self {
+            Method::LeastSquares => least_squares(src, dst, fit),
+            Method::Filtered { filter, max_rounds } => {
+                filtered_least_squares(src, dst, fit, filter, *max_rounds, None)
+            }
+            Method::Ransac(cfg) => cfg.register(src, dst, fit, seed),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::register::Sim3;
+    use nalgebra::UnitQuaternion;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use rand_distr::{Distribution, Normal, UnitSphere};
+
+    #[test]
+    fn names_round_trip() {
+        for p in Preset::ALL {
+            assert_eq!(p.cli_name().parse::<Preset>(), Ok(p));
+            assert_eq!(p.thesis_name().parse::<Preset>(), Ok(p));
+            assert!(p.cli_name().is_ascii());
+        }
+        let err = "nope".parse::<Preset>().unwrap_err();
+        assert!(err.contains("gransac2-star-25pct"), "{err}");
+    }
+
+    /// A random walk of `n` points with steps uniform in [1, 50] cm.
+    fn random_walk(rng: &mut ChaCha8Rng, n: usize) -> Vec<Vector3<f64>> {
+        let mut p = Vector3::zeros();
+        let mut out = Vec::with_capacity(n);
+        for _ in 0..n {
+            out.push(p);
+            let dir: [f64; 3] = UnitSphere.sample(rng);
+            p += Vector3::from(dir) * rng.random_range(0.01..0.5);
+        }
+        out
+    }
+
+    fn random_sim3(rng: &mut ChaCha8Rng) -> Sim3 {
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        ));
+        let t = Vector3::new(
+            rng.random_range(-10.0..10.0),
+            rng.random_range(-10.0..10.0),
+            rng.random_range(-10.0..10.0),
+        );
+        Sim3::new(q, t, 10f64.powf(rng.random_range(-1.0..1.0)))
+    }
+
+    #[test]
+    fn every_preset_recovers_a_random_sim3_without_noise() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2024);
+        for case in 0..10 {
+            let gt = random_walk(&mut rng, 100);
+            let tf = random_sim3(&mut rng);
+            // The estimate is the ground truth seen through tf; registration
+            // must find tf⁻¹.
+            let est: Vec<_> = gt.iter().map(|p| tf.apply_point(p)).collect();
+            let want = tf.inverse();
+            for p in Preset::ALL {
+                let r = p.register(&est, &gt, &Fit::SIM3, case).expect("register");
+                let got = r.transform;
+                assert!(
+                    got.rotation.angle_to(&want.rotation) < 1e-9,
+                    "{p} case {case}: rotation"
+                );
+                assert!(
+                    (got.scale / want.scale - 1.0).abs() < 1e-9,
+                    "{p} case {case}: scale {} vs {}",
+                    got.scale,
+                    want.scale
+                );
+                assert!(
+                    (got.translation - want.translation).norm()
+                        < 1e-9 * (1.0 + want.translation.norm()),
+                    "{p} case {case}: translation"
+                );
+            }
+        }
+    }
+
+    /// The thesis's noise model: gaussian noise per axis, and a fraction of
+    /// the points (here 10 %) displaced 1–10 m in a uniformly random direction.
+    #[test]
+    fn robust_presets_beat_ls_under_the_noise_model() {
+        let mut rng = ChaCha8Rng::seed_from_u64(77);
+        let presets = Preset::ALL;
+        let mut err_sum = vec![0.0; presets.len()];
+        let cases = 12;
+        for case in 0..cases {
+            let gt = random_walk(&mut rng, 100);
+            let tf = random_sim3(&mut rng);
+            let noise = Normal::new(0.0, 0.01).expect("normal");
+            let mut perturbed = gt.clone();
+            for p in perturbed.iter_mut() {
+                *p += Vector3::new(
+                    noise.sample(&mut rng),
+                    noise.sample(&mut rng),
+                    noise.sample(&mut rng),
+                );
+            }
+            for i in rand::seq::index::sample(&mut rng, 100, 10) {
+                let dir: [f64; 3] = UnitSphere.sample(&mut rng);
+                perturbed[i] += Vector3::from(dir) * rng.random_range(1.0..10.0);
+            }
+            let est: Vec<_> = perturbed.iter().map(|p| tf.apply_point(p)).collect();
+            for (k, p) in presets.iter().enumerate() {
+                let r = p.register(&est, &gt, &Fit::SIM3, case).expect("register");
+                // Mean error of the registered clean points.
+                let e: f64 = gt
+                    .iter()
+                    .map(|g| (r.transform.apply_point(&tf.apply_point(g)) - g).norm())
+                    .sum::<f64>()
+                    / gt.len() as f64;
+                err_sum[k] += e / cases as f64;
+            }
+        }
+        let ls = err_sum[0];
+        for (k, p) in presets.iter().enumerate().skip(1) {
+            assert!(
+                err_sum[k] < 0.5 * ls,
+                "{p}: mean error {:.4} m not below half of LS's {ls:.4} m",
+                err_sum[k]
+            );
+        }
+        // LS** and the RANSAC variants pin it down to the noise level
+        // (σ = 1 cm per axis); a single LS* pass does not (masking).
+        for (k, p) in presets.iter().enumerate().skip(2) {
+            assert!(err_sum[k] < 0.02, "{p}: {:.4}", err_sum[k]);
+        }
+    }
+}
