@@ -12,4 +12,5 @@
 
 pub mod cli;
 pub mod fsutil;
+pub mod images;
 pub mod manifest;

@@ -1,0 +1,627 @@
+//! Build contexts: which files make an image, their content hash, and the tar
+//! sent to the engine.
+//!
+//! The context of image `<name>` is, with the paths it has in the tar:
+//!
+//! | source in the repository          | path in the context tar         |
+//! |-----------------------------------|---------------------------------|
+//! | `dockerfiles/<name>/Dockerfile`   | `Dockerfile`, fragments expanded |
+//! | `dockerfiles/<name>/<other files>`| `<other files>`                 |
+//! | `runners/<runner>/…`              | `runners/<runner>/…`            |
+//! | `runners/common/…`                | `runners/common/…`              |
+//! | wheels named in `context.yaml`    | `wheels/<file>` (sha256-checked) |
+//!
+//! `<runner>` is `<name>` unless `dockerfiles/<name>/context.yaml` says
+//! `runner: <other>` (the built-in ORB-SLAM3 image `orb_slam3_wheel` reuses
+//! `runners/orb_slam3`). Shared Dockerfile parts live in
+//! `dockerfiles/fragments/`; a Dockerfile line `# evalctl-include: <file>` is
+//! replaced by that fragment's text (recursively, cycles refused) — the
+//! thesis's docker toolkit concatenated fragments the same way. The line is a
+//! comment to Docker, so an unexpanded Dockerfile still parses.
+//!
+//! **The tag.** `evalctl/<name>:<h>` where `h` is the first 16 hex digits of a
+//! SHA-256 over a version line, every context file (path, executable bit,
+//! length, bytes; sorted by path; the *expanded* Dockerfile, so editing a
+//! fragment changes every image using it) and the build arguments (sorted
+//! `key=value`). Wheels enter through `context.yaml`, which pins their sha256,
+//! not through their bytes: the tag is computable without downloading them,
+//! which the docker executor does before every run. File modification times,
+//! owners and the order on disk do not enter, so a fresh clone gets the same
+//! tags. The base image does not enter either (it is named in the Dockerfile's
+//! `FROM` line, which does): re-bootstrapping the base under the same name
+//! does not rebuild images — remove them (`docker rmi`) to force it.
+//!
+//! The tar is deterministic too (sorted entries, mtime 0, uid/gid 0, mode 0644
+//! or 0755), so the engine's layer cache sees identical `COPY` sources.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use sha2::{Digest, Sha256};
+use thiserror::Error;
+
+/// Name of the folder under `dockerfiles/` holding shared fragments.
+pub const FRAGMENTS_DIR: &str = "fragments";
+/// The include directive recognised in Dockerfiles and fragments.
+pub const INCLUDE_DIRECTIVE: &str = "# evalctl-include:";
+
+/// Errors while assembling a build context.
+#[derive(Debug, Error)]
+pub enum ContextError {
+    #[error("no build context {path}: expected a folder with a Dockerfile (image names are folders under dockerfiles/)")]
+    Missing { path: PathBuf },
+    #[error("cannot read {path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path}:{line}: {message}")]
+    Dockerfile {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    #[error("{path}: {message}")]
+    ContextYaml { path: PathBuf, message: String },
+    #[error("wheel {file}: {message}")]
+    Wheel { file: String, message: String },
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ContextError + '_ {
+    move |source| ContextError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// `dockerfiles/<name>/context.yaml` (optional).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContextSpec {
+    /// Runner folder under `runners/` copied into the context (default: the
+    /// image name).
+    #[serde(default)]
+    pub runner: Option<String>,
+    /// Python wheels downloaded on the host (`pip download`) and copied into
+    /// the context under `wheels/`, each pinned by sha256.
+    #[serde(default)]
+    pub wheels: Vec<WheelPin>,
+}
+
+/// One pinned wheel: the exact file name PyPI serves and its sha256.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelPin {
+    /// e.g. `pyorbslam3-0.1.1-cp311-cp311-manylinux_2_28_x86_64.whl`
+    pub file: String,
+    /// Requirement given to `pip download`, e.g. `pyorbslam3==0.1.1`.
+    pub requirement: String,
+    pub sha256: String,
+}
+
+/// One file of a context.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ContextFile {
+    /// Path inside the tar (forward slashes, relative).
+    pub path: String,
+    pub executable: bool,
+    pub bytes: Vec<u8>,
+}
+
+/// An assembled build context (without the wheels' bytes; see [`BuildContext::tar`]).
+#[derive(Debug, Clone)]
+pub struct BuildContext {
+    /// Image name (folder under `dockerfiles/`).
+    pub name: String,
+    /// Files, sorted by path; the first-level `Dockerfile` is expanded.
+    pub files: Vec<ContextFile>,
+    pub build_args: BTreeMap<String, String>,
+    pub spec: ContextSpec,
+    /// Hex SHA-256 of the context (see the module docs).
+    pub hash: String,
+}
+
+/// Repository name of an image built by evalctl: `evalctl/<name>`.
+pub fn repository(name: &str) -> String {
+    format!("evalctl/{}", name.to_ascii_lowercase())
+}
+
+impl BuildContext {
+    /// Assemble the context of image `name` from the repository at `repo`.
+    pub fn assemble(
+        repo: &Path,
+        name: &str,
+        build_args: &BTreeMap<String, String>,
+    ) -> Result<BuildContext, ContextError> {
+        if name.is_empty()
+            || name == FRAGMENTS_DIR
+            || !name.chars().all(|c| {
+                c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '-' || c == '.'
+            })
+            || name.starts_with('.')
+        {
+            return Err(ContextError::Missing {
+                path: repo.join("dockerfiles").join(name),
+            });
+        }
+        let dir = repo.join("dockerfiles").join(name);
+        let dockerfile = dir.join("Dockerfile");
+        if !dockerfile.is_file() {
+            return Err(ContextError::Missing { path: dir });
+        }
+        let spec_path = dir.join("context.yaml");
+        let spec: ContextSpec = if spec_path.is_file() {
+            crate::manifest::load_yaml(&spec_path).map_err(|e| ContextError::ContextYaml {
+                path: spec_path.clone(),
+                message: e.to_string(),
+            })?
+        } else {
+            ContextSpec::default()
+        };
+        for w in &spec.wheels {
+            let ok_name = !w.file.is_empty()
+                && w.file.ends_with(".whl")
+                && !w.file.contains('/')
+                && !w.file.starts_with('.');
+            let ok_sha = w.sha256.len() == 64 && w.sha256.chars().all(|c| c.is_ascii_hexdigit());
+            if !ok_name || !ok_sha {
+                return Err(ContextError::ContextYaml {
+                    path: spec_path.clone(),
+                    message: format!(
+                        "wheel {:?}: needs a plain *.whl file name and a 64-hex-digit sha256",
+                        w.file
+                    ),
+                });
+            }
+        }
+        let runner = spec.runner.clone().unwrap_or_else(|| name.to_string());
+        if runner.is_empty() || runner.contains('/') || runner.starts_with('.') {
+            return Err(ContextError::ContextYaml {
+                path: spec_path,
+                message: format!("runner {runner:?} must be a folder name under runners/"),
+            });
+        }
+
+        let mut files = Vec::new();
+        let expanded = expand_dockerfile(&repo.join("dockerfiles"), &dockerfile)?;
+        files.push(ContextFile {
+            path: "Dockerfile".into(),
+            executable: false,
+            bytes: expanded.into_bytes(),
+        });
+        collect(
+            &dir,
+            "",
+            &mut files,
+            &["Dockerfile", "context.yaml", "wheels"],
+        )?;
+        let runner_dir = repo.join("runners").join(&runner);
+        if runner_dir.is_dir() {
+            collect(&runner_dir, &format!("runners/{runner}/"), &mut files, &[])?;
+        }
+        let common = repo.join("runners").join("common");
+        if common.is_dir() {
+            collect(&common, "runners/common/", &mut files, &[])?;
+        }
+        // context.yaml itself enters the hash (it pins the wheels) but is not
+        // copied: Docker never needs it.
+        let mut hashed_extra = Vec::new();
+        if spec_path.is_file() {
+            hashed_extra.push(ContextFile {
+                path: ".evalctl/context.yaml".into(),
+                executable: false,
+                bytes: std::fs::read(&spec_path).map_err(io_err(&spec_path))?,
+            });
+        }
+        files.sort_by(|a, b| a.path.cmp(&b.path));
+        let hash = context_hash(files.iter().chain(hashed_extra.iter()), build_args);
+        Ok(BuildContext {
+            name: name.to_string(),
+            files,
+            build_args: build_args.clone(),
+            spec,
+            hash,
+        })
+    }
+
+    /// The image tag: `evalctl/<name>:<first 16 hex digits of the hash>`.
+    pub fn tag(&self) -> String {
+        format!("{}:{}", repository(&self.name), &self.hash[..16])
+    }
+
+    /// The context as a tar archive, with the wheels (already fetched into
+    /// `wheel_dir`, see [`super::wheels`]) under `wheels/`.
+    pub fn tar(&self, wheel_dir: Option<&Path>) -> Result<Vec<u8>, ContextError> {
+        let mut b = tar::Builder::new(Vec::new());
+        let mut dirs = std::collections::BTreeSet::new();
+        let mut entries: Vec<(String, bool, Vec<u8>)> = self
+            .files
+            .iter()
+            .map(|f| (f.path.clone(), f.executable, f.bytes.clone()))
+            .collect();
+        if !self.spec.wheels.is_empty() {
+            let wd = wheel_dir.ok_or_else(|| ContextError::Wheel {
+                file: self.spec.wheels[0].file.clone(),
+                message: "no wheel folder given; wheels must be fetched first".into(),
+            })?;
+            for w in &self.spec.wheels {
+                let p = wd.join(&w.file);
+                let bytes = std::fs::read(&p).map_err(io_err(&p))?;
+                let got = hex::encode(Sha256::digest(&bytes));
+                if !got.eq_ignore_ascii_case(&w.sha256) {
+                    return Err(ContextError::Wheel {
+                        file: w.file.clone(),
+                        message: format!("sha256 is {got}, context.yaml pins {}", w.sha256),
+                    });
+                }
+                entries.push((format!("wheels/{}", w.file), false, bytes));
+            }
+            entries.sort_by(|a, b| a.0.cmp(&b.0));
+        }
+        for (path, exec, bytes) in &entries {
+            // Parent folders first, once each, so extraction order is fixed.
+            let mut acc = String::new();
+            let parts: Vec<&str> = path.split('/').collect();
+            for part in &parts[..parts.len() - 1] {
+                acc.push_str(part);
+                acc.push('/');
+                if dirs.insert(acc.clone()) {
+                    let mut h = tar::Header::new_gnu();
+                    h.set_entry_type(tar::EntryType::Directory);
+                    h.set_mode(0o755);
+                    h.set_size(0);
+                    h.set_mtime(0);
+                    h.set_uid(0);
+                    h.set_gid(0);
+                    b.append_data(&mut h, &acc, std::io::empty())
+                        .map_err(io_err(Path::new(&acc)))?;
+                }
+            }
+            let mut h = tar::Header::new_gnu();
+            h.set_entry_type(tar::EntryType::Regular);
+            h.set_mode(if *exec { 0o755 } else { 0o644 });
+            h.set_size(bytes.len() as u64);
+            h.set_mtime(0);
+            h.set_uid(0);
+            h.set_gid(0);
+            b.append_data(&mut h, path, bytes.as_slice())
+                .map_err(io_err(Path::new(path)))?;
+        }
+        b.into_inner().map_err(io_err(Path::new("<tar>")))
+    }
+}
+
+/// SHA-256 over the context (see the module docs for what enters).
+fn context_hash<'a>(
+    files: impl Iterator<Item = &'a ContextFile>,
+    build_args: &BTreeMap<String, String>,
+) -> String {
+    let mut h = Sha256::new();
+    h.update(b"evalctl-image-context v1\n");
+    let mut files: Vec<&ContextFile> = files.collect();
+    files.sort_by(|a, b| a.path.cmp(&b.path));
+    for f in files {
+        h.update(
+            format!(
+                "file {} {} {}\n",
+                f.path,
+                u8::from(f.executable),
+                f.bytes.len()
+            )
+            .as_bytes(),
+        );
+        h.update(&f.bytes);
+        h.update(b"\n");
+    }
+    for (k, v) in build_args {
+        h.update(format!("arg {}={}\n", k.len(), k).as_bytes());
+        h.update(format!("{}:{}\n", v.len(), v).as_bytes());
+    }
+    hex::encode(h.finalize())
+}
+
+/// Names skipped everywhere: caches and editor/VCS droppings that must not
+/// change an image.
+fn ignored(name: &str) -> bool {
+    name.starts_with('.') || name == "__pycache__" || name.ends_with(".pyc") || name.ends_with('~')
+}
+
+/// Add every regular file under `dir` (recursively) with `prefix`, skipping
+/// first-level names in `skip_top`. Symlinks are followed only when they stay
+/// inside `dir` (a context must not pull in the host's files).
+fn collect(
+    dir: &Path,
+    prefix: &str,
+    out: &mut Vec<ContextFile>,
+    skip_top: &[&str],
+) -> Result<(), ContextError> {
+    let root = dir.canonicalize().map_err(io_err(dir))?;
+    collect_inner(&root, &root, prefix, out, skip_top)
+}
+
+fn collect_inner(
+    root: &Path,
+    dir: &Path,
+    prefix: &str,
+    out: &mut Vec<ContextFile>,
+    skip_top: &[&str],
+) -> Result<(), ContextError> {
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .map_err(io_err(dir))?
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(io_err(dir))?;
+    names.sort_by_key(|e| e.file_name());
+    for e in names {
+        let fname = e.file_name();
+        let Some(fname) = fname.to_str() else {
+            return Err(ContextError::Io {
+                path: e.path(),
+                source: std::io::Error::other("file name is not UTF-8; rename it"),
+            });
+        };
+        if ignored(fname) || (dir == root && skip_top.contains(&fname)) {
+            continue;
+        }
+        let path = e.path();
+        let real = path.canonicalize().map_err(io_err(&path))?;
+        if !real.starts_with(root) {
+            return Err(ContextError::Io {
+                path,
+                source: std::io::Error::other("symlink points outside the build context"),
+            });
+        }
+        let meta = std::fs::metadata(&real).map_err(io_err(&path))?;
+        let rel = format!("{prefix}{fname}");
+        if meta.is_dir() {
+            collect_inner(root, &path, &format!("{rel}/"), out, &[])?;
+        } else if meta.is_file() {
+            use std::os::unix::fs::PermissionsExt;
+            out.push(ContextFile {
+                path: rel,
+                executable: meta.permissions().mode() & 0o111 != 0,
+                bytes: std::fs::read(&real).map_err(io_err(&path))?,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Expand `# evalctl-include: <fragment>` lines of `dockerfile` with files
+/// from `dockerfiles/fragments/`.
+pub fn expand_dockerfile(dockerfiles: &Path, dockerfile: &Path) -> Result<String, ContextError> {
+    let mut stack = Vec::new();
+    expand_inner(dockerfiles, dockerfile, &mut stack)
+}
+
+fn expand_inner(
+    dockerfiles: &Path,
+    file: &Path,
+    stack: &mut Vec<PathBuf>,
+) -> Result<String, ContextError> {
+    let text = std::fs::read_to_string(file).map_err(io_err(file))?;
+    let mut out = String::with_capacity(text.len());
+    stack.push(file.to_path_buf());
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim_start();
+        if let Some(rest) = t.strip_prefix(INCLUDE_DIRECTIVE) {
+            let frag = rest.trim();
+            let bad = |message: String| ContextError::Dockerfile {
+                path: file.to_path_buf(),
+                line: i + 1,
+                message,
+            };
+            if frag.is_empty() || frag.contains('/') || frag.starts_with('.') {
+                return Err(bad(format!(
+                    "include {frag:?}: name a file in dockerfiles/{FRAGMENTS_DIR}/"
+                )));
+            }
+            let p = dockerfiles.join(FRAGMENTS_DIR).join(frag);
+            if !p.is_file() {
+                return Err(bad(format!("no fragment {}", p.display())));
+            }
+            if stack.contains(&p) {
+                return Err(bad(format!("fragment {frag} includes itself")));
+            }
+            out.push_str(&format!("# ---- begin fragment {frag}\n"));
+            out.push_str(&expand_inner(dockerfiles, &p, stack)?);
+            out.push_str(&format!("# ---- end fragment {frag}\n"));
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    stack.pop();
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::os::unix::fs::PermissionsExt;
+
+    fn repo() -> tempfile::TempDir {
+        let d = tempfile::tempdir().expect("tempdir");
+        let p = d.path();
+        std::fs::create_dir_all(p.join("dockerfiles/toy")).unwrap();
+        std::fs::create_dir_all(p.join("dockerfiles/fragments")).unwrap();
+        std::fs::create_dir_all(p.join("runners/toy/__pycache__")).unwrap();
+        std::fs::create_dir_all(p.join("runners/common")).unwrap();
+        std::fs::write(
+            p.join("dockerfiles/toy/Dockerfile"),
+            "FROM base\n# evalctl-include: tools.dockerfile\nCOPY runners/toy/ /opt/runner/\n",
+        )
+        .unwrap();
+        std::fs::write(
+            p.join("dockerfiles/fragments/tools.dockerfile"),
+            "RUN echo tools\n",
+        )
+        .unwrap();
+        std::fs::write(p.join("runners/toy/run"), "#!/bin/sh\necho hi\n").unwrap();
+        std::fs::set_permissions(
+            p.join("runners/toy/run"),
+            std::fs::Permissions::from_mode(0o755),
+        )
+        .unwrap();
+        std::fs::write(p.join("runners/toy/__pycache__/x.pyc"), "junk").unwrap();
+        std::fs::write(p.join("runners/common/util.py"), "X = 1\n").unwrap();
+        d
+    }
+
+    #[test]
+    fn expands_fragments_and_lists_files() {
+        let d = repo();
+        let c = BuildContext::assemble(d.path(), "toy", &BTreeMap::new()).expect("assemble");
+        let paths: Vec<&str> = c.files.iter().map(|f| f.path.as_str()).collect();
+        assert_eq!(
+            paths,
+            ["Dockerfile", "runners/common/util.py", "runners/toy/run"]
+        );
+        let df = String::from_utf8(c.files[0].bytes.clone()).unwrap();
+        assert!(df.contains("RUN echo tools\n"), "{df}");
+        assert!(!df.contains("evalctl-include"), "{df}");
+        assert!(c.files[2].executable && !c.files[1].executable);
+        assert!(c.tag().starts_with("evalctl/toy:") && c.tag().len() == "evalctl/toy:".len() + 16);
+    }
+
+    #[test]
+    fn hash_tracks_content_args_mode_and_fragments_not_mtime() {
+        let d = repo();
+        let p = d.path();
+        let none = BTreeMap::new();
+        let h0 = BuildContext::assemble(p, "toy", &none).unwrap().hash;
+        // Same content rewritten (new mtime): same hash.
+        std::fs::write(p.join("runners/common/util.py"), "X = 1\n").unwrap();
+        assert_eq!(BuildContext::assemble(p, "toy", &none).unwrap().hash, h0);
+        // Pycache junk does not count.
+        std::fs::write(p.join("runners/toy/__pycache__/y.pyc"), "more junk").unwrap();
+        assert_eq!(BuildContext::assemble(p, "toy", &none).unwrap().hash, h0);
+        // Build args count.
+        let args = BTreeMap::from([("OPENCV".to_string(), "4.6".to_string())]);
+        let h1 = BuildContext::assemble(p, "toy", &args).unwrap().hash;
+        assert_ne!(h1, h0);
+        // A runner change counts.
+        std::fs::write(p.join("runners/toy/run"), "#!/bin/sh\necho hello\n").unwrap();
+        let h2 = BuildContext::assemble(p, "toy", &none).unwrap().hash;
+        assert_ne!(h2, h0);
+        // The executable bit counts.
+        std::fs::set_permissions(
+            p.join("runners/toy/run"),
+            std::fs::Permissions::from_mode(0o644),
+        )
+        .unwrap();
+        let h3 = BuildContext::assemble(p, "toy", &none).unwrap().hash;
+        assert_ne!(h3, h2);
+        // A fragment change counts.
+        std::fs::write(
+            p.join("dockerfiles/fragments/tools.dockerfile"),
+            "RUN echo t2\n",
+        )
+        .unwrap();
+        assert_ne!(BuildContext::assemble(p, "toy", &none).unwrap().hash, h3);
+    }
+
+    #[test]
+    fn tar_is_deterministic_and_complete() {
+        let d = repo();
+        let c = BuildContext::assemble(d.path(), "toy", &BTreeMap::new()).unwrap();
+        let a = c.tar(None).unwrap();
+        let b = c.tar(None).unwrap();
+        assert_eq!(a, b);
+        let mut ar = tar::Archive::new(a.as_slice());
+        let mut seen = Vec::new();
+        for e in ar.entries().unwrap() {
+            let e = e.unwrap();
+            seen.push((
+                e.path().unwrap().display().to_string(),
+                e.header().mode().unwrap(),
+                e.header().mtime().unwrap(),
+            ));
+        }
+        assert!(
+            seen.contains(&("runners/toy/run".into(), 0o755, 0)),
+            "{seen:?}"
+        );
+        assert!(seen.contains(&("Dockerfile".into(), 0o644, 0)), "{seen:?}");
+        assert!(seen.iter().any(|s| s.0 == "runners/"), "{seen:?}");
+    }
+
+    #[test]
+    fn bad_includes_and_names_are_errors() {
+        let d = repo();
+        let p = d.path();
+        assert!(matches!(
+            BuildContext::assemble(p, "nope", &BTreeMap::new()),
+            Err(ContextError::Missing { .. })
+        ));
+        assert!(BuildContext::assemble(p, "../x", &BTreeMap::new()).is_err());
+        std::fs::write(
+            p.join("dockerfiles/toy/Dockerfile"),
+            "FROM x\n# evalctl-include: missing\n",
+        )
+        .unwrap();
+        let e = BuildContext::assemble(p, "toy", &BTreeMap::new())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("Dockerfile:2") && e.contains("missing"), "{e}");
+        std::fs::write(
+            p.join("dockerfiles/fragments/tools.dockerfile"),
+            "# evalctl-include: tools.dockerfile\n",
+        )
+        .unwrap();
+        std::fs::write(
+            p.join("dockerfiles/toy/Dockerfile"),
+            "# evalctl-include: tools.dockerfile\n",
+        )
+        .unwrap();
+        let e = BuildContext::assemble(p, "toy", &BTreeMap::new())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("itself"), "{e}");
+    }
+
+    #[test]
+    fn wheels_are_checked_against_their_pin() {
+        let d = repo();
+        let p = d.path();
+        let wheel = b"not really a wheel";
+        let sha = hex::encode(Sha256::digest(wheel));
+        std::fs::write(
+            p.join("dockerfiles/toy/context.yaml"),
+            format!("runner: toy\nwheels:\n  - {{ file: a-1-py3-none-any.whl, requirement: a==1, sha256: {sha} }}\n"),
+        )
+        .unwrap();
+        let c = BuildContext::assemble(p, "toy", &BTreeMap::new()).unwrap();
+        let wd = tempfile::tempdir().unwrap();
+        assert!(c.tar(Some(wd.path())).is_err(), "missing wheel");
+        std::fs::write(wd.path().join("a-1-py3-none-any.whl"), b"tampered").unwrap();
+        let e = c.tar(Some(wd.path())).unwrap_err().to_string();
+        assert!(e.contains("sha256"), "{e}");
+        std::fs::write(wd.path().join("a-1-py3-none-any.whl"), wheel).unwrap();
+        let t = c.tar(Some(wd.path())).unwrap();
+        let mut ar = tar::Archive::new(t.as_slice());
+        let names: Vec<String> = ar
+            .entries()
+            .unwrap()
+            .map(|e| e.unwrap().path().unwrap().display().to_string())
+            .collect();
+        assert!(
+            names.contains(&"wheels/a-1-py3-none-any.whl".to_string()),
+            "{names:?}"
+        );
+        // The pin (context.yaml) enters the hash.
+        let h0 = c.hash.clone();
+        std::fs::write(
+            p.join("dockerfiles/toy/context.yaml"),
+            format!("runner: toy\nwheels:\n  - {{ file: a-2-py3-none-any.whl, requirement: a==2, sha256: {sha} }}\n"),
+        )
+        .unwrap();
+        assert_ne!(
+            BuildContext::assemble(p, "toy", &BTreeMap::new())
+                .unwrap()
+                .hash,
+            h0
+        );
+    }
+}

@@ -1,0 +1,329 @@
+//! Images: one Docker image per algorithm, built by evalctl through the Docker
+//! Engine API (bollard), tagged by the content of its build context.
+//!
+//! An image is named after its build context folder `dockerfiles/<name>/`. The
+//! context ([`context`]) is that folder + `runners/<runner>/` +
+//! `runners/common/` (+ pinned wheels, [`wheels`]), and the tag is
+//! `evalctl/<name>:<hash>` over the context and the build arguments. So
+//! [`Images::ensure`] first asks the engine whether the tag exists
+//! (`inspect_image`): an unchanged algorithm is never rebuilt and a changed one
+//! always is, without any bookkeeping file that could go stale.
+//!
+//! Builds use the legacy builder (BuildKit needs buildx, absent here); the
+//! engine's output streams to `<log_dir>/<name>-<hash16>.log` (written under a
+//! temporary name and renamed when the build ends) with an indicatif line
+//! showing the current `Step n/m`. A failed build is an error naming the log.
+//!
+//! Machines without a registry cannot `FROM debian:…`, so
+//! [`bootstrap::bootstrap`] creates the base image `evalctl/base:bookworm`
+//! from a debootstrap root filesystem (`docker import`); the images evalctl
+//! builds here start `FROM evalctl/base:bookworm`.
+
+pub mod bootstrap;
+pub mod context;
+pub mod wheels;
+
+use std::collections::{BTreeMap, HashMap};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use bollard::query_parameters::{BuildImageOptionsBuilder, ListImagesOptionsBuilder};
+use bollard::Docker;
+use futures_util::StreamExt;
+use thiserror::Error;
+
+pub use context::{BuildContext, ContextError};
+
+/// The base image evalctl bootstraps and its own images build on.
+pub const BASE_IMAGE: &str = "evalctl/base:bookworm";
+/// Label on every image evalctl builds: the context name.
+pub const LABEL_IMAGE: &str = "evalctl.image";
+/// Label on every image evalctl builds: the full context hash.
+pub const LABEL_HASH: &str = "evalctl.context_hash";
+
+/// Errors of the images stage.
+#[derive(Debug, Error)]
+pub enum ImageError {
+    #[error(transparent)]
+    Context(#[from] ContextError),
+    #[error("cannot reach the Docker engine ({0}); start dockerd (see .ci/setup.d/20-docker.sh) or set DOCKER_HOST")]
+    Connect(String),
+    #[error("Docker engine: {0}")]
+    Engine(#[from] bollard::errors::Error),
+    #[error("building {tag} failed: {message}\n  full build output: {log}")]
+    Build {
+        tag: String,
+        message: String,
+        log: PathBuf,
+    },
+    #[error("cannot write {path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("bootstrap: {0}")]
+    Bootstrap(String),
+}
+
+/// Connect to the engine named by `DOCKER_HOST` (default: the local socket)
+/// and negotiate the API version (bollard 0.21 asks for 1.53 by default, which
+/// engine 20.10 refuses).
+pub async fn connect() -> Result<Docker, ImageError> {
+    let d = Docker::connect_with_defaults().map_err(|e| ImageError::Connect(e.to_string()))?;
+    d.negotiate_version()
+        .await
+        .map_err(|e| ImageError::Connect(e.to_string()))
+}
+
+/// Whether an image reference names a build context (`orb_slam3_wheel`)
+/// rather than a full image reference (`ubuntu:20.04`, `evalctl/x:abc`).
+pub fn is_context_name(image: &str) -> bool {
+    !image.contains(':') && !image.contains('/')
+}
+
+/// What [`Images::ensure`] did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum BuildOutcome {
+    /// The tag already existed: no build was invoked.
+    Cached { tag: String, id: String },
+    /// A build ran; its output is in `log`.
+    Built {
+        tag: String,
+        id: String,
+        log: PathBuf,
+    },
+}
+
+impl BuildOutcome {
+    pub fn tag(&self) -> &str {
+        match self {
+            BuildOutcome::Cached { tag, .. } | BuildOutcome::Built { tag, .. } => tag,
+        }
+    }
+    /// The image ID (`sha256:…`), recorded in run.json as the image digest.
+    pub fn id(&self) -> &str {
+        match self {
+            BuildOutcome::Cached { id, .. } | BuildOutcome::Built { id, .. } => id,
+        }
+    }
+}
+
+/// One image evalctl built, as `images list` shows it.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct ImageRow {
+    pub name: String,
+    pub tag: String,
+    pub id: String,
+    pub size: i64,
+    pub created: i64,
+    /// Whether the tag matches the context as it is in the repository now.
+    pub current: bool,
+}
+
+/// The images stage of one repository.
+pub struct Images {
+    pub docker: Docker,
+    /// Repository root (holds `dockerfiles/` and `runners/`).
+    pub repo: PathBuf,
+    /// Where build logs go.
+    pub log_dir: PathBuf,
+    /// Where pinned wheels are cached.
+    pub wheel_cache: PathBuf,
+}
+
+impl Images {
+    /// Connect to the engine; logs under `log_dir`, wheels in the default cache.
+    pub async fn open(repo: &Path, log_dir: &Path) -> Result<Images, ImageError> {
+        Ok(Images {
+            docker: connect().await?,
+            repo: repo.to_path_buf(),
+            log_dir: log_dir.to_path_buf(),
+            wheel_cache: wheels::cache_dir(),
+        })
+    }
+
+    /// The tag image `name` would have now (no engine call).
+    pub fn tag_of(
+        &self,
+        name: &str,
+        build_args: &BTreeMap<String, String>,
+    ) -> Result<String, ImageError> {
+        Ok(BuildContext::assemble(&self.repo, name, build_args)?.tag())
+    }
+
+    /// The image ID of `reference`, or `None` when the engine has no such image.
+    pub async fn image_id(&self, reference: &str) -> Result<Option<String>, ImageError> {
+        match self.docker.inspect_image(reference).await {
+            Ok(i) => Ok(Some(i.id.unwrap_or_default())),
+            Err(bollard::errors::Error::DockerResponseServerError {
+                status_code: 404, ..
+            }) => Ok(None),
+            Err(e) => Err(e.into()),
+        }
+    }
+
+    /// Build image `name` unless its content tag exists already.
+    pub async fn ensure(
+        &self,
+        name: &str,
+        build_args: &BTreeMap<String, String>,
+        progress: Option<&indicatif::ProgressBar>,
+    ) -> Result<BuildOutcome, ImageError> {
+        let ctx = BuildContext::assemble(&self.repo, name, build_args)?;
+        let tag = ctx.tag();
+        if let Some(id) = self.image_id(&tag).await? {
+            return Ok(BuildOutcome::Cached { tag, id });
+        }
+        self.build(&ctx, progress).await
+    }
+
+    /// Build `ctx` (always invokes the engine's build).
+    pub async fn build(
+        &self,
+        ctx: &BuildContext,
+        progress: Option<&indicatif::ProgressBar>,
+    ) -> Result<BuildOutcome, ImageError> {
+        let tag = ctx.tag();
+        if !ctx.spec.wheels.is_empty() {
+            if let Some(p) = progress {
+                p.set_message(format!(
+                    "{}: fetching {} pinned wheel(s)",
+                    ctx.name,
+                    ctx.spec.wheels.len()
+                ));
+            }
+            wheels::fetch(&ctx.spec.wheels, &self.wheel_cache)?;
+        }
+        let tar = ctx.tar(Some(&self.wheel_cache))?;
+        std::fs::create_dir_all(&self.log_dir).map_err(|source| ImageError::Io {
+            path: self.log_dir.clone(),
+            source,
+        })?;
+        let log = self
+            .log_dir
+            .join(format!("{}-{}.log", ctx.name, &ctx.hash[..16]));
+        let mut tmp = tempfile::Builder::new()
+            .prefix(".evalctl-tmp-")
+            .tempfile_in(&self.log_dir)
+            .map_err(|source| ImageError::Io {
+                path: self.log_dir.clone(),
+                source,
+            })?;
+        let labels = HashMap::from([
+            (LABEL_IMAGE.to_string(), ctx.name.clone()),
+            (LABEL_HASH.to_string(), ctx.hash.clone()),
+        ]);
+        let args: HashMap<String, String> = ctx.build_args.clone().into_iter().collect();
+        let opts = BuildImageOptionsBuilder::default()
+            .dockerfile("Dockerfile")
+            .t(&tag)
+            .rm(true)
+            .forcerm(true)
+            .buildargs(&args)
+            .labels(&labels)
+            .build();
+        let mut stream = self
+            .docker
+            .build_image(opts, None, Some(bollard::body_full(tar.into())));
+        let mut id = None;
+        let mut failure = None;
+        let mut last_lines: Vec<String> = Vec::new();
+        while let Some(item) = stream.next().await {
+            match item {
+                Ok(info) => {
+                    if let Some(s) = info.stream.as_deref() {
+                        let _ = tmp.write_all(s.as_bytes());
+                        for line in s.lines().filter(|l| !l.trim().is_empty()) {
+                            if line.starts_with("Step ") {
+                                if let Some(p) = progress {
+                                    let short: String = line.chars().take(100).collect();
+                                    p.set_message(format!("{}: {short}", ctx.name));
+                                }
+                            }
+                            last_lines.push(line.to_string());
+                            if last_lines.len() > 8 {
+                                last_lines.remove(0);
+                            }
+                        }
+                    }
+                    if let Some(st) = info.status.as_deref() {
+                        let _ = writeln!(tmp, "{st}");
+                    }
+                    if let Some(aux) = info.aux.and_then(|a| a.id) {
+                        id = Some(aux);
+                    }
+                }
+                Err(e) => {
+                    let _ = writeln!(tmp, "ERROR: {e}");
+                    failure = Some(e.to_string());
+                    break;
+                }
+            }
+        }
+        let _ = tmp.as_file().sync_all();
+        tmp.persist(&log).map_err(|e| ImageError::Io {
+            path: log.clone(),
+            source: e.error,
+        })?;
+        if let Some(message) = failure {
+            let tail = last_lines.join("\n    ");
+            return Err(ImageError::Build {
+                tag,
+                message: format!("{message}\n  last output:\n    {tail}"),
+                log,
+            });
+        }
+        let id = match id {
+            Some(i) => i,
+            None => self
+                .image_id(&tag)
+                .await?
+                .ok_or_else(|| ImageError::Build {
+                    tag: tag.clone(),
+                    message: "the engine reported success but the tag does not exist".into(),
+                    log: log.clone(),
+                })?,
+        };
+        Ok(BuildOutcome::Built { tag, id, log })
+    }
+
+    /// Every image evalctl built (label `evalctl.image`), newest first, with
+    /// whether it matches the repository's context now.
+    pub async fn list(&self) -> Result<Vec<ImageRow>, ImageError> {
+        let filters = HashMap::from([("label", vec![LABEL_IMAGE])]);
+        let opts = ListImagesOptionsBuilder::default()
+            .filters(&filters)
+            .build();
+        let mut rows = Vec::new();
+        let mut current_tags: HashMap<String, Option<String>> = HashMap::new();
+        for img in self.docker.list_images(Some(opts)).await? {
+            let Some(name) = img.labels.get(LABEL_IMAGE).cloned() else {
+                continue;
+            };
+            // The current tag needs the context with its build args; list
+            // compares against the no-argument context, the usual case.
+            let cur = current_tags
+                .entry(name.clone())
+                .or_insert_with(|| self.tag_of(&name, &BTreeMap::new()).ok())
+                .clone();
+            let tags = if img.repo_tags.is_empty() {
+                vec!["<none>".to_string()]
+            } else {
+                img.repo_tags.clone()
+            };
+            for t in tags {
+                rows.push(ImageRow {
+                    name: name.clone(),
+                    current: cur.as_deref() == Some(t.as_str()),
+                    tag: t,
+                    id: img.id.clone(),
+                    size: img.size,
+                    created: img.created,
+                });
+            }
+        }
+        rows.sort_by(|a, b| b.created.cmp(&a.created).then(a.tag.cmp(&b.tag)));
+        Ok(rows)
+    }
+}
