@@ -10,7 +10,10 @@
 //! `cli` (argument types and dispatch), `manifest` (YAML loading with located
 //! errors), and the pipeline modules added beside them.
 
+pub mod adapt;
+pub mod archive;
 pub mod cli;
+pub mod fetch;
 pub mod fsutil;
 pub mod images;
 pub mod manifest;

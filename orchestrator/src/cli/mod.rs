@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod analysis;
+pub mod datasets;
 
 /// evalctl — evaluate visual SLAM algorithms on the international datasets.
 #[derive(Debug, Parser)]
@@ -24,6 +25,8 @@ pub struct Cli {
 pub enum Command {
     #[command(flatten)]
     Analysis(analysis::Command),
+    #[command(flatten)]
+    Datasets(datasets::Command),
 }
 
 impl Command {
@@ -31,6 +34,7 @@ impl Command {
     pub fn run(self) -> anyhow::Result<ExitCode> {
         match self {
             Command::Analysis(c) => c.run(),
+            Command::Datasets(c) => c.run(),
         }
     }
 }

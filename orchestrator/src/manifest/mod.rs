@@ -5,6 +5,8 @@
 //! `#[serde(deny_unknown_fields)]`, so an unknown key, a wrong type or a missing
 //! field is an error naming the file, the line and the column.
 
+pub mod datasets;
+
 use std::path::Path;
 
 use serde::de::DeserializeOwned;

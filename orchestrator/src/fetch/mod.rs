@@ -1,0 +1,480 @@
+//! Fetch: turn manifest entries into sequences in the canonical layout.
+//!
+//! [`ensure_sequences`] is the entry point every stage uses: given a dataset
+//! and a [`SequenceSelection`], it returns one [`SequenceDir`] per selected
+//! sequence, fetching and adapting only those not yet present under
+//! `<data_root>/<dataset>/<sequence>/` (present = `sequence.json` written by
+//! the current adapter version). For each missing sequence:
+//!
+//! 1. **download** its archives (its own `urls`, or the shared `archives` it
+//!    takes members `from`) into `<data_root>/<dataset>/.downloads/`, each
+//!    once, at most `jobs` at a time, resumable and checksummed
+//!    ([`download::fetch_file`]; the lock file is [`lock::LockFile`]);
+//! 2. **extract** them as untrusted input ([`crate::archive`]) into a staging
+//!    directory beside the target;
+//! 3. **adapt** the native layout to the canonical one ([`crate::adapt`]) in
+//!    the staging directory, then rename it into place — a reader sees a
+//!    complete sequence or none.
+//!
+//! `local` sequences skip 1–2 (the folder is read in place, copied into the
+//! canonical layout); `synthetic` ones are rendered by their adapter.
+
+pub mod download;
+pub mod lock;
+pub mod space;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+pub use download::{fetch_file, Fetched, NoProgress, Progress};
+pub use lock::{LockEntry, LockFile};
+
+pub use crate::manifest::datasets::SequenceSelection;
+use crate::manifest::datasets::{Dataset, DatasetKind, DatasetsManifest, Download, Sequence};
+
+/// How to fetch. `Default` is what `evalctl fetch` uses without flags.
+#[derive(Debug, Clone)]
+pub struct FetchOptions {
+    /// Root of the canonical layout: `<data_root>/<dataset>/<sequence>/`.
+    pub data_root: PathBuf,
+    /// The lock file; `None` = `datasets.lock` beside the manifest.
+    pub lock_path: Option<PathBuf>,
+    /// Accept a digest that differs from `datasets.lock` and record it.
+    pub update_lock: bool,
+    /// Parallel downloads.
+    pub jobs: usize,
+    /// Attempts per mirror that may fail *without progress* before the next mirror.
+    pub retries: u32,
+    /// An attempt with no byte for this long is a stall (cut and resumed).
+    pub stall_timeout: Duration,
+    pub connect_timeout: Duration,
+    /// Backoff before retry n: uniform in [½, 1]·min(cap, base·2ⁿ).
+    pub backoff_base: Duration,
+    pub backoff_cap: Duration,
+    /// Show indicatif bars (they also hide themselves when stderr is no terminal).
+    pub progress: bool,
+    /// Bounds on what one extraction may write.
+    pub limits: crate::archive::Limits,
+}
+
+impl Default for FetchOptions {
+    fn default() -> Self {
+        Self {
+            data_root: PathBuf::from("data"),
+            lock_path: None,
+            update_lock: false,
+            jobs: 2,
+            retries: 5,
+            stall_timeout: Duration::from_secs(30),
+            connect_timeout: Duration::from_secs(15),
+            backoff_base: Duration::from_millis(500),
+            backoff_cap: Duration::from_secs(30),
+            progress: true,
+            limits: crate::archive::Limits::default(),
+        }
+    }
+}
+
+/// One mirror's failure, kept for the final error.
+#[derive(Debug, Clone)]
+pub struct MirrorFailure {
+    pub url: String,
+    pub reason: String,
+}
+
+/// Why a fetch failed.
+#[derive(Debug, Error)]
+pub enum FetchError {
+    #[error("{key}: every mirror failed:{}", fmt_failures(.failures))]
+    AllMirrorsFailed {
+        key: String,
+        failures: Vec<MirrorFailure>,
+    },
+    #[error("not enough free space in {dir}: need {need} bytes, {available} available (free space or pass another --data-root)")]
+    NoSpace {
+        dir: PathBuf,
+        need: u64,
+        available: u64,
+    },
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("the lock file's mutex was poisoned by a panic")]
+    Poisoned,
+}
+
+fn fmt_failures(f: &[MirrorFailure]) -> String {
+    if f.is_empty() {
+        return " (the manifest lists no URL)".into();
+    }
+    f.iter()
+        .map(|m| format!("\n  {}: {}", m.url, m.reason))
+        .collect()
+}
+
+/// A sequence in the canonical layout, ready for runners.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SequenceDir {
+    pub dataset: String,
+    pub sequence: String,
+    pub kind: DatasetKind,
+    pub tags: Vec<String>,
+    /// `<data_root>/<dataset>/<sequence>`
+    pub path: PathBuf,
+    /// True when this call downloaded or adapted it (false: it was already there).
+    pub fetched: bool,
+}
+
+impl SequenceDir {
+    pub fn calibration(&self) -> PathBuf {
+        self.path.join("calibration.yaml")
+    }
+    pub fn sequence_json(&self) -> PathBuf {
+        self.path.join("sequence.json")
+    }
+}
+
+/// Provenance of one downloaded file, recorded in `sequence.json`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SourceInfo {
+    pub file: String,
+    pub url: Option<String>,
+    pub urls: Vec<String>,
+    pub sha256: String,
+    pub size: u64,
+    #[serde(default)]
+    pub members: Vec<String>,
+}
+
+/// Is the canonical sequence at `dir` complete and written by the current adapter?
+pub fn is_present(dir: &Path, kind: DatasetKind) -> bool {
+    let Ok(text) = std::fs::read_to_string(dir.join("sequence.json")) else {
+        return false;
+    };
+    let Ok(meta) = serde_json::from_str::<crate::adapt::SequenceMeta>(&text) else {
+        return false;
+    };
+    meta.adapter_version == crate::adapt::adapter_version(kind) && dir.join("rgb.txt").is_file()
+}
+
+/// Fetch (when missing) and adapt the selected sequences of `dataset`.
+///
+/// Synchronous wrapper over [`ensure_sequences_async`]; safe to call from
+/// inside or outside a tokio runtime (inside, it runs on its own thread).
+pub fn ensure_sequences(
+    manifest: &DatasetsManifest,
+    dataset: &str,
+    selection: &SequenceSelection,
+    opts: &FetchOptions,
+) -> anyhow::Result<Vec<SequenceDir>> {
+    let run = || -> anyhow::Result<Vec<SequenceDir>> {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .build()?;
+        rt.block_on(ensure_sequences_async(manifest, dataset, selection, opts))
+    };
+    if tokio::runtime::Handle::try_current().is_ok() {
+        std::thread::scope(|s| match s.spawn(run).join() {
+            Ok(r) => r,
+            Err(_) => Err(anyhow::anyhow!("the fetch thread panicked")),
+        })
+    } else {
+        run()
+    }
+}
+
+/// The async form of [`ensure_sequences`]. Dropping the future (Ctrl-C)
+/// leaves resumable `.part` files and no half-adapted sequence.
+pub async fn ensure_sequences_async(
+    manifest: &DatasetsManifest,
+    dataset_name: &str,
+    selection: &SequenceSelection,
+    opts: &FetchOptions,
+) -> anyhow::Result<Vec<SequenceDir>> {
+    let dataset = manifest.dataset(dataset_name)?;
+    let picked = selection
+        .select(dataset)
+        .map_err(|e| anyhow::anyhow!("dataset `{dataset_name}`: {e}"))?;
+    let dataset_dir = opts.data_root.join(dataset_name);
+    let mut out = Vec::new();
+    let mut missing: Vec<&Sequence> = Vec::new();
+    for s in &picked {
+        let dir = dataset_dir.join(&s.name);
+        if is_present(&dir, dataset.kind) {
+            out.push(seq_dir(dataset_name, dataset, s, dir, false));
+        } else {
+            missing.push(s);
+        }
+    }
+    if missing.is_empty() {
+        return Ok(out);
+    }
+
+    // 1. Downloads, each distinct file once.
+    let mut wanted: BTreeMap<String, Download> = BTreeMap::new();
+    for s in &missing {
+        for (_, dl) in downloads_of(dataset, s) {
+            wanted
+                .entry(format!("{dataset_name}/{}", dl.cache_name()))
+                .or_insert(dl);
+        }
+    }
+    let fetched = download_all(manifest, &dataset_dir, wanted, opts).await?;
+
+    // 2 + 3. Extract and adapt, one sequence at a time (CPU and disk bound).
+    for s in missing {
+        let dir = dataset_dir.join(&s.name);
+        let ds = dataset.clone();
+        let seq = (*s).clone();
+        let name = dataset_name.to_string();
+        let fetched = fetched.clone();
+        let opts2 = opts.clone();
+        let base = manifest.base_dir();
+        let dir2 = dir.clone();
+        tokio::task::spawn_blocking(move || {
+            prepare_sequence(&name, &ds, &seq, &fetched, &base, &dir2, &opts2)
+        })
+        .await
+        .map_err(|e| anyhow::anyhow!("adapter task failed: {e}"))??;
+        out.push(seq_dir(dataset_name, dataset, s, dir, true));
+    }
+    // Manifest order.
+    out.sort_by_key(|d| picked.iter().position(|s| s.name == d.sequence));
+    Ok(out)
+}
+
+fn seq_dir(name: &str, d: &Dataset, s: &Sequence, path: PathBuf, fetched: bool) -> SequenceDir {
+    SequenceDir {
+        dataset: name.to_string(),
+        sequence: s.name.clone(),
+        kind: d.kind,
+        tags: s.tags.clone(),
+        path,
+        fetched,
+    }
+}
+
+/// The downloads a sequence needs, with the members to extract from each.
+fn downloads_of(d: &Dataset, s: &Sequence) -> Vec<(Vec<String>, Download)> {
+    if let Some(dl) = s.own_download() {
+        return vec![(Vec::new(), dl)];
+    }
+    s.from
+        .iter()
+        .filter_map(|r| {
+            d.archives
+                .get(&r.archive)
+                .map(|a| (r.members.clone(), a.clone()))
+        })
+        .collect()
+}
+
+/// The lock file to use for `manifest` under `opts`.
+pub fn lock_path(manifest: &DatasetsManifest, opts: &FetchOptions) -> PathBuf {
+    opts.lock_path
+        .clone()
+        .unwrap_or_else(|| manifest.base_dir().join("datasets.lock"))
+}
+
+/// Download `wanted` (key → download) with at most `opts.jobs` in flight.
+async fn download_all(
+    manifest: &DatasetsManifest,
+    dataset_dir: &Path,
+    wanted: BTreeMap<String, Download>,
+    opts: &FetchOptions,
+) -> anyhow::Result<BTreeMap<String, Fetched>> {
+    let lock = Arc::new(Mutex::new(LockFile::load(&lock_path(manifest, opts))?));
+    let client = reqwest::Client::builder()
+        .connect_timeout(opts.connect_timeout)
+        .user_agent(concat!("evalctl/", env!("CARGO_PKG_VERSION")))
+        .build()?;
+    let bars = Bars::new(opts.progress);
+    let sem = Arc::new(tokio::sync::Semaphore::new(opts.jobs.max(1)));
+    let mut set = tokio::task::JoinSet::new();
+    for (key, dl) in wanted {
+        let dest = dataset_dir.join(".downloads").join(dl.cache_name());
+        let (client, lock, sem, opts) = (client.clone(), lock.clone(), sem.clone(), opts.clone());
+        let bar = bars.file(&dl.cache_name());
+        set.spawn(async move {
+            let _permit = sem.acquire_owned().await;
+            let r = fetch_file(&client, &dl, &key, &dest, &opts, &lock, &bar).await;
+            bar.finish();
+            (key, r)
+        });
+    }
+    let mut done = BTreeMap::new();
+    let mut errors = Vec::new();
+    while let Some(j) = set.join_next().await {
+        match j {
+            Ok((key, Ok(f))) => {
+                done.insert(key, f);
+            }
+            Ok((_, Err(e))) => errors.push(e.to_string()),
+            Err(e) => errors.push(format!("download task failed: {e}")),
+        }
+    }
+    bars.finish();
+    if !errors.is_empty() {
+        anyhow::bail!("{}", errors.join("\n"));
+    }
+    Ok(done)
+}
+
+/// Extract and adapt one sequence into `target` via a staging directory beside it.
+fn prepare_sequence(
+    dataset_name: &str,
+    dataset: &Dataset,
+    seq: &Sequence,
+    fetched: &BTreeMap<String, Fetched>,
+    base_dir: &Path,
+    target: &Path,
+    opts: &FetchOptions,
+) -> anyhow::Result<()> {
+    let parent = target
+        .parent()
+        .ok_or_else(|| anyhow::anyhow!("{}: no parent directory", target.display()))?;
+    std::fs::create_dir_all(parent)?;
+    let staging = tempfile::Builder::new()
+        .prefix(&format!(".staging-{}-", seq.name))
+        .tempdir_in(parent)?;
+    let mut sources = Vec::new();
+    let raw: PathBuf = match dataset.kind {
+        DatasetKind::Local => {
+            let p = seq.path.clone().unwrap_or_default();
+            if p.is_absolute() {
+                p
+            } else {
+                base_dir.join(p)
+            }
+        }
+        DatasetKind::Synthetic => staging.path().join("raw"),
+        _ => {
+            let raw = staging.path().join("raw");
+            std::fs::create_dir_all(&raw)?;
+            for (i, (members, dl)) in downloads_of(dataset, seq).into_iter().enumerate() {
+                let key = format!("{dataset_name}/{}", dl.cache_name());
+                let f = fetched
+                    .get(&key)
+                    .ok_or_else(|| anyhow::anyhow!("{key} was not downloaded"))?;
+                let dest = raw.join(format!("{i}"));
+                crate::archive::extract(&f.path, &dest, &members, &opts.limits)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", f.path.display()))?;
+                sources.push(SourceInfo {
+                    file: dl.cache_name(),
+                    url: f.url.clone(),
+                    urls: dl.urls.clone(),
+                    sha256: f.sha256.clone(),
+                    size: f.size,
+                    members,
+                });
+            }
+            raw
+        }
+    };
+    let out = staging.path().join("out");
+    std::fs::create_dir_all(&out)?;
+    crate::adapt::adapt_sequence(&crate::adapt::AdaptInput {
+        dataset_name,
+        dataset,
+        sequence: seq,
+        raw: &raw,
+        out: &out,
+        sources: &sources,
+    })?;
+    if target.exists() {
+        // An incomplete or outdated sequence: move it aside, then drop it with the staging dir.
+        std::fs::rename(target, staging.path().join("old"))?;
+    }
+    std::fs::rename(&out, target)?;
+    Ok(())
+}
+
+/// indicatif bars: one per file and one overall.
+struct Bars {
+    multi: MultiProgress,
+    overall: ProgressBar,
+}
+
+/// The per-file bar, feeding the overall bar with its deltas.
+pub struct FileBar {
+    bar: ProgressBar,
+    overall: ProgressBar,
+    last: std::sync::atomic::AtomicU64,
+}
+
+impl Bars {
+    fn new(enabled: bool) -> Self {
+        let multi = if enabled {
+            MultiProgress::with_draw_target(ProgressDrawTarget::stderr())
+        } else {
+            MultiProgress::with_draw_target(ProgressDrawTarget::hidden())
+        };
+        // Lengths are added as servers announce them (FileBar::set_total).
+        let overall = multi.add(ProgressBar::new(0));
+        overall.set_style(
+            ProgressStyle::with_template(
+                "total {bytes}/{total_bytes} {binary_bytes_per_sec} eta {eta} {wide_bar}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Self { multi, overall }
+    }
+
+    fn file(&self, name: &str) -> FileBar {
+        let bar = self.multi.insert_before(&self.overall, ProgressBar::new(0));
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{prefix:30!} {bytes}/{total_bytes} {binary_bytes_per_sec} eta {eta} {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_prefix(name.to_string());
+        FileBar {
+            bar,
+            overall: self.overall.clone(),
+            last: std::sync::atomic::AtomicU64::new(0),
+        }
+    }
+
+    fn finish(&self) {
+        self.overall.finish();
+    }
+}
+
+impl FileBar {
+    fn finish(&self) {
+        self.bar.finish();
+    }
+}
+
+impl Progress for FileBar {
+    fn set_total(&self, total: Option<u64>) {
+        if let Some(t) = total {
+            let old = self.bar.length().unwrap_or(0);
+            self.bar.set_length(t);
+            if old == 0 {
+                self.overall.inc_length(t);
+            }
+        }
+    }
+    fn set_position(&self, pos: u64) {
+        use std::sync::atomic::Ordering;
+        self.bar.set_position(pos);
+        let last = self.last.swap(pos, Ordering::Relaxed);
+        let o = self.overall.position();
+        self.overall.set_position((o + pos).saturating_sub(last));
+    }
+    fn message(&self, msg: &str) {
+        self.bar.set_message(msg.to_string());
+    }
+}
