@@ -17,3 +17,4 @@ pub mod fetch;
 pub mod fsutil;
 pub mod images;
 pub mod manifest;
+pub mod synth;

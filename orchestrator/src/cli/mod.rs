@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 
 pub mod analysis;
 pub mod datasets;
+pub mod demo;
 
 /// evalctl — evaluate visual SLAM algorithms on the international datasets.
 #[derive(Debug, Parser)]
@@ -27,6 +28,8 @@ pub enum Command {
     Analysis(analysis::Command),
     #[command(flatten)]
     Datasets(datasets::Command),
+    #[command(flatten)]
+    Demo(demo::Command),
 }
 
 impl Command {
@@ -35,6 +38,7 @@ impl Command {
         match self {
             Command::Analysis(c) => c.run(),
             Command::Datasets(c) => c.run(),
+            Command::Demo(c) => c.run(),
         }
     }
 }
