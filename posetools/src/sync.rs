@@ -10,13 +10,14 @@
 //! - [`SyncMethod::Nearest`] — **exactly evo's `sync.associate_trajectories`**
 //!   (`matching_time_indices`): take the track with fewer poses (the estimate
 //!   when both have the same count); for each of its stamps `s`, the pose of the
-//!   other track with the smallest `|t_other + off − s|` (numpy `argmin`, i.e.
-//!   the first one on ties) is its match if that difference is `≤ max_diff`.
+//!   other track with the smallest `|t_other + off − s|` is its match if that
+//!   difference is `≤ max_diff` (evo 1.38.1's binary-search path: ties between
+//!   two neighbours go to the earlier stamp, among equal stamps to the last).
 //!   Several poses of the shorter track may share one pose of the longer one.
 //!   `off` is `+offset` on the estimate's side, `−offset` on the ground truth's,
 //!   with the same floating-point operations as evo (the shifted array is
 //!   computed first, then the difference), so match counts agree exactly.
-//!   Implemented with binary search: O((n + m) log m) instead of evo's O(n·m).
+//!   O((n + m) log m), like evo 1.38.1 for sorted stamps.
 //! - [`SyncMethod::OneToOne`] — the TUM benchmark's `associate.py` (used by
 //!   `evaluate_ate.py`): all pairs with `|t_gt − (t_est + offset)| < max_diff`
 //!   (strict), sorted by `(|dt|, t_gt, t_est)`, taken greedily so that each
@@ -31,8 +32,9 @@
 //!   interpolates whichever track is denser, we always interpolate the ground
 //!   truth, the thesis's choice, ch. 7.1). In addition, an estimate whose
 //!   bracketing ground-truth poses are more than `max_gap` apart is dropped: we
-//!   never interpolate across a gap in the ground truth (evo does). Estimates
-//!   outside the ground truth's time span are dropped (never extrapolated).
+//!   never interpolate across a gap in the ground truth (evo does). A stamp
+//!   just outside the ground truth's span (by at most `max_diff`) takes the
+//!   first/last pose, as evo's `interpolate(extrapolate=False)` clamps.
 
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -239,46 +241,47 @@ pub fn diagnose_units(g0: f64, g1: f64, e0: f64, e1: f64) -> String {
     "; the ranges overlap but no stamps are close enough: try a larger --max-diff".into()
 }
 
-/// evo's `matching_time_indices(short, long + off)`: for each `short` stamp the
-/// first `long` index minimising `|long[j] + off − s|`, kept when `≤ max_diff`.
+/// evo 1.38.1's `matching_time_indices(short, long + off)` for sorted stamps:
+/// the shifted array is computed first (`stamps_2 += offset_2`); a stamp more
+/// than `max_diff` outside the shifted range is skipped; otherwise
+/// `idx = searchsorted(shifted, s, side="right")` (clamped to the last index),
+/// `ub = shifted[idx] − s`, `lb = s − shifted[idx−1]`, and the upper neighbour
+/// wins if `ub ≤ max_diff && ub < lb`, else the lower one if `lb ≤ max_diff &&
+/// lb ≤ ub` (ties go to the earlier stamp; among equal stamps, the last one).
 /// Returns (short indices, long indices).
 fn evo_matching(short: &[f64], long: &[f64], max_diff: f64, off: f64) -> (Vec<usize>, Vec<usize>) {
-    // numpy: stamps_2 += offset_2 (elementwise), then |stamps_2 - stamp|.
     let shifted: Vec<f64> = long.iter().map(|t| t + off).collect();
     let mut si = Vec::with_capacity(short.len());
     let mut li = Vec::with_capacity(short.len());
     let n = shifted.len();
+    if n == 0 {
+        return (si, li);
+    }
     for (i, &s) in short.iter().enumerate() {
-        let k = shifted.partition_point(|&t| t < s);
-        // Candidates: k-1 (last < s) and k (first >= s).
-        let best = if k == 0 {
-            0
-        } else if k == n {
-            first_equal(&shifted, n - 1)
-        } else {
-            let da = (shifted[k - 1] - s).abs();
-            let db = (shifted[k] - s).abs();
-            if da <= db {
-                first_equal(&shifted, k - 1)
-            } else {
-                k
-            }
-        };
-        if (shifted[best] - s).abs() <= max_diff {
-            si.push(i);
-            li.push(best);
+        if s < shifted[0] - max_diff || s > shifted[n - 1] + max_diff {
+            continue;
         }
+        let mut idx = shifted.partition_point(|&t| t <= s);
+        if idx >= n {
+            idx = n - 1;
+        }
+        let ub = shifted[idx] - s;
+        let lb = if idx > 0 {
+            s - shifted[idx - 1]
+        } else {
+            f64::INFINITY
+        };
+        let best = if ub <= max_diff && ub < lb {
+            idx
+        } else if lb <= max_diff && lb <= ub {
+            idx - 1
+        } else {
+            continue;
+        };
+        si.push(i);
+        li.push(best);
     }
     (si, li)
-}
-
-/// The first index holding the same value as `v[j]` (numpy argmin takes the
-/// first of equal minima).
-fn first_equal(v: &[f64], mut j: usize) -> usize {
-    while j > 0 && v[j - 1] == v[j] {
-        j -= 1;
-    }
-    j
 }
 
 /// evo's nearest association; returns (gt indices, est indices) in the order of
@@ -372,24 +375,15 @@ pub fn slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, t: f64) -> UnitQu
     UnitQuaternion::from_quaternion(nalgebra::Quaternion::from(v))
 }
 
-/// Interpolate `track` at stamp `t` between poses `i` and `i+1`
-/// (`track.stamps[i] <= t <= track.stamps[i+1]`).
-pub fn interpolate_pose(track: &Track, i: usize, t: f64) -> (Vector3<f64>, UnitQuaternion<f64>) {
-    let (t0, t1) = (track.stamps[i], track.stamps[i + 1]);
-    if t == t0 || t1 <= t0 {
-        return (track.positions[i], track.orientations[i]);
-    }
-    if t == t1 {
-        return (track.positions[i + 1], track.orientations[i + 1]);
-    }
-    // numpy.interp: slope * (x - xp[j]) + fp[j]
-    let f = (t - t0) / (t1 - t0);
+/// Interpolate `track` between poses `i` and `i+1` at fraction `frac` ∈ [0, 1]:
+/// `p = p_i + frac·(p_{i+1} − p_i)` (evo's formula) and slerp for the orientation.
+pub fn interpolate_pose(track: &Track, i: usize, frac: f64) -> (Vector3<f64>, UnitQuaternion<f64>) {
     let p0 = track.positions[i];
     let p1 = track.positions[i + 1];
-    let p = (p1 - p0) / (t1 - t0) * (t - t0) + p0;
+    let p = p0 + (p1 - p0) * frac;
     (
         p,
-        slerp(&track.orientations[i], &track.orientations[i + 1], f),
+        slerp(&track.orientations[i], &track.orientations[i + 1], frac),
     )
 }
 
@@ -409,22 +403,28 @@ fn interpolate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Associatio
     let mut ei = Vec::with_capacity(kept.len());
     for j in kept {
         let t = est.stamps[j] + opts.offset;
-        if t < gt.stamps[0] || t > gt.stamps[n - 1] {
+        if n < 2 {
+            reference.push(t, gt.positions[0], gt.orientations[0]);
+            ri.push(0);
+            ei.push(j);
             continue;
         }
-        // i: last gt pose with stamp <= t.
-        let k = gt.stamps.partition_point(|&g| g <= t);
-        let i = k.saturating_sub(1);
-        let (p, q) = if i + 1 >= n {
-            (gt.positions[i], gt.orientations[i])
+        // evo: idx = clip(searchsorted(stamps, t, "left"), 1, n-1); the pair
+        // (idx-1, idx) brackets t, and frac is clipped to [0, 1] (no extrapolation).
+        let idx = gt.stamps.partition_point(|&g| g < t).clamp(1, n - 1);
+        let i = idx - 1;
+        let dt = gt.stamps[idx] - gt.stamps[i];
+        let frac = if dt > 0.0 {
+            ((t - gt.stamps[i]) / dt).clamp(0.0, 1.0)
         } else {
-            if gt.stamps[i] < t && gt.stamps[i + 1] - gt.stamps[i] > max_gap {
-                continue;
-            }
-            interpolate_pose(gt, i, t)
+            0.0
         };
+        if frac > 0.0 && frac < 1.0 && dt > max_gap {
+            continue; // never interpolate across a ground-truth gap
+        }
+        let (p, q) = interpolate_pose(gt, i, frac);
         reference.push(t, p, q);
-        ri.push(i);
+        ri.push(if frac >= 1.0 { idx } else { i });
         ei.push(j);
     }
     if ei.is_empty() {
@@ -475,7 +475,7 @@ mod tests {
     }
 
     #[test]
-    fn ties_take_the_first_index_and_bound_is_inclusive() {
+    fn ties_follow_evo_and_bound_is_inclusive() {
         let gt = track(&[0.0, 0.5, 0.5, 1.0]);
         let est = track(&[0.25, 0.5]);
         let o = SyncOptions {
@@ -483,7 +483,8 @@ mod tests {
             ..Default::default()
         };
         let a = associate(&gt, &est, &o).expect("matches");
-        assert_eq!(a.reference_indices, vec![0, 1]);
+        // 0.25: tie between 0.0 and 0.5 goes to the earlier; 0.5: the last of the equal stamps.
+        assert_eq!(a.reference_indices, vec![0, 2]);
     }
 
     #[test]

@@ -1,4 +1,225 @@
 //! Error metrics: each metric's exact definition is written next to its code.
+//!
+//! - [`ape`]: absolute pose error per matched pair (evo `metrics.APE`).
+//! - [`rpe`]: relative pose error over pose pairs selected by a delta in frames,
+//!   metres, seconds, degrees or radians (evo `metrics.RPE`), and the TUM
+//!   benchmark's `evaluate_rpe.py --fixed_delta`.
+//!
+//! [`prepare`] is the common front half of `evalctl ape` and `evalctl rpe`, in
+//! evo's order: crop the ground truth to `[t_start, t_end]` (evo crops the
+//! reference only, before syncing) → synchronise in time ([`crate::sync`]) →
+//! estimate the alignment on the matched pairs and apply it to the estimate
+//! ([`crate::register::align`]) → optionally project both onto a plane (after
+//! alignment, as evo's `--project_to_plane`).
+//!
+//! ## Pose relations ([`PoseRelation`]), as evo's `PoseRelation`
+//! With `E` the error pose (APE: `E = P⁻¹·Q`, P estimate, Q reference, evo's
+//! `ape_base(x_t = est, x_t* = ref)`; RPE: `E = (Qᵢ⁻¹Qⱼ)⁻¹ (Pᵢ⁻¹Pⱼ)`):
+//! - `trans`: ‖t(E)‖ — for APE equal to the point distance ‖p − q‖ (evo `trans_part`/`point_distance`);
+//! - `rot`: ‖R(E) − I‖_F (Frobenius; evo `rot_part`, dimensionless);
+//! - `full`: ‖E − I₄‖_F (evo `full`);
+//! - `angle-deg` / `angle-rad`: the rotation angle of R(E) (evo `angle_deg`/`angle_rad`);
+//! - `point-distance`: APE ‖p − q‖; RPE |‖qᵢ − qⱼ‖ − ‖pᵢ − pⱼ‖| (evo `point_distance`);
+//! - `x` / `y` / `z` (APE only, not in evo): |p − q| along one world axis.
 
+pub mod ape;
 pub mod kitti;
+pub mod rpe;
 pub mod thesis;
+
+#[cfg(test)]
+mod reference_tests;
+
+use nalgebra::{Isometry3, Matrix3, Matrix4, UnitQuaternion};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::register::align::{alignment, AlignMode, AlignWindow};
+use crate::register::umeyama::RegistrationError;
+use crate::register::Sim3;
+use crate::stats::Statistics;
+use crate::sync::{associate, Association, SyncError, SyncOptions};
+use crate::track::Track;
+
+/// Which scalar is taken from the error pose (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum PoseRelation {
+    #[default]
+    Trans,
+    Rot,
+    Full,
+    AngleDeg,
+    AngleRad,
+    PointDistance,
+    X,
+    Y,
+    Z,
+}
+
+impl PoseRelation {
+    /// The unit of the error values.
+    pub fn unit(self) -> &'static str {
+        match self {
+            PoseRelation::Trans
+            | PoseRelation::PointDistance
+            | PoseRelation::X
+            | PoseRelation::Y
+            | PoseRelation::Z => "m",
+            PoseRelation::AngleDeg => "deg",
+            PoseRelation::AngleRad => "rad",
+            PoseRelation::Rot | PoseRelation::Full => "",
+        }
+    }
+
+    /// Scalar error of an error pose `E = (R, t)` for the relations defined on it.
+    #[inline]
+    pub(crate) fn of_error_pose(self, e: &Isometry3<f64>) -> f64 {
+        match self {
+            PoseRelation::Trans | PoseRelation::PointDistance => e.translation.vector.norm(),
+            PoseRelation::Rot => (rot_matrix(&e.rotation) - Matrix3::identity()).norm(),
+            PoseRelation::Full => (e.to_homogeneous() - Matrix4::identity()).norm(),
+            PoseRelation::AngleRad => rotation_angle(&e.rotation),
+            PoseRelation::AngleDeg => rotation_angle(&e.rotation).to_degrees(),
+            PoseRelation::X => e.translation.vector.x.abs(),
+            PoseRelation::Y => e.translation.vector.y.abs(),
+            PoseRelation::Z => e.translation.vector.z.abs(),
+        }
+    }
+}
+
+#[inline]
+fn rot_matrix(q: &UnitQuaternion<f64>) -> Matrix3<f64> {
+    *q.to_rotation_matrix().matrix()
+}
+
+/// Rotation angle in [0, π] of a unit quaternion: 2·atan2(‖v‖, |w|) — the norm
+/// of the rotation vector, as scipy's `Rotation.as_rotvec` that evo uses.
+#[inline]
+pub fn rotation_angle(q: &UnitQuaternion<f64>) -> f64 {
+    let c = q.quaternion();
+    2.0 * c.imag().norm().atan2(c.w.abs())
+}
+
+/// A projection plane (evo `--project_to_plane`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Plane {
+    Xy,
+    Xz,
+    Yz,
+}
+
+impl Plane {
+    /// Project a track onto the plane: the normal coordinate becomes 0 and the
+    /// orientation keeps only its rotation about the plane's normal (as evo's
+    /// `PosePath3D.project`: the rotation is rebuilt from the yaw-like angle).
+    pub fn project(self, track: &mut Track) {
+        let axis = match self {
+            Plane::Xy => 2,
+            Plane::Xz => 1,
+            Plane::Yz => 0,
+        };
+        for p in &mut track.positions {
+            p[axis] = 0.0;
+        }
+        for q in &mut track.orientations {
+            let r = q.to_rotation_matrix();
+            let m = r.matrix();
+            let (angle, ax) = match self {
+                Plane::Xy => (m[(1, 0)].atan2(m[(0, 0)]), nalgebra::Vector3::z_axis()),
+                Plane::Xz => (m[(0, 2)].atan2(m[(2, 2)]), nalgebra::Vector3::y_axis()),
+                Plane::Yz => (m[(2, 1)].atan2(m[(1, 1)]), nalgebra::Vector3::x_axis()),
+            };
+            *q = UnitQuaternion::from_axis_angle(&ax, angle);
+        }
+    }
+}
+
+/// Options of [`prepare`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PrepareOptions {
+    pub sync: SyncOptions,
+    /// Crop the ground truth to stamps ≥ t_start (absolute seconds).
+    pub t_start: Option<f64>,
+    /// Crop the ground truth to stamps ≤ t_end (absolute seconds).
+    pub t_end: Option<f64>,
+    pub align: AlignMode,
+    pub align_window: AlignWindow,
+    pub project: Option<Plane>,
+}
+
+/// Matched, aligned pairs ready for a metric.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prepared {
+    /// The association; `association.estimate` is already aligned.
+    pub association: Association,
+    /// The transform applied to the estimate.
+    pub alignment: Sim3,
+}
+
+/// Why an evaluation could not be computed.
+#[derive(Debug, Error)]
+pub enum MetricError {
+    #[error(transparent)]
+    Sync(#[from] SyncError),
+    #[error("alignment failed: {0}")]
+    Registration(#[from] RegistrationError),
+    #[error("{0}")]
+    Pairs(String),
+    #[error("the time window t_start={t_start:?} t_end={t_end:?} leaves no ground-truth pose")]
+    EmptyWindow {
+        t_start: Option<f64>,
+        t_end: Option<f64>,
+    },
+}
+
+/// Crop → sync → align → project (see the module docs).
+pub fn prepare(gt: &Track, est: &Track, opts: &PrepareOptions) -> Result<Prepared, MetricError> {
+    let cropped;
+    let gt = if opts.t_start.is_some() || opts.t_end.is_some() {
+        cropped = gt.crop(opts.t_start, opts.t_end);
+        if cropped.is_empty() {
+            return Err(MetricError::EmptyWindow {
+                t_start: opts.t_start,
+                t_end: opts.t_end,
+            });
+        }
+        &cropped
+    } else {
+        gt
+    };
+    let mut association = associate(gt, est, &opts.sync)?;
+    let tf = alignment(
+        &association.reference,
+        &association.estimate,
+        opts.align,
+        opts.align_window,
+    )?;
+    if opts.align != AlignMode::None {
+        association.estimate.transform(&tf);
+    }
+    if let Some(plane) = opts.project {
+        plane.project(&mut association.reference);
+        plane.project(&mut association.estimate);
+    }
+    Ok(Prepared {
+        association,
+        alignment: tf,
+    })
+}
+
+/// An error series and its statistics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ErrorSeries {
+    pub errors: Vec<f64>,
+    pub stats: Statistics,
+}
+
+impl ErrorSeries {
+    pub(crate) fn new(errors: Vec<f64>) -> Result<Self, MetricError> {
+        let stats = Statistics::from_errors(&errors)
+            .ok_or_else(|| MetricError::Pairs("no error values to summarise".into()))?;
+        Ok(ErrorSeries { errors, stats })
+    }
+}

@@ -5,6 +5,7 @@
 //! `s = 1`. The closed form (Umeyama 1991, the SVD form of Horn's method) lives in
 //! [`umeyama`]; robust variants build on it.
 
+pub mod align;
 pub mod presets;
 pub mod ransac;
 pub mod robust;
