@@ -13,8 +13,12 @@
 pub mod adapt;
 pub mod archive;
 pub mod cli;
+pub mod evaluate;
+pub mod exec;
 pub mod fetch;
 pub mod fsutil;
 pub mod images;
 pub mod manifest;
+pub mod plan;
+pub mod store;
 pub mod synth;

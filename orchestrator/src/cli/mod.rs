@@ -12,6 +12,7 @@ use clap::{Parser, Subcommand};
 pub mod analysis;
 pub mod datasets;
 pub mod demo;
+pub mod runs;
 
 /// evalctl — evaluate visual SLAM algorithms on the international datasets.
 #[derive(Debug, Parser)]
@@ -30,6 +31,8 @@ pub enum Command {
     Datasets(datasets::Command),
     #[command(flatten)]
     Demo(demo::Command),
+    #[command(flatten)]
+    Runs(runs::Command),
 }
 
 impl Command {
@@ -39,6 +42,7 @@ impl Command {
             Command::Analysis(c) => c.run(),
             Command::Datasets(c) => c.run(),
             Command::Demo(c) => c.run(),
+            Command::Runs(c) => c.run(),
         }
     }
 }

@@ -5,6 +5,7 @@
 //! `#[serde(deny_unknown_fields)]`, so an unknown key, a wrong type or a missing
 //! field is an error naming the file, the line and the column.
 
+pub mod algorithms;
 pub mod datasets;
 
 use std::path::Path;

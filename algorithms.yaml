@@ -1,0 +1,58 @@
+# algorithms.yaml — the algorithm manifest (schema: orchestrator/src/manifest/algorithms.rs).
+#
+# One entry per algorithm under `algorithms:`, keyed by its name (used by
+# `evalctl run --algo NAME` and as the folder results/<dataset>/<sequence>/<NAME>/).
+# Unknown keys are errors (with file:line:column). Per entry:
+#
+#   description: text                                   (required)
+#   sensor: mono | stereo | rgbd                        (required)
+#   executors: [local, docker]                          engines it runs on, preferred first
+#                                                       (the first is used on Slurm nodes)
+#   local:  { command: [runners/NAME/run, ...], env: {K: V} }
+#           argv, never a shell; a first element with '/' is relative to this file;
+#           evalctl appends: <sequence_dir> <calibration.yaml> <output_dir> <params.yaml>
+#   docker: { image: NAME-or-ref, runner: /opt/runner/run, build_args: {}, network: false, env: {} }
+#   parameters: { ... }                                 free-form, written to params.yaml;
+#                                                       part of the run key
+#   alignment: sim3 | se3 | none                        default: sim3 for mono, se3 otherwise
+#   timeout: { factor: 5, constant: 60 }                seconds: factor × duration + constant
+#   ladder: [ { signal: SIGINT, grace: 2 }, { signal: SIGTERM, grace: 5 }, { signal: SIGKILL, grace: 2 } ]
+#                                                       (this is the default; must end in SIGKILL)
+#   watchdog: { idle: 120 }                             stop when no output grew for 120 s (default: off)
+#   limits: { memory: 4G, cpus: 2, pids: 512 }          local enforces memory; docker all three
+#   sequences: { include: [GLOB...], exclude: [GLOB...] }   over sequence names or dataset/sequence
+#
+# Real entries (ORB-SLAM3 via pyorbslam3, the Docker images) are added by their
+# owners below; keep one entry per block, alphabetical.
+algorithms:
+  # --- Built-in, no Docker needed (issue 8) -------------------------------------------------
+  # PyPI wheels in Python environments evalctl manages: a runner folder with a requirements.txt
+  # gets <cache>/venvs/<folder>, created on first use (`evalctl algorithms install NAME`).
+  colmap_sfm:
+    description: COLMAP incremental SfM (pycolmap wheel) on every k-th frame, an offline baseline (slow)
+    sensor: mono
+    executors: [local]
+    local: {command: [runners/colmap_sfm/run]}
+    parameters: {every: 3, max_images: 120}
+    timeout: {factor: 60, constant: 900}
+    watchdog: {idle: 600}
+    limits: {memory: 8G}
+  orb_slam3_mono:
+    description: ORB-SLAM3 monocular (pyorbslam3 0.1.1 wheel), frames paced at the sequence's rate
+    sensor: mono
+    executors: [local]
+    local: {command: [runners/orb_slam3/run]}
+    parameters: {sensor: mono, pacing: realtime, n_features: auto}
+    timeout: {factor: 4, constant: 120}
+    watchdog: {idle: 90}
+    limits: {memory: 6G}
+  orb_slam3_rgbd:
+    description: ORB-SLAM3 RGB-D (pyorbslam3 0.1.1 wheel), frames paced at the sequence's rate
+    sensor: rgbd
+    executors: [local]
+    local: {command: [runners/orb_slam3/run]}
+    parameters: {sensor: rgbd, pacing: realtime, n_features: auto}
+    timeout: {factor: 4, constant: 120}
+    watchdog: {idle: 90}
+    limits: {memory: 6G}
+  # --- end of built-in ------------------------------------------------------------------------

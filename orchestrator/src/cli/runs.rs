@@ -1,0 +1,507 @@
+//! Run commands: `evalctl run`, `evalctl status`, `evalctl exec-run`.
+//!
+//! Thin: argument types, then calls into `plan`, `store`, `exec`, `evaluate`.
+//!
+//! Exit codes of `run` and `exec-run`: 0 when every run ended `succeeded*`
+//! (analysed or not), 1 when some run ended in a failure state, 130 when
+//! evalctl was interrupted (runs stopped through their ladders and marked
+//! `interrupted`), 2 for an evalctl error (bad manifest, lock held, …).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Duration;
+
+use anyhow::Context;
+use clap::Subcommand;
+
+use crate::exec::{self, Batch, BatchEnd, BatchRun, CancelToken, ExecutorKind, Prepared};
+use crate::manifest::algorithms::AlgorithmsManifest;
+use crate::plan::{self, Decision, Mode};
+use crate::store::{self, scan, Metrics, ResultsLock, RunRecord, RunState};
+
+/// Run subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run algorithms on the sequences of a dataset: plan the matrix
+    /// (algorithms × sequences × trials), skip what already succeeded, execute
+    /// the rest bounded by timeout, idle watchdog and signal ladder, analyse.
+    Run(Box<RunArgs>),
+    /// Print the results matrix with run states and key metrics.
+    Status(StatusArgs),
+    /// Execute one planned run from its directory (`run.json` holds the full
+    /// spec) — what each Slurm array task calls on its node.
+    ExecRun {
+        /// A run directory `<results>/<dataset>/<sequence>/<algorithm>/<key>/`.
+        run_dir: PathBuf,
+    },
+}
+
+/// Options of `--executor slurm` (implemented in `exec::slurm`).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct SlurmArgs {
+    /// Slurm partition (`sbatch --partition`).
+    #[arg(long, help_heading = "Slurm")]
+    pub partition: Option<String>,
+    /// Slurm account (`sbatch --account`).
+    #[arg(long, help_heading = "Slurm")]
+    pub account: Option<String>,
+    /// At most this many array tasks at once (`--array=0-K%T`).
+    #[arg(long, help_heading = "Slurm")]
+    pub max_parallel: Option<u32>,
+    /// Extra sbatch argument, passed verbatim (repeatable).
+    #[arg(
+        long = "sbatch-arg",
+        help_heading = "Slurm",
+        allow_hyphen_values = true
+    )]
+    pub sbatch_args: Vec<String>,
+    /// Submit and return; follow later with `evalctl status`.
+    #[arg(long, help_heading = "Slurm")]
+    pub detach: bool,
+}
+
+/// Arguments of `evalctl run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// Algorithm name(s) from algorithms.yaml, comma-separated or repeated.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub algo: Vec<String>,
+    /// Dataset name (a folder of the data root).
+    #[arg(long)]
+    pub dataset: String,
+    /// Only sequences matching this glob (repeatable; any may match).
+    #[arg(long = "sequence")]
+    pub sequences: Vec<String>,
+    /// Leave out sequences matching this glob (repeatable).
+    #[arg(long)]
+    pub exclude: Vec<String>,
+    /// Only sequences carrying this tag (sequence.json `tags`; repeatable: all).
+    #[arg(long = "tag")]
+    pub tags: Vec<String>,
+    /// Trials per algorithm and sequence.
+    #[arg(long, default_value_t = 1)]
+    pub trials: u32,
+    /// Runs at once.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Where runs execute.
+    #[arg(long, value_enum, default_value_t = ExecutorKind::Local)]
+    pub executor: ExecutorKind,
+    /// Results root.
+    #[arg(long, default_value = "results")]
+    pub results: PathBuf,
+    /// Data root holding `<dataset>/<sequence>/` in the canonical layout.
+    #[arg(long, default_value = "data")]
+    pub data_root: PathBuf,
+    /// The algorithm manifest.
+    #[arg(long, default_value = "algorithms.yaml")]
+    pub manifest: PathBuf,
+    /// Re-run every run, even those that succeeded (the nightly mode).
+    #[arg(long, conflicts_with = "retry_failed")]
+    pub force: bool,
+    /// Re-run only the runs that failed (failed, timed_out, oom_killed,
+    /// crashed, interrupted); start no new ones.
+    #[arg(long)]
+    pub retry_failed: bool,
+    /// Print the planned matrix and what would happen to each run; run nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    #[command(flatten)]
+    pub slurm: SlurmArgs,
+}
+
+/// Arguments of `evalctl status`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct StatusArgs {
+    /// Results root.
+    #[arg(long, default_value = "results")]
+    pub results: PathBuf,
+    /// Print the records as a JSON array instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl Command {
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        match self {
+            Command::Run(a) => run(*a),
+            Command::Status(a) => status(a),
+            Command::ExecRun { run_dir } => exec_run(&run_dir),
+        }
+    }
+}
+
+fn exit_for(states: &[RunState], interrupted: bool) -> ExitCode {
+    if interrupted || states.contains(&RunState::Interrupted) {
+        ExitCode::from(130)
+    } else if states.iter().any(|s| !s.is_success()) {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// Stop the runner group a dead evalctl left behind (a stale `running`
+/// record): its process group leader, if it is still the same process.
+fn stop_orphan_runner(record: &RunRecord) {
+    let (Some(pid), Some(ticks)) = (
+        record.runner_pid,
+        record
+            .details
+            .get("runner_start_ticks")
+            .and_then(|v| v.as_u64()),
+    ) else {
+        return;
+    };
+    let same_host = record
+        .details
+        .get("runner_host")
+        .and_then(|v| v.as_str())
+        .is_none_or(|h| h == store::lock::hostname());
+    if !same_host || store::lock::process_start_ticks(pid) != Some(ticks) {
+        return;
+    }
+    let pg = nix::unistd::Pid::from_raw(pid as i32);
+    let _ = nix::sys::signal::killpg(pg, nix::sys::signal::Signal::SIGKILL);
+    for _ in 0..200 {
+        if exec::local::group_members(pid).0.is_empty()
+            && store::lock::process_start_ticks(pid) != Some(ticks)
+        {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+    let manifest = AlgorithmsManifest::load(&a.manifest)?;
+    let manifest_dir = a
+        .manifest
+        .parent()
+        .map(|p| {
+            if p.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                p
+            }
+        })
+        .unwrap_or(Path::new("."));
+    let manifest_dir =
+        std::path::absolute(manifest_dir).unwrap_or_else(|_| manifest_dir.to_path_buf());
+    if a.trials == 0 {
+        anyhow::bail!("--trials must be at least 1");
+    }
+    // Engines per algorithm, each checked against the manifest.
+    let mut engines: BTreeMap<crate::manifest::algorithms::Engine, Box<dyn exec::Executor>> =
+        BTreeMap::new();
+    let mut prepared: BTreeMap<String, Prepared> = BTreeMap::new();
+    for name in &a.algo {
+        let algo = manifest.get(name).map_err(anyhow::Error::msg)?;
+        let engine = a.executor.engine_for(algo);
+        if !algo.supports(engine) {
+            anyhow::bail!(
+                "algorithm {name:?} does not support the {engine} executor (its executors: {}); \
+                 choose --executor {}",
+                algo.executors
+                    .iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                algo.executors
+                    .first()
+                    .map_or("local".to_string(), |e| e.to_string())
+            );
+        }
+        let ex = match engines.entry(engine) {
+            std::collections::btree_map::Entry::Occupied(o) => o.into_mut(),
+            std::collections::btree_map::Entry::Vacant(v) => v.insert(exec::engine(engine)?),
+        };
+        let p = ex
+            .prepare(name, algo, &manifest_dir)
+            .with_context(|| format!("preparing algorithm {name:?}"))?;
+        prepared.insert(name.clone(), p);
+    }
+    let sequences = plan::discover(&a.data_root, &a.dataset)?;
+    let selection = plan::Selection {
+        include: a.sequences.clone(),
+        exclude: a.exclude.clone(),
+        tags: a.tags.clone(),
+    };
+    let sequences = selection.apply(sequences)?;
+    if sequences.is_empty() {
+        anyhow::bail!(
+            "no sequence of dataset {:?} matches the selection (--sequence/--exclude/--tag)",
+            a.dataset
+        );
+    }
+    let results = std::path::absolute(&a.results).unwrap_or_else(|_| a.results.clone());
+    let planned = plan::plan(
+        &manifest, &a.algo, &sequences, a.trials, &prepared, &results,
+    )?;
+    let mode = if a.force {
+        Mode::Force
+    } else if a.retry_failed {
+        Mode::RetryFailed
+    } else {
+        Mode::Resume
+    };
+    // The lock covers the resume scan and the execution (not a dry run).
+    let _lock = if a.dry_run {
+        None
+    } else {
+        Some(ResultsLock::acquire(&results)?)
+    };
+    if !a.dry_run && results.join(".slurm").is_dir() {
+        // Runs of earlier Slurm jobs whose task ended without a final run.json
+        // (cancelled while pending, time limit, node lost) are marked first, so
+        // the decisions below see them as the failures they are (issue 7).
+        match exec::slurm::reconcile_root(&exec::slurm::SlurmClient::default(), &results) {
+            Ok(report) => report
+                .warnings
+                .iter()
+                .for_each(|w| eprintln!("evalctl: {w}")),
+            Err(e) => eprintln!("evalctl: cannot ask Slurm about earlier jobs: {e:#}"),
+        }
+    }
+    let dirs: Vec<PathBuf> = planned.iter().map(|p| p.dir.clone()).collect();
+    let existing = scan::load_many(&dirs);
+    let decisions: Vec<Decision> = existing
+        .iter()
+        .map(|e| plan::decide(e.as_ref(), mode))
+        .collect();
+
+    if a.dry_run {
+        println!(
+            "{:<24} {:<32} {:>5}  {:<16}  action",
+            "algorithm", "sequence", "trial", "run key"
+        );
+        for (p, d) in planned.iter().zip(&decisions) {
+            let action = match d {
+                Decision::Execute => "run".to_string(),
+                Decision::Analyse => "analyse".to_string(),
+                Decision::Skip(why) => format!("skip: {why}"),
+            };
+            println!(
+                "{:<24} {:<32} {:>5}  {:<16}  {action}",
+                p.spec.algorithm, p.spec.sequence, p.spec.trial, p.key
+            );
+        }
+        let n_run = decisions
+            .iter()
+            .filter(|d| **d == Decision::Execute)
+            .count();
+        println!(
+            "{} runs planned: {n_run} to run, {} to analyse, {} to skip",
+            planned.len(),
+            decisions
+                .iter()
+                .filter(|d| **d == Decision::Analyse)
+                .count(),
+            decisions
+                .iter()
+                .filter(|d| matches!(d, Decision::Skip(_)))
+                .count()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+
+    let mut runs = Vec::new();
+    for ((p, d), e) in planned.into_iter().zip(decisions).zip(existing) {
+        match d {
+            Decision::Skip(_) => {}
+            Decision::Analyse => {
+                if let Some(Ok(rec)) = e {
+                    runs.push(BatchRun {
+                        dir: p.dir,
+                        record: rec,
+                        analyse_only: true,
+                    });
+                }
+            }
+            Decision::Execute => {
+                let record = match e {
+                    Some(Ok(mut rec)) => {
+                        if rec.state == RunState::Running {
+                            stop_orphan_runner(&rec);
+                        }
+                        rec.spec = p.spec;
+                        rec.reset_for_attempt(a.executor.as_str());
+                        rec
+                    }
+                    _ => RunRecord::planned(p.key, p.spec, a.executor.as_str()),
+                };
+                record.save(&p.dir)?;
+                runs.push(BatchRun {
+                    dir: p.dir,
+                    record,
+                    analyse_only: false,
+                });
+            }
+        }
+    }
+    if runs.is_empty() {
+        eprintln!("evalctl: nothing to do: every planned run already succeeded");
+        return Ok(ExitCode::SUCCESS);
+    }
+    let batch = Batch {
+        results_root: results.clone(),
+        runs,
+        jobs: a.jobs.max(1),
+    };
+    exec::install_interrupt_handler();
+    let cancel = CancelToken::new();
+    let end = match a.executor {
+        ExecutorKind::Local | ExecutorKind::Docker => exec::run_pool(&batch, &cancel)?,
+        ExecutorKind::Slurm => anyhow::bail!("the slurm executor is not built yet (issue 7)"),
+    };
+    if end == BatchEnd::Detached {
+        return Ok(ExitCode::SUCCESS);
+    }
+    // Summarise from the records on disk (the source of truth).
+    let dirs: Vec<PathBuf> = batch.runs.iter().map(|r| r.dir.clone()).collect();
+    let states: Vec<RunState> = scan::load_many(&dirs)
+        .into_iter()
+        .map(|r| match r {
+            Some(Ok(rec)) => rec.state,
+            _ => RunState::Failed,
+        })
+        .collect();
+    let mut counts: BTreeMap<RunState, usize> = BTreeMap::new();
+    for s in &states {
+        *counts.entry(*s).or_default() += 1;
+    }
+    let summary: Vec<String> = counts.iter().map(|(s, n)| format!("{n} {s}")).collect();
+    eprintln!(
+        "evalctl: {} run(s): {} — results in {}",
+        states.len(),
+        summary.join(", "),
+        results.display()
+    );
+    Ok(exit_for(&states, end == BatchEnd::Interrupted))
+}
+
+fn exec_run(run_dir: &Path) -> anyhow::Result<ExitCode> {
+    let mut record = RunRecord::load(run_dir)?;
+    if record.state.is_success() {
+        eprintln!(
+            "evalctl: {} is already {}; nothing to do",
+            run_dir.display(),
+            record.state
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    if record.state == RunState::Running {
+        match record.owner.as_ref().map(|o| o.liveness()) {
+            Some(store::Liveness::Alive) => anyhow::bail!(
+                "{} is being run by evalctl pid {} on this host",
+                run_dir.display(),
+                record.owner.as_ref().map_or(0, |o| o.pid)
+            ),
+            _ => stop_orphan_runner(&record),
+        }
+    }
+    if record.state != RunState::Planned {
+        let executor = record.executor.clone();
+        record.reset_for_attempt(&executor);
+    }
+    let engine = exec::engine(record.spec.invocation.engine())?;
+    exec::install_interrupt_handler();
+    let cancel = CancelToken::new();
+    let state = exec::execute_run(engine.as_ref(), run_dir, &mut record, &cancel)?;
+    eprintln!(
+        "evalctl: {} {}/{} trial {}: {}{}",
+        record.spec.algorithm,
+        record.spec.dataset,
+        record.spec.sequence,
+        record.spec.trial,
+        state,
+        record
+            .message
+            .as_deref()
+            .map(|m| format!(" ({m})"))
+            .unwrap_or_default()
+    );
+    Ok(exit_for(&[state], cancel.is_cancelled()))
+}
+
+fn status(a: StatusArgs) -> anyhow::Result<ExitCode> {
+    let root = &a.results;
+    if !root.is_dir() {
+        anyhow::bail!(
+            "no results directory {} (run `evalctl run` first, or pass --results)",
+            root.display()
+        );
+    }
+    let runs = scan::scan(root);
+    if a.json {
+        let recs: Vec<&RunRecord> = runs.iter().filter_map(|r| r.record.as_ref().ok()).collect();
+        println!("{}", serde_json::to_string_pretty(&recs)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{:<20} {:<30} {:<20} {:>5}  {:<16}  {:<22} {:>9} {:>10} {:>6}",
+        "dataset", "sequence", "algorithm", "trial", "run key", "state", "time s", "ATE rmse", "M3"
+    );
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for r in &runs {
+        match &r.record {
+            Ok(rec) => {
+                let mut state = rec.state.to_string();
+                if rec.state == RunState::Running
+                    && rec
+                        .owner
+                        .as_ref()
+                        .is_some_and(|o| o.liveness() == store::Liveness::Dead)
+                {
+                    state = "running (stale)".to_string();
+                }
+                if rec.state.is_success() && rec.execution_state() == RunState::SucceededForcedStop
+                {
+                    state = format!("{state}*");
+                }
+                *counts.entry(rec.state.to_string()).or_default() += 1;
+                let metrics = if rec.state == RunState::Analysed {
+                    Metrics::load(&r.dir).ok()
+                } else {
+                    None
+                };
+                let ate = metrics
+                    .as_ref()
+                    .and_then(|m| m.ate)
+                    .map_or("–".to_string(), |s| format!("{:.4}", s.rmse));
+                let m3 = metrics
+                    .as_ref()
+                    .and_then(|m| m.m3)
+                    .map_or("–".to_string(), |v| format!("{v:.2}"));
+                let time = rec
+                    .timings
+                    .duration_s
+                    .map_or("–".to_string(), |d| format!("{d:.1}"));
+                println!(
+                    "{:<20} {:<30} {:<20} {:>5}  {:<16}  {:<22} {:>9} {:>10} {:>6}",
+                    rec.spec.dataset,
+                    rec.spec.sequence,
+                    rec.spec.algorithm,
+                    rec.spec.trial,
+                    rec.run_key,
+                    state,
+                    time,
+                    ate,
+                    m3
+                );
+            }
+            Err(e) => {
+                *counts.entry("unreadable".into()).or_default() += 1;
+                println!("{}: {e}", r.dir.display());
+            }
+        }
+    }
+    let summary: Vec<String> = counts.iter().map(|(s, n)| format!("{n} {s}")).collect();
+    println!(
+        "{} run(s): {}  (* = succeeded_forced_stop)",
+        runs.len(),
+        summary.join(", ")
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,235 @@
+//! The analysis hand-off: after a successful run, analyse its `poses.txt`
+//! against the sequence's `groundtruth.txt` with `posetools` and write
+//! `analysis/metrics.json` (+ a human `metrics.txt`).
+//!
+//! All the mathematics is posetools' (reading, time association, registration
+//! with the algorithm's default alignment — Sim3 for monocular, SE3 for
+//! stereo/RGB-D — error statistics, thesis metrics); this module only wires it
+//! to the results store. Metrics posetools does not provide yet are left out of
+//! metrics.json (see [`crate::store::Metrics`]).
+//!
+//! A failure of the analysis (malformed or empty poses, no temporal overlap
+//! with the ground truth, degenerate registration) moves the run to
+//! `analysis_failed` with the reason in run.json `analysis_error`; it is never
+//! an evalctl error.
+
+use std::path::Path;
+
+use chrono::Utc;
+
+use crate::manifest::algorithms::Alignment;
+use crate::store::{self, ErrorStats, Metrics, Registration, RunRecord, RunState, StoreError};
+
+/// Thesis thresholds u1 = 1 cm, u2 = 10 cm (DESIGN.md "The thesis metrics").
+pub const U1: f64 = 0.01;
+pub const U2: f64 = 0.10;
+
+fn stats(s: posetools::stats::Statistics) -> ErrorStats {
+    ErrorStats {
+        n: s.n,
+        rmse: s.rmse,
+        mean: s.mean,
+        median: s.median,
+        std: s.std,
+        min: s.min,
+        max: s.max,
+        sse: s.sse,
+    }
+}
+
+/// The `m` of the thesis metrics: the number of frames the algorithm could
+/// have tracked = the frames of rgb.txt inside the ground truth's time span,
+/// capped by the ground truth's sample count (TUM's mocap runs at 100 Hz
+/// against 30 Hz frames: counting mocap samples would cap M1 at 0.3).
+fn trackable_frames(sequence_dir: &Path, gt: &posetools::Track) -> usize {
+    let (Some(&t0), Some(&t1)) = (gt.stamps.first(), gt.stamps.last()) else {
+        return 0;
+    };
+    let Ok(text) = std::fs::read_to_string(sequence_dir.join("rgb.txt")) else {
+        return gt.len();
+    };
+    let frames = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('#'))
+        .filter_map(|l| l.split_whitespace().next()?.parse::<f64>().ok())
+        .filter(|t| {
+            *t >= t0 - posetools::sync::DEFAULT_MAX_DIFF
+                && *t <= t1 + posetools::sync::DEFAULT_MAX_DIFF
+        })
+        .count();
+    if frames == 0 {
+        gt.len()
+    } else {
+        frames.min(gt.len())
+    }
+}
+
+/// Analyse one run directory; `Err` is a human reason for `analysis_failed`.
+///
+/// Steps (all posetools): read both TUM files; associate one-to-one by
+/// timestamp (TUM `associate.py`, tolerance 10 ms — one estimate per frame,
+/// so M1 ≤ 1); register with the algorithm's alignment (Umeyama, Sim3 or
+/// SE3) on all pairs; the registered position errors d_i give ATE and M1–M6.
+pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
+    use posetools::sync::{associate, SyncMethod, SyncOptions};
+    let spec = &record.spec;
+    let gt_path = spec.sequence_dir.join("groundtruth.txt");
+    let est_path = run_dir.join(store::POSES_TXT);
+    let gt = posetools::io::tum::read(&gt_path)
+        .map_err(|e| format!("ground truth: {e}"))?
+        .track;
+    let est = posetools::io::tum::read(&est_path)
+        .map_err(|e| format!("poses.txt: {e}"))?
+        .track;
+    if est.is_empty() {
+        return Err("poses.txt has no pose (the algorithm never initialised)".into());
+    }
+    let sync = SyncOptions {
+        method: SyncMethod::OneToOne,
+        ..SyncOptions::default()
+    };
+    let assoc = associate(&gt, &est, &sync).map_err(|e| format!("time association: {e}"))?;
+    let tf = match spec.alignment {
+        Alignment::Sim3 | Alignment::Se3 => posetools::register::umeyama::umeyama(
+            &assoc.estimate.positions,
+            &assoc.reference.positions,
+            spec.alignment == Alignment::Sim3,
+        )
+        .map_err(|e| format!("registration: {e}"))?,
+        Alignment::None => posetools::Sim3::identity(),
+    };
+    // d_i: position error of each registered estimate pose (APE, translation).
+    let registered = assoc.estimate.transformed(&tf);
+    let errors: Vec<f64> = registered
+        .positions
+        .iter()
+        .zip(&assoc.reference.positions)
+        .map(|(e, g)| (e - g).norm())
+        .collect();
+    let ate = posetools::stats::Statistics::from_errors(&errors).map(stats);
+    let m = trackable_frames(&spec.sequence_dir, &gt);
+    let thresholds = posetools::metrics::thesis::Thresholds { u1: U1, u2: U2 };
+    let gt0 = gt.stamps.first().copied().unwrap_or(0.0);
+    let thesis = posetools::metrics::thesis::thesis_metrics(
+        m,
+        gt0,
+        &assoc.estimate.stamps,
+        &errors,
+        &thresholds,
+    )
+    .map_err(|e| format!("thesis metrics: {e}"))?;
+    let r = tf.rotation_matrix();
+    Ok(Metrics {
+        algorithm: spec.algorithm.clone(),
+        dataset: spec.dataset.clone(),
+        sequence: spec.sequence.clone(),
+        trial: spec.trial,
+        run_key: record.run_key.clone(),
+        alignment: spec.alignment.as_str().to_string(),
+        u1: U1,
+        u2: U2,
+        n_groundtruth: m,
+        n_estimate: est.len(),
+        n_matched: assoc.len(),
+        m1: Some(thesis.m1),
+        m2_u1: Some(thesis.m2_u1),
+        m2_u2: Some(thesis.m2_u2),
+        m3: Some(thesis.m3),
+        m3_star: Some(thesis.m3_star),
+        m4: thesis.m4,
+        m5: thesis.m5,
+        m6: Some(thesis.m6),
+        ate,
+        rpe: None,
+        path_length: Some(gt.path_length()),
+        registration: Some(Registration {
+            rotation: [
+                r[(0, 0)],
+                r[(0, 1)],
+                r[(0, 2)],
+                r[(1, 0)],
+                r[(1, 1)],
+                r[(1, 2)],
+                r[(2, 0)],
+                r[(2, 1)],
+                r[(2, 2)],
+            ],
+            translation: [tf.translation.x, tf.translation.y, tf.translation.z],
+            scale: tf.scale,
+        }),
+    })
+}
+
+/// A short human summary (analysis/metrics.txt).
+pub fn metrics_text(m: &Metrics) -> String {
+    let mut s = format!(
+        "{} on {}/{} trial {} (run {})\nalignment {}  gt {}  estimate {}  matched {}\n",
+        m.algorithm,
+        m.dataset,
+        m.sequence,
+        m.trial,
+        m.run_key,
+        m.alignment,
+        m.n_groundtruth,
+        m.n_estimate,
+        m.n_matched
+    );
+    let pct = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{:.1} %", v * 100.0));
+    let num = |v: Option<f64>, unit: &str| v.map_or("–".to_string(), |v| format!("{v:.4}{unit}"));
+    s += &format!(
+        "M1 {}  M2(u1) {}  M2(u2) {}  M3 {}  M3* {}  M4 {}  M5 {}  M6 {}\n",
+        pct(m.m1),
+        pct(m.m2_u1),
+        pct(m.m2_u2),
+        num(m.m3, ""),
+        num(m.m3_star, ""),
+        num(m.m4, " m"),
+        num(m.m5, " s"),
+        match m.m6 {
+            None => "–".to_string(),
+            Some(None) => "never".to_string(),
+            Some(Some(v)) => format!("{v:.3} s"),
+        }
+    );
+    if let Some(a) = &m.ate {
+        s += &format!(
+            "ATE rmse {:.4} m  mean {:.4}  median {:.4}  max {:.4}  (n {})\n",
+            a.rmse, a.mean, a.median, a.max, a.n
+        );
+    }
+    if let Some(r) = &m.rpe {
+        s += &format!("RPE rmse {:.4}  mean {:.4}  (n {})\n", r.rmse, r.mean, r.n);
+    }
+    s
+}
+
+/// Analyse a succeeded run and record the result in run.json:
+/// `analysed` with analysis/metrics.json, or `analysis_failed` with the reason.
+pub fn analyse_and_record(run_dir: &Path, record: &mut RunRecord) -> Result<(), StoreError> {
+    if record.execution_state.is_none() {
+        record.execution_state = Some(record.state);
+    }
+    let dir = run_dir.join(store::ANALYSIS_DIR);
+    let outcome = analyse(run_dir, record).and_then(|m| {
+        crate::fsutil::write_json_atomic(&dir.join(store::METRICS_JSON), &m)
+            .and_then(|()| {
+                crate::fsutil::write_atomic(
+                    &dir.join(store::METRICS_TXT),
+                    metrics_text(&m).as_bytes(),
+                )
+            })
+            .map_err(|e| format!("cannot write {}: {e}", dir.display()))
+    });
+    match outcome {
+        Ok(()) => {
+            record.state = RunState::Analysed;
+            record.analysis_error = None;
+        }
+        Err(reason) => {
+            record.state = RunState::AnalysisFailed;
+            record.analysis_error = Some(reason);
+        }
+    }
+    record.timings.analysed_at = Some(Utc::now());
+    record.save(run_dir)
+}

@@ -1,0 +1,536 @@
+//! The algorithm manifest, `algorithms.yaml` (repository root).
+//!
+//! One entry per algorithm, keyed by its name (the name used by `--algo` and in
+//! the results tree `results/<dataset>/<sequence>/<algorithm>/`). An entry says
+//! what the algorithm is (`description`, `sensor`), where it can run
+//! (`executors`) and how it is invoked there (`local`, `docker`), what it is
+//! given (`parameters`, written to the `params.yaml` handed to the runner), how
+//! its output is analysed (`alignment`, default Sim3 for monocular, SE3 for
+//! stereo and RGB-D, since a monocular track is only known up to scale), and how
+//! it is bounded (`timeout`, `ladder`, `watchdog`, `limits`) and on which
+//! sequences it must or must not run (`sequences`).
+//!
+//! ```yaml
+//! algorithms:
+//!   orbslam3_mono:
+//!     description: ORB-SLAM3 monocular through the pyorbslam3 wheel
+//!     sensor: mono
+//!     executors: [local, docker]
+//!     local:  { command: [runners/orbslam3/run] }      # relative to this file
+//!     docker: { image: orbslam3, runner: /opt/runner/run }
+//!     parameters: { n_features: 1000 }
+//!     timeout: { factor: 5, constant: 60 }            # seconds: 5 × duration + 60
+//!     ladder: [ { signal: SIGINT, grace: 2 }, { signal: SIGTERM, grace: 5 }, { signal: SIGKILL } ]
+//!     watchdog: { idle: 120 }                          # no output growth for 120 s
+//!     limits: { memory: 4G, cpus: 2, pids: 512 }
+//!     sequences: { include: ["rgbd_dataset_freiburg1_*"], exclude: ["*_validation"] }
+//! ```
+//!
+//! Every struct is `deny_unknown_fields`, so a misspelled key is an error with
+//! the file, line and column (see [`crate::manifest::load_yaml`]); cross-field
+//! rules (an executor listed without its invocation, a ladder that does not end
+//! in SIGKILL, a bad glob) are checked by [`AlgorithmsManifest::validate`] and
+//! name the algorithm.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use super::ManifestError;
+use crate::exec::ladder::SignalLadder;
+
+/// The whole `algorithms.yaml`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AlgorithmsManifest {
+    /// Algorithms by name (sorted, so plans are deterministic).
+    pub algorithms: BTreeMap<String, Algorithm>,
+}
+
+/// The camera setup an algorithm consumes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sensor {
+    Mono,
+    Stereo,
+    Rgbd,
+}
+
+/// The engine that runs a runner process. `slurm` is not an engine: it
+/// dispatches runs to nodes where one of these runs them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Engine {
+    Local,
+    Docker,
+}
+
+impl fmt::Display for Engine {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Engine::Local => "local",
+            Engine::Docker => "docker",
+        })
+    }
+}
+
+/// Spatial registration used when analysing the algorithm's output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Alignment {
+    /// Rotation + translation + scale (monocular: scale unobservable).
+    Sim3,
+    /// Rotation + translation (metric sensors: stereo, RGB-D).
+    Se3,
+    /// No registration: compare in the estimate's own frame.
+    None,
+}
+
+impl Alignment {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Alignment::Sim3 => "sim3",
+            Alignment::Se3 => "se3",
+            Alignment::None => "none",
+        }
+    }
+}
+
+/// One algorithm entry.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Algorithm {
+    pub description: String,
+    pub sensor: Sensor,
+    /// Engines this algorithm can run on, in order of preference (the first is
+    /// used on Slurm nodes).
+    pub executors: Vec<Engine>,
+    /// How to invoke it with the `local` engine.
+    #[serde(default)]
+    pub local: Option<LocalInvocation>,
+    /// How to invoke it with the `docker` engine.
+    #[serde(default)]
+    pub docker: Option<DockerInvocation>,
+    /// Free-form parameters, written to `params.yaml` and given to the runner
+    /// as its fourth argument. They enter the run key.
+    #[serde(default)]
+    pub parameters: BTreeMap<String, serde_json::Value>,
+    /// Registration for the analysis; default from `sensor`.
+    #[serde(default)]
+    pub alignment: Option<Alignment>,
+    #[serde(default)]
+    pub timeout: TimeoutPolicy,
+    #[serde(default)]
+    pub ladder: SignalLadder,
+    #[serde(default)]
+    pub watchdog: Option<Watchdog>,
+    #[serde(default)]
+    pub limits: Limits,
+    #[serde(default)]
+    pub sequences: SequenceFilter,
+}
+
+impl Algorithm {
+    /// The alignment used for analysis: explicit, else Sim3 for mono and SE3
+    /// for stereo / RGB-D.
+    pub fn alignment(&self) -> Alignment {
+        self.alignment.unwrap_or(match self.sensor {
+            Sensor::Mono => Alignment::Sim3,
+            Sensor::Stereo | Sensor::Rgbd => Alignment::Se3,
+        })
+    }
+
+    /// Whether `engine` is listed in `executors`.
+    pub fn supports(&self, engine: Engine) -> bool {
+        self.executors.contains(&engine)
+    }
+
+    /// Does the `sequences` filter admit this sequence? Patterns match either
+    /// the sequence name or `dataset/sequence`.
+    pub fn admits(&self, dataset: &str, sequence: &str) -> Result<bool, String> {
+        self.sequences.admits(dataset, sequence)
+    }
+}
+
+/// `local:` — an argument vector; the runner arguments
+/// `<sequence_dir> <calibration.yaml> <output_dir> <params.yaml>` are appended.
+/// A first element containing `/` is a path relative to the manifest's folder;
+/// a bare name is looked up on `PATH`. Never run through a shell.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LocalInvocation {
+    pub command: Vec<String>,
+    /// Extra environment variables for the runner.
+    #[serde(default)]
+    pub env: BTreeMap<String, String>,
+}
+
+/// `docker:` — the image and the runner inside it. The Docker engineer owns
+/// the meaning of these fields (`images` module); new fields are added here.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DockerInvocation {
+    /// Build context name under `dockerfiles/` (tag `evalctl/<image>:<hash>`)
+    /// or a full image reference.
+    pub image: String,
+    /// Path of the runner inside the image.
+    #[serde(default = "default_docker_runner")]
+    pub runner: String,
+    #[serde(default)]
+    pub build_args: BTreeMap<String, String>,
+    /// Give the container a network (default: none).
+    #[serde(default)]
+    pub network: bool,
+    #[serde(default)]
+    pub env: BTreeMap<String, String>,
+}
+
+fn default_docker_runner() -> String {
+    "/opt/runner/run".to_string()
+}
+
+/// Wall-clock limit: `factor × sequence duration + constant` seconds, where
+/// the duration is last − first timestamp of the sequence's `rgb.txt`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeoutPolicy {
+    #[serde(default = "default_factor")]
+    pub factor: f64,
+    #[serde(default = "default_constant")]
+    pub constant: f64,
+}
+
+fn default_factor() -> f64 {
+    5.0
+}
+fn default_constant() -> f64 {
+    60.0
+}
+
+impl Default for TimeoutPolicy {
+    fn default() -> Self {
+        TimeoutPolicy {
+            factor: default_factor(),
+            constant: default_constant(),
+        }
+    }
+}
+
+impl TimeoutPolicy {
+    /// The limit in seconds for a sequence of `duration_s` seconds.
+    pub fn limit_s(&self, duration_s: f64) -> f64 {
+        self.factor * duration_s.max(0.0) + self.constant
+    }
+}
+
+/// The idle watchdog: stop the run through the ladder when none of its outputs
+/// (`poses.txt`, `keyframes.txt`, `timing.txt`, `stdout.log`, `stderr.log`)
+/// grew for `idle` seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Watchdog {
+    pub idle: f64,
+}
+
+/// Resource limits. `local` enforces `memory` (see `exec::local`); `docker`
+/// enforces all three; Slurm requests `cpus` and `memory` per task.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    #[serde(default)]
+    pub memory: Option<ByteSize>,
+    #[serde(default)]
+    pub cpus: Option<f64>,
+    #[serde(default)]
+    pub pids: Option<u64>,
+}
+
+/// A size in bytes; YAML accepts an integer or `512M`, `4G`, `1.5GiB`, `64k`
+/// (binary multiples: k/K = 1024, M = 1024², G = 1024³, as Docker's `--memory`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct ByteSize(pub u64);
+
+impl FromStr for ByteSize {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let t = s.trim();
+        let split = t
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(t.len());
+        let (num, unit) = t.split_at(split);
+        let value: f64 = num.parse().map_err(|_| {
+            format!("{s:?} is not a size (expected e.g. 512M, 4G or a number of bytes)")
+        })?;
+        let mult: f64 = match unit.trim().to_ascii_lowercase().as_str() {
+            "" | "b" => 1.0,
+            "k" | "kb" | "kib" => 1024.0,
+            "m" | "mb" | "mib" => 1024.0 * 1024.0,
+            "g" | "gb" | "gib" => 1024.0 * 1024.0 * 1024.0,
+            "t" | "tb" | "tib" => 1024.0 * 1024.0 * 1024.0 * 1024.0,
+            _ => return Err(format!("unknown size unit in {s:?} (use k, M, G or T)")),
+        };
+        let bytes = value * mult;
+        if !bytes.is_finite() || bytes < 1.0 {
+            return Err(format!("size {s:?} must be at least one byte"));
+        }
+        Ok(ByteSize(bytes as u64))
+    }
+}
+
+impl Serialize for ByteSize {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(self.0)
+    }
+}
+
+impl<'de> Deserialize<'de> for ByteSize {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            Int(u64),
+            Text(String),
+        }
+        match Raw::deserialize(d)? {
+            Raw::Int(n) => Ok(ByteSize(n)),
+            Raw::Text(t) => t.parse().map_err(serde::de::Error::custom),
+        }
+    }
+}
+
+/// `sequences:` — glob patterns over sequence names (or `dataset/sequence`).
+/// With `include` empty every sequence is admitted; `exclude` always wins.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SequenceFilter {
+    #[serde(default)]
+    pub include: Vec<String>,
+    #[serde(default)]
+    pub exclude: Vec<String>,
+}
+
+/// Compile glob patterns (shell-like: `*`, `?`, `[…]`, `{a,b}`).
+pub fn glob_set(patterns: &[String]) -> Result<globset::GlobSet, String> {
+    let mut b = globset::GlobSetBuilder::new();
+    for p in patterns {
+        let g = globset::Glob::new(p).map_err(|e| format!("bad glob {p:?}: {e}"))?;
+        b.add(g);
+    }
+    b.build().map_err(|e| e.to_string())
+}
+
+impl SequenceFilter {
+    pub fn admits(&self, dataset: &str, sequence: &str) -> Result<bool, String> {
+        let full = format!("{dataset}/{sequence}");
+        let inc = glob_set(&self.include)?;
+        let exc = glob_set(&self.exclude)?;
+        let hit = |g: &globset::GlobSet| g.is_match(sequence) || g.is_match(&full);
+        Ok((self.include.is_empty() || hit(&inc)) && !hit(&exc))
+    }
+}
+
+impl AlgorithmsManifest {
+    /// Load and validate `algorithms.yaml`.
+    pub fn load(path: &Path) -> Result<Self, ManifestError> {
+        let m: AlgorithmsManifest = super::load_yaml(path)?;
+        m.validate(&path.display().to_string())?;
+        Ok(m)
+    }
+
+    /// Parse and validate manifest text (`label` names it in errors).
+    pub fn from_str_labeled(text: &str, label: &str) -> Result<Self, ManifestError> {
+        let m: AlgorithmsManifest = super::from_yaml_str(text, label)?;
+        m.validate(label)?;
+        Ok(m)
+    }
+
+    /// Cross-field rules serde cannot express.
+    pub fn validate(&self, label: &str) -> Result<(), ManifestError> {
+        let bad = |name: &str, message: String| ManifestError::Invalid {
+            path: label.to_string(),
+            message: format!("algorithm {name:?}: {message}"),
+        };
+        for (name, a) in &self.algorithms {
+            if name.is_empty()
+                || !name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
+                || name.starts_with('.')
+            {
+                return Err(bad(
+                    name,
+                    "names may use letters, digits, '_', '-', '.' only (they become folder names)"
+                        .into(),
+                ));
+            }
+            if a.executors.is_empty() {
+                return Err(bad(
+                    name,
+                    "`executors` is empty; list local and/or docker".into(),
+                ));
+            }
+            if a.supports(Engine::Local) {
+                match &a.local {
+                    None => {
+                        return Err(bad(
+                            name,
+                            "executors lists `local` but there is no `local: { command: [...] }`"
+                                .into(),
+                        ))
+                    }
+                    Some(l) if l.command.is_empty() || l.command[0].is_empty() => {
+                        return Err(bad(name, "`local.command` is empty".into()))
+                    }
+                    _ => {}
+                }
+            }
+            if a.supports(Engine::Docker) && a.docker.is_none() {
+                return Err(bad(
+                    name,
+                    "executors lists `docker` but there is no `docker: { image: ... }`".into(),
+                ));
+            }
+            a.ladder.validate().map_err(|m| bad(name, m))?;
+            if !(a.timeout.factor.is_finite()
+                && a.timeout.factor >= 0.0
+                && a.timeout.constant.is_finite()
+                && a.timeout.constant > 0.0)
+            {
+                return Err(bad(
+                    name,
+                    "`timeout` needs factor ≥ 0 and constant > 0 (seconds)".into(),
+                ));
+            }
+            if let Some(w) = a.watchdog {
+                if !(w.idle.is_finite() && w.idle > 0.0) {
+                    return Err(bad(name, "`watchdog.idle` must be > 0 seconds".into()));
+                }
+            }
+            if let Some(c) = a.limits.cpus {
+                if !(c.is_finite() && c > 0.0) {
+                    return Err(bad(name, "`limits.cpus` must be > 0".into()));
+                }
+            }
+            glob_set(&a.sequences.include).map_err(|m| bad(name, m))?;
+            glob_set(&a.sequences.exclude).map_err(|m| bad(name, m))?;
+        }
+        Ok(())
+    }
+
+    /// Look an algorithm up, with an error listing the known names.
+    pub fn get(&self, name: &str) -> Result<&Algorithm, String> {
+        self.algorithms.get(name).ok_or_else(|| {
+            let known: Vec<&str> = self.algorithms.keys().map(|s| s.as_str()).collect();
+            format!(
+                "no algorithm {name:?} in algorithms.yaml (known: {})",
+                known.join(", ")
+            )
+        })
+    }
+}
+
+/// Resolve a `local.command` against the manifest folder: a first element with
+/// a `/` that is not absolute is relative to `manifest_dir`; bare names stay
+/// for `PATH` lookup. Later elements are passed unchanged.
+pub fn resolve_command(command: &[String], manifest_dir: &Path) -> Vec<String> {
+    let mut out = command.to_vec();
+    if let Some(first) = out.first_mut() {
+        if first.contains('/') && !Path::new(first.as_str()).is_absolute() {
+            let p: PathBuf = manifest_dir.join(first.as_str());
+            *first = p.display().to_string();
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+algorithms:
+  toy:
+    description: a test runner
+    sensor: mono
+    executors: [local]
+    local: { command: [runners/toy/run, --fast] }
+    parameters: { n: 3, name: x }
+    ladder: [ { signal: SIGINT, grace: 0.2 }, { signal: SIGKILL, grace: 0.5 } ]
+    watchdog: { idle: 1.5 }
+    limits: { memory: 64M }
+    sequences: { exclude: ["*_b"] }
+  depth:
+    description: rgbd
+    sensor: rgbd
+    executors: [docker]
+    docker: { image: depth }
+"#;
+
+    #[test]
+    fn parses_with_defaults() {
+        let m = AlgorithmsManifest::from_str_labeled(GOOD, "a.yaml").expect("valid");
+        let toy = m.get("toy").expect("toy");
+        assert_eq!(toy.alignment(), Alignment::Sim3);
+        assert_eq!(toy.limits.memory, Some(ByteSize(64 * 1024 * 1024)));
+        assert_eq!(toy.parameters["n"], serde_json::json!(3));
+        assert_eq!(toy.timeout.limit_s(10.0), 110.0);
+        assert!(toy.admits("d", "seq_a").unwrap());
+        assert!(!toy.admits("d", "seq_b").unwrap());
+        let depth = m.get("depth").expect("depth");
+        assert_eq!(depth.alignment(), Alignment::Se3);
+        assert_eq!(depth.docker.as_ref().unwrap().runner, "/opt/runner/run");
+        assert_eq!(depth.ladder, SignalLadder::default());
+        assert!(m.get("nope").unwrap_err().contains("toy"));
+    }
+
+    #[test]
+    fn unknown_key_is_located() {
+        let text = GOOD.replace(
+            "watchdog: { idle: 1.5 }",
+            "watchdog: { idle: 1.5 }\n    colour: red",
+        );
+        let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("colour") && err.contains("a.yaml"), "{err}");
+        assert!(err.contains("12"), "line expected: {err}");
+    }
+
+    #[test]
+    fn cross_field_rules() {
+        let text = GOOD.replace("executors: [docker]", "executors: [docker, local]");
+        let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("depth") && err.contains("local"), "{err}");
+        let text = GOOD.replace("{ signal: SIGKILL, grace: 0.5 }", "{ signal: SIGTERM }");
+        let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("SIGKILL"), "{err}");
+        let text = GOOD.replace("64M", "64Q");
+        assert!(AlgorithmsManifest::from_str_labeled(&text, "a.yaml").is_err());
+    }
+
+    #[test]
+    fn sizes() {
+        assert_eq!("4G".parse::<ByteSize>().unwrap().0, 4 << 30);
+        assert_eq!("1.5k".parse::<ByteSize>().unwrap().0, 1536);
+        assert_eq!("100".parse::<ByteSize>().unwrap().0, 100);
+        assert!("-1M".parse::<ByteSize>().is_err());
+    }
+
+    #[test]
+    fn resolves_relative_commands() {
+        let c = resolve_command(&["runners/x/run".into(), "a/b".into()], Path::new("/repo"));
+        assert_eq!(
+            c,
+            vec!["/repo/runners/x/run".to_string(), "a/b".to_string()]
+        );
+        let c = resolve_command(&["python3".into()], Path::new("/repo"));
+        assert_eq!(c, vec!["python3".to_string()]);
+    }
+}
