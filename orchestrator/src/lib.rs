@@ -11,6 +11,7 @@
 //! errors), and the pipeline modules added beside them.
 
 pub mod adapt;
+pub mod algos;
 pub mod archive;
 pub mod cli;
 pub mod evaluate;
