@@ -353,7 +353,20 @@ fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     let cancel = CancelToken::new();
     let end = match a.executor {
         ExecutorKind::Local | ExecutorKind::Docker => exec::run_pool(&batch, &cancel)?,
-        ExecutorKind::Slurm => anyhow::bail!("the slurm executor is not built yet (issue 7)"),
+        ExecutorKind::Slurm => {
+            let opts = exec::slurm::SlurmOptions {
+                submit: exec::slurm::SubmitOptions {
+                    partition: a.slurm.partition.clone(),
+                    account: a.slurm.account.clone(),
+                    max_parallel: a.slurm.max_parallel,
+                    sbatch_args: a.slurm.sbatch_args.clone(),
+                    evalctl: None,
+                },
+                detach: a.slurm.detach,
+                ..exec::slurm::SlurmOptions::default()
+            };
+            exec::slurm::run_batch(&batch, &opts, &cancel)?
+        }
     };
     if end == BatchEnd::Detached {
         return Ok(ExitCode::SUCCESS);
@@ -432,6 +445,17 @@ fn status(a: StatusArgs) -> anyhow::Result<ExitCode> {
             "no results directory {} (run `evalctl run` first, or pass --results)",
             root.display()
         );
+    }
+    if root.join(".slurm").is_dir() {
+        // Runs dispatched to Slurm: bring their records up to date first.
+        match exec::slurm::reconcile_root(&exec::slurm::SlurmClient::default(), root) {
+            Ok(report) => {
+                for w in &report.warnings {
+                    eprintln!("evalctl: {w}");
+                }
+            }
+            Err(e) => eprintln!("evalctl: cannot ask Slurm about earlier jobs: {e:#}"),
+        }
     }
     let runs = scan::scan(root);
     if a.json {

@@ -34,6 +34,7 @@
 
 pub mod ladder;
 pub mod local;
+pub mod slurm;
 
 use std::collections::{BTreeMap, VecDeque};
 use std::path::{Path, PathBuf};

@@ -1,0 +1,406 @@
+//! The `slurm` executor: a planned matrix as Slurm job arrays.
+//!
+//! Slurm is not a per-run engine: it dispatches a whole batch of planned runs
+//! to the nodes of a cluster, where each array task runs
+//! `evalctl exec-run <run dir>` — the same life cycle as `evalctl run
+//! --executor local|docker` (same signal ladder, same states, same atomic
+//! run.json, same analysis hand-off), on the node, with the engine the run's
+//! spec names. The results root must be on a filesystem the nodes share.
+//!
+//! ```text
+//! evalctl run --executor slurm      plan → run.json (planned) in every run dir
+//!   │ submit::submit                 .slurm/<batch>/{runs.list, job.sh}; one
+//!   │                                `sbatch --array=0-K%T --parsable` per resource shape
+//!   ▼                                → batch.json (job id, run dirs by task index)
+//! task i on a node                   job.sh: line i+1 of runs.list → `evalctl exec-run <dir>`
+//!   ▼
+//! follow (this module)               every second: `scontrol show job -o <id>`
+//!                                    → per task: reconcile::reconcile_run
+//!                                      (run.json is the truth; Slurm fills the gaps)
+//! Ctrl-C                             `scancel <id>`; wait for the tasks to end;
+//!                                    never-started runs are marked `interrupted`
+//! --detach                           submit and return; `evalctl status` calls
+//!                                    [`reconcile_root`] for the same picture later
+//! ```
+//!
+//! Resume: a later `evalctl run` with the same arguments first reconciles the
+//! results root ([`reconcile_root`]), then plans as usual — finished runs
+//! (`succeeded*`, `analysed`) are not planned again — and [`run_batch`]
+//! leaves out runs whose task is still pending or running in an earlier job,
+//! so nothing runs twice. Only failed, timed-out, cancelled or never-run
+//! runs are submitted again.
+//!
+//! No accounting database is needed: finished tasks are read from the
+//! controller's memory (`MinJobAge`, 300 s by default) and, after that, from
+//! the run directories alone.
+//!
+//! How the same design maps to a Kubernetes Indexed Job: see `KUBERNETES.md`
+//! next to this file.
+
+pub mod batch;
+pub mod client;
+pub mod reconcile;
+pub mod state;
+pub mod submit;
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+
+pub use batch::{list_batches, SlurmBatch};
+pub use client::{SlurmClient, SlurmError, TaskInfo};
+pub use reconcile::{reconcile_run, Reconciled};
+pub use state::SlurmState;
+pub use submit::{submit, SubmitItem, SubmitOptions};
+
+use super::{BatchEnd, CancelToken};
+use crate::store::RunState;
+
+/// Options of `evalctl run --executor slurm`.
+#[derive(Debug, Clone)]
+pub struct SlurmOptions {
+    pub submit: SubmitOptions,
+    /// Submit and return without following (`--detach`).
+    pub detach: bool,
+    /// How often the follower asks the controller.
+    pub poll: Duration,
+    /// After `scancel`, how long to wait for running tasks to end (their
+    /// exec-run climbs its ladder and writes `interrupted`).
+    pub cancel_wait: Duration,
+}
+
+impl Default for SlurmOptions {
+    fn default() -> Self {
+        SlurmOptions {
+            submit: SubmitOptions::default(),
+            detach: false,
+            poll: Duration::from_secs(1),
+            cancel_wait: Duration::from_secs(120),
+        }
+    }
+}
+
+/// The task of a run directory: the latest batch that lists it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TaskRef {
+    pub job_id: u64,
+    pub task_id: u32,
+    pub submitted_at: chrono::DateTime<chrono::Utc>,
+}
+
+/// Map every run directory (absolute) to the task of the latest batch that lists it.
+fn latest_tasks(root: &Path, batches: &[SlurmBatch]) -> BTreeMap<PathBuf, TaskRef> {
+    let mut map = BTreeMap::new();
+    for b in batches {
+        for (i, r) in b.record.runs.iter().enumerate() {
+            map.insert(
+                root.join(r),
+                TaskRef {
+                    job_id: b.record.job_id,
+                    task_id: i as u32,
+                    submitted_at: b.record.submitted_at,
+                },
+            );
+        }
+    }
+    map
+}
+
+/// What [`reconcile_root`] saw.
+#[derive(Debug, Clone, Default)]
+pub struct RootReport {
+    /// Jobs the controller still knows, with per-Slurm-state task counts.
+    pub jobs: BTreeMap<u64, BTreeMap<String, usize>>,
+    /// Jobs the controller no longer knows.
+    pub gone: BTreeSet<u64>,
+    /// Runs whose task is still pending or running (do not submit again).
+    pub active: BTreeSet<PathBuf>,
+    /// Runs evalctl marked from Slurm's state.
+    pub marked: Vec<(PathBuf, RunState)>,
+    pub warnings: Vec<String>,
+}
+
+impl RootReport {
+    /// One line per job for `evalctl status`.
+    pub fn lines(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for (job, counts) in &self.jobs {
+            let parts: Vec<String> = counts.iter().map(|(s, n)| format!("{n} {s}")).collect();
+            out.push(format!("slurm job {job}: {}", parts.join(", ")));
+        }
+        for job in &self.gone {
+            out.push(format!(
+                "slurm job {job}: no longer known to slurmctld (states from run.json)"
+            ));
+        }
+        for (dir, state) in &self.marked {
+            out.push(format!("marked {state}: {}", dir.display()));
+        }
+        out.extend(self.warnings.iter().cloned());
+        out
+    }
+}
+
+/// Reconcile every run of every batch under `root` with the controller: mark
+/// runs whose task ended without a final run.json, report the ones still
+/// queued or running. Used by `evalctl status` and before a resume.
+pub fn reconcile_root(client: &SlurmClient, root: &Path) -> anyhow::Result<RootReport> {
+    let mut report = RootReport::default();
+    let (batches, warnings) = list_batches(root);
+    report.warnings = warnings;
+    if batches.is_empty() {
+        return Ok(report);
+    }
+    let latest = latest_tasks(root, &batches);
+    let mut by_job: BTreeMap<u64, Vec<(PathBuf, TaskRef)>> = BTreeMap::new();
+    for (dir, t) in latest {
+        by_job.entry(t.job_id).or_default().push((dir, t));
+    }
+    for (job_id, runs) in by_job {
+        let tasks = match client.show_job(job_id) {
+            Ok(t) => t,
+            Err(e) => {
+                // Controller unreachable: say so, mark nothing.
+                report.warnings.push(format!("slurm job {job_id}: {e}"));
+                continue;
+            }
+        };
+        let index: BTreeMap<u32, &TaskInfo> =
+            tasks.iter().flatten().map(|t| (t.task_id, t)).collect();
+        if tasks.is_none() {
+            report.gone.insert(job_id);
+        }
+        for (dir, t) in runs {
+            let task_id = t.task_id;
+            if !dir.join(crate::store::RUN_JSON).is_file() {
+                continue;
+            }
+            // A known job without this task is treated like a job gone.
+            let info = index.get(&task_id).copied();
+            if let Some(ti) = info {
+                *report
+                    .jobs
+                    .entry(job_id)
+                    .or_default()
+                    .entry(ti.state.to_string())
+                    .or_default() += 1;
+            }
+            match reconcile_run(&dir, job_id, task_id, t.submitted_at, info) {
+                Ok(r) => {
+                    if !r.finished {
+                        report.active.insert(dir.clone());
+                    }
+                    if r.marked {
+                        report.marked.push((dir, r.state));
+                    }
+                }
+                Err(e) => report.warnings.push(e.to_string()),
+            }
+        }
+    }
+    Ok(report)
+}
+
+/// Run `batch` on Slurm: analyse-only runs here, submit the rest (one array
+/// per resource shape), then follow until every task ended (or return at
+/// once with `--detach`). Ctrl-C (`cancel`) cancels the arrays.
+pub fn run_batch(
+    batch: &super::Batch,
+    opts: &SlurmOptions,
+    cancel: &CancelToken,
+) -> anyhow::Result<BatchEnd> {
+    let client = SlurmClient::default();
+    let root = std::path::absolute(&batch.results_root).with_context(|| {
+        format!(
+            "cannot resolve the results root {}",
+            batch.results_root.display()
+        )
+    })?;
+
+    // Runs still queued or running in an earlier job are not submitted twice.
+    let before = reconcile_root(&client, &root)?;
+    for w in &before.warnings {
+        eprintln!("evalctl: {w}");
+    }
+
+    let mut items = Vec::new();
+    let mut skipped = 0usize;
+    for run in &batch.runs {
+        if run.analyse_only {
+            // Execution is done; the analysis is cheap and needs no node.
+            let mut record = run.record.clone();
+            crate::evaluate::analyse_and_record(&run.dir, &mut record)?;
+            continue;
+        }
+        let abs = std::path::absolute(&run.dir).unwrap_or_else(|_| run.dir.clone());
+        if before.active.contains(&abs) {
+            skipped += 1;
+            continue;
+        }
+        // The run directory must hold the planned record exec-run will read.
+        if run.record.state != RunState::Planned {
+            let mut record = run.record.clone();
+            record.reset_for_attempt("slurm");
+            record.save(&run.dir)?;
+        }
+        items.push(SubmitItem {
+            run_dir: &run.dir,
+            spec: &run.record.spec,
+        });
+    }
+    if skipped > 0 {
+        eprintln!("evalctl: {skipped} run(s) are still queued or running in an earlier Slurm job; not submitted again");
+    }
+    if items.is_empty() {
+        return Ok(BatchEnd::Completed);
+    }
+    let batches = submit(&client, &root, &items, &opts.submit)?;
+    for b in &batches {
+        eprintln!(
+            "evalctl: submitted slurm job {} ({} runs, --time={} min, {} cpu(s){}) — {}",
+            b.record.job_id,
+            b.record.runs.len(),
+            b.record.time_limit_min,
+            b.record.cpus_per_task,
+            b.record
+                .memory_mb
+                .map(|m| format!(", {m} MiB"))
+                .unwrap_or_default(),
+            b.dir.display()
+        );
+    }
+    if opts.detach {
+        eprintln!(
+            "evalctl: detached; follow with `evalctl status --results {}`",
+            root.display()
+        );
+        return Ok(BatchEnd::Detached);
+    }
+    follow(&client, &root, &batches, opts, cancel)
+}
+
+/// Follow submitted batches until every task ended; reconcile each task once
+/// it has. Shows an indicatif bar (hidden when stderr is not a terminal).
+pub fn follow(
+    client: &SlurmClient,
+    root: &Path,
+    batches: &[SlurmBatch],
+    opts: &SlurmOptions,
+    cancel: &CancelToken,
+) -> anyhow::Result<BatchEnd> {
+    let total: usize = batches.iter().map(|b| b.record.runs.len()).sum();
+    let bar = indicatif::ProgressBar::new(total as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} runs  {msg}",
+    ) {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(Duration::from_millis(250));
+
+    let mut done: BTreeMap<(u64, u32), RunState> = BTreeMap::new();
+    let mut cancelled_at: Option<Instant> = None;
+    let poll = if total > 200 {
+        opts.poll.max(Duration::from_secs(3))
+    } else {
+        opts.poll
+    };
+    loop {
+        if cancel.is_cancelled() && cancelled_at.is_none() {
+            bar.println("evalctl: interrupted — cancelling the Slurm job(s)");
+            for b in batches {
+                if let Err(e) = client.cancel(b.record.job_id, None) {
+                    bar.println(format!("evalctl: {e}"));
+                }
+            }
+            cancelled_at = Some(Instant::now());
+        }
+        let (mut pending, mut running, mut failed) = (0usize, 0usize, 0usize);
+        for b in batches {
+            let job_id = b.record.job_id;
+            let tasks = match client.show_job(job_id) {
+                Ok(t) => t,
+                Err(e) => {
+                    bar.println(format!("evalctl: slurm job {job_id}: {e} (retrying)"));
+                    continue;
+                }
+            };
+            let index: BTreeMap<u32, &TaskInfo> =
+                tasks.iter().flatten().map(|t| (t.task_id, t)).collect();
+            for (i, rel) in b.record.runs.iter().enumerate() {
+                let task_id = i as u32;
+                if done.contains_key(&(job_id, task_id)) {
+                    continue;
+                }
+                let info = index.get(&task_id).copied();
+                if tasks.is_some() && info.is_some_and(|t| !t.state.is_finished()) {
+                    match info.map(|t| t.state.is_running()) {
+                        Some(true) => running += 1,
+                        _ => pending += 1,
+                    }
+                    continue;
+                }
+                let dir = root.join(rel);
+                match reconcile_run(&dir, job_id, task_id, b.record.submitted_at, info) {
+                    Ok(r) if r.finished => {
+                        if !r.state.is_success() {
+                            bar.println(format!(
+                                "{}: {} ({})",
+                                rel.display(),
+                                r.state,
+                                describe(info)
+                            ));
+                        }
+                        done.insert((job_id, task_id), r.state);
+                        bar.inc(1);
+                    }
+                    Ok(_) => running += 1,
+                    Err(e) => {
+                        bar.println(format!("evalctl: {e}"));
+                        done.insert((job_id, task_id), RunState::Crashed);
+                        bar.inc(1);
+                    }
+                }
+            }
+        }
+        failed += done.values().filter(|s| !s.is_success()).count();
+        bar.set_message(format!(
+            "pending {pending}  running {running}  done {}  not succeeded {failed}",
+            done.len()
+        ));
+        if done.len() >= total {
+            break;
+        }
+        if let Some(t) = cancelled_at {
+            if t.elapsed() > opts.cancel_wait {
+                bar.println(format!(
+                    "evalctl: {} task(s) still running {} s after scancel; their run.json will be reconciled by `evalctl status`",
+                    total - done.len(),
+                    opts.cancel_wait.as_secs()
+                ));
+                break;
+            }
+        }
+        std::thread::sleep(poll);
+    }
+    bar.finish_and_clear();
+    let mut counts: BTreeMap<RunState, usize> = BTreeMap::new();
+    for s in done.values() {
+        *counts.entry(*s).or_default() += 1;
+    }
+    let summary: Vec<String> = counts.iter().map(|(s, n)| format!("{n} {s}")).collect();
+    eprintln!("evalctl: slurm: {}", summary.join(", "));
+    Ok(if cancelled_at.is_some() {
+        BatchEnd::Interrupted
+    } else {
+        BatchEnd::Completed
+    })
+}
+
+fn describe(info: Option<&TaskInfo>) -> String {
+    match info {
+        Some(t) => format!("slurm {} {}", t.state, t.reason),
+        None => "slurm job no longer known".to_string(),
+    }
+}
