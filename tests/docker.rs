@@ -1,1 +1,598 @@
-//! End-to-end tests: docker (drive the real `evalctl` binary).
+//! End-to-end tests: docker (drive the real `evalctl` binary against the real
+//! dockerd that `.ci/setup.d/20-docker.sh` starts, with images built FROM the
+//! local base image `evalctl/base:bookworm`).
+//!
+//! Each test writes a throw-away repository (algorithms.yaml, dockerfiles/,
+//! runners/) and a canonical dataset into a temporary folder. The test image
+//! `misbehave` holds one shell runner whose behaviour is chosen by the
+//! `mode` parameter: the misbehaviours of the local executor's tests, inside
+//! containers. Under CI (`CI=true`) a missing engine fails the tests; elsewhere
+//! they are skipped with a message.
+
+use std::collections::BTreeMap;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+const BIN: &str = env!("CARGO_BIN_EXE_evalctl");
+
+fn base_image() -> String {
+    std::env::var("EVALCTL_BASE_IMAGE").unwrap_or_else(|_| "evalctl/base:bookworm".into())
+}
+
+/// Is the engine there, with the base image? Under CI its absence is a failure.
+fn docker_ready() -> bool {
+    let info = Command::new("docker").arg("info").output();
+    let engine = info.map(|o| o.status.success()).unwrap_or(false);
+    let base = engine
+        && Command::new("docker")
+            .args(["image", "inspect", &base_image()])
+            .output()
+            .map(|o| o.status.success())
+            .unwrap_or(false);
+    if engine && base {
+        return true;
+    }
+    let why = if engine {
+        format!(
+            "the base image {} is missing (source .ci/setup)",
+            base_image()
+        )
+    } else {
+        "no Docker engine (source .ci/setup)".to_string()
+    };
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!("docker tests need the engine under CI: {why}");
+    }
+    eprintln!("skipping docker test: {why}");
+    false
+}
+
+/// evalctl's cache for these tests (wheels, build logs, vocabulary): kept
+/// between runs in cargo's test scratch folder.
+fn test_cache() -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("docker-cache")
+}
+
+fn evalctl(dir: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env("EVALCTL_CACHE", test_cache())
+        .stdin(Stdio::null())
+        .output()
+        .expect("run evalctl")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "status {:?}\n--- stdout\n{}\n--- stderr\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// The misbehaving runner. POSIX sh (dash in the base image); the mode is the
+/// `mode:` line of params.yaml (the fourth argument).
+const RUNNER: &str = r#"#!/bin/sh
+# Misbehaving runner for the docker executor's tests.
+seq="$1"; out="$3"; params="$4"
+mode=$(sed -n 's/^mode: *//p' "$params" | tr -d "\"'")
+echo "runner: mode=$mode uid=$(id -u) gid=$(id -g)"
+echo "runner: this goes to stderr" >&2
+poses() { cp "$seq/groundtruth.txt" "$out/poses.txt"; }
+case "$mode" in
+  good) poses; exit 0 ;;
+  exit3) echo "giving up" >&2; exit 3 ;;
+  no_poses) exit 0 ;;
+  crash) kill -SEGV $$ ;;
+  hang_after_output) poses; trap '' INT; while :; do sleep 1; done ;;
+  slow) while :; do sleep 1; done ;;
+  ignore_term) trap '' INT TERM; while :; do sleep 1; done ;;
+  oom) exec python3 -c 'b = bytearray(1 << 30); print(len(b))' ;;
+  hang_first)
+    if [ -e "$out/attempted" ]; then poses; exit 0; fi
+    : > "$out/attempted"
+    while :; do echo "runner: still here"; sleep 1; done ;;
+  facts)
+    mkdir -p "$out/extra"
+    f="$out/extra/facts.txt"
+    echo "uid $(id -u)" > "$f"
+    echo "gid $(id -g)" >> "$f"
+    grep -E '^(CapEff|NoNewPrivs):' /proc/self/status | tr -d '\t' | sed 's/:/ /' >> "$f"
+    echo "interfaces $(tail -n +3 /proc/net/dev | cut -d: -f1 | tr -d ' ' | sort | tr '\n' ',')" >> "$f"
+    if touch "$seq/written" 2>/dev/null; then echo "sequence_writable yes" >> "$f"; else echo "sequence_writable no" >> "$f"; fi
+    echo "qt $QT_QPA_PLATFORM" >> "$f"
+    echo "display ${DISPLAY:-unset}" >> "$f"
+    echo "args $*" >> "$f"
+    poses; exit 0 ;;
+  *) echo "unknown mode $mode" >&2; exit 2 ;;
+esac
+"#;
+
+/// Algorithm entries: name → (mode, extra YAML lines).
+fn algorithms_yaml(entries: &[(&str, &str, &str)]) -> String {
+    let mut s = String::from("algorithms:\n");
+    for (name, mode, extra) in entries {
+        s.push_str(&format!(
+            "  {name}:\n    description: docker test runner ({mode})\n    sensor: mono\n    executors: [docker]\n    docker: {{ image: misbehave }}\n    parameters: {{ mode: {mode} }}\n    alignment: se3\n{extra}"
+        ));
+    }
+    s
+}
+
+/// A helix ground truth of `n` frames at 10 Hz (not degenerate for SE3/Sim3).
+fn groundtruth(n: usize) -> String {
+    let mut s = String::new();
+    for i in 0..n {
+        let t = 1.0 + i as f64 * 0.1;
+        let a = i as f64 * 0.3;
+        s.push_str(&format!(
+            "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.6} {:.6}\n",
+            a.cos(),
+            a.sin(),
+            0.05 * i as f64,
+            (a / 2.0).sin(),
+            (a / 2.0).cos()
+        ));
+    }
+    s
+}
+
+const CALIBRATION: &str = "schema: 1\ncamera_model: pinhole\nwidth: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 320\ncy: 240\ndistortion_model: radtan\nk1: 0\nk2: 0\np1: 0\np2: 0\nk3: 0\nfps: 10\ndepth_factor: null\ncolor: gray\n";
+
+/// A repository with the `misbehave` image and a dataset `ds` with `seqs`.
+fn fixture(entries: &[(&str, &str, &str)], seqs: &[&str]) -> tempfile::TempDir {
+    let d = tempfile::tempdir().expect("tempdir");
+    let p = d.path();
+    std::fs::create_dir_all(p.join("dockerfiles/misbehave")).unwrap();
+    std::fs::create_dir_all(p.join("runners/misbehave")).unwrap();
+    std::fs::write(
+        p.join("dockerfiles/misbehave/Dockerfile"),
+        format!(
+            "FROM {}\nCOPY runners/misbehave/ /opt/runner/\nRUN chmod 0755 /opt/runner/run\n",
+            base_image()
+        ),
+    )
+    .unwrap();
+    std::fs::write(p.join("runners/misbehave/run"), RUNNER).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(
+        p.join("runners/misbehave/run"),
+        std::fs::Permissions::from_mode(0o755),
+    )
+    .unwrap();
+    std::fs::write(p.join("algorithms.yaml"), algorithms_yaml(entries)).unwrap();
+    for s in seqs {
+        let sd = p.join("data/ds").join(s);
+        std::fs::create_dir_all(&sd).unwrap();
+        let gt = groundtruth(20);
+        let rgb: String = gt
+            .lines()
+            .enumerate()
+            .map(|(i, l)| format!("{} rgb/{i:03}.png\n", l.split(' ').next().unwrap_or("0")))
+            .collect();
+        std::fs::write(sd.join("rgb.txt"), rgb).unwrap();
+        std::fs::write(sd.join("groundtruth.txt"), gt).unwrap();
+        std::fs::write(sd.join("calibration.yaml"), CALIBRATION).unwrap();
+    }
+    d
+}
+
+/// Every run.json under `results`, by algorithm name.
+fn records(results: &Path) -> BTreeMap<String, Vec<Value>> {
+    let mut out: BTreeMap<String, Vec<Value>> = BTreeMap::new();
+    let mut stack = vec![results.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.file_name().is_some_and(|n| n == "run.json") {
+                let Ok(t) = std::fs::read_to_string(&p) else {
+                    continue;
+                };
+                let Ok(v) = serde_json::from_str::<Value>(&t) else {
+                    continue;
+                };
+                let algo = v["spec"]["algorithm"].as_str().unwrap_or("").to_string();
+                out.entry(algo).or_default().push(v);
+            }
+        }
+    }
+    out
+}
+
+fn run_dir_of(results: &Path, rec: &Value) -> PathBuf {
+    results
+        .join(rec["spec"]["dataset"].as_str().unwrap())
+        .join(rec["spec"]["sequence"].as_str().unwrap())
+        .join(rec["spec"]["algorithm"].as_str().unwrap())
+        .join(rec["run_key"].as_str().unwrap())
+}
+
+fn secs_between(a: &Value, b: &Value) -> f64 {
+    let pa = chrono::DateTime::parse_from_rfc3339(a.as_str().expect("time")).expect("rfc3339");
+    let pb = chrono::DateTime::parse_from_rfc3339(b.as_str().expect("time")).expect("rfc3339");
+    (pb - pa).num_milliseconds() as f64 / 1000.0
+}
+
+fn container_exists(id: &str) -> bool {
+    Command::new("docker")
+        .args(["container", "inspect", id])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+fn containers_with_label(label: &str) -> Vec<String> {
+    let o = Command::new("docker")
+        .args([
+            "ps",
+            "-aq",
+            "--no-trunc",
+            "--filter",
+            &format!("label={label}"),
+        ])
+        .output()
+        .expect("docker ps");
+    String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(str::to_string)
+        .filter(|l| !l.is_empty())
+        .collect()
+}
+
+const LADDER: &str = "    ladder: [ { signal: SIGINT, grace: 1 }, { signal: SIGTERM, grace: 1 }, { signal: SIGKILL, grace: 1 } ]\n";
+
+#[test]
+fn misbehaving_runners_end_in_the_right_state_inside_containers() {
+    if !docker_ready() {
+        return;
+    }
+    let t3 = format!("    timeout: {{ factor: 0, constant: 3 }}\n{LADDER}");
+    let t4 = format!("    timeout: {{ factor: 0, constant: 4 }}\n{LADDER}");
+    let oom = "    limits: { memory: 64M, pids: 64, cpus: 1 }\n    timeout: { factor: 0, constant: 60 }\n".to_string();
+    let entries = [
+        ("good", "good", String::new()),
+        ("exit3", "exit3", String::new()),
+        ("no_poses", "no_poses", String::new()),
+        ("crash", "crash", String::new()),
+        ("hang_after_output", "hang_after_output", t4.clone()),
+        ("slow", "slow", t3.clone()),
+        ("ignore_term", "ignore_term", t3.clone()),
+        ("oom", "oom", oom),
+        ("facts", "facts", String::new()),
+    ];
+    let e: Vec<(&str, &str, &str)> = entries
+        .iter()
+        .map(|(a, b, c)| (*a, *b, c.as_str()))
+        .collect();
+    let repo = fixture(&e, &["seq1"]);
+    let p = repo.path();
+    let names: Vec<&str> = entries.iter().map(|e| e.0).collect();
+    let o = evalctl(
+        p,
+        &[
+            "run",
+            "--executor",
+            "docker",
+            "--jobs",
+            "4",
+            "--algo",
+            &names.join(","),
+            "--dataset",
+            "ds",
+            "--data-root",
+            "data",
+            "--results",
+            "results",
+        ],
+    );
+    // Some runs fail on purpose: exit code 1, not an evalctl error (2).
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let results = p.join("results");
+    let recs = records(&results);
+    let expect = [
+        ("good", "succeeded"),
+        ("exit3", "failed"),
+        ("no_poses", "failed"),
+        ("crash", "crashed"),
+        ("hang_after_output", "succeeded_forced_stop"),
+        ("slow", "timed_out"),
+        ("ignore_term", "timed_out"),
+        ("oom", "oom_killed"),
+        ("facts", "succeeded"),
+    ];
+    for (algo, state) in expect {
+        let r = &recs
+            .get(algo)
+            .unwrap_or_else(|| panic!("no run.json for {algo}: {}", text(&o)))[0];
+        let got = r["execution_state"]
+            .as_str()
+            .or(r["state"].as_str())
+            .unwrap_or("");
+        assert_eq!(
+            got,
+            state,
+            "{algo}: {}\n{}",
+            serde_json::to_string_pretty(r).unwrap(),
+            text(&o)
+        );
+        assert_eq!(r["executor"], "docker", "{algo}");
+        // Every container is removed afterwards.
+        let id = r["details"]["container_id"]
+            .as_str()
+            .unwrap_or_else(|| panic!("{algo}: no container id"));
+        assert!(!container_exists(id), "{algo}: container {id} left behind");
+        // Logs were captured from the container.
+        let dir = run_dir_of(&results, r);
+        let out = std::fs::read_to_string(dir.join("stdout.log")).unwrap_or_default();
+        let err = std::fs::read_to_string(dir.join("stderr.log")).unwrap_or_default();
+        if algo != "oom" {
+            assert!(
+                out.contains(&format!("mode={algo}")),
+                "{algo} stdout.log: {out:?}"
+            );
+            assert!(
+                err.contains("this goes to stderr"),
+                "{algo} stderr.log: {err:?}"
+            );
+            assert!(
+                !out.contains("this goes to stderr"),
+                "{algo}: streams mixed"
+            );
+        }
+    }
+    let exit3 = &recs["exit3"][0];
+    assert_eq!(exit3["exit"]["code"], 3);
+    assert_eq!(recs["crash"][0]["exit"]["signal_name"], "SIGSEGV");
+    assert_eq!(recs["oom"][0]["oom_killed"], true);
+    // Successful runs reached the analysis.
+    assert_eq!(recs["good"][0]["state"], "analysed", "{}", recs["good"][0]);
+
+    // The container that ignores SIGINT and SIGTERM: the whole ladder was
+    // climbed and it was gone within the ladder's total grace (3 s) + 2 s.
+    let it = &recs["ignore_term"][0];
+    let sent: Vec<&str> = it["signals_sent"]
+        .as_array()
+        .expect("signals")
+        .iter()
+        .map(|s| s["signal"].as_str().unwrap_or(""))
+        .collect();
+    assert_eq!(sent, ["SIGINT", "SIGTERM", "SIGKILL"], "{it}");
+    assert_eq!(it["exit"]["signal_name"], "SIGKILL", "{it}");
+    let stop = secs_between(
+        &it["timings"]["stop_requested_at"],
+        &it["timings"]["ended_at"],
+    );
+    assert!(stop <= 3.0 + 2.0, "stopped {stop} s after the ladder began");
+    // SIGTERM was enough for the one that only ignores SIGINT.
+    let hang = &recs["hang_after_output"][0];
+    let sent: Vec<&str> = hang["signals_sent"]
+        .as_array()
+        .expect("signals")
+        .iter()
+        .map(|s| s["signal"].as_str().unwrap_or(""))
+        .collect();
+    assert_eq!(sent, ["SIGINT", "SIGTERM"], "{hang}");
+
+    // Isolation, as the runner saw it.
+    let facts_dir = run_dir_of(&results, &recs["facts"][0]);
+    let facts = std::fs::read_to_string(facts_dir.join("extra/facts.txt")).expect("facts.txt");
+    let fact = |k: &str| {
+        facts
+            .lines()
+            .find_map(|l| l.strip_prefix(&format!("{k} ")))
+            .unwrap_or_else(|| panic!("no {k} in {facts}"))
+            .trim()
+            .to_string()
+    };
+    // SAFETY: getuid/getgid have no preconditions.
+    let (uid, gid) = unsafe { (libc::getuid(), libc::getgid()) };
+    let expect_uid = if uid == 0 { 65534 } else { uid };
+    assert_eq!(fact("uid"), expect_uid.to_string(), "{facts}");
+    assert_ne!(fact("uid"), "0", "never root in the container");
+    assert_eq!(fact("CapEff"), "0000000000000000", "{facts}");
+    assert_eq!(fact("NoNewPrivs"), "1", "{facts}");
+    assert_eq!(fact("interfaces"), "lo,", "network none: {facts}");
+    assert_eq!(fact("sequence_writable"), "no", "{facts}");
+    assert_eq!(fact("qt"), "offscreen");
+    assert_eq!(fact("display"), "unset");
+    assert_eq!(
+        fact("args"),
+        "/data/sequence /data/sequence/calibration.yaml /data/output /data/output/params.yaml"
+    );
+    // Output files belong to the invoking user.
+    use std::os::unix::fs::MetadataExt;
+    for f in ["poses.txt", "extra/facts.txt", "extra"] {
+        let m = std::fs::metadata(facts_dir.join(f)).expect(f);
+        assert_eq!((m.uid(), m.gid()), (uid, gid), "{f} owner");
+    }
+}
+
+#[test]
+fn unchanged_images_are_not_rebuilt_and_touched_runners_are() {
+    if !docker_ready() {
+        return;
+    }
+    let repo = fixture(&[("good", "good", "")], &["seq1"]);
+    let p = repo.path();
+    let build = || {
+        evalctl(
+            p,
+            &[
+                "images",
+                "build",
+                "--algo",
+                "good",
+                "--manifest",
+                "algorithms.yaml",
+            ],
+        )
+    };
+    let tag_of = |o: &Output| {
+        let s = String::from_utf8_lossy(&o.stdout).to_string();
+        s.split_whitespace()
+            .find(|w| w.starts_with("evalctl/misbehave:"))
+            .unwrap_or_else(|| panic!("no tag in {s}"))
+            .to_string()
+    };
+    // First build (or cached from an earlier test run with the same content).
+    let o1 = build();
+    assert!(o1.status.success(), "{}", text(&o1));
+    let tag1 = tag_of(&o1);
+    let id1 = image_id(&tag1);
+    // Unchanged: no build is invoked — the tag exists, same image, and no
+    // build log is written.
+    let logs = test_cache().join("build-logs");
+    let log_count = || std::fs::read_dir(&logs).map(|r| r.count()).unwrap_or(0);
+    let before = log_count();
+    let o2 = build();
+    assert!(o2.status.success(), "{}", text(&o2));
+    let out2 = String::from_utf8_lossy(&o2.stdout);
+    assert!(out2.contains("up to date (no build)"), "{}", text(&o2));
+    assert_eq!(tag_of(&o2), tag1);
+    assert_eq!(image_id(&tag1), id1);
+    assert_eq!(log_count(), before, "a build log appeared: a build ran");
+    // Touch the runner (a content change): a new tag, and a build.
+    let runner = p.join("runners/misbehave/run");
+    let mut s = std::fs::read_to_string(&runner).unwrap();
+    s.push_str(&format!("# touched {:?}\n", std::time::SystemTime::now()));
+    std::fs::write(&runner, s).unwrap();
+    let o3 = build();
+    assert!(o3.status.success(), "{}", text(&o3));
+    let out3 = String::from_utf8_lossy(&o3.stdout);
+    assert!(out3.contains(" built (log "), "{}", text(&o3));
+    let tag3 = tag_of(&o3);
+    assert_ne!(tag3, tag1);
+    assert_ne!(image_id(&tag3), id1);
+    // `images list` shows the new tag as current, the old one not.
+    let l = evalctl(
+        p,
+        &["images", "list", "--manifest", "algorithms.yaml", "--json"],
+    );
+    assert!(l.status.success(), "{}", text(&l));
+    let rows: Vec<Value> = serde_json::from_slice(&l.stdout).expect("json");
+    let row = |t: &str| rows.iter().find(|r| r["tag"] == t).cloned();
+    assert_eq!(row(&tag3).expect("new tag listed")["current"], true);
+    if let Some(old) = row(&tag1) {
+        assert_eq!(old["current"], false);
+    }
+    let _ = Command::new("docker").args(["rmi", &tag3]).output();
+}
+
+fn image_id(tag: &str) -> String {
+    let o = Command::new("docker")
+        .args(["image", "inspect", "--format", "{{.Id}}", tag])
+        .output()
+        .expect("docker image inspect");
+    assert!(o.status.success(), "no image {tag}");
+    String::from_utf8_lossy(&o.stdout).trim().to_string()
+}
+
+#[test]
+fn sigkill_of_evalctl_leaves_orphans_that_the_next_start_removes_and_resumes() {
+    if !docker_ready() {
+        return;
+    }
+    let long = "    timeout: { factor: 0, constant: 120 }\n";
+    let repo = fixture(
+        &[
+            ("first", "hang_first", long),
+            ("second", "hang_first", long),
+        ],
+        &["seq1"],
+    );
+    let p = repo.path();
+    let args = [
+        "run",
+        "--executor",
+        "docker",
+        "--jobs",
+        "2",
+        "--algo",
+        "first,second",
+        "--dataset",
+        "ds",
+        "--data-root",
+        "data",
+        "--results",
+        "results",
+    ];
+    let mut child = Command::new(BIN)
+        .args(args)
+        .current_dir(p)
+        .env("EVALCTL_CACHE", test_cache())
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn evalctl");
+    let results = p.join("results");
+    // Wait until both runs are running and their logs stream.
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let ids: Vec<String> = loop {
+        let recs = records(&results);
+        let running: Vec<&Value> = recs
+            .values()
+            .flatten()
+            .filter(|r| r["state"] == "running" && r["details"]["container_id"].is_string())
+            .collect();
+        let streaming = running.iter().all(|r| {
+            std::fs::read_to_string(run_dir_of(&results, r).join("stdout.log"))
+                .is_ok_and(|s| s.contains("still here"))
+        });
+        if running.len() == 2 && streaming {
+            break running
+                .iter()
+                .map(|r| r["details"]["container_id"].as_str().unwrap().to_string())
+                .collect();
+        }
+        if Instant::now() > deadline || child.try_wait().ok().flatten().is_some() {
+            let _ = child.kill();
+            let mut e = String::new();
+            if let Some(mut s) = child.stderr.take() {
+                let _ = s.read_to_string(&mut e);
+            }
+            panic!("the two runs never ran together: {recs:?}\n{e}");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    // SIGKILL: evalctl cannot clean up; its containers keep running.
+    child.kill().expect("SIGKILL evalctl");
+    let _ = child.wait();
+    for id in &ids {
+        assert!(
+            container_exists(id),
+            "container {id} should outlive a SIGKILLed evalctl"
+        );
+    }
+    // The next start removes the orphans and resumes the two runs.
+    let o = evalctl(p, &args);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    for id in &ids {
+        assert!(!container_exists(id), "orphan {id} was not removed");
+    }
+    let recs = records(&results);
+    for algo in ["first", "second"] {
+        let r = &recs[algo][0];
+        assert_eq!(r["execution_state"], "succeeded", "{r}");
+        assert_eq!(r["attempt"], 2, "{r}");
+        assert_ne!(r["details"]["container_id"].as_str(), None);
+    }
+    // Nothing of either evalctl is left.
+    let left: Vec<String> = ids
+        .iter()
+        .filter(|id| containers_with_label("evalctl.run_key").contains(id))
+        .cloned()
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}

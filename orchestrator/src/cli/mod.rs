@@ -12,6 +12,7 @@ use clap::{Parser, Subcommand};
 pub mod analysis;
 pub mod datasets;
 pub mod demo;
+pub mod images;
 pub mod runs;
 
 /// evalctl — evaluate visual SLAM algorithms on the international datasets.
@@ -32,6 +33,8 @@ pub enum Command {
     #[command(flatten)]
     Demo(demo::Command),
     #[command(flatten)]
+    Images(images::Command),
+    #[command(flatten)]
     Runs(runs::Command),
 }
 
@@ -42,6 +45,7 @@ impl Command {
             Command::Analysis(c) => c.run(),
             Command::Datasets(c) => c.run(),
             Command::Demo(c) => c.run(),
+            Command::Images(c) => c.run(),
             Command::Runs(c) => c.run(),
         }
     }

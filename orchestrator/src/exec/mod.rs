@@ -32,6 +32,7 @@
 //! [`ExecError`] and becomes state `failed` with the message — never an evalctl
 //! error. Exit codes, signals and OOM are outcomes, never errors.
 
+pub mod docker;
 pub mod ladder;
 pub mod local;
 pub mod slurm;
@@ -85,7 +86,7 @@ impl ExecutorKind {
 pub fn engine(engine: Engine) -> anyhow::Result<Box<dyn Executor>> {
     match engine {
         Engine::Local => Ok(Box::new(local::LocalExecutor::new())),
-        Engine::Docker => anyhow::bail!("the docker executor is not built yet (issue 5)"),
+        Engine::Docker => docker::executor(),
     }
 }
 

@@ -88,6 +88,24 @@ pub struct ContextSpec {
     /// the context under `wheels/`, each pinned by sha256.
     #[serde(default)]
     pub wheels: Vec<WheelPin>,
+    /// Files made on the host by evalctl (e.g. the ORB vocabulary that
+    /// `evalctl vocab train` writes), copied into the context; their bytes
+    /// enter the hash like any context file.
+    #[serde(default)]
+    pub host_files: Vec<HostFile>,
+}
+
+/// A host file copied into the context.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HostFile {
+    /// Path relative to evalctl's cache root (`crate::algos::cache_root`).
+    pub cache: String,
+    /// Path inside the context.
+    pub dest: String,
+    /// What to do when it is missing, e.g. "run `evalctl vocab train`".
+    #[serde(default)]
+    pub hint: Option<String>,
 }
 
 /// One pinned wheel: the exact file name PyPI serves and its sha256.
@@ -204,6 +222,36 @@ impl BuildContext {
         let common = repo.join("runners").join("common");
         if common.is_dir() {
             collect(&common, "runners/common/", &mut files, &[])?;
+        }
+        for hf in &spec.host_files {
+            let ok = |p: &str| {
+                !p.is_empty()
+                    && !p.starts_with('/')
+                    && p.split('/').all(|c| !c.is_empty() && c != "." && c != "..")
+            };
+            if !ok(&hf.cache) || !ok(&hf.dest) {
+                return Err(ContextError::ContextYaml {
+                    path: spec_path.clone(),
+                    message: format!(
+                        "host file {:?} → {:?}: both must be plain relative paths",
+                        hf.cache, hf.dest
+                    ),
+                });
+            }
+            let src = crate::algos::cache_root().join(&hf.cache);
+            let bytes = std::fs::read(&src).map_err(|e| ContextError::ContextYaml {
+                path: spec_path.clone(),
+                message: format!(
+                    "needs {} ({e}); {}",
+                    src.display(),
+                    hf.hint.as_deref().unwrap_or("create it first")
+                ),
+            })?;
+            files.push(ContextFile {
+                path: hf.dest.clone(),
+                executable: false,
+                bytes,
+            });
         }
         // context.yaml itself enters the hash (it pins the wheels) but is not
         // copied: Docker never needs it.

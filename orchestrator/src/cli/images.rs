@@ -1,0 +1,258 @@
+//! Image commands: `evalctl images build | list | bootstrap` (see [`crate::images`]).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Duration;
+
+use anyhow::Context;
+use clap::Subcommand;
+
+use crate::images::bootstrap::{self, BootstrapOptions};
+use crate::images::{self, BuildContext, BuildOutcome, Images};
+use crate::manifest::algorithms::AlgorithmsManifest;
+
+/// Top-level `images` command.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Build, list and bootstrap the per-algorithm Docker images.
+    Images {
+        #[command(subcommand)]
+        command: ImagesCommand,
+    },
+}
+
+/// `evalctl images …`
+#[derive(Debug, Subcommand)]
+pub enum ImagesCommand {
+    /// Build the images of algorithms (all with a `docker:` entry when no
+    /// --algo is given). An image whose content tag exists is not rebuilt.
+    Build {
+        /// Algorithm name from algorithms.yaml, or a build-context name under
+        /// dockerfiles/ (repeatable).
+        #[arg(long)]
+        algo: Vec<String>,
+        /// The algorithm manifest; its folder is the repository root holding
+        /// dockerfiles/ and runners/.
+        #[arg(long, default_value = "algorithms.yaml")]
+        manifest: PathBuf,
+        /// Where build logs go (default: ~/.cache/evalctl/build-logs).
+        #[arg(long)]
+        log_dir: Option<PathBuf>,
+    },
+    /// List the images evalctl built, marking those that match the
+    /// repository's contexts now.
+    List {
+        #[arg(long, default_value = "algorithms.yaml")]
+        manifest: PathBuf,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Create the base image from a debootstrap root filesystem (no registry
+    /// needed; needs root and debootstrap).
+    Bootstrap {
+        /// Image to create.
+        #[arg(long, default_value = images::BASE_IMAGE)]
+        image: String,
+        /// Debian suite.
+        #[arg(long, default_value = "bookworm")]
+        suite: String,
+        /// Debian mirror (default: the one apt is configured with).
+        #[arg(long)]
+        mirror: Option<String>,
+        /// Re-create it even if it exists.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+fn repo_of(manifest: &Path) -> PathBuf {
+    match manifest.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// An image to build: `(context name, build args, label)`.
+type Target = (String, BTreeMap<String, String>, String);
+
+/// The [`Target`] of each requested algorithm.
+fn targets(manifest: &Path, algos: &[String]) -> anyhow::Result<Vec<Target>> {
+    let repo = repo_of(manifest);
+    let m = if manifest.is_file() {
+        Some(AlgorithmsManifest::load(manifest)?)
+    } else {
+        None
+    };
+    let mut out = Vec::new();
+    let from_manifest = |name: &str| -> Option<Target> {
+        let a = m.as_ref()?.algorithms.get(name)?;
+        let d = a.docker.as_ref()?;
+        images::is_context_name(&d.image)
+            .then(|| (d.image.clone(), d.build_args.clone(), name.to_string()))
+    };
+    if algos.is_empty() {
+        let m = m.as_ref().with_context(|| {
+            format!(
+                "no manifest {}; name images with --algo",
+                manifest.display()
+            )
+        })?;
+        for (name, a) in &m.algorithms {
+            if let Some(d) = &a.docker {
+                if images::is_context_name(&d.image) && !out.iter().any(|t: &Target| t.0 == d.image)
+                {
+                    out.push((d.image.clone(), d.build_args.clone(), name.clone()));
+                }
+            }
+        }
+    } else {
+        for name in algos {
+            if let Some(t) = from_manifest(name) {
+                out.push(t);
+            } else if repo
+                .join("dockerfiles")
+                .join(name)
+                .join("Dockerfile")
+                .is_file()
+            {
+                out.push((name.clone(), BTreeMap::new(), name.clone()));
+            } else {
+                anyhow::bail!(
+                    "{name:?} is neither an algorithm with a docker: image in {} nor a folder dockerfiles/{name}/",
+                    manifest.display()
+                );
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
+    Ok(tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?)
+}
+
+impl Command {
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        let Command::Images { command } = self;
+        match command {
+            ImagesCommand::Build {
+                algo,
+                manifest,
+                log_dir,
+            } => build(&manifest, &algo, log_dir),
+            ImagesCommand::List { manifest, json } => list(&manifest, json),
+            ImagesCommand::Bootstrap {
+                image,
+                suite,
+                mirror,
+                force,
+            } => {
+                let rt = runtime()?;
+                rt.block_on(async {
+                    let imgs = Images::open(Path::new("."), Path::new(".")).await?;
+                    let bar = indicatif::ProgressBar::new_spinner();
+                    bar.enable_steady_tick(Duration::from_millis(200));
+                    bar.set_message(format!("bootstrapping {image} (debootstrap {suite})"));
+                    let opts = BootstrapOptions {
+                        image: image.clone(),
+                        suite,
+                        mirror,
+                        force,
+                        ..BootstrapOptions::default()
+                    };
+                    let r = bootstrap::bootstrap(&imgs, &opts).await;
+                    bar.finish_and_clear();
+                    let id = r?;
+                    println!("{image}  {id}");
+                    Ok(ExitCode::SUCCESS)
+                })
+            }
+        }
+    }
+}
+
+fn build(manifest: &Path, algos: &[String], log_dir: Option<PathBuf>) -> anyhow::Result<ExitCode> {
+    let repo = repo_of(manifest);
+    let list = targets(manifest, algos)?;
+    let log_dir = log_dir.unwrap_or_else(|| crate::algos::cache_root().join("build-logs"));
+    let rt = runtime()?;
+    rt.block_on(async {
+        let imgs = Images::open(&repo, &log_dir).await?;
+        let mut failed = 0;
+        for (ctx, args, label) in &list {
+            let bar = indicatif::ProgressBar::new_spinner();
+            bar.enable_steady_tick(Duration::from_millis(200));
+            bar.set_message(format!("{ctx}: checking"));
+            let r = imgs.ensure(ctx, args, Some(&bar)).await;
+            bar.finish_and_clear();
+            match r {
+                Ok(BuildOutcome::Cached { tag, .. }) => {
+                    println!("{label}: {tag} up to date (no build)")
+                }
+                Ok(BuildOutcome::Built { tag, log, .. }) => {
+                    println!("{label}: {tag} built (log {})", log.display())
+                }
+                Err(e) => {
+                    failed += 1;
+                    eprintln!("{label}: {e}");
+                }
+            }
+        }
+        Ok(if failed > 0 {
+            ExitCode::from(1)
+        } else {
+            ExitCode::SUCCESS
+        })
+    })
+}
+
+fn list(manifest: &Path, json: bool) -> anyhow::Result<ExitCode> {
+    let repo = repo_of(manifest);
+    let rt = runtime()?;
+    rt.block_on(async {
+        let imgs = Images::open(&repo, &repo).await?;
+        let rows = imgs.list().await?;
+        if json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+            return Ok(ExitCode::SUCCESS);
+        }
+        println!(
+            "{:<20} {:<40} {:<14} {:>9}  current",
+            "IMAGE", "TAG", "ID", "SIZE"
+        );
+        for r in &rows {
+            let id = r.id.trim_start_matches("sha256:");
+            println!(
+                "{:<20} {:<40} {:<14} {:>7.1}MB  {}",
+                r.name,
+                r.tag,
+                &id[..id.len().min(12)],
+                r.size as f64 / 1e6,
+                if r.current { "yes" } else { "no" }
+            );
+        }
+        // Contexts in the repository that have no current image.
+        if let Ok(rd) = std::fs::read_dir(repo.join("dockerfiles")) {
+            let mut names: Vec<String> = rd
+                .flatten()
+                .filter(|e| e.path().join("Dockerfile").is_file())
+                .filter_map(|e| e.file_name().to_str().map(str::to_string))
+                .collect();
+            names.sort();
+            for n in names {
+                if let Ok(ctx) = BuildContext::assemble(&repo, &n, &BTreeMap::new()) {
+                    let tag = ctx.tag();
+                    if !rows.iter().any(|r| r.tag == tag) {
+                        println!("{n:<20} {tag:<40} {:<14} {:>9}  (not built)", "-", "-");
+                    }
+                }
+            }
+        }
+        Ok(ExitCode::SUCCESS)
+    })
+}

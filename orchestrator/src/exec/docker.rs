@@ -1,0 +1,753 @@
+//! The `docker` engine: one container per run, through the Docker Engine API
+//! (bollard), behind the same [`Executor`] contract and signal ladder as
+//! `local`.
+//!
+//! ## A run's container
+//!
+//! - **Image.** [`Executor::prepare`] turns the manifest's `docker.image` into
+//!   a concrete tag: a build-context name (`orb_slam3_wheel`) is built if its
+//!   content tag `evalctl/<name>:<hash>` is missing ([`crate::images`]); a full
+//!   reference (`evalctl/x:1`, `ubuntu:20.04`) must exist. The image ID is the
+//!   build identity that enters the run key.
+//! - **Command.** `entrypoint = [runner]`, `cmd = [/data/sequence,
+//!   /data/sequence/calibration.yaml, /data/output, /data/output/params.yaml]`
+//!   (DESIGN.md runner API). No shell.
+//! - **Mounts.** The sequence folder read-only at `/data/sequence`, the run
+//!   folder read-write at `/data/output` (bind mounts by `Mount` objects, so a
+//!   `:` in a path cannot change their meaning).
+//! - **Isolation.** Network `none` unless `docker.network: true`; `cap_drop:
+//!   ALL`; `no-new-privileges`; memory (+ swap = memory, i.e. no swap), CPUs
+//!   (`nano_cpus`) and pids limits from `limits`; `init: true`, so PID 1 is
+//!   docker-init (tini) and the runner gets the ladder's SIGINT/SIGTERM with
+//!   default dispositions — a runner that is PID 1 itself would silently
+//!   ignore every signal it has no handler for, unlike under `local`.
+//! - **User.** The invoking uid:gid, so output files belong to the user. When
+//!   evalctl runs as root the container runs as `nobody` (65534:65534), never
+//!   uid 0: the run folder is handed to 65534 for the run and everything in it
+//!   is given back to root afterwards (the sequence must be world-readable,
+//!   as fetched datasets are).
+//! - **Headless.** `QT_QPA_PLATFORM=offscreen`, `MPLBACKEND=Agg`, no
+//!   `DISPLAY`, `HOME=/tmp`, `PYTHONUNBUFFERED=1`, plus `docker.env`.
+//! - **Labels.** `evalctl.run_key`, `evalctl.instance` (this evalctl process:
+//!   host, pid, start ticks, boot id — see [`crate::store::Owner`]),
+//!   `evalctl.run_dir`. When a docker executor starts it removes every
+//!   container whose instance is a dead process on this host
+//!   ([`remove_orphans`]): the containers of an evalctl that was SIGKILLed.
+//!   Their runs are still `running` with a dead owner in run.json and are
+//!   re-run by the resume logic of `evalctl run`.
+//!
+//! ## Following it
+//!
+//! Output is attached before the start and streamed to `stdout.log` /
+//! `stderr.log` as it arrives. A background task waits for the end
+//! (`wait_container`; bollard 0.21 reports any non-zero exit as
+//! `DockerContainerWaitError { code }` — that is an outcome, not a failure).
+//! [`super::supervise`] runs the timeout, idle watchdog and cancellation
+//! exactly as for `local`; the ladder's signals go through the kill API.
+//! Memory is enforced by the container's cgroup, so supervise gets no memory
+//! limit here; OOM is read from the container state (`State.OOMKilled`). The
+//! peak is the cgroup's `memory.max_usage_in_bytes` (v1) or `memory.peak` (v2),
+//! sampled while the container runs. The container is removed at the end,
+//! whatever happened.
+//!
+//! **Exit codes.** docker-init exits with 128 + N when the runner died of
+//! signal N, the shell convention; codes 129–192 are therefore reported as
+//! "killed by signal N", as `local` would see the process end. A runner that
+//! literally calls `exit(137)` is indistinguishable from one killed by SIGKILL.
+
+use std::collections::{BTreeMap, HashMap};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use bollard::models::{ContainerCreateBody, HostConfig, Mount, MountType};
+use bollard::query_parameters::{
+    AttachContainerOptionsBuilder, CreateContainerOptionsBuilder, KillContainerOptionsBuilder,
+    ListContainersOptionsBuilder, RemoveContainerOptionsBuilder,
+};
+use bollard::Docker;
+use chrono::Utc;
+use futures_util::StreamExt;
+use nix::sys::signal::Signal;
+
+use super::{
+    supervise, ExecError, Executor, OutputWatch, Prepared, RunJob, RunOutcome, StartInfo,
+    Supervised,
+};
+use crate::exec::ladder::LadderTarget;
+use crate::images::{self, Images};
+use crate::manifest::algorithms::{Algorithm, Engine};
+use crate::store::{self, ExitStatus, Invocation, Liveness, Owner};
+
+/// Label: the run key of the container's run.
+pub const LABEL_RUN_KEY: &str = "evalctl.run_key";
+/// Label: the evalctl process that owns the container (see [`instance_label`]).
+pub const LABEL_INSTANCE: &str = "evalctl.instance";
+/// Label: the host path of the run folder.
+pub const LABEL_RUN_DIR: &str = "evalctl.run_dir";
+
+/// Mount points inside the container (DESIGN.md runner API).
+pub const SEQUENCE_MOUNT: &str = "/data/sequence";
+pub const OUTPUT_MOUNT: &str = "/data/output";
+
+/// The uid:gid a container runs as when evalctl runs as root.
+pub const NOBODY: (u32, u32) = (65534, 65534);
+
+/// Build the engine (`exec::engine(Engine::Docker)`): connect, then remove
+/// the containers orphaned by dead evalctl processes.
+pub fn executor() -> anyhow::Result<Box<dyn Executor>> {
+    let ex = DockerExecutor::connect()?;
+    match ex.remove_orphans() {
+        Ok(n) if n > 0 => eprintln!(
+            "docker: removed {n} container(s) left by an evalctl that is no longer running"
+        ),
+        Ok(_) => {}
+        Err(e) => eprintln!("docker: could not look for orphaned containers: {e}"),
+    }
+    Ok(Box::new(ex))
+}
+
+/// The docker engine: one tokio runtime, one API client, shared by every
+/// worker thread (`--jobs`); each `execute` blocks its worker on the runtime.
+pub struct DockerExecutor {
+    rt: tokio::runtime::Runtime,
+    docker: Docker,
+    instance: String,
+}
+
+/// `evalctl.instance` of this process: `host/pid/start_ticks/boot_id`.
+pub fn instance_label(o: &Owner) -> String {
+    format!("{}/{}/{}/{}", o.host, o.pid, o.start_ticks, o.boot_id)
+}
+
+/// Parse an `evalctl.instance` label back into an owner.
+pub fn parse_instance(label: &str) -> Option<Owner> {
+    let mut it = label.splitn(4, '/');
+    let host = it.next()?.to_string();
+    let pid = it.next()?.parse().ok()?;
+    let start_ticks = it.next()?.parse().ok()?;
+    let boot_id = it.next()?.to_string();
+    Some(Owner {
+        host,
+        pid,
+        start_ticks,
+        boot_id,
+        since: Utc::now(),
+    })
+}
+
+fn engine_err(e: impl std::fmt::Display) -> ExecError {
+    ExecError::Engine(format!("Docker engine: {e}"))
+}
+
+/// Exit status from a container exit code (see the module docs).
+pub fn exit_from_code(code: i64) -> ExitStatus {
+    if (129..=192).contains(&code) {
+        let n = (code - 128) as i32;
+        ExitStatus {
+            code: None,
+            signal: Some(n),
+            signal_name: Signal::try_from(n).ok().map(|s| s.as_str().to_string()),
+        }
+    } else {
+        ExitStatus {
+            code: Some(code as i32),
+            signal: None,
+            signal_name: None,
+        }
+    }
+}
+
+impl DockerExecutor {
+    /// Connect to the engine (`DOCKER_HOST` or the local socket).
+    pub fn connect() -> anyhow::Result<Self> {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .thread_name("evalctl-docker")
+            .build()?;
+        let docker = rt.block_on(images::connect())?;
+        Ok(DockerExecutor {
+            rt,
+            docker,
+            instance: instance_label(&Owner::current()),
+        })
+    }
+
+    /// The API client (for tests and tools).
+    pub fn docker(&self) -> &Docker {
+        &self.docker
+    }
+
+    /// Remove (force: kill + remove) every evalctl container whose owning
+    /// evalctl process is dead on this host. Returns how many were removed.
+    pub fn remove_orphans(&self) -> Result<usize, ExecError> {
+        self.rt.block_on(async {
+            let filters = HashMap::from([("label", vec![LABEL_INSTANCE])]);
+            let opts = ListContainersOptionsBuilder::default()
+                .all(true)
+                .filters(&filters)
+                .build();
+            let list = self
+                .docker
+                .list_containers(Some(opts))
+                .await
+                .map_err(engine_err)?;
+            let mut n = 0;
+            for c in list {
+                let (Some(id), Some(labels)) = (c.id, c.labels) else {
+                    continue;
+                };
+                let Some(owner) = labels.get(LABEL_INSTANCE).and_then(|l| parse_instance(l)) else {
+                    continue;
+                };
+                if owner.liveness() != Liveness::Dead {
+                    continue;
+                }
+                let rm = RemoveContainerOptionsBuilder::default().force(true).build();
+                match self.docker.remove_container(&id, Some(rm)).await {
+                    Ok(()) => n += 1,
+                    Err(bollard::errors::Error::DockerResponseServerError {
+                        status_code: 404,
+                        ..
+                    }) => {}
+                    Err(e) => return Err(engine_err(e)),
+                }
+            }
+            Ok(n)
+        })
+    }
+
+    /// The containers of this evalctl instance still present (for tests).
+    pub fn own_containers(&self) -> Result<Vec<String>, ExecError> {
+        self.rt.block_on(async {
+            let label = format!("{LABEL_INSTANCE}={}", self.instance);
+            let filters = HashMap::from([("label", vec![label.as_str()])]);
+            let opts = ListContainersOptionsBuilder::default()
+                .all(true)
+                .filters(&filters)
+                .build();
+            let list = self
+                .docker
+                .list_containers(Some(opts))
+                .await
+                .map_err(engine_err)?;
+            Ok(list.into_iter().filter_map(|c| c.id).collect())
+        })
+    }
+}
+
+fn build_log_dir() -> PathBuf {
+    if let Some(p) = std::env::var_os("EVALCTL_BUILD_LOGS") {
+        return PathBuf::from(p);
+    }
+    crate::algos::cache_root().join("build-logs")
+}
+
+/// The uid:gid the container runs as, for an invoking `(uid, gid)`.
+pub fn container_user(uid: u32, gid: u32) -> (u32, u32) {
+    if uid == 0 {
+        NOBODY
+    } else {
+        (uid, gid)
+    }
+}
+
+/// Give every file under `dir` (and `dir`) owned by `from` to `to`
+/// (no symlink following).
+fn chown_tree(dir: &Path, from: u32, to: (u32, u32)) {
+    use std::os::unix::fs::MetadataExt;
+    let Ok(meta) = std::fs::symlink_metadata(dir) else {
+        return;
+    };
+    if meta.uid() == from {
+        let _ = std::os::unix::fs::lchown(dir, Some(to.0), Some(to.1));
+    }
+    if meta.is_dir() {
+        if let Ok(rd) = std::fs::read_dir(dir) {
+            for e in rd.flatten() {
+                chown_tree(&e.path(), from, to);
+            }
+        }
+    }
+}
+
+fn abs(p: &Path) -> Result<String, ExecError> {
+    let c = p
+        .canonicalize()
+        .map_err(|e| ExecError::Start(format!("{}: {e}", p.display())))?;
+    c.to_str()
+        .map(str::to_string)
+        .ok_or_else(|| ExecError::Start(format!("{} is not a UTF-8 path", c.display())))
+}
+
+impl Executor for DockerExecutor {
+    fn engine(&self) -> Engine {
+        Engine::Docker
+    }
+
+    fn prepare(
+        &self,
+        name: &str,
+        algo: &Algorithm,
+        manifest_dir: &Path,
+    ) -> Result<Prepared, ExecError> {
+        let inv = algo.docker.as_ref().ok_or_else(|| {
+            ExecError::Start(format!(
+                "algorithm {name:?} has no `docker:` invocation in algorithms.yaml"
+            ))
+        })?;
+        let (tag, id) = self.rt.block_on(async {
+            let imgs = Images {
+                docker: self.docker.clone(),
+                repo: manifest_dir.to_path_buf(),
+                log_dir: build_log_dir(),
+                wheel_cache: images::wheels::cache_dir(),
+            };
+            if images::is_context_name(&inv.image) {
+                let bar = indicatif::ProgressBar::new_spinner();
+                bar.enable_steady_tick(Duration::from_millis(200));
+                bar.set_message(format!("image {}", inv.image));
+                let r = imgs.ensure(&inv.image, &inv.build_args, Some(&bar)).await;
+                bar.finish_and_clear();
+                let out = r.map_err(|e| ExecError::Start(format!("image for {name:?}: {e}")))?;
+                Ok::<_, ExecError>((out.tag().to_string(), out.id().to_string()))
+            } else {
+                match imgs.image_id(&inv.image).await {
+                    Ok(Some(id)) => Ok((inv.image.clone(), id)),
+                    Ok(None) => Err(ExecError::Start(format!(
+                        "image {} of algorithm {name:?} is not on this engine (no registry here: build or load it first)",
+                        inv.image
+                    ))),
+                    Err(e) => Err(ExecError::Start(e.to_string())),
+                }
+            }
+        })?;
+        Ok(Prepared {
+            invocation: Invocation::Docker {
+                image: tag,
+                runner: inv.runner.clone(),
+                network: inv.network,
+                env: inv.env.clone(),
+            },
+            build_identity: format!("docker:{id}"),
+        })
+    }
+
+    fn execute(&self, job: &RunJob<'_>) -> Result<RunOutcome, ExecError> {
+        let Invocation::Docker {
+            image,
+            runner,
+            network,
+            env,
+        } = &job.spec.invocation
+        else {
+            return Err(ExecError::Start(
+                "the docker engine got a non-docker invocation".into(),
+            ));
+        };
+        let seq = abs(&job.paths.sequence_dir)?;
+        let out = abs(&job.paths.output_dir)?;
+        // SAFETY: getuid/getgid cannot fail and have no preconditions.
+        let (uid, gid) = unsafe { (libc::getuid(), libc::getgid()) };
+        let user = container_user(uid, gid);
+        let handed_over = user != (uid, gid);
+        if handed_over {
+            chown_tree(&job.paths.output_dir, uid, user);
+        }
+        let result = self.execute_container(job, image, runner, *network, env, &seq, &out, user);
+        if handed_over {
+            chown_tree(&job.paths.output_dir, user.0, (uid, gid));
+        }
+        result
+    }
+}
+
+/// A started container as [`supervise`] and the ladder see it.
+struct Running<'a> {
+    ex: &'a DockerExecutor,
+    id: String,
+    exit_rx: mpsc::Receiver<Result<i64, String>>,
+    exit: Option<Result<i64, String>>,
+    cgroup_peak: Vec<PathBuf>,
+    peak: Option<u64>,
+}
+
+impl Running<'_> {
+    fn ended(&mut self, timeout: Duration) -> bool {
+        if self.exit.is_some() {
+            return true;
+        }
+        let r = if timeout.is_zero() {
+            self.exit_rx.try_recv().ok()
+        } else {
+            self.exit_rx.recv_timeout(timeout).ok()
+        };
+        if let Some(r) = r {
+            self.exit = Some(r);
+        }
+        self.exit.is_some()
+    }
+
+    fn sample_peak(&mut self) -> Option<u64> {
+        for p in &self.cgroup_peak {
+            if let Some(v) = std::fs::read_to_string(p)
+                .ok()
+                .and_then(|s| s.trim().parse::<u64>().ok())
+            {
+                self.peak = Some(self.peak.map_or(v, |q| q.max(v)));
+                return self.peak;
+            }
+        }
+        self.peak
+    }
+}
+
+impl LadderTarget for Running<'_> {
+    fn signal(&mut self, signal: Signal) -> std::io::Result<bool> {
+        if self.ended(Duration::ZERO) {
+            return Ok(false);
+        }
+        let opts = KillContainerOptionsBuilder::default()
+            .signal(signal.as_str())
+            .build();
+        match self
+            .ex
+            .rt
+            .block_on(self.ex.docker.kill_container(&self.id, Some(opts)))
+        {
+            Ok(()) => Ok(true),
+            // 409: not running; 404: gone.
+            Err(bollard::errors::Error::DockerResponseServerError {
+                status_code: 404 | 409,
+                ..
+            }) => Ok(false),
+            Err(e) => Err(std::io::Error::other(e.to_string())),
+        }
+    }
+
+    fn wait_stopped(&mut self, timeout: Duration) -> bool {
+        self.ended(timeout)
+    }
+}
+
+impl Supervised for Running<'_> {
+    fn poll_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        if self.ended(timeout) {
+            match &self.exit {
+                Some(Ok(code)) => Some(exit_from_code(*code)),
+                _ => Some(ExitStatus::default()),
+            }
+        } else {
+            None
+        }
+    }
+
+    fn memory_bytes(&mut self) -> Option<u64> {
+        self.sample_peak()
+    }
+}
+
+impl DockerExecutor {
+    #[allow(clippy::too_many_arguments)]
+    fn execute_container(
+        &self,
+        job: &RunJob<'_>,
+        image: &str,
+        runner: &str,
+        network: bool,
+        env: &BTreeMap<String, String>,
+        seq: &str,
+        out: &str,
+        user: (u32, u32),
+    ) -> Result<RunOutcome, ExecError> {
+        let create_log = |name: &str| {
+            std::fs::File::create(job.run_dir.join(name))
+                .map_err(|e| ExecError::Start(format!("cannot create {name}: {e}")))
+        };
+        let mut stdout_f = create_log(store::STDOUT_LOG)?;
+        let mut stderr_f = create_log(store::STDERR_LOG)?;
+
+        let mut envs: Vec<String> = vec![
+            "HOME=/tmp".into(),
+            "QT_QPA_PLATFORM=offscreen".into(),
+            "MPLBACKEND=Agg".into(),
+            "PYTHONUNBUFFERED=1".into(),
+            format!("EVALCTL_RUN_KEY={}", job.run_key),
+        ];
+        envs.extend(env.iter().map(|(k, v)| format!("{k}={v}")));
+        let labels = HashMap::from([
+            (LABEL_RUN_KEY.to_string(), job.run_key.to_string()),
+            (LABEL_INSTANCE.to_string(), self.instance.clone()),
+            (LABEL_RUN_DIR.to_string(), out.to_string()),
+        ]);
+        let limits = &job.spec.limits;
+        let host = HostConfig {
+            mounts: Some(vec![
+                Mount {
+                    target: Some(SEQUENCE_MOUNT.into()),
+                    source: Some(seq.into()),
+                    typ: Some(MountType::BIND),
+                    read_only: Some(true),
+                    ..Default::default()
+                },
+                Mount {
+                    target: Some(OUTPUT_MOUNT.into()),
+                    source: Some(out.into()),
+                    typ: Some(MountType::BIND),
+                    read_only: Some(false),
+                    ..Default::default()
+                },
+            ]),
+            network_mode: Some(if network {
+                "bridge".into()
+            } else {
+                "none".into()
+            }),
+            cap_drop: Some(vec!["ALL".into()]),
+            security_opt: Some(vec!["no-new-privileges".into()]),
+            init: Some(true),
+            memory: limits.memory.map(|m| m.0 as i64),
+            // Swap = memory: no swap, so the limit is a real memory limit.
+            memory_swap: limits.memory.map(|m| m.0 as i64),
+            nano_cpus: limits.cpus.map(|c| (c * 1e9) as i64),
+            pids_limit: limits.pids.map(|p| p as i64),
+            ..Default::default()
+        };
+        let body = ContainerCreateBody {
+            image: Some(image.to_string()),
+            entrypoint: Some(vec![runner.to_string()]),
+            cmd: Some(vec![
+                SEQUENCE_MOUNT.to_string(),
+                format!("{SEQUENCE_MOUNT}/calibration.yaml"),
+                OUTPUT_MOUNT.to_string(),
+                format!("{OUTPUT_MOUNT}/{}", store::PARAMS_YAML),
+            ]),
+            user: Some(format!("{}:{}", user.0, user.1)),
+            env: Some(envs),
+            working_dir: Some(OUTPUT_MOUNT.into()),
+            labels: Some(labels),
+            attach_stdout: Some(true),
+            attach_stderr: Some(true),
+            tty: Some(false),
+            host_config: Some(host),
+            ..Default::default()
+        };
+        // A readable, unique name: evalctl-<key prefix>-<random>.
+        let key_part: String = job
+            .run_key
+            .chars()
+            .filter(|c| c.is_ascii_alphanumeric())
+            .take(16)
+            .collect();
+        let name = format!("evalctl-{key_part}-{:08x}", rand::random::<u32>());
+        let opts = CreateContainerOptionsBuilder::default().name(&name).build();
+        let created = self
+            .rt
+            .block_on(self.docker.create_container(Some(opts), body))
+            .map_err(|e| {
+                ExecError::Start(format!("cannot create a container from {image}: {e}"))
+            })?;
+        let id = created.id;
+        // From here on the container exists: remove it whatever happens.
+        let result = self.follow(job, &id, &mut stdout_f, &mut stderr_f);
+        let rm = RemoveContainerOptionsBuilder::default().force(true).build();
+        let _ = self
+            .rt
+            .block_on(self.docker.remove_container(&id, Some(rm)));
+        result
+    }
+
+    fn follow(
+        &self,
+        job: &RunJob<'_>,
+        id: &str,
+        stdout_f: &mut std::fs::File,
+        stderr_f: &mut std::fs::File,
+    ) -> Result<RunOutcome, ExecError> {
+        // Attach before start so no output is missed; a task copies it into
+        // the log files as it arrives.
+        let attach_opts = AttachContainerOptionsBuilder::default()
+            .stream(true)
+            .stdout(true)
+            .stderr(true)
+            .logs(true)
+            .build();
+        let attached = self
+            .rt
+            .block_on(self.docker.attach_container(id, Some(attach_opts)))
+            .map_err(|e| ExecError::Start(format!("cannot attach to the container: {e}")))?;
+        let mut so = stdout_f
+            .try_clone()
+            .map_err(|e| ExecError::Start(e.to_string()))?;
+        let mut se = stderr_f
+            .try_clone()
+            .map_err(|e| ExecError::Start(e.to_string()))?;
+        let mut output = attached.output;
+        let copier = self.rt.spawn(async move {
+            while let Some(item) = output.next().await {
+                match item {
+                    Ok(bollard::container::LogOutput::StdErr { message }) => {
+                        let _ = se.write_all(&message);
+                    }
+                    Ok(bollard::container::LogOutput::StdOut { message })
+                    | Ok(bollard::container::LogOutput::Console { message }) => {
+                        let _ = so.write_all(&message);
+                    }
+                    Ok(_) => {}
+                    Err(_) => break,
+                }
+            }
+        });
+        let started_at = Utc::now();
+        let t0 = Instant::now();
+        if let Err(e) = self.rt.block_on(self.docker.start_container(id, None)) {
+            copier.abort();
+            return Err(ExecError::Start(format!("cannot start the container: {e}")));
+        }
+        // The end of the container, seen by a waiting task. Asked only after
+        // the start: the default condition `not-running` answers at once (exit
+        // 0) for a container that is merely created.
+        let (tx, exit_rx) = mpsc::channel();
+        let docker = self.docker.clone();
+        let wid = id.to_string();
+        self.rt.spawn(async move {
+            let mut s = docker.wait_container(
+                &wid,
+                None::<bollard::query_parameters::WaitContainerOptions>,
+            );
+            let r = match s.next().await {
+                Some(Ok(w)) => Ok(w.status_code),
+                // bollard 0.21: a non-zero exit arrives as an error with the code.
+                Some(Err(bollard::errors::Error::DockerContainerWaitError { code, .. })) => {
+                    Ok(code)
+                }
+                Some(Err(e)) => Err(e.to_string()),
+                None => Err("the wait stream ended without a status".into()),
+            };
+            let _ = tx.send(r);
+        });
+
+        let full_id = id.to_string();
+        (job.on_start)(StartInfo {
+            runner_pid: None,
+            details: BTreeMap::from([
+                ("container_id".to_string(), serde_json::json!(full_id)),
+                (
+                    "image".to_string(),
+                    serde_json::json!(match &job.spec.invocation {
+                        Invocation::Docker { image, .. } => image.clone(),
+                        _ => String::new(),
+                    }),
+                ),
+            ]),
+        });
+        let mut running = Running {
+            ex: self,
+            id: id.to_string(),
+            exit_rx,
+            exit: None,
+            cgroup_peak: vec![
+                PathBuf::from(format!(
+                    "/sys/fs/cgroup/memory/docker/{id}/memory.max_usage_in_bytes"
+                )),
+                PathBuf::from(format!(
+                    "/sys/fs/cgroup/system.slice/docker-{id}.scope/memory.peak"
+                )),
+                PathBuf::from(format!("/sys/fs/cgroup/docker/{id}/memory.peak")),
+            ],
+            peak: None,
+        };
+        let mut watch = OutputWatch::new(job.run_dir);
+        // The cgroup enforces the memory limit; supervise must not second-guess it.
+        let mut policy = job.policy.clone();
+        policy.memory_limit = None;
+        let sup = supervise(&mut running, &policy, &mut watch, job.cancel);
+        let ended_at = Utc::now();
+        let duration_s = t0.elapsed().as_secs_f64();
+        // Still running after the whole ladder (engine trouble): force removal
+        // happens in the caller; the exit stays unknown.
+        running.ended(Duration::from_millis(200));
+        let state = self
+            .rt
+            .block_on(self.docker.inspect_container(id, None))
+            .ok()
+            .and_then(|i| i.state);
+        let oom_killed = state.as_ref().and_then(|s| s.oom_killed).unwrap_or(false);
+        let exit = match (&running.exit, sup.exit.clone()) {
+            (Some(Ok(code)), _) => Some(exit_from_code(*code)),
+            (_, Some(e)) => Some(e),
+            _ => state
+                .as_ref()
+                .filter(|s| s.running != Some(true))
+                .and_then(|s| s.exit_code)
+                .map(exit_from_code),
+        };
+        // Let the log copier drain what the container wrote before it ended.
+        let _ = self
+            .rt
+            .block_on(async { tokio::time::timeout(Duration::from_secs(2), copier).await });
+        let _ = stdout_f.flush();
+        let _ = stderr_f.flush();
+        let mut details = BTreeMap::new();
+        if let Some(Err(e)) = &running.exit {
+            details.insert("wait_error".to_string(), serde_json::json!(e));
+        }
+        if let Some(s) = &state {
+            if let Some(err) = s.error.as_deref().filter(|e| !e.is_empty()) {
+                details.insert("container_error".to_string(), serde_json::json!(err));
+            }
+        }
+        let peak = running.sample_peak().or(sup.peak_memory_bytes);
+        Ok(RunOutcome {
+            exit,
+            stop_reason: sup.stop_reason,
+            signals_sent: sup.signals_sent,
+            started_at,
+            ended_at,
+            duration_s,
+            stop_requested_at: sup.stop_requested_at,
+            peak_memory_bytes: peak,
+            oom_killed,
+            poses_idle_at_stop_s: sup.poses_idle_at_stop_s,
+            details,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn instance_labels_round_trip() {
+        let o = Owner::current();
+        let p = parse_instance(&instance_label(&o)).expect("parse");
+        assert_eq!(
+            (p.host, p.pid, p.start_ticks, p.boot_id),
+            (o.host, o.pid, o.start_ticks, o.boot_id)
+        );
+        assert!(parse_instance("garbage").is_none());
+        assert!(parse_instance("h/notanumber/1/b").is_none());
+    }
+
+    #[test]
+    fn exit_codes_above_128_are_signals() {
+        let e = exit_from_code(137);
+        assert_eq!(
+            (e.code, e.signal, e.signal_name.as_deref()),
+            (None, Some(9), Some("SIGKILL"))
+        );
+        let e = exit_from_code(3);
+        assert_eq!((e.code, e.signal), (Some(3), None));
+        let e = exit_from_code(255);
+        assert_eq!((e.code, e.signal), (Some(255), None));
+    }
+
+    #[test]
+    fn root_never_runs_as_root_in_the_container() {
+        assert_eq!(container_user(0, 0), NOBODY);
+        assert_eq!(container_user(1000, 100), (1000, 100));
+    }
+}
