@@ -1,1 +1,254 @@
 //! End-to-end tests: analysis (drive the real `evalctl` binary).
+//!
+//! A few rows of `../shared/data/tum_fr1_xyz/REFERENCE.md` (evo 1.38.1 and the
+//! TUM scripts) through `evalctl ape|rpe --json`; the full table is covered by
+//! posetools' unit tests (`metrics::reference_tests`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/tum_fr1_xyz")
+}
+
+fn evalctl(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+        .args(args)
+        .current_dir(data())
+        .output()
+        .expect("spawn evalctl");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (ok, out, err) = evalctl(args);
+    assert!(ok, "evalctl {args:?} failed: {err}");
+    serde_json::from_str(out.trim()).unwrap_or_else(|e| panic!("bad JSON {e}: {out}"))
+}
+
+fn close(v: &serde_json::Value, key: &str, want: f64) {
+    let got = v[key].as_f64().unwrap_or_else(|| panic!("no {key} in {v}"));
+    assert!(
+        (got - want).abs() <= 1e-6 * want.abs(),
+        "{key}: {got} vs reference {want}"
+    );
+}
+
+#[test]
+fn ape_sim3_matches_evo_including_the_alignment() {
+    // ape_fr1drift_sim3: evo_ape tum groundtruth.txt rgbdslam_drift.txt -as
+    let v = json(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--align",
+        "sim3",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 785);
+    assert_eq!(v["matched"], 785);
+    close(&v, "rmse", 0.0133894162);
+    close(&v, "mean", 0.0119869077);
+    close(&v, "median", 0.0111337364);
+    close(&v, "std", 0.00596577806);
+    close(&v, "min", 0.000733196539);
+    close(&v, "max", 0.034846486);
+    close(&v, "sse", 0.140732025);
+    let a = &v["alignment"];
+    assert!((a["scale"].as_f64().expect("scale") - 1.00800134133).abs() < 1e-9);
+    let t: Vec<f64> = a["translation"]
+        .as_array()
+        .expect("t")
+        .iter()
+        .map(|x| x.as_f64().expect("num"))
+        .collect();
+    for (got, want) in t.iter().zip([1.190106644, -0.394591524, -0.320449042]) {
+        assert!((got - want).abs() < 2e-9, "t {got} vs {want}");
+    }
+    let r00 = a["rotation"][0][0].as_f64().expect("R");
+    assert!((r00 - 0.791094295).abs() < 2e-9);
+    let r21 = a["rotation"][2][1].as_f64().expect("R");
+    assert!((r21 + 0.085960850).abs() < 2e-9);
+}
+
+#[test]
+fn ape_options_offset_interpolation_and_tum_one_to_one() {
+    // ape_fr1drift_se3_toffset-0.05_tmaxdiff0.02
+    let v = json(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--align",
+        "se3",
+        "--offset",
+        "-0.05",
+        "--max-diff",
+        "0.02",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 786);
+    close(&v, "rmse", 0.0224883377);
+    // ape_fr1drift_se3_interp
+    let v = json(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--align",
+        "se3",
+        "--sync",
+        "interpolate",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 785);
+    close(&v, "rmse", 0.0134669893);
+    close(&v, "max", 0.0352149674);
+    // ate_fr1drift_default: evaluate_ate.py (one-to-one, max_difference 0.02)
+    let v = json(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam.txt",
+        "--align",
+        "se3",
+        "--sync",
+        "one-to-one",
+        "--max-diff",
+        "0.02",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 786);
+    close(&v, "rmse", 0.0134734678);
+    // ape_fr1drift_none_r_angle_deg
+    let v = json(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--relation",
+        "angle-deg",
+        "--json",
+    ]);
+    close(&v, "rmse", 36.1778971);
+    close(&v, "median", 36.1672687);
+}
+
+#[test]
+fn rpe_rows_through_the_binary() {
+    // rpe_fr1drift_d10d_allpairs
+    let v = json(&[
+        "rpe",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--delta",
+        "10",
+        "--delta-unit",
+        "deg",
+        "--all-pairs",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 37550);
+    close(&v, "rmse", 0.0214602086);
+    close(&v, "sse", 17.2932977);
+    // rpe_fr1drift_d1m_pairsfromref
+    let v = json(&[
+        "rpe",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--delta",
+        "1",
+        "--delta-unit",
+        "m",
+        "--pairs-from-reference",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 7);
+    close(&v, "rmse", 0.0250159201);
+    // rpe_fr1drift_fixed_10deg: evaluate_rpe.py --fixed_delta --delta 10 --delta_unit deg
+    let v = json(&[
+        "rpe",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--tum-fixed-delta",
+        "--delta",
+        "10",
+        "--delta-unit",
+        "deg",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 727);
+    close(&v, "rmse", 0.0172072755);
+    let rot = v["rotation"]["rmse"].as_f64().expect("rot").to_degrees();
+    assert!((rot - 0.824441961).abs() < 1e-6 * 0.82);
+}
+
+#[test]
+fn save_registered_writes_the_aligned_estimate_and_table_output_reads() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("registered.txt");
+    let out_s = out.to_str().expect("utf-8 path");
+    let (ok, table, err) = evalctl(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--align",
+        "se3",
+        "--save-registered",
+        out_s,
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        table.contains("rmse") && table.contains("0.013470119"),
+        "{table}"
+    );
+    // The saved track, compared without alignment, gives the aligned error.
+    let v = json(&["ape", "groundtruth.txt", out_s, "--json"]);
+    close(&v, "rmse", 0.013470119);
+    assert_eq!(v["n_estimate"], 788);
+}
+
+#[test]
+fn bad_input_fails_with_file_line_and_reason() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bad = dir.path().join("bad.txt");
+    std::fs::write(
+        &bad,
+        "1305031102.16 1 2 3 0 0 0 1\n1305031102.20 1 2 x 0 0 0 1\n",
+    )
+    .expect("write");
+    let bad_s = bad.to_str().expect("utf-8");
+    let (ok, _, err) = evalctl(&["ape", "groundtruth.txt", bad_s, "--format", "tum"]);
+    assert!(!ok);
+    assert!(
+        err.contains("bad.txt:2: column 4: \"x\" is not a number"),
+        "{err}"
+    );
+    // seconds vs nanoseconds is diagnosed
+    let ns = dir.path().join("ns.txt");
+    std::fs::write(
+        &ns,
+        "1305031102160407000 1 2 3 0 0 0 1\n1305031102194330000 1 2 3 0 0 0 1\n",
+    )
+    .expect("write");
+    let (ok, _, err) = evalctl(&[
+        "ape",
+        "groundtruth.txt",
+        ns.to_str().expect("utf-8"),
+        "--format",
+        "tum",
+    ]);
+    assert!(!ok);
+    assert!(err.contains("nanoseconds"), "{err}");
+    let (ok, _, err) = evalctl(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--robust",
+        "nope",
+        "--align",
+        "se3",
+    ]);
+    assert!(!ok);
+    assert!(err.contains("unknown registration method"), "{err}");
+}

@@ -35,6 +35,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::register::align::{alignment, AlignMode, AlignWindow};
+use crate::register::presets::Preset;
+use crate::register::scale::Fit;
 use crate::register::umeyama::RegistrationError;
 use crate::register::Sim3;
 use crate::stats::Statistics;
@@ -146,6 +148,11 @@ pub struct PrepareOptions {
     pub t_end: Option<f64>,
     pub align: AlignMode,
     pub align_window: AlignWindow,
+    /// Robust registration instead of plain Umeyama for `Se3`/`Sim3`
+    /// (a thesis preset, [`crate::register::presets`]); ignored for other modes.
+    pub robust: Option<Preset>,
+    /// RANSAC seed for `robust` (results are deterministic for a seed).
+    pub seed: u64,
     pub project: Option<Plane>,
 }
 
@@ -190,12 +197,30 @@ pub fn prepare(gt: &Track, est: &Track, opts: &PrepareOptions) -> Result<Prepare
         gt
     };
     let mut association = associate(gt, est, &opts.sync)?;
-    let tf = alignment(
-        &association.reference,
-        &association.estimate,
-        opts.align,
-        opts.align_window,
-    )?;
+    let tf = match (opts.robust, opts.align) {
+        (Some(preset), AlignMode::Se3 | AlignMode::Sim3) => {
+            let n = opts.align_window.count(&association.estimate);
+            let fit = if opts.align == AlignMode::Sim3 {
+                Fit::SIM3
+            } else {
+                Fit::SE3
+            };
+            preset
+                .register(
+                    &association.estimate.positions[..n],
+                    &association.reference.positions[..n],
+                    &fit,
+                    opts.seed,
+                )?
+                .transform
+        }
+        _ => alignment(
+            &association.reference,
+            &association.estimate,
+            opts.align,
+            opts.align_window,
+        )?,
+    };
     if opts.align != AlignMode::None {
         association.estimate.transform(&tf);
     }
