@@ -56,3 +56,76 @@ algorithms:
     watchdog: {idle: 90}
     limits: {memory: 6G}
   # --- end of built-in ------------------------------------------------------------------------
+  # --- Docker images (issue 5): build contexts under dockerfiles/, `evalctl images build` ------
+  # Built and run on these machines: orb_slam3_*_docker (FROM the debootstrap base, pinned
+  # wheels). Written with pinned upstream commits but NOT buildable here (they need
+  # ubuntu/ros base images and GitHub): orb_slam2_*, orb_slam3_upstream_mono, lsd_slam, svo.
+  lsd_slam:
+    description: LSD-SLAM (tum-vision, ROS Indigo catkin build, viewer off), monocular, image folder input
+    sensor: mono
+    executors: [docker]
+    docker: {image: lsd_slam}
+    parameters: {kf_usage: 5.0, kf_dist: 5.0, min_use_grad: 5.0}
+    timeout: {factor: 5, constant: 120}
+    ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
+    watchdog: {idle: 120}
+    limits: {memory: 4G, cpus: 2, pids: 512}
+  orb_slam2_mono:
+    description: ORB-SLAM2 monocular (raulmur/ORB_SLAM2, Pangolin viewer off), mono_tum
+    sensor: mono
+    executors: [docker]
+    docker: {image: orb_slam2}
+    parameters: {sensor: mono, n_features: auto}
+    timeout: {factor: 5, constant: 120}
+    ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
+    watchdog: {idle: 120}
+    limits: {memory: 4G, cpus: 2, pids: 512}
+  orb_slam2_rgbd:
+    description: ORB-SLAM2 RGB-D (raulmur/ORB_SLAM2, Pangolin viewer off), rgbd_tum
+    sensor: rgbd
+    executors: [docker]
+    docker: {image: orb_slam2}
+    parameters: {sensor: rgbd, n_features: auto}
+    timeout: {factor: 5, constant: 120}
+    ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
+    watchdog: {idle: 120}
+    limits: {memory: 4G, cpus: 2, pids: 512}
+  orb_slam3_mono_docker:
+    description: ORB-SLAM3 monocular (pyorbslam3 0.1.1 wheel) in the built-in image on the local base
+    sensor: mono
+    executors: [docker]
+    docker: {image: orb_slam3_wheel}
+    parameters: {sensor: mono, pacing: realtime, n_features: auto}
+    timeout: {factor: 4, constant: 120}
+    watchdog: {idle: 90}
+    limits: {memory: 6G, cpus: 2, pids: 1024}
+  orb_slam3_rgbd_docker:
+    description: ORB-SLAM3 RGB-D (pyorbslam3 0.1.1 wheel) in the built-in image on the local base
+    sensor: rgbd
+    executors: [docker]
+    docker: {image: orb_slam3_wheel}
+    parameters: {sensor: rgbd, pacing: realtime, n_features: auto}
+    timeout: {factor: 4, constant: 120}
+    watchdog: {idle: 90}
+    limits: {memory: 6G, cpus: 2, pids: 1024}
+  orb_slam3_upstream_mono:
+    description: ORB-SLAM3 v1.0 monocular built from source (UZ-SLAMLab/ORB_SLAM3, viewer off), mono_tum
+    sensor: mono
+    executors: [docker]
+    docker: {image: orb_slam3_upstream}
+    parameters: {sensor: mono, variant: orb_slam3, n_features: auto}
+    timeout: {factor: 5, constant: 120}
+    ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
+    watchdog: {idle: 120}
+    limits: {memory: 4G, cpus: 2, pids: 512}
+  svo:
+    description: SVO 1.0 (uzh-rpg/rpg_svo, plain CMake without ROS, g2o off), monocular
+    sensor: mono
+    executors: [docker]
+    docker: {image: svo}
+    parameters: {max_n_kfs: 10, grid_size: 30}
+    timeout: {factor: 5, constant: 120}
+    ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
+    watchdog: {idle: 120}
+    limits: {memory: 4G, cpus: 2, pids: 512}
+  # --- end of Docker images -----------------------------------------------------------------

@@ -1,0 +1,161 @@
+"""ORB-SLAM2 (and ORB-SLAM3 v1.0, variant `orb_slam3`) runner logic: canonical
+sequence → settings file, work folder and command line; native trajectory →
+poses.txt. Kept apart from `run` so tests exercise it without the algorithm.
+
+Settings: the OpenCV FileStorage YAML the TUM examples of ORB-SLAM2 read
+(`Examples/Monocular/TUM1.yaml` keys), filled from calibration.yaml. ORB-SLAM3
+reads the same "old" format when `Camera.type: "PinHole"` and the image size
+are given. Extractor defaults are those of ORB-SLAM2's own settings: 1000
+features below 1000 px width (TUM), 2000 above (KITTI); scale 1.2, 8 levels,
+FAST 20/7.
+
+Input quirk: `mono_tum`'s LoadImages skips the first three lines of rgb.txt
+(TUM's comment header), and the canonical rgb.txt has none — so the runner
+writes its own rgb.txt with a three-line header in a work folder whose `rgb`
+(and `depth`) entries link to the read-only sequence. RGB-D takes an
+association file "t_rgb rgb/… t_depth depth/…" (TUM associate.py, 20 ms).
+
+Output: mono_tum saves `KeyFrameTrajectory.txt`, rgbd_tum also
+`CameraTrajectory.txt`; both TUM, camera-to-world, timestamps printed with 6
+decimals. poses.txt = CameraTrajectory when present, else the keyframes;
+keyframes.txt = KeyFrameTrajectory. Timestamps are snapped back to the frame
+stamps of rgb.txt (DESIGN.md: poses carry the frame's timestamp); malformed
+lines are skipped and counted.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from evalctl_runner import (  # noqa: E402
+    RunnerError, associate, format_tum, normalise_quat, read_frame_list, snap_to_frames,
+)
+
+INSTALL = os.environ.get("ORB_SLAM_ROOT", "/opt/orb_slam")
+VOCABULARY = os.environ.get("ORB_SLAM_VOCABULARY", os.path.join(INSTALL, "Vocabulary", "ORBvoc.txt"))
+
+
+def settings_yaml(cal: dict, params: dict, sensor: str, variant: str = "orb_slam2") -> str:
+    nf = params.get("n_features", "auto")
+    if nf in (None, "auto"):
+        nf = 2000 if cal["width"] >= 1000 else 1000
+    rgb_order = 1 if cal.get("color", "rgb") == "rgb" else 0
+    lines = ["%YAML:1.0", ""]
+    if variant == "orb_slam3":
+        lines += ['Camera.type: "PinHole"']
+    lines += [f"Camera.{k}: {float(cal[k])!r}" for k in ("fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3")]
+    lines += [
+        f"Camera.width: {int(cal['width'])}",
+        f"Camera.height: {int(cal['height'])}",
+        f"Camera.fps: {float(cal['fps'])!r}",
+        f"Camera.RGB: {rgb_order}",
+    ]
+    if sensor == "rgbd":
+        df = cal.get("depth_factor")
+        if not isinstance(df, (int, float)) or df <= 0:
+            raise RunnerError("RGB-D needs depth_factor in calibration.yaml")
+        # bf = baseline × fx; ORB-SLAM2's TUM RGB-D settings use 40 (8 cm × 500 px): it only
+        # sets the close/far depth threshold ThDepth × bf / fx.
+        lines += [f"Camera.bf: {float(params.get('bf', 40.0))!r}", f"ThDepth: {float(params.get('th_depth', 40.0))!r}",
+                  f"DepthMapFactor: {float(df)!r}"]
+    lines += [
+        f"ORBextractor.nFeatures: {int(nf)}",
+        f"ORBextractor.scaleFactor: {float(params.get('scale_factor', 1.2))!r}",
+        f"ORBextractor.nLevels: {int(params.get('n_levels', 8))}",
+        f"ORBextractor.iniThFAST: {int(params.get('ini_th_fast', 20))}",
+        f"ORBextractor.minThFAST: {int(params.get('min_th_fast', 7))}",
+        # Read only when a viewer exists; the images build with the viewer off.
+        "Viewer.KeyFrameSize: 0.05", "Viewer.KeyFrameLineWidth: 1", "Viewer.GraphLineWidth: 0.9",
+        "Viewer.PointSize: 2", "Viewer.CameraSize: 0.08", "Viewer.CameraLineWidth: 3",
+        "Viewer.ViewpointX: 0", "Viewer.ViewpointY: -0.7", "Viewer.ViewpointZ: -1.8", "Viewer.ViewpointF: 500",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def prepare(seq: str, cal: dict, params: dict, work: str) -> dict:
+    """Write the work folder; return {"argv": [...], "cwd": work, "stamps": [...]}."""
+    sensor = params.get("sensor", "mono")
+    variant = params.get("variant", "orb_slam2")
+    if sensor not in ("mono", "rgbd"):
+        raise RunnerError(f"sensor {sensor!r}: this runner supports mono and rgbd")
+    if variant not in ("orb_slam2", "orb_slam3"):
+        raise RunnerError(f"variant {variant!r}: expected orb_slam2 or orb_slam3")
+    os.makedirs(work, exist_ok=True)
+    rgb = read_frame_list(os.path.join(seq, "rgb.txt"))
+    if not rgb:
+        raise RunnerError(f"{seq}/rgb.txt lists no frames")
+    settings = os.path.join(work, "settings.yaml")
+    with open(settings, "w", encoding="utf-8") as f:
+        f.write(settings_yaml(cal, params, sensor, variant))
+    for sub in ("rgb", "depth"):
+        src, dst = os.path.join(seq, sub), os.path.join(work, sub)
+        if os.path.isdir(src) and not os.path.lexists(dst):
+            os.symlink(src, dst)
+    examples = os.path.join(INSTALL, "Examples")
+    if sensor == "mono":
+        with open(os.path.join(work, "rgb.txt"), "w", encoding="utf-8") as f:
+            f.write("# color images\n# generated by evalctl from the canonical rgb.txt\n# timestamp filename\n")
+            f.writelines(f"{t:.6f} {p}\n" for t, p in rgb)
+        argv = [os.path.join(examples, "Monocular", "mono_tum"), VOCABULARY, settings, work]
+    else:
+        depth = read_frame_list(os.path.join(seq, "depth.txt"))
+        pairs = associate(rgb, depth)
+        if not pairs:
+            raise RunnerError("no rgb/depth pairs within 20 ms (depth.txt)")
+        assoc = os.path.join(work, "associations.txt")
+        with open(assoc, "w", encoding="utf-8") as f:
+            f.writelines(f"{tr:.6f} {pr} {td:.6f} {pd}\n" for (tr, pr), (td, pd) in pairs)
+        argv = [os.path.join(examples, "RGB-D", "rgbd_tum"), VOCABULARY, settings, work, assoc]
+    return {"argv": argv, "cwd": work, "stamps": [t for t, _ in rgb]}
+
+
+def parse_trajectory(text: str, stamps: list[float]):
+    """Rows (t, (x,y,z), (qx,qy,qz,qw)) of an ORB-SLAM TUM file, snapped to
+    frame stamps, sorted, one per stamp; and the number of lines skipped."""
+    rows, skipped, seen = [], 0, set()
+    for line in text.splitlines():
+        s = line.strip()
+        if not s or s.startswith("#"):
+            continue
+        f = s.split()
+        try:
+            if len(f) != 8:
+                raise ValueError
+            v = [float(x) for x in f]
+            if not all(map(lambda x: x == x and abs(x) != float("inf"), v)):
+                raise ValueError
+            q = normalise_quat(*v[4:8])
+        except ValueError:
+            skipped += 1
+            continue
+        t = snap_to_frames(v[0], stamps)
+        if t is None or t in seen:
+            skipped += 1
+            continue
+        seen.add(t)
+        rows.append((t, (v[1], v[2], v[3]), q))
+    rows.sort(key=lambda r: r[0])
+    return rows, skipped
+
+
+def convert(work: str, stamps: list[float]) -> dict:
+    """{"poses": text, "keyframes": text or None, "skipped": n, "source": name}."""
+    def read(name):
+        p = os.path.join(work, name)
+        if not os.path.isfile(p):
+            return None
+        with open(p, encoding="utf-8", errors="replace") as f:
+            return f.read()
+
+    cam, kf = read("CameraTrajectory.txt"), read("KeyFrameTrajectory.txt")
+    out = {"poses": "", "keyframes": None, "skipped": 0, "source": None}
+    if kf is not None:
+        rows, sk = parse_trajectory(kf, stamps)
+        out["keyframes"] = format_tum(rows)
+        out["poses"], out["skipped"], out["source"] = out["keyframes"], sk, "KeyFrameTrajectory.txt"
+    if cam is not None:
+        rows, sk = parse_trajectory(cam, stamps)
+        out["poses"], out["skipped"], out["source"] = format_tum(rows), sk, "CameraTrajectory.txt"
+    return out
