@@ -1,1 +1,682 @@
-//! End-to-end tests: runs (drive the real `evalctl` binary).
+//! End-to-end tests of the execution core: they drive the real `evalctl`
+//! binary on real processes (small `/bin/sh` runners written by the tests) over
+//! tiny canonical sequences generated here from a fixed seed.
+//!
+//! Each runner appends one line to `<algorithm dir>/<run key>.count` when it
+//! starts (outside the run directory, which a re-run cleans), so the tests can
+//! tell exactly which runs were executed how often.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use evalctl::store::{self, Metrics, RunRecord, RunState, StopReason};
+use rand::{Rng, SeedableRng};
+
+fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_evalctl"))
+}
+
+/// A scratch repository: data root, results root, runners, manifest.
+struct Fx {
+    _tmp: tempfile::TempDir,
+    root: PathBuf,
+    data: PathBuf,
+    results: PathBuf,
+    manifest: PathBuf,
+}
+
+/// The short ladder of the test manifests: SIGINT 0.3 s → SIGTERM 0.3 s → SIGKILL 0.5 s.
+const LADDER: &str =
+    "[ { signal: SIGINT, grace: 0.3 }, { signal: SIGTERM, grace: 0.3 }, { signal: SIGKILL, grace: 0.5 } ]";
+const LADDER_TOTAL_S: f64 = 1.1;
+
+impl Fx {
+    fn new() -> Self {
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let root = tmp.path().to_path_buf();
+        let data = root.join("data");
+        let results = root.join("results");
+        std::fs::create_dir_all(root.join("runners")).expect("runners dir");
+        Fx {
+            manifest: root.join("algorithms.yaml"),
+            _tmp: tmp,
+            root,
+            data,
+            results,
+        }
+    }
+
+    /// A runner script `runners/<name>` whose body follows a prelude that
+    /// counts the invocation. `$1` sequence dir, `$3` output (run) dir.
+    fn runner(&self, name: &str, body: &str) {
+        let path = self.root.join("runners").join(name);
+        let text = format!(
+            "#!/bin/sh\nset -u\necho started >> \"$3/../$(basename \"$3\").count\"\n{body}\n"
+        );
+        std::fs::write(&path, text).expect("write runner");
+        let mut perm = std::fs::metadata(&path).expect("meta").permissions();
+        std::os::unix::fs::PermissionsExt::set_mode(&mut perm, 0o755);
+        std::fs::set_permissions(&path, perm).expect("chmod");
+    }
+
+    /// Write algorithms.yaml with one entry per (name, runner, extra yaml lines).
+    fn manifest(&self, entries: &[(&str, &str, &str)]) {
+        let mut s = String::from("algorithms:\n");
+        for (name, runner, extra) in entries {
+            s += &format!(
+                "  {name}:\n    description: test runner {runner}\n    sensor: mono\n    executors: [local]\n    \
+                 local: {{ command: [runners/{runner}] }}\n    ladder: {LADDER}\n"
+            );
+            for line in extra.lines().filter(|l| !l.trim().is_empty()) {
+                s += &format!("    {}\n", line.trim());
+            }
+        }
+        std::fs::write(&self.manifest, s).expect("write manifest");
+    }
+
+    fn evalctl(&self, args: &[&str]) -> Command {
+        let mut c = Command::new(bin());
+        c.args(args)
+            .arg("--manifest")
+            .arg(&self.manifest)
+            .arg("--data-root")
+            .arg(&self.data)
+            .arg("--results")
+            .arg(&self.results)
+            .current_dir(&self.root)
+            .stdin(Stdio::null());
+        c
+    }
+
+    fn run(&self, args: &[&str]) -> Output {
+        let mut full = vec!["run"];
+        full.extend_from_slice(args);
+        self.evalctl(&full).output().expect("evalctl runs")
+    }
+
+    fn spawn(&self, args: &[&str]) -> Child {
+        let mut full = vec!["run"];
+        full.extend_from_slice(args);
+        self.evalctl(&full)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn evalctl")
+    }
+
+    fn records(&self) -> Vec<(PathBuf, RunRecord)> {
+        store::scan::scan(&self.results)
+            .into_iter()
+            .map(|r| (r.dir, r.record.expect("readable run.json")))
+            .collect()
+    }
+
+    fn record(&self, algorithm: &str) -> (PathBuf, RunRecord) {
+        let mut v: Vec<_> = self
+            .records()
+            .into_iter()
+            .filter(|(_, r)| r.spec.algorithm == algorithm)
+            .collect();
+        assert_eq!(v.len(), 1, "one run of {algorithm}");
+        v.remove(0)
+    }
+}
+
+/// How many times the run in `dir` was invoked.
+fn count(dir: &Path) -> usize {
+    let key = dir.file_name().expect("key").to_string_lossy().into_owned();
+    let f = dir.parent().expect("algo dir").join(format!("{key}.count"));
+    std::fs::read_to_string(f).map_or(0, |s| s.lines().count())
+}
+
+/// A tiny canonical sequence: `n` frames at 10 Hz, ground truth from a seeded
+/// smooth trajectory (sinusoids + yaw), calibration.yaml, sequence.json.
+fn write_sequence(data: &Path, dataset: &str, name: &str, n: usize, seed: u64, tags: &[&str]) {
+    let dir = data.join(dataset).join(name);
+    std::fs::create_dir_all(dir.join("rgb")).expect("sequence dir");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let amp: [f64; 3] = [
+        rng.random_range(0.5..2.0),
+        rng.random_range(0.5..2.0),
+        rng.random_range(0.1..0.5),
+    ];
+    let freq: [f64; 3] = [
+        rng.random_range(0.2..0.8),
+        rng.random_range(0.2..0.8),
+        rng.random_range(0.2..0.8),
+    ];
+    let mut rgb = String::from("# timestamp filename\n");
+    let mut gt = String::from("# timestamp tx ty tz qx qy qz qw\n");
+    for i in 0..n {
+        let t = 100.0 + i as f64 * 0.1;
+        rgb += &format!("{t:.6} rgb/{t:.6}.png\n");
+        let p: Vec<f64> = (0..3).map(|k| amp[k] * (freq[k] * t).sin()).collect();
+        let yaw = 0.3 * (0.5 * t).sin();
+        gt += &format!(
+            "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.9} {:.9}\n",
+            p[0],
+            p[1],
+            p[2],
+            (yaw / 2.0).sin(),
+            (yaw / 2.0).cos()
+        );
+    }
+    std::fs::write(dir.join("rgb.txt"), rgb).expect("rgb.txt");
+    std::fs::write(dir.join("groundtruth.txt"), gt).expect("groundtruth.txt");
+    std::fs::write(
+        dir.join("calibration.yaml"),
+        "model: pinhole\nwidth: 64\nheight: 48\nfx: 50.0\nfy: 50.0\ncx: 32.0\ncy: 24.0\ndistortion: [0, 0, 0, 0, 0]\nfps: 10\n",
+    )
+    .expect("calibration.yaml");
+    let meta = serde_json::json!({
+        "dataset": dataset, "sequence": name, "sha256": format!("{seed:064x}"),
+        "adapter_version": 1, "tags": tags,
+    });
+    std::fs::write(dir.join("sequence.json"), meta.to_string()).expect("sequence.json");
+}
+
+/// Processes (not zombies) whose process group is `pgid`.
+fn group_alive(pgid: u32) -> Vec<u32> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir("/proc").expect("/proc").flatten() {
+        let Some(pid) = e.file_name().to_str().and_then(|s| s.parse::<u32>().ok()) else {
+            continue;
+        };
+        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else {
+            continue;
+        };
+        let Some(close) = stat.rfind(')') else {
+            continue;
+        };
+        let f: Vec<&str> = stat[close + 1..].split_whitespace().collect();
+        if f.len() > 3 && f[2] == pgid.to_string() && f[0] != "Z" && f[0] != "X" {
+            out.push(pid);
+        }
+    }
+    out
+}
+
+/// The runner's process group is gone, and it went within the ladder's total
+/// grace (+1 s) of the stop request.
+fn assert_stopped_in_time(rec: &RunRecord) {
+    let pid = rec.runner_pid.expect("runner pid recorded");
+    assert!(
+        group_alive(pid).is_empty(),
+        "group {pid} of {} still alive",
+        rec.spec.algorithm
+    );
+    if let Some(stop) = rec.timings.stop_requested_at {
+        let end = rec.timings.ended_at.expect("ended_at");
+        let took = (end - stop).num_milliseconds() as f64 / 1000.0;
+        assert!(
+            took <= LADDER_TOTAL_S + 1.0,
+            "{}: stopping took {took} s (ladder {LADDER_TOTAL_S} s)",
+            rec.spec.algorithm
+        );
+    }
+}
+
+fn signals(rec: &RunRecord) -> Vec<&'static str> {
+    rec.signals_sent.iter().map(|s| s.signal.as_str()).collect()
+}
+
+fn wait_until(what: &str, limit: Duration, mut f: impl FnMut() -> bool) {
+    let t0 = Instant::now();
+    while !f() {
+        assert!(t0.elapsed() < limit, "timed out waiting for {what}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn misbehaving_runners_end_in_the_right_state() {
+    let fx = Fx::new();
+    write_sequence(&fx.data, "toy", "seq_a", 20, 7, &[]);
+    fx.runner(
+        "behave",
+        "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"\necho done",
+    );
+    fx.runner(
+        "ignore_signals",
+        "trap '' INT TERM\nwhile :; do sleep 0.05; done",
+    );
+    fx.runner(
+        "hang",
+        "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"\nsleep 600",
+    );
+    fx.runner("crash", "ulimit -c 0\nkill -SEGV $$\nsleep 5");
+    fx.runner("exit_nonzero", "echo boom >&2\nexit 3");
+    fx.runner(
+        "memory_hog",
+        "exec dd if=/dev/zero of=/dev/null bs=256M count=100000",
+    );
+    fx.runner("silent", "sleep 600");
+    fx.runner(
+        "malformed",
+        "echo 'this is not a pose' > \"$3/poses.txt\"\nexit 0",
+    );
+    fx.runner("no_poses", "exit 0");
+    let quick = "timeout: { factor: 0, constant: 20 }";
+    fx.manifest(&[
+        ("behave", "behave", quick),
+        (
+            "ignore_signals",
+            "ignore_signals",
+            "timeout: { factor: 0, constant: 1 }",
+        ),
+        (
+            "hang_watchdog",
+            "hang",
+            &format!("{quick}\nwatchdog: {{ idle: 1 }}"),
+        ),
+        (
+            "hang_timeout",
+            "hang",
+            "timeout: { factor: 0, constant: 2.5 }",
+        ),
+        ("crash", "crash", quick),
+        ("exit_nonzero", "exit_nonzero", quick),
+        (
+            "memory_hog",
+            "memory_hog",
+            &format!("{quick}\nlimits: {{ memory: 64M }}"),
+        ),
+        (
+            "silent",
+            "silent",
+            &format!("{quick}\nwatchdog: {{ idle: 1 }}"),
+        ),
+        ("malformed", "malformed", quick),
+        ("no_poses", "no_poses", quick),
+    ]);
+    let algos = "behave,ignore_signals,hang_watchdog,hang_timeout,crash,exit_nonzero,memory_hog,silent,malformed,no_poses";
+    let out = fx.run(&["--algo", algos, "--dataset", "toy", "--jobs", "10"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "some runs failed → exit 1: {stderr}"
+    );
+
+    // behave: exits 0, analysed, perfect estimate.
+    let (dir, r) = fx.record("behave");
+    assert_eq!(r.state, RunState::Analysed, "{r:?}");
+    assert_eq!(r.execution_state, Some(RunState::Succeeded));
+    assert_eq!(r.exit.as_ref().and_then(|e| e.code), Some(0));
+    assert!(r.signals_sent.is_empty());
+    assert_eq!(
+        std::fs::read_to_string(dir.join("stdout.log")).expect("stdout"),
+        "done\n"
+    );
+    let m = Metrics::load(&dir).expect("metrics.json");
+    assert_eq!((m.n_groundtruth, m.n_estimate, m.n_matched), (20, 20, 20));
+    assert_eq!(m.alignment, "sim3");
+    assert!(m.ate.expect("ate").rmse < 1e-5, "{m:?}");
+    assert!((m.m1.expect("m1") - 1.0).abs() < 1e-12);
+    assert!(m.m3.expect("m3") > 4.9);
+    assert!(dir.join("analysis/metrics.txt").is_file());
+    assert_eq!(m.run_key, r.run_key);
+    assert!(r.peak_memory_bytes.is_some_and(|b| b > 0));
+    assert_stopped_in_time(&r);
+
+    // Ignores SIGINT and SIGTERM: the whole ladder, SIGKILL ends it.
+    let (_, r) = fx.record("ignore_signals");
+    assert_eq!(r.state, RunState::TimedOut, "{r:?}");
+    assert_eq!(r.stop_reason, Some(StopReason::Timeout));
+    assert_eq!(signals(&r), ["SIGINT", "SIGTERM", "SIGKILL"]);
+    assert_eq!(
+        r.exit
+            .as_ref()
+            .and_then(|e| e.signal_name.clone())
+            .as_deref(),
+        Some("SIGKILL")
+    );
+    assert_stopped_in_time(&r);
+
+    // Writes its output then hangs: forced stop by the watchdog, then by the timeout.
+    for (name, reason) in [
+        ("hang_watchdog", StopReason::IdleWatchdog),
+        ("hang_timeout", StopReason::Timeout),
+    ] {
+        let (_, r) = fx.record(name);
+        assert_eq!(
+            r.execution_state,
+            Some(RunState::SucceededForcedStop),
+            "{name}: {r:?}"
+        );
+        assert_eq!(r.state, RunState::Analysed, "{name}");
+        assert_eq!(r.stop_reason, Some(reason), "{name}");
+        assert_eq!(signals(&r)[0], "SIGINT", "{name}");
+        assert_stopped_in_time(&r);
+    }
+
+    // Crashes with a signal nobody sent.
+    let (_, r) = fx.record("crash");
+    assert_eq!(r.state, RunState::Crashed, "{r:?}");
+    assert_eq!(
+        r.exit
+            .as_ref()
+            .and_then(|e| e.signal_name.clone())
+            .as_deref(),
+        Some("SIGSEGV")
+    );
+    assert!(r.signals_sent.is_empty());
+    assert_stopped_in_time(&r);
+
+    // Exits non-zero.
+    let (dir, r) = fx.record("exit_nonzero");
+    assert_eq!(r.state, RunState::Failed);
+    assert_eq!(r.exit.as_ref().and_then(|e| e.code), Some(3));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("stderr.log")).expect("stderr"),
+        "boom\n"
+    );
+    assert_stopped_in_time(&r);
+
+    // Allocates past its memory limit: killed at once with SIGKILL.
+    let (_, r) = fx.record("memory_hog");
+    assert_eq!(r.state, RunState::OomKilled, "{r:?}");
+    assert!(r.oom_killed);
+    assert_eq!(r.stop_reason, Some(StopReason::MemoryLimit));
+    assert_eq!(signals(&r), ["SIGKILL"]);
+    assert!(r.peak_memory_bytes.expect("peak") > 64 << 20, "{r:?}");
+    assert_stopped_in_time(&r);
+
+    // Prints nothing for longer than the watchdog, wrote no poses.
+    let (_, r) = fx.record("silent");
+    assert_eq!(r.state, RunState::TimedOut, "{r:?}");
+    assert_eq!(r.stop_reason, Some(StopReason::IdleWatchdog));
+    assert_stopped_in_time(&r);
+
+    // Writes malformed poses: the run succeeded, its analysis failed.
+    let (dir, r) = fx.record("malformed");
+    assert_eq!(r.execution_state, Some(RunState::Succeeded));
+    assert_eq!(r.state, RunState::AnalysisFailed);
+    assert!(
+        r.analysis_error
+            .as_deref()
+            .is_some_and(|e| e.contains("poses.txt")),
+        "{r:?}"
+    );
+    assert!(!dir.join("analysis/metrics.json").exists());
+
+    // Exits 0 without poses.txt.
+    let (_, r) = fx.record("no_poses");
+    assert_eq!(r.state, RunState::Failed);
+    assert!(r
+        .message
+        .as_deref()
+        .is_some_and(|m| m.contains("poses.txt")));
+
+    // Every run was invoked exactly once.
+    for (dir, r) in fx.records() {
+        assert_eq!(count(&dir), 1, "{}", r.spec.algorithm);
+        assert_eq!(r.attempt, 1);
+        assert!(r.owner.is_none(), "owner cleared at the end");
+    }
+
+    // status shows the matrix.
+    let st = Command::new(bin())
+        .arg("status")
+        .arg("--results")
+        .arg(&fx.results)
+        .output()
+        .expect("status");
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let text = String::from_utf8_lossy(&st.stdout);
+    for s in [
+        "analysed",
+        "timed_out",
+        "oom_killed",
+        "crashed",
+        "failed",
+        "analysis_failed",
+    ] {
+        assert!(text.contains(s), "status lacks {s}:\n{text}");
+    }
+    assert!(text.contains("10 run(s)"), "{text}");
+}
+
+#[test]
+fn sigkill_of_evalctl_resumes_exactly_the_unfinished_runs() {
+    let fx = Fx::new();
+    for (i, s) in ["s0", "s1", "s2", "s3"].iter().enumerate() {
+        write_sequence(&fx.data, "toy", s, 12, 100 + i as u64, &[]);
+    }
+    fx.runner(
+        "slow",
+        "sleep 0.6\ncp \"$1/groundtruth.txt\" \"$3/poses.txt\"",
+    );
+    let quick = "timeout: { factor: 0, constant: 30 }";
+    fx.manifest(&[
+        ("a", "slow", quick),
+        ("b", "slow", quick),
+        ("c", "slow", quick),
+    ]);
+    let args = [
+        "--algo",
+        "a,b,c",
+        "--dataset",
+        "toy",
+        "--trials",
+        "2",
+        "--jobs",
+        "2",
+    ];
+    let mut child = fx.spawn(&args);
+    wait_until("5 finished runs", Duration::from_secs(60), || {
+        store::scan::scan(&fx.results)
+            .iter()
+            .filter(|r| {
+                r.record
+                    .as_ref()
+                    .is_ok_and(|r| r.state == RunState::Analysed)
+            })
+            .count()
+            >= 5
+    });
+    child.kill().expect("SIGKILL evalctl");
+    let _ = child.wait();
+    let before = fx.records();
+    assert_eq!(before.len(), 24, "3 × 4 × 2 runs planned");
+    let done_before = before.iter().filter(|(_, r)| r.state.is_success()).count();
+    assert!(done_before < 24, "evalctl was killed mid-way");
+    let running: Vec<_> = before
+        .iter()
+        .filter(|(_, r)| r.state == RunState::Running)
+        .collect();
+    let counts_before: Vec<usize> = before.iter().map(|(d, _)| count(d)).collect();
+
+    // A lock left by the killed evalctl is stale and taken over.
+    let out = fx.run(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let after = fx.records();
+    assert_eq!(after.len(), 24);
+    for (((dir, rb), (dir2, ra)), cb) in before.iter().zip(&after).zip(&counts_before) {
+        assert_eq!(dir, dir2);
+        assert_eq!(ra.state, RunState::Analysed, "{dir:?}");
+        let expected = if rb.state.is_success() { *cb } else { cb + 1 };
+        assert_eq!(count(dir), expected, "{dir:?} was {} before", rb.state);
+        let attempts = if rb.state.is_success() {
+            rb.attempt
+        } else {
+            rb.attempt + 1
+        };
+        assert_eq!(ra.attempt, attempts, "{dir:?}");
+    }
+    // The runners the killed evalctl left behind are gone.
+    for (_, r) in running {
+        if let Some(pid) = r.runner_pid {
+            assert!(group_alive(pid).is_empty(), "orphan group {pid} left");
+        }
+    }
+
+    // Nothing failed: --retry-failed runs nothing; a plain resume neither.
+    for extra in [&["--retry-failed"][..], &[][..]] {
+        let mut a = args.to_vec();
+        a.extend_from_slice(extra);
+        let out = fx.run(&a);
+        assert!(out.status.success());
+        assert!(String::from_utf8_lossy(&out.stderr).contains("nothing to do"));
+    }
+    let counts_now: Vec<usize> = after.iter().map(|(d, _)| count(d)).collect();
+    // --force on one sequence re-runs exactly its 6 runs.
+    let mut a = args.to_vec();
+    a.extend_from_slice(&["--force", "--sequence", "s2"]);
+    let out = fx.run(&a);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for ((dir, r), c) in fx.records().iter().zip(&counts_now) {
+        let expected = if r.spec.sequence == "s2" { c + 1 } else { *c };
+        assert_eq!(count(dir), expected, "{dir:?}");
+        assert_eq!(r.state, RunState::Analysed);
+    }
+}
+
+#[test]
+fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_evalctl() {
+    let fx = Fx::new();
+    write_sequence(&fx.data, "toy", "s0", 10, 1, &[]);
+    write_sequence(&fx.data, "toy", "s1", 10, 2, &[]);
+    fx.runner("sleeper", "sleep 600");
+    fx.runner("stubborn", "trap '' INT TERM\nwhile :; do sleep 0.05; done");
+    let quick = "timeout: { factor: 0, constant: 60 }";
+    fx.manifest(&[
+        ("sleeper", "sleeper", quick),
+        ("stubborn", "stubborn", quick),
+    ]);
+    let args = [
+        "--algo",
+        "sleeper,stubborn",
+        "--dataset",
+        "toy",
+        "--jobs",
+        "4",
+    ];
+    let mut child = fx.spawn(&args);
+    wait_until("4 running runs", Duration::from_secs(30), || {
+        store::scan::scan(&fx.results)
+            .iter()
+            .filter(|r| {
+                r.record
+                    .as_ref()
+                    .is_ok_and(|r| r.state == RunState::Running)
+            })
+            .count()
+            == 4
+    });
+    // A second evalctl on the same results root is refused.
+    let second = fx.run(&args);
+    assert_eq!(second.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&second.stderr);
+    assert!(msg.contains("in use by evalctl pid"), "{msg}");
+
+    nix::sys::signal::kill(
+        nix::unistd::Pid::from_raw(child.id() as i32),
+        nix::sys::signal::Signal::SIGINT,
+    )
+    .expect("SIGINT evalctl");
+    let status = child.wait().expect("evalctl ends");
+    assert_eq!(status.code(), Some(130), "interrupted → 130");
+    let recs = fx.records();
+    assert_eq!(recs.len(), 4);
+    for (dir, r) in &recs {
+        assert_eq!(r.state, RunState::Interrupted, "{dir:?}");
+        assert_eq!(r.stop_reason, Some(StopReason::Cancelled));
+        let sig = signals(r);
+        if r.spec.algorithm == "stubborn" {
+            assert_eq!(sig, ["SIGINT", "SIGTERM", "SIGKILL"]);
+        } else {
+            assert_eq!(sig, ["SIGINT"]);
+        }
+        assert_stopped_in_time(r);
+    }
+    assert!(
+        !fx.results.join(store::lock::LOCK_FILE).exists(),
+        "lock released"
+    );
+}
+
+#[test]
+fn dry_run_tags_exec_run_and_status() {
+    let fx = Fx::new();
+    write_sequence(&fx.data, "toy", "seq_easy", 10, 11, &["easy"]);
+    write_sequence(&fx.data, "toy", "seq_hard", 10, 12, &["hard"]);
+    fx.runner("behave", "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"");
+    fx.runner("fail", "exit 4");
+    fx.manifest(&[
+        ("good", "behave", "sequences: { exclude: [\"*_hard\"] }"),
+        ("bad", "fail", ""),
+    ]);
+    // Dry run: the matrix, nothing executed, nothing written.
+    let out = fx.run(&["--algo", "good,bad", "--dataset", "toy", "--dry-run"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("3 runs planned: 3 to run"), "{text}");
+    assert!(!fx.results.exists() || fx.records().is_empty());
+    let out = fx.run(&[
+        "--algo",
+        "good,bad",
+        "--dataset",
+        "toy",
+        "--dry-run",
+        "--tag",
+        "hard",
+    ]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("1 runs planned"));
+
+    let out = fx.run(&["--algo", "good,bad", "--dataset", "toy"]);
+    assert_eq!(out.status.code(), Some(1));
+    let (good_dir, good) = fx.record("good");
+    assert_eq!(good.state, RunState::Analysed);
+    let failed: Vec<_> = fx
+        .records()
+        .into_iter()
+        .filter(|(_, r)| r.state == RunState::Failed)
+        .collect();
+    assert_eq!(failed.len(), 2);
+
+    // exec-run: a finished run is left alone; a failed one runs again.
+    let st = Command::new(bin())
+        .arg("exec-run")
+        .arg(&good_dir)
+        .output()
+        .expect("exec-run");
+    assert!(st.status.success());
+    assert_eq!(count(&good_dir), 1);
+    let (bad_dir, _) = &failed[0];
+    let st = Command::new(bin())
+        .arg("exec-run")
+        .arg(bad_dir)
+        .output()
+        .expect("exec-run");
+    assert_eq!(st.status.code(), Some(1));
+    assert_eq!(count(bad_dir), 2);
+    let rec = RunRecord::load(bad_dir).expect("record");
+    assert_eq!((rec.state, rec.attempt), (RunState::Failed, 2));
+    assert_eq!(rec.exit.and_then(|e| e.code), Some(4));
+
+    // The resume plan: skip the success, re-run the failures.
+    let out = fx.run(&["--algo", "good,bad", "--dataset", "toy", "--dry-run"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("2 to run, 0 to analyse, 1 to skip"), "{text}");
+    assert!(text.contains("skip: already succeeded"), "{text}");
+
+    // Bad manifest: located error, exit 2.
+    std::fs::write(&fx.manifest, "algorithms:\n  x:\n    description: d\n    sensor: mono\n    executors: [local]\n    local: { command: [a/b] }\n    colour: red\n").expect("write");
+    let out = fx.run(&["--algo", "x", "--dataset", "toy"]);
+    assert_eq!(out.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        msg.contains("colour") && msg.contains("algorithms.yaml"),
+        "{msg}"
+    );
+}
