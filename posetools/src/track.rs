@@ -163,6 +163,84 @@ impl Track {
     }
 }
 
+impl Track {
+    /// Resample at a constant `period` (seconds) from the first stamp to the
+    /// last: positions linearly, orientations by slerp
+    /// ([`crate::sync::interpolate_pose`]). Samples that fall inside a gap of
+    /// more than `max_gap` seconds between two poses are skipped (never
+    /// interpolate across a hole). Returns an empty track for `period <= 0`.
+    pub fn resample(&self, period: f64, max_gap: Option<f64>) -> Track {
+        let n = self.len();
+        if n == 0 || !(period > 0.0 && period.is_finite()) {
+            return Track::new();
+        }
+        let t0 = self.stamps[0];
+        let t1 = self.stamps[n - 1];
+        let count = ((t1 - t0) / period).floor() as usize + 1;
+        let mut out = Track::with_capacity(count);
+        let mut i = 0;
+        for k in 0..count {
+            // t0 + k·period (not an accumulated sum: no drift over long tracks).
+            let t = t0 + k as f64 * period;
+            while i + 1 < n && self.stamps[i + 1] < t {
+                i += 1;
+            }
+            if i + 1 >= n {
+                out.push(t, self.positions[n - 1], self.orientations[n - 1]);
+                continue;
+            }
+            let dt = self.stamps[i + 1] - self.stamps[i];
+            let frac = if dt > 0.0 {
+                ((t - self.stamps[i]) / dt).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            if frac > 0.0 && frac < 1.0 && max_gap.is_some_and(|g| dt > g) {
+                continue;
+            }
+            let (p, q) = crate::sync::interpolate_pose(self, i, frac);
+            out.push(t, p, q);
+        }
+        out
+    }
+
+    /// A deterministic synthetic camera track for tests and benchmarks: `n`
+    /// poses at `rate_hz`, starting at `t0`, a smooth Lissajous-like path
+    /// (metres) with a slow random walk, and orientations turning smoothly
+    /// (yaw following the motion, small roll/pitch wobble). Same seed, same track.
+    pub fn synthetic(n: usize, rate_hz: f64, t0: f64, seed: u64) -> Track {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let (a, b, c) = (
+            rng.random_range(1.0..3.0),
+            rng.random_range(1.0..3.0),
+            rng.random_range(0.2..0.6),
+        );
+        let mut walk = Vector3::zeros();
+        let mut t = Track::with_capacity(n);
+        for k in 0..n {
+            let s = k as f64 / rate_hz;
+            walk += Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            ) * 1e-4;
+            let p = Vector3::new(
+                a * (0.05 * s).sin(),
+                b * (0.037 * s).cos(),
+                1.5 + c * (0.021 * s).sin(),
+            ) + walk;
+            let q = UnitQuaternion::from_euler_angles(
+                0.1 * (0.3 * s).sin(),
+                0.08 * (0.23 * s).cos(),
+                0.05 * s,
+            );
+            t.push(t0 + s, p, q);
+        }
+        t
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -193,6 +271,35 @@ mod tests {
         let c = t.crop(Some(0.2), Some(0.5));
         assert_eq!(c.len(), 4);
         assert!((c.stamps[0] - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn resample_at_constant_period_skips_gaps() {
+        let mut t = Track::new();
+        for (s, x) in [
+            (0.0, 0.0),
+            (1.0, 1.0),
+            (2.0, 2.0),
+            (10.0, 10.0),
+            (11.0, 11.0),
+        ] {
+            t.push(s, Vector3::new(x, 0.0, 0.0), UnitQuaternion::identity());
+        }
+        let r = t.resample(0.5, Some(2.0));
+        // 0, 0.5, ..., 2.0 then 10.0, 10.5, 11.0; 2.5..9.5 lie in the 8 s gap.
+        assert_eq!(r.stamps, vec![0.0, 0.5, 1.0, 1.5, 2.0, 10.0, 10.5, 11.0]);
+        assert!((r.positions[1].x - 0.5).abs() < 1e-12);
+        assert!((r.positions[6].x - 10.5).abs() < 1e-12);
+        assert_eq!(t.resample(0.5, None).len(), 23);
+        assert!(t.resample(0.0, None).is_empty());
+    }
+
+    #[test]
+    fn synthetic_is_deterministic() {
+        let a = Track::synthetic(100, 30.0, 5.0, 1);
+        assert_eq!(a, Track::synthetic(100, 30.0, 5.0, 1));
+        assert_ne!(a, Track::synthetic(100, 30.0, 5.0, 2));
+        assert!((a.stamps[99] - (5.0 + 99.0 / 30.0)).abs() < 1e-12);
     }
 
     #[test]

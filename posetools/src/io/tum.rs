@@ -64,6 +64,31 @@ pub fn to_string(track: &Track) -> String {
     s
 }
 
+/// Serialise as TUM text with fixed decimals (`stamp_digits` for the stamps,
+/// `digits` for positions and quaternions), as SLAM systems usually write it.
+pub fn to_string_fixed(track: &Track, stamp_digits: usize, digits: usize) -> String {
+    let mut s = String::with_capacity(track.len() * (16 + 8 * (digits + 4)));
+    for i in 0..track.len() {
+        let p = &track.positions[i];
+        let q = track.orientations[i].quaternion();
+        let _ = writeln!(
+            s,
+            "{:.sd$} {:.d$} {:.d$} {:.d$} {:.d$} {:.d$} {:.d$} {:.d$}",
+            track.stamps[i],
+            p.x,
+            p.y,
+            p.z,
+            q.i,
+            q.j,
+            q.k,
+            q.w,
+            sd = stamp_digits,
+            d = digits
+        );
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
