@@ -235,6 +235,20 @@ fn records(results: &Path) -> Vec<(PathBuf, serde_json::Value)> {
     out
 }
 
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            let p = e.path();
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
+                out.extend(walk(&p));
+            }
+            out.push(p);
+        }
+    }
+    out
+}
+
 fn batches(results: &Path) -> Vec<evalctl::exec::slurm::SlurmBatch> {
     let (b, warnings) = evalctl::exec::slurm::list_batches(results);
     assert!(warnings.is_empty(), "{warnings:?}");
@@ -260,7 +274,9 @@ fn matrix_through_slurm_matches_local_executor() {
     }
     let ws = Workspace::new(
         "synth",
-        &["seq_a", "seq_b", "seq_c", "seq_d"],
+        // A hostile name: were it ever interpolated into a shell line, `touch`
+        // would leave a file named PWNED behind.
+        &["seq_a", "seq_b", "seq_c", "seq d $(touch PWNED)"],
         &[("wobble_small", 0.01), ("wobble_large", 0.04)],
     );
     let local = ws
@@ -353,6 +369,12 @@ fn matrix_through_slurm_matches_local_executor() {
             .sum::<f64>()
     };
     assert!(rmse_of("wobble_large") > 2.0 * rmse_of("wobble_small"));
+
+    let pwned: Vec<PathBuf> = walk(&ws.root)
+        .into_iter()
+        .filter(|p| p.file_name().is_some_and(|n| n == "PWNED"))
+        .collect();
+    assert!(pwned.is_empty(), "a name reached a shell: {pwned:?}");
 
     // A second identical run submits nothing: everything is analysed.
     let again = ws

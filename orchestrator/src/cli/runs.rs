@@ -174,6 +174,43 @@ fn stop_orphan_runner(record: &RunRecord) {
     }
 }
 
+/// The sequences of `--dataset`: fetched and adapted first when the dataset
+/// manifest (`datasets.yaml` beside the algorithm manifest) lists the dataset
+/// (a no-op for sequences already present), else found on disk under the
+/// data root as they are.
+fn sequences_for(a: &RunArgs, manifest_dir: &Path) -> anyhow::Result<Vec<plan::SequenceInfo>> {
+    use crate::manifest::datasets::{DatasetsManifest, SequenceSelection};
+    let datasets_yaml = manifest_dir.join("datasets.yaml");
+    if datasets_yaml.is_file() {
+        let dm = DatasetsManifest::load(&datasets_yaml)?;
+        if dm.dataset(&a.dataset).is_ok() {
+            let selection = SequenceSelection {
+                globs: a.sequences.clone(),
+                excludes: a.exclude.clone(),
+                tags: a.tags.clone(),
+            };
+            let opts = crate::fetch::FetchOptions {
+                data_root: a.data_root.clone(),
+                ..crate::fetch::FetchOptions::default()
+            };
+            let dirs = crate::fetch::ensure_sequences(&dm, &a.dataset, &selection, &opts)
+                .with_context(|| format!("fetching dataset {:?}", a.dataset))?;
+            let mut out = Vec::new();
+            for d in dirs {
+                let mut info = plan::read_sequence(&d.dataset, &d.path)?;
+                for t in d.tags {
+                    if !info.tags.contains(&t) {
+                        info.tags.push(t);
+                    }
+                }
+                out.push(info);
+            }
+            return Ok(out);
+        }
+    }
+    Ok(plan::discover(&a.data_root, &a.dataset)?)
+}
+
 fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     let manifest = AlgorithmsManifest::load(&a.manifest)?;
     let manifest_dir = a
@@ -222,7 +259,7 @@ fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("preparing algorithm {name:?}"))?;
         prepared.insert(name.clone(), p);
     }
-    let sequences = plan::discover(&a.data_root, &a.dataset)?;
+    let sequences = sequences_for(&a, &manifest_dir)?;
     let selection = plan::Selection {
         include: a.sequences.clone(),
         exclude: a.exclude.clone(),
@@ -450,8 +487,8 @@ fn status(a: StatusArgs) -> anyhow::Result<ExitCode> {
         // Runs dispatched to Slurm: bring their records up to date first.
         match exec::slurm::reconcile_root(&exec::slurm::SlurmClient::default(), root) {
             Ok(report) => {
-                for w in &report.warnings {
-                    eprintln!("evalctl: {w}");
+                for line in report.lines() {
+                    eprintln!("evalctl: {line}");
                 }
             }
             Err(e) => eprintln!("evalctl: cannot ask Slurm about earlier jobs: {e:#}"),

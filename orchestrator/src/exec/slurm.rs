@@ -135,8 +135,16 @@ impl RootReport {
                 "slurm job {job}: no longer known to slurmctld (states from run.json)"
             ));
         }
-        for (dir, state) in &self.marked {
-            out.push(format!("marked {state}: {}", dir.display()));
+        if !self.marked.is_empty() {
+            let mut by_state: BTreeMap<RunState, usize> = BTreeMap::new();
+            for (_, state) in &self.marked {
+                *by_state.entry(*state).or_default() += 1;
+            }
+            let parts: Vec<String> = by_state.iter().map(|(s, n)| format!("{n} {s}")).collect();
+            out.push(format!(
+                "marked from Slurm's view (their tasks ended without a final run.json): {}",
+                parts.join(", ")
+            ));
         }
         out.extend(self.warnings.iter().cloned());
         out
@@ -256,7 +264,14 @@ pub fn run_batch(
     if items.is_empty() {
         return Ok(BatchEnd::Completed);
     }
+    let submit_start = Instant::now();
     let batches = submit(&client, &root, &items, &opts.submit)?;
+    let submit_s = submit_start.elapsed().as_secs_f64();
+    eprintln!(
+        "evalctl: {} run(s) submitted with {} sbatch call(s) in {submit_s:.3} s",
+        items.len(),
+        batches.len()
+    );
     for b in &batches {
         eprintln!(
             "evalctl: submitted slurm job {} ({} runs, --time={} min, {} cpu(s){}) — {}",

@@ -204,3 +204,205 @@ fn mark(
     }
     record.save(run_dir)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exec::ladder::SignalLadder;
+    use crate::manifest::algorithms::{Alignment, Limits};
+    use crate::store::{Invocation, RunSpec};
+
+    fn spec() -> RunSpec {
+        RunSpec {
+            algorithm: "a".into(),
+            build_identity: "local:x".into(),
+            params_hash: "p".into(),
+            parameters: Default::default(),
+            dataset: "d".into(),
+            sequence: "s".into(),
+            sequence_sha256: "h".into(),
+            trial: 0,
+            sequence_dir: "/nonexistent".into(),
+            sequence_duration_s: 1.0,
+            invocation: Invocation::Local {
+                command: vec!["/bin/true".into()],
+                env: Default::default(),
+            },
+            timeout_s: 60.0,
+            idle_s: None,
+            ladder: SignalLadder::default(),
+            limits: Limits::default(),
+            alignment: Alignment::Sim3,
+        }
+    }
+
+    fn task(state: SlurmState, reason: &str) -> TaskInfo {
+        TaskInfo {
+            array_job_id: 7,
+            task_id: 2,
+            job_id: 9,
+            state,
+            reason: reason.into(),
+            exit_code: Some(0),
+            exit_signal: Some(15),
+            node: Some("n1".into()),
+            start_time: None,
+            end_time: None,
+        }
+    }
+
+    /// A run dir holding a record in `state`, planned one hour before "now".
+    fn run_in(state: RunState) -> (tempfile::TempDir, DateTime<Utc>) {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let mut r = RunRecord::planned("k".into(), spec(), "slurm");
+        r.timings.planned_at = Some(Utc::now() - chrono::Duration::hours(1));
+        r.state = state;
+        r.save(dir.path()).expect("save");
+        (dir, Utc::now() - chrono::Duration::minutes(59))
+    }
+
+    fn after(dir: &Path) -> RunRecord {
+        RunRecord::load(dir).expect("load")
+    }
+
+    #[test]
+    fn final_record_wins_over_completed() {
+        let (d, at) = run_in(RunState::Failed);
+        let r = reconcile_run(
+            d.path(),
+            7,
+            2,
+            at,
+            Some(&task(SlurmState::Completed, "None")),
+        )
+        .expect("reconcile");
+        assert_eq!(
+            (r.state, r.marked, r.finished),
+            (RunState::Failed, false, true)
+        );
+        assert_eq!(after(d.path()).state, RunState::Failed);
+    }
+
+    #[test]
+    fn never_started_cancelled_task_is_interrupted() {
+        let (d, at) = run_in(RunState::Planned);
+        let r = reconcile_run(
+            d.path(),
+            7,
+            2,
+            at,
+            Some(&task(SlurmState::Cancelled, "None")),
+        )
+        .expect("reconcile");
+        assert_eq!((r.state, r.marked), (RunState::Interrupted, true));
+        let rec = after(d.path());
+        assert_eq!(rec.state, RunState::Interrupted);
+        assert_eq!(rec.execution_state, Some(RunState::Interrupted));
+        assert_eq!(rec.details["slurm_job_id"], 7);
+        assert_eq!(rec.details["slurm_state"], "CANCELLED");
+        assert_eq!(rec.details["slurm_node"], "n1");
+        assert!(rec.message.as_deref().is_some_and(|m| m.contains("7_2")));
+    }
+
+    #[test]
+    fn slurm_time_limit_overrides_interrupted_and_crashed() {
+        for before in [RunState::Interrupted, RunState::Crashed, RunState::Running] {
+            let (d, at) = run_in(before);
+            let r = reconcile_run(
+                d.path(),
+                7,
+                2,
+                at,
+                Some(&task(SlurmState::Timeout, "TimeLimit")),
+            )
+            .expect("reconcile");
+            assert_eq!(r.state, RunState::TimedOut, "from {before}");
+            assert_eq!(after(d.path()).state, RunState::TimedOut);
+        }
+        let (d, at) = run_in(RunState::Crashed);
+        let r = reconcile_run(
+            d.path(),
+            7,
+            2,
+            at,
+            Some(&task(SlurmState::Cancelled, "None")),
+        )
+        .expect("reconcile");
+        assert_eq!(r.state, RunState::Interrupted);
+        let (d, at) = run_in(RunState::Interrupted);
+        let r = reconcile_run(
+            d.path(),
+            7,
+            2,
+            at,
+            Some(&task(SlurmState::OutOfMemory, "OutOfMemory")),
+        )
+        .expect("reconcile");
+        assert_eq!(r.state, RunState::OomKilled);
+        assert!(after(d.path()).oom_killed);
+    }
+
+    #[test]
+    fn active_task_changes_nothing() {
+        let (d, at) = run_in(RunState::Running);
+        let r = reconcile_run(d.path(), 7, 2, at, Some(&task(SlurmState::Running, "None")))
+            .expect("reconcile");
+        assert_eq!(
+            (r.state, r.marked, r.finished),
+            (RunState::Running, false, false)
+        );
+        let (d, at) = run_in(RunState::Planned);
+        let r = reconcile_run(
+            d.path(),
+            7,
+            2,
+            at,
+            Some(&task(SlurmState::Pending, "Priority")),
+        )
+        .expect("reconcile");
+        assert_eq!((r.state, r.finished), (RunState::Planned, false));
+    }
+
+    #[test]
+    fn job_gone_marks_only_unfinished_records() {
+        let (d, at) = run_in(RunState::Running);
+        let r = reconcile_run(d.path(), 7, 2, at, None).expect("reconcile");
+        assert_eq!(
+            (r.state, r.marked, r.finished),
+            (RunState::Interrupted, true, true)
+        );
+        let (d, at) = run_in(RunState::Analysed);
+        let r = reconcile_run(d.path(), 7, 2, at, None).expect("reconcile");
+        assert_eq!((r.state, r.marked), (RunState::Analysed, false));
+    }
+
+    #[test]
+    fn record_replanned_after_the_submission_is_not_touched() {
+        let (d, _) = run_in(RunState::Planned);
+        // The job was submitted before the record was (re-)planned.
+        let old_submission = Utc::now() - chrono::Duration::hours(2);
+        let r = reconcile_run(
+            d.path(),
+            7,
+            2,
+            old_submission,
+            Some(&task(SlurmState::Cancelled, "None")),
+        )
+        .expect("reconcile");
+        assert_eq!(
+            (r.state, r.marked, r.finished),
+            (RunState::Planned, false, true)
+        );
+        assert_eq!(after(d.path()).state, RunState::Planned);
+        // …but a still-pending task of that job is reported active.
+        let r = reconcile_run(
+            d.path(),
+            7,
+            2,
+            old_submission,
+            Some(&task(SlurmState::Pending, "None")),
+        )
+        .expect("reconcile");
+        assert!(!r.finished);
+    }
+}

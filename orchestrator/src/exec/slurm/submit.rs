@@ -262,3 +262,116 @@ pub fn submit(
     }
     Ok(batches)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exec::ladder::SignalLadder;
+    use crate::manifest::algorithms::{Alignment, ByteSize, Limits};
+    use crate::store::Invocation;
+
+    fn spec(timeout_s: f64, cpus: Option<f64>, memory: Option<u64>) -> RunSpec {
+        RunSpec {
+            algorithm: "a".into(),
+            build_identity: "local:x".into(),
+            params_hash: "p".into(),
+            parameters: Default::default(),
+            dataset: "d".into(),
+            sequence: "s".into(),
+            sequence_sha256: "h".into(),
+            trial: 0,
+            sequence_dir: "/nonexistent".into(),
+            sequence_duration_s: 1.0,
+            invocation: Invocation::Local {
+                command: vec!["/bin/true".into()],
+                env: Default::default(),
+            },
+            timeout_s,
+            idle_s: None,
+            ladder: SignalLadder::default(),
+            limits: Limits {
+                memory: memory.map(ByteSize),
+                cpus,
+                pids: None,
+            },
+            alignment: Alignment::Sim3,
+        }
+    }
+
+    #[test]
+    fn time_limit_is_timeout_plus_ladder_plus_margin_in_minutes() {
+        // 600 + 9 (default ladder 2+5+2) + 60 = 669 s → 12 min.
+        assert_eq!(time_limit_min(&spec(600.0, None, None)), 12);
+        // 0 + 9 + 60 = 69 s → 2 min; a broken timeout never yields 0.
+        assert_eq!(time_limit_min(&spec(0.0, None, None)), 2);
+        assert_eq!(time_limit_min(&spec(f64::NAN, None, None)), 2);
+        assert_eq!(time_limit_min(&spec(111.0, None, None)), 3);
+    }
+
+    #[test]
+    fn shape_rounds_cpus_and_memory_up() {
+        let s = TaskShape::of(&spec(1.0, Some(1.5), Some(4 * 1024 * 1024 * 1024 + 1)));
+        assert_eq!(s.cpus, 2);
+        assert_eq!(s.memory_mb, Some(4097));
+        let s = TaskShape::of(&spec(1.0, Some(0.0), None));
+        assert_eq!((s.cpus, s.memory_mb), (1, None));
+    }
+
+    #[test]
+    fn sbatch_argv_orders_user_args_last_and_passes_paths_as_arguments() {
+        let record = BatchRecord {
+            schema: BATCH_SCHEMA,
+            job_id: 0,
+            submitted_at: Utc::now(),
+            runs: vec!["a".into(), "b".into(), "c".into()],
+            partition: Some("gpu".into()),
+            account: None,
+            max_parallel: Some(2),
+            time_limit_min: 12,
+            cpus_per_task: 2,
+            memory_mb: Some(512),
+            sbatch_args: vec!["--time=3".into()],
+            evalctl: "/opt/evalctl $(x)".into(),
+        };
+        let dir = Path::new("/r/.slurm/b 1");
+        let args: Vec<String> = sbatch_args(&record, dir)
+            .iter()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect();
+        assert!(args.contains(&"--array=0-2%2".to_string()), "{args:?}");
+        assert!(args.contains(&"--cpus-per-task=2".to_string()));
+        assert!(args.contains(&"--mem=512M".to_string()));
+        assert!(args.contains(&"--partition=gpu".to_string()));
+        assert!(args.contains(&"--chdir=/r/.slurm/b 1".to_string()));
+        let own_time = args
+            .iter()
+            .position(|a| a == "--time=12")
+            .expect("own --time");
+        let user_time = args
+            .iter()
+            .position(|a| a == "--time=3")
+            .expect("user --time");
+        assert!(
+            own_time < user_time,
+            "the user's option comes later and wins"
+        );
+        let n = args.len();
+        assert_eq!(
+            &args[n - 4..],
+            &[
+                "/r/.slurm/b 1/job.sh".to_string(),
+                "/opt/evalctl $(x)".to_string(),
+                "/r/.slurm/b 1/runs.list".to_string(),
+                "/r/.slurm/b 1/logs".to_string(),
+            ]
+        );
+    }
+
+    #[test]
+    fn task_script_contains_no_run_data() {
+        // The script is a constant: its only inputs are its arguments and
+        // SLURM_ARRAY_TASK_ID, and every expansion of them is quoted.
+        assert!(TASK_SCRIPT.contains(r#"exec "$1" exec-run "$run_dir""#));
+        assert!(TASK_SCRIPT.contains(r#"sed -n "$((task + 1))p" "$2""#));
+    }
+}
