@@ -469,12 +469,30 @@ pub fn generate(
     Ok(r)
 }
 
-/// Benchmark figures, milliseconds per frame on one thread.
+/// Benchmark figures, milliseconds per frame on one thread: wall clock and
+/// the thread's own CPU time (the latter does not grow when other processes
+/// share the cores, so it is the figure to compare with the 30 ms target).
 #[derive(Debug, Clone, Copy)]
 pub struct Bench {
     pub scene_build_s: f64,
     pub render_ms: f64,
+    pub render_cpu_ms: f64,
     pub encode_ms: f64,
+    pub encode_cpu_ms: f64,
+}
+
+/// CPU time consumed by the calling thread, seconds.
+fn thread_cpu_s() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes into the timespec we own.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return 0.0;
+    }
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }
 
 /// Render `frames` frames of `config` on a one-thread pool and time render
@@ -486,22 +504,26 @@ pub fn bench(config: &SynthConfig, frames: usize) -> anyhow::Result<Bench> {
         let synth = Synth::new(config.clone())?;
         let scene_build_s = t0.elapsed().as_secs_f64();
         let cam = config.camera();
-        let (mut render, mut encode) = (0.0, 0.0);
+        let (mut render, mut encode, mut render_cpu, mut encode_cpu) = (0.0, 0.0, 0.0, 0.0);
         let mut sink = std::io::sink();
         for k in 0..frames.max(1) {
-            let t = Instant::now();
+            let (t, c) = (Instant::now(), thread_cpu_s());
             let f = synth.frame(k);
             render += t.elapsed().as_secs_f64();
-            let t = Instant::now();
+            render_cpu += thread_cpu_s() - c;
+            let (t, c) = (Instant::now(), thread_cpu_s());
             sink.write_all(&encode_rgb_png(cam.width, cam.height, &f.rgb)?)?;
             sink.write_all(&encode_depth_png(cam.width, cam.height, &f.depth)?)?;
             encode += t.elapsed().as_secs_f64();
+            encode_cpu += thread_cpu_s() - c;
         }
-        let n = frames.max(1) as f64;
+        let n = frames.max(1) as f64 / 1e3;
         Ok(Bench {
             scene_build_s,
-            render_ms: render * 1e3 / n,
-            encode_ms: encode * 1e3 / n,
+            render_ms: render / n,
+            render_cpu_ms: render_cpu / n,
+            encode_ms: encode / n,
+            encode_cpu_ms: encode_cpu / n,
         })
     })
 }

@@ -74,12 +74,13 @@ fn render_into(
     cam: &Pinhole,
     pose: &CameraPose,
     acc: &mut [f32],
-    mut depth: Option<&mut [f32]>,
+    depth: Option<&mut [f32]>,
 ) {
     let r: Matrix3<f32> = pose.rotation.cast::<f32>();
     let o: V3 = pose.position.cast::<f32>();
     let (fx, fy, cx, cy) = (cam.fx as f32, cam.fy as f32, cam.cx as f32, cam.cy as f32);
     let w = cam.width;
+    let ahead = scene.objects_ahead(&o, &r.column(2).into());
     let row_job = |v: usize, acc_row: &mut [f32], depth_row: Option<&mut [f32]>| {
         let y = (v as f32 - cy) / fy;
         // d(u) = R·(x(u), y, 1) = base + x(u)·col0: one multiply-add per pixel.
@@ -89,7 +90,7 @@ fn render_into(
         for u in 0..w {
             let x = (u as f32 - cx) / fx;
             let d = base + col0 * x;
-            let hit = scene.cast(&o, &d);
+            let hit = scene.cast_among(&o, &d, &ahead);
             let c = scene.shade(&o, &d, &hit);
             let a = &mut acc_row[3 * u..3 * u + 3];
             a[0] += c[0];
@@ -100,7 +101,7 @@ fn render_into(
             }
         }
     };
-    match depth.as_deref_mut() {
+    match depth {
         Some(dep) => acc
             .par_chunks_mut(3 * w)
             .zip(dep.par_chunks_mut(w))

@@ -283,11 +283,19 @@ impl Scene {
     /// Cast one ray from `o` along `d` (any length; the returned `t` is in units of `d`).
     #[inline]
     pub fn cast(&self, o: &V3, d: &V3) -> Hit {
+        let all: Vec<usize> = (0..self.objects.len()).collect();
+        self.cast_among(o, d, &all)
+    }
+
+    /// [`Scene::cast`] testing only the objects listed (those in front of the
+    /// camera, see [`Scene::objects_ahead`]).
+    #[inline]
+    pub fn cast_among(&self, o: &V3, d: &V3, objects: &[usize]) -> Hit {
         let inv = V3::new(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
         let (mut t, mut face) = self.room.exit(o, &inv);
         let mut object = usize::MAX;
-        for (i, b) in self.objects.iter().enumerate() {
-            if let Some((tb, fb)) = b.entry(o, &inv) {
+        for &i in objects {
+            if let Some((tb, fb)) = self.objects[i].entry(o, &inv) {
                 if tb < t {
                     t = tb;
                     face = fb;
@@ -296,6 +304,24 @@ impl Scene {
             }
         }
         Hit { t, object, face }
+    }
+
+    /// Objects with at least one corner in front of a camera at `o` looking
+    /// along `forward` (a box entirely behind it cannot be hit by any pixel ray).
+    pub fn objects_ahead(&self, o: &V3, forward: &V3) -> Vec<usize> {
+        (0..self.objects.len())
+            .filter(|&i| {
+                let b = &self.objects[i];
+                (0..8).any(|c| {
+                    let p = V3::new(
+                        if c & 1 == 0 { b.min.x } else { b.max.x },
+                        if c & 2 == 0 { b.min.y } else { b.max.y },
+                        if c & 4 == 0 { b.min.z } else { b.max.z },
+                    );
+                    (p - o).dot(forward) > 0.0
+                })
+            })
+            .collect()
     }
 
     /// Colour at a hit (bilinear texture sample).
