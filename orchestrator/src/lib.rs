@@ -22,4 +22,5 @@ pub mod images;
 pub mod manifest;
 pub mod plan;
 pub mod store;
+pub mod study;
 pub mod synth;

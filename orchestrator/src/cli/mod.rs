@@ -14,6 +14,7 @@ pub mod datasets;
 pub mod demo;
 pub mod images;
 pub mod runs;
+pub mod scoring;
 
 /// evalctl — evaluate visual SLAM algorithms on the international datasets.
 #[derive(Debug, Parser)]
@@ -36,6 +37,8 @@ pub enum Command {
     Images(images::Command),
     #[command(flatten)]
     Runs(runs::Command),
+    #[command(flatten)]
+    Scoring(scoring::Command),
 }
 
 impl Command {
@@ -47,6 +50,7 @@ impl Command {
             Command::Demo(c) => c.run(),
             Command::Images(c) => c.run(),
             Command::Runs(c) => c.run(),
+            Command::Scoring(c) => c.run(),
         }
     }
 }

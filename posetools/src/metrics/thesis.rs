@@ -39,6 +39,13 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::register::presets::RegistrationMethod;
+use crate::register::umeyama::RegistrationError;
+use crate::register::Sim3;
+use crate::stats::Statistics;
+use crate::sync::{associate, Association, SyncError, SyncOptions};
+use crate::track::Track;
+
 /// Default `u1`: 1 cm.
 pub const DEFAULT_U1: f64 = 0.01;
 /// Default `u2`: 10 cm.
@@ -174,6 +181,124 @@ pub fn thesis_metrics(
     })
 }
 
+/// Matched pairs with the estimate registered onto the ground truth.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Registered {
+    /// The association; `association.estimate` is already transformed.
+    pub association: Association,
+    /// The transform applied to the estimate.
+    pub transform: Sim3,
+    /// How many matched pairs the transform was estimated from (robust
+    /// methods drop outliers; all pairs otherwise).
+    pub inliers: usize,
+}
+
+/// Why an estimate could not be scored.
+#[derive(Debug, Error)]
+pub enum ScoreError {
+    #[error(transparent)]
+    Sync(#[from] SyncError),
+    #[error("registration failed: {0}")]
+    Registration(#[from] RegistrationError),
+    #[error(transparent)]
+    Metrics(#[from] ThesisError),
+}
+
+/// Associate `est` with `gt` in time, estimate the registration on the matched
+/// positions, and apply it to the matched estimate poses.
+pub fn register_associated(
+    gt: &Track,
+    est: &Track,
+    sync: &SyncOptions,
+    method: &RegistrationMethod,
+) -> Result<Registered, ScoreError> {
+    let mut association = associate(gt, est, sync)?;
+    let reg = method.estimate(
+        &association.estimate.positions,
+        &association.reference.positions,
+    )?;
+    association.estimate.transform(&reg.transform);
+    Ok(Registered {
+        association,
+        transform: reg.transform,
+        inliers: reg.inliers.len(),
+    })
+}
+
+/// Options of [`score_tracks`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScoreOptions {
+    pub sync: SyncOptions,
+    pub registration: RegistrationMethod,
+    pub thresholds: Thresholds,
+}
+
+/// The thesis metrics of an estimate, with the ATE and the registration used.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Score {
+    pub metrics: ThesisMetrics,
+    /// Poses in the estimate file (matched or not).
+    pub n_estimate: usize,
+    /// Statistics of the `d_i` (the translational APE); `None` when n = 0.
+    pub ate: Option<Statistics>,
+    pub transform: Sim3,
+    /// Pairs the registration was estimated from.
+    pub registration_inliers: usize,
+    /// Per matched pose, in time order: estimate stamp (+ offset) and `d_i`.
+    pub stamps: Vec<f64>,
+    pub errors: Vec<f64>,
+}
+
+/// Score an estimate against a ground truth: associate (with `opts.sync`),
+/// register (with `opts.registration`), then compute M1–M6 with `m` = the
+/// ground truth's sample count and the ATE of the `d_i`.
+///
+/// An empty estimate (an algorithm that never initialised) scores n = 0:
+/// M1 = M3 = 0 and no ATE, rather than an error. Stamps are the estimate's
+/// plus the sync offset, i.e. in the ground truth's clock.
+pub fn score_tracks(gt: &Track, est: &Track, opts: &ScoreOptions) -> Result<Score, ScoreError> {
+    if gt.is_empty() {
+        return Err(ThesisError::EmptyGroundTruth.into());
+    }
+    if est.is_empty() {
+        let metrics = thesis_metrics(gt.len(), gt.stamps[0], &[], &[], &opts.thresholds)?;
+        return Ok(Score {
+            metrics,
+            n_estimate: 0,
+            ate: None,
+            transform: Sim3::identity(),
+            registration_inliers: 0,
+            stamps: Vec::new(),
+            errors: Vec::new(),
+        });
+    }
+    let reg = register_associated(gt, est, &opts.sync, &opts.registration)?;
+    let a = &reg.association;
+    let offset = a.options.offset;
+    let mut pairs: Vec<(f64, f64)> = (0..a.len())
+        .map(|k| {
+            (
+                a.estimate.stamps[k] + offset,
+                (a.reference.positions[k] - a.estimate.positions[k]).norm(),
+            )
+        })
+        .collect();
+    // Association order is chronological already; sort anyway (stable), M5/M6
+    // depend on it.
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let (stamps, errors): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
+    let metrics = thesis_metrics(gt.len(), gt.stamps[0], &stamps, &errors, &opts.thresholds)?;
+    Ok(Score {
+        metrics,
+        n_estimate: est.len(),
+        ate: Statistics::from_errors(&errors),
+        transform: reg.transform,
+        registration_inliers: reg.inliers,
+        stamps,
+        errors,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -256,5 +381,62 @@ mod tests {
             thesis_metrics(3, 0.0, &[0.0, 1.0], &[0.1], &T),
             Err(ThesisError::LengthMismatch { .. })
         ));
+    }
+
+    #[test]
+    fn score_tracks_end_to_end() {
+        use crate::register::scale::Fit;
+        use nalgebra::{UnitQuaternion, Vector3};
+        // Ground truth: 20 poses at 10 Hz on a helix from t = 5 s. The estimate
+        // tracks poses 4..20 in a scaled, rotated frame; pose 4 is 5 cm off,
+        // the rest exact after registration except for that pull.
+        let mut gt = Track::new();
+        for k in 0..20 {
+            let f = k as f64 * 0.3;
+            gt.push(
+                5.0 + 0.1 * k as f64,
+                Vector3::new(f.cos(), f.sin(), 0.1 * f),
+                UnitQuaternion::identity(),
+            );
+        }
+        let tf = Sim3::new(
+            UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+            Vector3::new(1.0, 2.0, 3.0),
+            2.0,
+        );
+        let mut est = gt.crop(Some(5.35), None).transformed(&tf.inverse());
+        assert_eq!(est.len(), 16);
+        let opts = ScoreOptions {
+            sync: SyncOptions::default(),
+            registration: RegistrationMethod::LeastSquares(Fit::SIM3),
+            thresholds: Thresholds::default(),
+        };
+        let s = score_tracks(&gt, &est, &opts).expect("score");
+        assert_eq!(s.metrics.n_groundtruth, 20);
+        assert_eq!(s.metrics.n_matched, 16);
+        assert!((s.metrics.m1 - 0.8).abs() < 1e-12);
+        assert!((s.metrics.m3 - 4.0).abs() < 1e-6, "{:?}", s.metrics); // f(0)=5 ·16/20
+        assert!((s.metrics.m5.expect("m5") - 0.4).abs() < 1e-9);
+        assert!((s.metrics.m6.expect("m6") - 0.4).abs() < 1e-9);
+        assert!(s.ate.expect("ate").rmse < 1e-9);
+        // Perturb the first tracked pose by 30 cm (in estimate units, ×2 in GT):
+        // the registration no longer converges at once; M6 moves later.
+        est.positions[0].x += 0.3;
+        let robust = ScoreOptions {
+            registration: RegistrationMethod::Robust {
+                preset: crate::register::presets::Preset::GRansac5cm,
+                fit: Fit::SIM3,
+                seed: 1,
+            },
+            ..opts
+        };
+        let s = score_tracks(&gt, &est, &robust).expect("score");
+        assert_eq!(s.registration_inliers, 15);
+        assert!((s.errors[0] - 0.6).abs() < 1e-9, "{}", s.errors[0]);
+        assert!((s.metrics.m6.expect("m6") - 0.5).abs() < 1e-9);
+        assert!((s.metrics.m5.expect("m5") - 0.4).abs() < 1e-9);
+        // An empty estimate: nothing tracked, no error.
+        let s = score_tracks(&gt, &Track::new(), &opts).expect("score");
+        assert_eq!((s.metrics.m1, s.metrics.m6), (0.0, None));
     }
 }

@@ -27,27 +27,40 @@ use std::fmt;
 use std::str::FromStr;
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use super::ransac::{Fitness, RansacConfig, Threshold};
 use super::robust::{filtered_least_squares, least_squares, OutlierFilter, Registration};
 use super::scale::Fit;
 use super::umeyama::RegistrationError;
+use super::Sim3;
 
 /// Round limit of LS**.
 pub const LS2STAR_MAX_ROUNDS: usize = 50;
 
 /// The ten methods of the thesis's appendix A.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// Serialised by its CLI name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum Preset {
+    #[serde(rename = "ls")]
     Ls,
+    #[serde(rename = "ls-star")]
     LsStar,
+    #[serde(rename = "ls-2star")]
     Ls2Star,
+    #[serde(rename = "gransac-5cm")]
     GRansac5cm,
+    #[serde(rename = "gransac-25pct")]
     GRansac25pct,
+    #[serde(rename = "gransac-star-25pct")]
     GRansacStar25pct,
+    #[serde(rename = "gransac2-5cm")]
     GRansac2_5cm,
+    #[serde(rename = "ncransac-5cm-1m")]
     NcRansac5cm1m,
+    #[serde(rename = "gransac22-5cm-1m")]
     GRansac22_5cm1m,
+    #[serde(rename = "gransac2-star-25pct")]
     GRansac2Star25pct,
 }
 
@@ -211,10 +224,65 @@ impl Method {
     }
 }
 
+/// How an evaluation registers the estimate onto the ground truth: the choice
+/// behind `--align` / `--method` / `--use-tf` of evalctl's scoring commands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RegistrationMethod {
+    /// No registration (the identity): the estimate is already in the ground
+    /// truth's frame (the KITTI devkit's assumption).
+    Identity,
+    /// Closed-form least squares on all matched pairs (SE3 or Sim3).
+    LeastSquares(Fit),
+    /// A named robust method.
+    Robust { preset: Preset, fit: Fit, seed: u64 },
+    /// A transform given by the caller (e.g. stored by an earlier run).
+    Fixed(Sim3),
+}
+
+impl RegistrationMethod {
+    /// Estimate the transform from matched positions (`src` estimate, `dst` ground truth).
+    pub fn estimate(
+        &self,
+        src: &[Vector3<f64>],
+        dst: &[Vector3<f64>],
+    ) -> Result<Registration, RegistrationError> {
+        let all = || (0..src.len().min(dst.len())).collect();
+        match self {
+            RegistrationMethod::Identity => Ok(Registration {
+                transform: Sim3::identity(),
+                inliers: all(),
+                iterations: 0,
+                threshold: None,
+            }),
+            RegistrationMethod::Fixed(tf) => Ok(Registration {
+                transform: *tf,
+                inliers: all(),
+                iterations: 0,
+                threshold: None,
+            }),
+            RegistrationMethod::LeastSquares(fit) => least_squares(src, dst, fit),
+            RegistrationMethod::Robust { preset, fit, seed } => {
+                preset.register(src, dst, fit, *seed)
+            }
+        }
+    }
+
+    /// A short description for reports (`"sim3"`, `"se3"`, `"none"`,
+    /// `"sim3+gransac2-star-25pct"`, `"given"`).
+    pub fn describe(&self) -> String {
+        let kind = |f: &Fit| if f.with_scale { "sim3" } else { "se3" };
+        match self {
+            RegistrationMethod::Identity => "none".into(),
+            RegistrationMethod::Fixed(_) => "given".into(),
+            RegistrationMethod::LeastSquares(f) => kind(f).into(),
+            RegistrationMethod::Robust { preset, fit, .. } => format!("{}+{preset}", kind(fit)),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::register::Sim3;
     use nalgebra::UnitQuaternion;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -226,6 +294,11 @@ mod tests {
             assert_eq!(p.cli_name().parse::<Preset>(), Ok(p));
             assert_eq!(p.thesis_name().parse::<Preset>(), Ok(p));
             assert!(p.cli_name().is_ascii());
+        }
+        for p in Preset::ALL {
+            let j = serde_json::to_string(&p).expect("json");
+            assert_eq!(j, format!("\"{}\"", p.cli_name()));
+            assert_eq!(serde_json::from_str::<Preset>(&j).expect("back"), p);
         }
         let err = "nope".parse::<Preset>().unwrap_err();
         assert!(err.contains("gransac2-star-25pct"), "{err}");

@@ -39,15 +39,16 @@
 //!
 //! Every run is deterministic for a given seed (ChaCha8).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::robust::{
     filtered_least_squares, quantile_sorted, residual_norms, OutlierFilter, Registration,
 };
-use super::scale::Fit;
-use super::umeyama::RegistrationError;
+use super::scale::{Fit, ScaleEstimator};
+use super::umeyama::{RegistrationError, DEGENERACY_TOL};
 use super::Sim3;
 
 /// The thesis's minimal sample size.
@@ -228,15 +229,15 @@ impl RansacConfig {
         while iterations < needed.max(self.min_iterations).min(self.max_iterations) {
             iterations += 1;
             // Inference.
-            let idx = rand::seq::index::sample(&mut rng, n, SAMPLE_SIZE);
-            for (k, i) in idx.iter().enumerate() {
+            let idx = draw_distinct(&mut rng, n);
+            for (k, &i) in idx.iter().enumerate() {
                 sample_src[k] = src[i];
                 sample_dst[k] = dst[i];
             }
             if sample_is_degenerate(&sample_src) {
                 continue;
             }
-            let Ok(model) = fit.fit(&sample_src, &sample_dst) else {
+            let Some(model) = minimal_fit(&sample_src, &sample_dst, fit) else {
                 continue;
             };
             if !model.scale.is_finite() || model.scale <= 0.0 {
@@ -336,19 +337,99 @@ pub fn iterations_needed(inlier_ratio: f64, m: usize, confidence: f64, max: usiz
 }
 
 /// A minimal sample whose estimate positions are coincident or nearly collinear
-/// determines no rotation: its second principal spread is below `1e-6` of the first.
+/// determines no rotation. With `a, b, c` the offsets of points 1–3 from point
+/// 0, the sample is degenerate when the largest of `‖a×b‖, ‖a×c‖, ‖b×c‖` (twice
+/// the largest triangle with a corner at point 0) is below `1e-6` of the
+/// largest squared offset — the sine of every angle the points span is below
+/// 1e-6 — or when all offsets vanish.
 pub fn sample_is_degenerate(points: &[Vector3<f64>]) -> bool {
-    let n = points.len() as f64;
-    let mean = points.iter().sum::<Vector3<f64>>() / n;
-    let mut cov = Matrix3::zeros();
-    for p in points {
-        let d = p - mean;
-        cov += d * d.transpose();
+    let Some((p0, rest)) = points.split_first() else {
+        return true;
+    };
+    let offsets: Vec<Vector3<f64>> = rest.iter().map(|p| p - p0).collect();
+    let extent = offsets.iter().map(|v| v.norm_squared()).fold(0.0, f64::max);
+    if extent <= f64::MIN_POSITIVE {
+        return true;
     }
-    let mut ev: Vec<f64> = cov.symmetric_eigenvalues().iter().cloned().collect();
-    ev.sort_by(|a, b| b.total_cmp(a));
-    // Eigenvalues are squared spreads: compare their roots.
-    ev[0] <= f64::MIN_POSITIVE || ev[1].max(0.0).sqrt() <= 1e-6 * ev[0].sqrt()
+    let mut area: f64 = 0.0;
+    for (i, a) in offsets.iter().enumerate() {
+        for b in &offsets[i + 1..] {
+            area = area.max(a.cross(b).norm());
+        }
+    }
+    area <= 1e-6 * extent
+}
+
+/// The inference function: Umeyama's closed form on one minimal sample —
+/// the same formula as [`super::umeyama::umeyama`] (and the same degeneracy
+/// test), with the rotation converted to a quaternion directly (Shepperd's
+/// method on the SVD-built, orthonormal `R`) instead of nalgebra's iterative
+/// `from_matrix`, which dominated the registration study's run time.
+/// `None` for a degenerate sample.
+pub fn minimal_fit(src: &[Vector3<f64>], dst: &[Vector3<f64>], fit: &Fit) -> Option<Sim3> {
+    let n = src.len().min(dst.len());
+    if n < 3 {
+        return None;
+    }
+    let inv_n = 1.0 / n as f64;
+    let mu_x = src[..n].iter().sum::<Vector3<f64>>() * inv_n;
+    let mu_y = dst[..n].iter().sum::<Vector3<f64>>() * inv_n;
+    let mut cov = Matrix3::zeros();
+    let mut sigma_x = 0.0;
+    let mut sigma_y = 0.0;
+    for (x, y) in src[..n].iter().zip(&dst[..n]) {
+        let dx = x - mu_x;
+        let dy = y - mu_y;
+        cov += dy * dx.transpose();
+        sigma_x += dx.norm_squared();
+        sigma_y += dy.norm_squared();
+    }
+    cov *= inv_n;
+    sigma_x *= inv_n;
+    sigma_y *= inv_n;
+    if sigma_x <= f64::MIN_POSITIVE {
+        return None;
+    }
+    let svd = cov.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let d = svd.singular_values;
+    let mut sorted = [d[0], d[1], d[2]];
+    sorted.sort_by(|a, b| b.total_cmp(a));
+    if sorted[0] <= 0.0 || sorted[1] <= DEGENERACY_TOL * sorted[0] {
+        return None;
+    }
+    let imin = (0..3).min_by(|&a, &b| d[a].total_cmp(&d[b])).unwrap_or(2);
+    let mut s_diag = Vector3::new(1.0, 1.0, 1.0);
+    if u.determinant() * v_t.determinant() < 0.0 {
+        s_diag[imin] = -1.0;
+    }
+    let r = u * Matrix3::from_diagonal(&s_diag) * v_t;
+    let scale = if !fit.with_scale {
+        1.0
+    } else {
+        match fit.scale {
+            ScaleEstimator::Projection => d.dot(&s_diag) / sigma_x,
+            ScaleEstimator::RadialRatio => (sigma_y / sigma_x).sqrt(),
+        }
+    };
+    let t = mu_y - r * mu_x * scale;
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+    Some(Sim3::new(rot, t, scale))
+}
+
+/// Draw [`SAMPLE_SIZE`] distinct indices below `n` (`n ≥ SAMPLE_SIZE`), by
+/// rejection: cheaper than a general sampler for 4 of ~100, no allocation.
+fn draw_distinct(rng: &mut ChaCha8Rng, n: usize) -> [usize; SAMPLE_SIZE] {
+    let mut out = [0usize; SAMPLE_SIZE];
+    let mut k = 0;
+    while k < SAMPLE_SIZE {
+        let i = rng.random_range(0..n);
+        if !out[..k].contains(&i) {
+            out[k] = i;
+            k += 1;
+        }
+    }
+    out
 }
 
 /// The comparison function: `d_i = ‖y_i − T(x_i)‖` into `out`.
@@ -392,6 +473,35 @@ mod tests {
         assert_eq!(iterations_needed(1.0, 4, 0.99, 10_000), 0);
         assert_eq!(iterations_needed(0.0, 4, 0.99, 500), 500);
         assert_eq!(iterations_needed(0.05, 4, 0.99, 2000), 2000);
+    }
+
+    #[test]
+    fn minimal_fit_matches_the_shared_closed_form() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..200 {
+            let x: Vec<Vector3<f64>> = (0..4)
+                .map(|_| Vector3::new(rng.random(), rng.random(), rng.random()))
+                .collect();
+            let y: Vec<Vector3<f64>> = (0..4)
+                .map(|_| Vector3::new(rng.random(), rng.random(), rng.random()) * 3.0)
+                .collect();
+            for fit in [
+                Fit::SIM3,
+                Fit::SE3,
+                Fit {
+                    with_scale: true,
+                    scale: ScaleEstimator::RadialRatio,
+                },
+            ] {
+                let a = minimal_fit(&x, &y, &fit).expect("fast");
+                let b = fit.fit(&x, &y).expect("shared");
+                assert!(a.rotation.angle_to(&b.rotation) < 1e-9);
+                assert!((a.scale - b.scale).abs() < 1e-12);
+                assert!((a.translation - b.translation).norm() < 1e-9);
+            }
+        }
+        let line: Vec<_> = (0..4).map(|i| Vector3::new(i as f64, 0.0, 0.0)).collect();
+        assert!(minimal_fit(&line, &line, &Fit::SIM3).is_none());
     }
 
     #[test]

@@ -133,6 +133,28 @@ pub fn mahalanobis(v: &[Vector3<f64>]) -> Vec<f64> {
         cov += d * d.transpose();
     }
     cov /= (n - 1) as f64;
+    // Fast path: a well-conditioned covariance is inverted through its Cholesky
+    // factor, d² = ‖L⁻¹(r − r̄)‖² — the same value as the eigen form below.
+    if let Some(chol) = cov.cholesky() {
+        let l = chol.l();
+        let diag = [l[(0, 0)], l[(1, 1)], l[(2, 2)]];
+        let (lo, hi) = diag
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+        if lo > 1e-5 * hi {
+            return v
+                .iter()
+                .map(|r| {
+                    let d = r - mean;
+                    // Forward substitution L·z = d.
+                    let z0 = d.x / l[(0, 0)];
+                    let z1 = (d.y - l[(1, 0)] * z0) / l[(1, 1)];
+                    let z2 = (d.z - l[(2, 0)] * z0 - l[(2, 1)] * z1) / l[(2, 2)];
+                    (z0 * z0 + z1 * z1 + z2 * z2).sqrt()
+                })
+                .collect();
+        }
+    }
     let eig = SymmetricEigen::new(cov);
     let lmax = eig.eigenvalues.iter().cloned().fold(0.0_f64, f64::max);
     if lmax <= f64::MIN_POSITIVE {
@@ -338,6 +360,34 @@ mod tests {
         assert!((iterated.transform.translation - truth.translation).norm() < 1e-9);
         assert!((iterated.transform.scale - truth.scale).abs() < 1e-9);
         assert!(iterated.inliers.len() >= MIN_KEEP);
+    }
+
+    #[test]
+    fn mahalanobis_fast_path_agrees_with_the_eigen_form() {
+        // An anisotropic, correlated cloud: compare with d² = Σ (vᵀd)²/λ.
+        let v: Vec<Vector3<f64>> = (0..40)
+            .map(|i| {
+                let f = i as f64;
+                Vector3::new(
+                    (f * 1.3).sin() * 3.0,
+                    (f * 0.7).cos() + 0.5 * (f * 1.3).sin(),
+                    (f * 2.9).sin() * 0.2,
+                )
+            })
+            .collect();
+        let fast = mahalanobis(&v);
+        let mean = v.iter().sum::<Vector3<f64>>() / v.len() as f64;
+        let mut cov = Matrix3::zeros();
+        for r in &v {
+            cov += (r - mean) * (r - mean).transpose();
+        }
+        cov /= (v.len() - 1) as f64;
+        let inv = cov.try_inverse().expect("invertible");
+        for (r, d) in v.iter().zip(&fast) {
+            let e = r - mean;
+            let want = (e.transpose() * inv * e)[(0, 0)].sqrt();
+            assert!((d - want).abs() < 1e-9 * (1.0 + want), "{d} vs {want}");
+        }
     }
 
     #[test]

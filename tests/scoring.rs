@@ -1,0 +1,1 @@
+//! End-to-end tests: scoring commands (kitti, metrics, register, bench-registration).
