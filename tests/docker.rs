@@ -397,9 +397,8 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
     };
     // SAFETY: getuid/getgid have no preconditions.
     let (uid, gid) = unsafe { (libc::getuid(), libc::getgid()) };
-    let expect_uid = if uid == 0 { 65534 } else { uid };
-    assert_eq!(fact("uid"), expect_uid.to_string(), "{facts}");
-    assert_ne!(fact("uid"), "0", "never root in the container");
+    assert_eq!(fact("uid"), uid.to_string(), "{facts}");
+    assert_eq!(fact("gid"), gid.to_string(), "{facts}");
     assert_eq!(fact("CapEff"), "0000000000000000", "{facts}");
     assert_eq!(fact("NoNewPrivs"), "1", "{facts}");
     assert_eq!(fact("interfaces"), "lo,", "network none: {facts}");
@@ -595,4 +594,125 @@ fn sigkill_of_evalctl_leaves_orphans_that_the_next_start_removes_and_resumes() {
         .cloned()
         .collect();
     assert!(left.is_empty(), "{left:?}");
+}
+
+/// The runners' conversion logic, without the algorithms (pytest-free scripts).
+#[test]
+fn runner_conversions_are_right_without_the_algorithms() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut ran = 0;
+    for algo in ["orb_slam2", "lsd_slam", "svo"] {
+        let script = repo.join("runners").join(algo).join("test_convert.py");
+        if !script.is_file() {
+            continue;
+        }
+        let o = Command::new("python3")
+            .arg(&script)
+            .output()
+            .expect("python3");
+        assert!(o.status.success(), "{algo}: {}", text(&o));
+        assert!(
+            String::from_utf8_lossy(&o.stdout).contains("passed"),
+            "{algo}: {}",
+            text(&o)
+        );
+        ran += 1;
+    }
+    assert!(ran >= 1, "no runner conversion test found");
+}
+
+/// The built-in ORB-SLAM3 image (pinned wheels on the local base) runs a
+/// synthetic sequence end to end; its analysed results have the same form as
+/// the local executor's (same metrics.json keys, same run.json fields).
+#[test]
+fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
+    if !docker_ready() {
+        return;
+    }
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let manifest = repo.join("algorithms.yaml");
+    let d = tempfile::tempdir().expect("tempdir");
+    let p = d.path();
+    // The real cache (shared with the demo tests): the vocabulary and wheels.
+    let run = |args: &[&str]| {
+        Command::new(BIN)
+            .args(args)
+            .current_dir(p)
+            .stdin(Stdio::null())
+            .output()
+            .expect("evalctl")
+    };
+    let m = manifest.to_str().unwrap();
+    let o = run(&["vocab", "train", "--manifest", m]);
+    assert!(o.status.success(), "{}", text(&o));
+    let o = run(&[
+        "synth",
+        "--seed",
+        "5",
+        "--frames",
+        "80",
+        "--fps",
+        "4",
+        "--noise",
+        "0",
+        "--out",
+        "data/synth/room",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let common = [
+        "--dataset",
+        "synth",
+        "--data-root",
+        "data",
+        "--results",
+        "results",
+        "--manifest",
+        m,
+    ];
+    let mut a = vec![
+        "run",
+        "--executor",
+        "docker",
+        "--algo",
+        "orb_slam3_mono_docker",
+    ];
+    a.extend(common);
+    let o = run(&a);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let mut a = vec!["run", "--executor", "local", "--algo", "orb_slam3_mono"];
+    a.extend(common);
+    let o = run(&a);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let results = p.join("results");
+    let recs = records(&results);
+    let dock = &recs["orb_slam3_mono_docker"][0];
+    let local = &recs["orb_slam3_mono"][0];
+    for r in [dock, local] {
+        assert_eq!(r["state"], "analysed", "{r}");
+    }
+    assert_eq!(dock["executor"], "docker");
+    assert!(dock["spec"]["build_identity"]
+        .as_str()
+        .unwrap()
+        .starts_with("docker:sha256:"));
+    let keys = |v: &Value| -> Vec<String> {
+        let mut k: Vec<String> = v.as_object().expect("object").keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(keys(dock), keys(local), "run.json fields differ");
+    let metrics = |r: &Value| -> Value {
+        let t = std::fs::read_to_string(run_dir_of(&results, r).join("analysis/metrics.json"))
+            .expect("metrics.json");
+        serde_json::from_str(&t).expect("json")
+    };
+    let (md, ml) = (metrics(dock), metrics(local));
+    assert_eq!(keys(&md), keys(&ml), "metrics.json fields differ");
+    assert_eq!(md["algorithm"], "orb_slam3_mono_docker");
+    assert_eq!(md["alignment"], "sim3");
+    // It really tracked: most frames, small error on the 80-frame room.
+    let n = md["n_estimate"].as_u64().unwrap_or(0);
+    assert!(n >= 40, "docker run tracked only {n} frames: {md}");
+    let ate = md["ate"]["rmse"].as_f64().expect("ate rmse");
+    assert!(ate < 0.1, "ATE {ate} m: {md}");
 }

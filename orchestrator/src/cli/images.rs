@@ -49,6 +49,17 @@ pub enum ImagesCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Benchmark: overhead of the docker executor beyond `docker run` of the
+    /// same image (a runner that sleeps --seconds), medians over --runs.
+    Bench {
+        #[arg(long, default_value_t = 2.0)]
+        seconds: f64,
+        #[arg(long, default_value_t = 10)]
+        runs: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Create the base image from a debootstrap root filesystem (no registry
     /// needed; needs root and debootstrap).
     Bootstrap {
@@ -146,6 +157,36 @@ impl Command {
                 log_dir,
             } => build(&manifest, &algo, log_dir),
             ImagesCommand::List { manifest, json } => list(&manifest, json),
+            ImagesCommand::Bench {
+                seconds,
+                runs,
+                json,
+            } => {
+                let scratch = tempfile::tempdir()?;
+                let r = crate::exec::docker::benchmark(
+                    Path::new("."),
+                    scratch.path(),
+                    seconds,
+                    runs.max(1),
+                )?;
+                if json {
+                    println!("{}", serde_json::to_string_pretty(&r)?);
+                } else {
+                    println!(
+                        "image {}: workload {:.2} s, {} runs each
+  docker run     median {:.3} s
+  docker executor median {:.3} s
+  overhead       {:+.1} %",
+                        r.image,
+                        r.workload_s,
+                        r.runs,
+                        r.median_docker_run(),
+                        r.median_executor(),
+                        100.0 * r.overhead()
+                    );
+                }
+                Ok(ExitCode::SUCCESS)
+            }
             ImagesCommand::Bootstrap {
                 image,
                 suite,
