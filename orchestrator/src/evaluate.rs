@@ -66,12 +66,17 @@ fn trackable_frames(sequence_dir: &Path, gt: &posetools::Track) -> usize {
 
 /// Analyse one run directory; `Err` is a human reason for `analysis_failed`.
 ///
-/// Steps (all posetools): read both TUM files; associate one-to-one by
-/// timestamp (TUM `associate.py`, tolerance 10 ms — one estimate per frame,
-/// so M1 ≤ 1); register with the algorithm's alignment (Umeyama, Sim3 or
-/// SE3) on all pairs; the registered position errors d_i give ATE and M1–M6.
+/// Steps (all posetools, `metrics::prepare` then the metrics): read both TUM
+/// files; associate one-to-one by timestamp (TUM `associate.py`, tolerance
+/// 10 ms — one estimate pose per frame, so M1 ≤ 1); register with the
+/// algorithm's alignment (Umeyama, Sim3 or SE3) on all pairs; then ATE = APE
+/// of the translation part (evo `ape -a [-s]`), RPE = translation part over
+/// consecutive pairs (evo `rpe --delta 1 --delta_unit f`), and M1–M6 from the
+/// same per-pose errors d_i.
 pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
-    use posetools::sync::{associate, SyncMethod, SyncOptions};
+    use posetools::metrics::{ape, prepare, rpe, PoseRelation, PrepareOptions};
+    use posetools::register::align::AlignMode;
+    use posetools::sync::{SyncMethod, SyncOptions};
     let spec = &record.spec;
     let gt_path = spec.sequence_dir.join("groundtruth.txt");
     let est_path = run_dir.join(store::POSES_TXT);
@@ -84,29 +89,29 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
     if est.is_empty() {
         return Err("poses.txt has no pose (the algorithm never initialised)".into());
     }
-    let sync = SyncOptions {
-        method: SyncMethod::OneToOne,
-        ..SyncOptions::default()
+    let opts = PrepareOptions {
+        sync: SyncOptions {
+            method: SyncMethod::OneToOne,
+            ..SyncOptions::default()
+        },
+        align: match spec.alignment {
+            Alignment::Sim3 => AlignMode::Sim3,
+            Alignment::Se3 => AlignMode::Se3,
+            Alignment::None => AlignMode::None,
+        },
+        ..PrepareOptions::default()
     };
-    let assoc = associate(&gt, &est, &sync).map_err(|e| format!("time association: {e}"))?;
-    let tf = match spec.alignment {
-        Alignment::Sim3 | Alignment::Se3 => posetools::register::umeyama::umeyama(
-            &assoc.estimate.positions,
-            &assoc.reference.positions,
-            spec.alignment == Alignment::Sim3,
-        )
-        .map_err(|e| format!("registration: {e}"))?,
-        Alignment::None => posetools::Sim3::identity(),
-    };
-    // d_i: position error of each registered estimate pose (APE, translation).
-    let registered = assoc.estimate.transformed(&tf);
-    let errors: Vec<f64> = registered
-        .positions
-        .iter()
-        .zip(&assoc.reference.positions)
-        .map(|(e, g)| (e - g).norm())
-        .collect();
-    let ate = posetools::stats::Statistics::from_errors(&errors).map(stats);
+    let prepared =
+        prepare(&gt, &est, &opts).map_err(|e| format!("time sync / registration: {e}"))?;
+    let assoc = &prepared.association;
+    let tf = prepared.alignment;
+    let ape_series = ape::ape(assoc, PoseRelation::Trans).map_err(|e| format!("APE: {e}"))?;
+    let errors = &ape_series.errors;
+    let ate = Some(stats(ape_series.stats));
+    // RPE needs two poses; a one-pose estimate simply has none.
+    let rpe = rpe::rpe(assoc, &rpe::RpeOptions::default())
+        .ok()
+        .map(|(series, _)| stats(series.stats));
     let m = trackable_frames(&spec.sequence_dir, &gt);
     let thresholds = posetools::metrics::thesis::Thresholds { u1: U1, u2: U2 };
     let gt0 = gt.stamps.first().copied().unwrap_or(0.0);
@@ -114,7 +119,7 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
         m,
         gt0,
         &assoc.estimate.stamps,
-        &errors,
+        errors,
         &thresholds,
     )
     .map_err(|e| format!("thesis metrics: {e}"))?;
@@ -140,7 +145,7 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
         m5: thesis.m5,
         m6: Some(thesis.m6),
         ate,
-        rpe: None,
+        rpe,
         path_length: Some(gt.path_length()),
         registration: Some(Registration {
             rotation: [

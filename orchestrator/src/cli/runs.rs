@@ -35,6 +35,22 @@ pub enum Command {
         /// A run directory `<results>/<dataset>/<sequence>/<algorithm>/<key>/`.
         run_dir: PathBuf,
     },
+    /// Benchmark the execution core: planning + resume scan of a synthetic
+    /// results tree, and the local executor's per-run overhead.
+    BenchRuns {
+        #[arg(long, default_value_t = 50)]
+        sequences: usize,
+        #[arg(long, default_value_t = 10)]
+        algorithms: usize,
+        #[arg(long, default_value_t = 20)]
+        trials: u32,
+        /// Runner invocations for the overhead measurement.
+        #[arg(long, default_value_t = 200)]
+        executions: usize,
+        /// Scratch directory (default: a temporary one, removed afterwards).
+        #[arg(long)]
+        dir: Option<PathBuf>,
+    },
 }
 
 /// Options of `--executor slurm` (implemented in `exec::slurm`).
@@ -128,6 +144,28 @@ impl Command {
             Command::Run(a) => run(*a),
             Command::Status(a) => status(a),
             Command::ExecRun { run_dir } => exec_run(&run_dir),
+            Command::BenchRuns {
+                sequences,
+                algorithms,
+                trials,
+                executions,
+                dir,
+            } => {
+                let sizes = plan::bench::BenchSizes {
+                    sequences,
+                    algorithms,
+                    trials,
+                    executions,
+                };
+                match dir {
+                    Some(d) => plan::bench::run(&d, sizes)?,
+                    None => {
+                        let tmp = tempfile::tempdir()?;
+                        plan::bench::run(tmp.path(), sizes)?;
+                    }
+                }
+                Ok(ExitCode::SUCCESS)
+            }
         }
     }
 }

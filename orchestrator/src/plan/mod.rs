@@ -23,6 +23,8 @@
 //! evalctl) is stale and counts as failed; one whose owner is alive or on
 //! another host is left alone.
 
+pub mod bench;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
