@@ -477,7 +477,7 @@ impl Extractor {
             let rel = into.join(rel);
             match kind {
                 T::Regular | T::Continuous | T::GNUSparse => {
-                    let declared = e.header().size().unwrap_or(0);
+                    let declared = e.size(); // the real size, for GNU sparse entries too
                     if self.stats.bytes.saturating_add(declared) > self.budget {
                         return Err(ArchiveError::TooLarge { limit: self.budget });
                     }

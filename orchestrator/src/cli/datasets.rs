@@ -70,6 +70,9 @@ pub struct FetchArgs {
     /// Refuse an extraction beyond this many bytes (default 256 GiB).
     #[arg(long)]
     pub max_extract_bytes: Option<u64>,
+    /// Only download and verify the archives; do not extract or adapt.
+    #[arg(long)]
+    pub download_only: bool,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -204,6 +207,23 @@ fn run_fetch(a: FetchArgs) -> anyhow::Result<ExitCode> {
         .worker_threads(2)
         .enable_all()
         .build()?;
+    if a.download_only {
+        let result = rt.block_on(async {
+            tokio::select! {
+                r = fetch::download_sequences_async(&manifest, &a.dataset, &selection, &opts) => Some(r),
+                _ = tokio::signal::ctrl_c() => None,
+            }
+        });
+        return match result {
+            None => Ok(interrupted()),
+            Some(r) => {
+                for f in r? {
+                    println!("downloaded {} {} {}", f.sha256, f.size, f.path.display());
+                }
+                Ok(ExitCode::SUCCESS)
+            }
+        };
+    }
     let result = rt.block_on(async {
         tokio::select! {
             r = fetch::ensure_sequences_async(&manifest, &a.dataset, &selection, &opts) => Some(r),
@@ -211,10 +231,7 @@ fn run_fetch(a: FetchArgs) -> anyhow::Result<ExitCode> {
         }
     });
     match result {
-        None => {
-            eprintln!("evalctl: interrupted; partial downloads are kept as .part files, run the same command to resume");
-            Ok(ExitCode::from(130))
-        }
+        None => Ok(interrupted()),
         Some(r) => {
             let dirs = r?;
             for d in dirs {
@@ -227,6 +244,11 @@ fn run_fetch(a: FetchArgs) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+fn interrupted() -> ExitCode {
+    eprintln!("evalctl: interrupted; partial downloads are kept as .part files, run the same command to resume");
+    ExitCode::from(130)
 }
 
 fn run_verify(common: &Common, only: Option<&str>) -> anyhow::Result<ExitCode> {

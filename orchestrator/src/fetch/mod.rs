@@ -166,6 +166,34 @@ pub fn is_present(dir: &Path, kind: DatasetKind) -> bool {
     meta.adapter_version == crate::adapt::adapter_version(kind) && dir.join("rgb.txt").is_file()
 }
 
+/// Download and verify the archives of the selected sequences (those not yet
+/// present), without extracting them: `evalctl fetch --download-only`, e.g. on
+/// a login node before the compute nodes adapt.
+pub async fn download_sequences_async(
+    manifest: &DatasetsManifest,
+    dataset_name: &str,
+    selection: &SequenceSelection,
+    opts: &FetchOptions,
+) -> anyhow::Result<Vec<Fetched>> {
+    let dataset = manifest.dataset(dataset_name)?;
+    let picked = selection
+        .select(dataset)
+        .map_err(|e| anyhow::anyhow!("dataset `{dataset_name}`: {e}"))?;
+    let dataset_dir = opts.data_root.join(dataset_name);
+    let mut wanted: BTreeMap<String, Download> = BTreeMap::new();
+    for s in picked {
+        for (_, dl) in downloads_of(dataset, s) {
+            wanted
+                .entry(format!("{dataset_name}/{}", dl.cache_name()))
+                .or_insert(dl);
+        }
+    }
+    Ok(download_all(manifest, &dataset_dir, wanted, opts)
+        .await?
+        .into_values()
+        .collect())
+}
+
 /// Fetch (when missing) and adapt the selected sequences of `dataset`.
 ///
 /// Synchronous wrapper over [`ensure_sequences_async`]; safe to call from

@@ -506,17 +506,14 @@ datasets:
         let err = DatasetsManifest::from_str_labelled(&text, "m.yaml").expect_err("unknown key");
         let msg = err.to_string();
         assert!(msg.contains("colour") && msg.contains("m.yaml"), "{msg}");
-        assert!(
-            msg.contains("line 16") || msg.contains("16:"),
-            "line expected: {msg}"
-        );
+        assert!(msg.contains("line 14 column 9"), "line expected: {msg}");
     }
 
     #[test]
     fn wrong_type_and_missing_field_are_errors() {
         let text = SMALL.replace("fx: 517.3", "fx: wide");
         assert!(DatasetsManifest::from_str_labelled(&text, "m.yaml").is_err());
-        let text = SMALL.replace("kind: tum\n", "");
+        let text = SMALL.replace("    kind: tum\n", "");
         let msg = DatasetsManifest::from_str_labelled(&text, "m.yaml")
             .expect_err("missing kind")
             .to_string();

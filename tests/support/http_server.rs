@@ -1,0 +1,446 @@
+//! A real HTTP/1.1 server on 127.0.0.1 for download tests, with fault injection.
+//!
+//! Std only (a thread per connection, `Connection: close`), so it is obvious
+//! what goes on the wire. Supports GET/HEAD, `Range: bytes=a-` / `a-b`,
+//! `If-Range` (strong ETag or Last-Modified), 206/200/416, and per resource:
+//! connection cuts at given offsets (each once), ignoring Range, a version
+//! change (new ETag and new bytes) at an offset, a corrupted byte, a fixed
+//! status (404, 503 …), a stall, and throttling. Every body byte written is
+//! counted, and every response is logged with the range it actually sent.
+//!
+//! Bodies are generated from a seed at any offset (splitmix64 per 8-byte
+//! word), so a 1 GB file is streamed, never held in memory.
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+use std::io::{BufRead, BufReader, Write};
+use std::net::{TcpListener, TcpStream};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+/// Size of the server's writes; the unit of the "±1 chunk" tolerance.
+pub const CHUNK: usize = 64 * 1024;
+
+/// splitmix64 (Steele, Lea, Flood 2014): a fast, well-mixed function of the word index.
+pub fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Fill `buf` with the seeded content starting at byte `offset`.
+pub fn fill(seed: u64, offset: u64, buf: &mut [u8]) {
+    let mut pos = offset;
+    let mut i = 0;
+    while i < buf.len() {
+        let word = splitmix64(seed ^ (pos / 8).wrapping_mul(0xD6E8_FEB8_6659_FD93));
+        let bytes = word.to_le_bytes();
+        let from = (pos % 8) as usize;
+        let n = (8 - from).min(buf.len() - i);
+        buf[i..i + n].copy_from_slice(&bytes[from..from + n]);
+        i += n;
+        pos += n as u64;
+    }
+}
+
+/// sha256 (hex) of the seeded content of `size` bytes, streamed.
+pub fn seeded_sha256(seed: u64, size: u64) -> String {
+    use sha2::Digest;
+    let mut h = sha2::Sha256::new();
+    let mut buf = vec![0u8; 1 << 20];
+    let mut off = 0;
+    while off < size {
+        let n = ((size - off) as usize).min(buf.len());
+        fill(seed, off, &mut buf[..n]);
+        h.update(&buf[..n]);
+        off += n as u64;
+    }
+    hex::encode(h.finalize())
+}
+
+/// What a resource serves.
+#[derive(Clone)]
+pub enum Body {
+    /// `size` bytes from `seed` (the seed changes with the version: `seed + version`).
+    Seeded { seed: u64, size: u64 },
+    /// Fixed bytes (generated archives).
+    Bytes(Arc<Vec<u8>>),
+}
+
+/// Faults of one resource.
+#[derive(Clone, Default)]
+pub struct Faults {
+    /// Answer every request with this status and a short body.
+    pub status: Option<u16>,
+    /// Answer Range requests with 200 and the whole body.
+    pub ignore_range: bool,
+    /// Offsets at which a response is cut (connection closed), each used once.
+    pub cuts: Vec<u64>,
+    /// At this offset: cut, and bump the version (new ETag, new bytes), once.
+    pub change_at: Option<u64>,
+    /// Flip every bit of the byte at this offset.
+    pub corrupt_at: Option<u64>,
+    /// At this offset, stop sending for this long, once.
+    pub stall: Option<(u64, Duration)>,
+    /// Limit each response to about this many bytes per second.
+    pub bytes_per_sec: Option<u64>,
+    /// Send no ETag and no Last-Modified (nothing to resume against).
+    pub no_validators: bool,
+}
+
+#[derive(Clone)]
+pub struct Resource {
+    pub body: Body,
+    pub version: u64,
+    pub faults: Faults,
+}
+
+impl Resource {
+    pub fn seeded(seed: u64, size: u64) -> Self {
+        Self {
+            body: Body::Seeded { seed, size },
+            version: 0,
+            faults: Faults::default(),
+        }
+    }
+    pub fn bytes(b: Vec<u8>) -> Self {
+        Self {
+            body: Body::Bytes(Arc::new(b)),
+            version: 0,
+            faults: Faults::default(),
+        }
+    }
+    fn size(&self) -> u64 {
+        match &self.body {
+            Body::Seeded { size, .. } => *size,
+            Body::Bytes(b) => b.len() as u64,
+        }
+    }
+    fn etag(&self) -> String {
+        format!("\"v{}\"", self.version)
+    }
+    fn last_modified(&self) -> String {
+        // A distinct, valid HTTP date per version.
+        format!("Sun, 0{} Jan 2023 00:00:00 GMT", 1 + (self.version % 9))
+    }
+    fn fill(&self, offset: u64, buf: &mut [u8]) {
+        match &self.body {
+            Body::Seeded { seed, .. } => fill(seed.wrapping_add(self.version), offset, buf),
+            Body::Bytes(b) => {
+                let s = offset as usize;
+                buf.copy_from_slice(&b[s..s + buf.len()]);
+            }
+        }
+        if let Some(c) = self.faults.corrupt_at {
+            if c >= offset && c < offset + buf.len() as u64 {
+                buf[(c - offset) as usize] ^= 0xFF;
+            }
+        }
+    }
+}
+
+/// One response as it went out.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Served {
+    pub path: String,
+    pub status: u16,
+    pub version: u64,
+    pub range_header: Option<String>,
+    pub if_range: Option<String>,
+    /// Body bytes [start, end) actually written.
+    pub start: u64,
+    pub end: u64,
+}
+
+#[derive(Default)]
+struct State {
+    resources: Mutex<HashMap<String, Resource>>,
+    log: Mutex<Vec<Served>>,
+    bytes: AtomicU64,
+    stop: AtomicBool,
+}
+
+/// The server; stops when dropped.
+pub struct Server {
+    pub addr: std::net::SocketAddr,
+    state: Arc<State>,
+    accept: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Server {
+    pub fn start() -> Self {
+        let listener = TcpListener::bind("127.0.0.1:0").expect("bind 127.0.0.1:0");
+        let addr = listener.local_addr().expect("local addr");
+        let state = Arc::new(State::default());
+        let st = state.clone();
+        let accept = std::thread::spawn(move || {
+            for conn in listener.incoming() {
+                if st.stop.load(Ordering::SeqCst) {
+                    break;
+                }
+                let Ok(conn) = conn else { continue };
+                let st = st.clone();
+                std::thread::spawn(move || {
+                    let _ = handle(conn, &st);
+                });
+            }
+        });
+        Self {
+            addr,
+            state,
+            accept: Some(accept),
+        }
+    }
+
+    pub fn url(&self, path: &str) -> String {
+        format!("http://{}{}", self.addr, path)
+    }
+
+    pub fn put(&self, path: &str, r: Resource) {
+        self.state
+            .resources
+            .lock()
+            .expect("lock")
+            .insert(path.to_string(), r);
+    }
+
+    /// Change a resource in place (e.g. lift a throttle, bump a version).
+    pub fn update(&self, path: &str, f: impl FnOnce(&mut Resource)) {
+        let mut m = self.state.resources.lock().expect("lock");
+        f(m.get_mut(path).expect("resource exists"));
+    }
+
+    /// Body bytes written so far, over all responses.
+    pub fn bytes_served(&self) -> u64 {
+        self.state.bytes.load(Ordering::SeqCst)
+    }
+
+    pub fn log(&self) -> Vec<Served> {
+        self.state.log.lock().expect("lock").clone()
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        self.state.stop.store(true, Ordering::SeqCst);
+        let _ = TcpStream::connect(self.addr);
+        if let Some(h) = self.accept.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+fn parse_range(v: &str, size: u64) -> Option<(u64, u64)> {
+    let r = v.trim().strip_prefix("bytes=")?;
+    let (a, b) = r.split_once('-')?;
+    let a: u64 = a.trim().parse().ok()?;
+    let b: u64 = if b.trim().is_empty() {
+        size.saturating_sub(1)
+    } else {
+        b.trim().parse::<u64>().ok()?.min(size.saturating_sub(1))
+    };
+    Some((a, b + 1))
+}
+
+fn handle(conn: TcpStream, st: &State) -> std::io::Result<()> {
+    conn.set_nodelay(true)?;
+    let mut reader = BufReader::new(conn.try_clone()?);
+    let mut line = String::new();
+    reader.read_line(&mut line)?;
+    let mut parts = line.split_whitespace();
+    let method = parts.next().unwrap_or("").to_string();
+    let path = parts.next().unwrap_or("").to_string();
+    let mut range = None;
+    let mut if_range = None;
+    loop {
+        let mut h = String::new();
+        if reader.read_line(&mut h)? == 0 || h == "\r\n" || h == "\n" {
+            break;
+        }
+        if let Some((k, v)) = h.split_once(':') {
+            let v = v.trim().to_string();
+            match k.trim().to_ascii_lowercase().as_str() {
+                "range" => range = Some(v),
+                "if-range" => if_range = Some(v),
+                _ => {}
+            }
+        }
+    }
+    let mut w = conn;
+    let res = st.resources.lock().expect("lock").get(&path).cloned();
+    let Some(res) = res else {
+        return simple(&mut w, st, &path, 404, "not found");
+    };
+    if let Some(s) = res.faults.status {
+        return simple(&mut w, st, &path, s, "injected status");
+    }
+    let size = res.size();
+    let validators_match = match &if_range {
+        None => true,
+        Some(v) => *v == res.etag() || *v == res.last_modified(),
+    };
+    let want = match (&range, res.faults.ignore_range, validators_match) {
+        (Some(r), false, true) => parse_range(r, size).map(Some).unwrap_or(None),
+        _ => None,
+    };
+    let mut head = String::new();
+    let (status, start, end) = match want {
+        Some((a, _)) if a >= size => {
+            let msg = format!(
+                "HTTP/1.1 416 Range Not Satisfiable\r\nContent-Range: bytes */{size}\r\nContent-Length: 0\r\nConnection: close\r\n\r\n"
+            );
+            w.write_all(msg.as_bytes())?;
+            log(st, &path, 416, &res, &range, &if_range, 0, 0);
+            return Ok(());
+        }
+        Some((a, b)) => {
+            head.push_str("HTTP/1.1 206 Partial Content\r\n");
+            head.push_str(&format!("Content-Range: bytes {a}-{}/{size}\r\n", b - 1));
+            (206, a, b)
+        }
+        None => {
+            head.push_str("HTTP/1.1 200 OK\r\n");
+            (200, 0, size)
+        }
+    };
+    head.push_str(&format!("Content-Length: {}\r\n", end - start));
+    head.push_str(
+        "Content-Type: application/octet-stream\r\nAccept-Ranges: bytes\r\nConnection: close\r\n",
+    );
+    if !res.faults.no_validators {
+        head.push_str(&format!(
+            "ETag: {}\r\nLast-Modified: {}\r\n",
+            res.etag(),
+            res.last_modified()
+        ));
+    }
+    head.push_str("\r\n");
+    w.write_all(head.as_bytes())?;
+    if method == "HEAD" {
+        log(st, &path, status, &res, &range, &if_range, start, start);
+        return Ok(());
+    }
+    let mut pos = start;
+    let mut buf = vec![0u8; CHUNK];
+    let t0 = std::time::Instant::now();
+    let result = loop {
+        if pos >= end {
+            break Ok(());
+        }
+        // The next fault boundary in this response.
+        let (cut, change, stall) = {
+            let m = st.resources.lock().expect("lock");
+            let cur = m.get(&path);
+            let f = cur.map(|r| r.faults.clone()).unwrap_or_default();
+            (
+                f.cuts
+                    .iter()
+                    .copied()
+                    .filter(|c| *c > pos && *c < end)
+                    .min(),
+                f.change_at.filter(|c| *c > pos && *c < end),
+                f.stall.filter(|(s, _)| *s >= pos && *s < end),
+            )
+        };
+        let mut stop = end.min(pos + CHUNK as u64);
+        for b in [cut, change, stall.map(|s| s.0)].into_iter().flatten() {
+            if b > pos {
+                stop = stop.min(b);
+            }
+        }
+        if let Some((s, d)) = stall {
+            if s == pos {
+                if let Some(r) = st.resources.lock().expect("lock").get_mut(&path) {
+                    r.faults.stall = None;
+                }
+                std::thread::sleep(d);
+                continue;
+            }
+        }
+        let n = (stop - pos) as usize;
+        res.fill(pos, &mut buf[..n]);
+        if let Err(e) = w.write_all(&buf[..n]) {
+            break Err(e);
+        }
+        pos += n as u64;
+        st.bytes.fetch_add(n as u64, Ordering::SeqCst);
+        if let Some(rate) = st
+            .resources
+            .lock()
+            .expect("lock")
+            .get(&path)
+            .and_then(|r| r.faults.bytes_per_sec)
+        {
+            let due = Duration::from_secs_f64((pos - start) as f64 / rate as f64);
+            if let Some(wait) = due.checked_sub(t0.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
+        if Some(pos) == cut {
+            if let Some(r) = st.resources.lock().expect("lock").get_mut(&path) {
+                r.faults.cuts.retain(|c| *c != pos);
+            }
+            break Ok(());
+        }
+        if Some(pos) == change {
+            if let Some(r) = st.resources.lock().expect("lock").get_mut(&path) {
+                r.faults.change_at = None;
+                r.version += 1;
+            }
+            break Ok(());
+        }
+    };
+    let _ = w.flush();
+    log(st, &path, status, &res, &range, &if_range, start, pos);
+    // Dropping the socket after a cut sends FIN: the client sees a short body.
+    let _ = w.shutdown(std::net::Shutdown::Write);
+    result
+}
+
+#[allow(clippy::too_many_arguments)]
+fn log(
+    st: &State,
+    path: &str,
+    status: u16,
+    res: &Resource,
+    range: &Option<String>,
+    if_range: &Option<String>,
+    start: u64,
+    end: u64,
+) {
+    st.log.lock().expect("lock").push(Served {
+        path: path.to_string(),
+        status,
+        version: res.version,
+        range_header: range.clone(),
+        if_range: if_range.clone(),
+        start,
+        end,
+    });
+}
+
+fn simple(
+    w: &mut TcpStream,
+    st: &State,
+    path: &str,
+    status: u16,
+    body: &str,
+) -> std::io::Result<()> {
+    let msg = format!(
+        "HTTP/1.1 {status} Injected\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+        body.len()
+    );
+    w.write_all(msg.as_bytes())?;
+    st.log.lock().expect("lock").push(Served {
+        path: path.to_string(),
+        status,
+        version: 0,
+        range_header: None,
+        if_range: None,
+        start: 0,
+        end: 0,
+    });
+    Ok(())
+}
