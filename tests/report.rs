@@ -1,1 +1,595 @@
-//! End-to-end tests: report (drive the real `evalctl` binary).
+//! End-to-end tests: report, plot and nightly (drive the real `evalctl` binary).
+//!
+//! The fixture batch is a results tree written with the store's own types
+//! (`RunRecord`, `Metrics`) so it cannot drift from what `evalctl run` writes:
+//! 2 sequences × 3 algorithms × 3 trials (the demo's trial count), seeded metric
+//! values, and failures in several states. Every number of the report is checked
+//! against the `metrics.json` file it came from; the HTML is opened in headless
+//! Chromium (Debian's `chromium`, installed by `.ci/setup.d/40-chromium.sh`).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use evalctl::exec::ladder::SignalLadder;
+use evalctl::manifest::algorithms::{Alignment, Limits};
+use evalctl::store::{ErrorStats, Invocation, Metrics, RunRecord, RunSpec, RunState};
+use rand::{Rng, SeedableRng};
+use serde_json::Value;
+
+fn evalctl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_evalctl"))
+        .args(args)
+        .output()
+        .expect("start evalctl")
+}
+
+fn stats(rng: &mut impl Rng, scale: f64) -> ErrorStats {
+    let rmse = scale * rng.random_range(0.8..1.2);
+    ErrorStats {
+        n: 300,
+        rmse,
+        mean: 0.9 * rmse,
+        median: 0.85 * rmse,
+        std: 0.3 * rmse,
+        min: 0.01 * rmse,
+        max: 2.5 * rmse,
+        sse: 300.0 * rmse * rmse,
+    }
+}
+
+/// What one fixture run ends as.
+#[derive(Clone, Copy)]
+enum Outcome {
+    Analysed { ate: f64 },
+    Failed(RunState),
+}
+
+/// Write one run directory with the store's types; returns its directory.
+fn write_run(
+    root: &Path,
+    seq: &str,
+    algo: &str,
+    trial: u32,
+    outcome: Outcome,
+    rng: &mut impl Rng,
+) -> PathBuf {
+    let key = format!("{algo}-{seq}-{trial}-{:08x}", rng.random::<u32>());
+    let spec = RunSpec {
+        algorithm: algo.into(),
+        build_identity: "test".into(),
+        params_hash: "0".into(),
+        parameters: BTreeMap::new(),
+        dataset: "synth".into(),
+        sequence: seq.into(),
+        sequence_sha256: "0".into(),
+        trial,
+        sequence_dir: root.join("data").join(seq),
+        sequence_duration_s: 10.0,
+        invocation: Invocation::Local {
+            command: vec!["true".into()],
+            env: BTreeMap::new(),
+        },
+        timeout_s: 60.0,
+        idle_s: None,
+        ladder: SignalLadder::default(),
+        limits: Limits::default(),
+        alignment: Alignment::Sim3,
+    };
+    let mut rec = RunRecord::planned(key.clone(), spec, "local");
+    let dir = evalctl::store::run_dir(root, "synth", seq, algo, &key);
+    match outcome {
+        Outcome::Failed(state) => {
+            rec.state = state;
+            rec.message = Some(format!("fixture {}", state.as_str()));
+        }
+        Outcome::Analysed { ate } => {
+            rec.state = RunState::Analysed;
+            rec.execution_state = Some(RunState::Succeeded);
+            let m1: f64 = rng.random_range(0.85..1.0);
+            let m3: f64 = (5.0 - 20.0 * ate).clamp(0.0, 5.0) * rng.random_range(0.9..1.0);
+            let m = Metrics {
+                algorithm: algo.into(),
+                dataset: "synth".into(),
+                sequence: seq.into(),
+                trial,
+                run_key: key.clone(),
+                alignment: "sim3".into(),
+                u1: 0.01,
+                u2: 0.1,
+                n_groundtruth: 300,
+                n_estimate: (300.0 * m1) as usize,
+                n_matched: (300.0 * m1) as usize,
+                m1: Some(m1),
+                m2_u1: Some(rng.random_range(0.0..0.5)),
+                m2_u2: Some(rng.random_range(0.5..1.0)),
+                m3: Some(m3),
+                m3_star: Some(m3 / m1),
+                m4: Some(ate * 0.9),
+                m5: Some(rng.random_range(0.0..1.0)),
+                // One trial in three never converges (m6 null).
+                m6: Some((trial != 1).then(|| rng.random_range(0.5..3.0))),
+                ate: Some(stats(rng, ate)),
+                rpe: Some(stats(rng, ate / 4.0)),
+                path_length: Some(5.75),
+                registration: None,
+            };
+            evalctl::fsutil::write_json_atomic(&dir.join("analysis/metrics.json"), &m)
+                .expect("write metrics");
+        }
+    }
+    rec.save(&dir).expect("write run.json");
+    dir
+}
+
+/// The fixture batch: `good` (ATE ~1 cm), `noisy` (ATE ~5 cm, or ~15 cm when
+/// `degraded`), `fragile` (one trial per sequence analysed, the others timed out or
+/// crashed), plus `dead` on seq_b only (every trial crashed).
+fn write_batch(root: &Path, seed: u64, degraded: bool) -> Vec<PathBuf> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut dirs = Vec::new();
+    for seq in ["seq_a", "seq_b"] {
+        for trial in 0..3 {
+            let noisy = if degraded { 0.15 } else { 0.05 };
+            for (algo, outcome) in [
+                ("good", Outcome::Analysed { ate: 0.01 }),
+                ("noisy", Outcome::Analysed { ate: noisy }),
+                (
+                    "fragile",
+                    match trial {
+                        0 => Outcome::Analysed { ate: 0.03 },
+                        1 => Outcome::Failed(RunState::TimedOut),
+                        _ => Outcome::Failed(RunState::Crashed),
+                    },
+                ),
+            ] {
+                dirs.push(write_run(root, seq, algo, trial, outcome, &mut rng));
+            }
+            if seq == "seq_b" {
+                dirs.push(write_run(
+                    root,
+                    seq,
+                    "dead",
+                    trial,
+                    Outcome::Failed(RunState::Crashed),
+                    &mut rng,
+                ));
+            }
+        }
+    }
+    dirs
+}
+
+fn metrics_files(dirs: &[PathBuf]) -> BTreeMap<String, Value> {
+    dirs.iter()
+        .filter_map(|d| {
+            let text = std::fs::read_to_string(d.join("analysis/metrics.json")).ok()?;
+            let v: Value = serde_json::from_str(&text).expect("metrics json");
+            Some((v["run_key"].as_str().expect("key").to_string(), v))
+        })
+        .collect()
+}
+
+/// A metric's value in a metrics.json value, as the report defines its columns.
+fn metric(v: &Value, key: &str) -> Option<f64> {
+    match key {
+        "ate_rmse" => v["ate"]["rmse"].as_f64(),
+        "rpe_rmse" => v["rpe"]["rmse"].as_f64(),
+        k => v.get(k).and_then(Value::as_f64),
+    }
+}
+
+const KEYS: [&str; 10] = [
+    "m1", "m2_u1", "m2_u2", "m3", "m3_star", "m4", "m5", "m6", "ate_rmse", "rpe_rmse",
+];
+
+fn median_min_max(mut v: Vec<f64>) -> Option<(f64, f64, f64)> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    let med = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    };
+    Some((med, v[0], v[n - 1]))
+}
+
+/// Attribute `name="…"` inside one tag's text.
+fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let pat = format!(" {name}=\"");
+    let start = tag.find(&pat)? + pat.len();
+    let end = tag[start..].find('"')? + start;
+    Some(&tag[start..end])
+}
+
+/// Rows of an HTML document: (the `<tr …>` tag, the `<td …>` tags of the row).
+fn rows(html: &str) -> Vec<(String, Vec<String>)> {
+    html.split("<tr")
+        .skip(1)
+        .map(|chunk| {
+            let row = chunk.split("</tr>").next().unwrap_or("");
+            let tag = format!("<tr{}", &row[..row.find('>').unwrap_or(0)]);
+            let tds = row
+                .split("<td")
+                .skip(1)
+                .map(|td| format!("<td{}", &td[..td.find('>').unwrap_or(0)]))
+                .collect();
+            (tag, tds)
+        })
+        .collect()
+}
+
+fn generate(root: &Path) -> PathBuf {
+    let out = evalctl(&[
+        "report",
+        "--results",
+        root.to_str().expect("utf8"),
+        "--name",
+        "batch",
+    ]);
+    assert!(
+        out.status.success(),
+        "report failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let dir = root.join("reports/batch");
+    // For looking at the page by hand: REPORT_TEST_KEEP=/some/dir keeps a copy.
+    if let Ok(keep) = std::env::var("REPORT_TEST_KEEP") {
+        let _ = Command::new("cp").arg("-r").arg(&dir).arg(&keep).status();
+    }
+    dir
+}
+
+#[test]
+fn every_number_in_the_report_equals_its_metrics_json() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let root = tmp.path().join("results");
+    let dirs = write_batch(&root, 7, false);
+    let files = metrics_files(&dirs);
+    assert_eq!(files.len(), 2 * (3 + 3 + 1));
+    let dir = generate(&root);
+    for f in [
+        "report.md",
+        "report.csv",
+        "runs.csv",
+        "report.json",
+        "report.tex",
+        "report.html",
+        "charts/synth-ate_box.png",
+        "charts/synth-ate_box.svg",
+        "charts/synth-m3_bar.png",
+        "charts/synth-m3_bar.svg",
+    ] {
+        assert!(dir.join(f).is_file(), "missing {f}");
+    }
+
+    // report.json: every run with its metrics, byte-for-byte the same values.
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).expect("read"))
+            .expect("report json");
+    let runs = json["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), dirs.len(), "failures are not dropped");
+    for r in runs {
+        let key = r["run_key"].as_str().expect("key");
+        match files.get(key) {
+            Some(m) => assert_eq!(&r["metrics"], m, "run {key}"),
+            None => {
+                assert!(r["metrics"].is_null());
+                let s = r["state"].as_str().expect("state");
+                assert!(s == "timed_out" || s == "crashed", "{key}: {s}");
+            }
+        }
+    }
+
+    // Cells: median / min / max recomputed from the metrics.json files.
+    let by_cell = |seq: Option<&str>, algo: &str| -> Vec<&Value> {
+        files
+            .values()
+            .filter(|m| {
+                m["algorithm"] == algo && seq.is_none_or(|s| m["sequence"].as_str() == Some(s))
+            })
+            .collect()
+    };
+    let tables = json["tables"].as_array().expect("tables");
+    assert_eq!(tables.len(), 3, "seq_a, seq_b, dataset-wide");
+    let mut checked = 0;
+    for t in tables {
+        let seq = t["sequence"].as_str();
+        let cells = t["cells"].as_array().expect("cells");
+        // Ranked by median M3, failures last and unranked.
+        let m3s: Vec<Option<f64>> = cells
+            .iter()
+            .map(|c| c["metrics"]["m3"]["median"].as_f64())
+            .collect();
+        for w in m3s.windows(2) {
+            match (w[0], w[1]) {
+                (Some(a), Some(b)) => assert!(a >= b, "ranked by M3: {m3s:?}"),
+                (None, Some(_)) => panic!("a failed cell above a ranked one: {m3s:?}"),
+                _ => {}
+            }
+        }
+        for c in cells {
+            let algo = c["algorithm"].as_str().expect("algo");
+            let ms = by_cell(seq, algo);
+            assert_eq!(c["analysed"].as_u64(), Some(ms.len() as u64));
+            for key in KEYS {
+                let vals: Vec<f64> = ms.iter().filter_map(|m| metric(m, key)).collect();
+                match median_min_max(vals) {
+                    Some((med, lo, hi)) => {
+                        let s = &c["metrics"][key];
+                        assert_eq!(s["median"].as_f64(), Some(med), "{seq:?}/{algo}/{key}");
+                        assert_eq!(s["min"].as_f64(), Some(lo));
+                        assert_eq!(s["max"].as_f64(), Some(hi));
+                        checked += 1;
+                    }
+                    None => assert!(c["metrics"].get(key).is_none(), "{algo}/{key}"),
+                }
+            }
+            if algo == "dead" {
+                assert!(c["rank"].is_null());
+                assert_eq!(c["states"]["crashed"], 3);
+            }
+            if algo == "fragile" && seq.is_some() {
+                assert_eq!(c["states"]["timed_out"], 1);
+                assert_eq!(c["states"]["crashed"], 1);
+                assert_eq!(c["states"]["analysed"], 1);
+            }
+        }
+    }
+    assert!(checked > 80, "{checked} summaries checked");
+    let seq_a = &tables[0];
+    assert_eq!(seq_a["sequence"], "seq_a");
+    assert_eq!(seq_a["cells"][0]["algorithm"], "good", "best M3 first");
+    assert_eq!(seq_a["cells"][0]["rank"], 1);
+
+    // report.html: the same numbers in the data attributes.
+    let html = std::fs::read_to_string(dir.join("report.html")).expect("html");
+    let mut run_rows = 0;
+    let mut cell_rows = 0;
+    for (tr, tds) in rows(&html) {
+        if let Some(key) = attr(&tr, "data-run-key") {
+            run_rows += 1;
+            for td in &tds {
+                let Some(mk) = attr(td, "data-metric") else {
+                    continue;
+                };
+                let want = files.get(key).and_then(|m| metric(m, mk));
+                let got = attr(td, "data-v").map(|v| v.parse::<f64>().expect("number"));
+                assert_eq!(got, want, "html run {key} {mk}");
+            }
+        } else if let (Some(seq), Some(algo)) =
+            (attr(&tr, "data-sequence"), attr(&tr, "data-algorithm"))
+        {
+            if attr(&tr, "data-regressions").is_some() {
+                continue;
+            }
+            cell_rows += 1;
+            let ms = by_cell((seq != "*").then_some(seq), algo);
+            for td in &tds {
+                let Some(mk) = attr(td, "data-metric") else {
+                    continue;
+                };
+                let want = median_min_max(ms.iter().filter_map(|m| metric(m, mk)).collect());
+                let got = attr(td, "data-v").map(|_| {
+                    let p = |a: &str| attr(td, a).expect(a).parse::<f64>().expect("number");
+                    (p("data-v"), p("data-min"), p("data-max"))
+                });
+                assert_eq!(got, want, "html cell {seq}/{algo}/{mk}");
+            }
+        }
+    }
+    assert_eq!(run_rows, dirs.len());
+    assert_eq!(
+        cell_rows,
+        3 + 4 + 4,
+        "seq_a: 3 algorithms, seq_b and all: 4"
+    );
+    assert!(html.contains("timed_out ×1") && html.contains("crashed ×3"));
+
+    // report.csv: full-precision medians.
+    let csv = std::fs::read_to_string(dir.join("report.csv")).expect("csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let seq = f[col("sequence")];
+        let ms = by_cell((seq != "*").then_some(seq), f[col("algorithm")]);
+        let want = median_min_max(ms.iter().filter_map(|m| metric(m, "m3")).collect());
+        let got = f[col("m3_median")].parse::<f64>().ok();
+        assert_eq!(got, want.map(|w| w.0), "csv {line}");
+    }
+
+    // Markdown and LaTeX: every algorithm of every table, failures with their state.
+    let md = std::fs::read_to_string(dir.join("report.md")).expect("md");
+    assert!(md.contains("## synth / seq_a") && md.contains("## synth (all sequences)"));
+    assert!(md.contains("| – | dead | 0/3 |"), "dead shown unranked");
+    let tex = std::fs::read_to_string(dir.join("report.tex")).expect("tex");
+    assert_eq!(tex.matches("\\begin{tabular}").count(), 3);
+    assert!(tex.contains("seq\\_a") && tex.contains("timed\\_out"));
+}
+
+#[test]
+fn the_html_report_is_self_contained_and_renders_in_headless_chromium() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let root = tmp.path().join("results");
+    let dirs = write_batch(&root, 11, false);
+    let dir = generate(&root);
+    let html_path = dir.join("report.html");
+    let html = std::fs::read_to_string(&html_path).expect("html");
+    // Nothing to fetch: no external URL in any src/href, images are data: URIs.
+    for bad in [
+        "src=\"http",
+        "href=\"http",
+        "src=\"//",
+        "<link",
+        "@import",
+        "url(http",
+    ] {
+        assert!(!html.contains(bad), "the page fetches something: {bad}");
+    }
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 2);
+
+    let Some(chromium) = chromium() else {
+        assert!(
+            std::env::var("CI").is_err(),
+            "chromium is missing under CI (.ci/setup.d/40-chromium.sh installs it)"
+        );
+        eprintln!("skipping: no chromium (apt-get install chromium)");
+        return;
+    };
+    let url = format!("file://{}", html_path.display());
+    let dom = run_chromium(&chromium, &["--dump-dom", &url], tmp.path());
+    let dom = String::from_utf8_lossy(&dom.stdout);
+    assert_eq!(
+        dom.matches("data-run-key=").count(),
+        dirs.len(),
+        "every run is a row of the rendered DOM"
+    );
+    assert_eq!(dom.matches("class=\"sortable ranked\"").count(), 3);
+    assert_eq!(dom.matches("data:image/png;base64,").count(), 2);
+
+    let shot = tmp.path().join("shot.png");
+    let arg = format!("--screenshot={}", shot.display());
+    run_chromium(
+        &chromium,
+        &[&arg, "--window-size=1400,2400", &url],
+        tmp.path(),
+    );
+    let bytes = std::fs::read(&shot).expect("screenshot written");
+    let mut reader = png::Decoder::new(std::io::Cursor::new(&bytes))
+        .read_info()
+        .expect("png");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).expect("frame");
+    assert_eq!((info.width, info.height), (1400, 2400));
+    let px = info.color_type.samples();
+    let ink = buf[..info.buffer_size()]
+        .chunks(px)
+        .filter(|p| p.iter().take(3).any(|&c| c < 160))
+        .count();
+    // Tables and charts put ink on a good share of the page (a blank page: 0).
+    assert!(
+        ink > 20_000,
+        "only {ink} dark pixels: the page did not render"
+    );
+}
+
+fn chromium() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.is_file())
+}
+
+/// Run headless Chromium with a fresh profile and no background networking;
+/// killed after 90 s.
+fn run_chromium(bin: &Path, args: &[&str], tmp: &Path) -> Output {
+    let profile = tempfile::tempdir_in(tmp).expect("profile dir");
+    let mut cmd = Command::new(bin);
+    cmd.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--hide-scrollbars",
+    ])
+    .arg(format!("--user-data-dir={}", profile.path().display()))
+    .args(args)
+    .stdout(std::process::Stdio::piped())
+    .stderr(std::process::Stdio::piped());
+    let child = cmd.spawn().expect("start chromium");
+    let pid = child.id();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(child.wait_with_output());
+    });
+    match rx.recv_timeout(std::time::Duration::from_secs(90)) {
+        Ok(out) => {
+            let out = out.expect("chromium output");
+            assert!(
+                out.status.success(),
+                "chromium failed: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            out
+        }
+        Err(_) => {
+            // Our own child only, by pid.
+            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+            panic!("chromium did not finish within 90 s");
+        }
+    }
+}
+
+#[test]
+fn plot_draws_several_tracks() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut paths = Vec::new();
+    for (k, r) in [1.0, 1.5].iter().enumerate() {
+        let mut text = String::from("# t tx ty tz qx qy qz qw\n");
+        for i in 0..100 {
+            let a = i as f64 * 0.06;
+            let (s, c) = (a / 2.0).sin_cos();
+            text.push_str(&format!(
+                "{:.3} {} {} 0.1 0 0 {s} {c}\n",
+                i as f64 / 30.0,
+                r * a.cos(),
+                r * a.sin()
+            ));
+        }
+        let p = tmp.path().join(format!("t{k}.txt"));
+        std::fs::write(&p, text).expect("write");
+        paths.push(p.to_str().expect("utf8").to_string());
+    }
+    let svg = tmp.path().join("both.svg");
+    let out = evalctl(&[
+        "plot",
+        &paths[0],
+        &paths[1],
+        "--names",
+        "inner,outer",
+        "--orientation-every",
+        "10",
+        "--out",
+        svg.to_str().expect("utf8"),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).expect("svg");
+    assert!(text.contains("inner") && text.contains("outer"));
+    // 2 tracks × (1 line + 10 arrows) × 2 views at least.
+    assert!(text.matches("<polyline").count() >= 44);
+
+    let png = tmp.path().join("both.png");
+    let out = evalctl(&["plot", &paths[0], "--out", png.to_str().expect("utf8")]);
+    assert!(out.status.success());
+    assert_eq!(&std::fs::read(&png).expect("png")[1..4], b"PNG");
+
+    let bad = evalctl(&["plot", &paths[0], &paths[1], "--names", "one"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("one name per track"));
+    let missing = evalctl(&["plot", "/nonexistent/track.txt"]);
+    assert!(!missing.status.success());
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/track.txt"));
+}
+
+#[test]
+fn report_of_an_empty_tree_is_a_clear_error() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = evalctl(&["report", "--results", tmp.path().to_str().expect("utf8")]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no run found"));
+}

@@ -80,6 +80,9 @@ enum Slot {
 /// One bar: its height and an optional (min, max) whisker; None: missing.
 pub type BarValue = Option<(f64, Option<(f64, f64)>)>;
 
+/// Pixels reserved right of the plot for the legend.
+const LEGEND_W: u32 = 170;
+
 /// A box plot or bar chart over groups × series (see the module documentation).
 pub struct CategoryChart {
     pub title: String,
@@ -189,7 +192,7 @@ impl CategoryChart {
 
 impl Figure for CategoryChart {
     fn size(&self) -> (u32, u32) {
-        let w = 300 + 60 * (self.groups.len() * self.series.len()) as u32;
+        let w = 300 + LEGEND_W + 60 * (self.groups.len() * self.series.len()) as u32;
         (w.clamp(700, 2400), 480)
     }
 
@@ -205,6 +208,8 @@ impl Figure for CategoryChart {
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, ("sans-serif", 22))
             .margin(14)
+            // Room on the right for the legend, so it never hides a box or a bar.
+            .margin_right(LEGEND_W)
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..ng, y0..y1)
@@ -221,9 +226,8 @@ impl Figure for CategoryChart {
             .map_err(de(name))?;
         // Slot k of group g spans [g + 0.1 + 0.8·k/ns, g + 0.1 + 0.8·(k+1)/ns].
         let slot_w = 0.8 / ns as f64;
-        for (k, (label, per_group)) in self.series.iter().zip(&self.slots).enumerate() {
+        for (k, per_group) in self.slots.iter().enumerate() {
             let c = color(k);
-            let mut labelled = false;
             for (g, slot) in per_group.iter().enumerate() {
                 let left = g as f64 + 0.1 + slot_w * k as f64 + 0.15 * slot_w;
                 let right = left + 0.7 * slot_w;
@@ -299,23 +303,23 @@ impl Figure for CategoryChart {
                         );
                     }
                 }
-                let drawn = chart.draw_series(shapes).map_err(de(name))?;
-                if !labelled {
-                    labelled = true;
-                    drawn.label(label.as_str()).legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 14, y + 6)], c.filled())
-                    });
-                }
+                chart.draw_series(shapes).map_err(de(name))?;
             }
         }
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 15))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+        // The legend right of the plot area (drawn on the root: the plot area clips).
+        let (px0, py0) = chart.plotting_area().get_base_pixel();
+        let plot_w = chart.plotting_area().dim_in_pixel().0 as i32;
+        let lx = px0 + plot_w + 16;
+        for (k, label) in self.series.iter().enumerate() {
+            let y = py0 + 10 + 24 * k as i32;
+            root.draw(&Rectangle::new(
+                [(lx, y), (lx + 14, y + 14)],
+                color(k).filled(),
+            ))
             .map_err(de(name))?;
+            root.draw(&Text::new(label.as_str(), (lx + 20, y), ("sans-serif", 15)))
+                .map_err(de(name))?;
+        }
         // Group names centred under their groups (plotters' own x labels sit at
         // numeric ticks, not at category centres).
         let style = TextStyle::from(("sans-serif", 16).into_font()).pos(

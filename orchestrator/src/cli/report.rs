@@ -1,0 +1,149 @@
+//! Commands that make results readable: `plot`, `report`, `nightly`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Subcommand;
+use posetools::plot::tracks::TracksFigure;
+use posetools::plot::Figure;
+
+use crate::nightly::{self, NightlyConfig, ProcessPipeline};
+use crate::report::{self, ReportOptions};
+
+/// Plot, report and nightly subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Draw several TUM trajectories together (top and side view).
+    Plot {
+        /// Trajectory files (TUM format: "t tx ty tz qx qy qz qw").
+        #[arg(required = true)]
+        tracks: Vec<PathBuf>,
+        /// Draw the camera's viewing direction every K poses.
+        #[arg(long, value_name = "K")]
+        orientation_every: Option<usize>,
+        /// Legend names, comma separated, one per track (default: file names).
+        #[arg(long, value_delimiter = ',', value_name = "N,…")]
+        names: Vec<String>,
+        /// Output file; `.svg` writes SVG, anything else PNG.
+        #[arg(long, default_value = "tracks.png")]
+        out: PathBuf,
+        /// Figure title.
+        #[arg(long, default_value = "trajectories")]
+        title: String,
+    },
+    /// Ranked tables and charts of a results tree → <results>/reports/<name>/.
+    Report {
+        /// Results root.
+        #[arg(long, default_value = "results")]
+        results: PathBuf,
+        /// Only this dataset.
+        #[arg(long)]
+        dataset: Option<String>,
+        /// Report name (folder under <results>/reports/).
+        #[arg(long, default_value = "latest")]
+        name: String,
+    },
+    /// Verify, re-run the configured matrix (--force), report and compare with the
+    /// previous nightly. Exit code 3 when a cell regressed.
+    Nightly {
+        /// The nightly configuration (YAML).
+        #[arg(long, default_value = "nightly.yaml")]
+        config: PathBuf,
+    },
+}
+
+impl Command {
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        match self {
+            Command::Plot {
+                tracks,
+                orientation_every,
+                names,
+                out,
+                title,
+            } => {
+                if !names.is_empty() && names.len() != tracks.len() {
+                    anyhow::bail!(
+                        "--names has {} names for {} tracks: give one name per track",
+                        names.len(),
+                        tracks.len()
+                    );
+                }
+                let mut loaded = Vec::new();
+                for p in &tracks {
+                    let l = posetools::io::tum::read(p)
+                        .with_context(|| format!("cannot read {}", p.display()))?;
+                    loaded.push(l.track);
+                }
+                let labelled = loaded
+                    .iter()
+                    .enumerate()
+                    .map(|(i, t)| {
+                        let name = names.get(i).cloned().unwrap_or_else(|| {
+                            tracks[i]
+                                .file_name()
+                                .map(|n| n.to_string_lossy().into_owned())
+                                .unwrap_or_else(|| format!("track {i}"))
+                        });
+                        (name, t)
+                    })
+                    .collect();
+                let mut fig = TracksFigure::new(&title, labelled)?;
+                fig.orientation_every = orientation_every;
+                fig.save_as(&out)?;
+                println!("wrote {}", out.display());
+                Ok(ExitCode::SUCCESS)
+            }
+            Command::Report {
+                results,
+                dataset,
+                name,
+            } => {
+                let out = report::generate(&ReportOptions {
+                    results,
+                    dataset,
+                    name,
+                })?;
+                let runs = out.report.runs.len();
+                let analysed = out
+                    .report
+                    .runs
+                    .iter()
+                    .filter(|r| r.metrics.is_some())
+                    .count();
+                println!(
+                    "report of {runs} runs ({analysed} analysed) → {}",
+                    out.dir.join("report.html").display()
+                );
+                Ok(ExitCode::SUCCESS)
+            }
+            Command::Nightly { config } => {
+                let cfg = NightlyConfig::load(&config)?;
+                let mut pipeline = ProcessPipeline::current()?;
+                let out = nightly::run_nightly(&cfg, &mut pipeline)?;
+                let c = &out.comparison;
+                for e in &c.step_errors {
+                    eprintln!("evalctl nightly: {e}");
+                }
+                for x in c.cells.iter().filter(|x| !x.regressions.is_empty()) {
+                    eprintln!(
+                        "REGRESSION {}/{}/{}: {}",
+                        x.dataset,
+                        x.sequence,
+                        x.algorithm,
+                        x.regressions.join(", ")
+                    );
+                }
+                println!(
+                    "nightly {}: {} cells, {} regression(s) → {}",
+                    out.night,
+                    c.cells.len(),
+                    c.regressions,
+                    out.report_dir.join("report.html").display()
+                );
+                Ok(ExitCode::from(out.exit_code()))
+            }
+        }
+    }
+}

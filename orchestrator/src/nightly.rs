@@ -1,0 +1,890 @@
+//! The nightly re-evaluation: verify, re-run everything, analyse, report, compare.
+//!
+//! `evalctl nightly --config nightly.yaml` does, in order:
+//!
+//! 1. **verify** the datasets (`evalctl datasets verify`), so a corrupted sequence
+//!    is caught before it turns into a "regression" of every algorithm;
+//! 2. **re-run** every entry of the configured matrix with `--force` (`evalctl run`
+//!    — the analysis hand-off writes `metrics.json` after every run);
+//! 3. **report** the results root into `<results>/reports/<name>-<night>/`
+//!    ([`crate::report`]), with a nightly section on top;
+//! 4. **compare** with the previous night, per cell (dataset × sequence ×
+//!    algorithm): the change of the median M3, ATE rmse and M1. A cell
+//!    *regresses* when M3 drops by more than `m3_drop` (absolute, on the 0–5
+//!    scale), when ATE rmse grows by more than `ate_increase` (relative) and by more
+//!    than `ate_min_increase` metres (absolute, so millimetre noise on a
+//!    near-perfect run is not an alarm), when M1 drops by more than `m1_drop`
+//!    (absolute fraction), or when it had analysed trials and now has none;
+//! 5. **keep history**: one JSON line per night in `<results>/nightly/history.jsonl`
+//!    (the cells' medians and states), from which the report draws each cell's
+//!    trend over the last `trend_nights` nights.
+//!
+//! The exit code is 0 without regression and [`EXIT_REGRESSION`] (3) with at least
+//! one (2 stays "evalctl itself failed"), so cron or a systemd timer's `OnFailure=`
+//! can alert on it.
+//!
+//! Steps 1–2 go through a [`Pipeline`]; [`ProcessPipeline`] runs the `evalctl`
+//! binary itself with argument vectors (never a shell), so the nightly exercises
+//! exactly the commands a person would type.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::report::{self, MetricId, Report, ReportOptions};
+
+/// Exit code of a nightly that found at least one regression.
+pub const EXIT_REGRESSION: u8 = 3;
+
+/// Regression thresholds (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Thresholds {
+    /// Largest tolerated drop of the median M3 (points on the 0–5 scale).
+    pub m3_drop: f64,
+    /// Largest tolerated relative increase of the median ATE rmse (0.25 = +25 %).
+    pub ate_increase: f64,
+    /// An ATE increase below this many metres is never a regression.
+    pub ate_min_increase: f64,
+    /// Largest tolerated drop of the median M1 (fraction: 0.05 = 5 points of %).
+    pub m1_drop: f64,
+}
+
+impl Default for Thresholds {
+    fn default() -> Self {
+        Thresholds {
+            m3_drop: 0.25,
+            ate_increase: 0.25,
+            ate_min_increase: 0.001,
+            m1_drop: 0.05,
+        }
+    }
+}
+
+/// One `evalctl run` of the nightly matrix.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MatrixEntry {
+    pub algorithms: Vec<String>,
+    pub dataset: String,
+    #[serde(default)]
+    pub sequences: Vec<String>,
+    #[serde(default)]
+    pub exclude: Vec<String>,
+    #[serde(default)]
+    pub trials: Option<u32>,
+    #[serde(default)]
+    pub executor: Option<String>,
+    #[serde(default)]
+    pub jobs: Option<u32>,
+}
+
+/// `nightly.yaml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NightlyConfig {
+    /// Results root (relative to the config file's directory).
+    #[serde(default = "default_results")]
+    pub results: PathBuf,
+    /// Report name prefix: reports go to `<results>/reports/<name>-<night>/`.
+    #[serde(default = "default_name")]
+    pub name: String,
+    /// Run `evalctl datasets verify` first.
+    #[serde(default = "yes")]
+    pub verify_datasets: bool,
+    /// Re-run the matrix (false: only report and compare what is there).
+    #[serde(default = "yes")]
+    pub run: bool,
+    /// The runs to re-execute, each with `--force`.
+    #[serde(default)]
+    pub matrix: Vec<MatrixEntry>,
+    #[serde(default)]
+    pub thresholds: Thresholds,
+    /// How many nights the trend shows (including tonight).
+    #[serde(default = "default_trend")]
+    pub trend_nights: usize,
+    /// Working directory of the evalctl commands (relative to the config file's
+    /// directory; default: that directory), where the manifests are found.
+    #[serde(default)]
+    pub workdir: Option<PathBuf>,
+}
+
+fn default_results() -> PathBuf {
+    PathBuf::from("results")
+}
+fn default_name() -> String {
+    "nightly".into()
+}
+fn yes() -> bool {
+    true
+}
+fn default_trend() -> usize {
+    7
+}
+
+impl NightlyConfig {
+    /// Load and validate a config; relative paths are resolved against its directory.
+    pub fn load(path: &Path) -> anyhow::Result<Self> {
+        let mut cfg: NightlyConfig = crate::manifest::load_yaml(path)?;
+        let base = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .to_path_buf();
+        if cfg.results.is_relative() {
+            cfg.results = base.join(&cfg.results);
+        }
+        cfg.workdir = Some(match cfg.workdir.take() {
+            Some(w) if w.is_relative() => base.join(w),
+            Some(w) => w,
+            None => base,
+        });
+        cfg.validate()
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        Ok(cfg)
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        if self.run && self.matrix.is_empty() {
+            return Err("`matrix` is empty: list at least one {algorithms, dataset} entry, or set `run: false`".into());
+        }
+        for (i, m) in self.matrix.iter().enumerate() {
+            if m.algorithms.is_empty() || m.dataset.is_empty() {
+                return Err(format!("matrix[{i}]: needs `algorithms` and `dataset`"));
+            }
+        }
+        let t = &self.thresholds;
+        for (name, v) in [
+            ("m3_drop", t.m3_drop),
+            ("ate_increase", t.ate_increase),
+            ("ate_min_increase", t.ate_min_increase),
+            ("m1_drop", t.m1_drop),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("thresholds.{name} must be a number ≥ 0, got {v}"));
+            }
+        }
+        if self.trend_nights == 0 {
+            return Err("trend_nights must be ≥ 1".into());
+        }
+        if !self
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_".contains(c))
+        {
+            return Err(format!(
+                "name {:?}: use letters, digits, '-' or '_'",
+                self.name
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The medians of one cell on one night.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CellSnapshot {
+    pub dataset: String,
+    pub sequence: String,
+    pub algorithm: String,
+    pub runs: usize,
+    pub analysed: usize,
+    pub states: BTreeMap<String, usize>,
+    pub m3: Option<f64>,
+    pub ate_rmse: Option<f64>,
+    pub m1: Option<f64>,
+}
+
+impl CellSnapshot {
+    fn key(&self) -> (String, String, String) {
+        (
+            self.dataset.clone(),
+            self.sequence.clone(),
+            self.algorithm.clone(),
+        )
+    }
+}
+
+/// One night: a line of `history.jsonl`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NightSnapshot {
+    /// `YYYYMMDDTHHMMSSZ` (UTC), with `-N` when two nights share a second.
+    pub night: String,
+    pub started_at: String,
+    pub finished_at: String,
+    pub report: String,
+    /// Problems of the verify / run steps (they do not stop the nightly).
+    pub step_errors: Vec<String>,
+    pub cells: Vec<CellSnapshot>,
+}
+
+/// The cells of a report's per-sequence tables.
+pub fn snapshot_cells(report: &Report) -> Vec<CellSnapshot> {
+    report
+        .tables
+        .iter()
+        .filter_map(|t| t.sequence.as_ref().map(|s| (t, s)))
+        .flat_map(|(t, seq)| {
+            t.cells.iter().map(move |c| CellSnapshot {
+                dataset: t.dataset.clone(),
+                sequence: seq.clone(),
+                algorithm: c.algorithm.clone(),
+                runs: c.runs,
+                analysed: c.analysed,
+                states: c.states.clone(),
+                m3: c.get(MetricId::M3).map(|s| s.median),
+                ate_rmse: c.get(MetricId::AteRmse).map(|s| s.median),
+                m1: c.get(MetricId::M1).map(|s| s.median),
+            })
+        })
+        .collect()
+}
+
+/// A point of a cell's trend.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrendPoint {
+    pub night: String,
+    pub m3: Option<f64>,
+    pub ate_rmse: Option<f64>,
+    pub m1: Option<f64>,
+}
+
+/// One cell compared with the previous night.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CellChange {
+    pub dataset: String,
+    pub sequence: String,
+    pub algorithm: String,
+    pub now: CellSnapshot,
+    /// None: the cell is new tonight.
+    pub previous: Option<CellSnapshot>,
+    /// now − previous (None when either is missing).
+    pub delta_m3: Option<f64>,
+    pub delta_ate_rmse: Option<f64>,
+    pub delta_m1: Option<f64>,
+    /// Why the cell regressed ("m3", "ate_rmse", "m1", "failed"); empty: no regression.
+    pub regressions: Vec<String>,
+    /// Oldest first, tonight last.
+    pub trend: Vec<TrendPoint>,
+}
+
+/// Tonight against the previous night (the report's nightly section).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    pub night: String,
+    pub previous_night: Option<String>,
+    pub thresholds: Thresholds,
+    pub cells: Vec<CellChange>,
+    /// Cells of the previous night that are gone tonight.
+    pub missing: Vec<String>,
+    pub regressions: usize,
+    pub step_errors: Vec<String>,
+}
+
+fn delta(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    Some(a? - b?)
+}
+
+/// Compare tonight's cells with the previous night (`history` oldest first, without
+/// tonight) and attach each cell's trend over the last `trend_nights` nights.
+pub fn compare(
+    night: &str,
+    now: &[CellSnapshot],
+    history: &[NightSnapshot],
+    thresholds: &Thresholds,
+    trend_nights: usize,
+) -> Comparison {
+    let previous = history.last();
+    let prev_cells: BTreeMap<_, _> = previous
+        .map(|p| p.cells.iter().map(|c| (c.key(), c)).collect())
+        .unwrap_or_default();
+    let keep = trend_nights.saturating_sub(1);
+    let recent = &history[history.len().saturating_sub(keep)..];
+    let mut cells = Vec::new();
+    for c in now {
+        let prev = prev_cells.get(&c.key()).copied();
+        let mut regressions = Vec::new();
+        if let Some(p) = prev {
+            if let (Some(a), Some(b)) = (c.m3, p.m3) {
+                if b - a > thresholds.m3_drop {
+                    regressions.push("m3".to_string());
+                }
+            }
+            if let (Some(a), Some(b)) = (c.ate_rmse, p.ate_rmse) {
+                let grew = a - b;
+                if grew > thresholds.ate_min_increase && grew > thresholds.ate_increase * b.abs() {
+                    regressions.push("ate_rmse".to_string());
+                }
+            }
+            if let (Some(a), Some(b)) = (c.m1, p.m1) {
+                if b - a > thresholds.m1_drop {
+                    regressions.push("m1".to_string());
+                }
+            }
+            if p.analysed > 0 && c.analysed == 0 {
+                regressions.push("failed".to_string());
+            }
+        }
+        let mut trend: Vec<TrendPoint> = recent
+            .iter()
+            .filter_map(|n| {
+                n.cells
+                    .iter()
+                    .find(|x| x.key() == c.key())
+                    .map(|x| TrendPoint {
+                        night: n.night.clone(),
+                        m3: x.m3,
+                        ate_rmse: x.ate_rmse,
+                        m1: x.m1,
+                    })
+            })
+            .collect();
+        trend.push(TrendPoint {
+            night: night.to_string(),
+            m3: c.m3,
+            ate_rmse: c.ate_rmse,
+            m1: c.m1,
+        });
+        cells.push(CellChange {
+            dataset: c.dataset.clone(),
+            sequence: c.sequence.clone(),
+            algorithm: c.algorithm.clone(),
+            now: c.clone(),
+            previous: prev.cloned(),
+            delta_m3: prev.and_then(|p| delta(c.m3, p.m3)),
+            delta_ate_rmse: prev.and_then(|p| delta(c.ate_rmse, p.ate_rmse)),
+            delta_m1: prev.and_then(|p| delta(c.m1, p.m1)),
+            regressions,
+            trend,
+        });
+    }
+    let now_keys: std::collections::BTreeSet<_> = now.iter().map(|c| c.key()).collect();
+    let missing = prev_cells
+        .keys()
+        .filter(|k| !now_keys.contains(*k))
+        .map(|(d, s, a)| format!("{d}/{s}/{a}"))
+        .collect();
+    let regressions = cells.iter().filter(|c| !c.regressions.is_empty()).count();
+    Comparison {
+        night: night.to_string(),
+        previous_night: previous.map(|p| p.night.clone()),
+        thresholds: *thresholds,
+        cells,
+        missing,
+        regressions,
+        step_errors: Vec::new(),
+    }
+}
+
+/// `<results>/nightly/history.jsonl`.
+pub fn history_path(results: &Path) -> PathBuf {
+    results.join("nightly").join("history.jsonl")
+}
+
+/// Read the history (oldest first). A malformed line is an error naming the line.
+pub fn load_history(results: &Path) -> anyhow::Result<Vec<NightSnapshot>> {
+    let path = history_path(results);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(anyhow::anyhow!("cannot read {}: {e}", path.display())),
+    };
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| {
+            serde_json::from_str(l).map_err(|e| {
+                anyhow::anyhow!(
+                    "{}:{}: not a nightly record: {e} (remove or fix that line)",
+                    path.display(),
+                    i + 1
+                )
+            })
+        })
+        .collect()
+}
+
+/// Append one night to the history (rewritten atomically: never half a line).
+pub fn append_history(results: &Path, night: &NightSnapshot) -> anyhow::Result<()> {
+    let path = history_path(results);
+    let mut text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+        Err(e) => return Err(anyhow::anyhow!("cannot read {}: {e}", path.display())),
+    };
+    if !text.is_empty() && !text.ends_with('\n') {
+        text.push('\n');
+    }
+    text.push_str(&serde_json::to_string(night)?);
+    text.push('\n');
+    crate::fsutil::write_atomic(&path, text.as_bytes())
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))
+}
+
+/// The datasets-verify and run steps of a nightly.
+pub trait Pipeline {
+    /// Verify the datasets the matrix uses; an error is recorded, not fatal.
+    fn verify_datasets(&mut self, cfg: &NightlyConfig) -> anyhow::Result<()>;
+    /// Re-run one matrix entry with `--force` (analysis included).
+    fn run_entry(&mut self, cfg: &NightlyConfig, entry: &MatrixEntry) -> anyhow::Result<()>;
+}
+
+/// Runs the `evalctl` binary itself (argument vectors, no shell) in the
+/// config's working directory.
+#[derive(Debug, Clone)]
+pub struct ProcessPipeline {
+    pub evalctl: PathBuf,
+}
+
+impl ProcessPipeline {
+    /// The binary that is running now.
+    pub fn current() -> anyhow::Result<Self> {
+        Ok(ProcessPipeline {
+            evalctl: std::env::current_exe()
+                .map_err(|e| anyhow::anyhow!("cannot locate the evalctl binary: {e}"))?,
+        })
+    }
+
+    fn call(&self, cfg: &NightlyConfig, args: &[String]) -> anyhow::Result<()> {
+        let mut cmd = std::process::Command::new(&self.evalctl);
+        cmd.args(args);
+        if let Some(w) = &cfg.workdir {
+            cmd.current_dir(w);
+        }
+        let status = cmd
+            .status()
+            .map_err(|e| anyhow::anyhow!("cannot start {}: {e}", self.evalctl.display()))?;
+        if status.success() {
+            Ok(())
+        } else {
+            Err(anyhow::anyhow!(
+                "`evalctl {}` ended with {status}",
+                args.join(" ")
+            ))
+        }
+    }
+}
+
+impl Pipeline for ProcessPipeline {
+    fn verify_datasets(&mut self, cfg: &NightlyConfig) -> anyhow::Result<()> {
+        let mut datasets: Vec<&str> = cfg.matrix.iter().map(|m| m.dataset.as_str()).collect();
+        datasets.sort();
+        datasets.dedup();
+        for d in datasets {
+            self.call(cfg, &["datasets".into(), "verify".into(), d.into()])?;
+        }
+        Ok(())
+    }
+
+    fn run_entry(&mut self, cfg: &NightlyConfig, e: &MatrixEntry) -> anyhow::Result<()> {
+        let mut args = vec![
+            "run".to_string(),
+            "--algo".into(),
+            e.algorithms.join(","),
+            "--dataset".into(),
+            e.dataset.clone(),
+            "--results".into(),
+            cfg.results.display().to_string(),
+            "--force".into(),
+        ];
+        for s in &e.sequences {
+            args.extend(["--sequence".into(), s.clone()]);
+        }
+        for s in &e.exclude {
+            args.extend(["--exclude".into(), s.clone()]);
+        }
+        if let Some(t) = e.trials {
+            args.extend(["--trials".into(), t.to_string()]);
+        }
+        if let Some(x) = &e.executor {
+            args.extend(["--executor".into(), x.clone()]);
+        }
+        if let Some(j) = e.jobs {
+            args.extend(["--jobs".into(), j.to_string()]);
+        }
+        self.call(cfg, &args)
+    }
+}
+
+/// What a nightly produced.
+#[derive(Debug, Clone)]
+pub struct NightlyOutcome {
+    pub night: String,
+    pub report_dir: PathBuf,
+    pub comparison: Comparison,
+}
+
+impl NightlyOutcome {
+    /// 0 without regression, [`EXIT_REGRESSION`] with one or more.
+    pub fn exit_code(&self) -> u8 {
+        if self.comparison.regressions > 0 {
+            EXIT_REGRESSION
+        } else {
+            0
+        }
+    }
+}
+
+fn night_id(results: &Path, history: &[NightSnapshot]) -> String {
+    let base = chrono::Utc::now().format("%Y%m%dT%H%M%SZ").to_string();
+    let taken = |id: &str| {
+        history.iter().any(|n| n.night == id)
+            || report::report_dir(results, &format!("nightly-{id}")).exists()
+    };
+    if !taken(&base) {
+        return base;
+    }
+    (2..)
+        .map(|i| format!("{base}-{i}"))
+        .find(|id| !taken(id))
+        .unwrap_or(base)
+}
+
+/// Run one nightly (see the module documentation).
+pub fn run_nightly(
+    cfg: &NightlyConfig,
+    pipeline: &mut dyn Pipeline,
+) -> anyhow::Result<NightlyOutcome> {
+    let started_at = chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true);
+    let history = load_history(&cfg.results)?;
+    let night = night_id(&cfg.results, &history);
+    let mut step_errors = Vec::new();
+    if cfg.run && cfg.verify_datasets {
+        if let Err(e) = pipeline.verify_datasets(cfg) {
+            step_errors.push(format!("verify: {e:#}"));
+        }
+    }
+    if cfg.run {
+        for (i, entry) in cfg.matrix.iter().enumerate() {
+            // A non-zero `evalctl run` usually means some runs failed: their states
+            // are in the report, so the nightly goes on.
+            if let Err(e) = pipeline.run_entry(cfg, entry) {
+                step_errors.push(format!("matrix[{i}]: {e:#}"));
+            }
+        }
+    }
+    let name = format!("{}-{night}", cfg.name);
+    let opts = ReportOptions {
+        results: cfg.results.clone(),
+        dataset: None,
+        name: name.clone(),
+    };
+    // Build once to get tonight's cells, compare, then write with the section.
+    let runs = report::collect_runs(&cfg.results, None);
+    let draft = Report::build(&name, &cfg.results, None, runs);
+    let cells = snapshot_cells(&draft);
+    let mut comparison = compare(&night, &cells, &history, &cfg.thresholds, cfg.trend_nights);
+    comparison.step_errors = step_errors.clone();
+    let out = report::generate_with(&opts, Some(comparison.clone()))?;
+    append_history(
+        &cfg.results,
+        &NightSnapshot {
+            night: night.clone(),
+            started_at,
+            finished_at: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+            report: name,
+            step_errors,
+            cells,
+        },
+    )?;
+    Ok(NightlyOutcome {
+        night,
+        report_dir: out.dir,
+        comparison,
+    })
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:.digits$}"))
+}
+
+fn signed(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:+.digits$}"))
+}
+
+/// The M3 trend as text: "4.10 → 4.05 → 3.20".
+pub fn trend_text(t: &[TrendPoint]) -> String {
+    t.iter()
+        .map(|p| opt(p.m3, 2))
+        .collect::<Vec<_>>()
+        .join(" → ")
+}
+
+/// The nightly section of `report.md`.
+pub fn render_markdown(c: &Comparison) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "## Nightly {} (previous: {})\n",
+        c.night,
+        c.previous_night.as_deref().unwrap_or("none")
+    );
+    let _ = writeln!(
+        o,
+        "**{} regression(s)**. Thresholds: M3 drop > {}, ATE rmse increase > {} % and > {} m, M1 drop > {} %.\n",
+        c.regressions,
+        c.thresholds.m3_drop,
+        100.0 * c.thresholds.ate_increase,
+        c.thresholds.ate_min_increase,
+        100.0 * c.thresholds.m1_drop
+    );
+    for e in &c.step_errors {
+        let _ = writeln!(o, "- step problem: {e}");
+    }
+    if !c.missing.is_empty() {
+        let _ = writeln!(o, "- cells gone since last night: {}", c.missing.join(", "));
+    }
+    let _ = writeln!(
+        o,
+        "| cell | M3 | ΔM3 | ATE rmse [m] | ΔATE | M1 [%] | ΔM1 | regression | M3 trend |"
+    );
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|");
+    for x in &c.cells {
+        let _ = writeln!(
+            o,
+            "| {}/{}/{} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            x.dataset,
+            x.sequence,
+            x.algorithm,
+            opt(x.now.m3, 3),
+            signed(x.delta_m3, 3),
+            opt(x.now.ate_rmse, 4),
+            signed(x.delta_ate_rmse, 4),
+            opt(x.now.m1.map(|v| 100.0 * v), 1),
+            signed(x.delta_m1.map(|v| 100.0 * v), 1),
+            if x.regressions.is_empty() {
+                "".to_string()
+            } else {
+                format!("**REGRESSION: {}**", x.regressions.join(", "))
+            },
+            trend_text(&x.trend)
+        );
+    }
+    o.push('\n');
+    o
+}
+
+/// A small inline SVG polyline of the M3 trend (0–5), no external resource.
+fn sparkline(t: &[TrendPoint]) -> String {
+    let pts: Vec<(usize, f64)> = t
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| p.m3.map(|m3| (i, m3)))
+        .collect();
+    let w = 100.0;
+    let h = 20.0;
+    let n = t.len().max(2) - 1;
+    let coords: Vec<String> = pts
+        .iter()
+        .map(|(i, v)| {
+            format!(
+                "{:.1},{:.1}",
+                w * *i as f64 / n as f64,
+                h - h * (v.clamp(0.0, 5.0) / 5.0)
+            )
+        })
+        .collect();
+    format!(
+        "<svg class=\"trend\" width=\"{w}\" height=\"{h}\" viewBox=\"-2 -2 {} {}\"><polyline fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"1.5\" points=\"{}\"/></svg>",
+        w + 4.0,
+        h + 4.0,
+        coords.join(" ")
+    )
+}
+
+/// The nightly section of `report.html`.
+pub fn render_html(c: &Comparison) -> String {
+    use crate::report::format::html::esc;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "<h2 id=\"nightly\">Nightly {} (previous: {})</h2>\n<p class=\"{}\" data-regressions=\"{}\"><b>{} regression(s)</b>. \
+         Thresholds: M3 drop &gt; {}, ATE rmse increase &gt; {} % and &gt; {} m, M1 drop &gt; {} %.</p>",
+        esc(&c.night),
+        esc(c.previous_night.as_deref().unwrap_or("none")),
+        if c.regressions > 0 { "regressions" } else { "ok" },
+        c.regressions,
+        c.regressions,
+        c.thresholds.m3_drop,
+        100.0 * c.thresholds.ate_increase,
+        c.thresholds.ate_min_increase,
+        100.0 * c.thresholds.m1_drop
+    );
+    for e in &c.step_errors {
+        let _ = writeln!(o, "<p class=\"note\">step problem: {}</p>", esc(e));
+    }
+    if !c.missing.is_empty() {
+        let _ = writeln!(
+            o,
+            "<p class=\"note\">cells gone since last night: {}</p>",
+            esc(&c.missing.join(", "))
+        );
+    }
+    o.push_str(
+        "<table class=\"sortable nightly\"><thead><tr><th class=\"name\">dataset</th><th class=\"name\">sequence</th>\
+         <th class=\"name\">algorithm</th><th>M3</th><th>ΔM3</th><th>ATE rmse [m]</th><th>ΔATE</th><th>M1 [%]</th>\
+         <th>ΔM1</th><th class=\"name\">regression</th><th class=\"name\">M3 trend</th></tr></thead><tbody>\n",
+    );
+    let v = |x: Option<f64>| x.map(|x| format!(" data-v=\"{x}\"")).unwrap_or_default();
+    for x in &c.cells {
+        let _ = writeln!(
+            o,
+            "<tr class=\"{cls}\" data-dataset=\"{}\" data-sequence=\"{}\" data-algorithm=\"{}\" data-regressions=\"{}\">\
+             <td class=\"name\">{}</td><td class=\"name\">{}</td><td class=\"name\">{}</td>\
+             <td{}>{}</td><td{}>{}</td><td{}>{}</td><td{}>{}</td><td{}>{}</td><td{}>{}</td>\
+             <td class=\"name\">{}</td><td class=\"name\" title=\"{}\">{} {}</td></tr>",
+            esc(&x.dataset),
+            esc(&x.sequence),
+            esc(&x.algorithm),
+            esc(&x.regressions.join(",")),
+            esc(&x.dataset),
+            esc(&x.sequence),
+            esc(&x.algorithm),
+            v(x.now.m3),
+            opt(x.now.m3, 3),
+            v(x.delta_m3),
+            signed(x.delta_m3, 3),
+            v(x.now.ate_rmse),
+            opt(x.now.ate_rmse, 4),
+            v(x.delta_ate_rmse),
+            signed(x.delta_ate_rmse, 4),
+            v(x.now.m1),
+            opt(x.now.m1.map(|v| 100.0 * v), 1),
+            v(x.delta_m1),
+            signed(x.delta_m1.map(|v| 100.0 * v), 1),
+            if x.regressions.is_empty() {
+                String::new()
+            } else {
+                format!("REGRESSION: {}", esc(&x.regressions.join(", ")))
+            },
+            esc(&x.trend.iter().map(|p| p.night.as_str()).collect::<Vec<_>>().join(" → ")),
+            sparkline(&x.trend),
+            esc(&trend_text(&x.trend)),
+            cls = if x.regressions.is_empty() { "" } else { "regression" },
+        );
+    }
+    o.push_str("</tbody></table>\n");
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cell(algo: &str, m3: f64, ate: f64, m1: f64, analysed: usize) -> CellSnapshot {
+        CellSnapshot {
+            dataset: "d".into(),
+            sequence: "s".into(),
+            algorithm: algo.into(),
+            runs: 3,
+            analysed,
+            states: BTreeMap::new(),
+            m3: (analysed > 0).then_some(m3),
+            ate_rmse: (analysed > 0).then_some(ate),
+            m1: (analysed > 0).then_some(m1),
+        }
+    }
+
+    fn night(id: &str, cells: Vec<CellSnapshot>) -> NightSnapshot {
+        NightSnapshot {
+            night: id.into(),
+            started_at: String::new(),
+            finished_at: String::new(),
+            report: String::new(),
+            step_errors: vec![],
+            cells,
+        }
+    }
+
+    #[test]
+    fn thresholds_flag_only_real_regressions() {
+        let t = Thresholds::default();
+        let prev = night(
+            "n1",
+            vec![
+                cell("steady", 4.0, 0.010, 1.0, 3),
+                cell("worse_m3", 4.0, 0.010, 1.0, 3),
+                cell("worse_ate", 4.0, 0.100, 1.0, 3),
+                cell("tiny_ate", 4.9, 0.0002, 1.0, 3),
+                cell("worse_m1", 4.0, 0.010, 1.0, 3),
+                cell("died", 4.0, 0.010, 1.0, 3),
+            ],
+        );
+        let now = vec![
+            cell("steady", 3.9, 0.011, 0.99, 3),
+            cell("worse_m3", 3.5, 0.010, 1.0, 3),
+            cell("worse_ate", 4.0, 0.130, 1.0, 3),
+            cell("tiny_ate", 4.9, 0.0008, 1.0, 3),
+            cell("worse_m1", 4.0, 0.010, 0.90, 3),
+            cell("died", 0.0, 0.0, 0.0, 0),
+            cell("new", 4.0, 0.010, 1.0, 3),
+        ];
+        let c = compare("n2", &now, &[prev], &t, 7);
+        let flags: BTreeMap<&str, Vec<String>> = c
+            .cells
+            .iter()
+            .map(|x| (x.algorithm.as_str(), x.regressions.clone()))
+            .collect();
+        assert!(flags["steady"].is_empty());
+        assert_eq!(flags["worse_m3"], vec!["m3"]);
+        assert_eq!(flags["worse_ate"], vec!["ate_rmse"]);
+        assert!(
+            flags["tiny_ate"].is_empty(),
+            "sub-millimetre growth is noise"
+        );
+        assert_eq!(flags["worse_m1"], vec!["m1"]);
+        assert_eq!(flags["died"], vec!["failed"]);
+        assert!(flags["new"].is_empty());
+        assert_eq!(c.regressions, 4);
+        let steady = c
+            .cells
+            .iter()
+            .find(|x| x.algorithm == "steady")
+            .expect("cell");
+        assert!((steady.delta_m3.expect("delta") + 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn trend_keeps_the_last_n_nights() {
+        let hist: Vec<_> = (0..10)
+            .map(|i| {
+                night(
+                    &format!("n{i}"),
+                    vec![cell("a", i as f64 * 0.5, 0.01, 1.0, 1)],
+                )
+            })
+            .collect();
+        let c = compare(
+            "tonight",
+            &[cell("a", 5.0, 0.01, 1.0, 1)],
+            &hist,
+            &Thresholds::default(),
+            4,
+        );
+        let nights: Vec<_> = c.cells[0].trend.iter().map(|p| p.night.as_str()).collect();
+        assert_eq!(nights, vec!["n7", "n8", "n9", "tonight"]);
+        assert_eq!(c.previous_night.as_deref(), Some("n9"));
+        assert_eq!(trend_text(&c.cells[0].trend), "3.50 → 4.00 → 4.50 → 5.00");
+    }
+
+    #[test]
+    fn history_round_trips_and_names_bad_lines() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        append_history(dir.path(), &night("n1", vec![cell("a", 4.0, 0.01, 1.0, 1)]))
+            .expect("append");
+        append_history(dir.path(), &night("n2", vec![])).expect("append");
+        let h = load_history(dir.path()).expect("load");
+        assert_eq!(
+            h.iter().map(|n| n.night.as_str()).collect::<Vec<_>>(),
+            ["n1", "n2"]
+        );
+        let p = history_path(dir.path());
+        let mut text = std::fs::read_to_string(&p).expect("read");
+        text.push_str("{not json\n");
+        std::fs::write(&p, text).expect("write");
+        let err = load_history(dir.path()).expect_err("bad line").to_string();
+        assert!(err.contains("history.jsonl:3"), "{err}");
+    }
+}

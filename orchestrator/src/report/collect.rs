@@ -1,0 +1,96 @@
+//! Collecting the runs of a results tree for the report.
+//!
+//! Uses the store's own scan and types ([`crate::store::scan`], [`RunRecord`],
+//! [`Metrics`]), so the report reads exactly what the runs wrote. Metrics are
+//! taken only from runs whose state is `analysed`: a `metrics.json` left over from
+//! an earlier attempt of a run that now failed must not make the failure look
+//! like a result. A record or a metrics file that cannot be read becomes a row
+//! in state `unreadable` (with the error as message): shown, never dropped.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::store::{scan, Metrics, RunRecord, RunState};
+
+/// One run as the report sees it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRow {
+    pub dataset: String,
+    pub sequence: String,
+    pub algorithm: String,
+    pub trial: u32,
+    pub run_key: String,
+    /// The run's state (`analysed`, `timed_out`, …, or `unreadable`).
+    pub state: String,
+    /// The execution's own state when the analysis moved `state` on.
+    pub execution_state: Option<String>,
+    /// The record's explanation or the analysis/read error.
+    pub message: Option<String>,
+    /// The run directory relative to the results root.
+    pub dir: String,
+    /// `analysis/metrics.json` of an analysed run.
+    pub metrics: Option<Metrics>,
+}
+
+/// Every run under `results` (only `dataset` when given).
+pub fn collect_runs(results: &Path, dataset: Option<&str>) -> Vec<RunRow> {
+    scan::scan(results)
+        .into_iter()
+        .filter_map(|s| {
+            let rel = s.dir.strip_prefix(results).unwrap_or(&s.dir).to_path_buf();
+            let row = match s.record {
+                Ok(rec) => from_record(&s.dir, &rel, rec),
+                Err(e) => unreadable(&rel, e.to_string()),
+            };
+            dataset.is_none_or(|d| d == row.dataset).then_some(row)
+        })
+        .collect()
+}
+
+fn from_record(dir: &Path, rel: &Path, rec: RunRecord) -> RunRow {
+    let mut row = RunRow {
+        dataset: rec.spec.dataset.clone(),
+        sequence: rec.spec.sequence.clone(),
+        algorithm: rec.spec.algorithm.clone(),
+        trial: rec.spec.trial,
+        run_key: rec.run_key.clone(),
+        state: rec.state.as_str().to_string(),
+        execution_state: rec.execution_state.map(|s| s.as_str().to_string()),
+        message: rec.analysis_error.clone().or(rec.message.clone()),
+        dir: rel.display().to_string(),
+        metrics: None,
+    };
+    if rec.state == RunState::Analysed {
+        match Metrics::load(dir) {
+            Ok(m) => row.metrics = Some(m),
+            Err(e) => {
+                row.state = "unreadable".into();
+                row.message = Some(e.to_string());
+            }
+        }
+    }
+    row
+}
+
+/// A row for a run directory whose run.json cannot be read: names from the path
+/// (`<dataset>/<sequence>/<algorithm>/<key>`).
+fn unreadable(rel: &Path, error: String) -> RunRow {
+    let parts: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    let part = |i: usize| parts.get(i).cloned().unwrap_or_else(|| "?".into());
+    RunRow {
+        dataset: part(0),
+        sequence: part(1),
+        algorithm: part(2),
+        trial: 0,
+        run_key: part(3),
+        state: "unreadable".into(),
+        execution_state: None,
+        message: Some(error),
+        dir: rel.display().to_string(),
+        metrics: None,
+    }
+}

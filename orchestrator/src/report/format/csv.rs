@@ -1,0 +1,101 @@
+//! `report.csv` (one line per table cell) and `runs.csv` (one line per run), full
+//! precision, RFC 4180 quoting. The dataset-wide table has `sequence` = `*`.
+
+use crate::report::{MetricId, Report};
+
+/// Quote a field when it holds a comma, a quote or a line break (RFC 4180).
+fn field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn num(v: Option<f64>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+/// One line per cell: dataset, sequence, rank, algorithm, runs, analysed, then
+/// `<metric>_median,_min,_max` for every metric, `m6_never`, `states`.
+pub fn render_cells(r: &Report) -> String {
+    let mut header: Vec<String> = [
+        "dataset",
+        "sequence",
+        "rank",
+        "algorithm",
+        "runs",
+        "analysed",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for m in MetricId::ALL {
+        for part in ["median", "min", "max"] {
+            header.push(format!("{}_{part}", m.key()));
+        }
+    }
+    header.push("m6_never".into());
+    header.push("states".into());
+    let mut o = header.join(",");
+    o.push('\n');
+    for t in &r.tables {
+        for c in &t.cells {
+            let mut row = vec![
+                field(&t.dataset),
+                field(t.sequence.as_deref().unwrap_or("*")),
+                c.rank.map(|x| x.to_string()).unwrap_or_default(),
+                field(&c.algorithm),
+                c.runs.to_string(),
+                c.analysed.to_string(),
+            ];
+            for m in MetricId::ALL {
+                let s = c.get(m);
+                row.push(num(s.map(|s| s.median)));
+                row.push(num(s.map(|s| s.min)));
+                row.push(num(s.map(|s| s.max)));
+            }
+            row.push(c.m6_never.to_string());
+            row.push(field(&c.states_text()));
+            o.push_str(&row.join(","));
+            o.push('\n');
+        }
+    }
+    o
+}
+
+/// One line per run with its state and every metric (empty when absent).
+pub fn render_runs(r: &Report) -> String {
+    let mut header: Vec<String> = [
+        "dataset",
+        "sequence",
+        "algorithm",
+        "trial",
+        "run_key",
+        "state",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    header.extend(MetricId::ALL.iter().map(|m| m.key().to_string()));
+    header.push("message".into());
+    let mut o = header.join(",");
+    o.push('\n');
+    for run in &r.runs {
+        let mut row = vec![
+            field(&run.dataset),
+            field(&run.sequence),
+            field(&run.algorithm),
+            run.trial.to_string(),
+            field(&run.run_key),
+            field(&run.state),
+        ];
+        for m in MetricId::ALL {
+            row.push(num(run.metrics.as_ref().and_then(|x| m.value(x))));
+        }
+        row.push(field(run.message.as_deref().unwrap_or("")));
+        o.push_str(&row.join(","));
+        o.push('\n');
+    }
+    o
+}

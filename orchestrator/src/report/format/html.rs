@@ -1,0 +1,237 @@
+//! `report.html`: one self-contained page.
+//!
+//! Everything is inside the file: the style sheet, a few lines of JavaScript that
+//! sort a table by the clicked column, and the charts as `data:image/png;base64`
+//! URIs. No fetch, no CDN, no external font — it opens offline and can be mailed.
+//!
+//! Machine-checkable attributes: every metric cell has `data-metric` (the metric
+//! key) and, when it has a value, `data-v` (the median, full precision — also the
+//! sort key), `data-min`, `data-max`, `data-n`; every row of a ranked table has
+//! `data-dataset`, `data-sequence` (`*` for the dataset-wide table) and
+//! `data-algorithm`; every row of the "all runs" table has `data-run-key` and
+//! `data-state`, and its metric cells carry the run's own value in `data-v`.
+
+use std::fmt::Write;
+use std::path::Path;
+
+use base64::Engine as _;
+
+use super::{cell_text, rank_text, run_value_text};
+use crate::report::{MetricId, Report, ReportError};
+
+/// Escape text and attribute values.
+pub fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&#39;"),
+            _ => o.push(c),
+        }
+    }
+    o
+}
+
+const STYLE: &str = r#"
+body { font-family: sans-serif; margin: 1.5em; color: #222; }
+h1 { font-size: 1.6em; } h2 { margin-top: 1.8em; border-bottom: 1px solid #ccc; }
+table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.85em; }
+th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: right; white-space: nowrap; }
+td.name, th.name, td.state { text-align: left; }
+th { background: #f0f0f0; cursor: pointer; user-select: none; }
+th.sorted-asc::after { content: " ▲"; } th.sorted-desc::after { content: " ▼"; }
+tr.failed td { color: #a33; background: #fff4f4; }
+tr.regression td { background: #ffe0e0; font-weight: bold; }
+td.state { color: #555; }
+img.chart { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; display: block; }
+p.note { color: #555; font-size: 0.9em; }
+"#;
+
+/// Sort a table by the clicked header: numbers by `data-v`, else by text; rows
+/// without a value always go last. Inline so the page needs no network.
+const SCRIPT: &str = r#"
+document.querySelectorAll('table.sortable').forEach(function (table) {
+  table.querySelectorAll('th').forEach(function (th, col) {
+    th.addEventListener('click', function () {
+      var asc = !th.classList.contains('sorted-asc');
+      table.querySelectorAll('th').forEach(function (h) { h.classList.remove('sorted-asc', 'sorted-desc'); });
+      th.classList.add(asc ? 'sorted-asc' : 'sorted-desc');
+      var body = table.tBodies[0];
+      var rows = Array.prototype.slice.call(body.rows);
+      function key(row) {
+        var cell = row.cells[col];
+        if (!cell) { return null; }
+        var v = cell.getAttribute('data-v');
+        if (v !== null && v !== '') { return parseFloat(v); }
+        var t = cell.textContent.trim();
+        return (t === '—' || t === '–' || t === '') ? null : t;
+      }
+      rows.sort(function (a, b) {
+        var x = key(a), y = key(b);
+        if (x === null && y === null) { return 0; }
+        if (x === null) { return 1; }
+        if (y === null) { return -1; }
+        var c = (typeof x === 'number' && typeof y === 'number') ? x - y : String(x).localeCompare(String(y));
+        return asc ? c : -c;
+      });
+      rows.forEach(function (r) { body.appendChild(r); });
+    });
+  });
+});
+"#;
+
+/// Render the page; reads the chart PNGs from `dir` to embed them.
+pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
+    let mut o = String::new();
+    let _ = write!(
+        o,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>evalctl report {name}</title>\n<style>{STYLE}</style></head>\n<body>\n\
+         <h1>evalctl report {name}</h1>\n\
+         <p class=\"note\">Generated {gen} from <code>{res}</code>{filter}. \
+         Cells: median [min–max] over trials; rows ranked by median M3 (higher is better); \
+         click a header to sort.</p>\n",
+        name = esc(&r.name),
+        gen = esc(&r.generated_at),
+        res = esc(&r.results.display().to_string()),
+        filter = r
+            .dataset_filter
+            .as_ref()
+            .map(|d| format!(", dataset {}", esc(d)))
+            .unwrap_or_default(),
+    );
+    if let Some(n) = &r.nightly {
+        o.push_str(&crate::nightly::render_html(n));
+    }
+    for dataset in r.datasets() {
+        let _ = writeln!(
+            o,
+            "<h2 id=\"ds-{}\">{}</h2>",
+            crate::report::slug(&dataset),
+            esc(&dataset)
+        );
+        for chart in r.charts.iter().filter(|c| c.dataset == dataset) {
+            let path = dir.join(&chart.png);
+            let bytes = std::fs::read(&path).map_err(|source| ReportError::Write {
+                path: path.clone(),
+                source,
+            })?;
+            let b64 = base64::engine::general_purpose::STANDARD.encode(bytes);
+            let _ = writeln!(
+                o,
+                "<img class=\"chart\" data-chart=\"{kind}\" alt=\"{t}\" title=\"{t}\" src=\"data:image/png;base64,{b64}\">",
+                kind = esc(&chart.kind),
+                t = esc(&chart.title)
+            );
+        }
+        for t in r.tables.iter().filter(|t| t.dataset == dataset) {
+            let _ = writeln!(o, "<h3 id=\"{}\">{}</h3>", t.id(), esc(&t.title()));
+            let _ = write!(
+                o,
+                "<table class=\"sortable ranked\" data-dataset=\"{}\" data-sequence=\"{}\">\n<thead><tr>\
+                 <th>#</th><th class=\"name\">algorithm</th><th>runs</th>",
+                esc(&t.dataset),
+                esc(t.sequence.as_deref().unwrap_or("*"))
+            );
+            for m in MetricId::ALL {
+                let _ = write!(o, "<th>{}</th>", esc(m.header()));
+            }
+            o.push_str("<th class=\"name\">states</th></tr></thead>\n<tbody>\n");
+            for c in &t.cells {
+                let _ = write!(
+                    o,
+                    "<tr class=\"{cls}\" data-dataset=\"{ds}\" data-sequence=\"{seq}\" data-algorithm=\"{algo}\">\
+                     <td data-v=\"{rankv}\">{rank}</td><td class=\"name\">{algo}</td>\
+                     <td data-v=\"{an}\">{an}/{runs}</td>",
+                    cls = if c.analysed == 0 { "failed" } else { "" },
+                    ds = esc(&t.dataset),
+                    seq = esc(t.sequence.as_deref().unwrap_or("*")),
+                    algo = esc(&c.algorithm),
+                    rankv = c.rank.map(|x| x.to_string()).unwrap_or_default(),
+                    rank = rank_text(c),
+                    an = c.analysed,
+                    runs = c.runs,
+                );
+                for m in MetricId::ALL {
+                    let attrs = match c.get(m) {
+                        Some(s) => format!(
+                            " data-v=\"{}\" data-min=\"{}\" data-max=\"{}\" data-n=\"{}\"",
+                            s.median, s.min, s.max, s.n
+                        ),
+                        None => String::new(),
+                    };
+                    let _ = write!(
+                        o,
+                        "<td data-metric=\"{}\"{attrs}>{}</td>",
+                        m.key(),
+                        esc(&cell_text(c, m))
+                    );
+                }
+                let _ = writeln!(o, "<td class=\"state\">{}</td></tr>", esc(&c.states_text()));
+            }
+            o.push_str("</tbody></table>\n");
+        }
+    }
+    o.push_str("<h2 id=\"runs\">All runs</h2>\n<table class=\"sortable runs\">\n<thead><tr>\
+                <th class=\"name\">dataset</th><th class=\"name\">sequence</th><th class=\"name\">algorithm</th>\
+                <th>trial</th><th class=\"name\">state</th>");
+    for m in MetricId::ALL {
+        let _ = write!(o, "<th>{}</th>", esc(m.header()));
+    }
+    o.push_str(
+        "<th class=\"name\">run key</th><th class=\"name\">message</th></tr></thead>\n<tbody>\n",
+    );
+    for run in &r.runs {
+        let _ = write!(
+            o,
+            "<tr class=\"{cls}\" data-run-key=\"{key}\" data-state=\"{state}\">\
+             <td class=\"name\">{ds}</td><td class=\"name\">{seq}</td><td class=\"name\">{algo}</td>\
+             <td data-v=\"{trial}\">{trial}</td><td class=\"state\">{state}</td>",
+            cls = if run.metrics.is_none() { "failed" } else { "" },
+            key = esc(&run.run_key),
+            state = esc(&run.state),
+            ds = esc(&run.dataset),
+            seq = esc(&run.sequence),
+            algo = esc(&run.algorithm),
+            trial = run.trial,
+        );
+        for m in MetricId::ALL {
+            let v = run.metrics.as_ref().and_then(|x| m.value(x));
+            let attr = v.map(|v| format!(" data-v=\"{v}\"")).unwrap_or_default();
+            let _ = write!(
+                o,
+                "<td data-metric=\"{}\"{attr}>{}</td>",
+                m.key(),
+                esc(&run_value_text(run.metrics.as_ref(), m))
+            );
+        }
+        let _ = writeln!(
+            o,
+            "<td class=\"name\"><code>{}</code></td><td class=\"name\">{}</td></tr>",
+            esc(&run.run_key),
+            esc(run.message.as_deref().unwrap_or(""))
+        );
+    }
+    let _ = write!(
+        o,
+        "</tbody></table>\n<script>{SCRIPT}</script>\n</body></html>\n"
+    );
+    Ok(o)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escapes_markup() {
+        assert_eq!(
+            esc("<a href=\"x\">&'"),
+            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
+        );
+    }
+}

@@ -1,0 +1,81 @@
+//! `report.md`: the tables as GitHub-flavoured Markdown.
+
+use std::fmt::Write;
+
+use super::{cell_text, rank_text, run_value_text};
+use crate::report::{MetricId, Report};
+
+/// Escape the characters that break a Markdown table cell.
+fn esc(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+/// Render the whole report.
+pub fn render(r: &Report) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "# Report {}\n", esc(&r.name));
+    let _ = writeln!(
+        o,
+        "Generated {} from `{}`{}. Cells: median [min–max] over trials; rows ranked by median M3.\n",
+        r.generated_at,
+        r.results.display(),
+        r.dataset_filter
+            .as_ref()
+            .map(|d| format!(", dataset {d}"))
+            .unwrap_or_default()
+    );
+    if let Some(n) = &r.nightly {
+        o.push_str(&crate::nightly::render_markdown(n));
+    }
+    for t in &r.tables {
+        let _ = writeln!(o, "## {}\n", esc(&t.title()));
+        let mut header = vec!["#".to_string(), "algorithm".into(), "runs".into()];
+        header.extend(MetricId::ALL.iter().map(|m| m.header().to_string()));
+        header.push("states".into());
+        let _ = writeln!(o, "| {} |", header.join(" | "));
+        let _ = writeln!(o, "|{}", "---|".repeat(header.len()));
+        for c in &t.cells {
+            let mut row = vec![
+                rank_text(c),
+                esc(&c.algorithm),
+                format!("{}/{}", c.analysed, c.runs),
+            ];
+            row.extend(MetricId::ALL.iter().map(|&m| cell_text(c, m)));
+            row.push(esc(&c.states_text()));
+            let _ = writeln!(o, "| {} |", row.join(" | "));
+        }
+        o.push('\n');
+    }
+    for c in &r.charts {
+        let _ = writeln!(o, "![{}]({})\n", esc(&c.title), c.png);
+    }
+    let _ = writeln!(o, "## All runs\n");
+    let mut header = vec![
+        "dataset",
+        "sequence",
+        "algorithm",
+        "trial",
+        "run key",
+        "state",
+    ];
+    header.extend(MetricId::ALL.iter().map(|m| m.header()));
+    let _ = writeln!(o, "| {} |", header.join(" | "));
+    let _ = writeln!(o, "|{}", "---|".repeat(header.len()));
+    for run in &r.runs {
+        let mut row = vec![
+            esc(&run.dataset),
+            esc(&run.sequence),
+            esc(&run.algorithm),
+            run.trial.to_string(),
+            format!("`{}`", esc(&run.run_key)),
+            esc(&run.state),
+        ];
+        row.extend(
+            MetricId::ALL
+                .iter()
+                .map(|&m| run_value_text(run.metrics.as_ref(), m)),
+        );
+        let _ = writeln!(o, "| {} |", row.join(" | "));
+    }
+    o
+}
