@@ -109,6 +109,12 @@ case "$mode" in
     echo "qt $QT_QPA_PLATFORM" >> "$f"
     echo "display ${DISPLAY:-unset}" >> "$f"
     echo "args $*" >> "$f"
+    c=/sys/fs/cgroup
+    echo "mem_limit $(cat $c/memory/memory.limit_in_bytes 2>/dev/null || cat $c/memory.max)" >> "$f"
+    echo "memsw_limit $(cat $c/memory/memory.memsw.limit_in_bytes 2>/dev/null || echo none)" >> "$f"
+    echo "pids_max $(cat $c/pids/pids.max 2>/dev/null || cat $c/pids.max)" >> "$f"
+    echo "cpu_quota $(cat $c/cpu/cpu.cfs_quota_us 2>/dev/null || cut -d' ' -f1 $c/cpu.max)" >> "$f"
+    echo "cpu_period $(cat $c/cpu/cpu.cfs_period_us 2>/dev/null || cut -d' ' -f2 $c/cpu.max)" >> "$f"
     poses; exit 0 ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
@@ -269,7 +275,11 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
         ("slow", "slow", t3.clone()),
         ("ignore_term", "ignore_term", t3.clone()),
         ("oom", "oom", oom),
-        ("facts", "facts", String::new()),
+        (
+            "facts",
+            "facts",
+            "    limits: { memory: 256M, pids: 100, cpus: 0.5 }\n".to_string(),
+        ),
     ];
     let e: Vec<(&str, &str, &str)> = entries
         .iter()
@@ -409,6 +419,18 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
         fact("args"),
         "/data/sequence /data/sequence/calibration.yaml /data/output /data/output/params.yaml"
     );
+    // The limits of algorithms.yaml, as the container's cgroup enforces them
+    // (memory without swap: memsw = memory on cgroup v1).
+    assert_eq!(fact("mem_limit"), (256u64 << 20).to_string(), "{facts}");
+    let memsw = fact("memsw_limit");
+    assert!(
+        memsw == "none" || memsw == (256u64 << 20).to_string(),
+        "{facts}"
+    );
+    assert_eq!(fact("pids_max"), "100", "{facts}");
+    let quota: f64 = fact("cpu_quota").parse().expect("quota");
+    let period: f64 = fact("cpu_period").parse().expect("period");
+    assert!((quota / period - 0.5).abs() < 1e-9, "{facts}");
     // Output files belong to the invoking user.
     use std::os::unix::fs::MetadataExt;
     for f in ["poses.txt", "extra/facts.txt", "extra"] {
