@@ -152,6 +152,41 @@ pub enum SyncError {
 
 /// Synchronise `est` against `gt` (both sorted by time, as the readers ensure).
 pub fn associate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Association, SyncError> {
+    let (reference, ri, ei) = parts(gt, est, opts)?;
+    Ok(Association {
+        reference,
+        estimate: est.select(&ei),
+        reference_indices: ri,
+        estimate_indices: ei,
+        options: *opts,
+    })
+}
+
+/// [`associate`] consuming both tracks: the ground truth is freed as soon as
+/// its matched poses are copied and the estimate is compacted in place, so a
+/// million-pose evaluation holds two tracks, not four.
+pub fn associate_owned(
+    gt: Track,
+    est: Track,
+    opts: &SyncOptions,
+) -> Result<Association, SyncError> {
+    let (reference, ri, ei) = parts(&gt, &est, opts)?;
+    drop(gt);
+    Ok(Association {
+        reference,
+        estimate: est.into_selected(&ei),
+        reference_indices: ri,
+        estimate_indices: ei,
+        options: *opts,
+    })
+}
+
+/// The matched reference track and the index pairs.
+fn parts(
+    gt: &Track,
+    est: &Track,
+    opts: &SyncOptions,
+) -> Result<(Track, Vec<usize>, Vec<usize>), SyncError> {
     if gt.is_empty() {
         return Err(SyncError::EmptyTrack {
             which: "ground-truth",
@@ -165,20 +200,12 @@ pub fn associate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Associat
         SyncMethod::OneToOne => {
             one_to_one_pairs(&gt.stamps, &est.stamps, opts.max_diff, opts.offset)
         }
-        SyncMethod::Interpolate => {
-            return interpolate(gt, est, opts);
-        }
+        SyncMethod::Interpolate => return interpolate(gt, est, opts),
     };
     if ei.is_empty() {
         return Err(no_matches(gt, est, opts));
     }
-    Ok(Association {
-        reference: gt.select(&ri),
-        estimate: est.select(&ei),
-        reference_indices: ri,
-        estimate_indices: ei,
-        options: *opts,
-    })
+    Ok((gt.select(&ri), ri, ei))
 }
 
 fn no_matches(gt: &Track, est: &Track, opts: &SyncOptions) -> SyncError {
@@ -387,7 +414,11 @@ pub fn interpolate_pose(track: &Track, i: usize, frac: f64) -> (Vector3<f64>, Un
     )
 }
 
-fn interpolate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Association, SyncError> {
+fn interpolate(
+    gt: &Track,
+    est: &Track,
+    opts: &SyncOptions,
+) -> Result<(Track, Vec<usize>, Vec<usize>), SyncError> {
     let max_gap = opts
         .max_gap
         .or_else(|| median_interval(&gt.stamps).map(|m| 4.0 * m))
@@ -430,13 +461,7 @@ fn interpolate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Associatio
     if ei.is_empty() {
         return Err(no_matches(gt, est, opts));
     }
-    Ok(Association {
-        reference,
-        estimate: est.select(&ei),
-        reference_indices: ri,
-        estimate_indices: ei,
-        options: *opts,
-    })
+    Ok((reference, ri, ei))
 }
 
 #[cfg(test)]

@@ -96,6 +96,27 @@ impl Track {
         out
     }
 
+    /// [`Track::select`] consuming the track: when the indices are strictly
+    /// increasing (the usual case after association) the poses are compacted
+    /// in place, without a second allocation.
+    pub fn into_selected(mut self, indices: &[usize]) -> Track {
+        let increasing = indices.windows(2).all(|w| w[0] < w[1])
+            && indices.last().is_none_or(|&l| l < self.len());
+        if !increasing {
+            return self.select(indices);
+        }
+        for (k, &i) in indices.iter().enumerate() {
+            self.stamps[k] = self.stamps[i];
+            self.positions[k] = self.positions[i];
+            self.orientations[k] = self.orientations[i];
+        }
+        let n = indices.len();
+        self.stamps.truncate(n);
+        self.positions.truncate(n);
+        self.orientations.truncate(n);
+        self
+    }
+
     /// Duration from the first to the last timestamp (0 for fewer than 2 poses).
     pub fn duration(&self) -> f64 {
         match (self.stamps.first(), self.stamps.last()) {
@@ -292,6 +313,14 @@ mod tests {
         assert!((r.positions[6].x - 10.5).abs() < 1e-12);
         assert_eq!(t.resample(0.5, None).len(), 23);
         assert!(t.resample(0.0, None).is_empty());
+    }
+
+    #[test]
+    fn into_selected_equals_select() {
+        let t = Track::synthetic(50, 10.0, 0.0, 9);
+        for idx in [vec![0, 3, 7, 49], vec![5, 5, 2], vec![]] {
+            assert_eq!(t.clone().into_selected(&idx), t.select(&idx));
+        }
     }
 
     #[test]

@@ -13,16 +13,12 @@ use std::path::Path;
 
 use nalgebra::{Quaternion, Vector3};
 
-use super::{
-    estimate_rows, for_each_row, parse_f64, read_text, Format, Loaded, ReadError, RowError,
-    TrackBuilder,
-};
+use super::{for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder};
 use crate::track::Track;
 
 /// Read a EuRoC csv file.
 pub fn read(path: &Path) -> Result<Loaded, ReadError> {
-    let text = read_text(path)?;
-    parse(&text, &path.display().to_string())
+    parse_input(Input::File(path), &path.display().to_string())
 }
 
 /// Parse a nanosecond stamp into seconds (integers exactly; a decimal number of
@@ -38,8 +34,12 @@ fn parse_ns(tok: &str) -> Result<f64, RowError> {
 
 /// Parse EuRoC csv text; `name` appears in error messages.
 pub fn parse(text: &str, name: &str) -> Result<Loaded, ReadError> {
-    let mut b = TrackBuilder::with_capacity(estimate_rows(text) / 3);
-    for_each_row(text, name, |line, f, n| {
+    parse_input(Input::Text(text), name)
+}
+
+fn parse_input(input: Input<'_>, name: &str) -> Result<Loaded, ReadError> {
+    let mut b = TrackBuilder::with_capacity(input.estimate_rows(60));
+    for_each_row(input, name, |line, f, n| {
         if n != 8 && n != 17 {
             return Err(RowError::ColumnCount {
                 expected: "8 or 17 (timestamp [ns], p x y z, q w x y z, ...)",

@@ -14,25 +14,19 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::{
-    estimate_rows, for_each_row, parse_f64, read_text, Format, Loaded, ReadError, RowError,
-    TrackBuilder,
-};
+use super::{for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder};
 use crate::track::Track;
 
 /// Read a KITTI poses file; time is the frame index.
 pub fn read(path: &Path) -> Result<Loaded, ReadError> {
-    let text = read_text(path)?;
-    parse(&text, &path.display().to_string(), None)
+    parse_input(Input::File(path), &path.display().to_string(), None)
 }
 
 /// Read a KITTI poses file with its `times.txt` (seconds, one per line).
 pub fn read_with_times(path: &Path, times: &Path) -> Result<Loaded, ReadError> {
-    let text = read_text(path)?;
-    let ttext = read_text(times)?;
     let tname = times.display().to_string();
     let mut stamps = Vec::new();
-    for_each_row(&ttext, &tname, |_, f, n| {
+    for_each_row(Input::File(times), &tname, |_, f, n| {
         if n != 1 {
             return Err(RowError::ColumnCount {
                 expected: "1 (seconds)",
@@ -42,15 +36,23 @@ pub fn read_with_times(path: &Path, times: &Path) -> Result<Loaded, ReadError> {
         stamps.push(parse_f64(f[0], 1)?);
         Ok(())
     })?;
-    parse(&text, &path.display().to_string(), Some(&stamps))
+    parse_input(
+        Input::File(path),
+        &path.display().to_string(),
+        Some(&stamps),
+    )
 }
 
 /// Parse KITTI text; `stamps` gives one time per row (else the frame index).
 pub fn parse(text: &str, name: &str, stamps: Option<&[f64]>) -> Result<Loaded, ReadError> {
-    let mut b = TrackBuilder::with_capacity(estimate_rows(text) / 2);
+    parse_input(Input::Text(text), name, stamps)
+}
+
+fn parse_input(input: Input<'_>, name: &str, stamps: Option<&[f64]>) -> Result<Loaded, ReadError> {
+    let mut b = TrackBuilder::with_capacity(input.estimate_rows(80));
     let mut row = 0usize;
     let mut last_line = 0usize;
-    for_each_row(text, name, |line, f, n| {
+    for_each_row(input, name, |line, f, n| {
         last_line = line;
         if n != 12 {
             return Err(RowError::ColumnCount {

@@ -15,7 +15,8 @@
 //! first because every association below assumes sorted time.)
 //!
 //! ## Speed
-//! Files are read whole, validated as UTF-8 once, split into lines and fields by
+//! Files are streamed in 4 MB chunks (constant memory), validated as UTF-8 per
+//! chunk, split into lines and fields by
 //! hand (no regex, no per-line allocation) and numbers are parsed with the
 //! standard library's `f64::from_str`, which since Rust 1.55 implements the
 //! Eisel–Lemire algorithm (the same as the `fast-float` crates), so no extra
@@ -137,6 +138,8 @@ pub enum RowError {
         previous: f64,
         previous_line: usize,
     },
+    #[error("the file is not UTF-8 text")]
+    NotUtf8,
     #[error("KITTI times file has {times} entries but the poses file has {poses} rows")]
     TimesMismatch { times: usize, poses: usize },
 }
@@ -160,31 +163,47 @@ pub enum ReadError {
     Format { file: String, reason: String },
 }
 
-/// Read a file whole as UTF-8 text.
-pub(crate) fn read_text(path: &Path) -> Result<String, ReadError> {
-    std::fs::read_to_string(path).map_err(|source| ReadError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
-}
-
 /// Read a trajectory in the given format (`None`: detect by content).
 /// KITTI files are read without a times file (time = frame index); use
 /// [`kitti::read_with_times`] to give one.
 pub fn read(path: &Path, format: Option<Format>) -> Result<Loaded, ReadError> {
-    let text = read_text(path)?;
     let name = path.display().to_string();
     let format = match format {
         Some(f) => f,
-        None => detect(&text).ok_or_else(|| ReadError::Format {
-            file: name.clone(),
-            reason: "cannot detect the format: expected rows of 8 numbers (TUM), \
-                     12 (KITTI) or a EuRoC csv (nanosecond stamps, 8 or 17 columns); \
-                     pass --format"
-                .into(),
-        })?,
+        None => {
+            let prefix = read_prefix(path, 64 << 10)?;
+            detect(&prefix).ok_or_else(|| ReadError::Format {
+                file: name.clone(),
+                reason: "cannot detect the format: expected rows of 8 numbers (TUM), \
+                         12 (KITTI) or a EuRoC csv (nanosecond stamps, 8 or 17 columns); \
+                         pass --format"
+                    .into(),
+            })?
+        }
     };
-    parse(&text, &name, format)
+    match format {
+        Format::Tum => tum::read(path),
+        Format::Kitti => kitti::read(path),
+        Format::Euroc => euroc::read(path),
+    }
+}
+
+/// The first `max` bytes of a file, cut at the last complete line (lossy UTF-8).
+fn read_prefix(path: &Path, max: usize) -> Result<String, ReadError> {
+    use std::io::Read;
+    let mut buf = Vec::with_capacity(max);
+    std::fs::File::open(path)
+        .and_then(|f| f.take(max as u64).read_to_end(&mut buf))
+        .map_err(|source| ReadError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    if buf.len() == max {
+        if let Some(i) = buf.iter().rposition(|&b| b == b'\n') {
+            buf.truncate(i + 1);
+        }
+    }
+    Ok(String::from_utf8_lossy(&buf).into_owned())
 }
 
 /// Parse text in the given format; `name` is used in error messages.
@@ -288,30 +307,120 @@ pub(crate) fn parse_f64(tok: &str, column: usize) -> Result<f64, RowError> {
     }
 }
 
-/// Iterate over the data rows of a text: skips blank lines and `#` comments,
-/// calls `f(line_number, fields, n_fields)`; the first error aborts with the
-/// file name and line attached.
-pub(crate) fn for_each_row<F>(text: &str, name: &str, mut f: F) -> Result<(), ReadError>
+/// Where a reader's rows come from: text in memory, or a file streamed in
+/// chunks (so a 100 MB file never sits in memory whole).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Input<'a> {
+    Text(&'a str),
+    File(&'a Path),
+}
+
+impl Input<'_> {
+    /// A generous row count to pre-size vectors (untouched capacity costs no memory).
+    pub fn estimate_rows(&self, bytes_per_row: usize) -> usize {
+        let len = match self {
+            Input::Text(t) => t.len() as u64,
+            Input::File(p) => std::fs::metadata(p).map(|m| m.len()).unwrap_or(0),
+        };
+        (len / bytes_per_row.max(1) as u64) as usize + 1
+    }
+}
+
+/// Size of the chunks a file is streamed in.
+const CHUNK: usize = 4 << 20;
+
+/// Iterate over the data rows: skips blank lines and `#` comments, calls
+/// `f(line_number, fields, n_fields)`; the first error aborts with the file name
+/// and line attached.
+pub(crate) fn for_each_row<F>(input: Input<'_>, name: &str, mut f: F) -> Result<(), ReadError>
+where
+    F: FnMut(usize, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
+{
+    match input {
+        Input::Text(text) => lines(text, 0, name, &mut f).map(|_| ()),
+        Input::File(path) => {
+            use std::io::Read;
+            let io_err = |source| ReadError::Io {
+                path: path.to_path_buf(),
+                source,
+            };
+            let mut file = std::fs::File::open(path).map_err(io_err)?;
+            let mut buf: Vec<u8> = Vec::with_capacity(CHUNK + 4096);
+            let mut line_no = 0usize;
+            loop {
+                let start = buf.len();
+                buf.resize(start + CHUNK, 0);
+                let got = loop {
+                    match file.read(&mut buf[start..]) {
+                        Ok(n) => break n,
+                        Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                        Err(e) => return Err(io_err(e)),
+                    }
+                };
+                buf.truncate(start + got);
+                let eof = got == 0;
+                // Process every complete line; keep the tail for the next chunk.
+                let end = if eof {
+                    buf.len()
+                } else {
+                    match buf.iter().rposition(|&b| b == b'\n') {
+                        Some(i) => i + 1,
+                        None => continue, // a very long line: read more
+                    }
+                };
+                let text = std::str::from_utf8(&buf[..end]).map_err(|e| {
+                    let line = line_no
+                        + 1
+                        + buf[..e.valid_up_to()]
+                            .iter()
+                            .filter(|&&b| b == b'\n')
+                            .count();
+                    ReadError::Row {
+                        file: name.to_string(),
+                        line,
+                        kind: RowError::NotUtf8,
+                    }
+                })?;
+                line_no = lines(text, line_no, name, &mut f)?;
+                buf.drain(..end);
+                if eof {
+                    return Ok(());
+                }
+            }
+        }
+    }
+}
+
+/// Process the lines of `text` (numbered from `first + 1`); returns the number
+/// of the last line seen. A trailing newline does not start a new line.
+fn lines<F>(text: &str, first: usize, name: &str, f: &mut F) -> Result<usize, ReadError>
 where
     F: FnMut(usize, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
 {
     let mut toks = [""; MAX_COLS];
-    for (idx, line) in text.split('\n').enumerate() {
+    let mut no = first;
+    let body = text.strip_suffix('\n').unwrap_or(text);
+    if body.is_empty() && text.is_empty() {
+        return Ok(no);
+    }
+    for line in body.split('\n') {
+        no += 1;
         let b = line.as_bytes();
         // Fast skip of blank and comment lines.
-        let first = b.iter().position(|&c| !is_sep(c));
-        let Some(first) = first else { continue };
+        let Some(first) = b.iter().position(|&c| !is_sep(c)) else {
+            continue;
+        };
         if b[first] == b'#' {
             continue;
         }
         let n = split_fields(line, &mut toks);
-        f(idx + 1, &toks, n).map_err(|kind| ReadError::Row {
+        f(no, &toks, n).map_err(|kind| ReadError::Row {
             file: name.to_string(),
-            line: idx + 1,
+            line: no,
             kind,
         })?;
     }
-    Ok(())
+    Ok(no)
 }
 
 /// Builds a [`Track`] row by row, enforcing the shared rules (time order,
@@ -396,12 +505,6 @@ impl TrackBuilder {
     }
 }
 
-/// A rough count of rows (newlines) to pre-size vectors.
-pub(crate) fn estimate_rows(text: &str) -> usize {
-    // Sampling is enough; over-reserving a little is harmless.
-    text.len() / 40 + 1
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -418,6 +521,29 @@ mod tests {
         );
         assert_eq!(detect("1 2 3\n"), None);
         assert_eq!(detect(""), None);
+    }
+
+    #[test]
+    fn streamed_file_equals_in_memory_parse_and_keeps_line_numbers() {
+        // ~6 MB: more than one 4 MB chunk.
+        let t = crate::track::Track::synthetic(70_000, 100.0, 1.3e9, 3);
+        let mut text = tum::to_string_fixed(&t, 6, 6);
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("big.txt");
+        std::fs::write(&p, &text).expect("write");
+        let streamed = read(&p, None).expect("streams");
+        let memory = parse(&text, "m", Format::Tum).expect("parses");
+        assert_eq!(streamed.track, memory.track);
+        assert_eq!(streamed.format, Format::Tum);
+        text.push_str("1400000000.0 1 2 3 0 0 0\n");
+        std::fs::write(&p, &text).expect("write");
+        let e = read(&p, Some(Format::Tum))
+            .expect_err("bad last row")
+            .to_string();
+        assert!(
+            e.ends_with(":70001: found 7 columns, expected 8 (timestamp tx ty tz qx qy qz qw)"),
+            "{e}"
+        );
     }
 
     #[test]

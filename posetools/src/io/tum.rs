@@ -9,22 +9,22 @@ use std::path::Path;
 
 use nalgebra::{Quaternion, Vector3};
 
-use super::{
-    estimate_rows, for_each_row, parse_f64, read_text, Format, Loaded, ReadError, RowError,
-    TrackBuilder,
-};
+use super::{for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder};
 use crate::track::Track;
 
 /// Read a TUM file.
 pub fn read(path: &Path) -> Result<Loaded, ReadError> {
-    let text = read_text(path)?;
-    parse(&text, &path.display().to_string())
+    parse_input(Input::File(path), &path.display().to_string())
 }
 
 /// Parse TUM text; `name` appears in error messages (`name:line: reason`).
 pub fn parse(text: &str, name: &str) -> Result<Loaded, ReadError> {
-    let mut b = TrackBuilder::with_capacity(estimate_rows(text));
-    for_each_row(text, name, |line, f, n| {
+    parse_input(Input::Text(text), name)
+}
+
+fn parse_input(input: Input<'_>, name: &str) -> Result<Loaded, ReadError> {
+    let mut b = TrackBuilder::with_capacity(input.estimate_rows(40));
+    for_each_row(input, name, |line, f, n| {
         if n != 8 {
             return Err(RowError::ColumnCount {
                 expected: "8 (timestamp tx ty tz qx qy qz qw)",

@@ -40,7 +40,7 @@ use crate::register::scale::Fit;
 use crate::register::umeyama::RegistrationError;
 use crate::register::Sim3;
 use crate::stats::Statistics;
-use crate::sync::{associate, Association, SyncError, SyncOptions};
+use crate::sync::{associate, associate_owned, Association, SyncError, SyncOptions};
 use crate::track::Track;
 
 /// Which scalar is taken from the error pose (see the module docs).
@@ -185,18 +185,41 @@ pub enum MetricError {
 pub fn prepare(gt: &Track, est: &Track, opts: &PrepareOptions) -> Result<Prepared, MetricError> {
     let cropped;
     let gt = if opts.t_start.is_some() || opts.t_end.is_some() {
-        cropped = gt.crop(opts.t_start, opts.t_end);
-        if cropped.is_empty() {
-            return Err(MetricError::EmptyWindow {
-                t_start: opts.t_start,
-                t_end: opts.t_end,
-            });
-        }
+        cropped = crop(gt, opts)?;
         &cropped
     } else {
         gt
     };
-    let mut association = associate(gt, est, &opts.sync)?;
+    finish(associate(gt, est, &opts.sync)?, opts)
+}
+
+/// [`prepare`] consuming the tracks (lower peak memory on large tracks, see
+/// [`crate::sync::associate_owned`]).
+pub fn prepare_owned(
+    gt: Track,
+    est: Track,
+    opts: &PrepareOptions,
+) -> Result<Prepared, MetricError> {
+    let gt = if opts.t_start.is_some() || opts.t_end.is_some() {
+        crop(&gt, opts)?
+    } else {
+        gt
+    };
+    finish(associate_owned(gt, est, &opts.sync)?, opts)
+}
+
+fn crop(gt: &Track, opts: &PrepareOptions) -> Result<Track, MetricError> {
+    let cropped = gt.crop(opts.t_start, opts.t_end);
+    if cropped.is_empty() {
+        return Err(MetricError::EmptyWindow {
+            t_start: opts.t_start,
+            t_end: opts.t_end,
+        });
+    }
+    Ok(cropped)
+}
+
+fn finish(mut association: Association, opts: &PrepareOptions) -> Result<Prepared, MetricError> {
     let tf = match (opts.robust, opts.align) {
         (Some(preset), AlignMode::Se3 | AlignMode::Sim3) => {
             let n = opts.align_window.count(&association.estimate);

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use super::ape::ape;
 use super::rpe::{rpe, tum_fixed_delta, DeltaUnit, RpeOptions};
-use super::{prepare, Plane, PoseRelation, PrepareOptions};
+use super::{prepare, prepare_owned, Plane, PoseRelation, PrepareOptions};
 use crate::io::tum;
 use crate::register::align::{AlignMode, AlignWindow};
 use crate::register::Sim3;
@@ -292,7 +292,9 @@ fn reference_rows_are_reproduced() {
             let c =
                 parse_evo(cmd).unwrap_or_else(|e| panic!("{}: cannot parse {cmd}: {e}", row.id));
             let est = load(&c.est);
-            let p = prepare(&gt, &est, &c.prep).unwrap_or_else(|e| panic!("{}: {e}", row.id));
+            // The owned variant (what evalctl uses); TUM rows below use `prepare`.
+            let p = prepare_owned(gt.clone(), est, &c.prep)
+                .unwrap_or_else(|e| panic!("{}: {e}", row.id));
             let s = if c.is_rpe {
                 rpe(&p.association, &c.rpe).expect("rpe").0.stats
             } else {
