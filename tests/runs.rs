@@ -423,7 +423,11 @@ fn misbehaving_runners_end_in_the_right_state() {
         .arg(&fx.results)
         .output()
         .expect("status");
-    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
     let text = String::from_utf8_lossy(&st.stdout);
     for s in [
         "analysed",
@@ -546,6 +550,7 @@ fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_e
     let fx = Fx::new();
     write_sequence(&fx.data, "toy", "s0", 10, 1, &[]);
     write_sequence(&fx.data, "toy", "s1", 10, 2, &[]);
+    write_sequence(&fx.data, "toy", "s2", 10, 3, &[]);
     fx.runner("sleeper", "sleep 600");
     fx.runner("stubborn", "trap '' INT TERM\nwhile :; do sleep 0.05; done");
     let quick = "timeout: { factor: 0, constant: 60 }";
@@ -587,8 +592,13 @@ fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_e
     let status = child.wait().expect("evalctl ends");
     assert_eq!(status.code(), Some(130), "interrupted → 130");
     let recs = fx.records();
-    assert_eq!(recs.len(), 4);
-    for (dir, r) in &recs {
+    assert_eq!(recs.len(), 6, "2 algorithms × 3 sequences planned");
+    let (started, waiting): (Vec<_>, Vec<_>) =
+        recs.iter().partition(|(_, r)| r.state != RunState::Planned);
+    assert_eq!(waiting.len(), 2, "runs never started stay planned");
+    assert!(waiting.iter().all(|(d, r)| r.attempt == 0 && count(d) == 0));
+    assert_eq!(started.len(), 4);
+    for (dir, r) in started {
         assert_eq!(r.state, RunState::Interrupted, "{dir:?}");
         assert_eq!(r.stop_reason, Some(StopReason::Cancelled));
         let sig = signals(r);

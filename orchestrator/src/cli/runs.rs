@@ -427,7 +427,7 @@ fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     exec::install_interrupt_handler();
     let cancel = CancelToken::new();
     let end = match a.executor {
-        ExecutorKind::Local | ExecutorKind::Docker => exec::run_pool(&batch, &cancel)?,
+        ExecutorKind::Local | ExecutorKind::Docker => exec::run_pool(&batch, &cancel),
         ExecutorKind::Slurm => {
             let opts = exec::slurm::SlurmOptions {
                 submit: exec::slurm::SubmitOptions {
@@ -440,9 +440,11 @@ fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
                 detach: a.slurm.detach,
                 ..exec::slurm::SlurmOptions::default()
             };
-            exec::slurm::run_batch(&batch, &opts, &cancel)?
+            exec::slurm::run_batch(&batch, &opts, &cancel)
         }
     };
+    exec::restore_default_signals();
+    let end = end?;
     if end == BatchEnd::Detached {
         return Ok(ExitCode::SUCCESS);
     }
@@ -496,7 +498,9 @@ fn exec_run(run_dir: &Path) -> anyhow::Result<ExitCode> {
     let engine = exec::engine(record.spec.invocation.engine())?;
     exec::install_interrupt_handler();
     let cancel = CancelToken::new();
-    let state = exec::execute_run(engine.as_ref(), run_dir, &mut record, &cancel)?;
+    let state = exec::execute_run(engine.as_ref(), run_dir, &mut record, &cancel);
+    exec::restore_default_signals();
+    let state = state?;
     eprintln!(
         "evalctl: {} {}/{} trial {}: {}{}",
         record.spec.algorithm,

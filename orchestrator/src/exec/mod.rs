@@ -242,6 +242,17 @@ pub fn install_interrupt_handler() {
     }
 }
 
+/// Give SIGINT and SIGTERM their default meaning again (after a batch, so a
+/// library caller — `evalctl demo` — stays interruptible the usual way).
+pub fn restore_default_signals() {
+    use nix::sys::signal::{sigaction, SaFlags, SigAction, SigHandler, SigSet};
+    let action = SigAction::new(SigHandler::SigDfl, SaFlags::empty(), SigSet::empty());
+    for sig in [Signal::SIGINT, Signal::SIGTERM] {
+        // SAFETY: restoring the default disposition.
+        let _ = unsafe { sigaction(sig, &action) };
+    }
+}
+
 /// True once evalctl received SIGINT/SIGTERM (after [`install_interrupt_handler`]).
 pub fn interrupted() -> bool {
     INTERRUPTED.load(Ordering::SeqCst)
@@ -787,6 +798,11 @@ pub fn run_pool(batch: &Batch, cancel: &CancelToken) -> anyhow::Result<BatchEnd>
     std::thread::scope(|scope| {
         for _ in 0..jobs {
             scope.spawn(|| loop {
+                // After an interruption, runs not started stay `planned`
+                // (resume runs them); only running ones become `interrupted`.
+                if cancel.is_cancelled() {
+                    break;
+                }
                 let next = match queue.lock() {
                     Ok(mut q) => q.pop_front(),
                     Err(p) => p.into_inner().pop_front(),
