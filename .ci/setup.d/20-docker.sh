@@ -26,9 +26,10 @@ fi
 
 if ! docker image inspect "$EVALCTL_BASE_IMAGE" >/dev/null 2>&1; then
     # The mirror apt is configured with (deb822 sources first, then sources.list).
-    _dk_mirror="$(sed -n 's/^URIs:[[:space:]]*\([^[:space:]]*\/debian\)$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -n 1)"
+    # (`|| true` inside: under `set -o pipefail` a missing file must not end the setup.)
+    _dk_mirror="$( { sed -n 's/^URIs:[[:space:]]*\([^[:space:]]*\/debian\)$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null || true; } | head -n 1)"
     if [ -z "$_dk_mirror" ]; then
-        _dk_mirror="$(sed -n 's/^deb[[:space:]]\+\(\[[^]]*\][[:space:]]\+\)\?\([^[:space:]]*\/debian\)[[:space:]].*/\2/p' /etc/apt/sources.list 2>/dev/null | head -n 1)"
+        _dk_mirror="$( { sed -n 's/^deb[[:space:]]\+\(\[[^]]*\][[:space:]]\+\)\?\([^[:space:]]*\/debian\)[[:space:]].*/\2/p' /etc/apt/sources.list 2>/dev/null || true; } | head -n 1)"
     fi
     _dk_mirror="${_dk_mirror:-http://deb.debian.org/debian}"
     _dk_root="$(mktemp -d /tmp/evalctl-rootfs.XXXXXX)"
