@@ -408,6 +408,7 @@ fn kitti(
             "lengths": cfg.lengths,
             "step": cfg.step,
             "per_length": per_length,
+            "segment_errors": r.segment_errors,
             "alignment": method.describe(),
             "registration": Sim3Record::from(&reg.transform),
             "note": note,

@@ -364,7 +364,9 @@ fn run_trial(cfg: &StudyConfig, track: usize, transform: usize) -> TrialOutcome 
             let k = (pct / 100.0 * TRACK_POINTS as f64).round() as usize;
             let (src, dst) = trial.pair(cfg.perturb, sigma, k);
             for (p, preset) in cfg.presets.iter().enumerate() {
-                let seed = mix(&[trial.seed, s as u64, f as u64, *preset as u64]);
+                // Keyed by the cell's values, not its grid position: a cell gives the
+                // same numbers whatever the rest of the grid is.
+                let seed = mix(&[trial.seed, sigma.to_bits(), pct.to_bits(), *preset as u64]);
                 if let Ok(r) = preset.register(&src, &dst, &Fit::SIM3, seed) {
                     out[cell_index(cfg, p, s, f)] = (
                         point_error(&r.transform, &trial.transform, &trial.track),
