@@ -738,3 +738,92 @@ fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
     let ate = md["ate"]["rmse"].as_f64().expect("ate rmse");
     assert!(ate < 0.1, "ATE {ate} m: {md}");
 }
+
+/// Ctrl-C (SIGINT) of evalctl while containers run: each is stopped through its
+/// ladder, marked `interrupted`, removed, and evalctl exits 130.
+#[test]
+fn interrupting_evalctl_stops_and_removes_its_containers() {
+    if !docker_ready() {
+        return;
+    }
+    let long = format!("    timeout: {{ factor: 0, constant: 120 }}\n{LADDER}");
+    let repo = fixture(
+        &[
+            ("stubborn", "ignore_term", &long),
+            ("patient", "slow", &long),
+        ],
+        &["seq1"],
+    );
+    let p = repo.path();
+    let mut child = Command::new(BIN)
+        .args([
+            "run",
+            "--executor",
+            "docker",
+            "--jobs",
+            "2",
+            "--algo",
+            "stubborn,patient",
+            "--dataset",
+            "ds",
+            "--data-root",
+            "data",
+            "--results",
+            "results",
+        ])
+        .current_dir(p)
+        .env("EVALCTL_CACHE", test_cache())
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn evalctl");
+    let results = p.join("results");
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let ids: Vec<String> = loop {
+        let recs = records(&results);
+        let running: Vec<String> = recs
+            .values()
+            .flatten()
+            .filter(|r| r["state"] == "running")
+            .filter_map(|r| r["details"]["container_id"].as_str().map(str::to_string))
+            .collect();
+        if running.len() == 2 {
+            break running;
+        }
+        assert!(
+            Instant::now() < deadline && child.try_wait().ok().flatten().is_none(),
+            "the runs never started: {recs:?}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    // SAFETY: signalling our own child.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let status = child.wait().expect("wait evalctl");
+    assert_eq!(status.code(), Some(130));
+    for id in &ids {
+        assert!(
+            !container_exists(id),
+            "container {id} left behind after Ctrl-C"
+        );
+    }
+    let recs = records(&results);
+    for algo in ["stubborn", "patient"] {
+        let r = &recs[algo][0];
+        assert_eq!(r["state"], "interrupted", "{r}");
+        assert_eq!(r["stop_reason"], "cancelled", "{r}");
+    }
+    // The one ignoring SIGINT and SIGTERM needed SIGKILL; the other stopped at SIGINT.
+    let sent = |algo: &str| -> Vec<String> {
+        recs[algo][0]["signals_sent"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|s| s["signal"].as_str().map(str::to_string))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    assert_eq!(sent("stubborn"), ["SIGINT", "SIGTERM", "SIGKILL"]);
+    assert_eq!(sent("patient"), ["SIGINT"]);
+}
