@@ -23,6 +23,29 @@
 //! - [`metrics`]: APE, RPE, KITTI, thesis metrics.
 //! - [`stats`]: summary statistics of an error series.
 //! - [`plot`]: PNG/SVG plots of tracks and error series.
+//!
+//! ## An evaluation in five lines (what `evalctl ape` does)
+//! ```no_run
+//! use posetools::{io, metrics, register::align::AlignMode};
+//! let gt = io::read("groundtruth.txt".as_ref(), None)?.track;
+//! let est = io::read("poses.txt".as_ref(), None)?.track;
+//! let opts = metrics::PrepareOptions { align: AlignMode::Sim3, ..Default::default() };
+//! let prepared = metrics::prepare_owned(gt, est, &opts)?;          // crop → sync → align
+//! let ape = metrics::ape::ape(&prepared.association, metrics::PoseRelation::Trans)?;
+//! println!("ATE rmse {:.4} m over {} pairs", ape.stats.rmse, ape.stats.n);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! ## evo compatibility
+//! Association, alignment, APE and RPE follow evo 1.38.1 exactly (the same
+//! floating-point order where it decides a match, e.g. the time association),
+//! and the TUM benchmark scripts where asked (`SyncMethod::OneToOne`,
+//! `metrics::rpe::tum_fixed_delta`): every expressible row of the shared
+//! reference table is reproduced to 1e-6 (`metrics::reference_tests`). Where we
+//! differ on purpose, the module says so: [`sync`] (interpolation never crosses
+//! ground-truth gaps), [`register::align`] (scale-only reports the applied
+//! transform), [`io`] (timestamps must not go backwards), [`metrics::rpe`]
+//! (a seconds delta, which evo lacks).
 
 pub mod io;
 pub mod metrics;

@@ -114,8 +114,8 @@ pub enum Plane {
 
 impl Plane {
     /// Project a track onto the plane: the normal coordinate becomes 0 and the
-    /// orientation keeps only its rotation about the plane's normal (as evo's
-    /// `PosePath3D.project`: the rotation is rebuilt from the yaw-like angle).
+    /// orientation becomes the rotation about the plane's normal by that axis's
+    /// static x-y-z Euler angle (exactly evo's `PosePath3D.project`).
     pub fn project(self, track: &mut Track) {
         let axis = match self {
             Plane::Xy => 2,
@@ -126,12 +126,13 @@ impl Plane {
             p[axis] = 0.0;
         }
         for q in &mut track.orientations {
-            let r = q.to_rotation_matrix();
-            let m = r.matrix();
+            // evo: angle = euler_from_matrix(R, "sxyz")[null_dim]; R = exp(angle · normal).
+            // nalgebra's euler_angles() is the same static x-y-z convention.
+            let (rx, ry, rz) = q.euler_angles();
             let (angle, ax) = match self {
-                Plane::Xy => (m[(1, 0)].atan2(m[(0, 0)]), nalgebra::Vector3::z_axis()),
-                Plane::Xz => (m[(0, 2)].atan2(m[(2, 2)]), nalgebra::Vector3::y_axis()),
-                Plane::Yz => (m[(2, 1)].atan2(m[(1, 1)]), nalgebra::Vector3::x_axis()),
+                Plane::Xy => (rz, nalgebra::Vector3::z_axis()),
+                Plane::Xz => (ry, nalgebra::Vector3::y_axis()),
+                Plane::Yz => (rx, nalgebra::Vector3::x_axis()),
             };
             *q = UnitQuaternion::from_axis_angle(&ax, angle);
         }

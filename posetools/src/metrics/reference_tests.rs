@@ -406,3 +406,55 @@ fn reference_rows_are_reproduced() {
     assert_eq!(checked + skipped.len(), rows.len() + rpg.len());
     assert!(checked >= 69, "only {checked} rows checked");
 }
+
+/// `--project_to_plane xz|yz` with rotation errors: not in REFERENCE.md;
+/// measured here with evo 1.38.1 (`main_ape.ape(..., align=True,
+/// project_to_plane=Plane("xz"))` on the same files), full precision.
+#[test]
+fn projection_to_other_planes_matches_evo() {
+    let gt = load("groundtruth.txt");
+    let est = load("rgbdslam_drift.txt");
+    let cases = [
+        (
+            Plane::Xz,
+            PoseRelation::AngleDeg,
+            [1.137640185410586, 1.06712141057053, 2.2584005172086052],
+        ),
+        (
+            Plane::Xz,
+            PoseRelation::Trans,
+            [
+                0.011116949813381065,
+                0.008520442369263772,
+                0.029885317981157955,
+            ],
+        ),
+        (
+            Plane::Yz,
+            PoseRelation::AngleDeg,
+            [1.1327705236641303, 1.0008327122740879, 2.6199909777335333],
+        ),
+        (
+            Plane::Yz,
+            PoseRelation::Trans,
+            [
+                0.009019409712861172,
+                0.006821364617280675,
+                0.031247707481881753,
+            ],
+        ),
+    ];
+    for (plane, rel, want) in cases {
+        let opts = PrepareOptions {
+            align: AlignMode::Se3,
+            project: Some(plane),
+            ..Default::default()
+        };
+        let p = prepare(&gt, &est, &opts).expect("prepare");
+        let s = ape(&p.association, rel).expect("ape").stats;
+        let id = format!("{plane:?} {rel:?}");
+        close(s.rmse, want[0], "rmse", &id);
+        close(s.median, want[1], "median", &id);
+        close(s.max, want[2], "max", &id);
+    }
+}
