@@ -593,3 +593,177 @@ fn report_of_an_empty_tree_is_a_clear_error() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no run found"));
 }
+
+/// A canonical sequence: `n` frames at 10 Hz, a seeded smooth 3D ground truth.
+fn write_sequence(data: &Path, name: &str, n: usize, seed: u64) {
+    let dir = data.join("synth").join(name);
+    std::fs::create_dir_all(dir.join("rgb")).expect("sequence dir");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let amp: Vec<f64> = (0..3).map(|_| rng.random_range(0.5..2.0)).collect();
+    let freq: Vec<f64> = (0..3).map(|_| rng.random_range(0.2..0.8)).collect();
+    let mut rgb = String::from("# timestamp filename\n");
+    let mut gt = String::from("# timestamp tx ty tz qx qy qz qw\n");
+    for i in 0..n {
+        let t = 100.0 + i as f64 * 0.1;
+        rgb += &format!("{t:.6} rgb/{t:.6}.png\n");
+        let p: Vec<f64> = (0..3).map(|k| amp[k] * (freq[k] * t).sin()).collect();
+        let yaw: f64 = 0.3 * (0.5 * t).sin();
+        gt += &format!(
+            "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.9} {:.9}\n",
+            p[0],
+            p[1],
+            p[2],
+            (yaw / 2.0).sin(),
+            (yaw / 2.0).cos()
+        );
+    }
+    std::fs::write(dir.join("rgb.txt"), rgb).expect("rgb.txt");
+    std::fs::write(dir.join("groundtruth.txt"), gt).expect("groundtruth.txt");
+    std::fs::write(
+        dir.join("calibration.yaml"),
+        "model: pinhole\nwidth: 64\nheight: 48\nfx: 50.0\nfy: 50.0\ncx: 32.0\ncy: 24.0\ndistortion: [0, 0, 0, 0, 0]\nfps: 10\n",
+    )
+    .expect("calibration.yaml");
+    let meta = serde_json::json!({
+        "dataset": "synth", "sequence": name, "sha256": format!("{seed:064x}"), "adapter_version": 1,
+    });
+    std::fs::write(dir.join("sequence.json"), meta.to_string()).expect("sequence.json");
+}
+
+/// A runner that "tracks" by copying the ground truth with seeded uniform noise
+/// of the amplitude (metres) read from `noise_file` at run time — the switch the
+/// test flips to degrade the algorithm between two nightlies. The seed is the
+/// run directory's checksum, so a re-run (`--force`, same key) repeats its output.
+fn write_noise_runner(path: &Path, noise_file: &Path) {
+    let script = format!(
+        "#!/bin/sh\nset -eu\nnoise=$(cat '{}')\nseed=$(printf '%s' \"$3\" | cksum | cut -d' ' -f1)\n\
+         awk -v n=\"$noise\" -v s=\"$seed\" 'BEGIN {{ srand(s % 100000) }} /^#/ {{ next }} NF == 8 {{ \
+         printf \"%s %.6f %.6f %.6f %s %s %s %s\\n\", $1, $2 + n*(2*rand()-1), $3 + n*(2*rand()-1), \
+         $4 + n*(2*rand()-1), $5, $6, $7, $8 }}' \"$1/groundtruth.txt\" > \"$3/poses.txt\"\n",
+        noise_file.display()
+    );
+    std::fs::write(path, script).expect("write runner");
+    let mut perm = std::fs::metadata(path).expect("meta").permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perm, 0o755);
+    std::fs::set_permissions(path, perm).expect("chmod");
+}
+
+fn nightly(config: &Path) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+        .args(["nightly", "--config"])
+        .arg(config)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .expect("start evalctl nightly");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (out.status.code().unwrap_or(-1), text)
+}
+
+#[test]
+fn a_degraded_algorithm_is_flagged_by_the_second_nightly() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let root = tmp.path();
+    for (i, seq) in ["seq_a", "seq_b"].iter().enumerate() {
+        write_sequence(&root.join("data"), seq, 60, 40 + i as u64);
+    }
+    std::fs::create_dir_all(root.join("runners")).expect("runners");
+    for algo in ["steady", "drifty"] {
+        let noise = root.join(format!("{algo}.noise"));
+        std::fs::write(&noise, "0.004").expect("noise");
+        write_noise_runner(&root.join("runners").join(algo), &noise);
+    }
+    let ladder = "[ { signal: SIGINT, grace: 0.3 }, { signal: SIGTERM, grace: 0.3 }, { signal: SIGKILL, grace: 0.5 } ]";
+    let mut manifest = String::from("algorithms:\n");
+    for algo in ["steady", "drifty"] {
+        manifest += &format!(
+            "  {algo}:\n    description: GT plus seeded noise\n    sensor: mono\n    executors: [local]\n    \
+             local: {{ command: [runners/{algo}] }}\n    ladder: {ladder}\n"
+        );
+    }
+    std::fs::write(root.join("algorithms.yaml"), manifest).expect("manifest");
+    let config = root.join("nightly.yaml");
+    std::fs::write(
+        &config,
+        "results: results\nalgorithms_manifest: algorithms.yaml\ndata_root: data\nverify_datasets: false\n\
+         matrix:\n  - algorithms: [steady, drifty]\n    dataset: synth\n    trials: 3\n\
+         trend_nights: 5\n",
+    )
+    .expect("config");
+
+    let (code, text) = nightly(&config);
+    assert_eq!(code, 0, "first night has nothing to compare: {text}");
+    let results = root.join("results");
+    let history = std::fs::read_to_string(results.join("nightly/history.jsonl")).expect("history");
+    assert_eq!(history.lines().count(), 1);
+
+    // The first night's report is a demo-like batch (3 trials) from real runs:
+    // every number equals its metrics.json, and every run has its plots.
+    let runs: Vec<PathBuf> = evalctl::store::scan::run_dirs(&results);
+    assert_eq!(runs.len(), 2 * 2 * 3);
+    for d in &runs {
+        for f in ["position_error", "orientation_error", "trajectory"] {
+            for ext in ["png", "svg"] {
+                let p = d.join(format!("analysis/plots/{f}.{ext}"));
+                assert!(p.is_file(), "missing {}", p.display());
+            }
+        }
+    }
+    let files = metrics_files(&runs);
+    assert_eq!(files.len(), runs.len(), "all analysed: {text}");
+    let night1: Vec<PathBuf> = std::fs::read_dir(results.join("reports"))
+        .expect("reports")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    assert_eq!(night1.len(), 1);
+    let json: Value = serde_json::from_str(
+        &std::fs::read_to_string(night1[0].join("report.json")).expect("report.json"),
+    )
+    .expect("json");
+    for r in json["runs"].as_array().expect("runs") {
+        let key = r["run_key"].as_str().expect("key");
+        assert_eq!(&r["metrics"], &files[key], "run {key}");
+    }
+
+    // Degrade one algorithm: 20× the noise.
+    std::fs::write(root.join("drifty.noise"), "0.08").expect("noise");
+    let (code, text) = nightly(&config);
+    assert_eq!(code, 3, "regressions give exit code 3: {text}");
+    assert!(text.contains("REGRESSION synth/seq_a/drifty"), "{text}");
+    assert!(!text.contains("/steady"), "steady did not change: {text}");
+    let history = std::fs::read_to_string(results.join("nightly/history.jsonl")).expect("history");
+    assert_eq!(history.lines().count(), 2);
+    let mut reports: Vec<PathBuf> = std::fs::read_dir(results.join("reports"))
+        .expect("reports")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    reports.sort();
+    assert_eq!(reports.len(), 2);
+    let json: Value = serde_json::from_str(
+        &std::fs::read_to_string(reports[1].join("report.json")).expect("report.json"),
+    )
+    .expect("json");
+    let n = &json["nightly"];
+    assert_eq!(n["regressions"], 2, "drifty on seq_a and seq_b");
+    for c in n["cells"].as_array().expect("cells") {
+        let flagged = !c["regressions"].as_array().expect("list").is_empty();
+        assert_eq!(flagged, c["algorithm"] == "drifty", "{c}");
+        assert_eq!(c["trend"].as_array().expect("trend").len(), 2);
+        if c["algorithm"] == "drifty" {
+            assert!(c["delta_m3"].as_f64().expect("ΔM3") < -0.25);
+            assert!(c["delta_ate_rmse"].as_f64().expect("ΔATE") > 0.0);
+        } else {
+            assert_eq!(c["delta_m3"].as_f64(), Some(0.0), "same seed, same output");
+        }
+    }
+    let html = std::fs::read_to_string(reports[1].join("report.html")).expect("html");
+    assert_eq!(
+        html.matches("<tr class=\"regression\" data-dataset=\"synth\"")
+            .count(),
+        2
+    );
+    assert!(html.contains("data-algorithm=\"drifty\" data-regressions=\"m3,ate_rmse"));
+}

@@ -105,6 +105,22 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
         prepare(&gt, &est, &opts).map_err(|e| format!("time sync / registration: {e}"))?;
     let assoc = &prepared.association;
     let tf = prepared.alignment;
+    // Per-run plots (posetools::plot::run): position / orientation error over time
+    // and the trajectory views. Drawing is a convenience for people: a plot that
+    // cannot be drawn or written never turns a computed analysis into a failure.
+    let title = format!(
+        "{} · {}/{} · trial {}",
+        spec.algorithm, spec.dataset, spec.sequence, spec.trial
+    );
+    let _ = posetools::plot::write_run_plots(
+        &run_dir.join(store::ANALYSIS_DIR).join("plots"),
+        &posetools::plot::RunPlotInput {
+            groundtruth: &gt,
+            estimate: &assoc.estimate,
+            matched_groundtruth: &assoc.reference,
+            title: &title,
+        },
+    );
     let ape_series = ape::ape(assoc, PoseRelation::Trans).map_err(|e| format!("APE: {e}"))?;
     let errors = &ape_series.errors;
     let ate = Some(stats(ape_series.stats));

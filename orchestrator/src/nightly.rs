@@ -109,6 +109,15 @@ pub struct NightlyConfig {
     /// directory; default: that directory), where the manifests are found.
     #[serde(default)]
     pub workdir: Option<PathBuf>,
+    /// `--manifest` of `evalctl run` (default: its own, `algorithms.yaml`).
+    #[serde(default)]
+    pub algorithms_manifest: Option<PathBuf>,
+    /// `--manifest` of `evalctl datasets verify` (default: `datasets.yaml`).
+    #[serde(default)]
+    pub datasets_manifest: Option<PathBuf>,
+    /// `--data-root` of both (default: `data`).
+    #[serde(default)]
+    pub data_root: Option<PathBuf>,
 }
 
 fn default_results() -> PathBuf {
@@ -135,6 +144,15 @@ impl NightlyConfig {
             .to_path_buf();
         if cfg.results.is_relative() {
             cfg.results = base.join(&cfg.results);
+        }
+        for p in [
+            &mut cfg.algorithms_manifest,
+            &mut cfg.datasets_manifest,
+            &mut cfg.data_root,
+        ] {
+            if let Some(x) = p.as_mut().filter(|x| x.is_relative()) {
+                *x = base.join(&*x);
+            }
         }
         cfg.workdir = Some(match cfg.workdir.take() {
             Some(w) if w.is_relative() => base.join(w),
@@ -473,12 +491,36 @@ impl Pipeline for ProcessPipeline {
         datasets.sort();
         datasets.dedup();
         for d in datasets {
-            self.call(cfg, &["datasets".into(), "verify".into(), d.into()])?;
+            self.call(cfg, &verify_args(cfg, d))?;
         }
         Ok(())
     }
 
     fn run_entry(&mut self, cfg: &NightlyConfig, e: &MatrixEntry) -> anyhow::Result<()> {
+        self.call(cfg, &run_args(cfg, e))
+    }
+}
+
+/// `evalctl datasets verify --dataset D [--manifest F] [--data-root R]`.
+pub fn verify_args(cfg: &NightlyConfig, dataset: &str) -> Vec<String> {
+    let mut args = vec![
+        "datasets".to_string(),
+        "verify".into(),
+        "--dataset".into(),
+        dataset.into(),
+    ];
+    if let Some(m) = &cfg.datasets_manifest {
+        args.extend(["--manifest".into(), m.display().to_string()]);
+    }
+    if let Some(d) = &cfg.data_root {
+        args.extend(["--data-root".into(), d.display().to_string()]);
+    }
+    args
+}
+
+/// `evalctl run --algo A,B --dataset D --results R --force …` for one matrix entry.
+pub fn run_args(cfg: &NightlyConfig, e: &MatrixEntry) -> Vec<String> {
+    {
         let mut args = vec![
             "run".to_string(),
             "--algo".into(),
@@ -504,7 +546,13 @@ impl Pipeline for ProcessPipeline {
         if let Some(j) = e.jobs {
             args.extend(["--jobs".into(), j.to_string()]);
         }
-        self.call(cfg, &args)
+        if let Some(m) = &cfg.algorithms_manifest {
+            args.extend(["--manifest".into(), m.display().to_string()]);
+        }
+        if let Some(d) = &cfg.data_root {
+            args.extend(["--data-root".into(), d.display().to_string()]);
+        }
+        args
     }
 }
 

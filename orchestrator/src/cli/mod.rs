@@ -14,6 +14,7 @@ pub mod datasets;
 pub mod demo;
 pub mod images;
 pub mod report;
+pub mod report;
 pub mod runs;
 pub mod scoring;
 
@@ -39,6 +40,8 @@ pub enum Command {
     #[command(flatten)]
     Report(report::Command),
     #[command(flatten)]
+    Report(report::Command),
+    #[command(flatten)]
     Runs(runs::Command),
     #[command(flatten)]
     Scoring(scoring::Command),
@@ -52,6 +55,7 @@ impl Command {
             Command::Datasets(c) => c.run(),
             Command::Demo(c) => c.run(),
             Command::Images(c) => c.run(),
+            Command::Report(c) => c.run(),
             Command::Report(c) => c.run(),
             Command::Runs(c) => c.run(),
             Command::Scoring(c) => c.run(),
