@@ -14,7 +14,6 @@ pub mod datasets;
 pub mod demo;
 pub mod images;
 pub mod report;
-pub mod report;
 pub mod runs;
 pub mod scoring;
 
@@ -40,8 +39,6 @@ pub enum Command {
     #[command(flatten)]
     Report(report::Command),
     #[command(flatten)]
-    Report(report::Command),
-    #[command(flatten)]
     Runs(runs::Command),
     #[command(flatten)]
     Scoring(scoring::Command),
@@ -55,7 +52,6 @@ impl Command {
             Command::Datasets(c) => c.run(),
             Command::Demo(c) => c.run(),
             Command::Images(c) => c.run(),
-            Command::Report(c) => c.run(),
             Command::Report(c) => c.run(),
             Command::Runs(c) => c.run(),
             Command::Scoring(c) => c.run(),
