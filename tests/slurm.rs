@@ -568,3 +568,75 @@ fn ctrl_c_cancels_the_array() {
         "{tasks:?}"
     );
 }
+
+/// A run whose task is still queued in an earlier job is not submitted
+/// again; once that job is cancelled, `evalctl status` marks the run
+/// `interrupted` (it never started) and the next `evalctl run` submits it.
+#[test]
+fn queued_runs_are_not_submitted_twice() {
+    if !cluster_up() {
+        return;
+    }
+    let ws = Workspace::new("held", &["only"], &[("wobble", 0.01)]);
+    let mut args = ws.run_args("held", "wobble", "res");
+    args.extend(["--executor", "slurm", "--detach"].map(String::from));
+    let first = ws
+        .evalctl()
+        .args(&args)
+        .arg("--sbatch-arg=--hold")
+        .output()
+        .expect("evalctl run (held)");
+    assert!(first.status.success(), "{}", output_text(&first));
+    let res = ws.root.join("res");
+    let job = batches(&res)[0].record.job_id;
+
+    let second = ws
+        .evalctl()
+        .args(&args)
+        .output()
+        .expect("evalctl run again");
+    assert!(second.status.success(), "{}", output_text(&second));
+    assert_eq!(
+        batches(&res).len(),
+        1,
+        "still queued: not submitted again\n{}",
+        output_text(&second)
+    );
+    assert!(
+        String::from_utf8_lossy(&second.stderr).contains("still queued or running"),
+        "{}",
+        output_text(&second)
+    );
+
+    SlurmClient::default().cancel(job, None).expect("scancel");
+    let start = Instant::now();
+    loop {
+        let st = ws
+            .evalctl()
+            .args(["status", "--results", "res"])
+            .output()
+            .expect("evalctl status");
+        let text = String::from_utf8_lossy(&st.stdout).into_owned();
+        if text.contains("1 run(s): 1 interrupted") {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(30),
+            "{}",
+            output_text(&st)
+        );
+        std::thread::sleep(Duration::from_millis(500));
+    }
+    let rec = &records(&res)[0].1;
+    assert_eq!(rec["details"]["slurm_state"], "CANCELLED", "{rec}");
+
+    let third = ws
+        .evalctl()
+        .args(ws.run_args("held", "wobble", "res"))
+        .args(["--executor", "slurm"])
+        .output()
+        .expect("evalctl run (resume)");
+    assert!(third.status.success(), "{}", output_text(&third));
+    assert_eq!(batches(&res).len(), 2);
+    assert_eq!(records(&res)[0].1["state"], "analysed");
+}

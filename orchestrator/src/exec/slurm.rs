@@ -26,8 +26,9 @@
 //! Resume: a later `evalctl run` with the same arguments first reconciles the
 //! results root ([`reconcile_root`]), then plans as usual — finished runs
 //! (`succeeded*`, `analysed`) are not planned again — and [`run_batch`]
-//! leaves out runs whose task is still pending or running in an earlier job,
-//! so nothing runs twice. Only failed, timed-out, cancelled or never-run
+//! leaves out runs whose task is still pending or running in an earlier job
+//! (it follows that task instead, and on Ctrl-C cancels just that task), so
+//! nothing runs twice. Only failed, timed-out, cancelled or never-run
 //! runs are submitted again.
 //!
 //! No accounting database is needed: finished tasks are read from the
@@ -116,7 +117,7 @@ pub struct RootReport {
     /// Jobs the controller no longer knows.
     pub gone: BTreeSet<u64>,
     /// Runs whose task is still pending or running (do not submit again).
-    pub active: BTreeSet<PathBuf>,
+    pub active: BTreeMap<PathBuf, TaskRef>,
     /// Runs evalctl marked from Slurm's state.
     pub marked: Vec<(PathBuf, RunState)>,
     pub warnings: Vec<String>,
@@ -155,6 +156,21 @@ impl RootReport {
 /// runs whose task ended without a final run.json, report the ones still
 /// queued or running. Used by `evalctl status` and before a resume.
 pub fn reconcile_root(client: &SlurmClient, root: &Path) -> anyhow::Result<RootReport> {
+    reconcile_root_with(client, root, true)
+}
+
+/// [`reconcile_root`] without writing anything: which runs are still queued
+/// or running in a job, and what would be marked. Used right before a
+/// submission, when the plan has just reset the records it will submit.
+pub fn probe_root(client: &SlurmClient, root: &Path) -> anyhow::Result<RootReport> {
+    reconcile_root_with(client, root, false)
+}
+
+fn reconcile_root_with(
+    client: &SlurmClient,
+    root: &Path,
+    write: bool,
+) -> anyhow::Result<RootReport> {
     let mut report = RootReport::default();
     let (batches, warnings) = list_batches(root);
     report.warnings = warnings;
@@ -195,10 +211,10 @@ pub fn reconcile_root(client: &SlurmClient, root: &Path) -> anyhow::Result<RootR
                     .entry(ti.state.to_string())
                     .or_default() += 1;
             }
-            match reconcile_run(&dir, job_id, task_id, t.submitted_at, info) {
+            match reconcile_run(&dir, job_id, task_id, info, write) {
                 Ok(r) => {
                     if !r.finished {
-                        report.active.insert(dir.clone());
+                        report.active.insert(dir.clone(), t.clone());
                     }
                     if r.marked {
                         report.marked.push((dir, r.state));
@@ -228,13 +244,17 @@ pub fn run_batch(
     })?;
 
     // Runs still queued or running in an earlier job are not submitted twice.
-    let before = reconcile_root(&client, &root)?;
+    // Only a probe: `evalctl run` reconciled (and wrote) before planning, and
+    // the plan has since reset the records it hands us — a finished task of
+    // an older job must not mark them again.
+    let before = probe_root(&client, &root)?;
     for w in &before.warnings {
         eprintln!("evalctl: {w}");
     }
 
     let mut items = Vec::new();
-    let mut skipped = 0usize;
+    // Runs left to a task of an earlier job: followed, not submitted.
+    let mut earlier: Vec<Tracked> = Vec::new();
     for run in &batch.runs {
         if run.analyse_only {
             // Execution is done; the analysis is cheap and needs no node.
@@ -243,8 +263,13 @@ pub fn run_batch(
             continue;
         }
         let abs = std::path::absolute(&run.dir).unwrap_or_else(|_| run.dir.clone());
-        if before.active.contains(&abs) {
-            skipped += 1;
+        if let Some(t) = before.active.get(&abs) {
+            earlier.push(Tracked {
+                dir: abs,
+                job_id: t.job_id,
+                task_id: t.task_id,
+                submitted_at: t.submitted_at,
+            });
             continue;
         }
         // The run directory must hold the planned record exec-run will read.
@@ -258,33 +283,43 @@ pub fn run_batch(
             spec: &run.record.spec,
         });
     }
-    if skipped > 0 {
-        eprintln!("evalctl: {skipped} run(s) are still queued or running in an earlier Slurm job; not submitted again");
-    }
-    if items.is_empty() {
-        return Ok(BatchEnd::Completed);
-    }
-    let submit_start = Instant::now();
-    let batches = submit(&client, &root, &items, &opts.submit)?;
-    let submit_s = submit_start.elapsed().as_secs_f64();
-    eprintln!(
-        "evalctl: {} run(s) submitted with {} sbatch call(s) in {submit_s:.3} s",
-        items.len(),
-        batches.len()
-    );
-    for b in &batches {
+    if !earlier.is_empty() {
+        let jobs: BTreeSet<u64> = earlier.iter().map(|t| t.job_id).collect();
         eprintln!(
-            "evalctl: submitted slurm job {} ({} runs, --time={} min, {} cpu(s){}) — {}",
-            b.record.job_id,
-            b.record.runs.len(),
-            b.record.time_limit_min,
-            b.record.cpus_per_task,
-            b.record
-                .memory_mb
-                .map(|m| format!(", {m} MiB"))
-                .unwrap_or_default(),
-            b.dir.display()
+            "evalctl: {} run(s) are still queued or running in earlier Slurm job(s) {}; not submitted again",
+            earlier.len(),
+            jobs.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
         );
+    }
+    let batches = if items.is_empty() {
+        Vec::new()
+    } else {
+        let submit_start = Instant::now();
+        let batches = submit(&client, &root, &items, &opts.submit)?;
+        let submit_s = submit_start.elapsed().as_secs_f64();
+        eprintln!(
+            "evalctl: {} run(s) submitted with {} sbatch call(s) in {submit_s:.3} s",
+            items.len(),
+            batches.len()
+        );
+        for b in &batches {
+            eprintln!(
+                "evalctl: submitted slurm job {} ({} runs, --time={} min, {} cpu(s){}) — {}",
+                b.record.job_id,
+                b.record.runs.len(),
+                b.record.time_limit_min,
+                b.record.cpus_per_task,
+                b.record
+                    .memory_mb
+                    .map(|m| format!(", {m} MiB"))
+                    .unwrap_or_default(),
+                b.dir.display()
+            );
+        }
+        batches
+    };
+    if batches.is_empty() && earlier.is_empty() {
+        return Ok(BatchEnd::Completed);
     }
     if opts.detach {
         eprintln!(
@@ -293,19 +328,53 @@ pub fn run_batch(
         );
         return Ok(BatchEnd::Detached);
     }
-    follow(&client, &root, &batches, opts, cancel)
+    let mut tracked = Tracked::of_batches(&root, &batches);
+    let mut targets: Vec<(u64, Option<u32>)> =
+        batches.iter().map(|b| (b.record.job_id, None)).collect();
+    targets.extend(earlier.iter().map(|t| (t.job_id, Some(t.task_id))));
+    tracked.extend(earlier);
+    follow(&client, &tracked, &targets, opts, cancel)
 }
 
-/// Follow submitted batches until every task ended; reconcile each task once
-/// it has. Shows an indicatif bar (hidden when stderr is not a terminal).
+/// One array task the follower watches: the run in `dir` (absolute), task
+/// `task_id` of job `job_id` submitted at `submitted_at`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Tracked {
+    pub dir: PathBuf,
+    pub job_id: u64,
+    pub task_id: u32,
+    pub submitted_at: chrono::DateTime<chrono::Utc>,
+}
+
+impl Tracked {
+    /// Every task of `batches`.
+    pub fn of_batches(root: &Path, batches: &[SlurmBatch]) -> Vec<Tracked> {
+        batches
+            .iter()
+            .flat_map(|b| {
+                b.record.runs.iter().enumerate().map(|(i, r)| Tracked {
+                    dir: root.join(r),
+                    job_id: b.record.job_id,
+                    task_id: i as u32,
+                    submitted_at: b.record.submitted_at,
+                })
+            })
+            .collect()
+    }
+}
+
+/// Follow `tracked` tasks until every one ended; reconcile each task once it
+/// has. On cancellation `scancel` each of `cancel_targets` (a whole job, or
+/// one task of an earlier job that also holds other runs). Shows an
+/// indicatif bar (hidden when stderr is not a terminal).
 pub fn follow(
     client: &SlurmClient,
-    root: &Path,
-    batches: &[SlurmBatch],
+    tracked: &[Tracked],
+    cancel_targets: &[(u64, Option<u32>)],
     opts: &SlurmOptions,
     cancel: &CancelToken,
 ) -> anyhow::Result<BatchEnd> {
-    let total: usize = batches.iter().map(|b| b.record.runs.len()).sum();
+    let total = tracked.len();
     let bar = indicatif::ProgressBar::new(total as u64);
     if let Ok(style) = indicatif::ProgressStyle::with_template(
         "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} runs  {msg}",
@@ -314,6 +383,10 @@ pub fn follow(
     }
     bar.enable_steady_tick(Duration::from_millis(250));
 
+    let mut by_job: BTreeMap<u64, Vec<&Tracked>> = BTreeMap::new();
+    for t in tracked {
+        by_job.entry(t.job_id).or_default().push(t);
+    }
     let mut done: BTreeMap<(u64, u32), RunState> = BTreeMap::new();
     let mut cancelled_at: Option<Instant> = None;
     let poll = if total > 200 {
@@ -324,16 +397,16 @@ pub fn follow(
     loop {
         if cancel.is_cancelled() && cancelled_at.is_none() {
             bar.println("evalctl: interrupted — cancelling the Slurm job(s)");
-            for b in batches {
-                if let Err(e) = client.cancel(b.record.job_id, None) {
+            for (job, task) in cancel_targets {
+                if let Err(e) = client.cancel(*job, *task) {
                     bar.println(format!("evalctl: {e}"));
                 }
             }
             cancelled_at = Some(Instant::now());
         }
-        let (mut pending, mut running, mut failed) = (0usize, 0usize, 0usize);
-        for b in batches {
-            let job_id = b.record.job_id;
+        let (mut pending, mut running) = (0usize, 0usize);
+        for (job_id, runs) in &by_job {
+            let job_id = *job_id;
             let tasks = match client.show_job(job_id) {
                 Ok(t) => t,
                 Err(e) => {
@@ -343,43 +416,41 @@ pub fn follow(
             };
             let index: BTreeMap<u32, &TaskInfo> =
                 tasks.iter().flatten().map(|t| (t.task_id, t)).collect();
-            for (i, rel) in b.record.runs.iter().enumerate() {
-                let task_id = i as u32;
-                if done.contains_key(&(job_id, task_id)) {
+            for t in runs {
+                if done.contains_key(&(job_id, t.task_id)) {
                     continue;
                 }
-                let info = index.get(&task_id).copied();
-                if tasks.is_some() && info.is_some_and(|t| !t.state.is_finished()) {
-                    match info.map(|t| t.state.is_running()) {
+                let info = index.get(&t.task_id).copied();
+                if info.is_some_and(|i| !i.state.is_finished()) {
+                    match info.map(|i| i.state.is_running()) {
                         Some(true) => running += 1,
                         _ => pending += 1,
                     }
                     continue;
                 }
-                let dir = root.join(rel);
-                match reconcile_run(&dir, job_id, task_id, b.record.submitted_at, info) {
+                match reconcile_run(&t.dir, job_id, t.task_id, info, true) {
                     Ok(r) if r.finished => {
                         if !r.state.is_success() {
                             bar.println(format!(
                                 "{}: {} ({})",
-                                rel.display(),
+                                t.dir.display(),
                                 r.state,
                                 describe(info)
                             ));
                         }
-                        done.insert((job_id, task_id), r.state);
+                        done.insert((job_id, t.task_id), r.state);
                         bar.inc(1);
                     }
                     Ok(_) => running += 1,
                     Err(e) => {
                         bar.println(format!("evalctl: {e}"));
-                        done.insert((job_id, task_id), RunState::Crashed);
+                        done.insert((job_id, t.task_id), RunState::Crashed);
                         bar.inc(1);
                     }
                 }
             }
         }
-        failed += done.values().filter(|s| !s.is_success()).count();
+        let failed = done.values().filter(|s| !s.is_success()).count();
         bar.set_message(format!(
             "pending {pending}  running {running}  done {}  not succeeded {failed}",
             done.len()

@@ -27,7 +27,7 @@
 
 use std::path::Path;
 
-use chrono::{DateTime, Utc};
+use chrono::Utc;
 
 use super::client::TaskInfo;
 use super::state::SlurmState;
@@ -46,36 +46,25 @@ pub struct Reconciled {
     pub finished: bool,
 }
 
-/// Reconcile the run in `run_dir`, task `task_id` of array job `job_id`
-/// submitted at `submitted_at`, with Slurm's record of it (`None` when the
-/// controller does not know the job).
+/// Reconcile the run in `run_dir`, task `task_id` of array job `job_id`,
+/// with Slurm's record of it (`None` when the controller does not know the
+/// job). With `write == false` nothing is saved: the result says what the
+/// run's state is (or would be marked) — used right before a submission,
+/// when the records were just re-planned and only "is a task still going to
+/// run exec-run here?" matters.
 ///
-/// A record planned *after* the submission belongs to a newer attempt (a
-/// resume re-planned it): a finished task of the older job says nothing
-/// about it and never marks it. A task that is still pending or running is
-/// reported as not finished in any case — it will start `exec-run` on the
-/// directory, so the run must not be submitted again.
+/// The caller passes the task of the *latest* batch that lists the run
+/// directory ([`super::reconcile_root`]): a finished task of an older job
+/// says nothing about a run that was submitted again since.
 pub fn reconcile_run(
     run_dir: &Path,
     job_id: u64,
     task_id: u32,
-    submitted_at: DateTime<Utc>,
     task: Option<&TaskInfo>,
+    write: bool,
 ) -> Result<Reconciled, StoreError> {
     let mut record = RunRecord::load(run_dir)?;
     let slurm = task.map(|t| t.state.clone());
-    let superseded = record
-        .timings
-        .planned_at
-        .is_some_and(|planned| planned > submitted_at);
-    if superseded && task.is_none_or(|t| t.state.is_finished()) {
-        return Ok(Reconciled {
-            state: record.state,
-            slurm,
-            marked: false,
-            finished: true,
-        });
-    }
     let Some(t) = task else {
         if record.state.is_final() {
             return Ok(Reconciled {
@@ -97,6 +86,7 @@ pub fn reconcile_run(
             job_id,
             task_id,
             None,
+            write,
         )?;
         return Ok(Reconciled {
             state: record.state,
@@ -166,6 +156,7 @@ pub fn reconcile_run(
         job_id,
         task_id,
         Some(t),
+        write,
     )?;
     Ok(Reconciled {
         state: record.state,
@@ -175,6 +166,7 @@ pub fn reconcile_run(
     })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn mark(
     record: &mut RunRecord,
     run_dir: &Path,
@@ -183,6 +175,7 @@ fn mark(
     job_id: u64,
     task_id: u32,
     task: Option<&TaskInfo>,
+    write: bool,
 ) -> Result<(), StoreError> {
     record.state = state;
     record.execution_state = Some(state);
@@ -202,7 +195,10 @@ fn mark(
             d.insert("slurm_node".into(), n.clone().into());
         }
     }
-    record.save(run_dir)
+    if write {
+        record.save(run_dir)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -251,14 +247,13 @@ mod tests {
         }
     }
 
-    /// A run dir holding a record in `state`, planned one hour before "now".
-    fn run_in(state: RunState) -> (tempfile::TempDir, DateTime<Utc>) {
+    /// A run dir holding a record in `state`.
+    fn run_in(state: RunState) -> (tempfile::TempDir, ()) {
         let dir = tempfile::tempdir().expect("tempdir");
         let mut r = RunRecord::planned("k".into(), spec(), "slurm");
-        r.timings.planned_at = Some(Utc::now() - chrono::Duration::hours(1));
         r.state = state;
         r.save(dir.path()).expect("save");
-        (dir, Utc::now() - chrono::Duration::minutes(59))
+        (dir, ())
     }
 
     fn after(dir: &Path) -> RunRecord {
@@ -267,13 +262,13 @@ mod tests {
 
     #[test]
     fn final_record_wins_over_completed() {
-        let (d, at) = run_in(RunState::Failed);
+        let (d, ()) = run_in(RunState::Failed);
         let r = reconcile_run(
             d.path(),
             7,
             2,
-            at,
             Some(&task(SlurmState::Completed, "None")),
+            true,
         )
         .expect("reconcile");
         assert_eq!(
@@ -285,13 +280,13 @@ mod tests {
 
     #[test]
     fn never_started_cancelled_task_is_interrupted() {
-        let (d, at) = run_in(RunState::Planned);
+        let (d, ()) = run_in(RunState::Planned);
         let r = reconcile_run(
             d.path(),
             7,
             2,
-            at,
             Some(&task(SlurmState::Cancelled, "None")),
+            true,
         )
         .expect("reconcile");
         assert_eq!((r.state, r.marked), (RunState::Interrupted, true));
@@ -307,35 +302,35 @@ mod tests {
     #[test]
     fn slurm_time_limit_overrides_interrupted_and_crashed() {
         for before in [RunState::Interrupted, RunState::Crashed, RunState::Running] {
-            let (d, at) = run_in(before);
+            let (d, ()) = run_in(before);
             let r = reconcile_run(
                 d.path(),
                 7,
                 2,
-                at,
                 Some(&task(SlurmState::Timeout, "TimeLimit")),
+                true,
             )
             .expect("reconcile");
             assert_eq!(r.state, RunState::TimedOut, "from {before}");
             assert_eq!(after(d.path()).state, RunState::TimedOut);
         }
-        let (d, at) = run_in(RunState::Crashed);
+        let (d, ()) = run_in(RunState::Crashed);
         let r = reconcile_run(
             d.path(),
             7,
             2,
-            at,
             Some(&task(SlurmState::Cancelled, "None")),
+            true,
         )
         .expect("reconcile");
         assert_eq!(r.state, RunState::Interrupted);
-        let (d, at) = run_in(RunState::Interrupted);
+        let (d, ()) = run_in(RunState::Interrupted);
         let r = reconcile_run(
             d.path(),
             7,
             2,
-            at,
             Some(&task(SlurmState::OutOfMemory, "OutOfMemory")),
+            true,
         )
         .expect("reconcile");
         assert_eq!(r.state, RunState::OomKilled);
@@ -344,20 +339,26 @@ mod tests {
 
     #[test]
     fn active_task_changes_nothing() {
-        let (d, at) = run_in(RunState::Running);
-        let r = reconcile_run(d.path(), 7, 2, at, Some(&task(SlurmState::Running, "None")))
-            .expect("reconcile");
-        assert_eq!(
-            (r.state, r.marked, r.finished),
-            (RunState::Running, false, false)
-        );
-        let (d, at) = run_in(RunState::Planned);
+        let (d, ()) = run_in(RunState::Running);
         let r = reconcile_run(
             d.path(),
             7,
             2,
-            at,
+            Some(&task(SlurmState::Running, "None")),
+            true,
+        )
+        .expect("reconcile");
+        assert_eq!(
+            (r.state, r.marked, r.finished),
+            (RunState::Running, false, false)
+        );
+        let (d, ()) = run_in(RunState::Planned);
+        let r = reconcile_run(
+            d.path(),
+            7,
+            2,
             Some(&task(SlurmState::Pending, "Priority")),
+            true,
         )
         .expect("reconcile");
         assert_eq!((r.state, r.finished), (RunState::Planned, false));
@@ -365,44 +366,32 @@ mod tests {
 
     #[test]
     fn job_gone_marks_only_unfinished_records() {
-        let (d, at) = run_in(RunState::Running);
-        let r = reconcile_run(d.path(), 7, 2, at, None).expect("reconcile");
+        let (d, ()) = run_in(RunState::Running);
+        let r = reconcile_run(d.path(), 7, 2, None, true).expect("reconcile");
         assert_eq!(
             (r.state, r.marked, r.finished),
             (RunState::Interrupted, true, true)
         );
-        let (d, at) = run_in(RunState::Analysed);
-        let r = reconcile_run(d.path(), 7, 2, at, None).expect("reconcile");
+        let (d, ()) = run_in(RunState::Analysed);
+        let r = reconcile_run(d.path(), 7, 2, None, true).expect("reconcile");
         assert_eq!((r.state, r.marked), (RunState::Analysed, false));
     }
 
     #[test]
-    fn record_replanned_after_the_submission_is_not_touched() {
-        let (d, _) = run_in(RunState::Planned);
-        // The job was submitted before the record was (re-)planned.
-        let old_submission = Utc::now() - chrono::Duration::hours(2);
+    fn probe_without_write_leaves_the_record() {
+        let (d, ()) = run_in(RunState::Planned);
         let r = reconcile_run(
             d.path(),
             7,
             2,
-            old_submission,
             Some(&task(SlurmState::Cancelled, "None")),
+            false,
         )
         .expect("reconcile");
         assert_eq!(
             (r.state, r.marked, r.finished),
-            (RunState::Planned, false, true)
+            (RunState::Interrupted, true, true)
         );
         assert_eq!(after(d.path()).state, RunState::Planned);
-        // …but a still-pending task of that job is reported active.
-        let r = reconcile_run(
-            d.path(),
-            7,
-            2,
-            old_submission,
-            Some(&task(SlurmState::Pending, "None")),
-        )
-        .expect("reconcile");
-        assert!(!r.finished);
     }
 }
