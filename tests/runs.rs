@@ -257,6 +257,7 @@ fn misbehaving_runners_end_in_the_right_state() {
         "echo 'this is not a pose' > \"$3/poses.txt\"\nexit 0",
     );
     fx.runner("no_poses", "exit 0");
+    fx.runner("never_initialised", ": > \"$3/poses.txt\"");
     let quick = "timeout: { factor: 0, constant: 20 }";
     fx.manifest(&[
         ("behave", "behave", quick),
@@ -289,9 +290,10 @@ fn misbehaving_runners_end_in_the_right_state() {
         ),
         ("malformed", "malformed", quick),
         ("no_poses", "no_poses", quick),
+        ("never_initialised", "never_initialised", quick),
     ]);
-    let algos = "behave,ignore_signals,hang_watchdog,hang_timeout,crash,exit_nonzero,memory_hog,silent,malformed,no_poses";
-    let out = fx.run(&["--algo", algos, "--dataset", "toy", "--jobs", "10"]);
+    let algos = "behave,ignore_signals,hang_watchdog,hang_timeout,crash,exit_nonzero,memory_hog,silent,malformed,no_poses,never_initialised";
+    let out = fx.run(&["--algo", algos, "--dataset", "toy", "--jobs", "11"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
         out.status.code(),
@@ -409,6 +411,14 @@ fn misbehaving_runners_end_in_the_right_state() {
         .as_deref()
         .is_some_and(|m| m.contains("poses.txt")));
 
+    // An empty poses.txt (never initialised) is scored, not an analysis failure.
+    let (dir, r) = fx.record("never_initialised");
+    assert_eq!(r.state, RunState::Analysed, "{r:?}");
+    let m = Metrics::load(&dir).expect("metrics.json");
+    assert_eq!((m.n_estimate, m.m1, m.m3), (0, Some(0.0), Some(0.0)));
+    assert_eq!(m.m6, Some(None), "never converged");
+    assert!(m.ate.is_none());
+
     // Every run was invoked exactly once.
     for (dir, r) in fx.records() {
         assert_eq!(count(&dir), 1, "{}", r.spec.algorithm);
@@ -439,7 +449,7 @@ fn misbehaving_runners_end_in_the_right_state() {
     ] {
         assert!(text.contains(s), "status lacks {s}:\n{text}");
     }
-    assert!(text.contains("10 run(s)"), "{text}");
+    assert!(text.contains("11 run(s)"), "{text}");
 }
 
 #[test]

@@ -86,8 +86,42 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
     let est = posetools::io::tum::read(&est_path)
         .map_err(|e| format!("poses.txt: {e}"))?
         .track;
+    if gt.is_empty() {
+        return Err(format!("{} has no pose", gt_path.display()));
+    }
+    let m = trackable_frames(&spec.sequence_dir, &gt);
+    let thresholds = posetools::metrics::thesis::Thresholds { u1: U1, u2: U2 };
+    let gt0 = gt.stamps[0];
     if est.is_empty() {
-        return Err("poses.txt has no pose (the algorithm never initialised)".into());
+        // Never initialised: a valid result (DESIGN.md runner API), scored
+        // n = 0 — M1 = M3 = 0, no error statistics, M6 never reached.
+        let t = posetools::metrics::thesis::thesis_metrics(m, gt0, &[], &[], &thresholds)
+            .map_err(|e| format!("thesis metrics: {e}"))?;
+        return Ok(Metrics {
+            algorithm: spec.algorithm.clone(),
+            dataset: spec.dataset.clone(),
+            sequence: spec.sequence.clone(),
+            trial: spec.trial,
+            run_key: record.run_key.clone(),
+            alignment: spec.alignment.as_str().to_string(),
+            u1: U1,
+            u2: U2,
+            n_groundtruth: m,
+            n_estimate: 0,
+            n_matched: 0,
+            m1: Some(t.m1),
+            m2_u1: Some(t.m2_u1),
+            m2_u2: Some(t.m2_u2),
+            m3: Some(t.m3),
+            m3_star: Some(t.m3_star),
+            m4: t.m4,
+            m5: t.m5,
+            m6: Some(t.m6),
+            ate: None,
+            rpe: None,
+            path_length: Some(gt.path_length()),
+            registration: None,
+        });
     }
     let opts = PrepareOptions {
         sync: SyncOptions {
@@ -128,9 +162,6 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
     let rpe = rpe::rpe(assoc, &rpe::RpeOptions::default())
         .ok()
         .map(|(series, _)| stats(series.stats));
-    let m = trackable_frames(&spec.sequence_dir, &gt);
-    let thresholds = posetools::metrics::thesis::Thresholds { u1: U1, u2: U2 };
-    let gt0 = gt.stamps.first().copied().unwrap_or(0.0);
     let thesis = posetools::metrics::thesis::thesis_metrics(
         m,
         gt0,

@@ -857,3 +857,106 @@ pub fn run_pool(batch: &Batch, cancel: &CancelToken) -> anyhow::Result<BatchEnd>
         BatchEnd::Completed
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn outcome(exit: ExitStatus, stop: Option<StopReason>, poses_idle: Option<f64>) -> RunOutcome {
+        RunOutcome {
+            exit: Some(exit),
+            stop_reason: stop,
+            signals_sent: Vec::new(),
+            started_at: Utc::now(),
+            ended_at: Utc::now(),
+            duration_s: 1.0,
+            stop_requested_at: None,
+            peak_memory_bytes: None,
+            oom_killed: false,
+            poses_idle_at_stop_s: poses_idle,
+            details: BTreeMap::new(),
+        }
+    }
+
+    fn code(c: i32) -> ExitStatus {
+        ExitStatus {
+            code: Some(c),
+            ..ExitStatus::default()
+        }
+    }
+
+    fn signal(n: i32, name: &str) -> ExitStatus {
+        ExitStatus {
+            code: None,
+            signal: Some(n),
+            signal_name: Some(name.into()),
+        }
+    }
+
+    #[test]
+    fn outcomes_map_to_design_states() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let d = dir.path();
+        let state = |o: &RunOutcome| classify(o, d).0;
+        // No poses.txt yet.
+        assert_eq!(state(&outcome(code(0), None, None)), RunState::Failed);
+        assert_eq!(state(&outcome(code(2), None, None)), RunState::Failed);
+        assert_eq!(
+            state(&outcome(signal(11, "SIGSEGV"), None, None)),
+            RunState::Crashed
+        );
+        let kill = signal(9, "SIGKILL");
+        assert_eq!(
+            state(&outcome(kill.clone(), Some(StopReason::Timeout), None)),
+            RunState::TimedOut
+        );
+        assert_eq!(
+            state(&outcome(kill.clone(), Some(StopReason::IdleWatchdog), None)),
+            RunState::TimedOut
+        );
+        assert_eq!(
+            state(&outcome(kill.clone(), Some(StopReason::Cancelled), None)),
+            RunState::Interrupted
+        );
+        assert_eq!(
+            state(&outcome(kill.clone(), Some(StopReason::MemoryLimit), None)),
+            RunState::OomKilled
+        );
+        let mut docker_oom = outcome(signal(9, "SIGKILL"), None, None);
+        docker_oom.oom_killed = true;
+        assert_eq!(state(&docker_oom), RunState::OomKilled);
+        // With a poses.txt.
+        std::fs::write(d.join(store::POSES_TXT), "1 0 0 0 0 0 0 1\n").expect("poses");
+        assert_eq!(state(&outcome(code(0), None, None)), RunState::Succeeded);
+        assert_eq!(
+            state(&outcome(
+                kill.clone(),
+                Some(StopReason::IdleWatchdog),
+                Some(0.0)
+            )),
+            RunState::SucceededForcedStop
+        );
+        // Timeout while poses.txt was still growing: a slow run, not a hang.
+        assert_eq!(
+            state(&outcome(kill.clone(), Some(StopReason::Timeout), Some(0.2))),
+            RunState::TimedOut
+        );
+        assert_eq!(
+            state(&outcome(kill.clone(), Some(StopReason::Timeout), Some(3.0))),
+            RunState::SucceededForcedStop
+        );
+        // Interruption wins over everything.
+        assert_eq!(
+            state(&outcome(code(0), Some(StopReason::Cancelled), Some(3.0))),
+            RunState::Interrupted
+        );
+        // An empty poses.txt (never initialised) is a success on a clean exit,
+        // but not a forced-stop success.
+        std::fs::write(d.join(store::POSES_TXT), "").expect("poses");
+        assert_eq!(state(&outcome(code(0), None, None)), RunState::Succeeded);
+        assert_eq!(
+            state(&outcome(kill, Some(StopReason::IdleWatchdog), Some(5.0))),
+            RunState::TimedOut
+        );
+    }
+}

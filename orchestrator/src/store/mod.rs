@@ -468,6 +468,7 @@ pub struct Metrics {
     pub ate: Option<ErrorStats>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rpe: Option<ErrorStats>,
+    /// Path length of the ground truth (metres).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path_length: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
