@@ -245,6 +245,28 @@ fn metrics_by_hand() {
     assert_eq!(v["alignment"], "none");
     assert_eq!(v["ate"]["n"], 5);
     assert!((f(&v["ate"], "max") - 0.2).abs() < 1e-6);
+    // m from a frame list: 8 frames at 5 Hz inside the ground truth's span
+    // (and two outside) → M1 = 5/8, M3 = Σf/8.
+    let frames = dir.path().join("rgb.txt");
+    let mut text = String::from("# timestamp filename\n99.0 rgb/a.png\n");
+    for k in 0..8 {
+        text.push_str(&format!("{} rgb/{k}.png\n", 100.0 + 0.2 * k as f64));
+    }
+    text.push_str("103.0 rgb/z.png\n");
+    std::fs::write(&frames, text).expect("frames");
+    let v = ok_json(&[
+        "metrics",
+        &g,
+        &e,
+        "--align",
+        "none",
+        "--json",
+        "--frames",
+        s(&frames),
+    ]);
+    assert_eq!(v["n_groundtruth"], 8);
+    assert!((f(&v, "m1") - 5.0 / 8.0).abs() < 1e-12);
+    assert!((f(&v, "m3") - sum / 8.0).abs() < 1e-6);
     // Configurable thresholds: with u1 = 1 mm nothing converges → m6 null.
     let v = ok_json(&[
         "metrics", &g, &e, "--align", "none", "--u1", "0.001", "--u2", "0.3", "--json",
@@ -373,6 +395,32 @@ fn register_recovers_a_transform_stores_and_reuses_it() {
     assert!(evalctl(&["register", &g, &e, s(&out3)]).status.success());
     let ls = read(&out3);
     assert!((ls.positions[0] - gt.positions[0]).norm() > 1e-3);
+}
+
+#[test]
+fn register_reports_degenerate_geometry() {
+    // Both tracks on one straight line: the rotation about the line is free.
+    let mut gt = Track::new();
+    for k in 0..20 {
+        gt.push(
+            k as f64 * 0.1,
+            Vector3::new(k as f64, 2.0 * k as f64, 0.0),
+            UnitQuaternion::identity(),
+        );
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let g = write(dir.path(), "gt.txt", &gt);
+    let out = dir.path().join("o.txt");
+    for method in ["ls", "gransac-5cm"] {
+        let r = evalctl(&["register", &g, &g, s(&out), "--method", method]);
+        assert!(!r.status.success(), "{method}");
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(
+            err.contains("degenerate") && err.contains("collinear"),
+            "{method}: {err}"
+        );
+        assert!(!out.exists());
+    }
 }
 
 #[test]

@@ -15,7 +15,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use posetools::io::Format;
 use posetools::metrics::kitti::{kitti_tracks, KittiConfig, KITTI_LENGTHS, KITTI_STEP};
 use posetools::metrics::thesis::{
-    register_associated, score_tracks, ScoreOptions, Thresholds, DEFAULT_U1, DEFAULT_U2,
+    frames_in_span, register_associated, score_tracks, ScoreOptions, Thresholds, DEFAULT_U1,
+    DEFAULT_U2,
 };
 use posetools::register::presets::{Preset, RegistrationMethod};
 use posetools::register::scale::{Fit, ScaleEstimator};
@@ -66,6 +67,11 @@ pub enum Command {
         /// Quality threshold u2 in metres (default 10 cm).
         #[arg(long, default_value_t = DEFAULT_U2)]
         u2: f64,
+        /// The sequence's frame list (`rgb.txt`: a timestamp first on every
+        /// line): m is then the number of frames inside the ground truth's time
+        /// span, not the ground truth's sample count (TUM: 100 Hz mocap, 30 Hz camera).
+        #[arg(long)]
+        frames: Option<PathBuf>,
         /// Registration before measuring d_i (monocular estimates need sim3).
         #[arg(long, value_enum, default_value_t = AlignArg::Sim3)]
         align: AlignArg,
@@ -301,6 +307,7 @@ impl Command {
                 input,
                 u1,
                 u2,
+                frames,
                 align,
                 robust,
                 json,
@@ -309,6 +316,7 @@ impl Command {
                 &est,
                 &input,
                 Thresholds { u1, u2 },
+                frames.as_deref(),
                 align,
                 &robust,
                 json,
@@ -452,21 +460,53 @@ fn kitti(
     Ok(ExitCode::SUCCESS)
 }
 
+/// Frame stamps from an `rgb.txt`-like file: the first number of every
+/// non-comment line.
+fn read_frame_stamps(path: &Path) -> anyhow::Result<Vec<f64>> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read the frame list {}", path.display()))?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let first = line.split_whitespace().next().unwrap_or("");
+        let t: f64 = first.parse().map_err(|_| {
+            anyhow::anyhow!(
+                "{}:{}: {first:?} is not a timestamp (expected \"timestamp path\" lines, as rgb.txt)",
+                path.display(),
+                i + 1
+            )
+        })?;
+        out.push(t);
+    }
+    Ok(out)
+}
+
+#[allow(clippy::too_many_arguments)]
 fn metrics(
     gt_path: &Path,
     est_path: &Path,
     input: &InputArgs,
     thresholds: Thresholds,
+    frames: Option<&Path>,
     align: AlignArg,
     robust: &RobustArgs,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
     let gt = input.read(gt_path, "ground-truth")?;
     let est = input.read(est_path, "estimated")?;
+    let sync = input.sync()?;
+    let reference_count = match frames {
+        Some(p) => Some(frames_in_span(&read_frame_stamps(p)?, &gt, sync.max_diff)),
+        None => None,
+    };
     let opts = ScoreOptions {
-        sync: input.sync()?,
+        sync,
         registration: method_of(align, robust.robust, robust.seed)?,
         thresholds,
+        reference_count,
     };
     let s = score_tracks(&gt, &est, &opts)
         .with_context(|| format!("{} vs {}", gt_path.display(), est_path.display()))?;

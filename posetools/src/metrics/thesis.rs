@@ -231,6 +231,30 @@ pub struct ScoreOptions {
     pub sync: SyncOptions,
     pub registration: RegistrationMethod,
     pub thresholds: Thresholds,
+    /// `m`, the number of samples the estimate could have tracked; `None`: the
+    /// ground truth's sample count. Pass [`frames_in_span`] of the sequence's
+    /// frame stamps when the ground truth is sampled faster than the camera.
+    pub reference_count: Option<usize>,
+}
+
+/// The number of frames (camera stamps) inside the ground truth's time span,
+/// widened by `tolerance` on both ends and capped at the ground truth's sample
+/// count: the natural `m` of M1/M3 for a ground truth sampled faster than the
+/// camera (TUM's 100 Hz motion capture against 30 Hz frames). Falls back to the
+/// ground truth's count when no frame falls inside (stamps in another clock).
+pub fn frames_in_span(frame_stamps: &[f64], gt: &Track, tolerance: f64) -> usize {
+    let (Some(&t0), Some(&t1)) = (gt.stamps.first(), gt.stamps.last()) else {
+        return 0;
+    };
+    let n = frame_stamps
+        .iter()
+        .filter(|&&t| t >= t0 - tolerance && t <= t1 + tolerance)
+        .count();
+    if n == 0 {
+        gt.len()
+    } else {
+        n.min(gt.len())
+    }
 }
 
 /// The thesis metrics of an estimate, with the ATE and the registration used.
@@ -250,8 +274,9 @@ pub struct Score {
 }
 
 /// Score an estimate against a ground truth: associate (with `opts.sync`),
-/// register (with `opts.registration`), then compute M1–M6 with `m` = the
-/// ground truth's sample count and the ATE of the `d_i`.
+/// register (with `opts.registration`), then compute M1–M6 with `m` =
+/// `opts.reference_count` (default: the ground truth's sample count) and the
+/// ATE of the `d_i`.
 ///
 /// An empty estimate (an algorithm that never initialised) scores n = 0:
 /// M1 = M3 = 0 and no ATE, rather than an error. Stamps are the estimate's
@@ -261,7 +286,8 @@ pub fn score_tracks(gt: &Track, est: &Track, opts: &ScoreOptions) -> Result<Scor
         return Err(ThesisError::EmptyGroundTruth.into());
     }
     if est.is_empty() {
-        let metrics = thesis_metrics(gt.len(), gt.stamps[0], &[], &[], &opts.thresholds)?;
+        let m = opts.reference_count.unwrap_or(gt.len());
+        let metrics = thesis_metrics(m, gt.stamps[0], &[], &[], &opts.thresholds)?;
         return Ok(Score {
             metrics,
             n_estimate: 0,
@@ -287,7 +313,8 @@ pub fn score_tracks(gt: &Track, est: &Track, opts: &ScoreOptions) -> Result<Scor
     // depend on it.
     pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
     let (stamps, errors): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
-    let metrics = thesis_metrics(gt.len(), gt.stamps[0], &stamps, &errors, &opts.thresholds)?;
+    let m = opts.reference_count.unwrap_or(gt.len());
+    let metrics = thesis_metrics(m, gt.stamps[0], &stamps, &errors, &opts.thresholds)?;
     Ok(Score {
         metrics,
         n_estimate: est.len(),
@@ -410,6 +437,7 @@ mod tests {
             sync: SyncOptions::default(),
             registration: RegistrationMethod::LeastSquares(Fit::SIM3),
             thresholds: Thresholds::default(),
+            reference_count: None,
         };
         let s = score_tracks(&gt, &est, &opts).expect("score");
         assert_eq!(s.metrics.n_groundtruth, 20);
@@ -435,6 +463,20 @@ mod tests {
         assert!((s.errors[0] - 0.6).abs() < 1e-9, "{}", s.errors[0]);
         assert!((s.metrics.m6.expect("m6") - 0.5).abs() < 1e-9);
         assert!((s.metrics.m5.expect("m5") - 0.4).abs() < 1e-9);
+        // m from the frames: of frames at 10 Hz from 4.8 s to 7.2 s, the 20
+        // inside the ground truth's span 5.0…6.9 s (± 10 ms) count; frames in
+        // another clock fall back to the ground-truth count.
+        let frames: Vec<f64> = (0..25).map(|k| 4.8 + 0.1 * k as f64).collect();
+        assert_eq!(frames_in_span(&frames, &gt, 0.01), 20);
+        assert_eq!(frames_in_span(&[0.0, 1.0], &gt, 0.01), 20); // no overlap: fallback
+        let sparse: Vec<f64> = (0..5).map(|k| 5.0 + 0.4 * k as f64).collect();
+        assert_eq!(frames_in_span(&sparse, &gt, 0.01), 5);
+        let with_m = ScoreOptions {
+            reference_count: Some(32),
+            ..robust
+        };
+        let s = score_tracks(&gt, &est, &with_m).expect("score");
+        assert!((s.metrics.m1 - 0.5).abs() < 1e-12);
         // An empty estimate: nothing tracked, no error.
         let s = score_tracks(&gt, &Track::new(), &opts).expect("score");
         assert_eq!((s.metrics.m1, s.metrics.m6), (0.0, None));
