@@ -20,6 +20,10 @@
 //! `r_err_deg_per_100m = 100 · (180/π) · mean r_err` (the units of the KITTI
 //! leaderboard and of `kitti-odom-eval`), plus the same two means per length.
 //!
+//! The `acos` form is the devkit's; near 1 it resolves angles only down to
+//! ~1e-8 rad (`acos(1 − ε) ≈ sqrt(2ε)`), so identical tracks give an `r_err` of
+//! that order rather than exactly 0.
+//!
 //! Differences from the devkit, on purpose:
 //! - we compute in `f64`; the devkit stores distances and errors in `float`
 //!   (its results agree with ours to ~1e-6 relative);
