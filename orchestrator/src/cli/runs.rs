@@ -249,7 +249,10 @@ fn sequences_for(a: &RunArgs, manifest_dir: &Path) -> anyhow::Result<Vec<plan::S
     Ok(plan::discover(&a.data_root, &a.dataset)?)
 }
 
-fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
+    // `--algo a,a` must not plan the same run directory twice.
+    let mut seen = std::collections::BTreeSet::new();
+    a.algo.retain(|n| seen.insert(n.clone()));
     let manifest = AlgorithmsManifest::load(&a.manifest)?;
     let manifest_dir = a
         .manifest
@@ -386,7 +389,10 @@ fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         match d {
             Decision::Skip(_) => {}
             Decision::Analyse => {
-                if let Some(Ok(rec)) = e {
+                if let Some(Ok(mut rec)) = e {
+                    // The data root may have moved since the run: analyse
+                    // against the sequence as planned now (same checksum).
+                    rec.spec.sequence_dir = p.spec.sequence_dir;
                     runs.push(BatchRun {
                         dir: p.dir,
                         record: rec,
