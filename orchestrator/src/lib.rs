@@ -14,6 +14,7 @@ pub mod adapt;
 pub mod algos;
 pub mod archive;
 pub mod cli;
+pub mod demo;
 pub mod evaluate;
 pub mod exec;
 pub mod fetch;

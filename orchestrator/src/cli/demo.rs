@@ -72,11 +72,126 @@ fn parse_resolution(s: &str) -> anyhow::Result<(usize, usize)> {
     ))
 }
 
+/// Options of `evalctl demo` (all optional: no argument is the built-in default).
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Dataset of datasets.yaml (default: the synthetic room).
+    #[arg(long)]
+    pub dataset: Option<String>,
+    /// Sequence of that dataset.
+    #[arg(long)]
+    pub sequence: Option<String>,
+    /// Algorithms (comma-separated; default: orb_slam3_mono,orb_slam3_rgbd).
+    #[arg(long, value_delimiter = ',')]
+    pub algo: Vec<String>,
+    /// Trials per algorithm (default 3).
+    #[arg(long)]
+    pub trials: Option<u32>,
+    /// Results root (default: <repo>/results).
+    #[arg(long)]
+    pub results: Option<PathBuf>,
+    /// Data root (default: <repo>/data).
+    #[arg(long)]
+    pub data_root: Option<PathBuf>,
+    /// Report name under <results>/reports/ (default: demo).
+    #[arg(long)]
+    pub report: Option<String>,
+}
+
+/// `evalctl algorithms …`.
+#[derive(Debug, Subcommand)]
+pub enum AlgorithmsCommand {
+    /// Install what an algorithm needs locally (its Python environment, the ORB vocabulary).
+    Install {
+        /// Algorithm names from algorithms.yaml.
+        #[arg(required = true)]
+        names: Vec<String>,
+        #[arg(long, default_value = "algorithms.yaml")]
+        manifest: PathBuf,
+    },
+    /// List the algorithms of the manifest and whether their environment is installed.
+    List {
+        #[arg(long, default_value = "algorithms.yaml")]
+        manifest: PathBuf,
+    },
+}
+
+/// `evalctl vocab …`.
+#[derive(Debug, Subcommand)]
+pub enum VocabCommand {
+    /// Train an ORB vocabulary (DBoW2 text, k-majority) on synthetic frames plus your images.
+    Train {
+        /// Output file (default: the cached vocabulary the ORB-SLAM3 runner uses).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Images or folders of images to add to the synthetic frames (repeatable).
+        #[arg(long = "images")]
+        images: Vec<PathBuf>,
+        /// Synthetic frames to render for training (0 = only your images).
+        #[arg(long, default_value_t = 60)]
+        synthetic_frames: usize,
+        #[arg(long, default_value_t = crate::algos::vocab::K)]
+        k: usize,
+        #[arg(long, default_value_t = crate::algos::vocab::L)]
+        levels: usize,
+        /// Install this existing vocabulary file (e.g. the official ORBvoc.txt) instead of training.
+        #[arg(long)]
+        official: Option<PathBuf>,
+        #[arg(long, default_value = "algorithms.yaml")]
+        manifest: PathBuf,
+    },
+}
+
 /// Subcommands of the built-in default.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Render a synthetic indoor sequence in the canonical layout.
     Synth(SynthArgs),
+    /// Run the whole pipeline on the built-in default: synthesise a sequence,
+    /// install ORB-SLAM3, run mono and RGB-D × 3 trials, analyse, rank, report.
+    Demo(DemoArgs),
+    /// Locally installed algorithms (managed Python environments).
+    #[command(subcommand)]
+    Algorithms(AlgorithmsCommand),
+    /// ORB vocabularies for ORB-SLAM3.
+    #[command(subcommand)]
+    Vocab(VocabCommand),
+}
+
+/// Progress lines: above the spinner on a terminal, plain stderr otherwise.
+fn say(bar: &ProgressBar) -> impl Fn(&str) + '_ {
+    move |m: &str| {
+        if bar.is_hidden() {
+            eprintln!("{m}");
+        } else {
+            bar.println(m);
+        }
+    }
+}
+
+fn manifest_dir(manifest: &std::path::Path) -> PathBuf {
+    let d = manifest
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    std::path::absolute(d).unwrap_or_else(|_| d.to_path_buf())
+}
+
+fn orb_env(manifest: &std::path::Path) -> anyhow::Result<crate::algos::PythonEnv> {
+    let m = crate::manifest::algorithms::AlgorithmsManifest::load(manifest)?;
+    let algo = m.get("orb_slam3_mono").map_err(anyhow::Error::msg)?;
+    crate::algos::env_for_algorithm(algo, &manifest_dir(manifest)).ok_or_else(|| {
+        anyhow::anyhow!(
+            "orb_slam3_mono has no managed environment in {}",
+            manifest.display()
+        )
+    })
+}
+
+fn spinner() -> ProgressBar {
+    let bar = ProgressBar::new_spinner();
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
 }
 
 /// A frame progress bar on stderr.
@@ -94,21 +209,132 @@ pub fn frame_bar(len: u64, what: &str) -> ProgressBar {
 impl Command {
     pub fn run(self) -> anyhow::Result<ExitCode> {
         match self {
+            Command::Demo(a) => {
+                let repo = crate::demo::find_repo();
+                let mut o = crate::demo::DemoOptions::default_in(&repo);
+                if let Some(d) = a.dataset {
+                    o.dataset = d;
+                }
+                if let Some(s) = a.sequence {
+                    o.sequence = s;
+                }
+                if !a.algo.is_empty() {
+                    o.algorithms = a.algo;
+                }
+                if let Some(t) = a.trials {
+                    o.trials = t;
+                }
+                if let Some(r) = a.results {
+                    o.results = r;
+                }
+                if let Some(d) = a.data_root {
+                    o.data_root = d;
+                }
+                if let Some(r) = a.report {
+                    o.report_name = r;
+                }
+                let bar = spinner();
+                let out = crate::demo::run(&o, &say(&bar))?;
+                bar.finish_and_clear();
+                println!(
+                    "\n{} / {} — median [min–max] over trials, ranked by M3:\n",
+                    o.dataset, o.sequence
+                );
+                print!("{}", crate::demo::summary_table(&out.rows));
+                println!("\nreport: {}", out.summary.display());
+                println!("demo finished in {:.0} s", out.seconds);
+                Ok(out.runs_exit)
+            }
+            Command::Algorithms(AlgorithmsCommand::Install { names, manifest }) => {
+                let m = crate::manifest::algorithms::AlgorithmsManifest::load(&manifest)?;
+                let dir = manifest_dir(&manifest);
+                let bar = spinner();
+                for n in &names {
+                    let algo = m.get(n).map_err(anyhow::Error::msg)?;
+                    crate::algos::prepare(n, algo, &dir, &say(&bar))?;
+                    bar.println(format!("{n}: ready"));
+                }
+                bar.finish_and_clear();
+                Ok(ExitCode::SUCCESS)
+            }
+            Command::Algorithms(AlgorithmsCommand::List { manifest }) => {
+                let m = crate::manifest::algorithms::AlgorithmsManifest::load(&manifest)?;
+                let dir = manifest_dir(&manifest);
+                for (name, algo) in &m.algorithms {
+                    let env = crate::algos::env_for_algorithm(algo, &dir);
+                    let state = match &env {
+                        Some(e) if e.is_installed() => format!("installed ({})", e.dir.display()),
+                        Some(e) => format!("not installed (venv {})", e.dir.display()),
+                        None => "no managed environment".into(),
+                    };
+                    println!(
+                        "{name:<20} {:<6} {state}",
+                        format!("{:?}", algo.sensor).to_lowercase()
+                    );
+                }
+                Ok(ExitCode::SUCCESS)
+            }
+            Command::Vocab(VocabCommand::Train {
+                out,
+                images,
+                synthetic_frames,
+                k,
+                levels,
+                official,
+                manifest,
+            }) => {
+                let out = out.unwrap_or_else(crate::algos::vocab::default_path);
+                let rec = if let Some(src) = official {
+                    crate::algos::vocab::install(
+                        &src,
+                        &out,
+                        "official",
+                        vec![src.display().to_string()],
+                    )?
+                } else {
+                    let env = orb_env(&manifest)?;
+                    let bar = spinner();
+                    crate::algos::ensure_env(&env, &say(&bar))?;
+                    let opts = crate::algos::vocab::TrainOptions {
+                        synthetic_frames,
+                        images,
+                        k,
+                        levels,
+                        ..Default::default()
+                    };
+                    let r = crate::algos::vocab::train(&env, &out, &opts, &say(&bar))?;
+                    bar.finish_and_clear();
+                    r
+                };
+                println!(
+                    "{}: k={} L={} nodes={} words={} sha256={}",
+                    out.display(),
+                    rec.info.k,
+                    rec.info.levels,
+                    rec.info.nodes,
+                    rec.info.words,
+                    rec.sha256
+                );
+                Ok(ExitCode::SUCCESS)
+            }
             Command::Synth(a) => {
                 let config = a.config()?;
                 if a.bench {
                     let frames = config.frames.min(30);
                     let b = synth::bench(&config, frames)?;
                     println!(
-                        "synth bench {}x{} on 1 thread, {frames} frames: scene build {:.2} s, \
-                         render {:.1} ms/frame, PNG encode (rgb + depth) {:.1} ms/frame, \
-                         total {:.1} ms/frame",
+                        "synth bench {}x{} on 1 thread, {frames} frames: scene build {:.2} s; \
+                         per frame: render {:.1} ms ({:.1} ms CPU), PNG encode rgb + depth \
+                         {:.1} ms ({:.1} ms CPU), total {:.1} ms ({:.1} ms CPU)",
                         config.width,
                         config.height,
                         b.scene_build_s,
                         b.render_ms,
+                        b.render_cpu_ms,
                         b.encode_ms,
-                        b.render_ms + b.encode_ms
+                        b.encode_cpu_ms,
+                        b.render_ms + b.encode_ms,
+                        b.render_cpu_ms + b.encode_cpu_ms
                     );
                     return Ok(ExitCode::SUCCESS);
                 }

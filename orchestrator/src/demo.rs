@@ -1,0 +1,459 @@
+//! `evalctl demo`: the whole pipeline on the built-in default, in minutes.
+//!
+//! A new user with no datasets, no Docker and no GPU runs one command and sees
+//! every stage work, through the same library calls as the individual commands:
+//!
+//! 1. **datasets** — [`crate::fetch::ensure_sequences`] on the `synthetic`
+//!    dataset of `datasets.yaml`: its adapter renders the sequence with
+//!    [`crate::synth`] (once; later demos reuse it);
+//! 2. **installation** — [`crate::algos::prepare`] creates the algorithms'
+//!    Python environment (the pinned `pyorbslam3` wheel) and the ORB
+//!    vocabulary, once;
+//! 3. **execution + analysis** — `evalctl run` itself
+//!    ([`crate::cli::runs::RunArgs`]): plan algorithms × sequence × trials with
+//!    run keys, execute on the local executor bounded by timeout, watchdog and
+//!    signal ladder, and hand every run to the analysis (metrics.json);
+//! 4. **summary** — from the results store alone (run.json + metrics.json):
+//!    per algorithm the median and min–max over trials of M1–M6 and ATE,
+//!    ranked by median M3 (ties: lower ATE), printed and written as Markdown
+//!    to `<results>/reports/<name>/summary.md`.
+//!
+//! Resumable like `evalctl run`: a second demo skips the runs that already
+//! succeeded (their keys are unchanged) and only rebuilds the report.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use std::collections::BTreeMap;
+
+use anyhow::bail;
+
+use crate::cli::runs::{RunArgs, SlurmArgs};
+use crate::exec::ExecutorKind;
+use crate::fetch::{ensure_sequences, FetchOptions, SequenceSelection};
+use crate::manifest::algorithms::AlgorithmsManifest;
+use crate::manifest::datasets::DatasetsManifest;
+use crate::store::{self, Metrics, RunState};
+
+/// What to run. [`DemoOptions::default_in`] is `evalctl demo` without arguments.
+#[derive(Debug, Clone)]
+pub struct DemoOptions {
+    /// Folder holding `datasets.yaml` and `algorithms.yaml`.
+    pub repo: PathBuf,
+    pub data_root: PathBuf,
+    pub results: PathBuf,
+    pub dataset: String,
+    pub sequence: String,
+    pub algorithms: Vec<String>,
+    pub trials: u32,
+    /// Report folder name under `<results>/reports/`.
+    pub report_name: String,
+}
+
+impl DemoOptions {
+    /// The no-argument demo: both ORB-SLAM3 variants × 3 trials on the
+    /// synthetic room, data in `<repo>/data`, results in `<repo>/results`.
+    pub fn default_in(repo: &Path) -> DemoOptions {
+        DemoOptions {
+            repo: repo.to_path_buf(),
+            data_root: repo.join("data"),
+            results: repo.join("results"),
+            dataset: "synthetic".into(),
+            sequence: "room_s1_300f_30hz".into(),
+            algorithms: vec!["orb_slam3_mono".into(), "orb_slam3_rgbd".into()],
+            trials: 3,
+            report_name: "demo".into(),
+        }
+    }
+}
+
+/// The repository folder: the working directory when it holds the
+/// manifests, else the source tree evalctl was built from.
+pub fn find_repo() -> PathBuf {
+    let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    if cwd.join("algorithms.yaml").is_file() && cwd.join("datasets.yaml").is_file() {
+        return cwd;
+    }
+    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    std::path::absolute(&built).unwrap_or(built)
+}
+
+/// What the demo produced.
+#[derive(Debug, Clone)]
+pub struct DemoOutcome {
+    /// One row per algorithm, ranked.
+    pub rows: Vec<Row>,
+    /// `<results>/reports/<name>/summary.md`.
+    pub summary: PathBuf,
+    pub sequence_dir: PathBuf,
+    /// Exit code of the run stage (0: every run succeeded).
+    pub runs_exit: ExitCode,
+    pub seconds: f64,
+}
+
+/// Run the demo pipeline. `say` receives one line per stage.
+pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
+    let start = Instant::now();
+    let datasets_yaml = o.repo.join("datasets.yaml");
+    let algorithms_yaml = o.repo.join("algorithms.yaml");
+
+    say(&format!("[1/4] dataset {}/{}", o.dataset, o.sequence));
+    let dm = DatasetsManifest::load(&datasets_yaml)?;
+    let selection = SequenceSelection {
+        globs: vec![o.sequence.clone()],
+        ..Default::default()
+    };
+    let opts = FetchOptions {
+        data_root: o.data_root.clone(),
+        ..FetchOptions::default()
+    };
+    let seqs = ensure_sequences(&dm, &o.dataset, &selection, &opts)?;
+    let Some(seq) = seqs.into_iter().next() else {
+        bail!("dataset {} has no sequence {}", o.dataset, o.sequence);
+    };
+    if seq.fetched {
+        say(&format!("      prepared {}", seq.path.display()));
+    }
+
+    say("[2/4] algorithms: Python environment and ORB vocabulary");
+    let am = AlgorithmsManifest::load(&algorithms_yaml)?;
+    for name in &o.algorithms {
+        let algo = am.get(name).map_err(anyhow::Error::msg)?;
+        crate::algos::prepare(name, algo, &o.repo, &|m| say(&format!("      {m}")))?;
+    }
+
+    say(&format!(
+        "[3/4] running {} × {} trial(s) on the local executor, analysing each run",
+        o.algorithms.join(", "),
+        o.trials
+    ));
+    let args = RunArgs {
+        algo: o.algorithms.clone(),
+        dataset: o.dataset.clone(),
+        sequences: vec![o.sequence.clone()],
+        exclude: Vec::new(),
+        tags: Vec::new(),
+        trials: o.trials,
+        jobs: 1,
+        executor: ExecutorKind::Local,
+        results: o.results.clone(),
+        data_root: o.data_root.clone(),
+        manifest: algorithms_yaml.clone(),
+        force: false,
+        retry_failed: false,
+        dry_run: false,
+        slurm: SlurmArgs::default(),
+    };
+    let runs_exit = crate::cli::runs::Command::Run(Box::new(args)).run()?;
+
+    say("[4/4] summary");
+    let rows = summarise(&o.results, &o.dataset, &o.sequence, &o.algorithms);
+    let report_dir = o.results.join("reports").join(&o.report_name);
+    let md = format!(
+        "# evalctl demo: {} / {}\n\nMedian [min–max] over trials, ranked by median M3 \
+         (u1 = 1 cm, u2 = 10 cm).\n\n{}",
+        o.dataset,
+        o.sequence,
+        markdown_table(&rows)
+    );
+    let summary = report_dir.join("summary.md");
+    crate::fsutil::write_atomic(&summary, md.as_bytes())?;
+    Ok(DemoOutcome {
+        rows,
+        summary,
+        sequence_dir: seq.path,
+        runs_exit,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Median, min and max of one metric over the analysed trials.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    pub n: usize,
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Spread {
+    /// `None` for no finite value. The median of an even count is the mean of
+    /// the two middle values (numpy's `median`).
+    pub fn of(values: &[f64]) -> Option<Spread> {
+        let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+        if v.is_empty() {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let median = if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        };
+        Some(Spread {
+            n,
+            median,
+            min: v[0],
+            max: v[n - 1],
+        })
+    }
+}
+
+/// One algorithm's trials on the demo's sequence.
+#[derive(Debug, Clone)]
+pub struct Row {
+    pub algorithm: String,
+    pub rank: Option<usize>,
+    pub runs: usize,
+    pub analysed: usize,
+    /// Run states with counts (`analysed`, `timed_out`, …).
+    pub states: BTreeMap<String, usize>,
+    /// By column key of [`COLUMNS`].
+    pub metrics: BTreeMap<&'static str, Spread>,
+}
+
+/// A column of the summary: key, header, value, and whether it is a fraction shown in percent.
+pub struct Column {
+    pub key: &'static str,
+    pub header: &'static str,
+    pub value: fn(&Metrics) -> Option<f64>,
+    pub percent: bool,
+}
+
+/// The summary's columns: the thesis metrics M1–M6 and the ATE rmse.
+pub const COLUMNS: [Column; 9] = [
+    Column {
+        key: "m1",
+        header: "M1 [%]",
+        value: |m| m.m1,
+        percent: true,
+    },
+    Column {
+        key: "m2_u1",
+        header: "M2(u1) [%]",
+        value: |m| m.m2_u1,
+        percent: true,
+    },
+    Column {
+        key: "m2_u2",
+        header: "M2(u2) [%]",
+        value: |m| m.m2_u2,
+        percent: true,
+    },
+    Column {
+        key: "m3",
+        header: "M3",
+        value: |m| m.m3,
+        percent: false,
+    },
+    Column {
+        key: "m3_star",
+        header: "M3*",
+        value: |m| m.m3_star,
+        percent: false,
+    },
+    Column {
+        key: "m4",
+        header: "M4 [m]",
+        value: |m| m.m4,
+        percent: false,
+    },
+    Column {
+        key: "m5",
+        header: "M5 [s]",
+        value: |m| m.m5,
+        percent: false,
+    },
+    Column {
+        key: "m6",
+        header: "M6 [s]",
+        value: |m| m.m6.flatten(),
+        percent: false,
+    },
+    Column {
+        key: "ate_rmse",
+        header: "ATE rmse [m]",
+        value: |m| m.ate.map(|a| a.rmse),
+        percent: false,
+    },
+];
+
+fn show(c: &Column, v: f64) -> String {
+    if c.percent {
+        format!("{:.1}", 100.0 * v)
+    } else if c.key.starts_with("m3") {
+        format!("{v:.3}")
+    } else if c.key == "m5" || c.key == "m6" {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+/// Collect the runs of `algorithms` on `dataset/sequence` from the results
+/// store and rank them by median M3 (higher first; ties: lower median ATE).
+pub fn summarise(results: &Path, dataset: &str, sequence: &str, algorithms: &[String]) -> Vec<Row> {
+    let mut rows: Vec<Row> = algorithms
+        .iter()
+        .map(|a| Row {
+            algorithm: a.clone(),
+            rank: None,
+            runs: 0,
+            analysed: 0,
+            states: BTreeMap::new(),
+            metrics: BTreeMap::new(),
+        })
+        .collect();
+    let mut values: Vec<BTreeMap<&'static str, Vec<f64>>> = vec![BTreeMap::new(); rows.len()];
+    for run in store::scan::scan(results) {
+        let Ok(rec) = &run.record else { continue };
+        if rec.spec.dataset != dataset || rec.spec.sequence != sequence {
+            continue;
+        }
+        let Some(i) = rows.iter().position(|r| r.algorithm == rec.spec.algorithm) else {
+            continue;
+        };
+        rows[i].runs += 1;
+        *rows[i]
+            .states
+            .entry(rec.state.as_str().to_string())
+            .or_default() += 1;
+        if rec.state != RunState::Analysed {
+            continue;
+        }
+        let Ok(m) = Metrics::load(&run.dir) else {
+            continue;
+        };
+        rows[i].analysed += 1;
+        for c in &COLUMNS {
+            if let Some(v) = (c.value)(&m) {
+                values[i].entry(c.key).or_default().push(v);
+            }
+        }
+    }
+    for (row, vals) in rows.iter_mut().zip(values) {
+        for (k, v) in vals {
+            if let Some(s) = Spread::of(&v) {
+                row.metrics.insert(k, s);
+            }
+        }
+    }
+    let key = |r: &Row| {
+        (
+            r.metrics.get("m3").map(|s| s.median),
+            r.metrics.get("ate_rmse").map(|s| s.median),
+        )
+    };
+    rows.sort_by(|a, b| {
+        let ((ma, ea), (mb, eb)) = (key(a), key(b));
+        match (ma, mb) {
+            (Some(x), Some(y)) => y.total_cmp(&x).then(
+                ea.unwrap_or(f64::INFINITY)
+                    .total_cmp(&eb.unwrap_or(f64::INFINITY)),
+            ),
+            (Some(_), None) => std::cmp::Ordering::Less,
+            (None, Some(_)) => std::cmp::Ordering::Greater,
+            (None, None) => a.algorithm.cmp(&b.algorithm),
+        }
+    });
+    let mut next = 1;
+    for r in &mut rows {
+        if r.metrics.contains_key("m3") {
+            r.rank = Some(next);
+            next += 1;
+        }
+    }
+    rows
+}
+
+fn cells(rows: &[Row]) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let mut header = vec![
+        "rank".to_string(),
+        "algorithm".to_string(),
+        "trials".to_string(),
+    ];
+    header.extend(COLUMNS.iter().map(|c| c.header.to_string()));
+    out.push(header);
+    for r in rows {
+        let mut line = vec![
+            r.rank.map_or("–".into(), |k| k.to_string()),
+            r.algorithm.clone(),
+            format!("{}/{}", r.analysed, r.runs),
+        ];
+        for c in &COLUMNS {
+            line.push(match r.metrics.get(c.key) {
+                Some(s) if s.n > 1 && s.min != s.max => {
+                    format!(
+                        "{} [{}–{}]",
+                        show(c, s.median),
+                        show(c, s.min),
+                        show(c, s.max)
+                    )
+                }
+                Some(s) => show(c, s.median),
+                None if c.key == "m6" && r.analysed > 0 => "never".into(),
+                None => "–".into(),
+            });
+        }
+        out.push(line);
+    }
+    out
+}
+
+/// The summary as a Markdown table.
+pub fn markdown_table(rows: &[Row]) -> String {
+    let c = cells(rows);
+    let mut out = String::new();
+    for (n, line) in c.iter().enumerate() {
+        out.push_str(&format!("| {} |\n", line.join(" | ")));
+        if n == 0 {
+            out.push_str(&format!("|{}\n", "---|".repeat(line.len())));
+        }
+    }
+    for r in rows {
+        let states: Vec<String> = r.states.iter().map(|(s, n)| format!("{s} ×{n}")).collect();
+        out.push_str(&format!("\n{}: {}", r.algorithm, states.join(", ")));
+    }
+    out.push('\n');
+    out
+}
+
+/// The summary as an aligned text table (what `evalctl demo` prints).
+pub fn summary_table(rows: &[Row]) -> String {
+    let rows = cells(rows);
+    let widths: Vec<usize> = (0..rows[0].len())
+        .map(|i| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut out = String::new();
+    for (n, r) in rows.iter().enumerate() {
+        let line: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .map(|(s, w)| format!("{s:<w$}", w = *w))
+            .collect();
+        out.push_str(line.join("  ").trim_end());
+        out.push('\n');
+        if n == 0 {
+            out.push_str(&"-".repeat(widths.iter().sum::<usize>() + 2 * (widths.len() - 1)));
+            out.push('\n');
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_of_odd_even_and_non_finite() {
+        let s = Spread::of(&[3.0, 1.0, 2.0]).expect("some");
+        assert_eq!((s.n, s.median, s.min, s.max), (3, 2.0, 1.0, 3.0));
+        let s = Spread::of(&[4.0, f64::NAN, 1.0, 2.0, 3.0]).expect("some");
+        assert_eq!((s.n, s.median), (4, 2.5));
+        assert!(Spread::of(&[f64::NAN]).is_none());
+    }
+}
