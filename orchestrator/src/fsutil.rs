@@ -6,7 +6,20 @@
 //! evalctl never leaves one (the same discipline as uv's cache).
 
 use std::io::Write;
+use std::os::unix::fs::PermissionsExt;
 use std::path::Path;
+
+/// The process umask, read once (by setting and restoring it: umask has no getter).
+fn current_umask() -> u32 {
+    static UMASK: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+    *UMASK.get_or_init(|| {
+        // SAFETY: umask only swaps the process file-mode mask; it cannot fail.
+        let old = unsafe { libc::umask(0o022) };
+        // SAFETY: as above, restores the previous mask.
+        unsafe { libc::umask(old) };
+        old as u32
+    })
+}
 
 /// Write `bytes` to `path` atomically (temporary file in the same directory,
 /// fsync, rename). Creates the parent directory when missing.
@@ -16,8 +29,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         _ => Path::new("."),
     };
     std::fs::create_dir_all(dir)?;
+    // tempfile creates 0600 files; the results are meant to be read by others
+    // (containers running as a non-root uid, report readers), so give the
+    // final file the mode a plain `File::create` would have: 0666 minus umask.
     let mut tmp = tempfile::Builder::new()
         .prefix(".evalctl-tmp-")
+        .permissions(std::fs::Permissions::from_mode(0o666 & !current_umask()))
         .tempfile_in(dir)?;
     tmp.write_all(bytes)?;
     tmp.as_file().sync_all()?;
@@ -48,5 +65,7 @@ mod tests {
             .map(|e| e.expect("entry").file_name())
             .collect();
         assert_eq!(names.len(), 1, "only the final file remains: {names:?}");
+        let mode = std::fs::metadata(&p).expect("stat").permissions().mode() & 0o777;
+        assert_eq!(mode, 0o666 & !current_umask(), "mode {mode:o}");
     }
 }
