@@ -1495,6 +1495,39 @@ fn bench_fetch_throughput_vs_curl() {
     let ours = t.elapsed().as_secs_f64();
     assert_eq!(f.size, SIZE);
     let mb = SIZE as f64 / 1e6;
+    // Where the time goes: the HTTP stream alone, sha256 alone.
+    let t = Instant::now();
+    let n = rt.block_on(async {
+        use futures_util::StreamExt;
+        let mut s = client
+            .get(server.url("/1g"))
+            .send()
+            .await
+            .expect("get")
+            .bytes_stream();
+        let (mut n, mut chunks) = (0u64, 0u64);
+        while let Some(c) = s.next().await {
+            n += c.expect("chunk").len() as u64;
+            chunks += 1;
+        }
+        (n, chunks)
+    });
+    let stream_only = t.elapsed().as_secs_f64();
+    let buf = vec![7u8; 1 << 20];
+    let t = Instant::now();
+    let mut h = sha2::Sha256::new();
+    for _ in 0..(SIZE >> 20) {
+        h.update(&buf);
+    }
+    let _ = h.finalize();
+    let hash_only = t.elapsed().as_secs_f64();
+    println!(
+        "  reqwest stream only {:.0} MB/s ({} chunks, {:.0} KiB average); sha256 only {:.0} MB/s",
+        mb / stream_only,
+        n.1,
+        n.0 as f64 / n.1 as f64 / 1024.0,
+        mb / hash_only
+    );
     println!(
         "loopback 1 GB: curl -o /dev/null {:.0} MB/s ({curl:.2} s); evalctl fetch_file to disk + sha256 {:.0} MB/s ({ours:.2} s); ratio {:.0} %",
         mb / curl,
