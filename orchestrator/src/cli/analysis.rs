@@ -348,10 +348,14 @@ fn print_report(r: &Report, json: bool) -> anyhow::Result<()> {
     } else {
         format!(" ({})", r.unit)
     };
+    let rel = serde_json::to_value(r.relation)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default();
     writeln!(
         out,
-        "{} w.r.t. {:?}{unit}, alignment {}",
-        r.metric, r.relation, r.alignment_mode
+        "{} w.r.t. {rel}{unit}, alignment {}",
+        r.metric, r.alignment_mode
     )?;
     writeln!(
         out,
