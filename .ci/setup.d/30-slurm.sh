@@ -51,7 +51,8 @@ else
     # --- slurm.conf ------------------------------------------------------------
     # `slurmd -C` prints "NodeName=... CPUs=... Boards=... SocketsPerBoard=...
     # CoresPerSocket=... ThreadsPerCore=... RealMemory=..." for this machine.
-    _node_hw="$(slurmd -C | head -n 1 | sed -e 's/^NodeName=[^ ]* //' -e 's/ *RealMemory=[0-9]*//')"
+    # (sed reads all of it: `head` could SIGPIPE slurmd under pipefail.)
+    _node_hw="$(slurmd -C | sed -n -e '1{s/^NodeName=[^ ]* //;s/ *RealMemory=[0-9]*//;p;}')"
     _mem_mb=$(( $(awk '/^MemTotal:/ {print $2}' /proc/meminfo) / 1024 * 9 / 10 ))
     _conf_new="$(cat <<EOF
 # Written by .ci/setup.d/30-slurm.sh — a single-node cluster for evalctl's tests.
@@ -87,7 +88,7 @@ EOF
     export SLURM_CONF="$_slurm_conf"
     _slurm_restart=1
     if [ -f "$_slurm_conf" ] && [ "$(cat "$_slurm_conf")" = "$_conf_new" ] \
-        && scontrol ping 2>/dev/null | grep -q 'is UP'; then
+        && [[ "$(scontrol ping 2>/dev/null || true)" == *"is UP"* ]]; then
         _slurm_restart=0
     fi
     if [ "$_slurm_restart" = 1 ]; then

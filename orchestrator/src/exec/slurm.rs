@@ -87,6 +87,8 @@ impl Default for SlurmOptions {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TaskRef {
     pub job_id: u64,
+    /// The batch's Slurm job name (tells our job from a reused id).
+    pub job_name: String,
     pub task_id: u32,
     pub submitted_at: chrono::DateTime<chrono::Utc>,
 }
@@ -100,6 +102,7 @@ fn latest_tasks(root: &Path, batches: &[SlurmBatch]) -> BTreeMap<PathBuf, TaskRe
                 root.join(r),
                 TaskRef {
                     job_id: b.record.job_id,
+                    job_name: b.job_name(),
                     task_id: i as u32,
                     submitted_at: b.record.submitted_at,
                 },
@@ -183,7 +186,11 @@ fn reconcile_root_with(
         by_job.entry(t.job_id).or_default().push((dir, t));
     }
     for (job_id, runs) in by_job {
-        let tasks = match client.show_job(job_id) {
+        let name = runs
+            .first()
+            .map(|(_, t)| t.job_name.clone())
+            .unwrap_or_default();
+        let tasks = match client.show_named_job(job_id, &name) {
             Ok(t) => t,
             Err(e) => {
                 // Controller unreachable: say so, mark nothing.
@@ -268,7 +275,7 @@ pub fn run_batch(
                 dir: abs,
                 job_id: t.job_id,
                 task_id: t.task_id,
-                submitted_at: t.submitted_at,
+                job_name: t.job_name.clone(),
             });
             continue;
         }
@@ -337,13 +344,13 @@ pub fn run_batch(
 }
 
 /// One array task the follower watches: the run in `dir` (absolute), task
-/// `task_id` of job `job_id` submitted at `submitted_at`.
+/// `task_id` of job `job_id` named `job_name`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Tracked {
     pub dir: PathBuf,
     pub job_id: u64,
     pub task_id: u32,
-    pub submitted_at: chrono::DateTime<chrono::Utc>,
+    pub job_name: String,
 }
 
 impl Tracked {
@@ -356,7 +363,7 @@ impl Tracked {
                     dir: root.join(r),
                     job_id: b.record.job_id,
                     task_id: i as u32,
-                    submitted_at: b.record.submitted_at,
+                    job_name: b.job_name(),
                 })
             })
             .collect()
@@ -407,7 +414,8 @@ pub fn follow(
         let (mut pending, mut running) = (0usize, 0usize);
         for (job_id, runs) in &by_job {
             let job_id = *job_id;
-            let tasks = match client.show_job(job_id) {
+            let name = runs.first().map(|t| t.job_name.as_str()).unwrap_or("");
+            let tasks = match client.show_named_job(job_id, name) {
                 Ok(t) => t,
                 Err(e) => {
                     bar.println(format!("evalctl: slurm job {job_id}: {e} (retrying)"));

@@ -106,6 +106,28 @@ pub fn list_batches(root: &Path) -> (Vec<SlurmBatch>, Vec<String>) {
     (batches, warnings)
 }
 
+/// The Slurm job name of the batch in `dir`: `evalctl-<batch folder name>`.
+///
+/// Job ids are unique only within one controller's life: a controller that
+/// lost its state (`slurmctld -c`, a re-installed cluster) hands out the same
+/// ids again. The name — unique per batch — tells our job from a stranger
+/// with the same id, so an old batch.json never reads someone else's job.
+pub fn job_name(dir: &Path) -> String {
+    format!(
+        "evalctl-{}",
+        dir.file_name()
+            .map(|n| n.to_string_lossy())
+            .unwrap_or_default()
+    )
+}
+
+impl SlurmBatch {
+    /// This batch's Slurm job name (see [`job_name`]).
+    pub fn job_name(&self) -> String {
+        job_name(&self.dir)
+    }
+}
+
 /// A fresh, unique batch directory name: `<UTC time>-<pid>-<n>`.
 pub fn new_batch_name(n: usize) -> String {
     format!(

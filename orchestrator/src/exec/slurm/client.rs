@@ -55,6 +55,8 @@ pub struct TaskInfo {
     pub task_id: u32,
     /// The task's own job id once it started (the array id while pending).
     pub job_id: u64,
+    /// `JobName=`.
+    pub job_name: String,
     pub state: SlurmState,
     /// `Reason=` (why pending, or why it ended: `NonZeroExitCode`, `TimeLimit`).
     pub reason: String,
@@ -119,6 +121,19 @@ impl SlurmClient {
         }
         let text = String::from_utf8_lossy(&out.stdout);
         Ok(Some(parse_show_job(&text)))
+    }
+
+    /// [`SlurmClient::show_job`], but a job whose name is not `name` counts
+    /// as unknown: the id was reused by another job after the controller
+    /// lost its state.
+    pub fn show_named_job(
+        &self,
+        job_id: u64,
+        name: &str,
+    ) -> Result<Option<Vec<TaskInfo>>, SlurmError> {
+        Ok(self
+            .show_job(job_id)?
+            .filter(|tasks| tasks.iter().all(|t| t.job_name == name)))
     }
 
     /// `scancel <job_id>` (the whole array) or `scancel <job_id>_<task>`.
@@ -261,6 +276,7 @@ pub fn parse_show_job(text: &str) -> Vec<TaskInfo> {
                     array_job_id,
                     task_id,
                     job_id,
+                    job_name: field(line, "JobName").unwrap_or("").to_string(),
                     state: state.clone(),
                     reason: field(line, "Reason").unwrap_or("").to_string(),
                     exit_code,
@@ -296,6 +312,7 @@ JobId=4 ArrayJobId=1 ArrayTaskId=0 ArrayTaskThrottle=2 JobName=j.sh JobState=TIM
         assert_eq!(tasks[0].state, SlurmState::Timeout);
         assert_eq!(tasks[0].exit_signal, Some(15));
         assert_eq!(tasks[0].job_id, 4);
+        assert_eq!(tasks[0].job_name, "j.sh");
         assert_eq!(tasks[1].state, SlurmState::Failed);
         assert_eq!(tasks[1].exit_code, Some(3));
         assert_eq!(tasks[1].reason, "NonZeroExitCode");

@@ -237,6 +237,7 @@ mod tests {
             array_job_id: 7,
             task_id: 2,
             job_id: 9,
+            job_name: "evalctl-b".into(),
             state,
             reason: reason.into(),
             exit_code: Some(0),

@@ -120,7 +120,7 @@ pub fn sbatch_args(record: &BatchRecord, batch_dir: &Path) -> Vec<OsString> {
         None => format!("--array=0-{k}"),
     };
     let mut args: Vec<OsString> = vec![
-        "--job-name=evalctl".into(),
+        format!("--job-name={}", super::batch::job_name(batch_dir)).into(),
         array.into(),
         format!("--time={}", record.time_limit_min).into(),
         "--nodes=1".into(),
@@ -339,6 +339,7 @@ mod tests {
             .map(|a| a.to_string_lossy().into_owned())
             .collect();
         assert!(args.contains(&"--array=0-2%2".to_string()), "{args:?}");
+        assert!(args.contains(&"--job-name=evalctl-b 1".to_string()), "{args:?}");
         assert!(args.contains(&"--cpus-per-task=2".to_string()));
         assert!(args.contains(&"--mem=512M".to_string()));
         assert!(args.contains(&"--partition=gpu".to_string()));
