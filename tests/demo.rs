@@ -275,6 +275,7 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
     );
     assert!(stdout.contains("report: "), "{stdout}");
     assert!(results.join("reports/demo/summary.md").is_file());
+    assert!(results.join("reports/demo/report.html").is_file());
     for (algo, alignment) in [("orb_slam3_mono", "sim3"), ("orb_slam3_rgbd", "se3")] {
         let ms = metrics_of(&results, "synthetic", algo);
         assert_eq!(ms.len(), 3, "{algo}: three analysed trials");

@@ -16,7 +16,8 @@
 //! 4. **summary** — from the results store alone (run.json + metrics.json):
 //!    per algorithm the median and min–max over trials of M1–M6 and ATE,
 //!    ranked by median M3 (ties: lower ATE), printed and written as Markdown
-//!    to `<results>/reports/<name>/summary.md`.
+//!    to `<results>/reports/<name>/summary.md`, beside the full HTML report
+//!    of [`crate::report::generate`] (every metric, charts).
 //!
 //! Resumable like `evalctl run`: a second demo skips the runs that already
 //! succeeded (their keys are unchanged) and only rebuilds the report.
@@ -86,6 +87,8 @@ pub struct DemoOutcome {
     pub rows: Vec<Row>,
     /// `<results>/reports/<name>/summary.md`.
     pub summary: PathBuf,
+    /// `<results>/reports/<name>/report.html` (the reports area's HTML report).
+    pub html: Option<PathBuf>,
     pub sequence_dir: PathBuf,
     /// Exit code of the run stage (0: every run succeeded).
     pub runs_exit: ExitCode,
@@ -159,9 +162,22 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
     );
     let summary = report_dir.join("summary.md");
     crate::fsutil::write_atomic(&summary, md.as_bytes())?;
+    // The full report (tables of every metric, charts, HTML) of the reports area.
+    let html = match crate::report::generate(&crate::report::ReportOptions {
+        results: o.results.clone(),
+        dataset: Some(o.dataset.clone()),
+        name: o.report_name.clone(),
+    }) {
+        Ok(out) => Some(out.dir.join("report.html")).filter(|p| p.is_file()),
+        Err(e) => {
+            say(&format!("      the HTML report could not be written: {e}"));
+            None
+        }
+    };
     Ok(DemoOutcome {
         rows,
         summary,
+        html,
         sequence_dir: seq.path,
         runs_exit,
         seconds: start.elapsed().as_secs_f64(),

@@ -241,7 +241,14 @@ impl Command {
                     o.dataset, o.sequence
                 );
                 print!("{}", crate::demo::summary_table(&out.rows));
-                println!("\nreport: {}", out.summary.display());
+                match &out.html {
+                    Some(h) => println!(
+                        "\nreport: {} (summary: {})",
+                        h.display(),
+                        out.summary.display()
+                    ),
+                    None => println!("\nreport: {}", out.summary.display()),
+                }
                 println!("demo finished in {:.0} s", out.seconds);
                 Ok(out.runs_exit)
             }
