@@ -339,7 +339,10 @@ mod tests {
             .map(|a| a.to_string_lossy().into_owned())
             .collect();
         assert!(args.contains(&"--array=0-2%2".to_string()), "{args:?}");
-        assert!(args.contains(&"--job-name=evalctl-b 1".to_string()), "{args:?}");
+        assert!(
+            args.contains(&"--job-name=evalctl-b 1".to_string()),
+            "{args:?}"
+        );
         assert!(args.contains(&"--cpus-per-task=2".to_string()));
         assert!(args.contains(&"--mem=512M".to_string()));
         assert!(args.contains(&"--partition=gpu".to_string()));
