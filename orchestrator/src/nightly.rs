@@ -23,9 +23,10 @@
 //! one (2 stays "evalctl itself failed"), so cron or a systemd timer's `OnFailure=`
 //! can alert on it.
 //!
-//! Steps 1–2 go through a [`Pipeline`]; [`ProcessPipeline`] runs the `evalctl`
-//! binary itself with argument vectors (never a shell), so the nightly exercises
-//! exactly the commands a person would type.
+//! Steps 1–2 go through a [`Pipeline`]: [`LibraryPipeline`] (what the command
+//! uses) calls the runs pipeline's entry point in-process; [`ProcessPipeline`] runs
+//! the `evalctl` binary itself with argument vectors (never a shell). An
+//! interrupted run (Ctrl-C) stops the nightly before it reports or writes history.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -501,6 +502,81 @@ impl Pipeline for ProcessPipeline {
     }
 }
 
+/// The run step through the runs engineer's library entry point (what `evalctl
+/// run` calls: `cli::runs::Command::Run`), in this process, so its progress bars,
+/// Ctrl-C handling and results lock are the real ones. Dataset verification goes
+/// through the `evalctl datasets verify` command ([`ProcessPipeline`]).
+#[derive(Debug, Clone)]
+pub struct LibraryPipeline {
+    pub verify: ProcessPipeline,
+}
+
+/// A nightly step was interrupted (Ctrl-C / SIGTERM): stop, compare nothing.
+#[derive(Debug, thiserror::Error)]
+#[error("interrupted: the nightly stops without a report (re-run it)")]
+pub struct Interrupted;
+
+impl LibraryPipeline {
+    /// Verification by the running binary, runs in-process.
+    pub fn current() -> anyhow::Result<Self> {
+        Ok(LibraryPipeline {
+            verify: ProcessPipeline::current()?,
+        })
+    }
+}
+
+impl Pipeline for LibraryPipeline {
+    fn verify_datasets(&mut self, cfg: &NightlyConfig) -> anyhow::Result<()> {
+        self.verify.verify_datasets(cfg)
+    }
+
+    fn run_entry(&mut self, cfg: &NightlyConfig, e: &MatrixEntry) -> anyhow::Result<()> {
+        use clap::ValueEnum;
+        let workdir = cfg.workdir.clone().unwrap_or_else(|| PathBuf::from("."));
+        let executor = match &e.executor {
+            Some(x) => crate::exec::ExecutorKind::from_str(x, true)
+                .map_err(|err| anyhow::anyhow!("matrix executor {x:?}: {err}"))?,
+            None => crate::exec::ExecutorKind::Local,
+        };
+        let args = crate::cli::runs::RunArgs {
+            algo: e.algorithms.clone(),
+            dataset: e.dataset.clone(),
+            sequences: e.sequences.clone(),
+            exclude: e.exclude.clone(),
+            tags: Vec::new(),
+            trials: e.trials.unwrap_or(1),
+            jobs: e.jobs.unwrap_or(1) as usize,
+            executor,
+            results: cfg.results.clone(),
+            data_root: cfg
+                .data_root
+                .clone()
+                .unwrap_or_else(|| workdir.join("data")),
+            manifest: cfg
+                .algorithms_manifest
+                .clone()
+                .unwrap_or_else(|| workdir.join("algorithms.yaml")),
+            force: true,
+            retry_failed: false,
+            dry_run: false,
+            slurm: crate::cli::runs::SlurmArgs::default(),
+        };
+        let code = crate::cli::runs::Command::Run(Box::new(args)).run()?;
+        // `evalctl run` exit codes: 0 all succeeded, 1 some run failed (shown in
+        // the report), 130 interrupted.
+        if code == std::process::ExitCode::from(130) {
+            return Err(Interrupted.into());
+        }
+        if code != std::process::ExitCode::SUCCESS {
+            return Err(anyhow::anyhow!(
+                "some runs of {} failed",
+                e.algorithms.join(",")
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// `evalctl datasets verify --dataset D [--manifest F] [--data-root R]`.
 pub fn verify_args(cfg: &NightlyConfig, dataset: &str) -> Vec<String> {
     let mut args = vec![
@@ -609,6 +685,9 @@ pub fn run_nightly(
             // A non-zero `evalctl run` usually means some runs failed: their states
             // are in the report, so the nightly goes on.
             if let Err(e) = pipeline.run_entry(cfg, entry) {
+                if e.downcast_ref::<Interrupted>().is_some() {
+                    return Err(e);
+                }
                 step_errors.push(format!("matrix[{i}]: {e:#}"));
             }
         }
@@ -934,5 +1013,55 @@ mod tests {
         std::fs::write(&p, text).expect("write");
         let err = load_history(dir.path()).expect_err("bad line").to_string();
         assert!(err.contains("history.jsonl:3"), "{err}");
+    }
+
+    #[test]
+    fn config_resolves_paths_and_builds_argument_vectors() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("nightly.yaml");
+        std::fs::write(
+            &p,
+            "algorithms_manifest: algorithms.yaml\ndata_root: /abs/data\nmatrix:\n  - { algorithms: [a, b], dataset: tum, sequences: [fr1_*], trials: 3 }\nthresholds: { m3_drop: 0.5 }\n",
+        )
+        .expect("write");
+        let cfg = NightlyConfig::load(&p).expect("config");
+        assert_eq!(cfg.results, dir.path().join("results"));
+        assert_eq!(cfg.thresholds.m3_drop, 0.5);
+        assert_eq!(cfg.thresholds.m1_drop, Thresholds::default().m1_drop);
+        let args = run_args(&cfg, &cfg.matrix[0]);
+        let manifest = dir.path().join("algorithms.yaml").display().to_string();
+        for want in [
+            "run",
+            "--force",
+            "a,b",
+            "tum",
+            "fr1_*",
+            "3",
+            "/abs/data",
+            manifest.as_str(),
+        ] {
+            assert!(
+                args.iter().any(|a| a == want),
+                "{want} missing from {args:?}"
+            );
+        }
+        assert_eq!(
+            verify_args(&cfg, "tum")[..4],
+            ["datasets", "verify", "--dataset", "tum"]
+        );
+
+        std::fs::write(&p, "matrix: []\n").expect("write");
+        let err = NightlyConfig::load(&p)
+            .expect_err("empty matrix")
+            .to_string();
+        assert!(
+            err.contains("nightly.yaml") && err.contains("matrix"),
+            "{err}"
+        );
+        std::fs::write(&p, "run: false\nthresholds: { m3_drop: -1 }\n").expect("write");
+        let err = NightlyConfig::load(&p).expect_err("negative").to_string();
+        assert!(err.contains("m3_drop"), "{err}");
+        std::fs::write(&p, "run: false\ncolour: red\n").expect("write");
+        assert!(NightlyConfig::load(&p).is_err(), "unknown keys are refused");
     }
 }

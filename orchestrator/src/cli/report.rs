@@ -8,7 +8,7 @@ use clap::Subcommand;
 use posetools::plot::tracks::TracksFigure;
 use posetools::plot::Figure;
 
-use crate::nightly::{self, NightlyConfig, ProcessPipeline};
+use crate::nightly::{self, LibraryPipeline, NightlyConfig};
 use crate::report::{self, ReportOptions};
 
 /// Plot, report and nightly subcommands.
@@ -120,7 +120,7 @@ impl Command {
             }
             Command::Nightly { config } => {
                 let cfg = NightlyConfig::load(&config)?;
-                let mut pipeline = ProcessPipeline::current()?;
+                let mut pipeline = LibraryPipeline::current()?;
                 let out = nightly::run_nightly(&cfg, &mut pipeline)?;
                 let c = &out.comparison;
                 for e in &c.step_errors {
