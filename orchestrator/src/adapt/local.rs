@@ -1,7 +1,7 @@
 //! `local`: a folder already on disk in TUM-like layout (`rgb.txt`, `rgb/`,
 //! optional `groundtruth.txt`, `depth.txt` + `depth/`), e.g. the shared
-//! fixture `kitti07_first160`. The folder is read only; its files are hard
-//! linked (or copied) into the canonical layout with headers stripped.
+//! fixture `kitti07_first160`. The folder is only read; its files are copied
+//! into the canonical layout with headers stripped.
 //!
 //! Calibration, first found of: the manifest camera; a canonical
 //! `calibration.yaml` in the folder; KITTI's P0 from `calib.txt` or

@@ -506,7 +506,7 @@ pub(crate) fn move_dir(src: &Path, dst: &Path) -> Result<(), AdaptError> {
     std::fs::rename(src, dst).map_err(io_err(src))
 }
 
-/// Copy a file or a tree (hard links where possible: the source may be read-only shared data).
+/// Copy a file or a tree.
 pub(crate) fn copy_tree(src: &Path, dst: &Path) -> Result<(), AdaptError> {
     let meta = std::fs::metadata(src).map_err(io_err(src))?;
     if meta.is_dir() {
@@ -521,9 +521,9 @@ pub(crate) fn copy_tree(src: &Path, dst: &Path) -> Result<(), AdaptError> {
         }
         Ok(())
     } else {
-        if std::fs::hard_link(src, dst).is_err() {
-            std::fs::copy(src, dst).map_err(io_err(src))?;
-        }
+        // A copy, not a hard link: a write into the sequence must never reach
+        // the source (shared fixtures are read-only by contract, not by inode).
+        std::fs::copy(src, dst).map_err(io_err(src))?;
         Ok(())
     }
 }
