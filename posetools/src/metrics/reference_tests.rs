@@ -458,3 +458,35 @@ fn projection_to_other_planes_matches_evo() {
         close(s.max, want[2], "max", &id);
     }
 }
+
+/// `--robust ls` is plain least squares: the same Sim3 as `--align sim3`
+/// (wiring of the robust presets into `prepare`); LS* refits after dropping
+/// the pairs beyond its fence, so its transform differs.
+#[test]
+fn robust_presets_are_wired_into_prepare() {
+    use crate::register::presets::Preset;
+    let gt = load("groundtruth.txt");
+    let est = load("rgbdslam_drift.txt");
+    let plain = PrepareOptions {
+        align: AlignMode::Sim3,
+        ..Default::default()
+    };
+    let ls = PrepareOptions {
+        robust: Some(Preset::Ls),
+        ..plain
+    };
+    let a = prepare(&gt, &est, &plain).expect("plain").alignment;
+    let b = prepare(&gt, &est, &ls).expect("ls").alignment;
+    assert!((a.scale - b.scale).abs() < 1e-12);
+    assert!(a.rotation.angle_to(&b.rotation) < 1e-12);
+    assert!((a.translation - b.translation).norm() < 1e-12);
+    let star = PrepareOptions {
+        robust: Some(Preset::LsStar),
+        ..plain
+    };
+    let c = prepare(&gt, &est, &star).expect("ls*").alignment;
+    assert!(
+        c.rotation.angle_to(&a.rotation) > 0.0,
+        "LS* refits on a subset"
+    );
+}
