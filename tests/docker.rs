@@ -407,8 +407,11 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
     };
     // SAFETY: getuid/getgid have no preconditions.
     let (uid, gid) = unsafe { (libc::getuid(), libc::getgid()) };
-    assert_eq!(fact("uid"), uid.to_string(), "{facts}");
-    assert_eq!(fact("gid"), gid.to_string(), "{facts}");
+    // Never root inside: root's containers run as nobody, others as themselves.
+    let (cuid, cgid) = evalctl::exec::docker::container_user(uid, gid);
+    assert_ne!(fact("uid"), "0", "{facts}");
+    assert_eq!(fact("uid"), cuid.to_string(), "{facts}");
+    assert_eq!(fact("gid"), cgid.to_string(), "{facts}");
     assert_eq!(fact("CapEff"), "0000000000000000", "{facts}");
     assert_eq!(fact("NoNewPrivs"), "1", "{facts}");
     assert_eq!(fact("interfaces"), "lo,", "network none: {facts}");

@@ -21,12 +21,13 @@
 //!   docker-init (tini) and the runner gets the ladder's SIGINT/SIGTERM with
 //!   default dispositions — a runner that is PID 1 itself would silently
 //!   ignore every signal it has no handler for, unlike under `local`.
-//! - **User.** The invoking uid:gid, so output files belong to the user.
-//!   When evalctl itself runs as root this is uid 0 — but with every
-//!   capability dropped and `no-new-privileges`, so it can only touch files
-//!   root owns (the mounts), like any unprivileged owner. A fixed non-root uid
-//!   (nobody) would not do here: evalctl's atomic writes (`tempfile`) create
-//!   0600 files, so `calibration.yaml` and `params.yaml` would be unreadable.
+//! - **User.** Never root. An unprivileged invoker's uid:gid is used as is,
+//!   so output files belong to the user. When evalctl itself runs as root the
+//!   container runs as `nobody` (65534:65534): the output folder is handed to
+//!   nobody for the run and everything in it is handed back to the invoking
+//!   uid:gid when the container has ended (whatever the outcome), so the
+//!   files still belong to the invoking user. This works because evalctl's
+//!   atomic writes create files 0666 minus umask (readable by nobody).
 //! - **Headless.** `QT_QPA_PLATFORM=offscreen`, `MPLBACKEND=Agg`, no
 //!   `DISPLAY`, `HOME=/tmp`, `PYTHONUNBUFFERED=1`, plus `docker.env`.
 //! - **Labels.** `evalctl.run_key`, `evalctl.instance` (this evalctl process:
@@ -243,10 +244,56 @@ fn build_log_dir() -> PathBuf {
     crate::algos::cache_root().join("build-logs")
 }
 
+/// `nobody:nogroup` on Debian, the user a root invoker's containers run as.
+pub const NOBODY: (u32, u32) = (65534, 65534);
+
 /// The uid:gid the container runs as, for an invoking `(uid, gid)`: the same
-/// (see the module docs for root).
+/// for an unprivileged invoker, [`NOBODY`] for root (see the module docs).
 pub fn container_user(uid: u32, gid: u32) -> (u32, u32) {
-    (uid, gid)
+    if uid == 0 {
+        NOBODY
+    } else {
+        (uid, gid)
+    }
+}
+
+/// Hand `dir` (not recursively) to `owner` so a container running as that
+/// user can create its outputs there.
+fn lend_dir(dir: &Path, owner: (u32, u32)) -> Result<(), ExecError> {
+    std::os::unix::fs::lchown(dir, Some(owner.0), Some(owner.1)).map_err(|e| {
+        ExecError::Start(format!(
+            "cannot hand {} to the container user: {e}",
+            dir.display()
+        ))
+    })
+}
+
+/// Give everything under `dir` (and `dir` itself) back to `owner`; symlinks
+/// are re-owned, never followed. Errors are collected, not fatal: a file the
+/// runner made unreadable must not turn a finished run into an evalctl error.
+fn reclaim_tree(dir: &Path, owner: (u32, u32)) -> Vec<String> {
+    let mut errors = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        if let Err(e) = std::os::unix::fs::lchown(&d, Some(owner.0), Some(owner.1)) {
+            errors.push(format!("{}: {e}", d.display()));
+        }
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            match entry.file_type() {
+                Ok(t) if t.is_dir() => stack.push(path),
+                _ => {
+                    if let Err(e) = std::os::unix::fs::lchown(&path, Some(owner.0), Some(owner.1)) {
+                        errors.push(format!("{}: {e}", path.display()));
+                    }
+                }
+            }
+        }
+    }
+    errors
 }
 
 fn abs(p: &Path) -> Result<String, ExecError> {
@@ -328,7 +375,17 @@ impl Executor for DockerExecutor {
         // SAFETY: getuid/getgid cannot fail and have no preconditions.
         let (uid, gid) = unsafe { (libc::getuid(), libc::getgid()) };
         let user = container_user(uid, gid);
-        self.execute_container(job, image, runner, *network, env, &seq, &out, user)
+        let lent = user != (uid, gid);
+        if lent {
+            lend_dir(&job.paths.output_dir, user)?;
+        }
+        let outcome = self.execute_container(job, image, runner, *network, env, &seq, &out, user);
+        if lent {
+            for e in reclaim_tree(&job.paths.output_dir, (uid, gid)) {
+                eprintln!("evalctl: warning: cannot give back to uid {uid}: {e}");
+            }
+        }
+        outcome
     }
 }
 
@@ -716,6 +773,7 @@ mod tests {
     #[test]
     fn containers_run_as_the_invoking_user() {
         assert_eq!(container_user(1000, 100), (1000, 100));
+        assert_eq!(container_user(0, 0), NOBODY, "never root");
     }
 }
 
@@ -847,6 +905,10 @@ pub fn benchmark(
         let out = scratch.join(format!("run-{i}"));
         std::fs::create_dir_all(&out)?;
         std::fs::write(out.join(store::PARAMS_YAML), "{}\n")?;
+        let (cuid, cgid) = container_user(uid, gid);
+        if (cuid, cgid) != (uid, gid) {
+            lend_dir(&out, (cuid, cgid)).map_err(|e| anyhow::anyhow!("{e}"))?;
+        }
         let (seq_s, out_s) = (
             abs(&seq).map_err(|e| anyhow::anyhow!("{e}"))?,
             abs(&out).map_err(|e| anyhow::anyhow!("{e}"))?,
@@ -866,7 +928,7 @@ pub fn benchmark(
                 "--security-opt",
                 "no-new-privileges",
                 "--user",
-                &format!("{uid}:{gid}"),
+                &format!("{cuid}:{cgid}"),
             ])
             .args([
                 "--mount",
