@@ -230,6 +230,52 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
 }
 
 #[test]
+fn ctrl_c_exits_130_and_leaves_a_resumable_part() {
+    const SIZE: u64 = 20_000_000;
+    let server = Server::start();
+    let mut r = Resource::seeded(61, SIZE);
+    r.faults.bytes_per_sec = Some(10_000_000);
+    server.put("/f", r);
+    let w = Work::new();
+    w.manifest(&single_file_manifest(&[server.url("/f")], None));
+    let part = w.download("blob", "blob.bin.part");
+    let child = w
+        .fetch_cmd("blob", &["--download-only"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let t0 = Instant::now();
+    while std::fs::metadata(&part).map(|m| m.len()).unwrap_or(0) < 2_000_000 {
+        assert!(t0.elapsed() < Duration::from_secs(30), "no progress");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    nix::sys::signal::kill(
+        nix::unistd::Pid::from_raw(child.id() as i32),
+        nix::sys::signal::Signal::SIGINT,
+    )
+    .expect("SIGINT");
+    let out = child.wait_with_output().expect("wait");
+    assert_eq!(out.status.code(), Some(130), "{}", text(&out));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("resume"));
+    let kept = std::fs::metadata(&part).expect("part kept").len();
+    assert!((2_000_000..SIZE).contains(&kept), "{kept}");
+    assert!(w.download("blob", "blob.bin.part.json").is_file());
+    server.update("/f", |r| r.faults.bytes_per_sec = None);
+    let out = w.fetch("blob", &["--download-only"]);
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(
+        sha256_of(&w.download("blob", "blob.bin")),
+        seeded_sha256(61, SIZE)
+    );
+    let log = server.log();
+    assert!(
+        log.iter().any(|s| s.status == 206 && s.start == kept),
+        "resumed at {kept}: {log:?}"
+    );
+}
+
+#[test]
 fn a_server_that_ignores_range_restarts_the_file_cleanly() {
     const SIZE: u64 = 8_000_000;
     let server = Server::start();
