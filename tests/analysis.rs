@@ -252,3 +252,31 @@ fn bad_input_fails_with_file_line_and_reason() {
     assert!(!ok);
     assert!(err.contains("unknown registration method"), "{err}");
 }
+
+#[test]
+fn kitti_poses_with_times_against_their_tum_conversion() {
+    let k = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    let poses = k.join("raw/07_gt_poses_full.txt");
+    let times = k.join("raw/times.txt");
+    let tum = k.join("groundtruth_full_seq07.txt");
+    let v = json(&[
+        "ape",
+        poses.to_str().expect("utf-8"),
+        tum.to_str().expect("utf-8"),
+        "--gt-times",
+        times.to_str().expect("utf-8"),
+        "--json",
+    ]);
+    // Same poses in two formats: all 1101 match and the error is rounding only.
+    assert_eq!(v["n"], 1101);
+    assert!(v["max"].as_f64().expect("max") < 1e-5, "{v}");
+    // Without the times file the KITTI time is the frame index (0, 1, 2 … s):
+    // only the few whole seconds that happen to fall near a frame time match.
+    let v = json(&[
+        "ape",
+        poses.to_str().expect("utf-8"),
+        tum.to_str().expect("utf-8"),
+        "--json",
+    ]);
+    assert!(v["n"].as_u64().expect("n") < 200, "{v}");
+}

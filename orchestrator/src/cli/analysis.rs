@@ -89,6 +89,12 @@ pub struct CommonArgs {
     /// File format of both files (auto: detect by content).
     #[arg(long, value_enum, default_value_t = FormatArg::Auto)]
     pub format: FormatArg,
+    /// KITTI ground truth: its times.txt (seconds per pose; else time = frame index).
+    #[arg(long, value_name = "FILE")]
+    pub gt_times: Option<PathBuf>,
+    /// KITTI estimate: its times.txt (seconds per pose; else time = frame index).
+    #[arg(long, value_name = "FILE")]
+    pub est_times: Option<PathBuf>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -238,14 +244,22 @@ fn relation(r: RelationArg) -> PoseRelation {
     }
 }
 
-fn load_one(path: &Path, format: FormatArg) -> anyhow::Result<Loaded> {
+fn load_one(path: &Path, format: FormatArg, times: Option<&Path>) -> anyhow::Result<Loaded> {
     let f = match format {
         FormatArg::Auto => None,
         FormatArg::Tum => Some(Format::Tum),
         FormatArg::Kitti => Some(Format::Kitti),
         FormatArg::Euroc => Some(Format::Euroc),
     };
-    let loaded = io::read(path, f)?;
+    let loaded = match times {
+        Some(t) => {
+            if matches!(f, Some(Format::Tum) | Some(Format::Euroc)) {
+                bail!("a times file (--gt-times/--est-times) only applies to KITTI poses");
+            }
+            io::kitti::read_with_times(path, t)?
+        }
+        None => io::read(path, f)?,
+    };
     for w in &loaded.warnings {
         eprintln!("evalctl: warning: {}: {w}", path.display());
     }
@@ -255,8 +269,8 @@ fn load_one(path: &Path, format: FormatArg) -> anyhow::Result<Loaded> {
 /// Read both files (in parallel: parsing dominates on large tracks).
 fn load_pair(c: &CommonArgs) -> anyhow::Result<(Track, Track)> {
     let (gt, est) = std::thread::scope(|s| {
-        let g = s.spawn(|| load_one(&c.gt, c.format));
-        let e = load_one(&c.est, c.format);
+        let g = s.spawn(|| load_one(&c.gt, c.format, c.gt_times.as_deref()));
+        let e = load_one(&c.est, c.format, c.est_times.as_deref());
         let g = g
             .join()
             .map_err(|_| anyhow::anyhow!("reader thread panicked"));
