@@ -295,6 +295,12 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
             std::collections::btree_map::Entry::Occupied(o) => o.into_mut(),
             std::collections::btree_map::Entry::Vacant(v) => v.insert(exec::engine(engine)?),
         };
+        // Algorithms evalctl installs itself (a runner with a pinned
+        // requirements.txt: a managed venv, the ORB vocabulary) are installed on
+        // first use, as `evalctl algorithms install` would; a no-op once done.
+        if engine == crate::manifest::algorithms::Engine::Local && !a.dry_run {
+            crate::algos::prepare(name, algo, &manifest_dir, &|m| eprintln!("{m}"))?;
+        }
         let p = ex
             .prepare(name, algo, &manifest_dir)
             .with_context(|| format!("preparing algorithm {name:?}"))?;
