@@ -42,6 +42,37 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
+/// Like [`write_atomic`] but without the per-file fsync: the file is complete
+/// or absent for every reader (rename), but durable only after a later
+/// [`sync_filesystem`]. For writing many small records at once (planning a
+/// batch of 1 000 runs), where one filesystem sync replaces 1 000 fsyncs.
+pub fn write_atomic_deferred(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    std::fs::create_dir_all(dir)?;
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".evalctl-tmp-")
+        .permissions(std::fs::Permissions::from_mode(0o666 & !current_umask()))
+        .tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// Flush every pending write of the filesystem holding `path` (syncfs(2)):
+/// makes the records written by [`write_atomic_deferred`] durable at once.
+pub fn sync_filesystem(path: &Path) -> std::io::Result<()> {
+    let f = std::fs::File::open(path)?;
+    use std::os::fd::AsRawFd;
+    // SAFETY: syncfs takes an open descriptor, which `f` keeps alive.
+    if unsafe { libc::syncfs(f.as_raw_fd()) } != 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    Ok(())
+}
+
 /// Serialize `value` as pretty JSON and write it atomically.
 pub fn write_json_atomic<T: serde::Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
     let mut bytes = serde_json::to_vec_pretty(value).map_err(std::io::Error::other)?;
@@ -67,5 +98,8 @@ mod tests {
         assert_eq!(names.len(), 1, "only the final file remains: {names:?}");
         let mode = std::fs::metadata(&p).expect("stat").permissions().mode() & 0o777;
         assert_eq!(mode, 0o666 & !current_umask(), "mode {mode:o}");
+        write_atomic_deferred(&p, b"three").expect("deferred write");
+        sync_filesystem(dir.path()).expect("syncfs");
+        assert_eq!(std::fs::read(&p).expect("read back"), b"three");
     }
 }

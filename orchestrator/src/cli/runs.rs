@@ -418,7 +418,8 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
                     }
                     _ => RunRecord::planned(p.key, p.spec, a.executor.as_str()),
                 };
-                record.save(&p.dir)?;
+                // One filesystem sync below instead of an fsync per record.
+                record.save_deferred(&p.dir)?;
                 runs.push(BatchRun {
                     dir: p.dir,
                     record,
@@ -426,6 +427,10 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
                 });
             }
         }
+    }
+    if runs.iter().any(|r| !r.analyse_only) {
+        crate::fsutil::sync_filesystem(&results)
+            .with_context(|| format!("cannot sync the results root {}", results.display()))?;
     }
     if runs.is_empty() {
         eprintln!("evalctl: nothing to do: every planned run already succeeded");

@@ -368,6 +368,21 @@ impl RunRecord {
             .map_err(|source| StoreError::Write { path, source })
     }
 
+    /// Write `run.json` atomically but leave durability to a later
+    /// [`crate::fsutil::sync_filesystem`] (planning many runs at once). A
+    /// record torn by a power loss before that sync reads as an error, and a
+    /// run whose record is unreadable is planned again.
+    pub fn save_deferred(&self, run_dir: &Path) -> Result<(), StoreError> {
+        let path = run_dir.join(RUN_JSON);
+        let mut bytes = serde_json::to_vec_pretty(self).map_err(|e| StoreError::Write {
+            path: path.clone(),
+            source: std::io::Error::other(e),
+        })?;
+        bytes.push(b'\n');
+        crate::fsutil::write_atomic_deferred(&path, &bytes)
+            .map_err(|source| StoreError::Write { path, source })
+    }
+
     /// Read `run.json` from `run_dir`.
     pub fn load(run_dir: &Path) -> Result<Self, StoreError> {
         let path = run_dir.join(RUN_JSON);
