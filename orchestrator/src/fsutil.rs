@@ -24,6 +24,19 @@ fn current_umask() -> u32 {
 /// Write `bytes` to `path` atomically (temporary file in the same directory,
 /// fsync, rename). Creates the parent directory when missing.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_via_temporary(path, bytes, true)
+}
+
+/// Like [`write_atomic`] but without the per-file fsync: the file is complete
+/// or absent for every reader (rename), but durable only after a later
+/// [`sync_filesystem`]. For writing many small records at once (planning a
+/// batch of 1 000 runs), where one filesystem sync replaces 1 000 fsyncs.
+pub fn write_atomic_deferred(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_via_temporary(path, bytes, false)
+}
+
+/// Temporary name in the target's directory, optional fsync, rename.
+fn write_via_temporary(path: &Path, bytes: &[u8], fsync: bool) -> std::io::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -37,26 +50,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         .permissions(std::fs::Permissions::from_mode(0o666 & !current_umask()))
         .tempfile_in(dir)?;
     tmp.write_all(bytes)?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
-}
-
-/// Like [`write_atomic`] but without the per-file fsync: the file is complete
-/// or absent for every reader (rename), but durable only after a later
-/// [`sync_filesystem`]. For writing many small records at once (planning a
-/// batch of 1 000 runs), where one filesystem sync replaces 1 000 fsyncs.
-pub fn write_atomic_deferred(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    std::fs::create_dir_all(dir)?;
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".evalctl-tmp-")
-        .permissions(std::fs::Permissions::from_mode(0o666 & !current_umask()))
-        .tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
+    if fsync {
+        tmp.as_file().sync_all()?;
+    }
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
 }
