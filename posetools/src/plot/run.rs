@@ -22,6 +22,7 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -243,6 +244,58 @@ pub(crate) fn equal_aspect(
     ((cx - hw, cx + hw), (cy - hh, cy + hh))
 }
 
+/// Metres-per-pixel-equal chart of one view on `panel`: caption, axis names and
+/// mesh; the ranges cover `points` (see [`equal_aspect`]). The plot area is the
+/// panel less the label areas (70 px left, 40 px below), the margins (2 × 12 px)
+/// and the caption (30 px).
+pub(crate) fn view_chart<'a, DB: DrawingBackend>(
+    panel: &'a DrawingArea<DB, Shift>,
+    view: View,
+    points: impl Iterator<Item = (f64, f64)> + Clone,
+    name: &str,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    let (caption, xd, yd) = view.labels();
+    let (pw, ph) = panel.dim_in_pixel();
+    let (aw, ah) = (pw as f64 - 70.0 - 24.0, ph as f64 - 40.0 - 24.0 - 30.0);
+    let ((x0, x1), (y0, y1)) = equal_aspect(points, aw.max(10.0), ah.max(10.0));
+    let mut chart = ChartBuilder::on(panel)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(de(name))?;
+    chart
+        .configure_mesh()
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 16))
+        .x_desc(xd)
+        .y_desc(yd)
+        .draw()
+        .map_err(de(name))?;
+    Ok(chart)
+}
+
+/// The legend box of a view chart (upper left, translucent white).
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    name: &str,
+) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 15))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()
+        .map_err(de(name))
+}
+
+/// The legend glyph of a line series: a 20 px stroke.
+pub(crate) fn line_glyph(c: RGBColor) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+}
+
 /// Start ▷ (a right-pointing triangle) at data point `$p`, sized in pixels.
 macro_rules! start_marker {
     ($p:expr, $c:expr) => {
@@ -275,32 +328,13 @@ impl Figure for TrajectoryFigure<'_> {
             .map_err(de(name))?;
         let panels = root.split_evenly((1, 2));
         for (panel, view) in panels.iter().zip([View::Top, View::Side]) {
-            let (caption, xd, yd) = view.labels();
-            let (pw, ph) = panel.dim_in_pixel();
-            // Plot area = panel − label areas − margins − caption (see below).
-            let (aw, ah) = (pw as f64 - 70.0 - 24.0, ph as f64 - 40.0 - 24.0 - 30.0);
             let all = self
                 .groundtruth
                 .positions
                 .iter()
                 .chain(self.estimate.positions.iter())
                 .map(|p| view.project(p));
-            let ((x0, x1), (y0, y1)) = equal_aspect(all, aw.max(10.0), ah.max(10.0));
-            let mut chart = ChartBuilder::on(panel)
-                .caption(caption, ("sans-serif", 18))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(de(name))?;
-            chart
-                .configure_mesh()
-                .label_style(("sans-serif", 15))
-                .axis_desc_style(("sans-serif", 16))
-                .x_desc(xd)
-                .y_desc(yd)
-                .draw()
-                .map_err(de(name))?;
+            let mut chart = view_chart(panel, view, all, name)?;
 
             let gt_pts: Vec<_> = self
                 .groundtruth
@@ -315,9 +349,7 @@ impl Figure for TrajectoryFigure<'_> {
                 ))
                 .map_err(de(name))?
                 .label("ground truth")
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], GT_GREY.stroke_width(2))
-                });
+                .legend(line_glyph(GT_GREY));
             for (track, c, label) in [
                 (self.matched, MATCHED_GREEN, "matched ground truth"),
                 (self.estimate, EST_BLUE, "registered estimate"),
@@ -328,9 +360,7 @@ impl Figure for TrajectoryFigure<'_> {
                         .draw_series(LineSeries::new(pts, c.stroke_width(2)))
                         .map_err(de(name))?;
                     if j == 0 {
-                        drawn.label(label).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                        });
+                        drawn.label(label).legend(line_glyph(c));
                     }
                 }
             }
@@ -362,14 +392,7 @@ impl Figure for TrajectoryFigure<'_> {
                     .draw_series(std::iter::once(stop_marker!(*l, GT_GREY)))
                     .map_err(de(name))?;
             }
-            chart
-                .configure_series_labels()
-                .label_font(("sans-serif", 15))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()
-                .map_err(de(name))?;
+            draw_legend(&mut chart, name)?;
         }
         Ok(())
     }

@@ -12,7 +12,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::run::{de, equal_aspect, start_marker, stop_marker, View};
+use super::run::{de, draw_legend, line_glyph, start_marker, stop_marker, view_chart, View};
 use super::{color, split_at_gaps, Figure, PlotError, Result, GAP_FACTOR};
 use crate::track::Track;
 
@@ -58,31 +58,15 @@ impl Figure for TracksFigure<'_> {
             .iter()
             .zip([View::Top, View::Side])
         {
-            let (caption, xd, yd) = view.labels();
-            let (pw, ph) = panel.dim_in_pixel();
-            let (aw, ah) = (pw as f64 - 94.0, ph as f64 - 94.0);
             let all = self
                 .tracks
                 .iter()
                 .flat_map(|(_, t)| t.positions.iter())
                 .map(|p| view.project(p));
-            let ((x0, x1), (y0, y1)) = equal_aspect(all, aw.max(10.0), ah.max(10.0));
+            let mut chart = view_chart(panel, view, all, name)?;
+            let (x0, x1) = (chart.x_range().start, chart.x_range().end);
+            let (y0, y1) = (chart.y_range().start, chart.y_range().end);
             let arrow_len = 0.04 * (x1 - x0).max(y1 - y0);
-            let mut chart = ChartBuilder::on(panel)
-                .caption(caption, ("sans-serif", 18))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(de(name))?;
-            chart
-                .configure_mesh()
-                .label_style(("sans-serif", 15))
-                .axis_desc_style(("sans-serif", 16))
-                .x_desc(xd)
-                .y_desc(yd)
-                .draw()
-                .map_err(de(name))?;
             for (k, (label, track)) in self.tracks.iter().enumerate() {
                 if track.is_empty() {
                     continue;
@@ -97,9 +81,7 @@ impl Figure for TracksFigure<'_> {
                         .draw_series(LineSeries::new(pts, c.stroke_width(2)))
                         .map_err(de(name))?;
                     if j == 0 {
-                        drawn.label(label.as_str()).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                        });
+                        drawn.label(label.as_str()).legend(line_glyph(c));
                     }
                 }
                 if let Some(every) = self.orientation_every.filter(|&k| k > 0) {
@@ -125,14 +107,7 @@ impl Figure for TracksFigure<'_> {
                     .draw_series(std::iter::once(stop_marker!(last, c)))
                     .map_err(de(name))?;
             }
-            chart
-                .configure_series_labels()
-                .label_font(("sans-serif", 15))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()
-                .map_err(de(name))?;
+            draw_legend(&mut chart, name)?;
         }
         Ok(())
     }
