@@ -280,3 +280,60 @@ fn kitti_poses_with_times_against_their_tum_conversion() {
     ]);
     assert!(v["n"].as_u64().expect("n") < 200, "{v}");
 }
+
+/// A ground robot's planar track is reported as planar (JSON `geometry`, a note
+/// in the table) and still aligned exactly; the hand-held fr1/xyz is volumetric;
+/// a straight line is refused as collinear.
+#[test]
+fn planar_tracks_are_reported_and_collinear_ones_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let (mut gt, mut est, mut line) = (String::new(), String::new(), String::new());
+    // Ground truth on the floor (z = 0); the estimate is it under a known Sim3:
+    // scale 0.5, a 90° rotation about x (so the estimate's plane is y = 0), t = (1, 2, 3).
+    for i in 0..200 {
+        let t = i as f64 * 0.05;
+        let (x, y) = (2.0 * (0.3 * t).cos(), (0.5 * t).sin() + 0.1 * t);
+        gt.push_str(&format!("{t:.3} {x} {y} 0 0 0 0 1\n"));
+        // R_x(90°)·(x, y, 0) = (x, 0, y); estimate = 0.5·R·p + t.
+        est.push_str(&format!(
+            "{t:.3} {} {} {} 0 0 0 1\n",
+            0.5 * x + 1.0,
+            2.0,
+            0.5 * y + 3.0
+        ));
+        line.push_str(&format!("{t:.3} {t} {} 0 0 0 0 1\n", 2.0 * t));
+    }
+    for (name, text) in [("gt.txt", &gt), ("est.txt", &est), ("line.txt", &line)] {
+        std::fs::write(dir.path().join(name), text).expect("write");
+    }
+    let p = |n: &str| dir.path().join(n).to_string_lossy().into_owned();
+    let v = json(&[
+        "ape",
+        &p("gt.txt"),
+        &p("est.txt"),
+        "--align",
+        "sim3",
+        "--json",
+    ]);
+    assert_eq!(v["geometry"]["kind"], "planar", "{v}");
+    assert!(v["geometry"]["spreads"][2].as_f64().expect("spread") < 1e-9);
+    assert!(v["rmse"].as_f64().expect("rmse") < 1e-9, "{v}");
+    assert!((v["alignment"]["scale"].as_f64().expect("scale") - 2.0).abs() < 1e-9);
+    let (ok, table, err) = evalctl(&["ape", &p("gt.txt"), &p("est.txt"), "--align", "se3"]);
+    assert!(ok, "{err}");
+    assert!(table.contains("planar"), "{table}");
+
+    let v = json(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--align",
+        "sim3",
+        "--json",
+    ]);
+    assert_eq!(v["geometry"]["kind"], "volumetric", "{v}");
+
+    let (ok, _, err) = evalctl(&["ape", &p("gt.txt"), &p("line.txt"), "--align", "se3"]);
+    assert!(!ok);
+    assert!(err.contains("collinear"), "{err}");
+}

@@ -14,6 +14,7 @@ use posetools::metrics::rpe::{self, DeltaUnit, RpeOptions};
 use posetools::metrics::{ape, prepare_owned, Plane, PoseRelation, PrepareOptions, Prepared};
 use posetools::register::align::{AlignMode, AlignWindow};
 use posetools::register::presets::Preset;
+use posetools::register::umeyama::ShapeKind;
 use posetools::register::Sim3Record;
 use posetools::stats::Statistics;
 use posetools::sync::{SyncMethod, SyncOptions};
@@ -340,6 +341,9 @@ struct Report<'a> {
     n_estimate: usize,
     alignment_mode: &'static str,
     alignment: Sim3Record,
+    /// Shape of the positions the alignment was fitted on (`kind`, `spreads`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    geometry: Option<posetools::register::umeyama::Shape>,
     #[serde(skip_serializing_if = "Option::is_none")]
     delta: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -391,6 +395,14 @@ fn print_report(r: &Report, json: bool) -> anyhow::Result<()> {
                 out,
                 "  R  [{:10.6} {:10.6} {:10.6}]",
                 row[0], row[1], row[2]
+            )?;
+        }
+        if let Some(g) = r.geometry.filter(|g| g.kind == ShapeKind::Planar) {
+            writeln!(
+                out,
+                "note: the aligned estimate positions are planar (principal spreads {:.3e} {:.3e} \
+                 {:.3e} m); the alignment is still unique (Umeyama 1991: rank ≥ 2)",
+                g.spreads[0], g.spreads[1], g.spreads[2]
             )?;
         }
     }
@@ -453,6 +465,7 @@ fn run_ape(a: ApeArgs) -> anyhow::Result<ExitCode> {
             n_estimate: n_est,
             alignment_mode: opts.align.name(),
             alignment: Sim3Record::from(&p.alignment),
+            geometry: p.geometry,
             delta: None,
             delta_unit: None,
             pairs: None,
@@ -488,6 +501,7 @@ fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
                 n_estimate: est.len(),
                 alignment_mode: "none",
                 alignment: Sim3Record::from(&posetools::Sim3::identity()),
+                geometry: None,
                 delta: Some(a.delta),
                 delta_unit: Some(unit),
                 pairs: Some(r.pairs.len()),
@@ -522,6 +536,7 @@ fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
             n_estimate: n_est,
             alignment_mode: opts.align.name(),
             alignment: Sim3Record::from(&p.alignment),
+            geometry: p.geometry,
             delta: Some(a.delta),
             delta_unit: Some(unit),
             pairs: Some(pairs.len()),

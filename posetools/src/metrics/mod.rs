@@ -37,7 +37,7 @@ use thiserror::Error;
 use crate::register::align::{alignment, AlignMode, AlignWindow};
 use crate::register::presets::Preset;
 use crate::register::scale::Fit;
-use crate::register::umeyama::RegistrationError;
+use crate::register::umeyama::{shape, RegistrationError, Shape};
 use crate::register::Sim3;
 use crate::stats::Statistics;
 use crate::sync::{associate, associate_owned, Association, SyncError, SyncOptions};
@@ -164,6 +164,10 @@ pub struct Prepared {
     pub association: Association,
     /// The transform applied to the estimate.
     pub alignment: Sim3,
+    /// The shape of the estimate positions the alignment was fitted on (for
+    /// `se3`, `sim3`, `scale`; `None` otherwise): planar sets are reported, not
+    /// refused (see [`crate::register::umeyama`]).
+    pub geometry: Option<Shape>,
 }
 
 /// Why an evaluation could not be computed.
@@ -221,6 +225,14 @@ fn crop(gt: &Track, opts: &PrepareOptions) -> Result<Track, MetricError> {
 }
 
 fn finish(mut association: Association, opts: &PrepareOptions) -> Result<Prepared, MetricError> {
+    let geometry = matches!(
+        opts.align,
+        AlignMode::Se3 | AlignMode::Sim3 | AlignMode::Scale
+    )
+    .then(|| {
+        let n = opts.align_window.count(&association.estimate);
+        shape(&association.estimate.positions[..n])
+    });
     let tf = match (opts.robust, opts.align) {
         (Some(preset), AlignMode::Se3 | AlignMode::Sim3) => {
             let n = opts.align_window.count(&association.estimate);
@@ -255,6 +267,7 @@ fn finish(mut association: Association, opts: &PrepareOptions) -> Result<Prepare
     Ok(Prepared {
         association,
         alignment: tf,
+        geometry,
     })
 }
 

@@ -14,8 +14,18 @@
 //! point sets make the rotation non-unique: the second singular value of `Σxy`
 //! vanishes. We detect that and return [`RegistrationError::Degenerate`] instead
 //! of a silently arbitrary rotation.
+//!
+//! Planar point sets (a ground robot, a car on flat road) are reported too
+//! ([`shape`], the `geometry` of [`crate::metrics::Prepared`]) but not refused:
+//! the thesis lists them with the degenerate cases, yet for point-to-point
+//! registration the optimum is unique whenever `rank Σxy ≥ m − 1 = 2`
+//! (Umeyama 1991, §III) — the sign matrix `S` fixes the one free axis, so the
+//! rotation of a planar set is exactly recovered (tested below). What a planar
+//! estimate cannot tell is a mirror image from the true one; `S` always picks
+//! the proper rotation.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, SymmetricEigen, UnitQuaternion, Vector3};
+use serde::Serialize;
 use thiserror::Error;
 
 use super::Sim3;
@@ -39,6 +49,65 @@ pub enum RegistrationError {
 
 /// Relative threshold on singular values below which we call the geometry degenerate.
 pub const DEGENERACY_TOL: f64 = 1e-10;
+
+/// Relative spread below which a principal axis counts as flat in [`shape`]:
+/// a set whose smallest principal standard deviation is ≤ 1e-6 of the largest
+/// (1 µm over 1 m) is planar; with two such axes it is collinear.
+pub const FLATNESS_TOL: f64 = 1e-6;
+
+/// What a point set spans.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    /// Fewer than two distinct points.
+    Coincident,
+    /// On a line: the rotation about it is free, registration is refused.
+    Collinear,
+    /// On a plane: registration is still unique (see the module docs).
+    Planar,
+    /// Spans all three dimensions.
+    Volumetric,
+}
+
+/// The shape of a point set and its principal standard deviations (metres,
+/// descending): the square roots of the eigenvalues of its covariance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Shape {
+    pub kind: ShapeKind,
+    pub spreads: [f64; 3],
+}
+
+/// Classify `points` by the singular values of their scatter (see [`FLATNESS_TOL`]).
+pub fn shape(points: &[Vector3<f64>]) -> Shape {
+    let n = points.len();
+    if n == 0 {
+        return Shape {
+            kind: ShapeKind::Coincident,
+            spreads: [0.0; 3],
+        };
+    }
+    let mu = points.iter().sum::<Vector3<f64>>() / n as f64;
+    let mut cov = Matrix3::zeros();
+    for p in points {
+        let d = p - mu;
+        cov += d * d.transpose();
+    }
+    cov /= n as f64;
+    let eig = SymmetricEigen::new(cov).eigenvalues;
+    let mut spreads = [eig[0], eig[1], eig[2]].map(|e| e.max(0.0).sqrt());
+    spreads.sort_by(|a, b| b.total_cmp(a));
+    let flat = |s: f64| s <= FLATNESS_TOL * spreads[0];
+    let kind = if spreads[0] <= f64::MIN_POSITIVE || !spreads[0].is_finite() {
+        ShapeKind::Coincident
+    } else if flat(spreads[1]) {
+        ShapeKind::Collinear
+    } else if flat(spreads[2]) {
+        ShapeKind::Planar
+    } else {
+        ShapeKind::Volumetric
+    };
+    Shape { kind, spreads }
+}
 
 /// Umeyama's closed form. `with_scale = false` gives SE3 (s = 1).
 ///
@@ -118,6 +187,52 @@ pub fn umeyama(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A planar set (z = 0, a ground robot) is reported planar and its Sim3 is
+    /// still recovered exactly: rank Σxy = 2 suffices (Umeyama 1991).
+    #[test]
+    fn planar_sets_are_reported_and_still_registered_exactly() {
+        let src: Vec<Vector3<f64>> = (0..40)
+            .map(|i| {
+                let a = i as f64 * 0.3;
+                Vector3::new(2.0 * a.cos() + 0.1 * a, a.sin(), 0.0)
+            })
+            .collect();
+        let sh = shape(&src);
+        assert_eq!(sh.kind, ShapeKind::Planar);
+        assert!(sh.spreads[2] < 1e-12 && sh.spreads[1] > 0.1, "{sh:?}");
+        let tf = Sim3::new(
+            UnitQuaternion::from_euler_angles(0.7, -0.4, 2.5),
+            Vector3::new(-1.0, 4.0, 0.5),
+            2.5,
+        );
+        let dst: Vec<_> = src.iter().map(|p| tf.apply_point(p)).collect();
+        assert_eq!(shape(&dst).kind, ShapeKind::Planar);
+        let est = umeyama(&src, &dst, true).expect("planar is not degenerate");
+        assert!(est.rotation.angle_to(&tf.rotation) < 1e-9);
+        assert!((est.translation - tf.translation).norm() < 1e-9);
+        assert!((est.scale - tf.scale).abs() < 1e-9);
+    }
+
+    #[test]
+    fn shapes_of_lines_points_and_volumes() {
+        let line: Vec<_> = (0..10)
+            .map(|i| Vector3::new(1.0, 2.0, 3.0) * i as f64)
+            .collect();
+        assert_eq!(shape(&line).kind, ShapeKind::Collinear);
+        assert_eq!(
+            shape(&[Vector3::new(1.0, 1.0, 1.0); 5]).kind,
+            ShapeKind::Coincident
+        );
+        assert_eq!(shape(&[]).kind, ShapeKind::Coincident);
+        let cube: Vec<_> = (0..8)
+            .map(|i| Vector3::new((i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64))
+            .collect();
+        let sh = shape(&cube);
+        assert_eq!(sh.kind, ShapeKind::Volumetric);
+        // Unit cube corners: every principal std is 0.5.
+        assert!(sh.spreads.iter().all(|s| (s - 0.5).abs() < 1e-12), "{sh:?}");
+    }
 
     #[test]
     fn recovers_known_sim3() {
