@@ -145,21 +145,13 @@ impl Figure for SeriesFigure {
             self.series.iter().flat_map(|(_, v)| v.iter().copied()),
             1e-6,
         );
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, ("sans-serif", 22))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(de(name))?;
-        chart
-            .configure_mesh()
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 16))
-            .x_desc("time [s]")
-            .y_desc(&self.y_label)
-            .draw()
-            .map_err(de(name))?;
+        let mut chart = xy_chart(
+            root,
+            (&self.title, 22),
+            (x0..x1, y0..y1),
+            ("time [s]", &self.y_label),
+            name,
+        )?;
         for (k, (label, values)) in self.series.iter().enumerate() {
             let style = color(k).stroke_width(2);
             for (j, run) in self.runs.iter().enumerate() {
@@ -258,12 +250,24 @@ pub(crate) fn view_chart<'a, DB: DrawingBackend>(
     let (pw, ph) = panel.dim_in_pixel();
     let (aw, ah) = (pw as f64 - 70.0 - 24.0, ph as f64 - 40.0 - 24.0 - 30.0);
     let ((x0, x1), (y0, y1)) = equal_aspect(points, aw.max(10.0), ah.max(10.0));
-    let mut chart = ChartBuilder::on(panel)
-        .caption(caption, ("sans-serif", 18))
+    xy_chart(panel, (caption, 18), (x0..x1, y0..y1), (xd, yd), name)
+}
+
+/// The chart every per-run figure uses: caption (text, size), 12 px margin,
+/// 40 px / 70 px label areas, the mesh with axis names (x, y).
+fn xy_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: (&str, u32),
+    (xr, yr): (Range<f64>, Range<f64>),
+    (xd, yd): (&str, &str),
+    name: &str,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption.0, ("sans-serif", caption.1))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(xr, yr)
         .map_err(de(name))?;
     chart
         .configure_mesh()
