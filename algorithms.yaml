@@ -21,6 +21,25 @@
 #   watchdog: { idle: 120 }                             stop when no output grew for 120 s (default: off)
 #   limits: { memory: 4G, cpus: 2, pids: 512 }          local enforces memory; docker all three
 #   sequences: { include: [GLOB...], exclude: [GLOB...] }   over sequence names or dataset/sequence
+#   assets:                                             files it needs besides its runner, by role:
+#     ROLE:
+#       kind: orb_vocabulary                            (required) how it is checked and replaced
+#       urls: [URL, MIRROR...]                          (required) http(s), tried in order
+#       sha256: HEX                                     of the download; absent = trust on first use:
+#                                                       the first complete download's size + sha256
+#                                                       go to algorithms.lock (beside this file,
+#                                                       key assets/<file name>) and are enforced
+#                                                       ever after (like datasets.lock)
+#       size: BYTES                                     of the download, when known
+#       file_name: NAME                                 download cache name (default: last URL segment)
+#       member: PATH                                    the file inside a .tar/.tar.gz/.zip (absent:
+#                                                       the download is the file)
+#       expect: { k: 10, levels: 6, nodes: N }          orb_vocabulary: header (and node count) it must have
+#     Fetched on first use (`evalctl algorithms install`, `evalctl run`, `evalctl demo`) with a 5 s
+#     connect timeout, extracted as untrusted input, checked, cached with a record. An
+#     orb_vocabulary that cannot be fetched is replaced by a trained one (`evalctl vocab train`);
+#     EVALCTL_VOCAB_SOURCE=auto|official|trained (or --vocab) chooses. Assets that download the same
+#     file name must be defined identically.
 #
 # Real entries (ORB-SLAM3 via pyorbslam3, the Docker images) are added by their
 # owners below; keep one entry per block, alphabetical.
@@ -46,6 +65,18 @@ algorithms:
     timeout: {factor: 4, constant: 120}
     watchdog: {idle: 90}
     limits: {memory: 6G}
+    assets:
+      # The official DBoW2 vocabulary of ORB-SLAM (ORBvoc.txt, k=10 L=6, ~145 MB text). No sha256
+      # is published for it and GitHub is not reachable from the machines this was written on,
+      # so its digest is trust-on-first-use (algorithms.lock); commit the lock once recorded.
+      # The node count is not pinned for the same reason: only k and L are checked.
+      vocabulary:
+        kind: orb_vocabulary
+        urls:
+          - https://github.com/UZ-SLAMLab/ORB_SLAM3/raw/master/Vocabulary/ORBvoc.txt.tar.gz
+          - https://github.com/raulmur/ORB_SLAM2/raw/master/Vocabulary/ORBvoc.txt.tar.gz
+        member: ORBvoc.txt
+        expect: {k: 10, levels: 6}
   orb_slam3_rgbd:
     description: ORB-SLAM3 RGB-D (pyorbslam3 0.1.1 wheel), frames paced at the sequence's rate
     sensor: rgbd
@@ -55,6 +86,18 @@ algorithms:
     timeout: {factor: 4, constant: 120}
     watchdog: {idle: 90}
     limits: {memory: 6G}
+    assets:
+      # The official DBoW2 vocabulary of ORB-SLAM (ORBvoc.txt, k=10 L=6, ~145 MB text). No sha256
+      # is published for it and GitHub is not reachable from the machines this was written on,
+      # so its digest is trust-on-first-use (algorithms.lock); commit the lock once recorded.
+      # The node count is not pinned for the same reason: only k and L are checked.
+      vocabulary:
+        kind: orb_vocabulary
+        urls:
+          - https://github.com/UZ-SLAMLab/ORB_SLAM3/raw/master/Vocabulary/ORBvoc.txt.tar.gz
+          - https://github.com/raulmur/ORB_SLAM2/raw/master/Vocabulary/ORBvoc.txt.tar.gz
+        member: ORBvoc.txt
+        expect: {k: 10, levels: 6}
   # --- end of built-in ------------------------------------------------------------------------
   # --- Docker images (issue 5): build contexts under dockerfiles/, `evalctl images build` ------
   # Built and run on these machines: orb_slam3_*_docker (FROM the debootstrap base, pinned

@@ -6,7 +6,13 @@
 //!   and node count (parsed here independently of evalctl's own parser);
 //! - `evalctl demo`: ORB-SLAM3 mono and RGB-D on the synthetic room, through
 //!   the run pipeline, meet the issue's accuracy bounds;
-//! - the same pipeline on the real KITTI frames of `../shared/data`.
+//! - the same pipeline on the real KITTI frames of `../shared/data`;
+//! - the official vocabulary asset against a real HTTP server on 127.0.0.1
+//!   (tests/support/http_server.rs): fetched through a failing mirror,
+//!   verified, extracted, checked and locked; corrupted bytes or the wrong
+//!   shape rejected with nothing installed; an unreachable server falls back to
+//!   training (auto) or fails (official); and the vocabulary's sha256 enters
+//!   the run key. None of these runs ORB-SLAM3.
 //!
 //! The ORB-SLAM3 tests install the pinned wheel into evalctl's managed
 //! environment on first use (the default cache, shared by the tests) and run
@@ -18,6 +24,11 @@ use std::process::Command;
 use std::sync::Mutex;
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use sha2::{Digest, Sha256};
+
+#[path = "support/http_server.rs"]
+mod http_server;
+use http_server::{Resource, Server};
 
 static HEAVY: Mutex<()> = Mutex::new(());
 
@@ -395,4 +406,376 @@ fn colmap_sfm_registers_the_synthetic_room() {
     );
     assert!(n >= 18, "{n} of 20 images registered");
     assert!(rmse <= 0.01 * path, "ATE {rmse} m on a {path} m path");
+}
+
+// ---------------------------------------------------------------- vocabulary assets
+
+/// A small, valid DBoW2 text vocabulary: k = 10, L = `levels`, full tree, IDF
+/// weights > 0, descriptor bytes from `seed` (splitmix64).
+fn small_vocabulary(seed: u64, levels: u32) -> String {
+    let mut lines = vec![format!("10 {levels}  0 0")];
+    let mut word = 0u64;
+    let (mut parents, mut next_id) = (vec![0usize], 1usize);
+    for depth in 1..=levels {
+        let mut level = Vec::new();
+        for &p in &parents {
+            for _ in 0..10 {
+                let leaf = depth == levels;
+                let bytes: Vec<String> = (0..32)
+                    .map(|j| {
+                        (http_server::splitmix64(seed * 1_000_003 + word * 32 + j) % 256)
+                            .to_string()
+                    })
+                    .collect();
+                word += 1;
+                let w = if leaf {
+                    0.5 + (word % 7) as f64 * 0.25
+                } else {
+                    0.0
+                };
+                lines.push(format!("{p} {} {} {w}", leaf as u8, bytes.join(" ")));
+                level.push(next_id);
+                next_id += 1;
+            }
+        }
+        parents = level;
+    }
+    lines.join("\n")
+}
+
+/// A .tar.gz of (name, bytes) entries, as `tar czf` would make it.
+fn tar_gz(entries: &[(&str, &[u8])]) -> Vec<u8> {
+    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    let mut t = tar::Builder::new(gz);
+    for (name, bytes) in entries {
+        let mut h = tar::Header::new_gnu();
+        h.set_size(bytes.len() as u64);
+        h.set_mode(0o644);
+        h.set_cksum();
+        t.append_data(&mut h, name, *bytes).expect("tar entry");
+    }
+    t.into_inner().expect("tar").finish().expect("gzip")
+}
+
+fn sha256_hex(b: &[u8]) -> String {
+    hex::encode(Sha256::digest(b))
+}
+
+/// An algorithms.yaml in `dir` with the ORB-SLAM3 runner of this repository
+/// and an official-vocabulary asset at `urls`.
+fn vocab_manifest(dir: &Path, urls: &[String], levels: u32, nodes: Option<usize>) -> PathBuf {
+    std::fs::create_dir_all(dir).expect("manifest dir");
+    let runner = repo().join("runners/orb_slam3/run");
+    let runner = std::path::absolute(&runner).expect("absolute runner");
+    let nodes = nodes.map(|n| format!(", nodes: {n}")).unwrap_or_default();
+    let text = format!(
+        "algorithms:\n  orb_slam3_mono:\n    description: test\n    sensor: mono\n    executors: [local]\n    \
+         local: {{command: [{}]}}\n    parameters: {{sensor: mono}}\n    assets:\n      vocabulary:\n        \
+         kind: orb_vocabulary\n        urls: [{}]\n        member: ORBvoc.txt\n        \
+         expect: {{k: 10, levels: {levels}{nodes}}}\n",
+        runner.display(),
+        urls.join(", ")
+    );
+    let p = dir.join("algorithms.yaml");
+    std::fs::write(&p, text).expect("write manifest");
+    p
+}
+
+fn output(c: &mut Command) -> (bool, String, String) {
+    let o = c.output().expect("start evalctl");
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(
+        &std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())),
+    )
+    .expect("json")
+}
+
+#[test]
+fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let text = small_vocabulary(1, 2);
+    let tgz = tar_gz(&[
+        ("README.txt", b"not the vocabulary".as_slice()),
+        ("ORBvoc.txt", text.as_bytes()),
+    ]);
+    let server = Server::start();
+    server.put("/uz/ORBvoc.txt.tar.gz", Resource::bytes(tgz.clone()));
+    // The first mirror answers 404: the second one must be used.
+    let urls = [
+        server.url("/gone/ORBvoc.txt.tar.gz"),
+        server.url("/uz/ORBvoc.txt.tar.gz"),
+    ];
+    let mdir = tmp.path().join("m");
+    let manifest = vocab_manifest(&mdir, &urls, 2, Some(110));
+    let out = tmp.path().join("a/ORBvoc.txt");
+    let stdout = run_ok(
+        evalctl()
+            .args(["vocab", "fetch", "--manifest"])
+            .arg(&manifest)
+            .arg("--out")
+            .arg(&out),
+    );
+    assert_eq!(std::fs::read_to_string(&out).expect("installed"), text);
+    let rec = json(&tmp.path().join("a/ORBvoc.json"));
+    assert_eq!(rec["origin"], "official");
+    assert_eq!(rec["url"], urls[1].as_str());
+    assert_eq!(rec["sha256"], sha256_hex(text.as_bytes()).as_str());
+    assert_eq!(rec["archive_sha256"], sha256_hex(&tgz).as_str());
+    assert_eq!(
+        (
+            &rec["info"]["k"],
+            &rec["info"]["levels"],
+            &rec["info"]["nodes"],
+            &rec["info"]["words"]
+        ),
+        (
+            &serde_json::json!(10),
+            &serde_json::json!(2),
+            &serde_json::json!(110),
+            &serde_json::json!(100)
+        )
+    );
+    assert!(
+        stdout.contains("official") && stdout.contains(&sha256_hex(text.as_bytes())),
+        "{stdout}"
+    );
+    // Trust on first use: size and sha256 of the archive recorded beside the manifest.
+    let lock = json(&mdir.join("algorithms.lock"));
+    let entry = &lock["files"]["assets/ORBvoc.txt.tar.gz"];
+    assert_eq!(entry["size"].as_u64(), Some(tgz.len() as u64));
+    assert_eq!(entry["sha256"], sha256_hex(&tgz).as_str());
+    let served = server.log();
+    assert_eq!(
+        served.iter().map(|s| s.status).collect::<Vec<_>>(),
+        vec![404, 200],
+        "{served:?}"
+    );
+
+    // A cached official vocabulary is used as it is, without a request.
+    for source in ["auto", "official"] {
+        let stdout = run_ok(
+            evalctl()
+                .args(["vocab", "ensure", "--source", source, "--manifest"])
+                .arg(&manifest)
+                .arg("--out")
+                .arg(&out),
+        );
+        assert!(stdout.contains("official ORBvoc.txt"), "{stdout}");
+    }
+    assert_eq!(
+        server.log().len(),
+        2,
+        "no new request for a cached vocabulary"
+    );
+
+    // The wrong shape (the manifest expects L = 6) is refused; nothing is installed.
+    let m2 = vocab_manifest(&tmp.path().join("m2"), &urls[1..], 6, None);
+    let bad = tmp.path().join("c/ORBvoc.txt");
+    let (ok, _, stderr) = output(
+        evalctl()
+            .args(["vocab", "fetch", "--manifest"])
+            .arg(&m2)
+            .arg("--out")
+            .arg(&bad),
+    );
+    assert!(
+        !ok && stderr.contains("k=10 L=2") && stderr.contains("expects k=10 L=6"),
+        "{stderr}"
+    );
+    assert!(!bad.exists() && !bad.with_extension("json").exists());
+
+    // Corrupted bytes differ from the locked digest: discarded, nothing at
+    // the final path, no partial download left, the lock unchanged — and with
+    // source `official` no training happens either.
+    server.update("/uz/ORBvoc.txt.tar.gz", |r| r.faults.corrupt_at = Some(100));
+    let out2 = tmp.path().join("b/ORBvoc.txt");
+    for args in [
+        vec!["vocab", "fetch"],
+        vec!["vocab", "ensure", "--source", "official"],
+    ] {
+        let (ok, _, stderr) = output(
+            evalctl()
+                .args(&args)
+                .arg("--manifest")
+                .arg(&manifest)
+                .arg("--out")
+                .arg(&out2),
+        );
+        assert!(!ok, "{args:?} must fail on corrupted bytes");
+        assert!(
+            stderr.contains("sha256 mismatch") && stderr.contains(&sha256_hex(&tgz)),
+            "{stderr}"
+        );
+        assert!(!out2.exists() && !out2.with_extension("json").exists());
+        let leftovers: Vec<_> = std::fs::read_dir(tmp.path().join("b/downloads"))
+            .map(|d| d.flatten().map(|e| e.file_name()).collect())
+            .unwrap_or_default();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+    }
+    assert_eq!(
+        json(&mdir.join("algorithms.lock")),
+        lock,
+        "the lock keeps the first digest"
+    );
+
+    // A bad source name is an error naming the variable.
+    let (ok, _, stderr) = output(
+        evalctl()
+            .args(["vocab", "ensure", "--manifest"])
+            .arg(&manifest)
+            .arg("--out")
+            .arg(&out2)
+            .env("EVALCTL_VOCAB_SOURCE", "internet"),
+    );
+    assert!(!ok && stderr.contains("EVALCTL_VOCAB_SOURCE"), "{stderr}");
+}
+
+/// A port on 127.0.0.1 nobody listens on (connections are refused).
+fn closed_port() -> u16 {
+    let l = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+    l.local_addr().expect("addr").port()
+}
+
+#[test]
+fn unreachable_official_vocabulary_falls_back_to_training_only_when_allowed() {
+    let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let url = format!("http://127.0.0.1:{}/ORBvoc.txt.tar.gz", closed_port());
+    let manifest = vocab_manifest(&tmp.path().join("m"), std::slice::from_ref(&url), 6, None);
+    let out = tmp.path().join("v/ORBvoc.txt");
+    let ensure = |source: &str| {
+        output(
+            evalctl()
+                .args([
+                    "vocab",
+                    "ensure",
+                    "--source",
+                    source,
+                    "--synthetic-frames",
+                    "6",
+                    "--levels",
+                    "3",
+                ])
+                .arg("--manifest")
+                .arg(&manifest)
+                .arg("--out")
+                .arg(&out),
+        )
+    };
+    // official: fail, naming the mirror, nothing installed.
+    let (ok, _, stderr) = ensure("official");
+    assert!(!ok && stderr.contains(&url), "{stderr}");
+    assert!(!out.exists());
+    // auto: one line says why, then a vocabulary is trained (for real, tiny).
+    let (ok, stdout, stderr) = ensure("auto");
+    assert!(ok, "{stdout}\n{stderr}");
+    let why = stderr
+        .lines()
+        .find(|l| l.contains("official ORB vocabulary unavailable"))
+        .unwrap_or_else(|| panic!("no fallback reason in {stderr}"));
+    assert!(
+        why.contains(&url) && why.contains("training one instead"),
+        "{why}"
+    );
+    let rec = json(&out.with_extension("json"));
+    assert_eq!(rec["origin"], "trained");
+    assert!(
+        rec["fallback_reason"]
+            .as_str()
+            .is_some_and(|r| r.contains(&url)),
+        "{rec}"
+    );
+    assert_eq!(
+        (&rec["training"]["k"], &rec["training"]["levels"]),
+        (&serde_json::json!(10), &serde_json::json!(3))
+    );
+    let (k, l, nodes, words, _) = parse_vocabulary(&out);
+    assert_eq!((k, l), (10, 3));
+    assert_eq!(rec["info"]["nodes"].as_u64(), Some(nodes as u64));
+    assert_eq!(rec["info"]["words"].as_u64(), Some(words as u64));
+    assert!(
+        stdout.contains("trained") && stdout.contains("official not used"),
+        "{stdout}"
+    );
+    // official still refuses the trained one (and still cannot fetch).
+    let (ok, _, _) = ensure("official");
+    assert!(!ok);
+    assert_eq!(
+        json(&out.with_extension("json"))["origin"],
+        "trained",
+        "the trained file stays"
+    );
+}
+
+/// The run key printed by `evalctl run --dry-run` for one planned run.
+fn dry_run_key(manifest: &Path, data: &Path, results: &Path, vocab: Option<&Path>) -> String {
+    let mut c = evalctl();
+    c.args([
+        "run",
+        "--algo",
+        "orb_slam3_mono",
+        "--dataset",
+        "vk",
+        "--dry-run",
+        "--manifest",
+    ])
+    .arg(manifest)
+    .arg("--data-root")
+    .arg(data)
+    .arg("--results")
+    .arg(results);
+    match vocab {
+        Some(v) => c.env("EVALCTL_ORB_VOCAB", v),
+        None => c.env(
+            "EVALCTL_ORB_VOCAB",
+            tempfile::tempdir().expect("t").path().join("none.txt"),
+        ),
+    };
+    let stdout = run_ok(&mut c);
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("orb_slam3_mono"))
+        .unwrap_or_else(|| panic!("no planned run in {stdout}"));
+    line.split_whitespace()
+        .nth(3)
+        .expect("run key column")
+        .to_string()
+}
+
+#[test]
+fn the_vocabulary_digest_enters_the_run_key() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let data = tmp.path().join("data");
+    run_ok(
+        evalctl()
+            .args(["synth", "--frames", "3", "--out"])
+            .arg(data.join("vk/room")),
+    );
+    let manifest = vocab_manifest(
+        &tmp.path().join("m"),
+        &["http://127.0.0.1:9/ORBvoc.txt.tar.gz".to_string()],
+        2,
+        None,
+    );
+    let (a, b) = (tmp.path().join("a.txt"), tmp.path().join("b.txt"));
+    std::fs::write(&a, small_vocabulary(1, 2)).expect("a");
+    std::fs::write(&b, small_vocabulary(2, 2)).expect("b");
+    let results = tmp.path().join("results");
+    let ka = dry_run_key(&manifest, &data, &results, Some(&a));
+    let kb = dry_run_key(&manifest, &data, &results, Some(&b));
+    let missing = dry_run_key(&manifest, &data, &results, None);
+    assert_eq!(ka.len(), 16);
+    assert_ne!(ka, kb, "two vocabularies, two run keys");
+    assert_ne!(ka, missing);
+    // The key follows the content, not the file name.
+    let a2 = tmp.path().join("copy-of-a.txt");
+    std::fs::copy(&a, &a2).expect("copy");
+    assert_eq!(dry_run_key(&manifest, &data, &results, Some(&a2)), ka);
 }

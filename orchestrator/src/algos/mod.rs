@@ -18,7 +18,11 @@
 //! Like uv, the stamp is the cache key: the environment is reused while the
 //! requirements are byte-identical.
 //!
-//! The ORB vocabulary the ORB-SLAM3 runner needs is in [`vocab`].
+//! The ORB vocabulary the ORB-SLAM3 runner needs is in [`vocab`]: the
+//! official file (an `orb_vocabulary` asset of the algorithm in
+//! algorithms.yaml, fetched and verified like a dataset) or a trained one.
+//! [`vocabulary_identity`] names the file a run will read by its sha256, for
+//! the run key.
 
 pub mod vocab;
 
@@ -31,6 +35,7 @@ use sha2::{Digest, Sha256};
 
 use crate::fsutil::write_json_atomic;
 use crate::manifest::algorithms::Algorithm;
+use crate::store::Invocation;
 
 /// The cache root for venvs and vocabularies.
 pub fn cache_root() -> PathBuf {
@@ -259,9 +264,44 @@ pub fn ensure_env(env: &PythonEnv, say: &dyn Fn(&str)) -> anyhow::Result<bool> {
     Ok(true)
 }
 
+/// Does the algorithm read an ORB vocabulary? Those that declare an
+/// `orb_vocabulary` asset, and those run by the ORB-SLAM3 runner
+/// (`runners/orb_slam3/`, managed environment `orb_slam3`).
+pub fn needs_vocabulary(algo: &Algorithm, manifest_dir: &Path) -> bool {
+    algo.vocabulary_asset().is_some()
+        || env_for_algorithm(algo, manifest_dir).is_some_and(|e| e.name == "orb_slam3")
+}
+
+/// The vocabulary part of a local run's identity: `vocabulary:sha256:<hex>` of
+/// the file the runner will read ([`vocab::runner_vocabulary`]), or
+/// `vocabulary:missing` when it does not exist yet (a `--dry-run` before the
+/// first install). `None` for runs that read no vocabulary and for docker
+/// runs (their image holds the vocabulary, so the image digest covers it).
+pub fn vocabulary_identity(
+    algo: &Algorithm,
+    parameters: &std::collections::BTreeMap<String, serde_json::Value>,
+    invocation: &Invocation,
+) -> Option<String> {
+    let Invocation::Local { command, env } = invocation else {
+        return None;
+    };
+    // The command is resolved (absolute runner path): its folder is the runner's.
+    let runner_dir = Path::new(command.first()?).parent()?;
+    let orb_runner = env_for_runner_dir(runner_dir).is_some_and(|e| e.name == "orb_slam3");
+    if !(orb_runner || algo.vocabulary_asset().is_some()) {
+        return None;
+    }
+    let path = vocab::runner_vocabulary(parameters, env);
+    Some(match vocab::sha256_file(&path) {
+        Ok(d) => format!("vocabulary:sha256:{d}"),
+        Err(_) => "vocabulary:missing".to_string(),
+    })
+}
+
 /// Everything a built-in algorithm needs before its first run: its Python
-/// environment and, for ORB-SLAM3, a vocabulary. A no-op for algorithms
-/// without a managed environment. Safe to call from several processes.
+/// environment and, for ORB-SLAM3, a vocabulary (official asset or trained,
+/// by [`vocab::source`]). A no-op for algorithms without a managed
+/// environment. Safe to call from several processes.
 pub fn prepare(
     name: &str,
     algo: &Algorithm,
@@ -272,8 +312,27 @@ pub fn prepare(
         return Ok(());
     };
     ensure_env(&env, say).with_context(|| format!("installing algorithm {name}"))?;
-    if env.name == "orb_slam3" {
-        vocab::ensure(&env, say).with_context(|| format!("preparing the vocabulary of {name}"))?;
+    if needs_vocabulary(algo, manifest_dir) {
+        let env_map = algo
+            .local
+            .as_ref()
+            .map(|l| l.env.clone())
+            .unwrap_or_default();
+        let path = vocab::runner_vocabulary(&algo.parameters, &env_map);
+        if path != vocab::default_path() {
+            // The user chose the file (parameter or EVALCTL_ORB_VOCAB): check it, keep it.
+            let info = vocab::VocabInfo::parse(&path)
+                .with_context(|| format!("the vocabulary of {name}"))?;
+            say(&format!(
+                "{name}: vocabulary {} (k={} L={}, chosen by the `vocabulary` parameter or EVALCTL_ORB_VOCAB)",
+                path.display(),
+                info.k,
+                info.levels
+            ));
+            return Ok(());
+        }
+        vocab::ensure(&env, algo.vocabulary_asset(), manifest_dir, say)
+            .with_context(|| format!("preparing the vocabulary of {name}"))?;
     }
     Ok(())
 }
@@ -296,5 +355,84 @@ mod tests {
         let env = env_for_runner_dir(d.path()).expect("env");
         assert!(env.dir.ends_with(format!("venvs/{}", env.name)));
         assert!(!env.is_installed());
+    }
+
+    #[test]
+    fn the_vocabulary_digest_is_part_of_the_run_key_and_build_identity() {
+        use crate::manifest::algorithms::AlgorithmsManifest;
+        let d = tempfile::tempdir().expect("tempdir");
+        let runner = d.path().join("runners/orb_slam3");
+        std::fs::create_dir_all(&runner).expect("mkdir");
+        std::fs::write(runner.join("run"), "#!/bin/sh\n").expect("runner");
+        std::fs::write(runner.join("requirements.txt"), "numpy==2\n").expect("reqs");
+        let (a, b) = (d.path().join("a.txt"), d.path().join("b.txt"));
+        std::fs::write(&a, "10 6  0 0\na").expect("a");
+        std::fs::write(&b, "10 6  0 0\nb").expect("b");
+        let text = |voc: &Path| {
+            format!(
+                "algorithms:\n  orb:\n    description: x\n    sensor: mono\n    executors: [local]\n    \
+                 local: {{command: [runners/orb_slam3/run]}}\n    parameters: {{vocabulary: {}}}\n  \
+                 other:\n    description: y\n    sensor: mono\n    executors: [local]\n    \
+                 local: {{command: [runners/orb_slam3/run]}}\n",
+                voc.display()
+            )
+        };
+        let seq = crate::plan::SequenceInfo {
+            dataset: "d".into(),
+            name: "s".into(),
+            dir: d.path().join("s"),
+            sha256: "seq".into(),
+            duration_s: 1.0,
+            tags: vec![],
+        };
+        let plan_with = |voc: &Path| {
+            let m = AlgorithmsManifest::from_str_labeled(&text(voc), "a.yaml").expect("manifest");
+            let algo = m.get("orb").expect("orb");
+            use crate::exec::Executor;
+            let prep = crate::exec::local::LocalExecutor::new()
+                .prepare("orb", algo, d.path())
+                .expect("prepare");
+            let prepared = [("orb".to_string(), prep)].into_iter().collect();
+            let runs = crate::plan::plan(
+                &m,
+                &["orb".to_string()],
+                std::slice::from_ref(&seq),
+                1,
+                &prepared,
+                d.path(),
+            )
+            .expect("plan");
+            (runs[0].key.clone(), runs[0].spec.build_identity.clone())
+        };
+        let (ka, ia) = plan_with(&a);
+        let (kb, ib) = plan_with(&b);
+        let sha_a = hex::encode(Sha256::digest(std::fs::read(&a).expect("a")));
+        assert!(ia.ends_with(&format!("+vocabulary:sha256:{sha_a}")), "{ia}");
+        assert!(
+            ib.contains("+vocabulary:sha256:") && !ib.contains(&sha_a),
+            "{ib}"
+        );
+        assert_ne!(ka, kb);
+        // The same path with other bytes: another key (the parameter, hence
+        // the path, is in the key too; the content is what this adds).
+        std::fs::write(&a, "10 6  0 0\nchanged").expect("rewrite a");
+        assert_ne!(plan_with(&a).0, ka);
+        let (km, im) = plan_with(&d.path().join("absent.txt"));
+        assert!(im.ends_with("+vocabulary:missing") && km != ka, "{im}");
+        // A runner without a vocabulary keeps its plain identity.
+        let m = AlgorithmsManifest::from_str_labeled(
+            &text(&a).replace(
+                "runners/orb_slam3/run]}\n    parameters",
+                "/bin/true]}\n    parameters",
+            ),
+            "a.yaml",
+        )
+        .expect("manifest");
+        let algo = m.get("orb").expect("orb");
+        let inv = Invocation::Local {
+            command: vec!["/bin/true".into()],
+            env: Default::default(),
+        };
+        assert_eq!(vocabulary_identity(algo, &algo.parameters, &inv), None);
     }
 }

@@ -1,21 +1,41 @@
 //! The ORB vocabulary ORB-SLAM3 needs (DBoW2 text format), cached and checksummed.
 //!
-//! The official `ORBvoc.txt` (trained by ORB-SLAM's authors) is normally
-//! downloaded from GitHub, which is not reachable from these machines. So
-//! unless a vocabulary is already cached (e.g. an official one placed with
-//! `evalctl vocab train --official FILE`), evalctl trains one
-//! (`runners/orb_slam3/train_vocabulary.py`, inside the algorithm's own
-//! environment: numpy + OpenCV's ORB): hierarchical k-majority clustering with
-//! k = 10, L = 6 (L ≤ 4 degrades ORB-SLAM3 badly: it groups features 4 levels
-//! above the leaves), IDF weights floored at 0.05, on synthetic frames of this
-//! module's renderer plus any images the user points it at. On the real KITTI
-//! frames a vocabulary trained on synthetic indoor frames only tracks as well
-//! as KITTI-trained ones (ENVIRONMENT.md).
+//! Where it comes from ([`VocabSource`], `EVALCTL_VOCAB_SOURCE` or `--vocab`):
 //!
-//! Cache: `<cache>/vocab/ORBvoc.txt` + `ORBvoc.json` (k, L, node and word
-//! counts, sha256, sources). A cached file is used only when its sha256 and
-//! its parsed header match the JSON ([`VocabInfo::parse`]), so a truncated or
-//! edited file is retrained instead of making ORB-SLAM3 `exit(-1)`.
+//! - **official** — the `orb_vocabulary` asset of the algorithm in
+//!   `algorithms.yaml` (`ORBvoc.txt.tar.gz` of the ORB-SLAM3 repository, a
+//!   mirror in ORB-SLAM2's), fetched like a dataset archive by
+//!   [`crate::fetch::fetch_file`] (mirrors in order, resumable, sha256 from the
+//!   manifest or trust on first use in `algorithms.lock` beside it; a mismatch
+//!   is discarded before anything reaches the cache), with a 5 s connect
+//!   timeout so an offline machine gives up within seconds; extracted as
+//!   untrusted input ([`crate::archive`]), checked with [`VocabInfo::parse`]
+//!   against the asset's `expect` (k = 10, L = 6);
+//! - **trained** — `runners/orb_slam3/train_vocabulary.py` inside the
+//!   algorithm's own environment (numpy + OpenCV's ORB): hierarchical
+//!   k-majority clustering with k = 10, L = 6 (L ≤ 4 degrades ORB-SLAM3 badly:
+//!   it groups features 4 levels above the leaves), IDF weights floored at
+//!   0.05, on synthetic frames of this crate's renderer plus any images the
+//!   user points it at. On the real KITTI frames a vocabulary trained on
+//!   synthetic indoor frames only tracks as well as KITTI-trained ones
+//!   (ENVIRONMENT.md);
+//! - **auto** (default) — a cached vocabulary of either origin; else the
+//!   official one; if that cannot be fetched, one line says why and one is
+//!   trained.
+//!
+//! Cache: `<cache>/vocab/ORBvoc.txt` + `ORBvoc.json` ([`VocabRecord`]: k, L,
+//! node and word counts, sha256, origin — official URL and archive sha256, or
+//! training parameters and sources — and why the official one was not used).
+//! Downloads stay in `<cache>/vocab/downloads/` (re-verified when reused). A
+//! cached file is used only when its sha256 and its parsed header match the
+//! record, so a truncated or edited file is replaced instead of making
+//! ORB-SLAM3 `exit(-1)`.
+//!
+//! Which file a run used is part of its identity: [`runner_vocabulary`]
+//! resolves the file the runner will read exactly as the runner does, and the
+//! planner folds its sha256 into the run's build identity (so into the run key
+//! and `run.json`): results made with different vocabularies never share a
+//! run directory.
 //!
 //! Format (ORB-SLAM3 `TemplatedVocabulary::loadFromTextFile`): line 1
 //! `k L scoring weighting`; then one line per node except the root 0, the
@@ -29,6 +49,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::{cache_root, PythonEnv};
+use crate::manifest::algorithms::Asset;
 use crate::synth::{self, SynthConfig};
 
 /// Branching factor and depth of the default vocabulary (the official ones).
@@ -149,14 +170,154 @@ impl VocabInfo {
 }
 
 /// `ORBvoc.json` beside the cached vocabulary.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VocabRecord {
+    /// sha256 of the vocabulary file itself.
     pub sha256: String,
     pub info: VocabInfo,
     /// `trained` or `official`.
     pub origin: String,
-    /// What it was trained on.
+    /// What it was trained on, or where the official file came from.
     pub sources: Vec<String>,
+    /// Official: the mirror it was downloaded from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub url: Option<String>,
+    /// Official: sha256 of the downloaded archive (as verified / locked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub archive_sha256: Option<String>,
+    /// Trained: the training parameters.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training: Option<TrainParams>,
+    /// Trained in `auto` mode: why the official vocabulary was not used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fallback_reason: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub created_at: Option<String>,
+}
+
+/// The parameters a vocabulary was trained with (recorded in its record).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainParams {
+    pub k: usize,
+    pub levels: usize,
+    pub idf_floor: f64,
+    pub synthetic_frames: usize,
+    pub images: Vec<String>,
+}
+
+impl VocabRecord {
+    /// One line for people: origin, where from / how, and the digests.
+    pub fn describe(&self) -> String {
+        let shape = format!(
+            "k={} L={} {} words",
+            self.info.k, self.info.levels, self.info.words
+        );
+        match self.origin.as_str() {
+            "official" => format!(
+                "official ORBvoc.txt ({shape}) from {}{}, sha256 {}",
+                self.url
+                    .clone()
+                    .or_else(|| self.sources.first().cloned())
+                    .unwrap_or_else(|| "?".into()),
+                self.archive_sha256
+                    .as_ref()
+                    .map(|a| format!(" (archive sha256 {a})"))
+                    .unwrap_or_default(),
+                self.sha256
+            ),
+            _ => {
+                let how = match &self.training {
+                    Some(t) => format!(
+                        "hierarchical k-majority, k={} L={} IDF floor {}, {} synthetic frames{}",
+                        t.k,
+                        t.levels,
+                        t.idf_floor,
+                        t.synthetic_frames,
+                        if t.images.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" + {}", t.images.join(", "))
+                        }
+                    ),
+                    None => self.sources.join("; "),
+                };
+                format!(
+                    "trained ({shape}; {how}), sha256 {}{}",
+                    self.sha256,
+                    self.fallback_reason
+                        .as_ref()
+                        .map(|r| format!("; official not used: {r}"))
+                        .unwrap_or_default()
+                )
+            }
+        }
+    }
+}
+
+/// Where the vocabulary comes from (`EVALCTL_VOCAB_SOURCE`, `--vocab`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum VocabSource {
+    /// A cached one of either origin; else official; else trained.
+    #[default]
+    Auto,
+    /// Only the official asset (fetched when the cached one is not official).
+    Official,
+    /// Only a trained one; the official asset is never fetched.
+    Trained,
+}
+
+impl VocabSource {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            VocabSource::Auto => "auto",
+            VocabSource::Official => "official",
+            VocabSource::Trained => "trained",
+        }
+    }
+
+    /// Does a cached vocabulary of this origin satisfy the source?
+    fn accepts(&self, origin: &str) -> bool {
+        match self {
+            VocabSource::Auto => true,
+            VocabSource::Official => origin == "official",
+            VocabSource::Trained => origin == "trained",
+        }
+    }
+}
+
+impl std::str::FromStr for VocabSource {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "auto" | "" => Ok(VocabSource::Auto),
+            "official" => Ok(VocabSource::Official),
+            "trained" => Ok(VocabSource::Trained),
+            other => Err(format!(
+                "{other:?} is not a vocabulary source (auto, official or trained)"
+            )),
+        }
+    }
+}
+
+static SOURCE_OVERRIDE: std::sync::OnceLock<VocabSource> = std::sync::OnceLock::new();
+
+/// Set the source for this process (the CLI's `--vocab`); wins over the
+/// environment. Only the first call counts.
+pub fn set_source(s: VocabSource) {
+    let _ = SOURCE_OVERRIDE.set(s);
+}
+
+/// The source in effect: `--vocab`, else `$EVALCTL_VOCAB_SOURCE`, else auto.
+pub fn source() -> anyhow::Result<VocabSource> {
+    if let Some(s) = SOURCE_OVERRIDE.get() {
+        return Ok(*s);
+    }
+    match std::env::var("EVALCTL_VOCAB_SOURCE") {
+        Ok(v) => v
+            .parse()
+            .map_err(|e| anyhow::anyhow!("EVALCTL_VOCAB_SOURCE: {e}")),
+        Err(_) => Ok(VocabSource::Auto),
+    }
 }
 
 /// The cached vocabulary the ORB-SLAM3 runner uses by default.
@@ -164,13 +325,74 @@ pub fn default_path() -> PathBuf {
     cache_root().join("vocab/ORBvoc.txt")
 }
 
+/// The vocabulary file the ORB-SLAM3 runner will read, resolved as the runner
+/// resolves it (runners/orb_slam3/run): the `vocabulary` parameter, else
+/// `EVALCTL_ORB_VOCAB` from the invocation's environment or else evalctl's own
+/// (which the runner inherits), else [`default_path`].
+pub fn runner_vocabulary(
+    parameters: &std::collections::BTreeMap<String, serde_json::Value>,
+    invocation_env: &std::collections::BTreeMap<String, String>,
+) -> PathBuf {
+    if let Some(p) = parameters
+        .get("vocabulary")
+        .and_then(|v| v.as_str())
+        .filter(|s| !s.is_empty())
+    {
+        return PathBuf::from(p);
+    }
+    if let Some(p) = invocation_env
+        .get("EVALCTL_ORB_VOCAB")
+        .filter(|s| !s.is_empty())
+    {
+        return PathBuf::from(p);
+    }
+    match std::env::var_os("EVALCTL_ORB_VOCAB") {
+        Some(p) if !p.is_empty() => PathBuf::from(p),
+        _ => default_path(),
+    }
+}
+
 fn record_path(vocab: &Path) -> PathBuf {
     vocab.with_extension("json")
 }
 
-fn sha256_file(p: &Path) -> anyhow::Result<String> {
-    let bytes = std::fs::read(p).with_context(|| format!("cannot read {}", p.display()))?;
-    Ok(hex::encode(Sha256::digest(&bytes)))
+/// sha256 of a file, remembered per process by (path, length, mtime): a plan
+/// of many runs, or `cached` after `prepare`, hashes a 145 MB official
+/// vocabulary once, not once per call.
+pub fn sha256_file(p: &Path) -> anyhow::Result<String> {
+    use std::collections::HashMap;
+    use std::sync::Mutex;
+    type Key = (PathBuf, u64, Option<std::time::SystemTime>);
+    static MEMO: Mutex<Option<HashMap<Key, String>>> = Mutex::new(None);
+    let meta = std::fs::metadata(p).with_context(|| format!("cannot read {}", p.display()))?;
+    let key: Key = (p.to_path_buf(), meta.len(), meta.modified().ok());
+    if let Ok(m) = MEMO.lock() {
+        if let Some(d) = m.as_ref().and_then(|m| m.get(&key)) {
+            return Ok(d.clone());
+        }
+    }
+    let digest = {
+        use std::io::Read;
+        let mut f =
+            std::fs::File::open(p).with_context(|| format!("cannot read {}", p.display()))?;
+        let mut h = Sha256::new();
+        let mut buf = vec![0u8; 1 << 20];
+        loop {
+            let n = f
+                .read(&mut buf)
+                .with_context(|| format!("cannot read {}", p.display()))?;
+            if n == 0 {
+                break;
+            }
+            h.update(&buf[..n]);
+        }
+        hex::encode(h.finalize())
+    };
+    if let Ok(mut m) = MEMO.lock() {
+        m.get_or_insert_with(HashMap::new)
+            .insert(key, digest.clone());
+    }
+    Ok(digest)
 }
 
 /// The cached vocabulary's record, if file, checksum and header agree.
@@ -280,7 +502,54 @@ pub fn train(
             String::from_utf8_lossy(&output.stderr)
         );
     }
-    install(&raw, out, "trained", sources)
+    let mut rec = record_for(&raw, "trained", sources)?;
+    rec.training = Some(TrainParams {
+        k: opts.k,
+        levels: opts.levels,
+        idf_floor: opts.idf_floor,
+        synthetic_frames: if opts.synthetic_frames > 0 {
+            opts.synthetic_frames.div_ceil(3) * 3
+        } else {
+            0
+        },
+        images: opts
+            .images
+            .iter()
+            .map(|i| i.display().to_string())
+            .collect(),
+    });
+    put(&raw, out, &rec)?;
+    Ok(rec)
+}
+
+/// Parse `src` and describe it (no copy yet).
+fn record_for(src: &Path, origin: &str, sources: Vec<String>) -> anyhow::Result<VocabRecord> {
+    let info = VocabInfo::parse(src)?;
+    Ok(VocabRecord {
+        sha256: sha256_file(src)?,
+        info,
+        origin: origin.into(),
+        sources,
+        url: None,
+        archive_sha256: None,
+        training: None,
+        fallback_reason: None,
+        created_at: Some(chrono::Utc::now().to_rfc3339()),
+    })
+}
+
+/// Copy `src` into place as `out`, then its record (a reader that finds the
+/// record finds the file it describes; a file without a matching record is
+/// never used).
+fn put(src: &Path, out: &Path, rec: &VocabRecord) -> anyhow::Result<()> {
+    let bytes = std::fs::read(src).with_context(|| format!("cannot read {}", src.display()))?;
+    if hex::encode(Sha256::digest(&bytes)) != rec.sha256 {
+        bail!("{} changed while it was being installed", src.display());
+    }
+    let _ = std::fs::remove_file(record_path(out));
+    crate::fsutil::write_atomic(out, &bytes)?;
+    crate::fsutil::write_json_atomic(&record_path(out), rec)?;
+    Ok(())
 }
 
 /// Check `src` and copy it into place as `out` with its record.
@@ -290,31 +559,332 @@ pub fn install(
     origin: &str,
     sources: Vec<String>,
 ) -> anyhow::Result<VocabRecord> {
-    let info = VocabInfo::parse(src)?;
-    let bytes = std::fs::read(src).with_context(|| format!("cannot read {}", src.display()))?;
-    let rec = VocabRecord {
-        sha256: hex::encode(Sha256::digest(&bytes)),
-        info,
-        origin: origin.into(),
-        sources,
-    };
-    crate::fsutil::write_atomic(out, &bytes)?;
-    crate::fsutil::write_json_atomic(&record_path(out), &rec)?;
+    let rec = record_for(src, origin, sources)?;
+    put(src, out, &rec)?;
     Ok(rec)
 }
 
-/// Make sure the default vocabulary exists and is intact; train it if not.
-pub fn ensure(env: &PythonEnv, say: &dyn Fn(&str)) -> anyhow::Result<PathBuf> {
+/// How the official asset is fetched: bounded, so an offline machine falls
+/// back within seconds (here GitHub fails name resolution at once; a
+/// black-holed network costs at most mirrors × 2 × `connect_timeout`).
+#[derive(Debug, Clone)]
+pub struct FetchSettings {
+    pub connect_timeout: std::time::Duration,
+    /// An attempt with no byte for this long is cut (and retried once).
+    pub stall_timeout: std::time::Duration,
+    /// Attempts per mirror without progress, after the first.
+    pub retries: u32,
+    /// Trust-on-first-use lock (`algorithms.lock` beside the manifest).
+    pub lock_path: PathBuf,
+    /// Accept a digest that differs from the lock and record it.
+    pub update_lock: bool,
+}
+
+impl FetchSettings {
+    pub fn new(lock_path: PathBuf) -> Self {
+        FetchSettings {
+            connect_timeout: std::time::Duration::from_secs(5),
+            stall_timeout: std::time::Duration::from_secs(30),
+            retries: 1,
+            lock_path,
+            update_lock: false,
+        }
+    }
+}
+
+/// The lock file of the manifest in `manifest_dir`.
+pub fn lock_path_for(manifest_dir: &Path) -> PathBuf {
+    manifest_dir.join("algorithms.lock")
+}
+
+/// A short one-line reason from a fetch error: per mirror the last error
+/// without the URL repeated, mirrors with the same reason grouped.
+fn one_line(e: &anyhow::Error) -> String {
+    if let Some(crate::fetch::FetchError::AllMirrorsFailed { failures, .. }) =
+        e.downcast_ref::<crate::fetch::FetchError>()
+    {
+        if !failures.is_empty() {
+            let mut groups: Vec<(String, Vec<&str>)> = Vec::new();
+            for f in failures {
+                let r = short_reason(&f.reason, &f.url);
+                match groups.iter_mut().find(|(g, _)| *g == r) {
+                    Some((_, urls)) => urls.push(&f.url),
+                    None => groups.push((r, vec![&f.url])),
+                }
+            }
+            return groups
+                .iter()
+                .map(|(r, urls)| format!("{}: {r}", urls.join(", ")))
+                .collect::<Vec<_>>()
+                .join("; ");
+        }
+    }
+    format!("{e:#}").replace('\n', " ")
+}
+
+/// `gave up after 2 attempts …; last error: request failed: error sending
+/// request for url (URL): client error (Connect): dns error: …` → `client
+/// error (Connect): dns error: …`.
+fn short_reason(reason: &str, url: &str) -> String {
+    let r = reason.rsplit("last error: ").next().unwrap_or(reason);
+    let r = r.strip_prefix("request failed: ").unwrap_or(r);
+    let sending = format!("error sending request for url ({url}): ");
+    r.strip_prefix(sending.as_str()).unwrap_or(r).to_string()
+}
+
+/// indicatif bar for the download (hidden when stderr is no terminal).
+struct Bar(indicatif::ProgressBar);
+
+impl crate::fetch::Progress for Bar {
+    fn set_total(&self, total: Option<u64>) {
+        if let Some(t) = total {
+            self.0.set_length(t);
+        }
+    }
+    fn set_position(&self, pos: u64) {
+        self.0.set_position(pos);
+    }
+    fn message(&self, msg: &str) {
+        self.0.set_message(msg.to_string());
+    }
+}
+
+/// Download the official vocabulary `asset` (verified against the manifest or
+/// the lock), extract its member safely, check it and install it as `out`.
+/// Nothing reaches `out` unless every check passed.
+pub fn fetch_official(
+    asset: &Asset,
+    out: &Path,
+    settings: &FetchSettings,
+    say: &dyn Fn(&str),
+) -> anyhow::Result<VocabRecord> {
+    let dl = asset.download();
+    let dir = out.parent().unwrap_or(Path::new("."));
+    let dest = dir.join("downloads").join(dl.cache_name());
+    let key = asset.lock_key();
+    let opts = crate::fetch::FetchOptions {
+        connect_timeout: settings.connect_timeout,
+        stall_timeout: settings.stall_timeout,
+        retries: settings.retries,
+        backoff_base: std::time::Duration::from_millis(200),
+        backoff_cap: std::time::Duration::from_secs(2),
+        update_lock: settings.update_lock,
+        ..crate::fetch::FetchOptions::default()
+    };
+    say(&format!(
+        "fetching the official ORB vocabulary ({})",
+        dl.urls.join(", ")
+    ));
+    let lock = std::sync::Mutex::new(crate::fetch::LockFile::load(&settings.lock_path)?);
+    let bar =
+        indicatif::ProgressBar::with_draw_target(Some(0), indicatif::ProgressDrawTarget::stderr());
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "  ORBvoc.txt.tar.gz {bytes}/{total_bytes} {binary_bytes_per_sec} eta {eta} {msg}",
+    ) {
+        bar.set_style(style);
+    }
+    let progress = Bar(bar);
+    let fetch = async {
+        let client = reqwest::Client::builder()
+            .connect_timeout(opts.connect_timeout)
+            .user_agent(concat!("evalctl/", env!("CARGO_PKG_VERSION")))
+            .build()?;
+        crate::fetch::fetch_file(&client, &dl, &key, &dest, &opts, &lock, &progress)
+            .await
+            .map_err(anyhow::Error::from)
+    };
+    let run = || -> anyhow::Result<crate::fetch::Fetched> {
+        tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()?
+            .block_on(fetch)
+    };
+    let fetched = if tokio::runtime::Handle::try_current().is_ok() {
+        std::thread::scope(|s| match s.spawn(run).join() {
+            Ok(r) => r,
+            Err(_) => Err(anyhow::anyhow!("the download thread panicked")),
+        })
+    } else {
+        run()
+    };
+    progress.0.finish_and_clear();
+    let fetched = fetched?;
+
+    // Extract the member into a scratch folder beside the cache.
+    let scratch = tempfile::Builder::new()
+        .prefix(".official-")
+        .tempdir_in(dir)
+        .with_context(|| format!("cannot create a folder in {}", dir.display()))?;
+    let file = match &asset.member {
+        Some(m) => {
+            let x = scratch.path().join("x");
+            crate::archive::extract(
+                &fetched.path,
+                &x,
+                std::slice::from_ref(m),
+                &crate::archive::Limits::default(),
+            )
+            .map_err(|e| anyhow::anyhow!("{}: {e}", fetched.path.display()))?;
+            let f = x.join(m);
+            if !f.is_file() {
+                bail!(
+                    "{} ({}) has no member {m:?}",
+                    fetched.path.display(),
+                    fetched.url.as_deref().unwrap_or("cached download")
+                );
+            }
+            f
+        }
+        None => fetched.path.clone(),
+    };
+    let mut rec = record_for(&file, "official", dl.urls.clone())
+        .with_context(|| format!("the official vocabulary from {}", fetched.path.display()))?;
+    if let Some(e) = asset.expect {
+        let i = &rec.info;
+        if i.k != e.k || i.levels != e.levels || e.nodes.is_some_and(|n| n != i.nodes) {
+            bail!(
+                "the official vocabulary has k={} L={} and {} nodes, the manifest expects \
+                 k={} L={}{}",
+                i.k,
+                i.levels,
+                i.nodes,
+                e.k,
+                e.levels,
+                e.nodes
+                    .map(|n| format!(" and {n} nodes"))
+                    .unwrap_or_default()
+            );
+        }
+    }
+    let lock_entry = lock
+        .lock()
+        .ok()
+        .and_then(|l| l.get(&key).cloned())
+        .map(|e| e.url);
+    rec.url = fetched
+        .url
+        .clone()
+        .or(lock_entry.flatten())
+        .or_else(|| dl.urls.first().cloned());
+    rec.archive_sha256 = Some(fetched.sha256.clone());
+    put(&file, out, &rec)?;
+    Ok(rec)
+}
+
+/// What [`ensure_vocabulary`] will do, decided from the cache and the source.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Plan {
+    /// The cached vocabulary satisfies the source.
+    UseCached,
+    /// Fetch the official asset; on failure train (`fallback`) or fail.
+    Fetch { fallback: bool },
+    /// Train, for this reason.
+    Train { reason: String },
+}
+
+/// The decision, without side effects.
+pub fn plan(cached: Option<&VocabRecord>, source: VocabSource, has_asset: bool) -> Plan {
+    if cached.is_some_and(|r| source.accepts(&r.origin)) {
+        return Plan::UseCached;
+    }
+    match (source, has_asset) {
+        (VocabSource::Trained, _) => Plan::Train {
+            reason: "the vocabulary source is `trained`".into(),
+        },
+        (_, true) => Plan::Fetch {
+            fallback: source == VocabSource::Auto,
+        },
+        (VocabSource::Official, false) => Plan::Fetch { fallback: false },
+        (VocabSource::Auto, false) => Plan::Train {
+            reason: "the manifest declares no official vocabulary asset".into(),
+        },
+    }
+}
+
+/// Make sure `out` holds a vocabulary the source accepts: the cached one, the
+/// official asset, or (source `trained`, or `auto` when the asset cannot be
+/// fetched) one trained with `train_opts` in `env`. Serialised between
+/// processes by a lock beside `out`.
+pub fn ensure_vocabulary(
+    env: Option<&PythonEnv>,
+    asset: Option<&Asset>,
+    out: &Path,
+    source: VocabSource,
+    settings: &FetchSettings,
+    train_opts: &TrainOptions,
+    say: &dyn Fn(&str),
+) -> anyhow::Result<VocabRecord> {
+    if let Some(r) = cached(out).filter(|r| source.accepts(&r.origin)) {
+        return Ok(r);
+    }
+    let dir = out.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let name = out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "ORBvoc.txt".into());
+    let _lock = super::lock(&dir.join(format!("{name}.lock")))?;
+    let current = cached(out);
+    let train_now = |reason: String| -> anyhow::Result<VocabRecord> {
+        let env = env.context(
+            "training a vocabulary needs the ORB-SLAM3 environment (evalctl algorithms install orb_slam3_mono)",
+        )?;
+        let mut rec = train(env, out, train_opts, say)?;
+        rec.fallback_reason = Some(reason);
+        crate::fsutil::write_json_atomic(&record_path(out), &rec)?;
+        Ok(rec)
+    };
+    match plan(current.as_ref(), source, asset.is_some()) {
+        Plan::UseCached => current.context("the cached vocabulary vanished"),
+        Plan::Train { reason } => {
+            say(&format!("training an ORB vocabulary: {reason}"));
+            train_now(reason)
+        }
+        Plan::Fetch { fallback } => {
+            let asset = asset.context(
+                "the vocabulary source is `official` but the algorithm declares no \
+                 `orb_vocabulary` asset in algorithms.yaml",
+            )?;
+            match fetch_official(asset, out, settings, say) {
+                Ok(r) => {
+                    say(&format!("ORB vocabulary: {}", r.describe()));
+                    Ok(r)
+                }
+                Err(e) if fallback => {
+                    let reason = one_line(&e);
+                    say(&format!(
+                        "official ORB vocabulary unavailable ({reason}): training one instead"
+                    ));
+                    train_now(reason)
+                }
+                Err(e) => Err(e.context(
+                    "fetching the official ORB vocabulary (EVALCTL_VOCAB_SOURCE=auto \
+                     trains one instead)",
+                )),
+            }
+        }
+    }
+}
+
+/// Make sure the default vocabulary exists and is intact for an algorithm
+/// with environment `env` and (optionally) an official asset, by the source
+/// in effect ([`source`]).
+pub fn ensure(
+    env: &PythonEnv,
+    asset: Option<&Asset>,
+    manifest_dir: &Path,
+    say: &dyn Fn(&str),
+) -> anyhow::Result<PathBuf> {
     let path = default_path();
-    if cached(&path).is_some() {
-        return Ok(path);
-    }
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let _lock = super::lock(&dir.join("ORBvoc.lock"))?;
-    if cached(&path).is_none() {
-        say("no ORB vocabulary cached (the official one is not reachable): training one");
-        train(env, &path, &TrainOptions::default(), say)?;
-    }
+    ensure_vocabulary(
+        Some(env),
+        asset,
+        &path,
+        source()?,
+        &FetchSettings::new(lock_path_for(manifest_dir)),
+        &TrainOptions::default(),
+        say,
+    )?;
     Ok(path)
 }
 
@@ -354,5 +924,149 @@ mod tests {
         assert!(VocabInfo::parse(&p).is_err(), "forward parent");
         std::fs::write(&p, "30 2 0 0\n").expect("write");
         assert!(VocabInfo::parse(&p).is_err(), "k > 20");
+    }
+
+    fn record(origin: &str) -> VocabRecord {
+        VocabRecord {
+            sha256: "ab".repeat(32),
+            info: VocabInfo {
+                k: 10,
+                levels: 6,
+                scoring: 0,
+                weighting: 0,
+                nodes: 100,
+                words: 90,
+                depth: 6,
+                zero_weight_words: 0,
+            },
+            origin: origin.into(),
+            sources: vec!["https://a/ORBvoc.txt.tar.gz".into()],
+            url: Some("https://b/ORBvoc.txt.tar.gz".into()),
+            archive_sha256: Some("cd".repeat(32)),
+            training: None,
+            fallback_reason: None,
+            created_at: None,
+        }
+    }
+
+    #[test]
+    fn the_source_decides_between_cache_fetch_and_training() {
+        let (off, tr) = (record("official"), record("trained"));
+        use VocabSource::*;
+        // auto: anything cached; else official when declared; else train.
+        assert_eq!(plan(Some(&tr), Auto, true), Plan::UseCached);
+        assert_eq!(plan(None, Auto, true), Plan::Fetch { fallback: true });
+        assert!(
+            matches!(plan(None, Auto, false), Plan::Train { reason } if reason.contains("no official"))
+        );
+        // official: only an official cached file; never falls back.
+        assert_eq!(plan(Some(&off), Official, true), Plan::UseCached);
+        assert_eq!(
+            plan(Some(&tr), Official, true),
+            Plan::Fetch { fallback: false }
+        );
+        assert_eq!(plan(None, Official, false), Plan::Fetch { fallback: false });
+        // trained: never fetches.
+        assert_eq!(plan(Some(&tr), Trained, true), Plan::UseCached);
+        assert!(matches!(
+            plan(Some(&off), Trained, true),
+            Plan::Train { .. }
+        ));
+        assert!(matches!(plan(None, Trained, true), Plan::Train { .. }));
+        assert_eq!("trained".parse::<VocabSource>(), Ok(Trained));
+        assert!("web"
+            .parse::<VocabSource>()
+            .unwrap_err()
+            .contains("auto, official or trained"));
+    }
+
+    #[test]
+    fn fetch_failures_shrink_to_one_line() {
+        let u = "https://github.com/x/ORBvoc.txt.tar.gz";
+        let reason = format!(
+            "gave up after 2 attempts without progress; last error: request failed: error \
+             sending request for url ({u}): client error (Connect): dns error: no such host"
+        );
+        assert_eq!(
+            short_reason(&reason, u),
+            "client error (Connect): dns error: no such host"
+        );
+        let e = anyhow::Error::from(crate::fetch::FetchError::AllMirrorsFailed {
+            key: "assets/x".into(),
+            failures: vec![
+                crate::fetch::MirrorFailure {
+                    url: u.into(),
+                    reason: reason.clone(),
+                },
+                crate::fetch::MirrorFailure {
+                    url: "https://m/ORBvoc.txt.tar.gz".into(),
+                    reason: "HTTP 404 Not Found".into(),
+                },
+            ],
+        });
+        assert_eq!(
+            one_line(&e),
+            format!("{u}: client error (Connect): dns error: no such host; https://m/ORBvoc.txt.tar.gz: HTTP 404 Not Found")
+        );
+    }
+
+    #[test]
+    fn records_describe_their_origin() {
+        let d = record("official").describe();
+        assert!(
+            d.starts_with("official ORBvoc.txt (k=10 L=6 90 words) from https://b/"),
+            "{d}"
+        );
+        assert!(
+            d.contains(&"cd".repeat(32)) && d.contains(&"ab".repeat(32)),
+            "{d}"
+        );
+        let mut t = record("trained");
+        t.training = Some(TrainParams {
+            k: 10,
+            levels: 6,
+            idf_floor: 0.05,
+            synthetic_frames: 60,
+            images: vec![],
+        });
+        t.fallback_reason = Some("https://a: dns error".into());
+        let d = t.describe();
+        assert!(
+            d.contains("k=10 L=6 IDF floor 0.05, 60 synthetic frames"),
+            "{d}"
+        );
+        assert!(
+            d.ends_with("official not used: https://a: dns error"),
+            "{d}"
+        );
+        // Old records (no url, training, reason) still load.
+        let old = r#"{"sha256":"x","info":{"k":10,"levels":6,"scoring":0,"weighting":0,"nodes":1,"words":1,"depth":1,"zero_weight_words":0},"origin":"trained","sources":["s"]}"#;
+        let r: VocabRecord = serde_json::from_str(old).expect("old record");
+        assert!(r.describe().contains("trained"));
+    }
+
+    #[test]
+    fn cached_needs_a_matching_record_and_the_runner_path_is_resolved_like_the_runner() {
+        let d = tempfile::tempdir().expect("tempdir");
+        let src = d.path().join("src.txt");
+        let text = [
+            "3 2  0 0".to_string(),
+            node(0, false, 0.0),
+            node(1, true, 0.5),
+        ]
+        .join("\n");
+        std::fs::write(&src, &text).expect("write");
+        let out = d.path().join("cache/ORBvoc.txt");
+        let rec = install(&src, &out, "official", vec!["x".into()]).expect("install");
+        assert_eq!(cached(&out).as_ref(), Some(&rec));
+        std::fs::write(&out, format!("{text} ")).expect("edit");
+        assert!(cached(&out).is_none(), "an edited file has no valid record");
+
+        let mut params = std::collections::BTreeMap::new();
+        let mut env = std::collections::BTreeMap::new();
+        env.insert("EVALCTL_ORB_VOCAB".to_string(), "/e/v.txt".to_string());
+        assert_eq!(runner_vocabulary(&params, &env), PathBuf::from("/e/v.txt"));
+        params.insert("vocabulary".to_string(), serde_json::json!("/p/v.txt"));
+        assert_eq!(runner_vocabulary(&params, &env), PathBuf::from("/p/v.txt"));
     }
 }

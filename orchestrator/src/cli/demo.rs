@@ -1,4 +1,5 @@
-//! The built-in default: `synth`, `demo`, `algorithms install|list`, `vocab train`.
+//! The built-in default: `synth`, `demo`, `algorithms install|list`,
+//! `vocab train|fetch|ensure|show`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -6,6 +7,8 @@ use std::process::ExitCode;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::algos::vocab::{self, VocabSource};
+use crate::manifest::algorithms::AlgorithmsManifest;
 use crate::synth::{self, SynthConfig};
 
 /// Options of `evalctl synth`.
@@ -96,6 +99,10 @@ pub struct DemoArgs {
     /// Report name under <results>/reports/ (default: demo).
     #[arg(long)]
     pub report: Option<String>,
+    /// Where the ORB vocabulary comes from (default: $EVALCTL_VOCAB_SOURCE, else auto:
+    /// cached, else the official asset, else trained).
+    #[arg(long, value_enum)]
+    pub vocab: Option<VocabSource>,
 }
 
 /// `evalctl algorithms …`.
@@ -108,6 +115,9 @@ pub enum AlgorithmsCommand {
         names: Vec<String>,
         #[arg(long, default_value = "algorithms.yaml")]
         manifest: PathBuf,
+        /// Where the ORB vocabulary comes from (default: $EVALCTL_VOCAB_SOURCE, else auto).
+        #[arg(long, value_enum)]
+        vocab: Option<VocabSource>,
     },
     /// List the algorithms of the manifest and whether their environment is installed.
     List {
@@ -139,6 +149,46 @@ pub enum VocabCommand {
         official: Option<PathBuf>,
         #[arg(long, default_value = "algorithms.yaml")]
         manifest: PathBuf,
+    },
+    /// Fetch the official vocabulary (the algorithm's `orb_vocabulary` asset), verify it
+    /// (sha256 from the manifest, else trust on first use in algorithms.lock), install it.
+    Fetch {
+        /// Output file (default: the cached vocabulary the ORB-SLAM3 runner uses).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The algorithm whose asset to fetch.
+        #[arg(long, default_value = "orb_slam3_mono")]
+        algo: String,
+        #[arg(long, default_value = "algorithms.yaml")]
+        manifest: PathBuf,
+        /// Accept a download whose digest differs from algorithms.lock and record it.
+        #[arg(long)]
+        update_lock: bool,
+    },
+    /// What `algorithms install` does for the vocabulary: keep a cached one the source
+    /// accepts, else fetch the official one, else (auto, trained) train one with these options.
+    Ensure {
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, default_value = "orb_slam3_mono")]
+        algo: String,
+        #[arg(long, default_value = "algorithms.yaml")]
+        manifest: PathBuf,
+        /// auto (default: $EVALCTL_VOCAB_SOURCE, else auto), official or trained.
+        #[arg(long, value_enum)]
+        source: Option<VocabSource>,
+        /// Training (when it comes to that): synthetic frames, k, L.
+        #[arg(long, default_value_t = 60)]
+        synthetic_frames: usize,
+        #[arg(long, default_value_t = crate::algos::vocab::K)]
+        k: usize,
+        #[arg(long, default_value_t = crate::algos::vocab::L)]
+        levels: usize,
+    },
+    /// Describe a cached vocabulary (origin, source, digests) from its record.
+    Show {
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -177,15 +227,50 @@ fn manifest_dir(manifest: &std::path::Path) -> PathBuf {
     std::path::absolute(d).unwrap_or_else(|_| d.to_path_buf())
 }
 
-fn orb_env(manifest: &std::path::Path) -> anyhow::Result<crate::algos::PythonEnv> {
-    let m = crate::manifest::algorithms::AlgorithmsManifest::load(manifest)?;
-    let algo = m.get("orb_slam3_mono").map_err(anyhow::Error::msg)?;
-    crate::algos::env_for_algorithm(algo, &manifest_dir(manifest)).ok_or_else(|| {
+/// The vocabulary the algorithms of the demo read, described from its record.
+fn vocabulary_line(o: &crate::demo::DemoOptions) -> Option<String> {
+    let m = AlgorithmsManifest::load(&o.repo.join("algorithms.yaml")).ok()?;
+    let mut lines = std::collections::BTreeSet::new();
+    for name in &o.algorithms {
+        let Ok(algo) = m.get(name) else { continue };
+        if !crate::algos::needs_vocabulary(algo, &o.repo) {
+            continue;
+        }
+        let env = algo
+            .local
+            .as_ref()
+            .map(|l| l.env.clone())
+            .unwrap_or_default();
+        let path = vocab::runner_vocabulary(&algo.parameters, &env);
+        lines.insert(match vocab::cached(&path) {
+            Some(r) => r.describe(),
+            None => format!(
+                "{} (sha256 {})",
+                path.display(),
+                vocab::sha256_file(&path).unwrap_or_else(|_| "unreadable".into())
+            ),
+        });
+    }
+    (!lines.is_empty()).then(|| lines.into_iter().collect::<Vec<_>>().join("; "))
+}
+
+/// The algorithm's managed environment and vocabulary asset.
+fn orb_parts(
+    manifest: &std::path::Path,
+    algo: &str,
+) -> anyhow::Result<(
+    crate::algos::PythonEnv,
+    Option<crate::manifest::algorithms::Asset>,
+)> {
+    let m = AlgorithmsManifest::load(manifest)?;
+    let a = m.get(algo).map_err(anyhow::Error::msg)?;
+    let env = crate::algos::env_for_algorithm(a, &manifest_dir(manifest)).ok_or_else(|| {
         anyhow::anyhow!(
-            "orb_slam3_mono has no managed environment in {}",
+            "{algo} has no managed environment in {}",
             manifest.display()
         )
-    })
+    })?;
+    Ok((env, a.vocabulary_asset().cloned()))
 }
 
 fn spinner() -> ProgressBar {
@@ -210,6 +295,9 @@ impl Command {
     pub fn run(self) -> anyhow::Result<ExitCode> {
         match self {
             Command::Demo(a) => {
+                if let Some(v) = a.vocab {
+                    vocab::set_source(v);
+                }
                 let repo = crate::demo::find_repo();
                 let mut o = crate::demo::DemoOptions::default_in(&repo);
                 if let Some(d) = a.dataset {
@@ -241,6 +329,14 @@ impl Command {
                     o.dataset, o.sequence
                 );
                 print!("{}", crate::demo::summary_table(&out.rows));
+                if let Some(v) = vocabulary_line(&o) {
+                    println!("\nORB vocabulary: {v}");
+                    // The record of the summary says which vocabulary the figures are for.
+                    if let Ok(md) = std::fs::read_to_string(&out.summary) {
+                        let md = format!("{}\nORB vocabulary: {v}\n", md.trim_end());
+                        crate::fsutil::write_atomic(&out.summary, md.as_bytes())?;
+                    }
+                }
                 match &out.html {
                     Some(h) => println!(
                         "\nreport: {} (summary: {})",
@@ -252,14 +348,33 @@ impl Command {
                 println!("demo finished in {:.0} s", out.seconds);
                 Ok(out.runs_exit)
             }
-            Command::Algorithms(AlgorithmsCommand::Install { names, manifest }) => {
+            Command::Algorithms(AlgorithmsCommand::Install {
+                names,
+                manifest,
+                vocab: source,
+            }) => {
+                if let Some(v) = source {
+                    vocab::set_source(v);
+                }
                 let m = crate::manifest::algorithms::AlgorithmsManifest::load(&manifest)?;
                 let dir = manifest_dir(&manifest);
                 let bar = spinner();
                 for n in &names {
                     let algo = m.get(n).map_err(anyhow::Error::msg)?;
                     crate::algos::prepare(n, algo, &dir, &say(&bar))?;
-                    bar.println(format!("{n}: ready"));
+                    let vocab_note = if crate::algos::needs_vocabulary(algo, &dir) {
+                        let env = algo
+                            .local
+                            .as_ref()
+                            .map(|l| l.env.clone())
+                            .unwrap_or_default();
+                        vocab::cached(&vocab::runner_vocabulary(&algo.parameters, &env))
+                            .map(|r| format!(" (vocabulary: {})", r.describe()))
+                            .unwrap_or_default()
+                    } else {
+                        String::new()
+                    };
+                    bar.println(format!("{n}: ready{vocab_note}"));
                 }
                 bar.finish_and_clear();
                 Ok(ExitCode::SUCCESS)
@@ -290,7 +405,7 @@ impl Command {
                 official,
                 manifest,
             }) => {
-                let out = out.unwrap_or_else(crate::algos::vocab::default_path);
+                let out = out.unwrap_or_else(vocab::default_path);
                 let rec = if let Some(src) = official {
                     crate::algos::vocab::install(
                         &src,
@@ -299,7 +414,7 @@ impl Command {
                         vec![src.display().to_string()],
                     )?
                 } else {
-                    let env = orb_env(&manifest)?;
+                    let (env, _) = orb_parts(&manifest, "orb_slam3_mono")?;
                     let bar = spinner();
                     crate::algos::ensure_env(&env, &say(&bar))?;
                     let opts = crate::algos::vocab::TrainOptions {
@@ -323,6 +438,79 @@ impl Command {
                     rec.sha256
                 );
                 Ok(ExitCode::SUCCESS)
+            }
+            Command::Vocab(VocabCommand::Fetch {
+                out,
+                algo,
+                manifest,
+                update_lock,
+            }) => {
+                let out = out.unwrap_or_else(vocab::default_path);
+                let (_, asset) = orb_parts(&manifest, &algo)?;
+                let asset = asset.ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{algo} declares no `orb_vocabulary` asset in {}",
+                        manifest.display()
+                    )
+                })?;
+                let mut settings =
+                    vocab::FetchSettings::new(vocab::lock_path_for(&manifest_dir(&manifest)));
+                settings.update_lock = update_lock;
+                let rec = vocab::fetch_official(&asset, &out, &settings, &|m| eprintln!("{m}"))?;
+                println!("{}: {}", out.display(), rec.describe());
+                Ok(ExitCode::SUCCESS)
+            }
+            Command::Vocab(VocabCommand::Ensure {
+                out,
+                algo,
+                manifest,
+                source,
+                synthetic_frames,
+                k,
+                levels,
+            }) => {
+                let out = out.unwrap_or_else(vocab::default_path);
+                let source = match source {
+                    Some(s) => s,
+                    None => vocab::source()?,
+                };
+                let (env, asset) = orb_parts(&manifest, &algo)?;
+                let bar = spinner();
+                if source != VocabSource::Official {
+                    // Training (a possible fallback) runs in the algorithm's environment.
+                    crate::algos::ensure_env(&env, &say(&bar))?;
+                }
+                let opts = vocab::TrainOptions {
+                    synthetic_frames,
+                    k,
+                    levels,
+                    ..Default::default()
+                };
+                let rec = vocab::ensure_vocabulary(
+                    Some(&env),
+                    asset.as_ref(),
+                    &out,
+                    source,
+                    &vocab::FetchSettings::new(vocab::lock_path_for(&manifest_dir(&manifest))),
+                    &opts,
+                    &say(&bar),
+                )?;
+                bar.finish_and_clear();
+                println!("{}: {}", out.display(), rec.describe());
+                Ok(ExitCode::SUCCESS)
+            }
+            Command::Vocab(VocabCommand::Show { out }) => {
+                let out = out.unwrap_or_else(vocab::default_path);
+                match vocab::cached(&out) {
+                    Some(r) => {
+                        println!("{}: {}", out.display(), r.describe());
+                        Ok(ExitCode::SUCCESS)
+                    }
+                    None => anyhow::bail!(
+                        "{}: no intact vocabulary with a record (evalctl vocab ensure makes one)",
+                        out.display()
+                    ),
+                }
             }
             Command::Synth(a) => {
                 let config = a.config()?;

@@ -24,7 +24,19 @@
 //!     watchdog: { idle: 120 }                          # no output growth for 120 s
 //!     limits: { memory: 4G, cpus: 2, pids: 512 }
 //!     sequences: { include: ["rgbd_dataset_freiburg1_*"], exclude: ["*_validation"] }
+//!     assets:                                          # files it needs besides its runner
+//!       vocabulary:
+//!         kind: orb_vocabulary
+//!         urls: [https://example.org/ORBvoc.txt.tar.gz, https://mirror.example/ORBvoc.txt.tar.gz]
+//!         member: ORBvoc.txt                           # the file inside the archive
+//!         expect: { k: 10, levels: 6 }
 //! ```
+//!
+//! An **asset** is fetched and verified like a dataset archive (mirrors in
+//! order, resumable, sha256 from the manifest or else trust on first use in
+//! `algorithms.lock` beside the manifest, see [`crate::fetch`]), extracted as
+//! untrusted input and checked for its `kind` (for `orb_vocabulary`:
+//! [`crate::algos::vocab`], which falls back to training one).
 //!
 //! Every struct is `deny_unknown_fields`, so a misspelled key is an error with
 //! the file, line and column (see [`crate::manifest::load_yaml`]); cross-field
@@ -131,9 +143,116 @@ pub struct Algorithm {
     pub limits: Limits,
     #[serde(default)]
     pub sequences: SequenceFilter,
+    /// Files the algorithm needs besides its runner, by role name.
+    #[serde(default)]
+    pub assets: BTreeMap<String, Asset>,
+}
+
+/// What an asset is, so evalctl knows how to check it and what to do when it
+/// cannot be fetched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AssetKind {
+    /// A DBoW2 text vocabulary for ORB-SLAM (`ORBvoc.txt`); when unreachable,
+    /// evalctl trains one (`evalctl vocab train`).
+    OrbVocabulary,
+}
+
+/// `expect:` of an `orb_vocabulary` asset: the shape the file must have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VocabularyShape {
+    /// Branching factor.
+    pub k: usize,
+    /// Depth.
+    pub levels: usize,
+    /// Nodes except the root, when known.
+    #[serde(default)]
+    pub nodes: Option<usize>,
+}
+
+/// One entry of `assets:` — a file fetched like a dataset archive.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Asset {
+    pub kind: AssetKind,
+    /// Mirrors, tried in order.
+    pub urls: Vec<String>,
+    /// sha256 of the download; without it the first complete download is
+    /// recorded in `algorithms.lock` (trust on first use) and enforced after.
+    #[serde(default)]
+    pub sha256: Option<String>,
+    /// Size of the download in bytes, when known.
+    #[serde(default)]
+    pub size: Option<u64>,
+    /// Cache file name of the download (default: last segment of the first URL).
+    #[serde(default)]
+    pub file_name: Option<String>,
+    /// Path of the file inside the archive; absent: the download is the file.
+    #[serde(default)]
+    pub member: Option<String>,
+    /// For `orb_vocabulary`: the header and size the file must have.
+    #[serde(default)]
+    pub expect: Option<VocabularyShape>,
+}
+
+impl Asset {
+    /// The download as the fetcher sees it.
+    pub fn download(&self) -> crate::manifest::datasets::Download {
+        crate::manifest::datasets::Download {
+            urls: self.urls.clone(),
+            sha256: self.sha256.clone(),
+            size: self.size,
+            file_name: self.file_name.clone(),
+        }
+    }
+
+    /// Its key in `algorithms.lock`: `assets/<cache file name>`.
+    pub fn lock_key(&self) -> String {
+        format!("assets/{}", self.download().cache_name())
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        if self.urls.is_empty() {
+            return Err("`urls` is empty; list at least one mirror".into());
+        }
+        for u in &self.urls {
+            if !(u.starts_with("https://") || u.starts_with("http://")) {
+                return Err(format!("url {u:?} must start with https:// or http://"));
+            }
+        }
+        if let Some(s) = &self.sha256 {
+            if s.len() != 64 || !s.chars().all(|c| c.is_ascii_hexdigit()) {
+                return Err(format!("sha256 {s:?} is not 64 hex digits"));
+            }
+        }
+        if let Some(m) = &self.member {
+            if crate::archive::clean_rel(m).is_none_or(|p| p.as_os_str().is_empty()) {
+                return Err(format!(
+                    "member {m:?} must be a relative path inside the archive"
+                ));
+            }
+        }
+        if let Some(e) = self.expect {
+            if !(2..=20).contains(&e.k) || !(1..=10).contains(&e.levels) {
+                return Err(format!(
+                    "expect k = {}, levels = {} is outside DBoW2's limits (k 2..=20, levels 1..=10)",
+                    e.k, e.levels
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Algorithm {
+    /// The `orb_vocabulary` asset, if the algorithm declares one.
+    pub fn vocabulary_asset(&self) -> Option<&Asset> {
+        self.assets
+            .values()
+            .find(|a| a.kind == AssetKind::OrbVocabulary)
+    }
+
     /// The alignment used for analysis: explicit, else Sim3 for mono and SE3
     /// for stereo / RGB-D.
     pub fn alignment(&self) -> Alignment {
@@ -416,6 +535,47 @@ impl AlgorithmsManifest {
             }
             glob_set(&a.sequences.include).map_err(|m| bad(name, m))?;
             glob_set(&a.sequences.exclude).map_err(|m| bad(name, m))?;
+            for (role, asset) in &a.assets {
+                asset
+                    .validate()
+                    .map_err(|m| bad(name, format!("asset {role:?}: {m}")))?;
+            }
+            if a.assets
+                .values()
+                .filter(|x| x.kind == AssetKind::OrbVocabulary)
+                .count()
+                > 1
+            {
+                return Err(bad(
+                    name,
+                    "more than one `orb_vocabulary` asset (the runner reads one)".into(),
+                ));
+            }
+        }
+        // One download file, one definition: assets share the download cache
+        // and the lock by file name, so two different definitions under one
+        // name would fight over both.
+        let mut seen: BTreeMap<String, (&str, &Asset)> = BTreeMap::new();
+        for (name, a) in &self.algorithms {
+            for (role, asset) in &a.assets {
+                let key = asset.lock_key();
+                match seen.get(&key) {
+                    Some((other, first)) if *first != asset => {
+                        return Err(bad(
+                            name,
+                            format!(
+                                "asset {role:?} downloads {key} like algorithm {other:?} \
+                                 but is defined differently; make the two definitions \
+                                 identical or give one a `file_name`"
+                            ),
+                        ));
+                    }
+                    Some(_) => {}
+                    None => {
+                        seen.insert(key, (name.as_str(), asset));
+                    }
+                }
+            }
         }
         Ok(())
     }
@@ -513,6 +673,99 @@ algorithms:
         assert!(err.contains("SIGKILL"), "{err}");
         let text = GOOD.replace("64M", "64Q");
         assert!(AlgorithmsManifest::from_str_labeled(&text, "a.yaml").is_err());
+    }
+
+    const ASSET: &str = r#"
+    assets:
+      vocabulary:
+        kind: orb_vocabulary
+        urls: [https://a.example/ORBvoc.txt.tar.gz, https://b.example/ORBvoc.txt.tar.gz]
+        member: ORBvoc.txt
+        expect: { k: 10, levels: 6 }
+"#;
+
+    fn with_asset(extra: &str) -> String {
+        GOOD.replace(
+            "    sequences: { exclude: [\"*_b\"] }\n",
+            &format!(
+                "    sequences: {{ exclude: [\"*_b\"] }}\n{}",
+                extra.trim_start_matches('\n')
+            ),
+        )
+    }
+
+    #[test]
+    fn assets_parse_and_are_validated() {
+        let m = AlgorithmsManifest::from_str_labeled(&with_asset(ASSET), "a.yaml").expect("valid");
+        let v = m.get("toy").unwrap().vocabulary_asset().expect("asset");
+        assert_eq!(v.member.as_deref(), Some("ORBvoc.txt"));
+        assert_eq!(
+            v.expect.map(|e| (e.k, e.levels, e.nodes)),
+            Some((10, 6, None))
+        );
+        assert_eq!(v.lock_key(), "assets/ORBvoc.txt.tar.gz");
+        assert_eq!(v.download().urls.len(), 2);
+        assert!(m.get("depth").unwrap().vocabulary_asset().is_none());
+
+        // Unknown kinds and keys are located errors from serde.
+        let err = AlgorithmsManifest::from_str_labeled(
+            &with_asset(&ASSET.replace("orb_vocabulary", "weights")),
+            "a.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(err.contains("a.yaml") && err.contains("weights"), "{err}");
+        assert!(err.contains("15:15"), "line 15 expected: {err}");
+        let err = AlgorithmsManifest::from_str_labeled(
+            &with_asset(&ASSET.replace("member:", "memebr:")),
+            "a.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(err.contains("memebr") && err.contains(":17:"), "{err}");
+
+        for (from, to, what) in [
+            ("https://a.example/", "ftp://a.example/", "ftp://"),
+            (
+                "member: ORBvoc.txt",
+                "member: ../ORBvoc.txt",
+                "relative path",
+            ),
+            ("k: 10", "k: 30", "DBoW2"),
+            (
+                "member: ORBvoc.txt",
+                "member: ORBvoc.txt\n        sha256: abc",
+                "64 hex",
+            ),
+        ] {
+            let err = AlgorithmsManifest::from_str_labeled(
+                &with_asset(&ASSET.replace(from, to)),
+                "a.yaml",
+            )
+            .unwrap_err()
+            .to_string();
+            assert!(err.contains("toy") && err.contains(what), "{to}: {err}");
+        }
+    }
+
+    #[test]
+    fn one_download_name_has_one_definition() {
+        let depth_asset = ASSET.replace("member: ORBvoc.txt", "member: other.txt");
+        let text = format!(
+            "{}{}",
+            with_asset(ASSET),
+            depth_asset.trim_start_matches('\n')
+        );
+        let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("assets/ORBvoc.txt.tar.gz") && err.contains("identical"),
+            "{err}"
+        );
+        let same = format!("{}{}", with_asset(ASSET), ASSET.trim_start_matches('\n'));
+        AlgorithmsManifest::from_str_labeled(&same, "a.yaml")
+            .expect("identical definitions are fine");
     }
 
     #[test]

@@ -4,7 +4,9 @@
 //! a hash of exactly what determines its output (DESIGN.md): the algorithm's
 //! name and build identity (image digest / runner bytes), the hash of its
 //! parameters, the dataset and sequence with the sequence's checksum, and the
-//! trial index. Same inputs → same key → same directory
+//! trial index (for a local runner that reads an ORB vocabulary, the build
+//! identity ends in `+vocabulary:sha256:<hex>` of that file,
+//! [`crate::algos::vocabulary_identity`]). Same inputs → same key → same directory
 //! `results/<dataset>/<sequence>/<algorithm>/<run-key>/`, so a repeated
 //! `evalctl run` finds its earlier work; change the parameters or the runner
 //! and the key changes, so exactly the affected runs are re-run. Execution
@@ -263,6 +265,13 @@ pub fn plan(
             .get(name)
             .ok_or_else(|| PlanError::Selection(format!("algorithm {name:?} was not prepared")))?;
         let phash = params_hash(&algo.parameters);
+        // A runner that reads an ORB vocabulary is defined by it too: its
+        // sha256 joins the build identity (so the run key and run.json).
+        let build_identity =
+            match crate::algos::vocabulary_identity(algo, &algo.parameters, &prep.invocation) {
+                Some(v) => format!("{}+{v}", prep.build_identity),
+                None => prep.build_identity.clone(),
+            };
         for seq in sequences {
             if !algo
                 .admits(&seq.dataset, &seq.name)
@@ -273,7 +282,7 @@ pub fn plan(
             for trial in 0..trials {
                 let spec = RunSpec {
                     algorithm: name.clone(),
-                    build_identity: prep.build_identity.clone(),
+                    build_identity: build_identity.clone(),
                     params_hash: phash.clone(),
                     parameters: algo.parameters.clone(),
                     dataset: seq.dataset.clone(),
