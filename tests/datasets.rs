@@ -123,8 +123,10 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     let mut r = Resource::seeded(SEED, SIZE);
     r.faults = Faults {
         cuts: cuts.clone(),
-        // Slow enough for the kill to land mid-way; lifted after the kill.
-        bytes_per_sec: Some(60_000_000),
+        // One CHUNK-sized write every 10 ms until the kill (lifted after it):
+        // the kill then lands between two writes or during one, never with
+        // several writes queued in the kernel's socket buffers (see below).
+        pause_per_write: Some(Duration::from_millis(10)),
         ..Faults::default()
     };
     server.put("/big.bin", r);
@@ -132,7 +134,7 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     w.manifest(&single_file_manifest(&[server.url("/big.bin")], None));
     let part = w.download("blob", "blob.bin.part");
 
-    // Run 1: killed with SIGKILL once ~60 MB are on disk.
+    // Run 1: killed with SIGKILL once ~8 MB are on disk.
     let mut child = w
         .fetch_cmd("blob", &["--download-only", "--retries", "3"])
         .stdout(Stdio::null())
@@ -142,7 +144,7 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     let t0 = Instant::now();
     loop {
         let len = std::fs::metadata(&part).map(|m| m.len()).unwrap_or(0);
-        if len >= 60_000_000 {
+        if len >= 8_000_000 {
             break;
         }
         assert!(
@@ -164,14 +166,14 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     let killed_at = std::fs::metadata(&part)
         .expect("part survives the kill")
         .len();
-    assert!((60_000_000..SIZE).contains(&killed_at), "{killed_at}");
+    assert!((8_000_000..SIZE).contains(&killed_at), "{killed_at}");
     assert!(
         !w.download("blob", "blob.bin").exists(),
         "no final file before completion"
     );
     // Let the server notice the dead connection.
     std::thread::sleep(Duration::from_millis(300));
-    server.update("/big.bin", |r| r.faults.bytes_per_sec = None);
+    server.update("/big.bin", |r| r.faults.pause_per_write = None);
 
     // Run 2: resumes from the part and rides out the remaining cuts.
     let out = w.fetch("blob", &["--download-only", "--retries", "3"]);
@@ -196,8 +198,21 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     // ... so no completed range went over the wire twice. After a cut the
     // overlap is exactly 0 (the client keeps every byte it received). After the
     // SIGKILL the restart asks for exactly the byte after what the killed
-    // process had written; the overlap is only what was in flight (in the
-    // sockets and in the client's hands), never persisted data.
+    // process had written; the overlap is what the server had handed to the
+    // kernel that never reached the `.part`.
+    //
+    // "±1 chunk": a chunk is the server's write unit (CHUNK = 64 KiB, one
+    // write(2) per chunk). A write the kernel accepted just before the kill may
+    // still sit in the socket buffers, or in the client between read and
+    // write; no client can save bytes it has not been given. Everything else
+    // must be on disk: the client writes each received buffer before taking the
+    // next (no user-space write buffer), and the server stops writing once the
+    // dead client's FIN or RST is there, so bytes sent into a closed
+    // connection are not counted as served. With a 10 ms pause after each
+    // write the client has ample time to persist each chunk before the next,
+    // so the overlap is ≤ 1 chunk. (At full speed the kernel's socket buffers
+    // hold several MB on loopback; that part of the loss is the kernel's, not
+    // the client's, and no ±1-chunk bound can hold for it.)
     let after_kill = log.iter().find(|s| s.status == 206 && s.start == killed_at);
     assert!(
         after_kill.is_some(),
@@ -216,10 +231,9 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     );
     let dup = duplicate_bytes(&server, "/big.bin", SIZE);
     assert_eq!(overlaps.iter().sum::<u64>(), dup);
-    // In flight at the kill: a few chunks at most (socket buffers at 60 MB/s).
     assert!(
-        dup <= 16 * CHUNK as u64,
-        "{dup} bytes served twice (chunk {CHUNK})"
+        dup <= CHUNK as u64,
+        "{dup} bytes served twice, more than one chunk ({CHUNK}): the client held received data back"
     );
     assert_eq!(server.bytes_served(), SIZE + dup);
     eprintln!(
@@ -273,6 +287,59 @@ fn ctrl_c_exits_130_and_leaves_a_resumable_part() {
         log.iter().any(|s| s.status == 206 && s.start == kept),
         "resumed at {kept}: {log:?}"
     );
+}
+
+/// A manifest with one dataset `many` of `n` sequences, sequence i downloading `/f{i}`.
+fn many_files_manifest(server: &Server, n: usize) -> String {
+    let mut y = String::from("datasets:\n  many:\n    kind: tum\n    sequences:\n");
+    for i in 0..n {
+        y.push_str(&format!(
+            "      - name: s{i}\n        file_name: f{i}.bin\n        urls: [\"{}\"]\n",
+            server.url(&format!("/f{i}"))
+        ));
+    }
+    y
+}
+
+#[test]
+fn parallel_downloads_are_bounded_by_jobs() {
+    const N: usize = 6;
+    const SIZE: u64 = 3_000_000;
+    for jobs in [3u64, 1] {
+        let server = Server::start();
+        for i in 0..N {
+            let mut r = Resource::seeded(700 + i as u64, SIZE);
+            // ~0.3 s per file, so downloads that may overlap do.
+            r.faults.bytes_per_sec = Some(10_000_000);
+            server.put(&format!("/f{i}"), r);
+        }
+        let w = Work::new();
+        w.manifest(&many_files_manifest(&server, N));
+        let out = w.fetch("many", &["--download-only", "--jobs", &jobs.to_string()]);
+        assert!(out.status.success(), "{}", text(&out));
+        for i in 0..N {
+            assert_eq!(
+                sha256_of(&w.download("many", &format!("f{i}.bin"))),
+                seeded_sha256(700 + i as u64, SIZE),
+                "file {i}"
+            );
+        }
+        let lock = std::fs::read_to_string(w.lock()).expect("lock file");
+        assert_eq!(lock.matches("sha256").count(), N, "{lock}");
+        let log = server.log();
+        assert_eq!(log.len(), N, "one request per file: {log:?}");
+        assert!(log
+            .iter()
+            .all(|s| s.status == 200 && s.end - s.start == SIZE));
+        let max = server.max_concurrent();
+        assert!(max <= jobs, "--jobs {jobs}: {max} connections at once");
+        if jobs > 1 {
+            assert!(max > 1, "--jobs {jobs}: downloads never overlapped");
+        } else {
+            assert_eq!(max, 1);
+        }
+        eprintln!("--jobs {jobs}: at most {max} connections at once");
+    }
 }
 
 #[test]
@@ -1491,28 +1558,53 @@ fn a_local_kitti_folder_becomes_a_canonical_sequence() {
 
 // ---------------------------------------------------------------------------
 // Benchmark (a command, not a test; no timing is asserted):
-//   cargo test -p evalctl --test datasets -- --ignored --nocapture bench_fetch_throughput
+//   cargo test -p evalctl --test datasets -- --ignored --nocapture bench_fetch
+// EVALCTL_BENCH_ROUNDS (default 3) alternating curl / evalctl rounds.
+
+/// CPU seconds (user + system) of this process and of its waited-for children.
+fn cpu_seconds() -> (f64, f64) {
+    let get = |who| {
+        // SAFETY: getrusage fills the zeroed struct it is given.
+        let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+        unsafe { libc::getrusage(who, &mut ru) };
+        let t = |tv: libc::timeval| tv.tv_sec as f64 + tv.tv_usec as f64 * 1e-6;
+        t(ru.ru_utime) + t(ru.ru_stime)
+    };
+    (get(libc::RUSAGE_SELF), get(libc::RUSAGE_CHILDREN))
+}
+
+/// Wall seconds and CPU seconds (this process + children) of `f`.
+fn measure<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
+    let (s0, c0) = cpu_seconds();
+    let t = Instant::now();
+    let r = f();
+    let wall = t.elapsed().as_secs_f64();
+    let (s1, c1) = cpu_seconds();
+    (r, wall, (s1 - s0) + (c1 - c0))
+}
 
 #[test]
 #[ignore]
 fn bench_fetch_throughput_vs_curl() {
     const SIZE: u64 = 1000 * 1000 * 1000;
-    let server = Server::start();
-    server.put("/1g", Resource::seeded(99, SIZE));
+    let rounds: usize = std::env::var("EVALCTL_BENCH_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3);
     let dir = tempfile::tempdir().expect("tempdir");
-    // curl to /dev/null.
-    let t = Instant::now();
-    let st = Command::new("curl")
-        .args(["-s", "-o", "/dev/null"])
-        .arg(server.url("/1g"))
-        .status()
-        .expect("curl");
-    assert!(st.success());
-    let curl = t.elapsed().as_secs_f64();
-    // evalctl's downloader: to disk, sha256 while streaming, verify, rename.
+    // The server sends a pre-generated file with sendfile(2) in 1 MiB writes, so
+    // it costs both clients as little CPU as a static-file server would (an
+    // in-process generator would take a core of the two away from both).
+    let server = Server::start();
+    let mut r = Resource::seeded_file(99, SIZE, &dir.path().join("body"));
+    r.faults.write_size = Some(1 << 20);
+    server.put("/1g", r);
+    let (h, _) = evalctl::fetch::hash::hash_file(&dir.path().join("body"), None).expect("hash");
+    let want = h.finish_hex();
+    let mb = SIZE as f64 / 1e6;
     let dl = evalctl::manifest::datasets::Download {
         urls: vec![server.url("/1g")],
-        sha256: Some(seeded_sha256(99, SIZE)),
+        sha256: Some(want.clone()),
         size: Some(SIZE),
         file_name: None,
     };
@@ -1520,64 +1612,119 @@ fn bench_fetch_throughput_vs_curl() {
         progress: false,
         ..Default::default()
     };
-    let lock = std::sync::Mutex::new(
-        evalctl::fetch::LockFile::load(&dir.path().join("l.lock")).expect("lock"),
-    );
-    let rt = tokio::runtime::Runtime::new().expect("rt");
-    let client = reqwest::Client::new();
+    // The runtime `evalctl fetch` uses.
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .expect("rt");
+    let client = evalctl::fetch::http_client(&opts).expect("client");
     let dest = dir.path().join("1g");
-    let t = Instant::now();
-    let f = rt
-        .block_on(evalctl::fetch::fetch_file(
-            &client,
-            &dl,
-            "b/1g",
-            &dest,
-            &opts,
-            &lock,
-            &evalctl::fetch::NoProgress,
-        ))
-        .expect("fetch");
-    let ours = t.elapsed().as_secs_f64();
-    assert_eq!(f.size, SIZE);
-    let mb = SIZE as f64 / 1e6;
-    // Where the time goes: the HTTP stream alone, sha256 alone.
-    let t = Instant::now();
-    let n = rt.block_on(async {
-        use futures_util::StreamExt;
-        let mut s = client
-            .get(server.url("/1g"))
-            .send()
-            .await
-            .expect("get")
-            .bytes_stream();
-        let (mut n, mut chunks) = (0u64, 0u64);
-        while let Some(c) = s.next().await {
-            n += c.expect("chunk").len() as u64;
-            chunks += 1;
-        }
-        (n, chunks)
-    });
-    let stream_only = t.elapsed().as_secs_f64();
-    let buf = vec![7u8; 1 << 20];
-    let t = Instant::now();
-    let mut h = sha2::Sha256::new();
-    for _ in 0..(SIZE >> 20) {
-        h.update(&buf);
-    }
-    let _ = h.finalize();
-    let hash_only = t.elapsed().as_secs_f64();
     println!(
-        "  reqwest stream only {:.0} MB/s ({} chunks, {:.0} KiB average); sha256 only {:.0} MB/s",
-        mb / stream_only,
+        "load before: {}",
+        std::fs::read_to_string("/proc/loadavg")
+            .unwrap_or_default()
+            .trim()
+    );
+    let mut ratios = Vec::new();
+    for round in 0..rounds {
+        let (st, curl, curl_cpu) = measure(|| {
+            Command::new("curl")
+                .args(["-s", "-o", "/dev/null"])
+                .arg(server.url("/1g"))
+                .status()
+                .expect("curl")
+        });
+        assert!(st.success());
+        let lock = std::sync::Mutex::new(
+            evalctl::fetch::LockFile::load(&dir.path().join("l.lock")).expect("lock"),
+        );
+        let (f, ours, ours_cpu) = measure(|| {
+            rt.block_on(evalctl::fetch::fetch_file(
+                &client,
+                &dl,
+                "b/1g",
+                &dest,
+                &opts,
+                &lock,
+                &evalctl::fetch::NoProgress,
+            ))
+            .expect("fetch")
+        });
+        assert_eq!((f.size, f.sha256.as_str()), (SIZE, want.as_str()));
+        std::fs::remove_file(&dest).expect("remove");
+        ratios.push(curl / ours);
+        println!(
+            "round {round}: curl -o /dev/null {:.0} MB/s ({curl:.2} s, {curl_cpu:.2} CPU s incl. server); \
+             evalctl fetch_file {:.0} MB/s ({ours:.2} s, {ours_cpu:.2} CPU s incl. server); ratio {:.0} %",
+            mb / curl,
+            mb / ours,
+            100.0 * curl / ours
+        );
+    }
+    // Where the CPU goes, one stage at a time (CPU seconds per GB).
+    let (n, stream, stream_cpu) = measure(|| {
+        rt.block_on(async {
+            use futures_util::StreamExt;
+            let mut s = client
+                .get(server.url("/1g"))
+                .send()
+                .await
+                .expect("get")
+                .bytes_stream();
+            let (mut n, mut chunks) = (0u64, 0u64);
+            while let Some(c) = s.next().await {
+                n += c.expect("chunk").len() as u64;
+                chunks += 1;
+            }
+            (n, chunks)
+        })
+    });
+    let buf = bytes::Bytes::from(vec![7u8; 1 << 20]);
+    let blocks = SIZE >> 20;
+    let (_, ring_t, _) = measure(|| {
+        let mut h = evalctl::fetch::hash::Sha256Stream::new();
+        for _ in 0..blocks {
+            h.update(&buf);
+        }
+        h.finish_hex()
+    });
+    let (_, sha2_t, _) = measure(|| {
+        let mut h = sha2::Sha256::new();
+        for _ in 0..blocks {
+            h.update(&buf);
+        }
+        h.finalize()
+    });
+    let wpath = dir.path().join("w");
+    let (_, write_t, write_cpu) = measure(|| {
+        use std::io::Write;
+        let mut f = std::fs::File::create(&wpath).expect("create");
+        for _ in 0..blocks {
+            f.write_all(&buf).expect("write");
+        }
+    });
+    std::fs::remove_file(&wpath).expect("remove");
+    let per_gb = |s: f64| s * 1e9 / SIZE as f64;
+    println!(
+        "stages: reqwest stream alone {:.0} MB/s ({:.2} CPU s/GB incl. server, {} chunks of {:.0} KiB on average); \
+         sha256 ring {:.0} MB/s, sha2 {:.0} MB/s; write to page cache {:.0} MB/s ({:.2} CPU s/GB)",
+        mb / stream,
+        per_gb(stream_cpu),
         n.1,
         n.0 as f64 / n.1 as f64 / 1024.0,
-        mb / hash_only
+        mb / ring_t,
+        mb / sha2_t,
+        mb / write_t,
+        per_gb(write_cpu)
     );
+    ratios.sort_by(f64::total_cmp);
     println!(
-        "loopback 1 GB: curl -o /dev/null {:.0} MB/s ({curl:.2} s); evalctl fetch_file to disk + sha256 {:.0} MB/s ({ours:.2} s); ratio {:.0} %",
-        mb / curl,
-        mb / ours,
-        100.0 * curl / ours
+        "ratio evalctl / curl over {rounds} rounds: {:.0}–{:.0} %; load after: {}",
+        100.0 * ratios[0],
+        100.0 * ratios[ratios.len() - 1],
+        std::fs::read_to_string("/proc/loadavg")
+            .unwrap_or_default()
+            .trim()
     );
 }

@@ -9,7 +9,13 @@
 //! counted, and every response is logged with the range it actually sent.
 //!
 //! Bodies are generated from a seed at any offset (splitmix64 per 8-byte
-//! word), so a 1 GB file is streamed, never held in memory.
+//! word), so a 1 GB file is streamed, never held in memory; or they are a file
+//! on disk served with `sendfile(2)` (no copy through user space), which is what
+//! the throughput benchmark uses so the server costs both clients as little CPU
+//! as a real static-file server would.
+//!
+//! The server also tracks how many connections are open at once
+//! ([`Server::max_concurrent`]), for the bounded-parallelism test.
 #![allow(dead_code)]
 
 use std::collections::HashMap;
@@ -67,6 +73,11 @@ pub enum Body {
     Seeded { seed: u64, size: u64 },
     /// Fixed bytes (generated archives).
     Bytes(Arc<Vec<u8>>),
+    /// A file on disk, sent with `sendfile(2)` (a version change does not alter its bytes).
+    File {
+        path: Arc<std::path::PathBuf>,
+        size: u64,
+    },
 }
 
 /// Faults of one resource.
@@ -88,6 +99,10 @@ pub struct Faults {
     pub bytes_per_sec: Option<u64>,
     /// Send no ETag and no Last-Modified (nothing to resume against).
     pub no_validators: bool,
+    /// Sleep this long after each write (pacing in whole writes, unlike `bytes_per_sec`).
+    pub pause_per_write: Option<Duration>,
+    /// Size of each write (default [`CHUNK`]); every cut, stall and pause falls between writes.
+    pub write_size: Option<usize>,
 }
 
 #[derive(Clone)]
@@ -112,10 +127,35 @@ impl Resource {
             faults: Faults::default(),
         }
     }
+    /// The seeded content written to `path` once, then served from disk with `sendfile(2)`.
+    pub fn seeded_file(seed: u64, size: u64, path: &std::path::Path) -> Self {
+        let mut f = std::io::BufWriter::with_capacity(
+            1 << 20,
+            std::fs::File::create(path).expect("create body file"),
+        );
+        let mut buf = vec![0u8; 1 << 20];
+        let mut off = 0;
+        while off < size {
+            let n = ((size - off) as usize).min(buf.len());
+            fill(seed, off, &mut buf[..n]);
+            f.write_all(&buf[..n]).expect("write body file");
+            off += n as u64;
+        }
+        f.flush().expect("flush body file");
+        Self {
+            body: Body::File {
+                path: Arc::new(path.to_path_buf()),
+                size,
+            },
+            version: 0,
+            faults: Faults::default(),
+        }
+    }
     fn size(&self) -> u64 {
         match &self.body {
             Body::Seeded { size, .. } => *size,
             Body::Bytes(b) => b.len() as u64,
+            Body::File { size, .. } => *size,
         }
     }
     fn etag(&self) -> String {
@@ -131,6 +171,11 @@ impl Resource {
             Body::Bytes(b) => {
                 let s = offset as usize;
                 buf.copy_from_slice(&b[s..s + buf.len()]);
+            }
+            Body::File { path, .. } => {
+                use std::os::unix::fs::FileExt;
+                let f = std::fs::File::open(path.as_path()).expect("open body file");
+                f.read_exact_at(buf, offset).expect("read body file");
             }
         }
         if let Some(c) = self.faults.corrupt_at {
@@ -160,6 +205,9 @@ struct State {
     log: Mutex<Vec<Served>>,
     bytes: AtomicU64,
     stop: AtomicBool,
+    /// Connections being handled now, and the most ever at once.
+    active: AtomicU64,
+    max_active: AtomicU64,
 }
 
 /// The server; stops when dropped.
@@ -182,8 +230,9 @@ impl Server {
                 }
                 let Ok(conn) = conn else { continue };
                 let st = st.clone();
+                let active = Active::new(st.clone());
                 std::thread::spawn(move || {
-                    let _ = handle(conn, &st);
+                    let _ = handle(conn, &st, active);
                 });
             }
         });
@@ -217,6 +266,11 @@ impl Server {
         self.state.bytes.load(Ordering::SeqCst)
     }
 
+    /// The most connections that were open at the same time.
+    pub fn max_concurrent(&self) -> u64 {
+        self.state.max_active.load(Ordering::SeqCst)
+    }
+
     pub fn log(&self) -> Vec<Served> {
         self.state.log.lock().expect("lock").clone()
     }
@@ -244,7 +298,52 @@ fn parse_range(v: &str, size: u64) -> Option<(u64, u64)> {
     Some((a, b + 1))
 }
 
-fn handle(conn: TcpStream, st: &State) -> std::io::Result<()> {
+/// One connection counted in [`State::active`]: from `accept` (the client has
+/// connected) until just *before* the response's last write (after it the client
+/// may have everything and start its next connection). So the interval counted
+/// lies inside the client's own, and [`Server::max_concurrent`] never exceeds the
+/// client's real parallelism.
+struct Active(Option<Arc<State>>);
+
+impl Active {
+    fn new(st: Arc<State>) -> Self {
+        let now = st.active.fetch_add(1, Ordering::SeqCst) + 1;
+        st.max_active.fetch_max(now, Ordering::SeqCst);
+        Self(Some(st))
+    }
+    fn release(&mut self) {
+        if let Some(st) = self.0.take() {
+            st.active.fetch_sub(1, Ordering::SeqCst);
+        }
+    }
+}
+
+impl Drop for Active {
+    fn drop(&mut self) {
+        self.release();
+    }
+}
+
+/// Has the client closed its end? (It sends nothing after its request, so a
+/// readable socket with nothing to read is its FIN.) Bytes written after that
+/// are never received by anyone; the server stops instead of counting them.
+fn peer_closed(s: &TcpStream) -> bool {
+    use std::os::fd::AsRawFd;
+    let mut b = [0u8; 1];
+    // SAFETY: a valid descriptor and a 1-byte buffer we own.
+    let r = unsafe {
+        libc::recv(
+            s.as_raw_fd(),
+            b.as_mut_ptr().cast(),
+            1,
+            libc::MSG_PEEK | libc::MSG_DONTWAIT,
+        )
+    };
+    r == 0
+        || (r < 0 && std::io::Error::last_os_error().kind() == std::io::ErrorKind::ConnectionReset)
+}
+
+fn handle(conn: TcpStream, st: &State, mut active: Active) -> std::io::Result<()> {
     conn.set_nodelay(true)?;
     let mut reader = BufReader::new(conn.try_clone()?);
     let mut line = String::new();
@@ -271,9 +370,11 @@ fn handle(conn: TcpStream, st: &State) -> std::io::Result<()> {
     let mut w = conn;
     let res = st.resources.lock().expect("lock").get(&path).cloned();
     let Some(res) = res else {
+        active.release();
         return simple(&mut w, st, &path, 404, "not found");
     };
     if let Some(s) = res.faults.status {
+        active.release();
         return simple(&mut w, st, &path, s, "injected status");
     }
     let size = res.size();
@@ -291,6 +392,7 @@ fn handle(conn: TcpStream, st: &State) -> std::io::Result<()> {
             let msg = format!(
                 "HTTP/1.1 416 Range Not Satisfiable\r\nContent-Range: bytes */{size}\r\nContent-Length: 0\r\nConnection: close\r\n\r\n"
             );
+            active.release();
             w.write_all(msg.as_bytes())?;
             log(st, &path, 416, &res, &range, &if_range, 0, 0);
             return Ok(());
@@ -317,34 +419,46 @@ fn handle(conn: TcpStream, st: &State) -> std::io::Result<()> {
         ));
     }
     head.push_str("\r\n");
+    if method == "HEAD" || start == end {
+        active.release();
+    }
     w.write_all(head.as_bytes())?;
     if method == "HEAD" {
         log(st, &path, status, &res, &range, &if_range, start, start);
         return Ok(());
     }
     let mut pos = start;
-    let mut buf = vec![0u8; CHUNK];
+    let write_size = res.faults.write_size.unwrap_or(CHUNK).max(1);
+    let mut buf = vec![0u8; write_size];
+    // The body file stays open for the whole response (sendfile reads it in the kernel).
+    let file = match &res.body {
+        Body::File { path, .. } => Some(std::fs::File::open(path.as_path())?),
+        _ => None,
+    };
     let t0 = std::time::Instant::now();
     let result = loop {
         if pos >= end {
             break Ok(());
         }
-        // The next fault boundary in this response.
-        let (cut, change, stall) = {
+        // The next fault boundary in this response (faults may change while it runs).
+        let (cut, change, stall, rate, pause) = {
             let m = st.resources.lock().expect("lock");
-            let cur = m.get(&path);
-            let f = cur.map(|r| r.faults.clone()).unwrap_or_default();
+            let f = m.get(&path).map(|r| &r.faults);
             (
-                f.cuts
-                    .iter()
-                    .copied()
-                    .filter(|c| *c > pos && *c < end)
-                    .min(),
-                f.change_at.filter(|c| *c > pos && *c < end),
-                f.stall.filter(|(s, _)| *s >= pos && *s < end),
+                f.and_then(|f| {
+                    f.cuts
+                        .iter()
+                        .copied()
+                        .filter(|c| *c > pos && *c < end)
+                        .min()
+                }),
+                f.and_then(|f| f.change_at.filter(|c| *c > pos && *c < end)),
+                f.and_then(|f| f.stall.filter(|(s, _)| *s >= pos && *s < end)),
+                f.and_then(|f| f.bytes_per_sec),
+                f.and_then(|f| f.pause_per_write),
             )
         };
-        let mut stop = end.min(pos + CHUNK as u64);
+        let mut stop = end.min(pos + write_size as u64);
         for b in [cut, change, stall.map(|s| s.0)].into_iter().flatten() {
             if b > pos {
                 stop = stop.min(b);
@@ -360,23 +474,36 @@ fn handle(conn: TcpStream, st: &State) -> std::io::Result<()> {
             }
         }
         let n = (stop - pos) as usize;
-        res.fill(pos, &mut buf[..n]);
-        if let Err(e) = w.write_all(&buf[..n]) {
+        let corrupt_here = res.faults.corrupt_at.is_some_and(|c| c >= pos && c < stop);
+        if peer_closed(&w) {
+            break Err(std::io::Error::new(
+                std::io::ErrorKind::ConnectionAborted,
+                "the client closed the connection",
+            ));
+        }
+        if stop == end {
+            active.release();
+        }
+        let written = match &file {
+            Some(f) if !corrupt_here => send_file(&w, f, pos, n),
+            _ => {
+                res.fill(pos, &mut buf[..n]);
+                w.write_all(&buf[..n])
+            }
+        };
+        if let Err(e) = written {
             break Err(e);
         }
         pos += n as u64;
         st.bytes.fetch_add(n as u64, Ordering::SeqCst);
-        if let Some(rate) = st
-            .resources
-            .lock()
-            .expect("lock")
-            .get(&path)
-            .and_then(|r| r.faults.bytes_per_sec)
-        {
+        if let Some(rate) = rate {
             let due = Duration::from_secs_f64((pos - start) as f64 / rate as f64);
             if let Some(wait) = due.checked_sub(t0.elapsed()) {
                 std::thread::sleep(wait);
             }
+        }
+        if let Some(d) = pause {
+            std::thread::sleep(d);
         }
         if Some(pos) == cut {
             if let Some(r) = st.resources.lock().expect("lock").get_mut(&path) {
@@ -397,6 +524,34 @@ fn handle(conn: TcpStream, st: &State) -> std::io::Result<()> {
     // Dropping the socket after a cut sends FIN: the client sees a short body.
     let _ = w.shutdown(std::net::Shutdown::Write);
     result
+}
+
+/// Send `n` bytes of `file` from `offset` with `sendfile(2)`: page-cache pages go to
+/// the socket without a copy through user space.
+fn send_file(sock: &TcpStream, file: &std::fs::File, offset: u64, n: usize) -> std::io::Result<()> {
+    use std::os::fd::AsRawFd;
+    let mut off = offset as libc::off_t;
+    let mut left = n;
+    while left > 0 {
+        // SAFETY: both descriptors are open for the duration of the call and
+        // `off` is a valid, exclusively borrowed off_t.
+        let r = unsafe { libc::sendfile(sock.as_raw_fd(), file.as_raw_fd(), &mut off, left) };
+        if r < 0 {
+            let e = std::io::Error::last_os_error();
+            if e.kind() == std::io::ErrorKind::Interrupted {
+                continue;
+            }
+            return Err(e);
+        }
+        if r == 0 {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::UnexpectedEof,
+                "body file shorter than announced",
+            ));
+        }
+        left -= r as usize;
+    }
+    Ok(())
 }
 
 #[allow(clippy::too_many_arguments)]

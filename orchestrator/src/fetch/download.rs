@@ -20,15 +20,26 @@
 //! delivered bytes resets the counter, so a link that keeps cutting but keeps
 //! moving finishes (curl's `--retry` counts every failure; we do not on purpose).
 //!
-//! sha256 is computed while streaming. When resuming, the bytes already in the
-//! part are hashed first — from the in-memory hasher when this process
-//! wrote them, from disk otherwise (after a restart). The finished digest is
+//! sha256 is computed while streaming ([`super::hash`]). When resuming, the
+//! bytes already in the part are hashed first — from the in-memory hasher when
+//! this process wrote them, from disk otherwise (after a restart).
+//!
+//! **The pipeline.** Receiving (hyper, on a tokio worker), hashing and writing
+//! each cost about as much CPU per byte as the other two (measured: README,
+//! "Benchmark"), so they run on three threads: the receive loop hands each
+//! buffer (`Bytes`, reference-counted: no copy) to a hashing thread and to a
+//! writing thread through bounded channels. The writer never waits for more
+//! data: it writes whatever is queued — one buffer when the network is the
+//! bottleneck, a `writev` of up to [`MAX_WRITE`] when the disk is — so every
+//! byte the process received is in the `.part` within one buffer's time. That
+//! is what bounds a SIGKILL's loss to what the kernel had accepted but not yet
+//! delivered (no user-space write buffer holds data back). The finished digest is
 //! checked against the manifest's `sha256`, else against `datasets.lock`
 //! (trust on first use). A mismatch deletes the part — nothing ever appears at
 //! the final path unverified — and the next mirror is tried; the final error
 //! names the expected and the actual digest.
 
-use std::io::{Read, Write};
+use std::io::{IoSlice, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Duration;
@@ -39,6 +50,7 @@ use reqwest::StatusCode;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use super::hash::{hash_file, Sha256Stream};
 use super::lock::{LockEntry, LockFile};
 use super::{FetchError, FetchOptions, MirrorFailure};
 use crate::manifest::datasets::Download;
@@ -93,7 +105,13 @@ pub(crate) fn meta_path(dest: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
-/// Hash a file from disk (the first `limit` bytes when given).
+/// Largest single `writev` of the writing thread.
+pub const MAX_WRITE: usize = 4 << 20;
+/// Buffers queued towards each of the hashing and writing threads.
+const QUEUE: usize = 64;
+
+/// Hash a file from disk (the first `limit` bytes when given), with the `sha2`
+/// crate (kept for callers that use its type; downloads use [`super::hash`]).
 pub fn sha256_file(path: &Path, limit: Option<u64>) -> std::io::Result<(Sha256, u64)> {
     let f = std::fs::File::open(path)?;
     let mut r: Box<dyn Read> = match limit {
@@ -112,10 +130,6 @@ pub fn sha256_file(path: &Path, limit: Option<u64>) -> std::io::Result<(Sha256, 
         n_total += n as u64;
     }
     Ok((h, n_total))
-}
-
-pub(crate) fn hex_digest(h: Sha256) -> String {
-    hex::encode(h.finalize())
 }
 
 /// Where the digest a file must have comes from.
@@ -157,8 +171,8 @@ pub async fn fetch_file(
     // Already downloaded by an earlier run: re-verify rather than trust the name.
     if dest.exists() {
         progress.message("verifying");
-        let (h, size) = sha256_file(dest, None).map_err(|e| io(dest, e))?;
-        let digest = hex_digest(h);
+        let (h, size) = hash_file(dest, None).map_err(|e| io(dest, e))?;
+        let digest = h.finish_hex();
         if check(&expected, dl.size, size, &digest).is_ok() {
             if matches!(expected, Expected::None) {
                 record_lock(lock, key, size, &digest, None)?;
@@ -178,11 +192,11 @@ pub async fn fetch_file(
 
     let mut failures = Vec::new();
     // In-memory hash of the part's prefix, so resuming after a cut does not re-read the disk.
-    let mut cached: Option<(Sha256, u64)> = None;
+    let mut cached: Option<(Sha256Stream, u64)> = None;
     for url in &dl.urls {
         match fetch_from_mirror(client, url, dest, opts, progress, &mut cached).await {
             Ok((hasher, size)) => {
-                let digest = hex_digest(hasher);
+                let digest = hasher.finish_hex();
                 cached = None;
                 match check(&expected, dl.size, size, &digest) {
                     Ok(()) => {
@@ -317,8 +331,8 @@ async fn fetch_from_mirror(
     dest: &Path,
     opts: &FetchOptions,
     progress: &dyn Progress,
-    cached: &mut Option<(Sha256, u64)>,
-) -> Result<(Sha256, u64), AttemptError> {
+    cached: &mut Option<(Sha256Stream, u64)>,
+) -> Result<(Sha256Stream, u64), AttemptError> {
     let part = part_path(dest);
     let fatal_io = |path: &Path, e: std::io::Error| {
         AttemptError::Fatal(FetchError::Io {
@@ -407,7 +421,7 @@ async fn fetch_from_mirror(
                 if offset > 0 && meta.as_ref().and_then(|m| m.total) == Some(offset) {
                     return match cached.take() {
                         Some((h, n)) if n == offset => Ok((h, n)),
-                        _ => sha256_file(&part, None).map_err(|e| fatal_io(&part, e)),
+                        _ => hash_file(&part, None).map_err(|e| fatal_io(&part, e)),
                     };
                 }
                 discard_part(dest);
@@ -456,10 +470,10 @@ async fn fetch_from_mirror(
 
         let hasher = match cached.take() {
             Some((h, n)) if n == offset => h,
-            _ if offset == 0 => Sha256::new(),
+            _ if offset == 0 => Sha256Stream::new(),
             _ => {
                 progress.message("hashing the partial file");
-                let (h, n) = sha256_file(&part, Some(offset)).map_err(|e| fatal_io(&part, e))?;
+                let (h, n) = hash_file(&part, Some(offset)).map_err(|e| fatal_io(&part, e))?;
                 if n != offset {
                     discard_part(dest);
                     failures_without_progress += 1;
@@ -483,34 +497,7 @@ async fn fetch_from_mirror(
         progress.set_position(offset);
         progress.message("");
 
-        // Hashing and writing run on a blocking thread fed through a bounded
-        // channel, so they overlap with receiving (on 2 cores this is the
-        // difference between ~260 and ~500 MB/s on loopback). Buffered writes: a
-        // syscall per MiB. Whatever a SIGKILL loses from the queue or the buffer
-        // is simply not in the part; a restart resumes from (and re-hashes) the
-        // part's length on disk.
-        let (tx, mut rx) = tokio::sync::mpsc::channel::<bytes::Bytes>(32);
-        let mut hasher = hasher;
-        let sink = tokio::task::spawn_blocking(move || {
-            let mut file = std::io::BufWriter::with_capacity(1 << 20, raw_file);
-            let mut written = 0u64;
-            let mut result = Ok(());
-            while let Some(chunk) = rx.blocking_recv() {
-                if let Err(e) = file.write_all(&chunk) {
-                    result = Err(e);
-                    break;
-                }
-                hasher.update(&chunk);
-                written += chunk.len() as u64;
-            }
-            // No fsync: a file that a crash left short or garbled is caught by
-            // the digest check every reuse performs.
-            if result.is_ok() {
-                result = file.flush();
-            }
-            (hasher, written, result)
-        });
-
+        let sink = Sink::start(raw_file, hasher);
         let start_offset = offset;
         let mut received = offset;
         let mut stream = resp.bytes_stream();
@@ -531,22 +518,15 @@ async fn fetch_from_mirror(
                         }
                     }
                     received += chunk.len() as u64;
-                    if tx.send(chunk).await.is_err() {
-                        break Ok(()); // the sink failed; its error is reported below
+                    if !sink.send(chunk).await {
+                        break Ok(()); // the writer failed; its error is reported below
                     }
                     progress.set_position(received);
                 }
             }
         };
         drop(stream);
-        drop(tx);
-        let (hasher, written, io) = sink.await.map_err(|e| {
-            AttemptError::Fatal(FetchError::Io {
-                path: part.clone(),
-                source: std::io::Error::other(format!("writer task failed: {e}")),
-            })
-        })?;
-        io.map_err(|e| fatal_io(&part, e))?;
+        let (hasher, written) = sink.finish().await.map_err(|e| fatal_io(&part, e))?;
         offset = start_offset + written;
         match outcome {
             Ok(()) => match total {
@@ -565,6 +545,108 @@ async fn fetch_from_mirror(
             failures_without_progress += 1;
         }
     }
+}
+
+/// The hashing and writing threads of one attempt (see the module comment).
+struct Sink {
+    to_writer: tokio::sync::mpsc::Sender<bytes::Bytes>,
+    to_hasher: tokio::sync::mpsc::Sender<bytes::Bytes>,
+    writer: tokio::task::JoinHandle<(u64, std::io::Result<()>)>,
+    hasher: tokio::task::JoinHandle<(Sha256Stream, u64)>,
+}
+
+impl Sink {
+    /// Start both threads; `file` is positioned at the end of the bytes `hasher` covers.
+    fn start(file: std::fs::File, hasher: Sha256Stream) -> Self {
+        let (to_writer, mut wrx) = tokio::sync::mpsc::channel::<bytes::Bytes>(QUEUE);
+        let (to_hasher, mut hrx) = tokio::sync::mpsc::channel::<bytes::Bytes>(QUEUE);
+        let writer = tokio::task::spawn_blocking(move || {
+            let mut file = file;
+            let mut written = 0u64;
+            let mut batch: Vec<bytes::Bytes> = Vec::new();
+            while let Some(first) = wrx.blocking_recv() {
+                // Take what is already queued, never wait for more.
+                let mut size = first.len();
+                batch.push(first);
+                while size < MAX_WRITE {
+                    match wrx.try_recv() {
+                        Ok(b) => {
+                            size += b.len();
+                            batch.push(b);
+                        }
+                        Err(_) => break,
+                    }
+                }
+                if let Err(e) = write_all_vectored(&mut file, &batch) {
+                    return (written, Err(e));
+                }
+                written += size as u64;
+                batch.clear();
+            }
+            // No fsync: a file that a crash left short or garbled is caught by
+            // the digest check every reuse performs.
+            (written, Ok(()))
+        });
+        let hasher = tokio::task::spawn_blocking(move || {
+            let mut h = hasher;
+            let mut n = 0u64;
+            while let Some(b) = hrx.blocking_recv() {
+                h.update(&b);
+                n += b.len() as u64;
+            }
+            (h, n)
+        });
+        Self {
+            to_writer,
+            to_hasher,
+            writer,
+            hasher,
+        }
+    }
+
+    /// Queue one received buffer for both threads; false when the writer has stopped.
+    async fn send(&self, b: bytes::Bytes) -> bool {
+        // The writer first: it is what a SIGKILL's loss depends on.
+        self.to_writer.send(b.clone()).await.is_ok() && self.to_hasher.send(b).await.is_ok()
+    }
+
+    /// Drain both threads; the hasher's state then covers exactly the bytes written.
+    async fn finish(self) -> std::io::Result<(Sha256Stream, u64)> {
+        drop(self.to_writer);
+        drop(self.to_hasher);
+        let failed =
+            |e: tokio::task::JoinError| std::io::Error::other(format!("sink thread failed: {e}"));
+        let (written, result) = self.writer.await.map_err(failed)?;
+        let (hasher, hashed) = self.hasher.await.map_err(failed)?;
+        result?;
+        if hashed != written {
+            return Err(std::io::Error::other(format!(
+                "internal: hashed {hashed} bytes but wrote {written}"
+            )));
+        }
+        Ok((hasher, written))
+    }
+}
+
+/// `write_all` over several buffers with `writev` (one syscall for the batch,
+/// no copy into a staging buffer).
+fn write_all_vectored(file: &mut std::fs::File, bufs: &[bytes::Bytes]) -> std::io::Result<()> {
+    let mut slices: Vec<IoSlice<'_>> = bufs.iter().map(|b| IoSlice::new(b)).collect();
+    let mut rest = &mut slices[..];
+    while !rest.is_empty() {
+        match file.write_vectored(rest) {
+            Ok(0) => {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::WriteZero,
+                    "failed to write the whole buffer",
+                ))
+            }
+            Ok(n) => IoSlice::advance_slices(&mut rest, n),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(())
 }
 
 fn error_chain(e: &dyn std::error::Error) -> String {

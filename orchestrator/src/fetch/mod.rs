@@ -20,6 +20,7 @@
 //! canonical layout); `synthetic` ones are rendered by their adapter.
 
 pub mod download;
+pub mod hash;
 pub mod lock;
 pub mod space;
 
@@ -314,6 +315,14 @@ pub fn lock_path(manifest: &DatasetsManifest, opts: &FetchOptions) -> PathBuf {
         .unwrap_or_else(|| manifest.base_dir().join("datasets.lock"))
 }
 
+/// The HTTP client downloads use (one per batch: connections are pooled).
+pub fn http_client(opts: &FetchOptions) -> reqwest::Result<reqwest::Client> {
+    reqwest::Client::builder()
+        .connect_timeout(opts.connect_timeout)
+        .user_agent(concat!("evalctl/", env!("CARGO_PKG_VERSION")))
+        .build()
+}
+
 /// Download `wanted` (key → download) with at most `opts.jobs` in flight.
 async fn download_all(
     manifest: &DatasetsManifest,
@@ -322,10 +331,7 @@ async fn download_all(
     opts: &FetchOptions,
 ) -> anyhow::Result<BTreeMap<String, Fetched>> {
     let lock = Arc::new(Mutex::new(LockFile::load(&lock_path(manifest, opts))?));
-    let client = reqwest::Client::builder()
-        .connect_timeout(opts.connect_timeout)
-        .user_agent(concat!("evalctl/", env!("CARGO_PKG_VERSION")))
-        .build()?;
+    let client = http_client(opts)?;
     let bars = Bars::new(opts.progress);
     let sem = Arc::new(tokio::sync::Semaphore::new(opts.jobs.max(1)));
     let mut set = tokio::task::JoinSet::new();
