@@ -712,6 +712,33 @@ fn unreachable_official_vocabulary_falls_back_to_training_only_when_allowed() {
         "trained",
         "the trained file stays"
     );
+
+    // The runner refuses a vocabulary whose sha256 is not the planned one
+    // (before ORB-SLAM3 starts): results never land under the wrong key.
+    let seq = tmp.path().join("seq");
+    run_ok(
+        evalctl()
+            .args(["synth", "--frames", "3", "--out"])
+            .arg(&seq),
+    );
+    let o = Command::new(repo().join("runners/orb_slam3/run"))
+        .arg(&seq)
+        .arg(seq.join("calibration.yaml"))
+        .arg(tmp.path().join("run-out"))
+        .env("EVALCTL_ORB_VOCAB", &out)
+        .env("EVALCTL_ORB_VOCAB_SHA256", "0".repeat(64))
+        .output()
+        .expect("start the runner");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(4), "{stderr}");
+    assert!(
+        stderr.contains("changed since the run was planned"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains(rec["sha256"].as_str().expect("sha")),
+        "{stderr}"
+    );
 }
 
 /// The run key printed by `evalctl run --dry-run` for one planned run.

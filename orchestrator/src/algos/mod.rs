@@ -21,8 +21,8 @@
 //! The ORB vocabulary the ORB-SLAM3 runner needs is in [`vocab`]: the
 //! official file (an `orb_vocabulary` asset of the algorithm in
 //! algorithms.yaml, fetched and verified like a dataset) or a trained one.
-//! [`vocabulary_identity`] names the file a run will read by its sha256, for
-//! the run key.
+//! [`vocabulary_binding`] names the file a run will read by its sha256, for
+//! the run key, and hands path and digest to the runner.
 
 pub mod vocab;
 
@@ -272,16 +272,56 @@ pub fn needs_vocabulary(algo: &Algorithm, manifest_dir: &Path) -> bool {
         || env_for_algorithm(algo, manifest_dir).is_some_and(|e| e.name == "orb_slam3")
 }
 
-/// The vocabulary part of a local run's identity: `vocabulary:sha256:<hex>` of
-/// the file the runner will read ([`vocab::runner_vocabulary`]), or
-/// `vocabulary:missing` when it does not exist yet (a `--dry-run` before the
-/// first install). `None` for runs that read no vocabulary and for docker
-/// runs (their image holds the vocabulary, so the image digest covers it).
-pub fn vocabulary_identity(
+/// The vocabulary a local run will read, bound at planning time.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VocabularyBinding {
+    /// The file, as the runner resolves it ([`vocab::runner_vocabulary`]).
+    pub path: PathBuf,
+    /// Its sha256; `None` when it does not exist yet (a `--dry-run` before
+    /// the first install).
+    pub sha256: Option<String>,
+}
+
+impl VocabularyBinding {
+    /// The part of the build identity: `vocabulary:sha256:<hex>` or
+    /// `vocabulary:missing`.
+    pub fn identity(&self) -> String {
+        match &self.sha256 {
+            Some(d) => format!("vocabulary:sha256:{d}"),
+            None => "vocabulary:missing".to_string(),
+        }
+    }
+
+    /// Hand the file to the runner explicitly: `EVALCTL_ORB_VOCAB` (the path)
+    /// and `EVALCTL_ORB_VOCAB_SHA256` (checked by the runner before loading,
+    /// so a vocabulary replaced between planning and execution fails the run
+    /// instead of producing results under the wrong key). Not in the key:
+    /// the path is machine-specific, the digest is in the build identity.
+    pub fn apply(&self, invocation: &mut Invocation) {
+        if let Invocation::Local { env, .. } = invocation {
+            env.insert(
+                "EVALCTL_ORB_VOCAB".into(),
+                std::path::absolute(&self.path)
+                    .unwrap_or_else(|_| self.path.clone())
+                    .display()
+                    .to_string(),
+            );
+            if let Some(d) = &self.sha256 {
+                env.insert("EVALCTL_ORB_VOCAB_SHA256".into(), d.clone());
+            }
+        }
+    }
+}
+
+/// The vocabulary a local run of `algo` with `parameters` will read, or
+/// `None` for runs that read none and for docker runs (their image holds the
+/// vocabulary, so the image digest covers it). `invocation` is the resolved
+/// one of [`crate::exec::Executor::prepare`].
+pub fn vocabulary_binding(
     algo: &Algorithm,
     parameters: &std::collections::BTreeMap<String, serde_json::Value>,
     invocation: &Invocation,
-) -> Option<String> {
+) -> Option<VocabularyBinding> {
     let Invocation::Local { command, env } = invocation else {
         return None;
     };
@@ -292,10 +332,17 @@ pub fn vocabulary_identity(
         return None;
     }
     let path = vocab::runner_vocabulary(parameters, env);
-    Some(match vocab::sha256_file(&path) {
-        Ok(d) => format!("vocabulary:sha256:{d}"),
-        Err(_) => "vocabulary:missing".to_string(),
-    })
+    let sha256 = vocab::sha256_file(&path).ok();
+    Some(VocabularyBinding { path, sha256 })
+}
+
+/// [`VocabularyBinding::identity`] of [`vocabulary_binding`].
+pub fn vocabulary_identity(
+    algo: &Algorithm,
+    parameters: &std::collections::BTreeMap<String, serde_json::Value>,
+    invocation: &Invocation,
+) -> Option<String> {
+    vocabulary_binding(algo, parameters, invocation).map(|b| b.identity())
 }
 
 /// Everything a built-in algorithm needs before its first run: its Python
@@ -402,6 +449,16 @@ mod tests {
                 d.path(),
             )
             .expect("plan");
+            if let Invocation::Local { env, .. } = &runs[0].spec.invocation {
+                assert_eq!(
+                    env.get("EVALCTL_ORB_VOCAB").map(PathBuf::from),
+                    Some(std::path::absolute(voc).expect("abs"))
+                );
+                assert_eq!(
+                    env.get("EVALCTL_ORB_VOCAB_SHA256").cloned(),
+                    vocab::sha256_file(voc).ok()
+                );
+            }
             (runs[0].key.clone(), runs[0].spec.build_identity.clone())
         };
         let (ka, ia) = plan_with(&a);

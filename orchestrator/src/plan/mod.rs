@@ -267,11 +267,16 @@ pub fn plan(
         let phash = params_hash(&algo.parameters);
         // A runner that reads an ORB vocabulary is defined by it too: its
         // sha256 joins the build identity (so the run key and run.json).
-        let build_identity =
-            match crate::algos::vocabulary_identity(algo, &algo.parameters, &prep.invocation) {
-                Some(v) => format!("{}+{v}", prep.build_identity),
-                None => prep.build_identity.clone(),
-            };
+        // The runner is handed that file and its digest (invocation env).
+        let vocab = crate::algos::vocabulary_binding(algo, &algo.parameters, &prep.invocation);
+        let build_identity = match &vocab {
+            Some(v) => format!("{}+{}", prep.build_identity, v.identity()),
+            None => prep.build_identity.clone(),
+        };
+        let mut invocation = prep.invocation.clone();
+        if let Some(v) = &vocab {
+            v.apply(&mut invocation);
+        }
         for seq in sequences {
             if !algo
                 .admits(&seq.dataset, &seq.name)
@@ -291,7 +296,7 @@ pub fn plan(
                     trial,
                     sequence_dir: seq.dir.clone(),
                     sequence_duration_s: seq.duration_s,
-                    invocation: prep.invocation.clone(),
+                    invocation: invocation.clone(),
                     timeout_s: algo.timeout.limit_s(seq.duration_s),
                     idle_s: algo.watchdog.map(|w| w.idle),
                     ladder: algo.ladder.clone(),
