@@ -499,6 +499,7 @@ fn json(p: &Path) -> serde_json::Value {
 
 #[test]
 fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
+    let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = tempfile::tempdir().expect("tempdir");
     let text = small_vocabulary(1, 2);
     let tgz = tar_gz(&[
@@ -778,6 +779,7 @@ fn dry_run_key(manifest: &Path, data: &Path, results: &Path, vocab: Option<&Path
 
 #[test]
 fn the_vocabulary_digest_enters_the_run_key() {
+    let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = tempfile::tempdir().expect("tempdir");
     let data = tmp.path().join("data");
     run_ok(
