@@ -1559,7 +1559,7 @@ fn a_local_kitti_folder_becomes_a_canonical_sequence() {
 // ---------------------------------------------------------------------------
 // Benchmark (a command, not a test; no timing is asserted):
 //   cargo test -p evalctl --test datasets -- --ignored --nocapture bench_fetch
-// EVALCTL_BENCH_ROUNDS (default 3) alternating curl / evalctl rounds.
+// EVALCTL_BENCH_ROUNDS (default 3) alternating curl / `evalctl fetch` rounds.
 
 /// CPU seconds (user + system) of this process and of its waited-for children.
 fn cpu_seconds() -> (f64, f64) {
@@ -1602,24 +1602,21 @@ fn bench_fetch_throughput_vs_curl() {
     let (h, _) = evalctl::fetch::hash::hash_file(&dir.path().join("body"), None).expect("hash");
     let want = h.finish_hex();
     let mb = SIZE as f64 / 1e6;
-    let dl = evalctl::manifest::datasets::Download {
-        urls: vec![server.url("/1g")],
-        sha256: Some(want.clone()),
-        size: Some(SIZE),
-        file_name: None,
-    };
+    // The real command: `evalctl fetch --download-only` of a manifest entry with
+    // the sha256 (streamed, verified, renamed into place).
+    let w = Work::new();
+    w.manifest(&single_file_manifest(&[server.url("/1g")], Some(&want)));
+    let dest = w.download("blob", "blob.bin");
     let opts = evalctl::fetch::FetchOptions {
         progress: false,
         ..Default::default()
     };
-    // The runtime `evalctl fetch` uses.
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
         .build()
         .expect("rt");
     let client = evalctl::fetch::http_client(&opts).expect("client");
-    let dest = dir.path().join("1g");
     println!(
         "load before: {}",
         std::fs::read_to_string("/proc/loadavg")
@@ -1636,27 +1633,19 @@ fn bench_fetch_throughput_vs_curl() {
                 .expect("curl")
         });
         assert!(st.success());
-        let lock = std::sync::Mutex::new(
-            evalctl::fetch::LockFile::load(&dir.path().join("l.lock")).expect("lock"),
+        let (out, ours, ours_cpu) = measure(|| w.fetch("blob", &["--download-only"]));
+        assert!(out.status.success(), "{}", text(&out));
+        assert!(
+            String::from_utf8_lossy(&out.stdout).contains(&want),
+            "{}",
+            text(&out)
         );
-        let (f, ours, ours_cpu) = measure(|| {
-            rt.block_on(evalctl::fetch::fetch_file(
-                &client,
-                &dl,
-                "b/1g",
-                &dest,
-                &opts,
-                &lock,
-                &evalctl::fetch::NoProgress,
-            ))
-            .expect("fetch")
-        });
-        assert_eq!((f.size, f.sha256.as_str()), (SIZE, want.as_str()));
+        assert_eq!(std::fs::metadata(&dest).expect("fetched").len(), SIZE);
         std::fs::remove_file(&dest).expect("remove");
         ratios.push(curl / ours);
         println!(
             "round {round}: curl -o /dev/null {:.0} MB/s ({curl:.2} s, {curl_cpu:.2} CPU s incl. server); \
-             evalctl fetch_file {:.0} MB/s ({ours:.2} s, {ours_cpu:.2} CPU s incl. server); ratio {:.0} %",
+             evalctl fetch {:.0} MB/s ({ours:.2} s, {ours_cpu:.2} CPU s incl. server); ratio {:.0} %",
             mb / curl,
             mb / ours,
             100.0 * curl / ours

@@ -24,16 +24,19 @@
 //! bytes already in the part are hashed first — from the in-memory hasher when
 //! this process wrote them, from disk otherwise (after a restart).
 //!
-//! **The pipeline.** Receiving (hyper, on a tokio worker), hashing and writing
-//! each cost about as much CPU per byte as the other two (measured: README,
-//! "Benchmark"), so they run on three threads: the receive loop hands each
-//! buffer (`Bytes`, reference-counted: no copy) to a hashing thread and to a
-//! writing thread through bounded channels. The writer never waits for more
-//! data: it writes whatever is queued — one buffer when the network is the
-//! bottleneck, a `writev` of up to [`MAX_WRITE`] when the disk is — so every
-//! byte the process received is in the `.part` within one buffer's time. That
-//! is what bounds a SIGKILL's loss to what the kernel had accepted but not yet
-//! delivered (no user-space write buffer holds data back). The finished digest is
+//! **The pipeline** (measured: README, "Benchmark"). Receiving (hyper, on a
+//! tokio worker), hashing and writing cost similar CPU per byte, so they are
+//! split over two threads: the receive loop hashes each buffer right after the
+//! kernel copied it in — while it is still in that core's cache (SHA-256 of
+//! cache-cold data runs at ~60 % of the cache-hot rate on the VM we measured)
+//! — and hands it (`Bytes`, reference-counted: no copy) to a writing thread
+//! through a bounded channel. The writer never waits for more data: it writes
+//! whatever is queued — one buffer when the network is the bottleneck, a
+//! `writev` of up to [`MAX_WRITE`] when the disk is — so every byte the
+//! process received is in the `.part` within one buffer's time. That is what
+//! bounds a SIGKILL's loss to what the kernel had accepted but not yet
+//! delivered (no user-space write buffer holds data back). Large files are
+//! written behind ([`WriteBehind`]): the page cache they occupy stays bounded. The finished digest is
 //! checked against the manifest's `sha256`, else against `datasets.lock`
 //! (trust on first use). A mismatch deletes the part — nothing ever appears at
 //! the final path unverified — and the next mirror is tried; the final error
@@ -107,7 +110,7 @@ pub(crate) fn meta_path(dest: &Path) -> PathBuf {
 
 /// Largest single `writev` of the writing thread.
 pub const MAX_WRITE: usize = 4 << 20;
-/// Buffers queued towards each of the hashing and writing threads.
+/// Buffers queued towards the writing thread.
 const QUEUE: usize = 64;
 
 /// Hash a file from disk (the first `limit` bytes when given), with the `sha2`
@@ -497,7 +500,8 @@ async fn fetch_from_mirror(
         progress.set_position(offset);
         progress.message("");
 
-        let sink = Sink::start(raw_file, hasher);
+        let sink = Sink::start(raw_file, offset);
+        let mut hasher = hasher;
         let start_offset = offset;
         let mut received = offset;
         let mut stream = resp.bytes_stream();
@@ -518,16 +522,28 @@ async fn fetch_from_mirror(
                         }
                     }
                     received += chunk.len() as u64;
-                    if !sink.send(chunk).await {
+                    // Queued first (the writer starts at once), then hashed
+                    // here while the bytes are still in this core's cache.
+                    if !sink.send(chunk.clone()).await {
                         break Ok(()); // the writer failed; its error is reported below
                     }
+                    hasher.update(&chunk);
                     progress.set_position(received);
                 }
             }
         };
         drop(stream);
-        let (hasher, written) = sink.finish().await.map_err(|e| fatal_io(&part, e))?;
-        offset = start_offset + written;
+        let written = sink.finish().await.map_err(|e| fatal_io(&part, e))?;
+        if start_offset + written != received {
+            return Err(fatal_io(
+                &part,
+                std::io::Error::other(format!(
+                    "internal: received {} bytes but wrote {written}",
+                    received - start_offset
+                )),
+            ));
+        }
+        offset = received;
         match outcome {
             Ok(()) => match total {
                 Some(t) if offset != t => {
@@ -547,29 +563,27 @@ async fn fetch_from_mirror(
     }
 }
 
-/// The hashing and writing threads of one attempt (see the module comment).
+/// The writing thread of one attempt (see the module comment).
 struct Sink {
-    to_writer: tokio::sync::mpsc::Sender<bytes::Bytes>,
-    to_hasher: tokio::sync::mpsc::Sender<bytes::Bytes>,
+    tx: tokio::sync::mpsc::Sender<bytes::Bytes>,
     writer: tokio::task::JoinHandle<(u64, std::io::Result<()>)>,
-    hasher: tokio::task::JoinHandle<(Sha256Stream, u64)>,
 }
 
 impl Sink {
-    /// Start both threads; `file` is positioned at the end of the bytes `hasher` covers.
-    fn start(file: std::fs::File, hasher: Sha256Stream) -> Self {
-        let (to_writer, mut wrx) = tokio::sync::mpsc::channel::<bytes::Bytes>(QUEUE);
-        let (to_hasher, mut hrx) = tokio::sync::mpsc::channel::<bytes::Bytes>(QUEUE);
+    /// Start the writer; `file` is positioned at `offset`, where the bytes sent will go.
+    fn start(file: std::fs::File, offset: u64) -> Self {
+        let (tx, mut rx) = tokio::sync::mpsc::channel::<bytes::Bytes>(QUEUE);
         let writer = tokio::task::spawn_blocking(move || {
             let mut file = file;
+            let mut behind = WriteBehind::new(&file, offset);
             let mut written = 0u64;
             let mut batch: Vec<bytes::Bytes> = Vec::new();
-            while let Some(first) = wrx.blocking_recv() {
+            while let Some(first) = rx.blocking_recv() {
                 // Take what is already queued, never wait for more.
                 let mut size = first.len();
                 batch.push(first);
                 while size < MAX_WRITE {
-                    match wrx.try_recv() {
+                    match rx.try_recv() {
                         Ok(b) => {
                             size += b.len();
                             batch.push(b);
@@ -582,49 +596,91 @@ impl Sink {
                 }
                 written += size as u64;
                 batch.clear();
+                behind.advance(offset + written);
             }
             // No fsync: a file that a crash left short or garbled is caught by
             // the digest check every reuse performs.
             (written, Ok(()))
         });
-        let hasher = tokio::task::spawn_blocking(move || {
-            let mut h = hasher;
-            let mut n = 0u64;
-            while let Some(b) = hrx.blocking_recv() {
-                h.update(&b);
-                n += b.len() as u64;
-            }
-            (h, n)
-        });
-        Self {
-            to_writer,
-            to_hasher,
-            writer,
-            hasher,
-        }
+        Self { tx, writer }
     }
 
-    /// Queue one received buffer for both threads; false when the writer has stopped.
+    /// Queue one received buffer; false when the writer has stopped.
     async fn send(&self, b: bytes::Bytes) -> bool {
-        // The writer first: it is what a SIGKILL's loss depends on.
-        self.to_writer.send(b.clone()).await.is_ok() && self.to_hasher.send(b).await.is_ok()
+        self.tx.send(b).await.is_ok()
     }
 
-    /// Drain both threads; the hasher's state then covers exactly the bytes written.
-    async fn finish(self) -> std::io::Result<(Sha256Stream, u64)> {
-        drop(self.to_writer);
-        drop(self.to_hasher);
-        let failed =
-            |e: tokio::task::JoinError| std::io::Error::other(format!("sink thread failed: {e}"));
-        let (written, result) = self.writer.await.map_err(failed)?;
-        let (hasher, hashed) = self.hasher.await.map_err(failed)?;
-        result?;
-        if hashed != written {
-            return Err(std::io::Error::other(format!(
-                "internal: hashed {hashed} bytes but wrote {written}"
-            )));
+    /// Wait until everything queued is written; the number of bytes written.
+    async fn finish(self) -> std::io::Result<u64> {
+        drop(self.tx);
+        let (written, result) = self
+            .writer
+            .await
+            .map_err(|e| std::io::Error::other(format!("writer thread failed: {e}")))?;
+        result.map(|()| written)
+    }
+}
+
+/// Streaming write-behind: once a [`WRITE_BEHIND`] window of the file is
+/// complete, its writeback is started, and the window before it — by then
+/// written back — is dropped from the page cache. A download then occupies
+/// two windows of page cache instead of its whole size, and it writes into
+/// pages it has just released. On the VM we measured, writing 1 GB into
+/// never-used page cache costs 0.24–2.6 CPU s (the high end when the
+/// hypervisor must back guest pages that were handed back to it); written
+/// behind, ~0.5 CPU s at ~1.1 GB/s, bounded by the disk. The same pattern as
+/// `dd oflag=nocache`; the calls are advisory, so their errors are ignored.
+/// The cost: whoever reads the file next (extraction) reads it from disk.
+struct WriteBehind {
+    fd: std::os::fd::RawFd,
+    /// End of the window whose completion triggers the next step.
+    next: u64,
+}
+
+/// Window of [`WriteBehind`].
+const WRITE_BEHIND: u64 = 16 << 20;
+
+impl WriteBehind {
+    fn new(file: &std::fs::File, offset: u64) -> Self {
+        use std::os::fd::AsRawFd;
+        Self {
+            fd: file.as_raw_fd(),
+            next: (offset / WRITE_BEHIND + 1) * WRITE_BEHIND,
         }
-        Ok((hasher, written))
+    }
+
+    /// The file now holds `pos` bytes.
+    fn advance(&mut self, pos: u64) {
+        while pos >= self.next {
+            let done = self.next - WRITE_BEHIND;
+            // SAFETY: plain syscalls on a descriptor the writer owns for the
+            // lifetime of this struct; no memory is passed.
+            unsafe {
+                libc::sync_file_range(
+                    self.fd,
+                    done as libc::off64_t,
+                    WRITE_BEHIND as libc::off64_t,
+                    libc::SYNC_FILE_RANGE_WRITE,
+                );
+                if let Some(prev) = done.checked_sub(WRITE_BEHIND) {
+                    libc::sync_file_range(
+                        self.fd,
+                        prev as libc::off64_t,
+                        WRITE_BEHIND as libc::off64_t,
+                        libc::SYNC_FILE_RANGE_WAIT_BEFORE
+                            | libc::SYNC_FILE_RANGE_WRITE
+                            | libc::SYNC_FILE_RANGE_WAIT_AFTER,
+                    );
+                    libc::posix_fadvise(
+                        self.fd,
+                        prev as libc::off_t,
+                        WRITE_BEHIND as libc::off_t,
+                        libc::POSIX_FADV_DONTNEED,
+                    );
+                }
+            }
+            self.next += WRITE_BEHIND;
+        }
     }
 }
 

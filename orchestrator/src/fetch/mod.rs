@@ -24,7 +24,7 @@ pub mod hash;
 pub mod lock;
 pub mod space;
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, VecDeque};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
@@ -324,6 +324,14 @@ pub fn http_client(opts: &FetchOptions) -> reqwest::Result<reqwest::Client> {
 }
 
 /// Download `wanted` (key → download) with at most `opts.jobs` in flight.
+///
+/// Each of the `jobs` downloads runs on its own thread with a current-thread
+/// tokio runtime and its own client: hyper's connection task (which copies the
+/// bytes out of the socket) and the loop that hashes them then share one core,
+/// so SHA-256 reads cache-hot data (on the measured VM the cache-cold rate is
+/// ~60 % of the hot one), while the writer runs on a blocking thread beside it.
+/// Dropping the returned future (Ctrl-C) makes every worker drop its download
+/// at the next await, leaving resumable `.part` files.
 async fn download_all(
     manifest: &DatasetsManifest,
     dataset_dir: &Path,
@@ -331,37 +339,100 @@ async fn download_all(
     opts: &FetchOptions,
 ) -> anyhow::Result<BTreeMap<String, Fetched>> {
     let lock = Arc::new(Mutex::new(LockFile::load(&lock_path(manifest, opts))?));
-    let client = http_client(opts)?;
     let bars = Bars::new(opts.progress);
-    let sem = Arc::new(tokio::sync::Semaphore::new(opts.jobs.max(1)));
-    let mut set = tokio::task::JoinSet::new();
-    for (key, dl) in wanted {
-        let dest = dataset_dir.join(".downloads").join(dl.cache_name());
-        let (client, lock, sem, opts) = (client.clone(), lock.clone(), sem.clone(), opts.clone());
-        let bar = bars.file(&dl.cache_name());
-        set.spawn(async move {
-            let _permit = sem.acquire_owned().await;
-            let r = fetch_file(&client, &dl, &key, &dest, &opts, &lock, &bar).await;
-            bar.finish();
-            (key, r)
-        });
+    let n = wanted.len();
+    let queue: VecDeque<Job> = wanted
+        .into_iter()
+        .map(|(key, dl)| Job {
+            dest: dataset_dir.join(".downloads").join(dl.cache_name()),
+            bar: bars.file(&dl.cache_name()),
+            key,
+            dl,
+        })
+        .collect();
+    let queue = Arc::new(Mutex::new(queue));
+    let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel::<JobResult>();
+    for i in 0..opts.jobs.max(1).min(n) {
+        let (queue, lock, opts, tx) = (queue.clone(), lock.clone(), opts.clone(), tx.clone());
+        std::thread::Builder::new()
+            .name(format!("fetch-{i}"))
+            .spawn(move || download_worker(&queue, &lock, &opts, &tx))?;
     }
+    drop(tx);
     let mut done = BTreeMap::new();
     let mut errors = Vec::new();
-    while let Some(j) = set.join_next().await {
-        match j {
-            Ok((key, Ok(f))) => {
+    while let Some((key, r)) = rx.recv().await {
+        match r {
+            Ok(f) => {
                 done.insert(key, f);
             }
-            Ok((_, Err(e))) => errors.push(e.to_string()),
-            Err(e) => errors.push(format!("download task failed: {e}")),
+            Err(e) => errors.push(e.to_string()),
         }
     }
     bars.finish();
+    if done.len() + errors.len() < n {
+        errors.push(format!(
+            "{} downloads did not finish (a download thread stopped)",
+            n - done.len() - errors.len()
+        ));
+    }
     if !errors.is_empty() {
         anyhow::bail!("{}", errors.join("\n"));
     }
     Ok(done)
+}
+
+/// One file for a download worker.
+struct Job {
+    key: String,
+    dl: Download,
+    dest: PathBuf,
+    bar: FileBar,
+}
+
+type JobResult = (String, Result<Fetched, FetchError>);
+
+/// A download worker thread: takes jobs until the queue is empty or nobody
+/// waits for the results any more.
+fn download_worker(
+    queue: &Mutex<VecDeque<Job>>,
+    lock: &Mutex<LockFile>,
+    opts: &FetchOptions,
+    tx: &tokio::sync::mpsc::UnboundedSender<JobResult>,
+) {
+    let setup = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| e.to_string())
+        .and_then(|rt| {
+            http_client(opts)
+                .map(|c| (rt, c))
+                .map_err(|e| e.to_string())
+        });
+    loop {
+        let job = match queue.lock() {
+            Ok(mut q) => q.pop_front(),
+            Err(_) => None,
+        };
+        let Some(job) = job else { return };
+        let r = match &setup {
+            Ok((rt, client)) => rt.block_on(async {
+                tokio::select! {
+                    r = fetch_file(client, &job.dl, &job.key, &job.dest, opts, lock, &job.bar) => Some(r),
+                    _ = tx.closed() => None,
+                }
+            }),
+            Err(e) => Some(Err(FetchError::Io {
+                path: job.dest.clone(),
+                source: std::io::Error::other(format!("cannot start a download thread: {e}")),
+            })),
+        };
+        job.bar.finish();
+        let Some(r) = r else { return };
+        if tx.send((job.key, r)).is_err() {
+            return;
+        }
+    }
 }
 
 /// Extract and adapt one sequence into `target` via a staging directory beside it.
