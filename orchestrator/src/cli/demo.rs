@@ -394,6 +394,19 @@ impl Command {
                         format!("{:?}", algo.sensor).to_lowercase()
                     );
                 }
+                if m.algorithms
+                    .values()
+                    .any(|a| crate::algos::needs_vocabulary(a, &dir))
+                {
+                    let p = vocab::default_path();
+                    match vocab::cached(&p) {
+                        Some(r) => println!("ORB vocabulary {}: {}", p.display(), r.describe()),
+                        None => println!(
+                            "ORB vocabulary {}: none cached (installed on first use)",
+                            p.display()
+                        ),
+                    }
+                }
                 Ok(ExitCode::SUCCESS)
             }
             Command::Vocab(VocabCommand::Train {
