@@ -626,6 +626,34 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
         "the lock keeps the first digest"
     );
 
+    // Source `trained` never asks the server, even with an asset declared.
+    let requests = server.log().len();
+    let trained = tmp.path().join("t/ORBvoc.txt");
+    let stdout = run_ok(
+        evalctl()
+            .args([
+                "vocab",
+                "ensure",
+                "--source",
+                "trained",
+                "--synthetic-frames",
+                "6",
+            ])
+            .args(["--levels", "2", "--manifest"])
+            .arg(&manifest)
+            .arg("--out")
+            .arg(&trained),
+    );
+    assert!(stdout.contains("trained (k=10 L=2"), "{stdout}");
+    let rec = json(&trained.with_extension("json"));
+    assert_eq!(rec["origin"], "trained");
+    assert_eq!(rec["fallback_reason"], "the vocabulary source is `trained`");
+    assert_eq!(
+        server.log().len(),
+        requests,
+        "no request with source trained"
+    );
+
     // A bad source name is an error naming the variable.
     let (ok, _, stderr) = output(
         evalctl()
