@@ -26,7 +26,8 @@
 #       kind: orb_vocabulary                            (required) how it is checked and replaced
 #       urls: [URL, MIRROR...]                          (required) http(s), tried in order
 #       sha256: HEX                                     of the download; absent = trust on first use:
-#                                                       the first complete download's size + sha256
+#                                                       the size + sha256 of the first complete
+#                                                       download that passes the kind's checks
 #                                                       go to algorithms.lock (beside this file,
 #                                                       key assets/<file name>) and are enforced
 #                                                       ever after (like datasets.lock)

@@ -591,6 +591,12 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
         "{stderr}"
     );
     assert!(!bad.exists() && !bad.with_extension("json").exists());
+    // ... and a download that fails the checks is not what trust on first use records.
+    assert!(
+        !tmp.path().join("m2/algorithms.lock").exists(),
+        "no digest recorded for a rejected download"
+    );
+    assert!(!tmp.path().join("c/downloads/ORBvoc.txt.tar.gz").exists());
 
     // Corrupted bytes differ from the locked digest: discarded, nothing at
     // the final path, no partial download left, the lock unchanged — and with
@@ -624,6 +630,39 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
         json(&mdir.join("algorithms.lock")),
         lock,
         "the lock keeps the first digest"
+    );
+    // Even --update-lock does not record bytes that fail the checks ...
+    let fetch_update = |out: &Path| {
+        output(
+            evalctl()
+                .args(["vocab", "fetch", "--update-lock", "--manifest"])
+                .arg(&manifest)
+                .arg("--out")
+                .arg(out),
+        )
+    };
+    let (ok, _, stderr) = fetch_update(&out2);
+    assert!(!ok && !out2.exists(), "{stderr}");
+    assert_eq!(json(&mdir.join("algorithms.lock")), lock);
+    // ... but accepts a changed upstream that passes them.
+    let text3 = small_vocabulary(3, 2);
+    let tgz3 = tar_gz(&[("ORBvoc.txt", text3.as_bytes())]);
+    server.put("/uz/ORBvoc.txt.tar.gz", Resource::bytes(tgz3.clone()));
+    let (ok, _, stderr) = output(
+        evalctl()
+            .args(["vocab", "fetch", "--manifest"])
+            .arg(&manifest)
+            .arg("--out")
+            .arg(&out2),
+    );
+    assert!(!ok && stderr.contains("--update-lock"), "{stderr}");
+    let (ok, _, stderr) = fetch_update(&out2);
+    assert!(ok, "{stderr}");
+    assert_eq!(std::fs::read_to_string(&out2).expect("new"), text3);
+    let lock3 = json(&mdir.join("algorithms.lock"));
+    assert_eq!(
+        lock3["files"]["assets/ORBvoc.txt.tar.gz"]["sha256"],
+        sha256_hex(&tgz3).as_str()
     );
 
     // Source `trained` never asks the server, even with an asset declared.

@@ -675,7 +675,26 @@ pub fn fetch_official(
         "fetching the official ORB vocabulary ({})",
         dl.urls.join(", ")
     ));
-    let lock = std::sync::Mutex::new(crate::fetch::LockFile::load(&settings.lock_path)?);
+    // The fetcher verifies against a scratch copy of the lock entry; the real
+    // lock (trust on first use) records a digest only once the content has
+    // passed every check below — a captive portal's 200 page or a broken
+    // archive must not become the digest every later download is held to.
+    let mut real_lock = crate::fetch::LockFile::load(&settings.lock_path)?;
+    let known = real_lock.get(&key).cloned();
+    let lock_dir = tempfile::tempdir().context("temporary folder for the lock")?;
+    let mut scratch = crate::fetch::LockFile::load(&lock_dir.path().join("algorithms.lock"))?;
+    match &known {
+        Some(e) if !settings.update_lock => scratch
+            .record(&key, e.clone())
+            .context("temporary lock file")?,
+        _ => {
+            if settings.update_lock {
+                // A changed upstream is accepted only from a fresh download.
+                let _ = std::fs::remove_file(&dest);
+            }
+        }
+    }
+    let lock = std::sync::Mutex::new(scratch);
     let bar =
         indicatif::ProgressBar::with_draw_target(Some(0), indicatif::ProgressDrawTarget::stderr());
     if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -708,8 +727,52 @@ pub fn fetch_official(
         run()
     };
     progress.0.finish_and_clear();
-    let fetched = fetched?;
+    let fetched = fetched.with_context(|| match &known {
+        Some(e) if !settings.update_lock => format!(
+            "{} holds sha256 {} ({} bytes) for {key}; `evalctl vocab fetch --update-lock` \
+             accepts a changed upstream",
+            settings.lock_path.display(),
+            e.sha256,
+            e.size
+        ),
+        _ => format!("downloading {key}"),
+    })?;
+    // A download reused from the cache names no mirror: the lock knows which.
+    let url = fetched
+        .url
+        .clone()
+        .or_else(|| known.as_ref().and_then(|k| k.url.clone()))
+        .or_else(|| asset.urls.first().cloned());
+    let rec = match check_official(asset, &fetched, url, dir, out) {
+        Ok(r) => r,
+        Err(e) => {
+            // Not a vocabulary we accept: do not keep (or reuse) the download.
+            let _ = std::fs::remove_file(&fetched.path);
+            return Err(e);
+        }
+    };
+    let entry = crate::fetch::LockEntry {
+        size: fetched.size,
+        sha256: fetched.sha256.clone(),
+        url: rec.url.clone(),
+    };
+    if known.as_ref().map(|k| (&k.sha256, k.size)) != Some((&entry.sha256, entry.size)) {
+        real_lock
+            .record(&key, entry)
+            .with_context(|| format!("cannot write {}", settings.lock_path.display()))?;
+    }
+    Ok(rec)
+}
 
+/// Extract, check and install a verified download of the official asset.
+fn check_official(
+    asset: &Asset,
+    fetched: &crate::fetch::Fetched,
+    url: Option<String>,
+    dir: &Path,
+    out: &Path,
+) -> anyhow::Result<VocabRecord> {
+    let dl = asset.download();
     // Extract the member into a scratch folder beside the cache.
     let scratch = tempfile::Builder::new()
         .prefix(".official-")
@@ -756,16 +819,7 @@ pub fn fetch_official(
             );
         }
     }
-    let lock_entry = lock
-        .lock()
-        .ok()
-        .and_then(|l| l.get(&key).cloned())
-        .map(|e| e.url);
-    rec.url = fetched
-        .url
-        .clone()
-        .or(lock_entry.flatten())
-        .or_else(|| dl.urls.first().cloned());
+    rec.url = url;
     rec.archive_sha256 = Some(fetched.sha256.clone());
     put(&file, out, &rec)?;
     Ok(rec)
