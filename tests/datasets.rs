@@ -123,10 +123,10 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     let mut r = Resource::seeded(SEED, SIZE);
     r.faults = Faults {
         cuts: cuts.clone(),
-        // One CHUNK-sized write every 10 ms until the kill (lifted after it):
+        // One CHUNK-sized write every 30 ms until the kill (lifted after it):
         // the kill then lands between two writes or during one, never with
         // several writes queued in the kernel's socket buffers (see below).
-        pause_per_write: Some(Duration::from_millis(10)),
+        pause_per_write: Some(Duration::from_millis(30)),
         ..Faults::default()
     };
     server.put("/big.bin", r);
@@ -134,7 +134,10 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     w.manifest(&single_file_manifest(&[server.url("/big.bin")], None));
     let part = w.download("blob", "blob.bin.part");
 
-    // Run 1: killed with SIGKILL once ~8 MB are on disk.
+    // Run 1: killed with SIGKILL once the server has sent 3 MB. (Triggered by
+    // the server's counter, not by the part's growth, so the kill does not
+    // land right after the client wrote: a client that buffered writes would
+    // be caught with up to a buffer's worth missing from the part.)
     let mut child = w
         .fetch_cmd("blob", &["--download-only", "--retries", "3"])
         .stdout(Stdio::null())
@@ -143,18 +146,18 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
         .expect("spawn evalctl");
     let t0 = Instant::now();
     loop {
-        let len = std::fs::metadata(&part).map(|m| m.len()).unwrap_or(0);
-        if len >= 8_000_000 {
+        let sent = server.bytes_served();
+        if sent >= 3_000_000 {
             break;
         }
         assert!(
             t0.elapsed() < Duration::from_secs(60),
-            "no progress: part has {len} bytes"
+            "no progress: the server sent {sent} bytes"
         );
         if let Ok(Some(st)) = child.try_wait() {
             panic!("evalctl ended before the kill: {st:?}");
         }
-        std::thread::sleep(Duration::from_millis(20));
+        std::thread::sleep(Duration::from_millis(2));
     }
     nix::sys::signal::kill(
         nix::unistd::Pid::from_raw(child.id() as i32),
@@ -166,7 +169,10 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     let killed_at = std::fs::metadata(&part)
         .expect("part survives the kill")
         .len();
-    assert!((8_000_000..SIZE).contains(&killed_at), "{killed_at}");
+    assert!(
+        (3_000_000 - CHUNK as u64..SIZE).contains(&killed_at),
+        "{killed_at}"
+    );
     assert!(
         !w.download("blob", "blob.bin").exists(),
         "no final file before completion"
@@ -208,9 +214,10 @@ fn a_200_mb_file_survives_24_connection_cuts_and_a_sigkill() {
     // must be on disk: the client writes each received buffer before taking the
     // next (no user-space write buffer), and the server stops writing once the
     // dead client's FIN or RST is there, so bytes sent into a closed
-    // connection are not counted as served. With a 10 ms pause after each
-    // write the client has ample time to persist each chunk before the next,
-    // so the overlap is ≤ 1 chunk. (At full speed the kernel's socket buffers
+    // connection are not counted as served. With a 30 ms pause after each
+    // write the client has ample time to persist each chunk before the next
+    // even on a loaded machine (with 10 ms, 1 run in ~27 under a load of 4
+    // on 2 cores exceeded one chunk), so the overlap is ≤ 1 chunk. (At full speed the kernel's socket buffers
     // hold several MB on loopback; that part of the loss is the kernel's, not
     // the client's, and no ±1-chunk bound can hold for it.)
     let after_kill = log.iter().find(|s| s.status == 206 && s.start == killed_at);
@@ -1678,6 +1685,21 @@ fn bench_fetch_throughput_vs_curl() {
         }
         h.finish_hex()
     });
+    // The same over 1 GB of distinct memory: what a hasher on another core than
+    // the socket reader sees (the data is no longer in a cache near it).
+    let big: Vec<u8> = {
+        let mut v = vec![0u8; SIZE as usize];
+        http_server::fill(5, 0, &mut v);
+        v
+    };
+    let (_, cold_t, _) = measure(|| {
+        let mut h = evalctl::fetch::hash::Sha256Stream::new();
+        for c in big.chunks(1 << 20) {
+            h.update(c);
+        }
+        h.finish_hex()
+    });
+    drop(big);
     let (_, sha2_t, _) = measure(|| {
         let mut h = sha2::Sha256::new();
         for _ in 0..blocks {
@@ -1697,12 +1719,13 @@ fn bench_fetch_throughput_vs_curl() {
     let per_gb = |s: f64| s * 1e9 / SIZE as f64;
     println!(
         "stages: reqwest stream alone {:.0} MB/s ({:.2} CPU s/GB incl. server, {} chunks of {:.0} KiB on average); \
-         sha256 ring {:.0} MB/s, sha2 {:.0} MB/s; write to page cache {:.0} MB/s ({:.2} CPU s/GB)",
+         sha256 ring {:.0} MB/s (cache-cold data {:.0} MB/s), sha2 {:.0} MB/s; write to page cache {:.0} MB/s ({:.2} CPU s/GB)",
         mb / stream,
         per_gb(stream_cpu),
         n.1,
         n.0 as f64 / n.1 as f64 / 1024.0,
         mb / ring_t,
+        mb / cold_t,
         mb / sha2_t,
         mb / write_t,
         per_gb(write_cpu)
