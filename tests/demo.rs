@@ -302,6 +302,50 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
             }
         }
     }
+    let summary = std::fs::read_to_string(results.join("reports/demo/summary.md")).expect("md");
+    assert_eq!(summary.matches(" | 3/3 | ").count(), 2, "{summary}");
+
+    // A run of an earlier configuration (another build identity: e.g. another
+    // vocabulary) left in the tree must not be mixed into the demo's figures.
+    let algo_dir = results.join("synthetic/room_s1_300f_30hz/orb_slam3_mono");
+    let first = std::fs::read_dir(&algo_dir)
+        .expect("runs")
+        .next()
+        .expect("one run")
+        .expect("entry")
+        .path();
+    let stale = algo_dir.join("0000000000000000");
+    std::fs::create_dir_all(stale.join("analysis")).expect("mkdir");
+    let mut rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(first.join("run.json")).expect("run.json"))
+            .expect("json");
+    rec["run_key"] = "0000000000000000".into();
+    rec["spec"]["build_identity"] = "local:an-earlier-configuration".into();
+    std::fs::write(stale.join("run.json"), rec.to_string()).expect("write");
+    std::fs::copy(
+        first.join("analysis/metrics.json"),
+        stale.join("analysis/metrics.json"),
+    )
+    .expect("copy");
+    let again = run_ok(
+        evalctl()
+            .arg("demo")
+            .arg("--results")
+            .arg(&results)
+            .arg("--data-root")
+            .arg(&data),
+    );
+    let summary = std::fs::read_to_string(results.join("reports/demo/summary.md")).expect("md");
+    assert_eq!(
+        summary.matches(" | 3/3 | ").count(),
+        2,
+        "{summary}\n{again}"
+    );
+    let html = std::fs::read_to_string(results.join("reports/demo/report.html")).expect("html");
+    assert!(
+        !html.contains("0000000000000000"),
+        "the stale run is in the report"
+    );
 }
 
 #[test]

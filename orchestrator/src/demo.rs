@@ -148,10 +148,14 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
         dry_run: false,
         slurm: SlurmArgs::default(),
     };
-    let runs_exit = crate::cli::runs::Command::Run(Box::new(args)).run()?;
+    let runs_exit = crate::cli::runs::Command::Run(Box::new(args.clone())).run()?;
 
     say("[4/4] summary");
-    let rows = summarise(&o.results, &o.dataset, &o.sequence, &o.algorithms);
+    // Exactly the runs this configuration plans: runs of an earlier one (another
+    // vocabulary, other parameters, more trials) stay in the tree but are not
+    // mixed into the figures.
+    let planned = crate::cli::runs::planned_run_dirs(&args)?;
+    let rows = summarise(&planned, &o.algorithms);
     let report_dir = o.results.join("reports").join(&o.report_name);
     let md = format!(
         "# evalctl demo: {} / {}\n\nMedian [min–max] over trials, ranked by median M3 \
@@ -167,6 +171,7 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
         results: o.results.clone(),
         dataset: Some(o.dataset.clone()),
         name: o.report_name.clone(),
+        only: Some(planned),
     }) {
         Ok(out) => Some(out.dir.join("report.html")).filter(|p| p.is_file()),
         Err(e) => {
@@ -308,9 +313,9 @@ fn show(c: &Column, v: f64) -> String {
     }
 }
 
-/// Collect the runs of `algorithms` on `dataset/sequence` from the results
-/// store and rank them by median M3 (higher first; ties: lower median ATE).
-pub fn summarise(results: &Path, dataset: &str, sequence: &str, algorithms: &[String]) -> Vec<Row> {
+/// Collect the runs in `run_dirs` (run.json + metrics.json) per algorithm of
+/// `algorithms` and rank them by median M3 (higher first; ties: lower median ATE).
+pub fn summarise(run_dirs: &[PathBuf], algorithms: &[String]) -> Vec<Row> {
     let mut rows: Vec<Row> = algorithms
         .iter()
         .map(|a| Row {
@@ -323,11 +328,8 @@ pub fn summarise(results: &Path, dataset: &str, sequence: &str, algorithms: &[St
         })
         .collect();
     let mut values: Vec<BTreeMap<&'static str, Vec<f64>>> = vec![BTreeMap::new(); rows.len()];
-    for run in store::scan::scan(results) {
-        let Ok(rec) = &run.record else { continue };
-        if rec.spec.dataset != dataset || rec.spec.sequence != sequence {
-            continue;
-        }
+    for (dir, record) in run_dirs.iter().zip(store::scan::load_many(run_dirs)) {
+        let Some(Ok(rec)) = &record else { continue };
         let Some(i) = rows.iter().position(|r| r.algorithm == rec.spec.algorithm) else {
             continue;
         };
@@ -339,7 +341,7 @@ pub fn summarise(results: &Path, dataset: &str, sequence: &str, algorithms: &[St
         if rec.state != RunState::Analysed {
             continue;
         }
-        let Ok(m) = Metrics::load(&run.dir) else {
+        let Ok(m) = Metrics::load(dir) else {
             continue;
         };
         rows[i].analysed += 1;

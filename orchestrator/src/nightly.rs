@@ -697,6 +697,7 @@ pub fn run_nightly(
         results: cfg.results.clone(),
         dataset: None,
         name: name.clone(),
+        only: None,
     };
     // Build once to get tonight's cells, compare, then write with the section.
     let runs = report::collect_runs(&cfg.results, None);

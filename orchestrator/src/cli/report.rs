@@ -104,6 +104,7 @@ impl Command {
                     results,
                     dataset,
                     name,
+                    only: None,
                 })?;
                 let runs = out.report.runs.len();
                 let analysed = out

@@ -249,7 +249,21 @@ fn sequences_for(a: &RunArgs, manifest_dir: &Path) -> anyhow::Result<Vec<plan::S
     Ok(plan::discover(&a.data_root, &a.dataset)?)
 }
 
-fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
+/// The run directories `evalctl run` with these arguments plans, in plan order
+/// (algorithms × sequences × trials, keyed by the current configuration).
+/// Nothing is installed, executed or written. `evalctl demo` summarises
+/// exactly these, so runs of an earlier configuration left in the results tree
+/// (another vocabulary, other parameters) are not mixed into its figures.
+pub fn planned_run_dirs(a: &RunArgs) -> anyhow::Result<Vec<PathBuf>> {
+    let mut a = a.clone();
+    a.dry_run = true;
+    let (_, planned) = plan_batch(&mut a)?;
+    Ok(planned.into_iter().map(|p| p.dir).collect())
+}
+
+/// Prepare every selected algorithm (installing evalctl-managed ones unless a
+/// dry run) and plan the batch: the absolute results root and the planned runs.
+fn plan_batch(a: &mut RunArgs) -> anyhow::Result<(PathBuf, Vec<plan::PlannedRun>)> {
     // `--algo a,a` must not plan the same run directory twice.
     let mut seen = std::collections::BTreeSet::new();
     a.algo.retain(|n| seen.insert(n.clone()));
@@ -306,7 +320,7 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("preparing algorithm {name:?}"))?;
         prepared.insert(name.clone(), p);
     }
-    let sequences = sequences_for(&a, &manifest_dir)?;
+    let sequences = sequences_for(a, &manifest_dir)?;
     let selection = plan::Selection {
         include: a.sequences.clone(),
         exclude: a.exclude.clone(),
@@ -323,6 +337,11 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
     let planned = plan::plan(
         &manifest, &a.algo, &sequences, a.trials, &prepared, &results,
     )?;
+    Ok((results, planned))
+}
+
+fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
+    let (results, planned) = plan_batch(&mut a)?;
     let mode = if a.force {
         Mode::Force
     } else if a.retry_failed {

@@ -428,6 +428,9 @@ pub struct ReportOptions {
     pub dataset: Option<String>,
     /// The report's folder name under `<results>/reports/`.
     pub name: String,
+    /// Only these run directories (e.g. the runs one batch planned); `None`:
+    /// every run of the tree.
+    pub only: Option<Vec<PathBuf>>,
 }
 
 /// What [`generate`] wrote.
@@ -480,7 +483,14 @@ pub fn generate_with(
     if !valid {
         return Err(ReportError::BadName(opts.name.clone()));
     }
-    let runs = collect_runs(&opts.results, opts.dataset.as_deref());
+    let mut runs = collect_runs(&opts.results, opts.dataset.as_deref());
+    if let Some(only) = &opts.only {
+        let keep: std::collections::BTreeSet<PathBuf> = only
+            .iter()
+            .map(|d| d.strip_prefix(&opts.results).unwrap_or(d).to_path_buf())
+            .collect();
+        runs.retain(|r| keep.contains(Path::new(&r.dir)));
+    }
     if runs.is_empty() {
         return Err(ReportError::NoRuns(opts.results.clone()));
     }
