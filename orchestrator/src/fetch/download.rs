@@ -28,7 +28,7 @@
 //! tokio worker), hashing and writing cost similar CPU per byte, so they are
 //! split over two threads: the receive loop hashes each buffer right after the
 //! kernel copied it in — while it is still in that core's cache (SHA-256 of
-//! cache-cold data runs at ~60 % of the cache-hot rate on the VM we measured)
+//! cache-cold data runs at 50–60 % of the cache-hot rate on the VM we measured)
 //! — and hands it (`Bytes`, reference-counted: no copy) to a writing thread
 //! through a bounded channel. The writer never waits for more data: it writes
 //! whatever is queued — one buffer when the network is the bottleneck, a

@@ -3,10 +3,12 @@
 //! SHA-256 is a Merkle–Damgård chain: one stream cannot be hashed in parallel,
 //! so the hash rate of one core bounds a verified download's rate. We use
 //! `ring`'s implementation (BoringSSL's assembly: SHA-NI where the CPU has it,
-//! else AVX/SSSE3), the fastest one in our dependency tree; `ring` is already
-//! linked through rustls. The `sha2` crate (used by [`super::download::sha256_file`],
-//! kept for its callers) reaches the same order with SHA-NI intrinsics; the
-//! benchmark measures both side by side.
+//! else AVX/SSSE3 code paths; `ring` is already linked through rustls). On the
+//! SHA-NI machine we measured, ring, the `sha2` crate (used by
+//! [`super::download::sha256_file`], kept for its callers) and `openssl speed`
+//! all hash cache-hot data at 1.67 GB/s; without SHA-NI, `sha2` (no `asm`
+//! feature) falls back to portable code while ring keeps vectorised assembly.
+//! The benchmark measures both side by side.
 
 use std::io::Read;
 use std::path::Path;

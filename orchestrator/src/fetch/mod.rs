@@ -329,7 +329,7 @@ pub fn http_client(opts: &FetchOptions) -> reqwest::Result<reqwest::Client> {
 /// tokio runtime and its own client: hyper's connection task (which copies the
 /// bytes out of the socket) and the loop that hashes them then share one core,
 /// so SHA-256 reads cache-hot data (on the measured VM the cache-cold rate is
-/// ~60 % of the hot one), while the writer runs on a blocking thread beside it.
+/// 50–60 % of the hot one), while the writer runs on a blocking thread beside it.
 /// Dropping the returned future (Ctrl-C) makes every worker drop its download
 /// at the next await, leaving resumable `.part` files.
 async fn download_all(
