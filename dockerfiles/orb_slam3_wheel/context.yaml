@@ -17,9 +17,9 @@ wheels:
   - file: pyyaml-6.0.4-cp311-cp311-manylinux2014_x86_64.manylinux_2_17_x86_64.manylinux_2_28_x86_64.whl
     requirement: PyYAML==6.0.4
     sha256: 622aa875fa6533f25fedcffe23079357d65a690d462200afed5d8e9d0e01ebee
-# The ORB vocabulary evalctl trains on the host (no GitHub here for the
-# official ORBvoc.txt); its bytes enter the image tag.
+# The ORB vocabulary evalctl caches on the host (the official ORBvoc.txt when it
+# can be fetched, else a trained one); its bytes enter the image tag.
 host_files:
   - cache: vocab/ORBvoc.txt
     dest: vocab/ORBvoc.txt
-    hint: "run `evalctl vocab train` first"
+    hint: "run `evalctl vocab ensure` first (fetches the official vocabulary, else trains one)"
