@@ -24,13 +24,13 @@
 //! bytes already in the part are hashed first — from the in-memory hasher when
 //! this process wrote them, from disk otherwise (after a restart).
 //!
-//! **The pipeline** (measured: README, "Benchmark"). Receiving (hyper, on a
-//! tokio worker), hashing and writing cost similar CPU per byte, so they are
-//! split over two threads: the receive loop hashes each buffer right after the
-//! kernel copied it in — while it is still in that core's cache (SHA-256 of
-//! cache-cold data runs at 50–60 % of the cache-hot rate on the VM we measured)
-//! — and hands it (`Bytes`, reference-counted: no copy) to a writing thread
-//! through a bounded channel. The writer never waits for more data: it writes
+//! **The pipeline** (measured: README, "Benchmark"). Receiving (hyper, on the
+//! download's own thread), hashing and writing cost similar CPU per byte, so
+//! they run on three threads: the receive loop hands each buffer (`Bytes`,
+//! reference-counted: no copy) to a hashing thread and to a writing thread
+//! through bounded channels. (Hashing in the receive loop, hoping for
+//! cache-hot data, measured slower: 575–630 against 687–769 MB/s, the hash
+//! ran at the cache-cold rate there too.) The writer never waits for more data: it writes
 //! whatever is queued — one buffer when the network is the bottleneck, a
 //! `writev` of up to [`MAX_WRITE`] when the disk is — so every byte the
 //! process received is in the `.part` within one buffer's time. That is what
@@ -500,8 +500,7 @@ async fn fetch_from_mirror(
         progress.set_position(offset);
         progress.message("");
 
-        let sink = Sink::start(raw_file, offset);
-        let mut hasher = hasher;
+        let sink = Sink::start(raw_file, offset, hasher);
         let start_offset = offset;
         let mut received = offset;
         let mut stream = resp.bytes_stream();
@@ -522,18 +521,15 @@ async fn fetch_from_mirror(
                         }
                     }
                     received += chunk.len() as u64;
-                    // Queued first (the writer starts at once), then hashed
-                    // here while the bytes are still in this core's cache.
-                    if !sink.send(chunk.clone()).await {
+                    if !sink.send(chunk).await {
                         break Ok(()); // the writer failed; its error is reported below
                     }
-                    hasher.update(&chunk);
                     progress.set_position(received);
                 }
             }
         };
         drop(stream);
-        let written = sink.finish().await.map_err(|e| fatal_io(&part, e))?;
+        let (hasher, written) = sink.finish().await.map_err(|e| fatal_io(&part, e))?;
         if start_offset + written != received {
             return Err(fatal_io(
                 &part,
@@ -563,27 +559,31 @@ async fn fetch_from_mirror(
     }
 }
 
-/// The writing thread of one attempt (see the module comment).
+/// The hashing and writing threads of one attempt (see the module comment).
 struct Sink {
-    tx: tokio::sync::mpsc::Sender<bytes::Bytes>,
+    to_writer: tokio::sync::mpsc::Sender<bytes::Bytes>,
+    to_hasher: tokio::sync::mpsc::Sender<bytes::Bytes>,
     writer: tokio::task::JoinHandle<(u64, std::io::Result<()>)>,
+    hasher: tokio::task::JoinHandle<(Sha256Stream, u64)>,
 }
 
 impl Sink {
-    /// Start the writer; `file` is positioned at `offset`, where the bytes sent will go.
-    fn start(file: std::fs::File, offset: u64) -> Self {
-        let (tx, mut rx) = tokio::sync::mpsc::channel::<bytes::Bytes>(QUEUE);
+    /// Start both threads; `file` is positioned at `offset`, the end of the
+    /// bytes `hasher` covers, where the bytes sent will go.
+    fn start(file: std::fs::File, offset: u64, hasher: Sha256Stream) -> Self {
+        let (to_writer, mut wrx) = tokio::sync::mpsc::channel::<bytes::Bytes>(QUEUE);
+        let (to_hasher, mut hrx) = tokio::sync::mpsc::channel::<bytes::Bytes>(QUEUE);
         let writer = tokio::task::spawn_blocking(move || {
             let mut file = file;
             let mut behind = WriteBehind::new(&file, offset);
             let mut written = 0u64;
             let mut batch: Vec<bytes::Bytes> = Vec::new();
-            while let Some(first) = rx.blocking_recv() {
+            while let Some(first) = wrx.blocking_recv() {
                 // Take what is already queued, never wait for more.
                 let mut size = first.len();
                 batch.push(first);
                 while size < MAX_WRITE {
-                    match rx.try_recv() {
+                    match wrx.try_recv() {
                         Ok(b) => {
                             size += b.len();
                             batch.push(b);
@@ -602,22 +602,45 @@ impl Sink {
             // the digest check every reuse performs.
             (written, Ok(()))
         });
-        Self { tx, writer }
+        let hasher = tokio::task::spawn_blocking(move || {
+            let mut h = hasher;
+            let mut n = 0u64;
+            while let Some(b) = hrx.blocking_recv() {
+                h.update(&b);
+                n += b.len() as u64;
+            }
+            (h, n)
+        });
+        Self {
+            to_writer,
+            to_hasher,
+            writer,
+            hasher,
+        }
     }
 
-    /// Queue one received buffer; false when the writer has stopped.
+    /// Queue one received buffer for both threads; false when the writer has stopped.
     async fn send(&self, b: bytes::Bytes) -> bool {
-        self.tx.send(b).await.is_ok()
+        // The writer first: it is what a SIGKILL's loss depends on.
+        self.to_writer.send(b.clone()).await.is_ok() && self.to_hasher.send(b).await.is_ok()
     }
 
-    /// Wait until everything queued is written; the number of bytes written.
-    async fn finish(self) -> std::io::Result<u64> {
-        drop(self.tx);
-        let (written, result) = self
-            .writer
-            .await
-            .map_err(|e| std::io::Error::other(format!("writer thread failed: {e}")))?;
-        result.map(|()| written)
+    /// Drain both threads; the hasher's state then covers exactly the bytes
+    /// written. Returns it and the number of bytes written.
+    async fn finish(self) -> std::io::Result<(Sha256Stream, u64)> {
+        drop(self.to_writer);
+        drop(self.to_hasher);
+        let failed =
+            |e: tokio::task::JoinError| std::io::Error::other(format!("sink thread failed: {e}"));
+        let (written, result) = self.writer.await.map_err(failed)?;
+        let (hasher, hashed) = self.hasher.await.map_err(failed)?;
+        result?;
+        if hashed != written {
+            return Err(std::io::Error::other(format!(
+                "internal: hashed {hashed} bytes but wrote {written}"
+            )));
+        }
+        Ok((hasher, written))
     }
 }
 

@@ -327,9 +327,10 @@ pub fn http_client(opts: &FetchOptions) -> reqwest::Result<reqwest::Client> {
 ///
 /// Each of the `jobs` downloads runs on its own thread with a current-thread
 /// tokio runtime and its own client: hyper's connection task (which copies the
-/// bytes out of the socket) and the loop that hashes them then share one core,
-/// so SHA-256 reads cache-hot data (on the measured VM the cache-cold rate is
-/// 50–60 % of the hot one), while the writer runs on a blocking thread beside it.
+/// bytes out of the socket) and the receive loop share that thread, with no
+/// hand-over between runtime workers, while hashing and writing run on two
+/// blocking threads beside it ([`download::fetch_file`]). Measured against
+/// the shared multi-thread runtime: 687–769 MB/s against 558–716 on loopback.
 /// Dropping the returned future (Ctrl-C) makes every worker drop its download
 /// at the next await, leaving resumable `.part` files.
 async fn download_all(
