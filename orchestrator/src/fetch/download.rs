@@ -22,25 +22,25 @@
 //!
 //! sha256 is computed while streaming ([`super::hash`]). When resuming, the
 //! bytes already in the part are hashed first — from the in-memory hasher when
-//! this process wrote them, from disk otherwise (after a restart).
+//! this process wrote them, from disk otherwise (after a restart). The
+//! finished digest is checked against the manifest's `sha256`, else against
+//! `datasets.lock` (trust on first use). A mismatch deletes the part — nothing
+//! ever appears at the final path unverified — and the next mirror is tried;
+//! the final error names the expected and the actual digest.
 //!
 //! **The pipeline** (measured: README, "Benchmark"). Receiving (hyper, on the
 //! download's own thread), hashing and writing cost similar CPU per byte, so
 //! they run on three threads: the receive loop hands each buffer (`Bytes`,
 //! reference-counted: no copy) to a hashing thread and to a writing thread
 //! through bounded channels. (Hashing in the receive loop, hoping for
-//! cache-hot data, measured slower: 575–630 against 687–769 MB/s, the hash
-//! ran at the cache-cold rate there too.) The writer never waits for more data: it writes
-//! whatever is queued — one buffer when the network is the bottleneck, a
+//! cache-hot data, measured slower: 575–630 against 687–769 MB/s; the hash ran
+//! at the cache-cold rate there too.) The writer never waits for more data: it
+//! writes whatever is queued — one buffer when the network is the bottleneck, a
 //! `writev` of up to [`MAX_WRITE`] when the disk is — so every byte the
 //! process received is in the `.part` within one buffer's time. That is what
 //! bounds a SIGKILL's loss to what the kernel had accepted but not yet
 //! delivered (no user-space write buffer holds data back). Large files are
-//! written behind ([`WriteBehind`]): the page cache they occupy stays bounded. The finished digest is
-//! checked against the manifest's `sha256`, else against `datasets.lock`
-//! (trust on first use). A mismatch deletes the part — nothing ever appears at
-//! the final path unverified — and the next mirror is tried; the final error
-//! names the expected and the actual digest.
+//! written behind ([`WriteBehind`]): the page cache they occupy stays bounded.
 
 use std::io::{IoSlice, Read, Write};
 use std::path::{Path, PathBuf};
