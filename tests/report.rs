@@ -586,6 +586,39 @@ fn plot_draws_several_tracks() {
     assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/track.txt"));
 }
 
+/// Runs of two configurations of one algorithm (here: another build identity,
+/// as another ORB vocabulary gives) are merged by `report`, which says so.
+#[test]
+fn report_warns_when_an_algorithm_has_runs_of_several_configurations() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let root = tmp.path();
+    let dirs = write_batch(root, 3, false);
+    let quiet = evalctl(&["report", "--results", root.to_str().expect("utf8")]);
+    assert!(quiet.status.success());
+    assert!(
+        !String::from_utf8_lossy(&quiet.stderr).contains("configurations"),
+        "{}",
+        String::from_utf8_lossy(&quiet.stderr)
+    );
+    let good = dirs
+        .iter()
+        .find(|d| d.to_string_lossy().contains("/good/"))
+        .expect("a run of `good`");
+    let mut rec: Value =
+        serde_json::from_str(&std::fs::read_to_string(good.join("run.json")).expect("read"))
+            .expect("json");
+    rec["spec"]["build_identity"] = "test+vocabulary:sha256:00".into();
+    std::fs::write(good.join("run.json"), rec.to_string()).expect("write");
+    let out = evalctl(&["report", "--results", root.to_str().expect("utf8")]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning: good on synth has runs of 2 configurations"),
+        "{err}"
+    );
+    assert!(!err.contains("noisy on synth"), "{err}");
+}
+
 #[test]
 fn report_of_an_empty_tree_is_a_clear_error() {
     let tmp = tempfile::tempdir().expect("tempdir");

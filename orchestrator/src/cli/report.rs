@@ -106,6 +106,13 @@ impl Command {
                     name,
                     only: None,
                 })?;
+                for (dataset, algo, n) in report::collect::mixed_configurations(&out.report.runs) {
+                    eprintln!(
+                        "evalctl report: warning: {algo} on {dataset} has runs of {n} \
+                         configurations (build identity or parameters differ); the report \
+                         merges them — use one --results root per configuration"
+                    );
+                }
                 let runs = out.report.runs.len();
                 let analysed = out
                     .report

@@ -31,6 +31,28 @@ pub struct RunRow {
     pub dir: String,
     /// `analysis/metrics.json` of an analysed run.
     pub metrics: Option<Metrics>,
+    /// What the run key is made of besides dataset, sequence and trial: the
+    /// build identity (image / runner digest, ORB vocabulary) and the parameters'
+    /// hash. Empty for an unreadable record.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub configuration: String,
+}
+
+/// Algorithms with runs of more than one configuration in `runs`, per dataset:
+/// (dataset, algorithm, number of configurations). Their report cells merge
+/// those runs, which is rarely what one wants (see README, reports).
+pub fn mixed_configurations(runs: &[RunRow]) -> Vec<(String, String, usize)> {
+    let mut seen: std::collections::BTreeMap<(&str, &str), std::collections::BTreeSet<&str>> =
+        Default::default();
+    for r in runs.iter().filter(|r| !r.configuration.is_empty()) {
+        seen.entry((&r.dataset, &r.algorithm))
+            .or_default()
+            .insert(&r.configuration);
+    }
+    seen.into_iter()
+        .filter(|(_, c)| c.len() > 1)
+        .map(|((d, a), c)| (d.to_string(), a.to_string(), c.len()))
+        .collect()
 }
 
 /// Every run under `results` (only `dataset` when given).
@@ -60,6 +82,10 @@ fn from_record(dir: &Path, rel: &Path, rec: RunRecord) -> RunRow {
         message: rec.analysis_error.clone().or(rec.message.clone()),
         dir: rel.display().to_string(),
         metrics: None,
+        configuration: format!(
+            "{}+params:{}",
+            rec.spec.build_identity, rec.spec.params_hash
+        ),
     };
     if rec.state == RunState::Analysed {
         match Metrics::load(dir) {
@@ -92,5 +118,44 @@ fn unreadable(rel: &Path, error: String) -> RunRow {
         message: Some(error),
         dir: rel.display().to_string(),
         metrics: None,
+        configuration: String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(dataset: &str, algorithm: &str, configuration: &str) -> RunRow {
+        RunRow {
+            dataset: dataset.into(),
+            sequence: "s".into(),
+            algorithm: algorithm.into(),
+            trial: 0,
+            run_key: "k".into(),
+            state: "analysed".into(),
+            execution_state: None,
+            message: None,
+            dir: "d".into(),
+            metrics: None,
+            configuration: configuration.into(),
+        }
+    }
+
+    #[test]
+    fn mixed_configurations_are_found_per_dataset_and_algorithm() {
+        let runs = vec![
+            row("tum", "orb", "local:a+params:1"),
+            row("tum", "orb", "local:a+params:1"),
+            row("tum", "orb", "local:a+vocabulary:sha256:x+params:1"),
+            row("tum", "lsd", "docker:b+params:2"),
+            row("kitti", "orb", "local:a+params:1"),
+            // unreadable records carry no configuration and are not counted
+            row("kitti", "orb", ""),
+        ];
+        assert_eq!(
+            mixed_configurations(&runs),
+            vec![("tum".to_string(), "orb".to_string(), 2)]
+        );
     }
 }
