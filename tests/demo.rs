@@ -919,3 +919,72 @@ fn the_vocabulary_digest_enters_the_run_key() {
     std::fs::copy(&a, &a2).expect("copy");
     assert_eq!(dry_run_key(&manifest, &data, &results, Some(&a2)), ka);
 }
+
+/// The trainer processes (train_vocabulary.py) whose command line mentions `marker`.
+fn trainer_pids(marker: &str) -> Vec<i32> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir("/proc").expect("/proc").flatten() {
+        let Ok(pid) = e.file_name().to_string_lossy().parse::<i32>() else {
+            continue;
+        };
+        let Ok(cmd) = std::fs::read(e.path().join("cmdline")) else {
+            continue;
+        };
+        let cmd = String::from_utf8_lossy(&cmd);
+        if cmd.contains("train_vocabulary.py") && cmd.contains(marker) {
+            out.push(pid);
+        }
+    }
+    out
+}
+
+/// Ctrl-C during training: the trainer is stopped, evalctl exits 130 saying so,
+/// nothing is installed and the temporary training folder is gone.
+#[test]
+fn ctrl_c_during_vocabulary_training_stops_cleanly() {
+    let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let scratch = tmp.path().join("scratch");
+    std::fs::create_dir(&scratch).expect("mkdir");
+    let out = tmp.path().join("voc.txt");
+    let mut child = evalctl()
+        .args(["vocab", "train", "--synthetic-frames", "24", "--out"])
+        .arg(&out)
+        .env("TMPDIR", &scratch)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start evalctl");
+    let marker = scratch.to_string_lossy().into_owned();
+    let start = std::time::Instant::now();
+    while trainer_pids(&marker).is_empty() {
+        assert!(
+            start.elapsed() < std::time::Duration::from_secs(300),
+            "the trainer never started"
+        );
+        if let Some(st) = child.try_wait().expect("wait") {
+            panic!("evalctl ended before training: {st}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    nix::sys::signal::kill(
+        nix::unistd::Pid::from_raw(child.id() as i32),
+        nix::sys::signal::Signal::SIGINT,
+    )
+    .expect("SIGINT");
+    let res = child.wait_with_output().expect("wait");
+    let stderr = String::from_utf8_lossy(&res.stderr);
+    assert_eq!(res.status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains("interrupted: vocabulary training stopped"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "a vocabulary was installed");
+    let left: Vec<_> = std::fs::read_dir(&scratch)
+        .expect("scratch")
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+    assert!(trainer_pids(&marker).is_empty(), "the trainer still runs");
+}

@@ -440,6 +440,15 @@ pub fn train(
         .parent()
         .map(|d| d.join("train_vocabulary.py"))
         .context("runner folder of the environment")?;
+    // Ctrl-C / SIGTERM stop the training cleanly (temporary folder removed,
+    // nothing installed, exit 130) instead of killing evalctl mid-way.
+    crate::exec::install_interrupt_handler();
+    let _restore = RestoreSignals;
+    let stopped = || {
+        crate::exec::Interrupted(
+            "vocabulary training stopped, nothing installed; run the same command again".into(),
+        )
+    };
     let tmp = tempfile::tempdir().context("temporary folder for training frames")?;
     let mut inputs: Vec<PathBuf> = Vec::new();
     let mut sources = Vec::new();
@@ -456,6 +465,9 @@ pub fn train(
             };
             let dir = tmp.path().join(format!("s{seed}"));
             synth::render_sequence(&cfg, &dir, &|_| {})?;
+            if crate::exec::interrupted() {
+                return Err(stopped().into());
+            }
             inputs.push(dir.join("rgb"));
             sources.push(format!("synthetic seed {seed}, {per} frames at 3 Hz"));
         }
@@ -475,8 +487,8 @@ pub fn train(
         opts.k, opts.levels
     ));
     let raw = tmp.path().join("ORBvoc.txt");
-    let output = Command::new(env.python())
-        .arg(&trainer)
+    let mut cmd = Command::new(env.python());
+    cmd.arg(&trainer)
         .arg(&raw)
         .args(&inputs)
         .args([
@@ -485,16 +497,8 @@ pub fn train(
             "--levels",
             &opts.levels.to_string(),
         ])
-        .args(["--idf-floor", &opts.idf_floor.to_string()])
-        .stdin(Stdio::null())
-        .output()
-        .with_context(|| {
-            format!(
-                "cannot start {} {}",
-                env.python().display(),
-                trainer.display()
-            )
-        })?;
+        .args(["--idf-floor", &opts.idf_floor.to_string()]);
+    let output = output_interruptible(&mut cmd, stopped)?;
     if !output.status.success() {
         bail!(
             "vocabulary training failed ({}):\n{}",
@@ -520,6 +524,91 @@ pub fn train(
     });
     put(&raw, out, &rec)?;
     Ok(rec)
+}
+
+/// `cmd.output()` that honours Ctrl-C / SIGTERM once the caller installed
+/// [`crate::exec::install_interrupt_handler`]: the child (in its own process
+/// group, so the terminal's SIGINT reaches only evalctl) gets SIGTERM, then
+/// SIGKILL after 2 s, and `stopped()` is returned — the callers' temporary
+/// folders are removed on the way out and nothing is installed.
+fn output_interruptible(
+    cmd: &mut Command,
+    stopped: impl Fn() -> crate::exec::Interrupted,
+) -> anyhow::Result<std::process::Output> {
+    use std::io::Read;
+    use std::os::unix::process::CommandExt;
+    use std::time::{Duration, Instant};
+
+    let mut child = cmd
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .process_group(0)
+        .spawn()
+        .with_context(|| format!("cannot start {:?}", cmd.get_program()))?;
+    // Drain both pipes on threads so a chatty child never blocks on a full pipe.
+    let drain = |p: Option<Box<dyn Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut buf = Vec::new();
+            if let Some(mut p) = p {
+                let _ = p.read_to_end(&mut buf);
+            }
+            buf
+        })
+    };
+    let out = drain(
+        child
+            .stdout
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let err = drain(
+        child
+            .stderr
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let mut term_sent: Option<Instant> = None;
+    let status = loop {
+        if let Some(st) = child.try_wait()? {
+            break st;
+        }
+        if crate::exec::interrupted() {
+            let pgid = nix::unistd::Pid::from_raw(-(child.id() as i32));
+            match term_sent {
+                None => {
+                    let _ = nix::sys::signal::kill(pgid, nix::sys::signal::Signal::SIGTERM);
+                    term_sent = Some(Instant::now());
+                }
+                Some(t) if t.elapsed() > Duration::from_secs(2) => {
+                    let _ = nix::sys::signal::kill(pgid, nix::sys::signal::Signal::SIGKILL);
+                }
+                Some(_) => {}
+            }
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let (stdout, stderr) = (
+        out.join().unwrap_or_default(),
+        err.join().unwrap_or_default(),
+    );
+    if term_sent.is_some() {
+        return Err(stopped().into());
+    }
+    Ok(std::process::Output {
+        status,
+        stdout,
+        stderr,
+    })
+}
+
+/// Restores the default SIGINT/SIGTERM dispositions when dropped.
+struct RestoreSignals;
+
+impl Drop for RestoreSignals {
+    fn drop(&mut self) {
+        crate::exec::restore_default_signals();
+    }
 }
 
 /// Parse `src` and describe it (no copy yet).

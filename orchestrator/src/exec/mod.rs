@@ -220,6 +220,12 @@ pub struct RunOutcome {
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
+/// Work stopped by Ctrl-C / SIGTERM after cleaning up; `evalctl` exits 130.
+/// The text says what was kept and how to resume.
+#[derive(Debug, Error)]
+#[error("interrupted: {0}")]
+pub struct Interrupted(pub String);
+
 extern "C" fn on_interrupt(_: libc::c_int) {
     // Only an atomic store: async-signal-safe.
     INTERRUPTED.store(true, Ordering::SeqCst);
