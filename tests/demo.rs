@@ -988,3 +988,81 @@ fn ctrl_c_during_vocabulary_training_stops_cleanly() {
     assert!(left.is_empty(), "left behind: {left:?}");
     assert!(trainer_pids(&marker).is_empty(), "the trainer still runs");
 }
+
+/// Ctrl-C during the official vocabulary download: exit 130 saying the partial
+/// download is kept, no fallback to training, and the next run resumes it.
+#[test]
+fn ctrl_c_during_the_official_download_keeps_a_resumable_part() {
+    let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let text = small_vocabulary(7, 2);
+    // Incompressible padding makes the archive large enough to interrupt at 200 kB/s.
+    let mut big = vec![0u8; 600_000];
+    http_server::fill(7, 0, &mut big);
+    let tgz = tar_gz(&[
+        ("noise.bin", big.as_slice()),
+        ("ORBvoc.txt", text.as_bytes()),
+    ]);
+    let server = Server::start();
+    let mut slow = Resource::bytes(tgz.clone());
+    slow.faults.bytes_per_sec = Some(200_000);
+    server.put("/v/ORBvoc.txt.tar.gz", slow);
+    let urls = [server.url("/v/ORBvoc.txt.tar.gz")];
+    let manifest = vocab_manifest(&tmp.path().join("m"), &urls, 2, None);
+    let out = tmp.path().join("a/ORBvoc.txt");
+    let mut child = evalctl()
+        .args(["vocab", "ensure", "--source", "auto", "--manifest"])
+        .arg(&manifest)
+        .arg("--out")
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start evalctl");
+    let start = std::time::Instant::now();
+    while server.bytes_served() < 100_000 {
+        if start.elapsed() > std::time::Duration::from_secs(60) {
+            let _ = child.kill();
+            let o = child.wait_with_output().expect("wait");
+            panic!(
+                "no download ({} bytes served): {}",
+                server.bytes_served(),
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    nix::sys::signal::kill(
+        nix::unistd::Pid::from_raw(child.id() as i32),
+        nix::sys::signal::Signal::SIGINT,
+    )
+    .expect("SIGINT");
+    let res = child.wait_with_output().expect("wait");
+    let stderr = String::from_utf8_lossy(&res.stderr);
+    assert_eq!(res.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("partial download is kept"), "{stderr}");
+    assert!(
+        !stderr.contains("training"),
+        "fell back to training: {stderr}"
+    );
+    assert!(!out.exists());
+    let part = tmp.path().join("a/downloads/ORBvoc.txt.tar.gz.part");
+    let kept = std::fs::metadata(&part).map(|m| m.len()).unwrap_or(0);
+    assert!(kept > 0 && kept < tgz.len() as u64, "part of {kept} bytes");
+    // Resume: the rest is fetched from where the part ends.
+    server.update("/v/ORBvoc.txt.tar.gz", |r| r.faults.bytes_per_sec = None);
+    run_ok(
+        evalctl()
+            .args(["vocab", "ensure", "--source", "auto", "--manifest"])
+            .arg(&manifest)
+            .arg("--out")
+            .arg(&out),
+    );
+    assert_eq!(std::fs::read_to_string(&out).expect("installed"), text);
+    let last = server.log().last().cloned().expect("a request");
+    assert_eq!(
+        (last.status, last.start),
+        (206, kept),
+        "not resumed: {last:?}"
+    );
+}

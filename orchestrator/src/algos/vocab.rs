@@ -602,6 +602,15 @@ fn output_interruptible(
     })
 }
 
+fn interrupted_download() -> anyhow::Error {
+    crate::exec::Interrupted(
+        "the official vocabulary download stopped; the partial download is kept and resumes \
+         when you run the same command again"
+            .into(),
+    )
+    .into()
+}
+
 /// Restores the default SIGINT/SIGTERM dispositions when dropped.
 struct RestoreSignals;
 
@@ -792,14 +801,21 @@ pub fn fetch_official(
         bar.set_style(style);
     }
     let progress = Bar(bar);
+    // Ctrl-C / SIGTERM: stop with the partial download kept as a resumable
+    // `.part` (like `evalctl fetch`), exit 130.
     let fetch = async {
         let client = reqwest::Client::builder()
             .connect_timeout(opts.connect_timeout)
             .user_agent(concat!("evalctl/", env!("CARGO_PKG_VERSION")))
             .build()?;
-        crate::fetch::fetch_file(&client, &dl, &key, &dest, &opts, &lock, &progress)
-            .await
-            .map_err(anyhow::Error::from)
+        let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
+        tokio::select! {
+            r = crate::fetch::fetch_file(&client, &dl, &key, &dest, &opts, &lock, &progress) => {
+                r.map_err(anyhow::Error::from)
+            }
+            _ = tokio::signal::ctrl_c() => Err(interrupted_download()),
+            _ = term.recv() => Err(interrupted_download()),
+        }
     };
     let run = || -> anyhow::Result<crate::fetch::Fetched> {
         tokio::runtime::Builder::new_current_thread()
@@ -993,6 +1009,7 @@ pub fn ensure_vocabulary(
                     say(&format!("ORB vocabulary: {}", r.describe()));
                     Ok(r)
                 }
+                Err(e) if e.downcast_ref::<crate::exec::Interrupted>().is_some() => Err(e),
                 Err(e) if fallback => {
                     let reason = one_line(&e);
                     say(&format!(
