@@ -18,8 +18,8 @@ fn evalctl() -> Command {
 }
 
 fn sha256_of(path: &Path) -> String {
-    let (h, _) = evalctl::fetch::download::sha256_file(path, None).expect("hash file");
-    hex::encode(h.finalize())
+    let (h, _) = evalctl::fetch::hash::hash_file(path, None).expect("hash file");
+    h.finish_hex()
 }
 
 /// A temporary workspace: a manifest, a data root, a lock file.

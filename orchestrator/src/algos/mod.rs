@@ -336,15 +336,6 @@ pub fn vocabulary_binding(
     Some(VocabularyBinding { path, sha256 })
 }
 
-/// [`VocabularyBinding::identity`] of [`vocabulary_binding`].
-pub fn vocabulary_identity(
-    algo: &Algorithm,
-    parameters: &std::collections::BTreeMap<String, serde_json::Value>,
-    invocation: &Invocation,
-) -> Option<String> {
-    vocabulary_binding(algo, parameters, invocation).map(|b| b.identity())
-}
-
 /// Everything a built-in algorithm needs before its first run: its Python
 /// environment and, for ORB-SLAM3, a vocabulary (official asset or trained,
 /// by [`vocab::source`]). A no-op for algorithms without a managed
@@ -490,6 +481,6 @@ mod tests {
             command: vec!["/bin/true".into()],
             env: Default::default(),
         };
-        assert_eq!(vocabulary_identity(algo, &algo.parameters, &inv), None);
+        assert_eq!(vocabulary_binding(algo, &algo.parameters, &inv), None);
     }
 }

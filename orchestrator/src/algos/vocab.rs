@@ -371,23 +371,10 @@ pub fn sha256_file(p: &Path) -> anyhow::Result<String> {
             return Ok(d.clone());
         }
     }
-    let digest = {
-        use std::io::Read;
-        let mut f =
-            std::fs::File::open(p).with_context(|| format!("cannot read {}", p.display()))?;
-        let mut h = Sha256::new();
-        let mut buf = vec![0u8; 1 << 20];
-        loop {
-            let n = f
-                .read(&mut buf)
-                .with_context(|| format!("cannot read {}", p.display()))?;
-            if n == 0 {
-                break;
-            }
-            h.update(&buf[..n]);
-        }
-        hex::encode(h.finalize())
-    };
+    let digest = crate::fetch::hash::hash_file(p, None)
+        .with_context(|| format!("cannot read {}", p.display()))?
+        .0
+        .finish_hex();
     if let Ok(mut m) = MEMO.lock() {
         m.get_or_insert_with(HashMap::new)
             .insert(key, digest.clone());
@@ -804,10 +791,7 @@ pub fn fetch_official(
     // Ctrl-C / SIGTERM: stop with the partial download kept as a resumable
     // `.part` (like `evalctl fetch`), exit 130.
     let fetch = async {
-        let client = reqwest::Client::builder()
-            .connect_timeout(opts.connect_timeout)
-            .user_agent(concat!("evalctl/", env!("CARGO_PKG_VERSION")))
-            .build()?;
+        let client = crate::fetch::http_client(&opts)?;
         let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
         tokio::select! {
             r = crate::fetch::fetch_file(&client, &dl, &key, &dest, &opts, &lock, &progress) => {
@@ -817,20 +801,12 @@ pub fn fetch_official(
             _ = term.recv() => Err(interrupted_download()),
         }
     };
-    let run = || -> anyhow::Result<crate::fetch::Fetched> {
+    let fetched = crate::fetch::off_runtime(|| {
         tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()?
             .block_on(fetch)
-    };
-    let fetched = if tokio::runtime::Handle::try_current().is_ok() {
-        std::thread::scope(|s| match s.spawn(run).join() {
-            Ok(r) => r,
-            Err(_) => Err(anyhow::anyhow!("the download thread panicked")),
-        })
-    } else {
-        run()
-    };
+    });
     progress.0.finish_and_clear();
     let fetched = fetched.with_context(|| match &known {
         Some(e) if !settings.update_lock => format!(

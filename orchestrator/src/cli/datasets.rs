@@ -275,9 +275,9 @@ fn run_verify(common: &Common, only: Option<&str>) -> anyhow::Result<ExitCode> {
             }
             checked += 1;
             let key = format!("{name}/{}", dl.cache_name());
-            let (h, size) = fetch::download::sha256_file(&file, None)
+            let (h, size) = fetch::hash::hash_file(&file, None)
                 .with_context(|| format!("cannot read {}", file.display()))?;
-            let digest = hex::encode(sha2::Digest::finalize(h));
+            let digest = h.finish_hex();
             let want = dl
                 .sha256
                 .clone()

@@ -42,7 +42,7 @@
 //! delivered (no user-space write buffer holds data back). Large files are
 //! written behind ([`WriteBehind`]): the page cache they occupy stays bounded.
 
-use std::io::{IoSlice, Read, Write};
+use std::io::{IoSlice, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Duration;
@@ -51,7 +51,6 @@ use futures_util::StreamExt;
 use reqwest::header::{HeaderMap, CONTENT_RANGE, ETAG, IF_RANGE, LAST_MODIFIED, RANGE};
 use reqwest::StatusCode;
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 use super::hash::{hash_file, Sha256Stream};
 use super::lock::{LockEntry, LockFile};
@@ -112,28 +111,6 @@ pub(crate) fn meta_path(dest: &Path) -> PathBuf {
 pub const MAX_WRITE: usize = 4 << 20;
 /// Buffers queued towards the writing thread.
 const QUEUE: usize = 64;
-
-/// Hash a file from disk (the first `limit` bytes when given), with the `sha2`
-/// crate (kept for callers that use its type; downloads use [`super::hash`]).
-pub fn sha256_file(path: &Path, limit: Option<u64>) -> std::io::Result<(Sha256, u64)> {
-    let f = std::fs::File::open(path)?;
-    let mut r: Box<dyn Read> = match limit {
-        Some(n) => Box::new(f.take(n)),
-        None => Box::new(f),
-    };
-    let mut h = Sha256::new();
-    let mut buf = vec![0u8; 1 << 20];
-    let mut n_total = 0u64;
-    loop {
-        let n = r.read(&mut buf)?;
-        if n == 0 {
-            break;
-        }
-        h.update(&buf[..n]);
-        n_total += n as u64;
-    }
-    Ok((h, n_total))
-}
 
 /// Where the digest a file must have comes from.
 #[derive(Debug, Clone)]

@@ -4,8 +4,7 @@
 //! so the hash rate of one core bounds a verified download's rate. We use
 //! `ring`'s implementation (BoringSSL's assembly: SHA-NI where the CPU has it,
 //! else AVX/SSSE3 code paths; `ring` is already linked through rustls). On the
-//! SHA-NI machine we measured, ring, the `sha2` crate (used by
-//! [`super::download::sha256_file`], kept for its callers) and `openssl speed`
+//! SHA-NI machine we measured, ring, the `sha2` crate and `openssl speed`
 //! all hash cache-hot data at 1.67 GB/s; without SHA-NI, `sha2` (no `asm`
 //! feature) falls back to portable code while ring keeps vectorised assembly.
 //! The benchmark measures both side by side.

@@ -205,13 +205,21 @@ pub fn ensure_sequences(
     selection: &SequenceSelection,
     opts: &FetchOptions,
 ) -> anyhow::Result<Vec<SequenceDir>> {
-    let run = || -> anyhow::Result<Vec<SequenceDir>> {
+    off_runtime(|| {
         let rt = tokio::runtime::Builder::new_multi_thread()
             .worker_threads(2)
             .enable_all()
             .build()?;
         rt.block_on(ensure_sequences_async(manifest, dataset, selection, opts))
-    };
+    })
+}
+
+/// Run `run` (which builds and blocks on its own tokio runtime) here, or on a
+/// scoped thread when the caller is already inside a runtime (where blocking
+/// on a second one would panic).
+pub(crate) fn off_runtime<T: Send>(
+    run: impl FnOnce() -> anyhow::Result<T> + Send,
+) -> anyhow::Result<T> {
     if tokio::runtime::Handle::try_current().is_ok() {
         std::thread::scope(|s| match s.spawn(run).join() {
             Ok(r) => r,

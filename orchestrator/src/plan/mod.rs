@@ -6,7 +6,7 @@
 //! parameters, the dataset and sequence with the sequence's checksum, and the
 //! trial index (for a local runner that reads an ORB vocabulary, the build
 //! identity ends in `+vocabulary:sha256:<hex>` of that file,
-//! [`crate::algos::vocabulary_identity`]). Same inputs → same key → same directory
+//! [`crate::algos::VocabularyBinding::identity`]). Same inputs → same key → same directory
 //! `results/<dataset>/<sequence>/<algorithm>/<run-key>/`, so a repeated
 //! `evalctl run` finds its earlier work; change the parameters or the runner
 //! and the key changes, so exactly the affected runs are re-run. Execution
