@@ -148,13 +148,12 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
         dry_run: false,
         slurm: SlurmArgs::default(),
     };
-    let runs_exit = crate::cli::runs::Command::Run(Box::new(args.clone())).run()?;
+    // `planned`: exactly the runs this configuration plans. Runs of an earlier
+    // one (another vocabulary, other parameters, more trials) stay in the tree
+    // but are not mixed into the figures.
+    let (runs_exit, planned) = crate::cli::runs::run_batch(args)?;
 
     say("[4/4] summary");
-    // Exactly the runs this configuration plans: runs of an earlier one (another
-    // vocabulary, other parameters, more trials) stay in the tree but are not
-    // mixed into the figures.
-    let planned = crate::cli::runs::planned_run_dirs(&args)?;
     let rows = summarise(&planned, &o.algorithms);
     let report_dir = o.results.join("reports").join(&o.report_name);
     let md = format!(

@@ -141,7 +141,7 @@ pub struct StatusArgs {
 impl Command {
     pub fn run(self) -> anyhow::Result<ExitCode> {
         match self {
-            Command::Run(a) => run(*a),
+            Command::Run(a) => run_batch(*a).map(|(code, _)| code),
             Command::Status(a) => status(a),
             Command::ExecRun { run_dir } => exec_run(&run_dir),
             Command::BenchRuns {
@@ -249,21 +249,10 @@ fn sequences_for(a: &RunArgs, manifest_dir: &Path) -> anyhow::Result<Vec<plan::S
     Ok(plan::discover(&a.data_root, &a.dataset)?)
 }
 
-/// The run directories `evalctl run` with these arguments plans, in plan order
-/// (algorithms × sequences × trials, keyed by the current configuration).
-/// Nothing is installed, executed or written. `evalctl demo` summarises
-/// exactly these, so runs of an earlier configuration left in the results tree
-/// (another vocabulary, other parameters) are not mixed into its figures.
-pub fn planned_run_dirs(a: &RunArgs) -> anyhow::Result<Vec<PathBuf>> {
-    let mut a = a.clone();
-    a.dry_run = true;
-    let (_, planned) = plan_batch(&mut a)?;
-    Ok(planned.into_iter().map(|p| p.dir).collect())
-}
-
-/// Prepare every selected algorithm (installing evalctl-managed ones unless a
-/// dry run) and plan the batch: the absolute results root and the planned runs.
-fn plan_batch(a: &mut RunArgs) -> anyhow::Result<(PathBuf, Vec<plan::PlannedRun>)> {
+/// `evalctl run`: plan, resume, execute, analyse. Also returns the run
+/// directories this configuration plans (in plan order, executed or not), so
+/// callers such as `evalctl demo` can summarise exactly them.
+pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
     // `--algo a,a` must not plan the same run directory twice.
     let mut seen = std::collections::BTreeSet::new();
     a.algo.retain(|n| seen.insert(n.clone()));
@@ -320,7 +309,7 @@ fn plan_batch(a: &mut RunArgs) -> anyhow::Result<(PathBuf, Vec<plan::PlannedRun>
             .with_context(|| format!("preparing algorithm {name:?}"))?;
         prepared.insert(name.clone(), p);
     }
-    let sequences = sequences_for(a, &manifest_dir)?;
+    let sequences = sequences_for(&a, &manifest_dir)?;
     let selection = plan::Selection {
         include: a.sequences.clone(),
         exclude: a.exclude.clone(),
@@ -337,11 +326,6 @@ fn plan_batch(a: &mut RunArgs) -> anyhow::Result<(PathBuf, Vec<plan::PlannedRun>
     let planned = plan::plan(
         &manifest, &a.algo, &sequences, a.trials, &prepared, &results,
     )?;
-    Ok((results, planned))
-}
-
-fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
-    let (results, planned) = plan_batch(&mut a)?;
     let mode = if a.force {
         Mode::Force
     } else if a.retry_failed {
@@ -367,8 +351,8 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
             Err(e) => eprintln!("evalctl: cannot ask Slurm about earlier jobs: {e:#}"),
         }
     }
-    let dirs: Vec<PathBuf> = planned.iter().map(|p| p.dir.clone()).collect();
-    let existing = scan::load_many(&dirs);
+    let planned_dirs: Vec<PathBuf> = planned.iter().map(|p| p.dir.clone()).collect();
+    let existing = scan::load_many(&planned_dirs);
     let decisions: Vec<Decision> = existing
         .iter()
         .map(|e| plan::decide(e.as_ref(), mode))
@@ -406,7 +390,7 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
                 .filter(|d| matches!(d, Decision::Skip(_)))
                 .count()
         );
-        return Ok(ExitCode::SUCCESS);
+        return Ok((ExitCode::SUCCESS, planned_dirs));
     }
 
     let mut runs = Vec::new();
@@ -453,7 +437,7 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
     }
     if runs.is_empty() {
         eprintln!("evalctl: nothing to do: every planned run already succeeded");
-        return Ok(ExitCode::SUCCESS);
+        return Ok((ExitCode::SUCCESS, planned_dirs));
     }
     let batch = Batch {
         results_root: results.clone(),
@@ -482,7 +466,7 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
     exec::restore_default_signals();
     let end = end?;
     if end == BatchEnd::Detached {
-        return Ok(ExitCode::SUCCESS);
+        return Ok((ExitCode::SUCCESS, planned_dirs));
     }
     // Summarise from the records on disk (the source of truth).
     let dirs: Vec<PathBuf> = batch.runs.iter().map(|r| r.dir.clone()).collect();
@@ -504,7 +488,10 @@ fn run(mut a: RunArgs) -> anyhow::Result<ExitCode> {
         summary.join(", "),
         results.display()
     );
-    Ok(exit_for(&states, end == BatchEnd::Interrupted))
+    Ok((
+        exit_for(&states, end == BatchEnd::Interrupted),
+        planned_dirs,
+    ))
 }
 
 fn exec_run(run_dir: &Path) -> anyhow::Result<ExitCode> {
