@@ -485,11 +485,12 @@ pub fn generate_with(
     }
     let mut runs = collect_runs(&opts.results, opts.dataset.as_deref());
     if let Some(only) = &opts.only {
-        let keep: std::collections::BTreeSet<PathBuf> = only
-            .iter()
-            .map(|d| d.strip_prefix(&opts.results).unwrap_or(d).to_path_buf())
-            .collect();
-        runs.retain(|r| keep.contains(Path::new(&r.dir)));
+        // Compared as absolute paths: `only` may be absolute (as `evalctl run`
+        // plans them) while `results` was given relative, or the other way.
+        let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        let keep: std::collections::BTreeSet<PathBuf> = only.iter().map(|d| abs(d)).collect();
+        let root = abs(&opts.results);
+        runs.retain(|r| keep.contains(&root.join(&r.dir)));
     }
     if runs.is_empty() {
         return Err(ReportError::NoRuns(opts.results.clone()));
