@@ -221,11 +221,7 @@ impl Asset {
                 return Err(format!("url {u:?} must start with https:// or http://"));
             }
         }
-        if let Some(s) = &self.sha256 {
-            if s.len() != 64 || !s.chars().all(|c| c.is_ascii_hexdigit()) {
-                return Err(format!("sha256 {s:?} is not 64 hex digits"));
-            }
-        }
+        crate::manifest::datasets::check_sha(self.sha256.as_deref())?;
         if let Some(m) = &self.member {
             if crate::archive::clean_rel(m).is_none_or(|p| p.as_os_str().is_empty()) {
                 return Err(format!(

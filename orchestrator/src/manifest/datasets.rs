@@ -385,7 +385,9 @@ fn is_safe_component(s: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || "._-".contains(c))
 }
 
-fn check_sha(s: Option<&str>) -> Result<(), String> {
+/// A manifest's optional `sha256`: 64 hexadecimal digits (datasets and
+/// algorithm assets).
+pub(crate) fn check_sha(s: Option<&str>) -> Result<(), String> {
     match s {
         None => Ok(()),
         Some(h) if h.len() == 64 && h.chars().all(|c| c.is_ascii_hexdigit()) => Ok(()),
