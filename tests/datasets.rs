@@ -1657,6 +1657,39 @@ fn bench_fetch_throughput_vs_curl() {
             mb / ours,
             100.0 * curl / ours
         );
+        // What the stock C tools reach for the same work, in the same round:
+        // the ceiling any implementation meets on this machine, not a target.
+        for (label, script) in [
+            (
+                "curl | openssl dgst (hash, no file)",
+                "curl -s \"$1\" | openssl dgst -sha256",
+            ),
+            ("curl -o file (file, no hash)", "curl -s -o \"$2\" \"$1\""),
+            (
+                "curl | tee file | openssl dgst (both)",
+                "curl -s \"$1\" | tee \"$2\" | openssl dgst -sha256",
+            ),
+        ] {
+            let tmp = dir.path().join("c-tools");
+            let (out, t, cpu) = measure(|| {
+                Command::new("sh")
+                    .args(["-c", script, "sh"])
+                    .arg(server.url("/1g"))
+                    .arg(&tmp)
+                    .output()
+                    .expect("sh")
+            });
+            assert!(out.status.success(), "{}", text(&out));
+            if script.contains("openssl") {
+                assert!(String::from_utf8_lossy(&out.stdout).contains(&want));
+            }
+            let _ = std::fs::remove_file(&tmp);
+            println!(
+                "round {round}:   {label} {:.0} MB/s ({t:.2} s, {cpu:.2} CPU s incl. server); {:.0} % of curl",
+                mb / t,
+                100.0 * curl / t
+            );
+        }
     }
     // Where the CPU goes, one stage at a time (CPU seconds per GB).
     let (n, stream, stream_cpu) = measure(|| {
