@@ -799,4 +799,91 @@ fn a_degraded_algorithm_is_flagged_by_the_second_nightly() {
         2
     );
     assert!(html.contains("data-algorithm=\"drifty\" data-regressions=\"m3,ate_rmse"));
+
+    // A run of an earlier configuration (another build identity, e.g. another
+    // vocabulary: another run key) left in the tree, with much worse figures.
+    let algo_dir = results.join("synth/seq_a/steady");
+    let first = std::fs::read_dir(&algo_dir)
+        .expect("runs")
+        .next()
+        .expect("one run")
+        .expect("entry")
+        .path();
+    let worse = runs
+        .iter()
+        .find(|d| d.starts_with(results.join("synth/seq_a/drifty")))
+        .expect("a drifty run");
+    let stale = algo_dir.join("0000000000000000");
+    std::fs::create_dir_all(stale.join("analysis")).expect("mkdir");
+    let mut rec: Value =
+        serde_json::from_str(&std::fs::read_to_string(first.join("run.json")).expect("run.json"))
+            .expect("json");
+    rec["run_key"] = "0000000000000000".into();
+    rec["spec"]["build_identity"] = "local:an-earlier-configuration".into();
+    std::fs::write(stale.join("run.json"), rec.to_string()).expect("write");
+    std::fs::copy(
+        worse.join("analysis/metrics.json"),
+        stale.join("analysis/metrics.json"),
+    )
+    .expect("copy");
+    // Tonight's report holds exactly the runs tonight's matrix planned, also
+    // when the results root is relative (config given relative to the working
+    // directory) while the planned run directories are absolute.
+    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+        .args(["nightly", "--config", "nightly.yaml"])
+        .current_dir(root)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .expect("start evalctl nightly");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "nothing changed since night 2: {text}"
+    );
+    assert!(!text.contains("warning"), "{text}");
+    let newest = |results: &Path| {
+        let mut r: Vec<PathBuf> = std::fs::read_dir(results.join("reports"))
+            .expect("reports")
+            .map(|e| e.expect("entry").path())
+            .collect();
+        r.sort();
+        let json: Value = serde_json::from_str(
+            &std::fs::read_to_string(r.last().expect("a report").join("report.json"))
+                .expect("report.json"),
+        )
+        .expect("json");
+        json
+    };
+    let json = newest(&results);
+    let keys: Vec<&str> = json["runs"]
+        .as_array()
+        .expect("runs")
+        .iter()
+        .map(|r| r["run_key"].as_str().expect("key"))
+        .collect();
+    assert_eq!(keys.len(), 2 * 2 * 3, "{keys:?}");
+    assert!(
+        !keys.contains(&"0000000000000000"),
+        "the stale run is in the report"
+    );
+    // Reporting without re-running covers the whole tree: the stale run is in,
+    // and the mixed configurations are named.
+    let report_only = root.join("report-only.yaml");
+    std::fs::write(
+        &report_only,
+        "results: results\nrun: false\ntrend_nights: 5\n",
+    )
+    .expect("config");
+    let (_, text) = nightly(&report_only);
+    assert!(
+        text.contains("warning: steady on synth has runs of 2 configurations"),
+        "{text}"
+    );
+    assert!(!text.contains("drifty on synth has"), "{text}");
+    assert_eq!(newest(&results)["runs"].as_array().expect("runs").len(), 13);
 }

@@ -446,8 +446,26 @@ pub fn append_history(results: &Path, night: &NightSnapshot) -> anyhow::Result<(
 pub trait Pipeline {
     /// Verify the datasets the matrix uses; an error is recorded, not fatal.
     fn verify_datasets(&mut self, cfg: &NightlyConfig) -> anyhow::Result<()>;
-    /// Re-run one matrix entry with `--force` (analysis included).
-    fn run_entry(&mut self, cfg: &NightlyConfig, entry: &MatrixEntry) -> anyhow::Result<()>;
+    /// Re-run one matrix entry with `--force` (analysis included). An error
+    /// means the entry could not be run at all (or was interrupted:
+    /// [`Interrupted`]); runs that failed are an outcome, not an error.
+    fn run_entry(
+        &mut self,
+        cfg: &NightlyConfig,
+        entry: &MatrixEntry,
+    ) -> anyhow::Result<EntryOutcome>;
+}
+
+/// How one matrix entry's run step ended.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EntryOutcome {
+    /// The run directories the entry planned (executed or not), so tonight's
+    /// report holds exactly the runs of tonight's configuration and not runs an
+    /// earlier configuration (another build or vocabulary: another run key)
+    /// left in the tree. `None`: not known; the report then covers the tree.
+    pub planned: Option<Vec<PathBuf>>,
+    /// Some of its runs did not succeed (their states are in the report).
+    pub failed: bool,
 }
 
 /// Runs the `evalctl` binary itself (argument vectors, no shell) in the
@@ -497,8 +515,14 @@ impl Pipeline for ProcessPipeline {
         Ok(())
     }
 
-    fn run_entry(&mut self, cfg: &NightlyConfig, e: &MatrixEntry) -> anyhow::Result<()> {
-        self.call(cfg, &run_args(cfg, e))
+    /// The run directories stay unknown (`planned: None`): a child process
+    /// does not report them.
+    fn run_entry(&mut self, cfg: &NightlyConfig, e: &MatrixEntry) -> anyhow::Result<EntryOutcome> {
+        let failed = self.call(cfg, &run_args(cfg, e)).is_err();
+        Ok(EntryOutcome {
+            planned: None,
+            failed,
+        })
     }
 }
 
@@ -530,7 +554,7 @@ impl Pipeline for LibraryPipeline {
         self.verify.verify_datasets(cfg)
     }
 
-    fn run_entry(&mut self, cfg: &NightlyConfig, e: &MatrixEntry) -> anyhow::Result<()> {
+    fn run_entry(&mut self, cfg: &NightlyConfig, e: &MatrixEntry) -> anyhow::Result<EntryOutcome> {
         use clap::ValueEnum;
         let workdir = cfg.workdir.clone().unwrap_or_else(|| PathBuf::from("."));
         let executor = match &e.executor {
@@ -561,19 +585,16 @@ impl Pipeline for LibraryPipeline {
             dry_run: false,
             slurm: crate::cli::runs::SlurmArgs::default(),
         };
-        let code = crate::cli::runs::Command::Run(Box::new(args)).run()?;
+        let (code, planned) = crate::cli::runs::run_batch(args)?;
         // `evalctl run` exit codes: 0 all succeeded, 1 some run failed (shown in
         // the report), 130 interrupted.
         if code == std::process::ExitCode::from(130) {
             return Err(Interrupted.into());
         }
-        if code != std::process::ExitCode::SUCCESS {
-            return Err(anyhow::anyhow!(
-                "some runs of {} failed",
-                e.algorithms.join(",")
-            ));
-        }
-        Ok(())
+        Ok(EntryOutcome {
+            planned: Some(planned),
+            failed: code != std::process::ExitCode::SUCCESS,
+        })
     }
 }
 
@@ -638,6 +659,9 @@ pub struct NightlyOutcome {
     pub night: String,
     pub report_dir: PathBuf,
     pub comparison: Comparison,
+    /// (dataset, algorithm, configurations) with runs of more than one
+    /// configuration in the report; only possible when it covers the whole tree.
+    pub mixed_configurations: Vec<(String, String, usize)>,
 }
 
 impl NightlyOutcome {
@@ -680,32 +704,59 @@ pub fn run_nightly(
             step_errors.push(format!("verify: {e:#}"));
         }
     }
+    // Tonight's runs: those the matrix planned; the whole tree when the matrix
+    // is not re-run (or a pipeline cannot tell).
+    let mut planned: Option<Vec<PathBuf>> = (cfg.run && !cfg.matrix.is_empty()).then(Vec::new);
     if cfg.run {
         for (i, entry) in cfg.matrix.iter().enumerate() {
-            // A non-zero `evalctl run` usually means some runs failed: their states
-            // are in the report, so the nightly goes on.
-            if let Err(e) = pipeline.run_entry(cfg, entry) {
-                if e.downcast_ref::<Interrupted>().is_some() {
-                    return Err(e);
+            // Failed runs are in the report, so the nightly goes on; so does an
+            // entry that could not be run at all (it is named in the report).
+            match pipeline.run_entry(cfg, entry) {
+                Ok(o) => {
+                    if o.failed {
+                        step_errors.push(format!(
+                            "matrix[{i}]: some runs of {} on {} failed",
+                            entry.algorithms.join(","),
+                            entry.dataset
+                        ));
+                    }
+                    match (o.planned, planned.as_mut()) {
+                        (Some(dirs), Some(all)) => all.extend(dirs),
+                        (None, _) => planned = None,
+                        (Some(_), None) => {}
+                    }
                 }
-                step_errors.push(format!("matrix[{i}]: {e:#}"));
+                Err(e) if e.downcast_ref::<Interrupted>().is_some() => return Err(e),
+                Err(e) => step_errors.push(format!("matrix[{i}]: {e:#}")),
             }
         }
     }
+    if planned.as_ref().is_some_and(|p| p.is_empty()) {
+        anyhow::bail!(
+            "no matrix entry could be run, so there is nothing to report: {}",
+            step_errors.join("; ")
+        );
+    }
+    let whole_tree = planned.is_none();
     let name = format!("{}-{night}", cfg.name);
     let opts = ReportOptions {
         results: cfg.results.clone(),
         dataset: None,
         name: name.clone(),
-        only: None,
+        only: planned,
     };
     // Build once to get tonight's cells, compare, then write with the section.
-    let runs = report::collect_runs(&cfg.results, None);
+    let runs = report::select_runs(&opts);
     let draft = Report::build(&name, &cfg.results, None, runs);
     let cells = snapshot_cells(&draft);
     let mut comparison = compare(&night, &cells, &history, &cfg.thresholds, cfg.trend_nights);
     comparison.step_errors = step_errors.clone();
     let out = report::generate_with(&opts, Some(comparison.clone()))?;
+    let mixed_configurations = if whole_tree {
+        report::collect::mixed_configurations(&out.report.runs)
+    } else {
+        Vec::new()
+    };
     append_history(
         &cfg.results,
         &NightSnapshot {
@@ -721,6 +772,7 @@ pub fn run_nightly(
         night,
         report_dir: out.dir,
         comparison,
+        mixed_configurations,
     })
 }
 

@@ -106,13 +106,10 @@ impl Command {
                     name,
                     only: None,
                 })?;
-                for (dataset, algo, n) in report::collect::mixed_configurations(&out.report.runs) {
-                    eprintln!(
-                        "evalctl report: warning: {algo} on {dataset} has runs of {n} \
-                         configurations (build identity or parameters differ); the report \
-                         merges them — use one --results root per configuration"
-                    );
-                }
+                warn_mixed(
+                    "report",
+                    &report::collect::mixed_configurations(&out.report.runs),
+                );
                 let runs = out.report.runs.len();
                 let analysed = out
                     .report
@@ -131,6 +128,7 @@ impl Command {
                 let mut pipeline = LibraryPipeline::current()?;
                 let out = nightly::run_nightly(&cfg, &mut pipeline)?;
                 let c = &out.comparison;
+                warn_mixed("nightly", &out.mixed_configurations);
                 for e in &c.step_errors {
                     eprintln!("evalctl nightly: {e}");
                 }
@@ -153,5 +151,17 @@ impl Command {
                 Ok(ExitCode::from(out.exit_code()))
             }
         }
+    }
+}
+
+/// One warning line per (dataset, algorithm) whose runs in a report come from
+/// more than one configuration.
+fn warn_mixed(command: &str, mixed: &[(String, String, usize)]) {
+    for (dataset, algo, n) in mixed {
+        eprintln!(
+            "evalctl {command}: warning: {algo} on {dataset} has runs of {n} configurations \
+             (build identity or parameters differ); the report merges them — use one \
+             --results root per configuration"
+        );
     }
 }

@@ -463,6 +463,21 @@ pub fn report_dir(results: &Path, name: &str) -> PathBuf {
     results.join("reports").join(name)
 }
 
+/// The runs a report of `opts` covers: those of `opts.results` (of
+/// `opts.dataset`), restricted to `opts.only` when given.
+pub fn select_runs(opts: &ReportOptions) -> Vec<RunRow> {
+    let mut runs = collect_runs(&opts.results, opts.dataset.as_deref());
+    if let Some(only) = &opts.only {
+        // Compared as absolute paths: `only` may be absolute (as `evalctl run`
+        // plans them) while `results` was given relative, or the other way.
+        let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        let keep: std::collections::BTreeSet<PathBuf> = only.iter().map(|d| abs(d)).collect();
+        let root = abs(&opts.results);
+        runs.retain(|r| keep.contains(&root.join(&r.dir)));
+    }
+    runs
+}
+
 /// Collect the runs of `opts.results`, build the report and write every format.
 pub fn generate(opts: &ReportOptions) -> Result<ReportOutput, ReportError> {
     generate_with(opts, None)
@@ -483,15 +498,7 @@ pub fn generate_with(
     if !valid {
         return Err(ReportError::BadName(opts.name.clone()));
     }
-    let mut runs = collect_runs(&opts.results, opts.dataset.as_deref());
-    if let Some(only) = &opts.only {
-        // Compared as absolute paths: `only` may be absolute (as `evalctl run`
-        // plans them) while `results` was given relative, or the other way.
-        let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
-        let keep: std::collections::BTreeSet<PathBuf> = only.iter().map(|d| abs(d)).collect();
-        let root = abs(&opts.results);
-        runs.retain(|r| keep.contains(&root.join(&r.dir)));
-    }
+    let runs = select_runs(opts);
     if runs.is_empty() {
         return Err(ReportError::NoRuns(opts.results.clone()));
     }
