@@ -6,7 +6,9 @@
 //!    is caught before it turns into a "regression" of every algorithm;
 //! 2. **re-run** every entry of the configured matrix with `--force` (`evalctl run`
 //!    — the analysis hand-off writes `metrics.json` after every run);
-//! 3. **report** the results root into `<results>/reports/<name>-<night>/`
+//! 3. **report** the runs the matrix planned tonight (runs an earlier
+//!    configuration left in the tree have other run keys and stay out; with
+//!    `run: false`, the whole results root) into `<results>/reports/<name>-<night>/`
 //!    ([`crate::report`]), with a nightly section on top;
 //! 4. **compare** with the previous night, per cell (dataset × sequence ×
 //!    algorithm): the change of the median M3, ATE rmse and M1. A cell
