@@ -285,16 +285,15 @@ impl VocabSource {
     }
 }
 
+/// The environment variable's spelling: clap's (`--vocab`), and empty = auto.
 impl std::str::FromStr for VocabSource {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         match s.trim() {
-            "auto" | "" => Ok(VocabSource::Auto),
-            "official" => Ok(VocabSource::Official),
-            "trained" => Ok(VocabSource::Trained),
-            other => Err(format!(
-                "{other:?} is not a vocabulary source (auto, official or trained)"
-            )),
+            "" => Ok(VocabSource::Auto),
+            v => <Self as clap::ValueEnum>::from_str(v, false).map_err(|_| {
+                format!("{v:?} is not a vocabulary source (auto, official or trained)")
+            }),
         }
     }
 }
@@ -1110,6 +1109,11 @@ mod tests {
         ));
         assert!(matches!(plan(None, Trained, true), Plan::Train { .. }));
         assert_eq!("trained".parse::<VocabSource>(), Ok(Trained));
+        assert_eq!(" official\n".parse::<VocabSource>(), Ok(Official));
+        assert_eq!("".parse::<VocabSource>(), Ok(Auto));
+        for v in [Auto, Official, Trained] {
+            assert_eq!(v.as_str().parse::<VocabSource>(), Ok(v));
+        }
         assert!("web"
             .parse::<VocabSource>()
             .unwrap_err()
