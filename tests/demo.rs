@@ -29,6 +29,8 @@ use sha2::{Digest, Sha256};
 #[path = "support/http_server.rs"]
 mod http_server;
 use http_server::{Resource, Server};
+#[path = "support/results.rs"]
+mod results_fixture;
 
 static HEAVY: Mutex<()> = Mutex::new(());
 
@@ -314,19 +316,7 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
         .expect("one run")
         .expect("entry")
         .path();
-    let stale = algo_dir.join("0000000000000000");
-    std::fs::create_dir_all(stale.join("analysis")).expect("mkdir");
-    let mut rec: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(first.join("run.json")).expect("run.json"))
-            .expect("json");
-    rec["run_key"] = "0000000000000000".into();
-    rec["spec"]["build_identity"] = "local:an-earlier-configuration".into();
-    std::fs::write(stale.join("run.json"), rec.to_string()).expect("write");
-    std::fs::copy(
-        first.join("analysis/metrics.json"),
-        stale.join("analysis/metrics.json"),
-    )
-    .expect("copy");
+    results_fixture::plant_stale_run(&algo_dir, &first);
     let again = run_ok(
         evalctl()
             .arg("demo")
@@ -343,7 +333,7 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
     );
     let html = std::fs::read_to_string(results.join("reports/demo/report.html")).expect("html");
     assert!(
-        !html.contains("0000000000000000"),
+        !html.contains(results_fixture::STALE_KEY),
         "the stale run is in the report"
     );
 }

@@ -17,6 +17,9 @@ use evalctl::store::{ErrorStats, Invocation, Metrics, RunRecord, RunSpec, RunSta
 use rand::{Rng, SeedableRng};
 use serde_json::Value;
 
+#[path = "support/results.rs"]
+mod results_fixture;
+
 fn evalctl(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_evalctl"))
         .args(args)
@@ -682,9 +685,15 @@ fn write_noise_runner(path: &Path, noise_file: &Path) {
 }
 
 fn nightly(config: &Path) -> (i32, String) {
+    nightly_in(Path::new("."), config)
+}
+
+/// `evalctl nightly --config CONFIG` run in working directory `cwd`.
+fn nightly_in(cwd: &Path, config: &Path) -> (i32, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
         .args(["nightly", "--config"])
         .arg(config)
+        .current_dir(cwd)
         .stdin(std::process::Stdio::null())
         .output()
         .expect("start evalctl nightly");
@@ -802,49 +811,16 @@ fn a_degraded_algorithm_is_flagged_by_the_second_nightly() {
 
     // A run of an earlier configuration (another build identity, e.g. another
     // vocabulary: another run key) left in the tree, with much worse figures.
-    let algo_dir = results.join("synth/seq_a/steady");
-    let first = std::fs::read_dir(&algo_dir)
-        .expect("runs")
-        .next()
-        .expect("one run")
-        .expect("entry")
-        .path();
     let worse = runs
         .iter()
         .find(|d| d.starts_with(results.join("synth/seq_a/drifty")))
         .expect("a drifty run");
-    let stale = algo_dir.join("0000000000000000");
-    std::fs::create_dir_all(stale.join("analysis")).expect("mkdir");
-    let mut rec: Value =
-        serde_json::from_str(&std::fs::read_to_string(first.join("run.json")).expect("run.json"))
-            .expect("json");
-    rec["run_key"] = "0000000000000000".into();
-    rec["spec"]["build_identity"] = "local:an-earlier-configuration".into();
-    std::fs::write(stale.join("run.json"), rec.to_string()).expect("write");
-    std::fs::copy(
-        worse.join("analysis/metrics.json"),
-        stale.join("analysis/metrics.json"),
-    )
-    .expect("copy");
+    results_fixture::plant_stale_run(&results.join("synth/seq_a/steady"), worse);
     // Tonight's report holds exactly the runs tonight's matrix planned, also
     // when the results root is relative (config given relative to the working
     // directory) while the planned run directories are absolute.
-    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
-        .args(["nightly", "--config", "nightly.yaml"])
-        .current_dir(root)
-        .stdin(std::process::Stdio::null())
-        .output()
-        .expect("start evalctl nightly");
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "nothing changed since night 2: {text}"
-    );
+    let (code, text) = nightly_in(root, Path::new("nightly.yaml"));
+    assert_eq!(code, 0, "nothing changed since night 2: {text}");
     assert!(!text.contains("warning"), "{text}");
     let newest = |results: &Path| {
         let mut r: Vec<PathBuf> = std::fs::read_dir(results.join("reports"))
@@ -868,7 +844,7 @@ fn a_degraded_algorithm_is_flagged_by_the_second_nightly() {
         .collect();
     assert_eq!(keys.len(), 2 * 2 * 3, "{keys:?}");
     assert!(
-        !keys.contains(&"0000000000000000"),
+        !keys.contains(&results_fixture::STALE_KEY),
         "the stale run is in the report"
     );
     // Reporting without re-running covers the whole tree: the stale run is in,
