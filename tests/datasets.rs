@@ -479,6 +479,39 @@ fn all_mirrors_404_is_a_clear_error() {
 }
 
 #[test]
+fn a_closed_output_pipe_ends_quietly_and_missing_files_are_named_once() {
+    // `evalctl datasets show tum_rgbd | head -1`: the reader is gone before
+    // evalctl writes (the read end is closed here first, so no race).
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets.yaml");
+    let out = evalctl()
+        .args(["datasets", "show", "tum_rgbd", "--manifest"])
+        .arg(&manifest)
+        .stdout(writer)
+        .stderr(Stdio::piped())
+        .output()
+        .expect("evalctl");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(141), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // An error's causes are printed once, not the io error twice.
+    let out = evalctl()
+        .args([
+            "datasets",
+            "list",
+            "--manifest",
+            "/nonexistent/datasets.yaml",
+        ])
+        .output()
+        .expect("evalctl");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("/nonexistent/datasets.yaml"), "{err}");
+    assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
+}
+
+#[test]
 fn server_errors_and_stalls_are_retried_and_resumed() {
     const SIZE: u64 = 4_000_000;
     let server = Server::start();
