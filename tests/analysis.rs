@@ -240,6 +240,23 @@ fn bad_input_fails_with_file_line_and_reason() {
     ]);
     assert!(!ok);
     assert!(err.contains("nanoseconds"), "{err}");
+    // B2: TUM files read as EuRoC used to "match 788 of 788" with a wrong rmse
+    // (seconds taken for nanoseconds, x y z w for w x y z); now refused.
+    let (ok, out, err) = evalctl(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--format",
+        "euroc",
+    ]);
+    assert!(!ok, "{out}");
+    assert!(out.is_empty(), "{out}");
+    assert!(
+        err.contains("groundtruth.txt:4: no comma")
+            || err.contains("rgbdslam_drift.txt:1: no comma"),
+        "{err}"
+    );
+    assert!(err.contains("use --format tum"), "{err}");
     let (ok, _, err) = evalctl(&[
         "ape",
         "groundtruth.txt",

@@ -7,13 +7,21 @@
 //!
 //! Timestamps are parsed as integers and converted as `sec + nsec·1e-9` so that
 //! the 19-digit stamps lose no more precision than an `f64` of seconds must.
+//!
+//! The reader is strict on purpose: a data row must contain commas and its
+//! stamp must be an integer. Both TUM and EuRoC rows have 8 numbers, so a TUM
+//! file read as EuRoC would otherwise parse "fine" — seconds taken for
+//! nanoseconds and `x y z w` taken for `w x y z` — and give plausible but wrong
+//! errors. Such rows are refused with file:line and the hint `--format tum`.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use nalgebra::{Quaternion, Vector3};
 
-use super::{for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder};
+use super::{
+    for_each_row_with_text, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder,
+};
 use crate::track::Track;
 
 /// Read a EuRoC csv file.
@@ -21,15 +29,24 @@ pub fn read(path: &Path) -> Result<Loaded, ReadError> {
     parse_input(Input::File(path), &path.display().to_string())
 }
 
-/// Parse a nanosecond stamp into seconds (integers exactly; a decimal number of
-/// nanoseconds is accepted too).
+/// Parse an integer nanosecond stamp into seconds. Anything else is refused:
+/// a decimal stamp is what a TUM file (seconds) looks like.
 fn parse_ns(tok: &str) -> Result<f64, RowError> {
-    if let Ok(ns) = tok.parse::<i64>() {
-        let sec = ns.div_euclid(1_000_000_000);
-        let rem = ns.rem_euclid(1_000_000_000);
-        return Ok(sec as f64 + rem as f64 * 1e-9);
+    match tok.parse::<i64>() {
+        Ok(ns) => {
+            let sec = ns.div_euclid(1_000_000_000);
+            let rem = ns.rem_euclid(1_000_000_000);
+            Ok(sec as f64 + rem as f64 * 1e-9)
+        }
+        // Not a number at all: the ordinary "not a number" message.
+        Err(_) if tok.parse::<f64>().is_err() => Err(RowError::NotANumber {
+            column: 1,
+            text: tok.to_string(),
+        }),
+        Err(_) => Err(RowError::StampNotInteger {
+            text: tok.to_string(),
+        }),
     }
-    Ok(parse_f64(tok, 1)? * 1e-9)
 }
 
 /// Parse EuRoC csv text; `name` appears in error messages.
@@ -39,7 +56,10 @@ pub fn parse(text: &str, name: &str) -> Result<Loaded, ReadError> {
 
 fn parse_input(input: Input<'_>, name: &str) -> Result<Loaded, ReadError> {
     let mut b = TrackBuilder::with_capacity(input.estimate_rows(60));
-    for_each_row(input, name, |line, f, n| {
+    for_each_row_with_text(input, name, |line, text, f, n| {
+        if !text.contains(',') {
+            return Err(RowError::NotCsv);
+        }
         if n != 8 && n != 17 {
             return Err(RowError::ColumnCount {
                 expected: "8 or 17 (timestamp [ns], p x y z, q w x y z, ...)",
@@ -104,5 +124,60 @@ mod tests {
             .expect_err("short")
             .to_string();
         assert!(e.contains("d.csv:1: found 3 columns, expected 8 or 17"));
+    }
+
+    /// B2: a TUM file read with `--format euroc` used to give "matched 788 of
+    /// 788" and a wrong rmse (seconds read as ns, `x y z w` as `w x y z`).
+    #[test]
+    fn refuses_space_separated_rows_naming_file_line_and_the_fix() {
+        let e = parse(
+            "#timestamp [ns],p x,p y,p z,q w,q x,q y,q z\n\
+             1403636579758555392,0,0,0,1,0,0,0\n\
+             1403636579763555584 0 0 0 1 0 0 0\n",
+            "est.csv",
+        )
+        .expect_err("space-separated row")
+        .to_string();
+        assert!(e.starts_with("est.csv:3: no comma in this row"), "{e}");
+        assert!(e.contains("use --format tum"), "{e}");
+        // Tab-separated is not a csv either.
+        let e = parse("1403636579758555392\t0\t0\t0\t1\t0\t0\t0\n", "t.csv")
+            .expect_err("tabs")
+            .to_string();
+        assert!(e.starts_with("t.csv:1: no comma"), "{e}");
+    }
+
+    #[test]
+    fn refuses_a_stamp_that_is_not_an_integer_number_of_nanoseconds() {
+        let e = parse(
+            "1403636579758555392,0,0,0,1,0,0,0\n1305031102.175304,1.34,0.62,1.65,0.65,0.61,-0.29,-0.32\n",
+            "gt.csv",
+        )
+        .expect_err("decimal stamp")
+        .to_string();
+        assert!(
+            e.starts_with("gt.csv:2: timestamp \"1305031102.175304\" is not an integer"),
+            "{e}"
+        );
+        assert!(e.contains("use --format tum"), "{e}");
+        // Exponent notation is a float too; garbage stays "not a number".
+        assert!(parse("1.4e18,0,0,0,1,0,0,0\n", "x")
+            .expect_err("float")
+            .to_string()
+            .contains("not an integer"));
+        assert!(parse("abc,0,0,0,1,0,0,0\n", "x")
+            .expect_err("text")
+            .to_string()
+            .contains("x:1: column 1: \"abc\" is not a number"));
+    }
+
+    /// The real TUM fixture: refused at its first data row, by either rule.
+    #[test]
+    fn refuses_the_tum_fixture() {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../shared/data/tum_fr1_xyz/rgbdslam_drift.txt");
+        let e = read(&p).expect_err("TUM is not EuRoC").to_string();
+        assert!(e.contains("rgbdslam_drift.txt:"), "{e}");
+        assert!(e.contains("use --format tum"), "{e}");
     }
 }

@@ -140,6 +140,18 @@ pub enum RowError {
     },
     #[error("the file is not UTF-8 text")]
     NotUtf8,
+    #[error(
+        "no comma in this row: EuRoC csv is comma-separated with integer nanosecond stamps; \
+         this looks like a TUM trajectory (space-separated, seconds, `t x y z qx qy qz qw`): \
+         use --format tum"
+    )]
+    NotCsv,
+    #[error(
+        "timestamp {text:?} is not an integer number of nanoseconds (EuRoC csv stamps are \
+         integers, e.g. 1403636579758555392); a decimal stamp in seconds is a TUM trajectory: \
+         use --format tum"
+    )]
+    StampNotInteger { text: String },
     #[error("KITTI times file has {times} entries but the poses file has {poses} rows")]
     TimesMismatch { times: usize, poses: usize },
 }
@@ -225,8 +237,9 @@ pub fn to_string(track: &Track, format: Format) -> String {
 }
 
 /// Detect the format from the first data row (and a EuRoC header if present):
-/// 12 columns → KITTI; 17 columns, or 8 columns with an integer first field of
-/// at least 13 digits (nanoseconds since the epoch) → EuRoC; 8 columns → TUM.
+/// 12 columns → KITTI; 17 columns, or 8 comma-separated columns with an integer
+/// first field of at least 13 digits (nanoseconds since the epoch) → EuRoC;
+/// 8 columns → TUM.
 pub fn detect(text: &str) -> Option<Format> {
     let mut header_ns = false;
     for line in text.lines() {
@@ -242,7 +255,10 @@ pub fn detect(text: &str) -> Option<Format> {
         }
         let mut toks = [""; MAX_COLS];
         let n = split_fields(t, &mut toks);
-        let first_is_ns = toks[0].len() >= 13 && toks[0].bytes().all(|b| b.is_ascii_digit());
+        // EuRoC is a csv: a space-separated row with a nanosecond stamp is a
+        // TUM file written in nanoseconds (the association diagnoses it), not EuRoC.
+        let first_is_ns =
+            toks[0].len() >= 13 && toks[0].bytes().all(|b| b.is_ascii_digit()) && t.contains(',');
         return match n {
             12 => Some(Format::Kitti),
             17 => Some(Format::Euroc),
@@ -336,6 +352,19 @@ pub(crate) fn for_each_row<F>(input: Input<'_>, name: &str, mut f: F) -> Result<
 where
     F: FnMut(usize, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
 {
+    for_each_row_with_text(input, name, |no, _line, toks, n| f(no, toks, n))
+}
+
+/// [`for_each_row`] that also hands the callback the raw line (for readers
+/// whose format fixes the separator, as EuRoC's csv does).
+pub(crate) fn for_each_row_with_text<F>(
+    input: Input<'_>,
+    name: &str,
+    mut f: F,
+) -> Result<(), ReadError>
+where
+    F: FnMut(usize, &str, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
+{
     match input {
         Input::Text(text) => lines(text, 0, name, &mut f).map(|_| ()),
         Input::File(path) => {
@@ -395,7 +424,7 @@ where
 /// of the last line seen. A trailing newline does not start a new line.
 fn lines<F>(text: &str, first: usize, name: &str, f: &mut F) -> Result<usize, ReadError>
 where
-    F: FnMut(usize, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
+    F: FnMut(usize, &str, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
 {
     let mut toks = [""; MAX_COLS];
     let mut no = first;
@@ -414,7 +443,7 @@ where
             continue;
         }
         let n = split_fields(line, &mut toks);
-        f(no, &toks, n).map_err(|kind| ReadError::Row {
+        f(no, line, &toks, n).map_err(|kind| ReadError::Row {
             file: name.to_string(),
             line: no,
             kind,
@@ -517,6 +546,15 @@ mod tests {
             detect(
                 "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n1403636579758555392,0,0,0,1,0,0,0\n"
             ),
+            Some(Format::Euroc)
+        );
+        // Space-separated with a nanosecond stamp: TUM in the wrong unit, not EuRoC.
+        assert_eq!(
+            detect("1403636579758555392 0 0 0 0 0 0 1\n"),
+            Some(Format::Tum)
+        );
+        assert_eq!(
+            detect("1403636579758555392,0,0,0,1,0,0,0\n"),
             Some(Format::Euroc)
         );
         assert_eq!(detect("1 2 3\n"), None);
