@@ -433,9 +433,19 @@ impl SequenceSelection {
             .filter(|s| self.tags.iter().all(|t| s.tags.iter().any(|st| st == t)))
             .collect();
         if picked.is_empty() {
+            let list = |v: &[String]| {
+                if v.is_empty() {
+                    "none".to_string()
+                } else {
+                    v.join(", ")
+                }
+            };
             return Err(format!(
-                "no sequence matches (globs {:?}, excludes {:?}, tags {:?})",
-                self.globs, self.excludes, self.tags
+                "no sequence matches (--sequence: {}; --exclude: {}; --tag: {}); \
+                 `evalctl datasets show DATASET` lists the sequences and their tags",
+                list(&self.globs),
+                list(&self.excludes),
+                list(&self.tags),
             ));
         }
         Ok(picked)

@@ -179,11 +179,22 @@ pub enum MetricError {
     Registration(#[from] RegistrationError),
     #[error("{0}")]
     Pairs(String),
-    #[error("the time window t_start={t_start:?} t_end={t_end:?} leaves no ground-truth pose")]
+    #[error(
+        "the time window {} leaves no ground-truth pose: check --t-start/--t-end against the \
+         ground truth's time stamps (seconds)",
+        window_text(*t_start, *t_end)
+    )]
     EmptyWindow {
         t_start: Option<f64>,
         t_end: Option<f64>,
     },
+}
+
+/// "from 2000000000 s to the end" for an error message.
+fn window_text(t_start: Option<f64>, t_end: Option<f64>) -> String {
+    let from = t_start.map_or("the start".to_string(), |t| format!("{t} s"));
+    let to = t_end.map_or("the end".to_string(), |t| format!("{t} s"));
+    format!("from {from} to {to}")
 }
 
 /// Crop → sync → align → project (see the module docs).
