@@ -298,6 +298,65 @@ fn kitti_poses_with_times_against_their_tum_conversion() {
     assert!(v["n"].as_u64().expect("n") < 200, "{v}");
 }
 
+/// D7: a format mix-up that matches few poses warns on stderr (with the counts
+/// and the likely cause); a normal evaluation does not.
+#[test]
+fn few_matched_poses_warn_and_a_normal_evaluation_does_not() {
+    let k = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    let poses = k.join("raw/07_gt_poses_full.txt");
+    let times = k.join("raw/times.txt");
+    let tum = k.join("groundtruth_full_seq07.txt");
+    let (p, t, e) = (
+        poses.to_str().expect("utf-8"),
+        tum.to_str().expect("utf-8"),
+        times.to_str().expect("utf-8"),
+    );
+    for cmd in ["ape", "rpe"] {
+        // KITTI ground truth without its times (time = frame index) vs TUM.
+        let (ok, out, err) = evalctl(&[cmd, p, t, "--json"]);
+        assert!(ok, "{err}");
+        let v: serde_json::Value = serde_json::from_str(out.trim()).expect("json");
+        let matched = v["matched"].as_u64().expect("matched");
+        assert!(matched < 1101 / 2, "{v}");
+        let want = format!("evalctl: warning: only {matched} of 1101 estimate poses");
+        assert!(err.contains(&want), "{cmd}: {err}");
+        assert!(err.contains("--gt-times/--est-times"), "{err}");
+        // With the times file everything matches: no warning.
+        let (ok, _, err) = evalctl(&[cmd, p, t, "--gt-times", e, "--json"]);
+        assert!(ok, "{err}");
+        assert!(!err.contains("warning"), "{cmd}: {err}");
+    }
+    // fr1/xyz: 785 of 788 matched, quiet; a deliberate --t-start/--t-end window
+    // (292 matched) is not a poor match either.
+    for extra in [
+        &[][..],
+        &["--t-start", "1305031105", "--t-end", "1305031115"][..],
+    ] {
+        let mut args = vec![
+            "ape",
+            "groundtruth.txt",
+            "rgbdslam_drift.txt",
+            "--align",
+            "se3",
+        ];
+        args.extend_from_slice(extra);
+        let (ok, out, err) = evalctl(&args);
+        assert!(ok, "{err}");
+        assert!(out.contains("matched"), "{out}");
+        assert!(!err.contains("warning"), "{args:?}: {err}");
+    }
+    // A too-tight --max-diff that drops most pairs (155 of 788) warns.
+    let (ok, _, err) = evalctl(&[
+        "ape",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--max-diff",
+        "0.001",
+    ]);
+    assert!(ok, "{err}");
+    assert!(err.contains("only 155 of 788 estimate poses"), "{err}");
+}
+
 /// A ground robot's planar track is reported as planar (JSON `geometry`, a note
 /// in the table) and still aligned exactly; the hand-held fr1/xyz is volumetric;
 /// a straight line is refused as collinear.

@@ -197,6 +197,55 @@ fn kitti_with_a_known_scale_drift_and_the_table_output() {
 /// Ground truth: 15 poses at 10 Hz from t = 100 s on a planar curve. Estimate:
 /// 5 poses at 101.0 … 101.4 s equal to the ground truth plus known offsets, so
 /// with `--align none` the d_i are exactly the offsets.
+/// D7: `kitti`, `metrics` and `register` take `--gt-times` like `ape`, and warn
+/// when a KITTI file read without its times matches few poses.
+#[test]
+fn scoring_commands_take_times_files_and_warn_on_few_matches() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let poses = data("kitti07_first160/raw/07_gt_poses_full.txt");
+    let times = data("kitti07_first160/raw/times.txt");
+    let tum = data("kitti07_first160/groundtruth_full_seq07.txt");
+    let out = dir.path().join("reg.txt");
+    for (cmd, extra) in [
+        ("kitti", vec!["--json"]),
+        ("metrics", vec!["--json"]),
+        ("register", vec![s(&out)]),
+    ] {
+        let mut args = vec![cmd, s(&poses), s(&tum)];
+        args.extend_from_slice(&extra);
+        let o = evalctl(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{cmd}: {err}");
+        assert!(
+            err.contains("evalctl: warning: only ") && err.contains("of 1101 estimate poses"),
+            "{cmd}: {err}"
+        );
+        args.extend_from_slice(&["--gt-times", s(&times)]);
+        let o = evalctl(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{cmd}: {err}");
+        assert!(!err.contains("warning"), "{cmd}: {err}");
+        if cmd != "register" {
+            let v: Value = serde_json::from_slice(&o.stdout).expect("json");
+            assert_eq!(v["n_matched"], 1101, "{cmd}: {v}");
+        } else {
+            assert!(err.contains("1101 of 1101 matched pairs used"), "{err}");
+        }
+    }
+    // A times file with --format tum is refused, not ignored.
+    let o = evalctl(&[
+        "kitti",
+        s(&tum),
+        s(&tum),
+        "--format",
+        "tum",
+        "--est-times",
+        s(&times),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("only applies to KITTI"));
+}
+
 fn hand_tracks(offsets: &[f64]) -> (Track, Track) {
     let mut gt = Track::new();
     for k in 0..15 {

@@ -150,6 +150,51 @@ pub enum SyncError {
     },
 }
 
+/// Below this fraction of the estimate's poses matched, [`sparse_match_warning`]
+/// warns. A normal evaluation matches nearly all of them (fr1/xyz: 785 of 788).
+pub const SPARSE_MATCH_FRACTION: f64 = 0.5;
+
+/// A warning when fewer than [`SPARSE_MATCH_FRACTION`] of the `n_estimate`
+/// estimate poses that could match were matched (`matched` pairs), with the
+/// likely causes; `None` otherwise. The library never prints: the commands
+/// (`ape`, `rpe`, `kitti`, `metrics`, `register`) print it on stderr.
+///
+/// Why: a format or time-unit mix-up rarely matches *nothing* (that is a
+/// [`SyncError::NoMatches`] with a diagnosis); it matches a few poses by
+/// accident — a KITTI file without its times has time = frame index (0, 1, 2 …
+/// "seconds"), and the whole seconds that fall near a TUM stamp match — and
+/// then the error statistics silently describe a handful of random pairs
+/// (seen: 21 of 1101 matched, rmse 120 m, exit 0). evo only prints the count.
+pub fn sparse_match_warning(
+    matched: usize,
+    n_estimate: usize,
+    n_groundtruth: usize,
+    opts: &SyncOptions,
+) -> Option<String> {
+    if n_estimate == 0 || (matched as f64) >= SPARSE_MATCH_FRACTION * n_estimate as f64 {
+        return None;
+    }
+    let sparse_gt = opts.method != SyncMethod::Interpolate
+        && (n_groundtruth as f64) < SPARSE_MATCH_FRACTION * n_estimate as f64;
+    Some(format!(
+        "only {matched} of {n_estimate} estimate poses ({:.1} %) matched a ground-truth pose \
+         (ground truth: {n_groundtruth} poses; --max-diff {} s, --offset {} s): the errors \
+         describe a small part of the trajectory. Likely cause: the two files' time units or \
+         bases differ — a KITTI poses file without --gt-times/--est-times has time = frame \
+         index (0, 1, 2 … s), EuRoC stamps are nanoseconds (--format euroc) — or the wrong \
+         --format; otherwise check --offset and --max-diff{}",
+        100.0 * matched as f64 / n_estimate as f64,
+        opts.max_diff,
+        opts.offset,
+        if sparse_gt {
+            "; or the ground truth is much sparser than the estimate (each ground-truth pose \
+             takes at most one estimate pose: --sync interpolate uses them all)"
+        } else {
+            ""
+        }
+    ))
+}
+
 /// Synchronise `est` against `gt` (both sorted by time, as the readers ensure).
 pub fn associate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Association, SyncError> {
     let (reference, ri, ei) = parts(gt, est, opts)?;
@@ -543,6 +588,28 @@ mod tests {
         assert!((a.reference.positions[1].x - 2.5).abs() < 1e-12);
         let yaw = a.reference.orientations[1].euler_angles().2;
         assert!((yaw - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn warns_when_fewer_than_half_of_the_estimate_matched() {
+        let o = SyncOptions::default();
+        // fr1/xyz: 785 of 788 — quiet; exactly half — quiet.
+        assert_eq!(sparse_match_warning(785, 788, 3000, &o), None);
+        assert_eq!(sparse_match_warning(50, 100, 3000, &o), None);
+        assert_eq!(sparse_match_warning(0, 0, 3000, &o), None);
+        let w = sparse_match_warning(21, 1101, 1101, &o).expect("warns");
+        assert!(
+            w.starts_with("only 21 of 1101 estimate poses (1.9 %)"),
+            "{w}"
+        );
+        assert!(
+            w.contains("--gt-times/--est-times") && w.contains("--format"),
+            "{w}"
+        );
+        assert!(!w.contains("sparser"), "{w}");
+        // A 10 Hz ground truth against a 30 Hz estimate: say so.
+        let w = sparse_match_warning(100, 300, 100, &o).expect("warns");
+        assert!(w.contains("sparser"), "{w}");
     }
 
     #[test]

@@ -443,14 +443,37 @@ fn save_registered(c: &CommonArgs, est: Option<&Track>, p: &Prepared) -> anyhow:
     Ok(())
 }
 
+/// Estimate poses that can match at all: all of them, or with `--t-start` /
+/// `--t-end` those whose stamp (+ offset) lies in the window (± max-diff), so a
+/// deliberate window does not count as a poor match.
+fn matchable(est: &Track, opts: &PrepareOptions) -> usize {
+    if opts.t_start.is_none() && opts.t_end.is_none() {
+        return est.len();
+    }
+    let lo = opts.t_start.unwrap_or(f64::NEG_INFINITY) - opts.sync.max_diff;
+    let hi = opts.t_end.unwrap_or(f64::INFINITY) + opts.sync.max_diff;
+    est.stamps
+        .iter()
+        .filter(|&&t| (lo..=hi).contains(&(t + opts.sync.offset)))
+        .count()
+}
+
+/// Print the association's warning (fewer than half of the estimate matched).
+fn warn_sparse(matched: usize, n_matchable: usize, n_gt: usize, opts: &PrepareOptions) {
+    if let Some(w) = posetools::sync::sparse_match_warning(matched, n_matchable, n_gt, &opts.sync) {
+        eprintln!("evalctl: warning: {w}");
+    }
+}
+
 fn run_ape(a: ApeArgs) -> anyhow::Result<ExitCode> {
     let c = &a.common;
     let opts = prepare_options(c)?;
     let (gt, est) = load_pair(c)?;
-    let (n_gt, n_est) = (gt.len(), est.len());
+    let (n_gt, n_est, n_matchable) = (gt.len(), est.len(), matchable(&est, &opts));
     let whole_est = c.save_registered.as_ref().map(|_| est.clone());
     let p = prepare_owned(gt, est, &opts)
         .with_context(|| format!("{} vs {}", c.gt.display(), c.est.display()))?;
+    warn_sparse(p.association.len(), n_matchable, n_gt, &opts);
     let rel = relation(c.relation);
     let series = ape::ape(&p.association, rel)?;
     save_registered(c, whole_est.as_ref(), &p)?;
@@ -511,10 +534,11 @@ fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
         )?;
         return Ok(ExitCode::SUCCESS);
     }
-    let (n_gt, n_est) = (gt.len(), est.len());
+    let (n_gt, n_est, n_matchable) = (gt.len(), est.len(), matchable(&est, &opts));
     let whole_est = c.save_registered.as_ref().map(|_| est.clone());
     let p = prepare_owned(gt, est, &opts)
         .with_context(|| format!("{} vs {}", c.gt.display(), c.est.display()))?;
+    warn_sparse(p.association.len(), n_matchable, n_gt, &opts);
     let ro = RpeOptions {
         delta: a.delta,
         unit,

@@ -158,6 +158,12 @@ pub struct InputArgs {
     /// Added to the estimate's timestamps (seconds).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     offset: f64,
+    /// KITTI ground truth: its times.txt (seconds per pose; else time = frame index).
+    #[arg(long, value_name = "FILE")]
+    gt_times: Option<PathBuf>,
+    /// KITTI estimate: its times.txt (seconds per pose; else time = frame index).
+    #[arg(long, value_name = "FILE")]
+    est_times: Option<PathBuf>,
 }
 
 /// Robust registration options of `metrics`.
@@ -236,13 +242,38 @@ impl InputArgs {
         })
     }
 
-    fn read(&self, path: &Path, what: &str) -> anyhow::Result<Track> {
-        let loaded = posetools::io::read(path, self.format())
-            .with_context(|| format!("cannot read the {what} trajectory"))?;
+    fn read_gt(&self, path: &Path) -> anyhow::Result<Track> {
+        self.read(path, self.gt_times.as_deref(), "ground-truth")
+    }
+
+    fn read_est(&self, path: &Path) -> anyhow::Result<Track> {
+        self.read(path, self.est_times.as_deref(), "estimated")
+    }
+
+    fn read(&self, path: &Path, times: Option<&Path>, what: &str) -> anyhow::Result<Track> {
+        let loaded = match times {
+            Some(t) => {
+                if matches!(self.format(), Some(Format::Tum) | Some(Format::Euroc)) {
+                    bail!("a times file (--gt-times/--est-times) only applies to KITTI poses");
+                }
+                posetools::io::kitti::read_with_times(path, t)
+            }
+            None => posetools::io::read(path, self.format()),
+        }
+        .with_context(|| format!("cannot read the {what} trajectory"))?;
         for w in &loaded.warnings {
             eprintln!("evalctl: warning: {}: {w}", path.display());
         }
         Ok(loaded.track)
+    }
+}
+
+/// Print the association's warning when fewer than half of the estimate's
+/// poses matched (a format or time-unit mix-up; see
+/// [`posetools::sync::sparse_match_warning`]).
+fn warn_sparse(matched: usize, n_estimate: usize, n_gt: usize, sync: &SyncOptions) {
+    if let Some(w) = posetools::sync::sparse_match_warning(matched, n_estimate, n_gt, sync) {
+        eprintln!("evalctl: warning: {w}");
     }
 }
 
@@ -374,11 +405,13 @@ fn kitti(
     step: usize,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let gt = input.read(gt_path, "ground-truth")?;
-    let est = input.read(est_path, "estimated")?;
+    let gt = input.read_gt(gt_path)?;
+    let est = input.read_est(est_path)?;
     let method = method_of(align, None, 0)?;
-    let reg = register_associated(&gt, &est, &input.sync()?, &method)
+    let sync = input.sync()?;
+    let reg = register_associated(&gt, &est, &sync, &method)
         .with_context(|| format!("{} vs {}", gt_path.display(), est_path.display()))?;
+    warn_sparse(reg.association.len(), est.len(), gt.len(), &sync);
     let cfg = KittiConfig {
         lengths: lengths.unwrap_or_else(|| KITTI_LENGTHS.to_vec()),
         step,
@@ -495,8 +528,8 @@ fn metrics(
     robust: &RobustArgs,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let gt = input.read(gt_path, "ground-truth")?;
-    let est = input.read(est_path, "estimated")?;
+    let gt = input.read_gt(gt_path)?;
+    let est = input.read_est(est_path)?;
     let sync = input.sync()?;
     let reference_count = match frames {
         Some(p) => Some(frames_in_span(&read_frame_stamps(p)?, &gt, sync.max_diff)),
@@ -511,6 +544,7 @@ fn metrics(
     let s = score_tracks(&gt, &est, &opts)
         .with_context(|| format!("{} vs {}", gt_path.display(), est_path.display()))?;
     let m = &s.metrics;
+    warn_sparse(m.n_matched, s.n_estimate, gt.len(), &opts.sync);
     if json {
         let v = json!({
             "alignment": opts.registration.describe(),
@@ -611,17 +645,19 @@ fn register(
     store_tf: Option<PathBuf>,
     use_tf: Option<PathBuf>,
 ) -> anyhow::Result<ExitCode> {
-    let est = input.read(est_path, "estimated")?;
+    let est = input.read_est(est_path)?;
     let (tf, matched, inliers, method_name) = if let Some(p) = &use_tf {
         (read_tf(p)?, None, None, format!("given ({})", p.display()))
     } else {
-        let gt = input.read(gt_path, "ground-truth")?;
+        let gt = input.read_gt(gt_path)?;
         let Some(fit) = fit_of(align, scale) else {
             bail!("register needs a registration: use --align se3 or sim3 (or --use-tf)");
         };
         let method = RegistrationMethod::Robust { preset, fit, seed };
-        let reg = register_associated(&gt, &est, &input.sync()?, &method)
+        let sync = input.sync()?;
+        let reg = register_associated(&gt, &est, &sync, &method)
             .with_context(|| format!("{} vs {}", gt_path.display(), est_path.display()))?;
+        warn_sparse(reg.association.len(), est.len(), gt.len(), &sync);
         (
             reg.transform,
             Some(reg.association.len()),
