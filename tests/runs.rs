@@ -700,3 +700,177 @@ fn dry_run_tags_exec_run_and_status() {
         "{msg}"
     );
 }
+
+/// Total size of the regular files under `dir`.
+fn tree_bytes(dir: &Path) -> u64 {
+    let mut total = 0;
+    for e in std::fs::read_dir(dir).expect("read fixture dir").flatten() {
+        let ft = e.file_type().expect("file type");
+        if ft.is_dir() {
+            total += tree_bytes(&e.path());
+        } else if ft.is_file() {
+            total += e.metadata().expect("metadata").len();
+        }
+    }
+    total
+}
+
+/// Every file (not directory) under `dir`, if it exists.
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for e in rd.flatten() {
+        if e.path().is_dir() {
+            out.extend(files_under(&e.path()));
+        } else {
+            out.push(e.path());
+        }
+    }
+    out
+}
+
+#[test]
+fn dry_run_fetches_copies_and_writes_nothing() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let fx = Fx::new();
+    // Every URL of the manifests points at this listener, which counts and
+    // drops connections: a dry run must open none.
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+    let port = listener.local_addr().expect("addr").port();
+    let connections = std::sync::Arc::new(AtomicUsize::new(0));
+    {
+        let connections = connections.clone();
+        std::thread::spawn(move || {
+            for s in listener.incoming() {
+                connections.fetch_add(1, Ordering::SeqCst);
+                drop(s);
+            }
+        });
+    }
+    fx.runner("behave", "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"");
+    // An algorithm that reads an ORB vocabulary, with an empty cache.
+    fx.manifest(&[(
+        "good",
+        "behave",
+        &format!(
+            "assets: {{ vocab: {{ kind: orb_vocabulary, urls: [\"http://127.0.0.1:{port}/ORBvoc.txt.tar.gz\"] }} }}"
+        ),
+    )]);
+    let kitti = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    let kitti = kitti.canonicalize().expect("the kitti07_first160 fixture");
+    let digest = "ab".repeat(32);
+    std::fs::write(
+        fx.root.join("datasets.yaml"),
+        format!(
+            "datasets:\n\
+             \x20 net:\n    kind: tum\n\
+             \x20   cameras:\n      c: {{width: 64, height: 48, fx: 50, fy: 50, cx: 32, cy: 24, fps: 10}}\n\
+             \x20   sequences:\n\
+             \x20     - name: seq_known\n        camera: c\n        size: 12345\n        sha256: \"{digest}\"\n\
+             \x20       urls: [\"http://127.0.0.1:{port}/seq_known.tgz\"]\n\
+             \x20     - name: seq_unknown\n        camera: c\n\
+             \x20       urls: [\"http://127.0.0.1:{port}/seq_unknown.tgz\"]\n\
+             \x20 kit:\n    kind: local\n\
+             \x20   cameras:\n      kitti07: {{width: 1226, height: 370, fx: 707.0912, fy: 707.0912, cx: 601.8873, cy: 183.1104, fps: 10}}\n\
+             \x20   sequences:\n\
+             \x20     - name: kitti07_first160\n        camera: kitti07\n        path: \"{}\"\n",
+            kitti.display()
+        ),
+    )
+    .expect("write datasets.yaml");
+    let cache = fx.root.join("cache");
+    std::fs::create_dir_all(&cache).expect("cache dir");
+    let dry = |dataset: &str| {
+        let mut c = fx.evalctl(&["run", "--algo", "good", "--dataset", dataset, "--dry-run"]);
+        c.env("EVALCTL_CACHE", &cache)
+            .env_remove("EVALCTL_ORB_VOCAB");
+        let out = c.output().expect("evalctl runs");
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{text}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        text
+    };
+
+    let text = dry("net");
+    assert!(
+        text.contains(&format!(
+            "would fetch net/seq_known (download 12345 bytes; run keys from the manifest's checksums) into {}",
+            fx.data.join("net").join("seq_known").display()
+        )),
+        "{text}"
+    );
+    assert!(
+        text.contains(
+            "would fetch net/seq_unknown (download, size unknown; run keys known after the fetch)"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("2 sequence(s) to fetch first"), "{text}");
+    assert!(text.contains("2 runs planned: 2 to run"), "{text}");
+    // The vocabulary part of the build identity (README: runs / vocabulary).
+    let identity = text
+        .lines()
+        .find(|l| l.starts_with("build identity of good: local:"))
+        .unwrap_or_else(|| panic!("no build identity line: {text}"));
+    assert!(identity.ends_with("+vocabulary:missing"), "{identity}");
+    // The known checksum gives the key the fetched sequence will have; the
+    // other key waits for the fetch.
+    let row = |seq: &str| -> Vec<String> {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with("good ") && l.contains(&format!(" {seq} ")))
+            .unwrap_or_else(|| panic!("no row for {seq}: {text}"));
+        line.split("  ")
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    let known = row("seq_known");
+    assert!(
+        known
+            .iter()
+            .any(|c| c.len() == 16 && c.chars().all(|ch| ch.is_ascii_hexdigit())),
+        "{known:?}"
+    );
+    assert_eq!(known.last().map(String::as_str), Some("fetch, then run"));
+    let unknown = row("seq_unknown");
+    assert!(unknown.iter().any(|c| c == "(after fetch)"), "{unknown:?}");
+    assert_eq!(unknown.last().map(String::as_str), Some("fetch, then run"));
+
+    let text = dry("kit");
+    assert!(
+        text.contains(&format!(
+            "would fetch kit/kitti07_first160 (copy {} bytes; run keys known after the fetch)",
+            tree_bytes(&kitti)
+        )),
+        "{text}"
+    );
+    assert!(text.contains("1 runs planned: 1 to run"), "{text}");
+    assert!(row_free(&text, "kitti07_first160"), "{text}");
+
+    // Nothing was fetched, copied, installed or written.
+    assert_eq!(connections.load(Ordering::SeqCst), 0, "connections opened");
+    for root in [&fx.data, &fx.results, &cache] {
+        assert_eq!(
+            files_under(root),
+            Vec::<PathBuf>::new(),
+            "{}",
+            root.display()
+        );
+    }
+    assert!(!fx.data.exists(), "the data root was created");
+    assert!(!fx.results.exists(), "the results root was created");
+}
+
+/// The row of `seq` shows the key as unknown until the fetch.
+fn row_free(text: &str, seq: &str) -> bool {
+    text.lines()
+        .any(|l| l.contains(&format!(" {seq} ")) && l.contains("(after fetch)"))
+}

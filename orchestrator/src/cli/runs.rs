@@ -216,7 +216,15 @@ fn stop_orphan_runner(record: &RunRecord) {
 /// manifest (`datasets.yaml` beside the algorithm manifest) lists the dataset
 /// (a no-op for sequences already present), else found on disk under the
 /// data root as they are.
-fn sequences_for(a: &RunArgs, manifest_dir: &Path) -> anyhow::Result<Vec<plan::SequenceInfo>> {
+///
+/// A dry run fetches nothing: a sequence not present yet comes back as a
+/// [`plan::SequenceInfo::pending`] (its checksum known beforehand or
+/// [`plan::AFTER_FETCH`]), together with what the fetch would do
+/// ([`crate::fetch::plan_sequences`]), so the matrix is still listed.
+fn sequences_for(
+    a: &RunArgs,
+    manifest_dir: &Path,
+) -> anyhow::Result<(Vec<plan::SequenceInfo>, Vec<crate::fetch::PendingFetch>)> {
     use crate::manifest::datasets::{DatasetsManifest, SequenceSelection};
     let datasets_yaml = manifest_dir.join("datasets.yaml");
     if datasets_yaml.is_file() {
@@ -231,22 +239,65 @@ fn sequences_for(a: &RunArgs, manifest_dir: &Path) -> anyhow::Result<Vec<plan::S
                 data_root: a.data_root.clone(),
                 ..crate::fetch::FetchOptions::default()
             };
-            let dirs = crate::fetch::ensure_sequences(&dm, &a.dataset, &selection, &opts)
-                .with_context(|| format!("fetching dataset {:?}", a.dataset))?;
-            let mut out = Vec::new();
-            for d in dirs {
+            let read = |d: &crate::fetch::SequenceDir| -> anyhow::Result<plan::SequenceInfo> {
                 let mut info = plan::read_sequence(&d.dataset, &d.path)?;
-                for t in d.tags {
-                    if !info.tags.contains(&t) {
-                        info.tags.push(t);
+                for t in &d.tags {
+                    if !info.tags.contains(t) {
+                        info.tags.push(t.clone());
                     }
                 }
-                out.push(info);
+                Ok(info)
+            };
+            let mut out = Vec::new();
+            if a.dry_run {
+                let mut pending = Vec::new();
+                for p in crate::fetch::plan_sequences(&dm, &a.dataset, &selection, &opts)
+                    .with_context(|| format!("planning the fetch of dataset {:?}", a.dataset))?
+                {
+                    if p.missing {
+                        let d = &p.dir;
+                        out.push(plan::SequenceInfo::pending(
+                            &d.dataset,
+                            &d.sequence,
+                            &d.path,
+                            d.tags.clone(),
+                            p.sha256.clone(),
+                        ));
+                        pending.push(p);
+                    } else {
+                        out.push(read(&p.dir)?);
+                    }
+                }
+                return Ok((out, pending));
             }
-            return Ok(out);
+            let dirs = crate::fetch::ensure_sequences(&dm, &a.dataset, &selection, &opts)
+                .with_context(|| format!("fetching dataset {:?}", a.dataset))?;
+            for d in &dirs {
+                out.push(read(d)?);
+            }
+            return Ok((out, Vec::new()));
         }
     }
-    Ok(plan::discover(&a.data_root, &a.dataset)?)
+    Ok((plan::discover(&a.data_root, &a.dataset)?, Vec::new()))
+}
+
+/// The `--dry-run` line of a sequence `evalctl run` would fetch first.
+fn would_fetch_line(p: &crate::fetch::PendingFetch) -> String {
+    let size = match p.bytes {
+        Some(n) => format!("{} {n} bytes", p.action),
+        None => format!("{}, size unknown", p.action),
+    };
+    let key = if p.sha256.is_some() {
+        "run keys from the manifest's checksums"
+    } else {
+        "run keys known after the fetch"
+    };
+    format!(
+        "would fetch {}/{} ({size}; {key}) into {}",
+        p.dir.dataset,
+        p.dir.sequence,
+        p.dir.path.display()
+    )
 }
 
 /// `evalctl run`: plan, resume, execute, analyse. Also returns the run
@@ -309,7 +360,7 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
             .with_context(|| format!("preparing algorithm {name:?}"))?;
         prepared.insert(name.clone(), p);
     }
-    let sequences = sequences_for(&a, &manifest_dir)?;
+    let (sequences, pending) = sequences_for(&a, &manifest_dir)?;
     let selection = plan::Selection {
         include: a.sequences.clone(),
         exclude: a.exclude.clone(),
@@ -351,24 +402,60 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
             Err(e) => eprintln!("evalctl: cannot ask Slurm about earlier jobs: {e:#}"),
         }
     }
-    let planned_dirs: Vec<PathBuf> = planned.iter().map(|p| p.dir.clone()).collect();
-    let existing = scan::load_many(&planned_dirs);
+    // A run whose key waits for the fetch has no directory yet (dry run only).
+    let key_after_fetch = |p: &plan::PlannedRun| p.key == plan::AFTER_FETCH;
+    let planned_dirs: Vec<PathBuf> = planned
+        .iter()
+        .filter(|p| !key_after_fetch(p))
+        .map(|p| p.dir.clone())
+        .collect();
+    let mut found = scan::load_many(&planned_dirs).into_iter();
+    let existing: Vec<_> = planned
+        .iter()
+        .map(|p| {
+            if key_after_fetch(p) {
+                None
+            } else {
+                found.next().flatten()
+            }
+        })
+        .collect();
     let decisions: Vec<Decision> = existing
         .iter()
         .map(|e| plan::decide(e.as_ref(), mode))
         .collect();
 
     if a.dry_run {
+        for p in &pending {
+            println!("{}", would_fetch_line(p));
+        }
+        // The build identity is what the key hashes besides the sequence and
+        // parameters: e.g. `+vocabulary:missing` before the first install.
+        let mut shown = std::collections::BTreeSet::new();
+        for p in &planned {
+            if shown.insert(p.spec.algorithm.as_str()) {
+                println!(
+                    "build identity of {}: {}",
+                    p.spec.algorithm, p.spec.build_identity
+                );
+            }
+        }
         println!(
             "{:<24} {:<32} {:>5}  {:<16}  action",
             "algorithm", "sequence", "trial", "run key"
         );
         for (p, d) in planned.iter().zip(&decisions) {
-            let action = match d {
+            let mut action = match d {
                 Decision::Execute => "run".to_string(),
                 Decision::Analyse => "analyse".to_string(),
                 Decision::Skip(why) => format!("skip: {why}"),
             };
+            if pending
+                .iter()
+                .any(|f| f.dir.dataset == p.spec.dataset && f.dir.sequence == p.spec.sequence)
+            {
+                action = format!("fetch, then {action}");
+            }
             println!(
                 "{:<24} {:<32} {:>5}  {:<16}  {action}",
                 p.spec.algorithm, p.spec.sequence, p.spec.trial, p.key
@@ -390,6 +477,12 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
                 .filter(|d| matches!(d, Decision::Skip(_)))
                 .count()
         );
+        if !pending.is_empty() {
+            println!(
+                "{} sequence(s) to fetch first (a dry run fetches nothing)",
+                pending.len()
+            );
+        }
         return Ok((ExitCode::SUCCESS, planned_dirs));
     }
 

@@ -63,6 +63,39 @@ pub struct SequenceInfo {
     pub tags: Vec<String>,
 }
 
+/// The `sha256` of a sequence that is not on disk yet and whose checksum only
+/// the fetch will tell (`evalctl run --dry-run`), and the run key of its runs:
+/// they are listed, but their keys are unknown until then and shown as this.
+pub const AFTER_FETCH: &str = "(after fetch)";
+
+impl SequenceInfo {
+    /// A sequence that `evalctl run` would fetch first: named and tagged from
+    /// the dataset manifest, with the checksum the fetch will give it when
+    /// that is known beforehand, else [`AFTER_FETCH`]. Only for
+    /// planning a dry run; its duration is unknown (0).
+    pub fn pending(
+        dataset: &str,
+        name: &str,
+        dir: &Path,
+        tags: Vec<String>,
+        sha256: Option<String>,
+    ) -> Self {
+        SequenceInfo {
+            dataset: dataset.to_string(),
+            name: name.to_string(),
+            dir: std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf()),
+            sha256: sha256.unwrap_or_else(|| AFTER_FETCH.to_string()),
+            duration_s: 0.0,
+            tags,
+        }
+    }
+
+    /// Is the run key of this sequence's runs unknown until it is fetched?
+    pub fn key_after_fetch(&self) -> bool {
+        self.sha256 == AFTER_FETCH
+    }
+}
+
 /// First and last timestamp of a TUM-style list (`rgb.txt`): first column of
 /// every non-comment line. Errors name the line.
 pub fn list_time_span(text: &str) -> Result<Option<(f64, f64)>, String> {
@@ -303,7 +336,12 @@ pub fn plan(
                     limits: algo.limits,
                     alignment: algo.alignment(),
                 };
-                let key = run_key(&spec);
+                // No key without the sequence's checksum (a dry run before the fetch).
+                let key = if seq.key_after_fetch() {
+                    AFTER_FETCH.to_string()
+                } else {
+                    run_key(&spec)
+                };
                 let dir = store::run_dir(results_root, &seq.dataset, &seq.name, name, &key);
                 out.push(PlannedRun { key, dir, spec });
             }
@@ -429,6 +467,42 @@ mod tests {
             change(&mut c);
             assert_ne!(run_key(&c), k);
         }
+    }
+
+    #[test]
+    fn a_sequence_before_its_fetch_has_a_key_only_with_a_known_checksum() {
+        let m = AlgorithmsManifest::from_str_labeled(
+            "algorithms:\n  a:\n    description: x\n    sensor: mono\n    executors: [local]\n    \
+             local: {command: [/bin/true]}\n",
+            "a.yaml",
+        )
+        .expect("manifest");
+        let prep = Prepared {
+            invocation: Invocation::Local {
+                command: vec!["/bin/true".into()],
+                env: BTreeMap::new(),
+            },
+            build_identity: "local:x".into(),
+        };
+        let prepared: BTreeMap<String, Prepared> = [("a".to_string(), prep)].into();
+        let dir = Path::new("/data/d/s");
+        let seqs = [
+            SequenceInfo::pending("d", "s", dir, vec!["t".into()], None),
+            SequenceInfo::pending("d", "s", dir, Vec::new(), Some("abc".into())),
+            SequenceInfo {
+                sha256: "abc".into(),
+                duration_s: 3.0,
+                ..SequenceInfo::pending("d", "s", dir, Vec::new(), None)
+            },
+        ];
+        assert!(seqs[0].key_after_fetch() && !seqs[1].key_after_fetch());
+        assert_eq!(seqs[0].tags, vec!["t".to_string()]);
+        let runs = plan(&m, &["a".into()], &seqs, 1, &prepared, Path::new("/r")).expect("plan");
+        assert_eq!(runs.len(), 3);
+        assert_eq!(runs[0].key, AFTER_FETCH);
+        // A checksum known before the fetch gives the key the fetched sequence will have.
+        assert_eq!(runs[1].key.len(), 16);
+        assert_eq!(runs[1].key, runs[2].key);
     }
 
     #[test]
