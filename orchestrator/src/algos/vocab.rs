@@ -439,9 +439,14 @@ pub fn train(
     let mut inputs: Vec<PathBuf> = Vec::new();
     let mut sources = Vec::new();
     if opts.synthetic_frames > 0 {
-        let per = opts.synthetic_frames.div_ceil(3);
-        say(&format!("rendering {} synthetic training frames", per * 3));
-        for seed in 101..104u64 {
+        say(&format!(
+            "rendering {} synthetic training frames",
+            opts.synthetic_frames
+        ));
+        for (seed, per) in (101..104u64).zip(frames_per_room(opts.synthetic_frames)) {
+            if per == 0 {
+                continue;
+            }
             let cfg = SynthConfig {
                 seed,
                 frames: per,
@@ -497,11 +502,7 @@ pub fn train(
         k: opts.k,
         levels: opts.levels,
         idf_floor: opts.idf_floor,
-        synthetic_frames: if opts.synthetic_frames > 0 {
-            opts.synthetic_frames.div_ceil(3) * 3
-        } else {
-            0
-        },
+        synthetic_frames: opts.synthetic_frames,
         images: opts
             .images
             .iter()
@@ -510,6 +511,12 @@ pub fn train(
     });
     put(&raw, out, &rec)?;
     Ok(rec)
+}
+
+/// Training frames of each of the three synthetic rooms: `n` in all, the
+/// first rooms taking one more when `n` is not a multiple of 3.
+fn frames_per_room(n: usize) -> [usize; 3] {
+    [0, 1, 2].map(|i| n / 3 + usize::from(i < n % 3))
 }
 
 /// `cmd.output()` that honours Ctrl-C / SIGTERM once the caller installed
@@ -1118,6 +1125,16 @@ mod tests {
             .parse::<VocabSource>()
             .unwrap_err()
             .contains("auto, official or trained"));
+    }
+
+    #[test]
+    fn synthetic_frames_are_split_exactly() {
+        assert_eq!(frames_per_room(60), [20, 20, 20]);
+        assert_eq!(frames_per_room(2), [1, 1, 0]);
+        assert_eq!(frames_per_room(7), [3, 2, 2]);
+        for n in 0..50 {
+            assert_eq!(frames_per_room(n).iter().sum::<usize>(), n);
+        }
     }
 
     #[test]

@@ -17,8 +17,10 @@ pub struct SynthArgs {
     /// Output sequence directory (default: data/synthetic/<name>).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
+    /// Scene seed: the room's boxes, textures and trajectory (same seed, same sequence).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Number of frames to render.
     #[arg(long, default_value_t = 300)]
     pub frames: usize,
     /// Frame rate, Hz.
@@ -113,6 +115,7 @@ pub enum AlgorithmsCommand {
         /// Algorithm names from algorithms.yaml.
         #[arg(required = true)]
         names: Vec<String>,
+        /// The algorithm manifest.
         #[arg(long, default_value = "algorithms.yaml")]
         manifest: PathBuf,
         /// Where the ORB vocabulary comes from (default: $EVALCTL_VOCAB_SOURCE, else auto).
@@ -121,6 +124,7 @@ pub enum AlgorithmsCommand {
     },
     /// List the algorithms of the manifest and whether their environment is installed.
     List {
+        /// The algorithm manifest.
         #[arg(long, default_value = "algorithms.yaml")]
         manifest: PathBuf,
     },
@@ -140,13 +144,16 @@ pub enum VocabCommand {
         /// Synthetic frames to render for training (0 = only your images).
         #[arg(long, default_value_t = 60)]
         synthetic_frames: usize,
+        /// Branching factor of the vocabulary tree (ORB-SLAM's is 10).
         #[arg(long, default_value_t = crate::algos::vocab::K)]
         k: usize,
+        /// Depth of the vocabulary tree (ORB-SLAM's is 6): up to k^L words.
         #[arg(long, default_value_t = crate::algos::vocab::L)]
         levels: usize,
         /// Install this existing vocabulary file (e.g. the official ORBvoc.txt) instead of training.
         #[arg(long)]
         official: Option<PathBuf>,
+        /// The algorithm manifest (for the trainer's runner environment).
         #[arg(long, default_value = "algorithms.yaml")]
         manifest: PathBuf,
     },
@@ -168,25 +175,31 @@ pub enum VocabCommand {
     /// What `algorithms install` does for the vocabulary: keep a cached one the source
     /// accepts, else fetch the official one, else (auto, trained) train one with these options.
     Ensure {
+        /// Vocabulary file (default: the cached vocabulary the ORB-SLAM3 runner uses).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// The algorithm whose official vocabulary asset to fetch.
         #[arg(long, default_value = "orb_slam3_mono")]
         algo: String,
+        /// The algorithm manifest holding that asset.
         #[arg(long, default_value = "algorithms.yaml")]
         manifest: PathBuf,
         /// auto (default: $EVALCTL_VOCAB_SOURCE, else auto), official or trained.
         #[arg(long, value_enum)]
         source: Option<VocabSource>,
-        /// Training (when it comes to that): synthetic frames, k, L.
+        /// Training (when it comes to that): synthetic frames to render.
         #[arg(long, default_value_t = 60)]
         synthetic_frames: usize,
+        /// Training: branching factor of the vocabulary tree.
         #[arg(long, default_value_t = crate::algos::vocab::K)]
         k: usize,
+        /// Training: depth of the vocabulary tree.
         #[arg(long, default_value_t = crate::algos::vocab::L)]
         levels: usize,
     },
     /// Describe a cached vocabulary (origin, source, digests) from its record.
     Show {
+        /// Vocabulary file (default: the cached vocabulary the ORB-SLAM3 runner uses).
         #[arg(long)]
         out: Option<PathBuf>,
     },

@@ -52,8 +52,10 @@ pub enum ImagesCommand {
     /// Benchmark: overhead of the docker executor beyond `docker run` of the
     /// same image (a runner that sleeps --seconds), medians over --runs.
     Bench {
+        /// How long the benchmark runner sleeps per run, seconds.
         #[arg(long, default_value_t = 2.0)]
         seconds: f64,
+        /// Runs per side (the medians are over these).
         #[arg(long, default_value_t = 10)]
         runs: usize,
         /// Print JSON.

@@ -33,7 +33,11 @@ pub enum ManifestError {
 pub fn from_yaml_str<T: DeserializeOwned>(text: &str, label: &str) -> Result<T, ManifestError> {
     serde_saphyr::from_str::<T>(text).map_err(|e| ManifestError::Parse {
         path: label.to_string(),
-        message: e.to_string(),
+        // The parser names its source `<input>` in the snippet (naming it is
+        // test-only API in serde-saphyr 3); the file's name is what helps.
+        message: e
+            .to_string()
+            .replace("--> <input>:", &format!("--> {label}:")),
     })
 }
 
@@ -67,6 +71,11 @@ mod tests {
         assert!(msg.contains("m.yaml"), "{msg}");
         assert!(msg.contains("colour"), "{msg}");
         assert!(msg.contains('3'), "line number expected: {msg}");
+        assert!(
+            msg.contains("--> m.yaml:3:1"),
+            "snippet names the file: {msg}"
+        );
+        assert!(!msg.contains("<input>"), "{msg}");
     }
 
     #[test]
