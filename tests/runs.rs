@@ -11,7 +11,11 @@ use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use evalctl::store::{self, Metrics, RunRecord, RunState, StopReason};
+use http_server::{Resource, Server};
 use rand::{Rng, SeedableRng};
+
+#[path = "support/http_server.rs"]
+mod http_server;
 
 fn bin() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_evalctl"))
@@ -873,4 +877,118 @@ fn dry_run_fetches_copies_and_writes_nothing() {
 fn row_free(text: &str, seq: &str) -> bool {
     text.lines()
         .any(|l| l.contains(&format!(" {seq} ")) && l.contains("(after fetch)"))
+}
+
+/// A TUM-layout `.tgz` of `n` tiny frames at 10 Hz with ground truth.
+fn tum_targz(root: &str, n: usize) -> Vec<u8> {
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut rgb = String::from("# color images\n# timestamp filename\n");
+    let mut gt = String::from("# ground truth trajectory\n# timestamp tx ty tz qx qy qz qw\n");
+    for i in 0..n {
+        let t = 1305031102.0 + i as f64 * 0.1;
+        rgb += &format!("{t:.6} rgb/{t:.6}.png\n");
+        let x = i as f64;
+        // Not collinear: the Sim(3) alignment of the analysis needs 3-D spread.
+        gt += &format!(
+            "{t:.6} {:.4} {:.4} {:.4} 0 0 0 1\n",
+            0.1 * x,
+            0.03 * x * x,
+            0.2 * x.sin()
+        );
+        let mut png = Vec::new();
+        {
+            let mut e = png::Encoder::new(&mut png, 64, 48);
+            e.set_color(png::ColorType::Rgb);
+            e.set_depth(png::BitDepth::Eight);
+            let mut w = e.write_header().expect("png header");
+            w.write_image_data(&vec![(i * 20) as u8; 64 * 48 * 3])
+                .expect("png data");
+        }
+        files.push((format!("{root}/rgb/{t:.6}.png"), png));
+    }
+    files.push((format!("{root}/rgb.txt"), rgb.into_bytes()));
+    files.push((format!("{root}/groundtruth.txt"), gt.into_bytes()));
+    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    let mut b = tar::Builder::new(gz);
+    for (name, data) in &files {
+        let mut h = tar::Header::new_gnu();
+        h.set_size(data.len() as u64);
+        h.set_mode(0o644);
+        h.set_entry_type(tar::EntryType::Regular);
+        b.append_data(&mut h, name, &data[..]).expect("tar entry");
+    }
+    b.into_inner().expect("tar").finish().expect("gz")
+}
+
+/// The key a dry run predicts from the manifest's checksum is the key of the
+/// run after the real fetch; once fetched, a dry run reads the sequence in
+/// place and says nothing about fetching.
+#[test]
+fn dry_run_key_from_a_known_checksum_is_the_key_after_the_fetch() {
+    use sha2::Digest;
+    let fx = Fx::new();
+    let archive = tum_targz("rgbd_dataset_toy", 5);
+    let digest = hex::encode(sha2::Sha256::digest(&archive));
+    let size = archive.len();
+    let server = Server::start();
+    server.put("/toy.tgz", Resource::bytes(archive));
+    fx.runner("behave", "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"");
+    fx.manifest(&[("good", "behave", "")]);
+    std::fs::write(
+        fx.root.join("datasets.yaml"),
+        format!(
+            "datasets:\n  net:\n    kind: tum\n\
+             \x20   cameras:\n      c: {{width: 64, height: 48, fx: 50, fy: 50, cx: 32, cy: 24, fps: 10}}\n\
+             \x20   sequences:\n\
+             \x20     - name: seq_toy\n        camera: c\n        size: {size}\n        sha256: \"{digest}\"\n\
+             \x20       urls: [\"{}\"]\n",
+            server.url("/toy.tgz")
+        ),
+    )
+    .expect("write datasets.yaml");
+    let args = ["--algo", "good", "--dataset", "net"];
+    let dry = || {
+        let out = fx.run(&[&args[..], &["--dry-run"]].concat());
+        assert_eq!(out.status.code(), Some(0), "{out:?}");
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let text = dry();
+    assert!(
+        text.contains(&format!(
+            "would fetch net/seq_toy (download {size} bytes; run keys from the manifest's checksums)"
+        )),
+        "{text}"
+    );
+    assert_eq!(server.bytes_served(), 0, "the dry run downloaded");
+    assert!(!fx.data.exists() && !fx.results.exists());
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("good ") && l.contains(" seq_toy "))
+        .unwrap_or_else(|| panic!("no row: {text}"));
+    assert!(row.ends_with("fetch, then run"), "{row}");
+    let predicted = row
+        .split_whitespace()
+        .find(|c| c.len() == 16 && c.chars().all(|ch| ch.is_ascii_hexdigit()))
+        .unwrap_or_else(|| panic!("no key in {row}"))
+        .to_string();
+
+    let out = fx.run(&args);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    assert_eq!(server.bytes_served(), size as u64);
+    let (dir, rec) = fx.record("good");
+    assert_eq!(rec.state, RunState::Analysed);
+    assert_eq!(rec.spec.sequence_sha256, digest);
+    assert_eq!(rec.run_key, predicted, "the dry run's key is the real one");
+    assert_eq!(
+        dir.file_name().map(|n| n.to_string_lossy().into_owned()),
+        Some(predicted.clone())
+    );
+
+    let text = dry();
+    assert!(!text.contains("would fetch"), "{text}");
+    assert!(
+        text.contains(&format!("{predicted}  skip: already succeeded")),
+        "{text}"
+    );
+    assert_eq!(server.bytes_served(), size as u64);
 }
