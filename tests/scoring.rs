@@ -246,6 +246,62 @@ fn scoring_commands_take_times_files_and_warn_on_few_matches() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("only applies to KITTI"));
 }
 
+/// D4/D5: `register --help` offers exactly the values it accepts.
+#[test]
+fn register_help_lists_the_accepted_align_and_scale_values() {
+    let o = evalctl(&["register", "--help"]);
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    let values = |flag: &str| -> String {
+        let at = help
+            .find(flag)
+            .unwrap_or_else(|| panic!("{flag} in {help}"));
+        let rest = &help[at..];
+        let end = rest.find("\n  -").unwrap_or(rest.len());
+        rest[..end].to_string()
+    };
+    let align = values("--align <ALIGN>");
+    assert!(align.contains("se3") && align.contains("sim3"), "{align}");
+    assert!(!align.contains("none"), "{align}");
+    let scale = values("--scale <SCALE>");
+    assert!(
+        scale.contains("projection") && scale.contains("radial-ratio"),
+        "{scale}"
+    );
+    // `none` is refused by the parser (exit 2, the valid values named).
+    let gt = data("tum_fr1_xyz/groundtruth.txt");
+    let est = data("tum_fr1_xyz/rgbdslam_drift.txt");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("r.txt");
+    let o = evalctl(&["register", s(&gt), s(&est), s(&out), "--align", "none"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("'none'") && err.contains("se3, sim3"), "{err}");
+    assert!(!out.exists());
+    // The scale estimators, by name and by an alias, give different scales.
+    let scale_of = |name: &str| {
+        let tf = dir.path().join(format!("{name}.json"));
+        let o = evalctl(&[
+            "register",
+            s(&gt),
+            s(&est),
+            s(&out),
+            "--scale",
+            name,
+            "--store-tf",
+            s(&tf),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: Value =
+            serde_json::from_str(&std::fs::read_to_string(&tf).expect("tf")).expect("json");
+        f(&v, "scale")
+    };
+    let proj = scale_of("projection");
+    assert!((proj - 1.00800134133).abs() < 1e-9, "{proj}"); // evo -as on fr1/xyz
+    assert_eq!(scale_of("umeyama"), proj);
+    assert_ne!(scale_of("radial-ratio"), proj);
+}
+
 fn hand_tracks(offsets: &[f64]) -> (Track, Track) {
     let mut gt = Track::new();
     for k in 0..15 {

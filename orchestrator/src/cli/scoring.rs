@@ -94,12 +94,13 @@ pub enum Command {
         /// Registration method (a preset of the thesis's appendix A).
         #[arg(long, default_value = "ls", value_parser = parse_preset)]
         method: Preset,
-        /// se3 (no scale) or sim3.
-        #[arg(long, value_enum, default_value_t = AlignArg::Sim3)]
-        align: AlignArg,
-        /// Sim3 scale estimator.
-        #[arg(long, default_value = "projection", value_parser = parse_scale)]
-        scale: ScaleEstimator,
+        /// se3 (no scale) or sim3: register always estimates a transform (or takes --use-tf).
+        #[arg(long, value_enum, default_value_t = RegisterAlignArg::Sim3)]
+        align: RegisterAlignArg,
+        /// Sim3 scale estimator: projection (eq. 7.9, Umeyama) or radial-ratio
+        /// (eq. 7.8, Horn's symmetric scale).
+        #[arg(long, value_enum, default_value_t = ScaleArg::Projection)]
+        scale: ScaleArg,
         /// Seed of the robust methods' sampling.
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -205,11 +206,44 @@ pub enum AlignArg {
     Sim3,
 }
 
-fn parse_preset(s: &str) -> Result<Preset, String> {
-    s.parse()
+/// `register --align`: a registration is always estimated (or given by `--use-tf`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RegisterAlignArg {
+    Se3,
+    Sim3,
 }
 
-fn parse_scale(s: &str) -> Result<ScaleEstimator, String> {
+impl From<RegisterAlignArg> for AlignArg {
+    fn from(a: RegisterAlignArg) -> Self {
+        match a {
+            RegisterAlignArg::Se3 => AlignArg::Se3,
+            RegisterAlignArg::Sim3 => AlignArg::Sim3,
+        }
+    }
+}
+
+/// `register --scale` (the names of [`ScaleEstimator::name`]; the aliases are
+/// those its `FromStr` accepts).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ScaleArg {
+    /// eq. 7.9 a-posteriori, Umeyama's least-squares scale
+    #[value(alias = "a-posteriori", alias = "umeyama")]
+    Projection,
+    /// eq. 7.8 a-priori, Horn's symmetric scale
+    #[value(alias = "radial", alias = "a-priori")]
+    RadialRatio,
+}
+
+impl From<ScaleArg> for ScaleEstimator {
+    fn from(s: ScaleArg) -> Self {
+        match s {
+            ScaleArg::Projection => ScaleEstimator::Projection,
+            ScaleArg::RadialRatio => ScaleEstimator::RadialRatio,
+        }
+    }
+}
+
+fn parse_preset(s: &str) -> Result<Preset, String> {
     s.parse()
 }
 
@@ -364,7 +398,16 @@ impl Command {
                 store_tf,
                 use_tf,
             } => register(
-                &gt, &est, &out, &input, method, align, scale, seed, store_tf, use_tf,
+                &gt,
+                &est,
+                &out,
+                &input,
+                method,
+                align.into(),
+                scale.into(),
+                seed,
+                store_tf,
+                use_tf,
             ),
             Command::BenchRegistration {
                 tracks,
@@ -650,6 +693,7 @@ fn register(
         (read_tf(p)?, None, None, format!("given ({})", p.display()))
     } else {
         let gt = input.read_gt(gt_path)?;
+        // `RegisterAlignArg` has no `none`, so this cannot fail from the CLI.
         let Some(fit) = fit_of(align, scale) else {
             bail!("register needs a registration: use --align se3 or sim3 (or --use-tf)");
         };
