@@ -121,6 +121,9 @@ pub struct RunArgs {
     #[arg(long)]
     pub retry_failed: bool,
     /// Print the planned matrix and what would happen to each run; run nothing.
+    /// Nothing is fetched, copied, installed or written either: sequences not
+    /// present yet are listed with "would fetch" (their run keys "(after
+    /// fetch)" unless the manifest or lock knows their checksum).
     #[arg(long)]
     pub dry_run: bool,
     #[command(flatten)]
@@ -486,6 +489,14 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
         return Ok((ExitCode::SUCCESS, planned_dirs));
     }
 
+    // Only a dry run plans sequences that are not fetched yet.
+    if let Some(p) = planned.iter().find(|p| key_after_fetch(p)) {
+        anyhow::bail!(
+            "internal error: {}/{} was planned without being fetched",
+            p.spec.dataset,
+            p.spec.sequence
+        );
+    }
     let mut runs = Vec::new();
     for ((p, d), e) in planned.into_iter().zip(decisions).zip(existing) {
         match d {

@@ -18,6 +18,9 @@
 //! sequence's checksum is the `sha256` of its `sequence.json` when present,
 //! else a hash of its `rgb.txt`, `groundtruth.txt` and `calibration.yaml`.
 //! Its duration (for the timeout policy) is last − first timestamp of rgb.txt.
+//! A dry run also plans sequences that are not fetched yet
+//! ([`SequenceInfo::pending`]): with the checksum the manifest or lock gives
+//! beforehand, else with the key [`AFTER_FETCH`] (unknown until the fetch).
 //!
 //! [`decide`] is the resume rule: skip `succeeded*` (re-analyse those without
 //! metrics), re-run the rest; `--force` re-runs everything, `--retry-failed`
