@@ -179,8 +179,27 @@ fn rpe_rows_through_the_binary() {
     ]);
     assert_eq!(v["n"], 727);
     close(&v, "rmse", 0.0172072755);
+    // The rotation error is in radians in JSON and says so (D8); the table
+    // prints the same value in degrees.
+    assert_eq!(v["rotation"]["unit"], "rad", "{v}");
+    assert_eq!(v["unit"], "m", "{v}");
     let rot = v["rotation"]["rmse"].as_f64().expect("rot").to_degrees();
     assert!((rot - 0.824441961).abs() < 1e-6 * 0.82);
+    let (ok, table, err) = evalctl(&[
+        "rpe",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--tum-fixed-delta",
+        "--delta",
+        "10",
+        "--delta-unit",
+        "deg",
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        table.contains("rotation error (deg): rmse 0.82444"),
+        "{table}"
+    );
 }
 
 #[test]

@@ -351,7 +351,16 @@ struct Report<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     pairs: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    rotation: Option<&'a Statistics>,
+    rotation: Option<RotationStats<'a>>,
+}
+
+/// The rotation error of `rpe --tum-fixed-delta`, with its unit: radians in
+/// JSON (as computed; the table prints degrees), so the object says so.
+#[derive(Debug, Serialize)]
+struct RotationStats<'a> {
+    unit: &'static str,
+    #[serde(flatten)]
+    stats: &'a Statistics,
 }
 
 fn print_report(r: &Report, json: bool) -> anyhow::Result<()> {
@@ -418,7 +427,7 @@ fn print_report(r: &Report, json: bool) -> anyhow::Result<()> {
     ] {
         writeln!(out, "  {name:>7}  {v:.9}")?;
     }
-    if let Some(rot) = r.rotation {
+    if let Some(RotationStats { stats: rot, .. }) = r.rotation {
         writeln!(
             out,
             "rotation error (deg): rmse {:.9}, mean {:.9}, median {:.9}",
@@ -528,7 +537,10 @@ fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
                 delta: Some(a.delta),
                 delta_unit: Some(unit),
                 pairs: Some(r.pairs.len()),
-                rotation: Some(&r.rot.stats),
+                rotation: Some(RotationStats {
+                    unit: "rad",
+                    stats: &r.rot.stats,
+                }),
             },
             c.json,
         )?;
