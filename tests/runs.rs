@@ -871,6 +871,20 @@ fn dry_run_fetches_copies_and_writes_nothing() {
     }
     assert!(!fx.data.exists(), "the data root was created");
     assert!(!fx.results.exists(), "the results root was created");
+
+    // A name neither the manifest nor the data root knows: the known names,
+    // not a `fetch` suggestion that would fail in turn.
+    let out = fx
+        .evalctl(&["run", "--algo", "good", "--dataset", "tum", "--dry-run"])
+        .output()
+        .expect("evalctl runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("no dataset named `tum` (known: kit, net)"),
+        "{err}"
+    );
+    assert!(!err.contains("evalctl fetch --dataset tum"), "{err}");
 }
 
 /// The row of `seq` shows the key as unknown until the fetch.

@@ -230,9 +230,14 @@ fn sequences_for(
 ) -> anyhow::Result<(Vec<plan::SequenceInfo>, Vec<crate::fetch::PendingFetch>)> {
     use crate::manifest::datasets::{DatasetsManifest, SequenceSelection};
     let datasets_yaml = manifest_dir.join("datasets.yaml");
+    // Why the manifest does not know the dataset, for the error when the data
+    // root has no folder of that name either.
+    let mut unknown: Option<String> = None;
     if datasets_yaml.is_file() {
         let dm = DatasetsManifest::load(&datasets_yaml)?;
-        if dm.dataset(&a.dataset).is_ok() {
+        if let Err(e) = dm.dataset(&a.dataset) {
+            unknown = Some(e.to_string());
+        } else {
             let selection = SequenceSelection {
                 globs: a.sequences.clone(),
                 excludes: a.exclude.clone(),
@@ -281,7 +286,17 @@ fn sequences_for(
             return Ok((out, Vec::new()));
         }
     }
-    Ok((plan::discover(&a.data_root, &a.dataset)?, Vec::new()))
+    match plan::discover(&a.data_root, &a.dataset) {
+        Err(plan::PlanError::DatasetMissing { data_root, .. }) if unknown.is_some() => {
+            anyhow::bail!(
+                "{}, and {} has no folder {:?} of canonical sequences either",
+                unknown.unwrap_or_default(),
+                data_root.display(),
+                a.dataset
+            )
+        }
+        found => Ok((found?, Vec::new())),
+    }
 }
 
 /// The `--dry-run` line of a sequence `evalctl run` would fetch first.
