@@ -372,6 +372,14 @@ fn metrics_by_hand() {
     assert_eq!(v["n_groundtruth"], 8);
     assert!((f(&v, "m1") - 5.0 / 8.0).abs() < 1e-12);
     assert!((f(&v, "m3") - sum / 8.0).abs() < 1e-6);
+    // The table labels m as the frame count, not as ground-truth poses (D9).
+    let out = evalctl(&["metrics", &g, &e, "--align", "none", "--frames", s(&frames)]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("m = 8 frames of ") && text.contains("(ground truth 15 poses)"),
+        "{text}"
+    );
+    assert!(!text.contains("ground truth 8 poses"), "{text}");
     // Configurable thresholds: with u1 = 1 mm nothing converges → m6 null.
     let v = ok_json(&[
         "metrics", &g, &e, "--align", "none", "--u1", "0.001", "--u2", "0.3", "--json",
@@ -383,6 +391,7 @@ fn metrics_by_hand() {
     let out = evalctl(&["metrics", &g, &e, "--align", "none", "--u1", "0.001"]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("33.33 %"), "{text}");
+    assert!(text.contains("m = ground truth 15 poses"), "{text}");
     assert!(text.contains("M6") && text.contains("– s"), "{text}");
 }
 

@@ -617,10 +617,23 @@ fn metrics(
             m.u2,
             opts.registration.describe()
         );
-        println!(
-            "ground truth {} poses, estimate {} poses, matched {}",
-            m.n_groundtruth, s.n_estimate, m.n_matched
-        );
+        // m (the denominator of M1/M3) is the ground truth's sample count, or
+        // with --frames the frames inside its span: label it as what it is.
+        match frames {
+            Some(p) => println!(
+                "m = {} frames of {} inside the ground truth's span (ground truth {} poses), \
+                 estimate {} poses, matched {}",
+                m.n_groundtruth,
+                p.display(),
+                gt.len(),
+                s.n_estimate,
+                m.n_matched
+            ),
+            None => println!(
+                "m = ground truth {} poses, estimate {} poses, matched {}",
+                m.n_groundtruth, s.n_estimate, m.n_matched
+            ),
+        }
         println!("M1  tracked time             {}", pct(m.m1));
         println!(
             "M2  d ≤ u1 / d ≤ u2          {} / {}",
