@@ -151,6 +151,25 @@ fn rpe_rows_through_the_binary() {
     assert_eq!(v["n"], 37550);
     close(&v, "rmse", 0.0214602086);
     close(&v, "sse", 17.2932977);
+    // rpe_fr1drift_d10d, with evo's spelling `d` of the unit (D6).
+    let v = json(&[
+        "rpe",
+        "groundtruth.txt",
+        "rgbdslam_drift.txt",
+        "--delta",
+        "10",
+        "--delta-unit",
+        "d",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 44);
+    assert_eq!(v["delta_unit"], "degrees", "{v}");
+    close(&v, "rmse", 0.0179000205);
+    // rpe_fr1drift_d1f: --delta 1 --delta-unit f are the defaults.
+    let v = json(&["rpe", "groundtruth.txt", "rgbdslam_drift.txt", "--json"]);
+    assert_eq!(v["n"], 784);
+    assert_eq!(v["delta"], 1.0);
+    close(&v, "rmse", 0.00576437883);
     // rpe_fr1drift_d1m_pairsfromref
     let v = json(&[
         "rpe",

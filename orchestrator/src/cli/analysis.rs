@@ -117,7 +117,8 @@ pub struct RpeArgs {
     /// Distance between the poses of a pair, in --delta-unit.
     #[arg(long, default_value_t = 1.0)]
     pub delta: f64,
-    /// Unit of --delta: frames, metres, seconds, degrees, radians.
+    /// Unit of --delta: frames, metres, seconds, degrees, radians (evo's
+    /// spellings `d` and `r` are accepted for deg and rad).
     #[arg(long, value_enum, default_value_t = DeltaUnitArg::F)]
     pub delta_unit: DeltaUnitArg,
     /// Use all pairs `delta` apart instead of consecutive ones.
