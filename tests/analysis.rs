@@ -106,6 +106,35 @@ fn ape_options_offset_interpolation_and_tum_one_to_one() {
     assert_eq!(v["n"], 785);
     close(&v, "rmse", 0.0134669893);
     close(&v, "max", 0.0352149674);
+    // ape_fr1drift_se3_interp_tmaxdiff0.02: the ground truth has a 0.1101 s gap
+    // at 1305031108.8357; evo interpolates across it, we do not by default
+    // (--max-gap 4 × 0.01 s), so the row needs --max-gap ≥ 0.111 (D1).
+    let row = |gap: Option<&str>| {
+        let mut args = vec![
+            "ape",
+            "groundtruth.txt",
+            "rgbdslam_drift.txt",
+            "--align",
+            "se3",
+            "--sync",
+            "interpolate",
+            "--max-diff",
+            "0.02",
+            "--json",
+        ];
+        if let Some(g) = gap {
+            args.extend_from_slice(&["--max-gap", g]);
+        }
+        json(&args)
+    };
+    for gap in ["0.111", "1"] {
+        let v = row(Some(gap));
+        assert_eq!(v["n"], 786, "--max-gap {gap}");
+        close(&v, "rmse", 0.0134701747);
+        close(&v, "max", 0.0351844362);
+    }
+    assert_eq!(row(None)["n"], 785);
+    assert_eq!(row(Some("0.11"))["n"], 785);
     // ate_fr1drift_default: evaluate_ate.py (one-to-one, max_difference 0.02)
     let v = json(&[
         "ape",

@@ -180,7 +180,13 @@ fn parse_evo(cmd: &str) -> Result<EvoCase, String> {
                     return Err("sync method".into());
                 }
                 c.prep.sync.method = SyncMethod::Interpolate;
-                // Only the association rule matters for evo's rows (no gaps in fr1 GT).
+                // evo interpolates across any gap; we drop estimate poses inside a
+                // ground-truth gap longer than max_gap (default 4× the median
+                // interval = 0.04 s). fr1/xyz's ground truth has one 0.1101 s gap
+                // (1305031108.8357 → .9458): with the default,
+                // ape_fr1drift_se3_interp_tmaxdiff0.02 loses the estimate pose in it
+                // (785 instead of 786 pairs), so evo's rows run with no gap limit;
+                // through the CLI that row needs --max-gap ≥ 0.111 (tests/analysis.rs).
                 c.prep.sync.max_gap = Some(f64::INFINITY);
                 i += 1
             }
