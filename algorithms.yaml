@@ -42,6 +42,9 @@
 #     EVALCTL_VOCAB_SOURCE=auto|official|trained (or --vocab) chooses. Assets that download the same
 #     file name must be defined identically.
 #
+# groups: { NAME: [ALGORITHM, ...] }   a name for several algorithms: `--algo orb_slam2` runs
+#                                      each member (a group may not share an algorithm's name)
+#
 # Real entries (ORB-SLAM3 via pyorbslam3, the Docker images) are added by their
 # owners below; keep one entry per block, alphabetical.
 algorithms:
@@ -173,3 +176,6 @@ algorithms:
     watchdog: {idle: 120}
     limits: {memory: 4G, cpus: 2, pids: 512}
   # --- end of Docker images -----------------------------------------------------------------
+groups:
+  orb_slam2: [orb_slam2_mono, orb_slam2_rgbd]
+  orb_slam3: [orb_slam3_mono, orb_slam3_rgbd]

@@ -2,6 +2,8 @@
 #
 # datasets.<name>:            folder name under <data_root>
 #   kind:                     adapter: tum | icl_nuim | euroc | kitti | local | synthetic
+#   aliases:                  other names for the command line (`--dataset tum`); folders and
+#                             results keep the dataset's own name
 #   cameras.<name>:           published intrinsics (fx fy cx cy, k1 k2 p1 p2 k3, fps, depth_factor)
 #   archives.<name>:          archives shared by several sequences: urls (mirrors), sha256?, size?, file_name?
 #   sequences[]:              name, tags, camera, and exactly one source:
@@ -14,6 +16,7 @@
 datasets:
   tum_rgbd:
     kind: tum
+    aliases: [tum]
     description: TUM RGB-D benchmark (Sturm et al., IROS 2012), Kinect v1, 640x480 at 30 Hz, motion-capture ground truth
     licence: CC BY 4.0
     homepage: https://cvg.cit.tum.de/data/datasets/rgbd-dataset
@@ -432,6 +435,7 @@ datasets:
           - https://vision.in.tum.de/rgbd/dataset/freiburg3/rgbd_dataset_freiburg3_teddy_validation.tgz
   icl_nuim:
     kind: icl_nuim
+    aliases: [icl]
     description: ICL-NUIM synthetic RGB-D (Handa et al., ICRA 2014), TUM-compatible *_frei_png archives
     licence: CC BY 3.0
     homepage: https://www.doc.ic.ac.uk/~ahanda/VaFRIC/iclnuim.html

@@ -769,7 +769,7 @@ fn dry_run_fetches_copies_and_writes_nothing() {
         fx.root.join("datasets.yaml"),
         format!(
             "datasets:\n\
-             \x20 net:\n    kind: tum\n\
+             \x20 net:\n    kind: tum\n    aliases: [internet]\n\
              \x20   cameras:\n      c: {{width: 64, height: 48, fx: 50, fy: 50, cx: 32, cy: 24, fps: 10}}\n\
              \x20   sequences:\n\
              \x20     - name: seq_known\n        camera: c\n        size: 12345\n        sha256: \"{digest}\"\n\
@@ -817,6 +817,8 @@ fn dry_run_fetches_copies_and_writes_nothing() {
     );
     assert!(text.contains("2 sequence(s) to fetch first"), "{text}");
     assert!(text.contains("2 runs planned: 2 to run"), "{text}");
+    // An alias plans the same runs under the dataset's own name.
+    assert_eq!(dry("internet"), text);
     // The vocabulary part of the build identity (README: runs / vocabulary).
     let identity = text
         .lines()

@@ -101,8 +101,16 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
     let datasets_yaml = o.repo.join("datasets.yaml");
     let algorithms_yaml = o.repo.join("algorithms.yaml");
 
-    say(&format!("[1/4] dataset {}/{}", o.dataset, o.sequence));
     let dm = DatasetsManifest::load(&datasets_yaml)?;
+    let am = AlgorithmsManifest::load(&algorithms_yaml)?;
+    // `--dataset tum`, `--algo orb_slam3`: the dataset's own name and the
+    // group's members from here on.
+    let o = &DemoOptions {
+        dataset: dm.canonical_name(&o.dataset),
+        algorithms: am.expand(&o.algorithms).map_err(anyhow::Error::msg)?,
+        ..o.clone()
+    };
+    say(&format!("[1/4] dataset {}/{}", o.dataset, o.sequence));
     let selection = SequenceSelection {
         globs: vec![o.sequence.clone()],
         ..Default::default()
@@ -120,7 +128,6 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
     }
 
     say("[2/4] algorithms: Python environment and ORB vocabulary");
-    let am = AlgorithmsManifest::load(&algorithms_yaml)?;
     for name in &o.algorithms {
         let algo = am.get(name).map_err(anyhow::Error::msg)?;
         crate::algos::prepare(name, algo, &o.repo, &|m| say(&format!("      {m}")))?;

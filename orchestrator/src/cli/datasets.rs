@@ -136,6 +136,7 @@ impl Command {
                 }
                 DatasetsCommand::Show { common, name } => {
                     let m = load(&common)?;
+                    let name = m.canonical_name(&name);
                     let d = m.dataset(&name)?;
                     println!("{name}: kind {}", d.kind.as_str());
                     for (k, v) in [
@@ -203,6 +204,7 @@ fn run_fetch(a: FetchArgs) -> anyhow::Result<ExitCode> {
         excludes: a.excludes.clone(),
         tags: a.tags.clone(),
     };
+    let dataset = manifest.canonical_name(&a.dataset);
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -210,7 +212,7 @@ fn run_fetch(a: FetchArgs) -> anyhow::Result<ExitCode> {
     if a.download_only {
         let result = rt.block_on(async {
             tokio::select! {
-                r = fetch::download_sequences_async(&manifest, &a.dataset, &selection, &opts) => Some(r),
+                r = fetch::download_sequences_async(&manifest, &dataset, &selection, &opts) => Some(r),
                 _ = tokio::signal::ctrl_c() => None,
             }
         });
@@ -226,7 +228,7 @@ fn run_fetch(a: FetchArgs) -> anyhow::Result<ExitCode> {
     }
     let result = rt.block_on(async {
         tokio::select! {
-            r = fetch::ensure_sequences_async(&manifest, &a.dataset, &selection, &opts) => Some(r),
+            r = fetch::ensure_sequences_async(&manifest, &dataset, &selection, &opts) => Some(r),
             _ = tokio::signal::ctrl_c() => None,
         }
     });
@@ -253,6 +255,8 @@ fn interrupted() -> ExitCode {
 
 fn run_verify(common: &Common, only: Option<&str>) -> anyhow::Result<ExitCode> {
     let m = load(common)?;
+    let only = only.map(|o| m.canonical_name(o));
+    let only = only.as_deref();
     let opts = FetchOptions {
         lock_path: common.lock.clone(),
         ..FetchOptions::default()

@@ -322,10 +322,10 @@ fn would_fetch_line(p: &crate::fetch::PendingFetch) -> String {
 /// directories this configuration plans (in plan order, executed or not), so
 /// callers such as `evalctl demo` can summarise exactly them.
 pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
-    // `--algo a,a` must not plan the same run directory twice.
-    let mut seen = std::collections::BTreeSet::new();
-    a.algo.retain(|n| seen.insert(n.clone()));
     let manifest = AlgorithmsManifest::load(&a.manifest)?;
+    // Groups (`--algo orb_slam2`) become their members; `--algo a,a` must not
+    // plan the same run directory twice.
+    a.algo = manifest.expand(&a.algo).map_err(anyhow::Error::msg)?;
     let manifest_dir = a
         .manifest
         .parent()
@@ -339,6 +339,13 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
         .unwrap_or(Path::new("."));
     let manifest_dir =
         std::path::absolute(manifest_dir).unwrap_or_else(|_| manifest_dir.to_path_buf());
+    // An alias (`--dataset tum`) becomes the dataset's own name, which names
+    // its folder, its runs and its results.
+    let datasets_yaml = manifest_dir.join("datasets.yaml");
+    if datasets_yaml.is_file() {
+        a.dataset = crate::manifest::datasets::DatasetsManifest::load(&datasets_yaml)?
+            .canonical_name(&a.dataset);
+    }
     if a.trials == 0 {
         anyhow::bail!("--trials must be at least 1");
     }

@@ -60,6 +60,10 @@ use crate::exec::ladder::SignalLadder;
 pub struct AlgorithmsManifest {
     /// Algorithms by name (sorted, so plans are deterministic).
     pub algorithms: BTreeMap<String, Algorithm>,
+    /// Names that stand for several algorithms: `--algo orb_slam2` runs
+    /// every member (e.g. its mono and RGB-D variants).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub groups: BTreeMap<String, Vec<String>>,
 }
 
 /// The camera setup an algorithm consumes.
@@ -468,6 +472,23 @@ impl AlgorithmsManifest {
             path: label.to_string(),
             message: format!("algorithm {name:?}: {message}"),
         };
+        for (group, members) in &self.groups {
+            let bad = |message: String| ManifestError::Invalid {
+                path: label.to_string(),
+                message: format!("groups.{group}: {message}"),
+            };
+            if self.algorithms.contains_key(group) {
+                return Err(bad("is also an algorithm's name; rename one".into()));
+            }
+            if members.is_empty() {
+                return Err(bad("has no member".into()));
+            }
+            if let Some(m) = members.iter().find(|m| !self.algorithms.contains_key(*m)) {
+                return Err(bad(format!(
+                    "member {m:?} is not an algorithm of this manifest"
+                )));
+            }
+        }
         for (name, a) in &self.algorithms {
             if name.is_empty()
                 || !name
@@ -576,12 +597,39 @@ impl AlgorithmsManifest {
         Ok(())
     }
 
+    /// `--algo` names with groups replaced by their members, in order, each
+    /// once; an unknown name is an error listing the known ones.
+    pub fn expand(&self, names: &[String]) -> Result<Vec<String>, String> {
+        let mut out: Vec<String> = Vec::new();
+        for n in names {
+            let members = match self.groups.get(n) {
+                Some(m) => m.clone(),
+                None => {
+                    self.get(n)?;
+                    vec![n.clone()]
+                }
+            };
+            for m in members {
+                if !out.contains(&m) {
+                    out.push(m);
+                }
+            }
+        }
+        Ok(out)
+    }
+
     /// Look an algorithm up, with an error listing the known names.
     pub fn get(&self, name: &str) -> Result<&Algorithm, String> {
         self.algorithms.get(name).ok_or_else(|| {
             let known: Vec<&str> = self.algorithms.keys().map(|s| s.as_str()).collect();
+            let groups = if self.groups.is_empty() {
+                String::new()
+            } else {
+                let g: Vec<&str> = self.groups.keys().map(|s| s.as_str()).collect();
+                format!("; groups: {}", g.join(", "))
+            };
             format!(
-                "no algorithm {name:?} in algorithms.yaml (known: {})",
+                "no algorithm {name:?} in algorithms.yaml (known: {}{groups})",
                 known.join(", ")
             )
         })
@@ -640,6 +688,45 @@ algorithms:
         assert_eq!(depth.docker.as_ref().unwrap().runner, "/opt/runner/run");
         assert_eq!(depth.ladder, SignalLadder::default());
         assert!(m.get("nope").unwrap_err().contains("toy"));
+    }
+
+    #[test]
+    fn groups_expand_to_their_members_once() {
+        let text = format!("{GOOD}groups:\n  both: [toy, depth]\n");
+        let m = AlgorithmsManifest::from_str_labeled(&text, "a.yaml").expect("valid");
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            m.expand(&names(&["both"])).expect("expands"),
+            names(&["toy", "depth"])
+        );
+        assert_eq!(
+            m.expand(&names(&["depth", "both", "depth"]))
+                .expect("expands"),
+            names(&["depth", "toy"])
+        );
+        let err = m.expand(&names(&["nope"])).unwrap_err();
+        assert!(err.contains("known: depth, toy; groups: both"), "{err}");
+        for (bad, why) in [
+            ("  toy: [depth]\n", "is also an algorithm's name"),
+            ("  none: []\n", "has no member"),
+            (
+                "  some: [toy, ghost]\n",
+                "member \"ghost\" is not an algorithm",
+            ),
+        ] {
+            let text = format!("{GOOD}groups:\n{bad}");
+            let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains(why), "{bad}: {err}");
+        }
+        // The shipped manifest: `--algo orb_slam2` is its two variants.
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../algorithms.yaml");
+        let m = AlgorithmsManifest::load(&path).expect("algorithms.yaml");
+        assert_eq!(
+            m.expand(&names(&["orb_slam2"])).expect("group"),
+            names(&["orb_slam2_mono", "orb_slam2_rgbd"])
+        );
     }
 
     #[test]

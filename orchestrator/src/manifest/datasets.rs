@@ -95,6 +95,10 @@ impl DatasetKind {
 #[serde(deny_unknown_fields)]
 pub struct Dataset {
     pub kind: DatasetKind,
+    /// Other names it answers to on the command line (`--dataset tum`); the
+    /// folder and the results keep the dataset's own name.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub aliases: Vec<String>,
     #[serde(default)]
     pub description: Option<String>,
     #[serde(default)]
@@ -277,6 +281,19 @@ impl DatasetsManifest {
         }
     }
 
+    /// The dataset's own name for `name`: itself, or the dataset one of whose
+    /// `aliases` it is. Commands call this first, so folders, run keys and
+    /// results always carry the dataset's own name.
+    pub fn canonical_name(&self, name: &str) -> String {
+        if self.datasets.contains_key(name) {
+            return name.to_string();
+        }
+        self.datasets
+            .iter()
+            .find(|(_, d)| d.aliases.iter().any(|a| a == name))
+            .map_or_else(|| name.to_string(), |(n, _)| n.clone())
+    }
+
     /// Look a dataset up by name, with the known names in the error.
     pub fn dataset(&self, name: &str) -> Result<&Dataset, ManifestError> {
         self.datasets
@@ -303,11 +320,24 @@ impl DatasetsManifest {
             path: label.to_string(),
             message,
         };
+        let mut aliases = std::collections::BTreeMap::new();
         for (dname, d) in &self.datasets {
             if !is_safe_component(dname) {
                 return Err(err(format!(
                     "dataset name `{dname}` must be one folder name (letters, digits, `._-`)"
                 )));
+            }
+            for a in &d.aliases {
+                if self.datasets.contains_key(a) {
+                    return Err(err(format!(
+                        "datasets.{dname}.aliases: `{a}` is a dataset's own name"
+                    )));
+                }
+                if let Some(other) = aliases.insert(a.as_str(), dname.as_str()) {
+                    return Err(err(format!(
+                        "datasets.{dname}.aliases: `{a}` is already an alias of `{other}`"
+                    )));
+                }
             }
             for (aname, a) in &d.archives {
                 if a.urls.is_empty() {
@@ -565,5 +595,30 @@ datasets:
         }
         assert_eq!(m.dataset("euroc").expect("euroc").sequences.len(), 11);
         assert_eq!(m.dataset("kitti").expect("kitti").sequences.len(), 22);
+        // `evalctl run --dataset tum` (the usage the project is known by).
+        assert_eq!(m.canonical_name("tum"), "tum_rgbd");
+        assert_eq!(m.canonical_name("icl"), "icl_nuim");
+        assert_eq!(m.canonical_name("kitti"), "kitti");
+        assert_eq!(m.canonical_name("nope"), "nope");
+    }
+
+    #[test]
+    fn aliases_may_not_shadow_names_or_each_other() {
+        let base = "datasets:\n  a:\n    kind: tum\n    aliases: [X]\n    sequences: []\n  b:\n    kind: tum\n    aliases: [Y]\n    sequences: []\n";
+        let load = |t: &str| -> Result<DatasetsManifest, String> {
+            let m: DatasetsManifest =
+                crate::manifest::from_yaml_str(t, "d.yaml").map_err(|e| e.to_string())?;
+            m.validate("d.yaml").map_err(|e| e.to_string())?;
+            Ok(m)
+        };
+        let m = load(base).expect("valid");
+        assert_eq!(
+            (m.canonical_name("X"), m.canonical_name("Y")),
+            ("a".into(), "b".into())
+        );
+        let err = load(&base.replace("[Y]", "[X]")).unwrap_err();
+        assert!(err.contains("`X` is already an alias of `a`"), "{err}");
+        let err = load(&base.replace("[Y]", "[a]")).unwrap_err();
+        assert!(err.contains("`a` is a dataset's own name"), "{err}");
     }
 }
