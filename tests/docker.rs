@@ -288,12 +288,12 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
     let repo = fixture(&e, &["seq1"]);
     let p = repo.path();
     let names: Vec<&str> = entries.iter().map(|e| e.0).collect();
+    // No --executor: the default (auto) runs each algorithm on the first engine
+    // it lists, docker for these.
     let o = evalctl(
         p,
         &[
             "run",
-            "--executor",
-            "docker",
             "--jobs",
             "4",
             "--algo",
@@ -325,6 +325,7 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
         let r = &recs
             .get(algo)
             .unwrap_or_else(|| panic!("no run.json for {algo}: {}", text(&o)))[0];
+        assert_eq!(r["executor"], "docker", "{algo}: {r}");
         let got = r["execution_state"]
             .as_str()
             .or(r["state"].as_str())

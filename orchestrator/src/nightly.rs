@@ -562,7 +562,7 @@ impl Pipeline for LibraryPipeline {
         let executor = match &e.executor {
             Some(x) => crate::exec::ExecutorKind::from_str(x, true)
                 .map_err(|err| anyhow::anyhow!("matrix executor {x:?}: {err}"))?,
-            None => crate::exec::ExecutorKind::Local,
+            None => crate::exec::ExecutorKind::Auto,
         };
         let args = crate::cli::runs::RunArgs {
             algo: e.algorithms.clone(),

@@ -101,8 +101,9 @@ pub struct RunArgs {
     /// Runs at once.
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// Where runs execute.
-    #[arg(long, value_enum, default_value_t = ExecutorKind::Local)]
+    /// Where runs execute (auto: on this machine, each algorithm on the first
+    /// engine of its `executors`).
+    #[arg(long, value_enum, default_value_t = ExecutorKind::Auto)]
     pub executor: ExecutorKind,
     /// Results root.
     #[arg(long, default_value = "results")]
@@ -536,16 +537,21 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
                 }
             }
             Decision::Execute => {
+                // The record names what runs it: auto resolves per algorithm.
+                let executor = match a.executor {
+                    ExecutorKind::Auto => p.spec.invocation.engine().to_string(),
+                    k => k.as_str().to_string(),
+                };
                 let record = match e {
                     Some(Ok(mut rec)) => {
                         if rec.state == RunState::Running {
                             stop_orphan_runner(&rec);
                         }
                         rec.spec = p.spec;
-                        rec.reset_for_attempt(a.executor.as_str());
+                        rec.reset_for_attempt(&executor);
                         rec
                     }
-                    _ => RunRecord::planned(p.key, p.spec, a.executor.as_str()),
+                    _ => RunRecord::planned(p.key, p.spec, &executor),
                 };
                 // One filesystem sync below instead of an fsync per record.
                 record.save_deferred(&p.dir)?;
@@ -573,7 +579,9 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
     exec::install_interrupt_handler();
     let cancel = CancelToken::new();
     let end = match a.executor {
-        ExecutorKind::Local | ExecutorKind::Docker => exec::run_pool(&batch, &cancel),
+        ExecutorKind::Auto | ExecutorKind::Local | ExecutorKind::Docker => {
+            exec::run_pool(&batch, &cancel)
+        }
         ExecutorKind::Slurm => {
             let opts = exec::slurm::SlurmOptions {
                 submit: exec::slurm::SubmitOptions {

@@ -54,6 +54,9 @@ use ladder::{LadderTarget, SignalLadder, SignalSent};
 /// How `evalctl run` dispatches runs (`--executor`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ExecutorKind {
+    /// On this machine, each algorithm on the engine it prefers: the first of
+    /// its `executors` (local process groups or Docker containers).
+    Auto,
     /// Process groups on this machine.
     Local,
     /// Containers through the Docker Engine API.
@@ -65,6 +68,7 @@ pub enum ExecutorKind {
 impl ExecutorKind {
     pub fn as_str(&self) -> &'static str {
         match self {
+            ExecutorKind::Auto => "auto",
             ExecutorKind::Local => "local",
             ExecutorKind::Docker => "docker",
             ExecutorKind::Slurm => "slurm",
@@ -77,7 +81,9 @@ impl ExecutorKind {
         match self {
             ExecutorKind::Local => Engine::Local,
             ExecutorKind::Docker => Engine::Docker,
-            ExecutorKind::Slurm => algo.executors.first().copied().unwrap_or(Engine::Local),
+            ExecutorKind::Auto | ExecutorKind::Slurm => {
+                algo.executors.first().copied().unwrap_or(Engine::Local)
+            }
         }
     }
 }
