@@ -167,6 +167,30 @@ pub fn is_present(dir: &Path, kind: DatasetKind) -> bool {
     meta.adapter_version == crate::adapt::adapter_version(kind) && dir.join("rgb.txt").is_file()
 }
 
+/// The dataset named `dataset_name` and the sequences `selection` picks of it.
+fn selected<'a>(
+    manifest: &'a DatasetsManifest,
+    dataset_name: &str,
+    selection: &SequenceSelection,
+) -> anyhow::Result<(&'a Dataset, Vec<&'a Sequence>)> {
+    let dataset = manifest.dataset(dataset_name)?;
+    let picked = selection
+        .select(dataset)
+        .map_err(|e| anyhow::anyhow!("dataset `{dataset_name}`: {e}"))?;
+    Ok((dataset, picked))
+}
+
+/// The folder a `local` sequence is copied from: its `path`, relative to the
+/// manifest's folder `base_dir` unless absolute.
+fn local_source(seq: &Sequence, base_dir: &Path) -> PathBuf {
+    let p = seq.path.clone().unwrap_or_default();
+    if p.is_absolute() {
+        p
+    } else {
+        base_dir.join(p)
+    }
+}
+
 /// Download and verify the archives of the selected sequences (those not yet
 /// present), without extracting them: `evalctl fetch --download-only`, e.g. on
 /// a login node before the compute nodes adapt.
@@ -176,10 +200,7 @@ pub async fn download_sequences_async(
     selection: &SequenceSelection,
     opts: &FetchOptions,
 ) -> anyhow::Result<Vec<Fetched>> {
-    let dataset = manifest.dataset(dataset_name)?;
-    let picked = selection
-        .select(dataset)
-        .map_err(|e| anyhow::anyhow!("dataset `{dataset_name}`: {e}"))?;
+    let (dataset, picked) = selected(manifest, dataset_name, selection)?;
     let dataset_dir = opts.data_root.join(dataset_name);
     let mut wanted: BTreeMap<String, Download> = BTreeMap::new();
     for s in picked {
@@ -238,10 +259,7 @@ pub async fn ensure_sequences_async(
     selection: &SequenceSelection,
     opts: &FetchOptions,
 ) -> anyhow::Result<Vec<SequenceDir>> {
-    let dataset = manifest.dataset(dataset_name)?;
-    let picked = selection
-        .select(dataset)
-        .map_err(|e| anyhow::anyhow!("dataset `{dataset_name}`: {e}"))?;
+    let (dataset, picked) = selected(manifest, dataset_name, selection)?;
     let dataset_dir = opts.data_root.join(dataset_name);
     let mut out = Vec::new();
     let mut missing: Vec<&Sequence> = Vec::new();
@@ -323,10 +341,7 @@ pub fn plan_sequences(
     selection: &SequenceSelection,
     opts: &FetchOptions,
 ) -> anyhow::Result<Vec<PendingFetch>> {
-    let dataset = manifest.dataset(dataset_name)?;
-    let picked = selection
-        .select(dataset)
-        .map_err(|e| anyhow::anyhow!("dataset `{dataset_name}`: {e}"))?;
+    let (dataset, picked) = selected(manifest, dataset_name, selection)?;
     let lock = LockFile::load(&lock_path(manifest, opts))?;
     let dataset_dir = opts.data_root.join(dataset_name);
     let mut out = Vec::new();
@@ -335,15 +350,11 @@ pub fn plan_sequences(
         let missing = !is_present(&path, dataset.kind);
         let dir = seq_dir(dataset_name, dataset, s, path, false);
         let (action, bytes, sha256) = match dataset.kind {
-            DatasetKind::Local => {
-                let p = s.path.clone().unwrap_or_default();
-                let src = if p.is_absolute() {
-                    p
-                } else {
-                    manifest.base_dir().join(p)
-                };
-                ("copy", tree_size(&src), None)
-            }
+            DatasetKind::Local => (
+                "copy",
+                tree_size(&local_source(s, &manifest.base_dir())),
+                None,
+            ),
             DatasetKind::Synthetic => ("render", None, None),
             _ => {
                 let mut bytes = Some(0u64);
@@ -579,14 +590,7 @@ fn prepare_sequence(
         .tempdir_in(parent)?;
     let mut sources = Vec::new();
     let raw: PathBuf = match dataset.kind {
-        DatasetKind::Local => {
-            let p = seq.path.clone().unwrap_or_default();
-            if p.is_absolute() {
-                p
-            } else {
-                base_dir.join(p)
-            }
-        }
+        DatasetKind::Local => local_source(seq, base_dir),
         DatasetKind::Synthetic => staging.path().join("raw"),
         _ => {
             let raw = staging.path().join("raw");
