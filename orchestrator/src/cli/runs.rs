@@ -227,15 +227,13 @@ fn stop_orphan_runner(record: &RunRecord) {
 /// ([`crate::fetch::plan_sequences`]), so the matrix is still listed.
 fn sequences_for(
     a: &RunArgs,
-    manifest_dir: &Path,
+    datasets: Option<&crate::manifest::datasets::DatasetsManifest>,
 ) -> anyhow::Result<(Vec<plan::SequenceInfo>, Vec<crate::fetch::PendingFetch>)> {
-    use crate::manifest::datasets::{DatasetsManifest, SequenceSelection};
-    let datasets_yaml = manifest_dir.join("datasets.yaml");
+    use crate::manifest::datasets::SequenceSelection;
     // Why the manifest does not know the dataset, for the error when the data
     // root has no folder of that name either.
     let mut unknown: Option<String> = None;
-    if datasets_yaml.is_file() {
-        let dm = DatasetsManifest::load(&datasets_yaml)?;
+    if let Some(dm) = datasets {
         if let Err(e) = dm.dataset(&a.dataset) {
             unknown = Some(e.to_string());
         } else {
@@ -260,7 +258,7 @@ fn sequences_for(
             let mut out = Vec::new();
             if a.dry_run {
                 let mut pending = Vec::new();
-                for p in crate::fetch::plan_sequences(&dm, &a.dataset, &selection, &opts)
+                for p in crate::fetch::plan_sequences(dm, &a.dataset, &selection, &opts)
                     .with_context(|| format!("planning the fetch of dataset {:?}", a.dataset))?
                 {
                     if p.missing {
@@ -279,7 +277,7 @@ fn sequences_for(
                 }
                 return Ok((out, pending));
             }
-            let dirs = crate::fetch::ensure_sequences(&dm, &a.dataset, &selection, &opts)
+            let dirs = crate::fetch::ensure_sequences(dm, &a.dataset, &selection, &opts)
                 .with_context(|| format!("fetching dataset {:?}", a.dataset))?;
             for d in &dirs {
                 out.push(read(d)?);
@@ -340,13 +338,17 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
         .unwrap_or(Path::new("."));
     let manifest_dir =
         std::path::absolute(manifest_dir).unwrap_or_else(|_| manifest_dir.to_path_buf());
-    // An alias (`--dataset tum`) becomes the dataset's own name, which names
-    // its folder, its runs and its results.
+    // The dataset manifest beside the algorithm manifest, if any. An alias
+    // (`--dataset tum`) becomes the dataset's own name, which names its
+    // folder, its runs and its results.
     let datasets_yaml = manifest_dir.join("datasets.yaml");
-    if datasets_yaml.is_file() {
-        a.dataset = crate::manifest::datasets::DatasetsManifest::load(&datasets_yaml)?
-            .canonical_name(&a.dataset);
-    }
+    let datasets = if datasets_yaml.is_file() {
+        let dm = crate::manifest::datasets::DatasetsManifest::load(&datasets_yaml)?;
+        a.dataset = dm.canonical_name(&a.dataset);
+        Some(dm)
+    } else {
+        None
+    };
     if a.trials == 0 {
         anyhow::bail!("--trials must be at least 1");
     }
@@ -386,7 +388,7 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
             .with_context(|| format!("preparing algorithm {name:?}"))?;
         prepared.insert(name.clone(), p);
     }
-    let (sequences, pending) = sequences_for(&a, &manifest_dir)?;
+    let (sequences, pending) = sequences_for(&a, datasets.as_ref())?;
     let selection = plan::Selection {
         include: a.sequences.clone(),
         exclude: a.exclude.clone(),
