@@ -468,9 +468,11 @@ fn matchable(est: &Track, opts: &PrepareOptions) -> usize {
         .count()
 }
 
-/// Print the association's warning (fewer than half of the estimate matched).
-fn warn_sparse(matched: usize, n_matchable: usize, n_gt: usize, opts: &PrepareOptions) {
-    if let Some(w) = posetools::sync::sparse_match_warning(matched, n_matchable, n_gt, &opts.sync) {
+/// Print the association's warning when fewer than half of the estimate's
+/// poses matched (a format or time-unit mix-up; see
+/// [`posetools::sync::sparse_match_warning`]). Also used by the scoring commands.
+pub(crate) fn warn_sparse(matched: usize, n_matchable: usize, n_gt: usize, sync: &SyncOptions) {
+    if let Some(w) = posetools::sync::sparse_match_warning(matched, n_matchable, n_gt, sync) {
         eprintln!("evalctl: warning: {w}");
     }
 }
@@ -483,7 +485,7 @@ fn run_ape(a: ApeArgs) -> anyhow::Result<ExitCode> {
     let whole_est = c.save_registered.as_ref().map(|_| est.clone());
     let p = prepare_owned(gt, est, &opts)
         .with_context(|| format!("{} vs {}", c.gt.display(), c.est.display()))?;
-    warn_sparse(p.association.len(), n_matchable, n_gt, &opts);
+    warn_sparse(p.association.len(), n_matchable, n_gt, &opts.sync);
     let rel = relation(c.relation);
     let series = ape::ape(&p.association, rel)?;
     save_registered(c, whole_est.as_ref(), &p)?;
@@ -551,7 +553,7 @@ fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
     let whole_est = c.save_registered.as_ref().map(|_| est.clone());
     let p = prepare_owned(gt, est, &opts)
         .with_context(|| format!("{} vs {}", c.gt.display(), c.est.display()))?;
-    warn_sparse(p.association.len(), n_matchable, n_gt, &opts);
+    warn_sparse(p.association.len(), n_matchable, n_gt, &opts.sync);
     let ro = RpeOptions {
         delta: a.delta,
         unit,

@@ -25,6 +25,7 @@ use posetools::sync::{SyncMethod, SyncOptions, DEFAULT_MAX_DIFF};
 use posetools::track::Track;
 use serde_json::json;
 
+use super::analysis::warn_sparse;
 use crate::fsutil::{write_atomic, write_json_atomic};
 use crate::study::{self, tables, StudyConfig};
 
@@ -299,15 +300,6 @@ impl InputArgs {
             eprintln!("evalctl: warning: {}: {w}", path.display());
         }
         Ok(loaded.track)
-    }
-}
-
-/// Print the association's warning when fewer than half of the estimate's
-/// poses matched (a format or time-unit mix-up; see
-/// [`posetools::sync::sparse_match_warning`]).
-fn warn_sparse(matched: usize, n_estimate: usize, n_gt: usize, sync: &SyncOptions) {
-    if let Some(w) = posetools::sync::sparse_match_warning(matched, n_estimate, n_gt, sync) {
-        eprintln!("evalctl: warning: {w}");
     }
 }
 
