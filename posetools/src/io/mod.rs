@@ -184,6 +184,12 @@ pub fn read(path: &Path, format: Option<Format>) -> Result<Loaded, ReadError> {
         Some(f) => f,
         None => {
             let prefix = read_prefix(path, 64 << 10)?;
+            if let Some(reason) = empty_reason(&prefix) {
+                return Err(ReadError::Format {
+                    file: name,
+                    reason: reason.into(),
+                });
+            }
             detect(&prefix).ok_or_else(|| ReadError::Format {
                 file: name.clone(),
                 reason: "cannot detect the format: expected rows of 8 numbers (TUM), \
@@ -197,6 +203,28 @@ pub fn read(path: &Path, format: Option<Format>) -> Result<Loaded, ReadError> {
         Format::Tum => tum::read(path),
         Format::Kitti => kitti::read(path),
         Format::Euroc => euroc::read(path),
+    }
+}
+
+/// Why a file's content has nothing to detect a format from: empty, or only
+/// blank and comment lines (`None` when it has a data row). `prefix` is the
+/// start of the file as [`read_prefix`] returns it; a prefix cut at 64 KiB that
+/// holds only comments is reported the same way, since detection reads no further.
+fn empty_reason(prefix: &str) -> Option<&'static str> {
+    if prefix.is_empty() {
+        return Some("the file is empty (0 bytes): it holds no trajectory");
+    }
+    let data = prefix
+        .lines()
+        .map(str::trim)
+        .any(|t| !t.is_empty() && !t.starts_with('#') && !t.starts_with('%'));
+    if data {
+        None
+    } else {
+        Some(
+            "the file holds no trajectory rows, only blank or comment lines: \
+             there is nothing to read",
+        )
     }
 }
 
@@ -559,6 +587,34 @@ mod tests {
         );
         assert_eq!(detect("1 2 3\n"), None);
         assert_eq!(detect(""), None);
+    }
+
+    #[test]
+    fn an_empty_file_is_called_empty_not_undetectable() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let empty = dir.path().join("poses.txt");
+        std::fs::write(&empty, "").expect("write");
+        let e = read(&empty, None).expect_err("nothing to read").to_string();
+        assert!(e.contains("poses.txt: the file is empty (0 bytes)"), "{e}");
+        assert!(!e.contains("cannot detect"), "{e}");
+        let comments = dir.path().join("gt.txt");
+        std::fs::write(&comments, "# timestamp tx ty tz qx qy qz qw\n\n  \n").expect("write");
+        let e = read(&comments, None)
+            .expect_err("nothing to read")
+            .to_string();
+        assert!(
+            e.contains("gt.txt: the file holds no trajectory rows"),
+            "{e}"
+        );
+        // A file with rows of the wrong shape is still "cannot detect".
+        let odd = dir.path().join("odd.txt");
+        std::fs::write(&odd, "1 2 3\n").expect("write");
+        let e = read(&odd, None).expect_err("undetectable").to_string();
+        assert!(e.contains("cannot detect the format"), "{e}");
+        // With a format given, an empty file is an empty track (a runner that
+        // never initialised), as before.
+        let l = read(&empty, Some(Format::Tum)).expect("empty TUM");
+        assert_eq!(l.track.len(), 0);
     }
 
     #[test]
