@@ -380,13 +380,21 @@ fn misbehaving_runners_end_in_the_right_state() {
     );
     assert_stopped_in_time(&r);
 
-    // Allocates past its memory limit: killed at once with SIGKILL.
+    // Allocates past its memory limit: killed at once with SIGKILL — by the
+    // kernel in the run's cgroup (the charge never passes the limit), or by
+    // evalctl from its samples (RSS seen above the limit).
     let (_, r) = fx.record("memory_hog");
     assert_eq!(r.state, RunState::OomKilled, "{r:?}");
     assert!(r.oom_killed);
     assert_eq!(r.stop_reason, Some(StopReason::MemoryLimit));
-    assert_eq!(signals(&r), ["SIGKILL"]);
-    assert!(r.peak_memory_bytes.expect("peak") > 64 << 20, "{r:?}");
+    let peak = r.peak_memory_bytes.expect("peak");
+    if r.containment == Some(store::Containment::Subreaper) {
+        assert_eq!(signals(&r), ["SIGKILL"]);
+        assert!(peak > 64 << 20, "{r:?}");
+    } else {
+        assert!(signals(&r).iter().all(|s| *s == "SIGKILL"), "{r:?}");
+        assert!(((64 << 20) * 9 / 10..=64 << 20).contains(&peak), "{r:?}");
+    }
     assert_stopped_in_time(&r);
 
     // Prints nothing for longer than the watchdog, wrote no poses.

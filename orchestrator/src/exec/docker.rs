@@ -736,6 +736,7 @@ impl DockerExecutor {
             peak_memory_bytes: peak,
             oom_killed,
             poses_idle_at_stop_s: sup.poses_idle_at_stop_s,
+            containment: None,
             details,
         })
     }

@@ -2,32 +2,41 @@
 //!
 //! - **Process group.** The runner is spawned with an argument vector (never a
 //!   shell) in a new process group (`process_group(0)`, i.e. `setpgid(0, 0)`),
-//!   so every signal of the ladder goes to the whole group (`killpg`) —
-//!   helper processes a runner starts are stopped with it — and a terminal's
-//!   Ctrl-C reaches only evalctl, which then stops the runs itself.
-//!   stdin is `/dev/null`; stdout/stderr go to `stdout.log`/`stderr.log`.
+//!   so a terminal's Ctrl-C reaches only evalctl, which then stops the runs
+//!   itself. stdin is `/dev/null`; stdout/stderr go to `stdout.log`/`stderr.log`.
+//! - **Containment.** A process group is not a boundary: a helper that calls
+//!   `setsid` or double-forks leaves it. So every run is contained as a whole
+//!   process tree ([`super::contain`]): in a cgroup of its own where evalctl
+//!   may make one (`cgroup-v2`, `cgroup-v1`: limits enforced by the kernel,
+//!   freeze-then-kill), else by `subreaper` tracking (evalctl and the runner
+//!   are child subreapers; members found by `/proc` scans). run.json's
+//!   `containment` says which; `details.containment_fallback` says why no
+//!   cgroup was made. `EVALCTL_CONTAINMENT=subreaper|cgroup|auto` forces one.
 //! - **Following.** The leader's exit is watched with a pidfd (`pidfd_open` +
 //!   `poll`, Linux ≥ 5.3; plain polling otherwise) and `waitid(WNOWAIT)`, so
 //!   the exit is seen at once but the leader stays a zombie until the end: its
-//!   pid — the group id — cannot be reused while evalctl still signals the group.
-//!   When the leader has ended, stragglers left in the group get SIGKILL, then
-//!   the leader is reaped with `wait4` for its resource usage.
-//! - **Peak memory** = max of (a) the sum of the resident set sizes of the
-//!   group's processes, sampled every 100 ms from `/proc/<pid>/stat`, and (b)
-//!   `ru_maxrss` of the leader from `wait4`.
-//! - **Memory limit (local OOM).** There is no cgroup on the local engine (the
-//!   machines run cgroup v1 without delegation), and `RLIMIT_AS` limits address
-//!   space, not memory — it breaks runtimes that reserve large virtual areas
-//!   (glibc arenas of 64 MB per thread, OpenBLAS buffers) and makes the failure
-//!   look like any allocation error. So `limits.memory` is enforced like the
-//!   kernel OOM killer does: when the group's sampled RSS exceeds the limit, the
-//!   group is SIGKILLed at once (no grace) and the run is `oom_killed`, with
-//!   `stop_reason: memory_limit`. An allocation faster than the 100 ms sampling
-//!   can overshoot the limit briefly. A SIGKILL evalctl did not send (e.g. the
-//!   kernel OOM killer when no limit is set) is reported as `crashed` with the
-//!   signal named.
-//! - `limits.cpus` and `limits.pids` are not enforced locally (docker enforces
-//!   them; Slurm requests them).
+//!   pid — the group id — cannot be reused while evalctl still signals the run.
+//!   When the leader has ended, stragglers left anywhere in the run get
+//!   SIGKILL, then the leader is reaped with `wait4` for its resource usage.
+//! - **Peak memory.** In a cgroup: the kernel's peak of the cgroup's charge
+//!   (`memory.max_usage_in_bytes` / `memory.peak`; resident memory + page
+//!   cache of every member). Without: max of (a) the sum of the resident set
+//!   sizes of every member, sampled every 100 ms, and (b) `ru_maxrss` of the
+//!   leader from `wait4`.
+//! - **Memory limit.** In a cgroup the kernel enforces `limits.memory` (no
+//!   swap either); its first OOM kill in the cgroup stops the whole run with
+//!   SIGKILL, `oom_killed`, `stop_reason: memory_limit`. Without a cgroup,
+//!   `RLIMIT_AS` would limit address space, not memory — it breaks runtimes
+//!   that reserve large virtual areas (glibc arenas of 64 MB per thread,
+//!   OpenBLAS buffers) and makes the failure look like any allocation error —
+//!   so the limit is enforced like the kernel OOM killer does: when the run's
+//!   sampled RSS exceeds it, every member is SIGKILLed at once (no grace). An
+//!   allocation faster than the 100 ms sampling can overshoot the limit
+//!   briefly. A SIGKILL that neither evalctl nor the run's cgroup caused (e.g.
+//!   the machine's OOM killer) is reported as `crashed` with the signal named.
+//! - `limits.pids` is enforced in a cgroup (`pids.max`), not by `subreaper`;
+//!   `limits.cpus` is not enforced locally (docker enforces it; Slurm
+//!   requests it).
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -48,6 +57,7 @@ use super::{
     supervise, ExecError, Executor, OutputWatch, Prepared, RunJob, RunOutcome, StartInfo,
     Supervised,
 };
+use crate::exec::contain;
 use crate::exec::ladder::LadderTarget;
 use crate::manifest::algorithms::{resolve_command, Algorithm, Engine};
 use crate::store::{self, ExitStatus, Invocation};
@@ -137,6 +147,25 @@ impl Executor for LocalExecutor {
         };
         let stdout = log(store::STDOUT_LOG)?;
         let stderr = log(store::STDERR_LOG)?;
+        let choice = contain::Choice::from_env().map_err(ExecError::Start)?;
+        let limits = contain::CgroupLimits {
+            memory_bytes: job.policy.memory_limit,
+            pids: job.spec.limits.pids,
+        };
+        let (cgroup, fallback) =
+            match contain::Plan::prepare(choice, limits).map_err(ExecError::Start)? {
+                contain::Plan::Cgroup(c) => (Some(c), None),
+                contain::Plan::Subreaper(why) => {
+                    contain::become_subreaper();
+                    (None, why)
+                }
+            };
+        let procs_files = match &cgroup {
+            Some(c) => c.procs_files().map_err(ExecError::Start)?,
+            None => Vec::new(),
+        };
+        let join_fds = contain::raw_fds(&procs_files);
+        let subreaper = cgroup.is_none();
         let mut cmd = Command::new(program);
         cmd.args(args)
             .arg(&job.paths.sequence_dir)
@@ -150,11 +179,17 @@ impl Executor for LocalExecutor {
             .stdout(Stdio::from(stdout))
             .stderr(Stdio::from(stderr))
             .process_group(0);
+        // SAFETY: the closure only calls write(2) and prctl(2) (async-signal-safe)
+        // on fds opened above, which stay open until after the spawn.
+        unsafe {
+            cmd.pre_exec(move || contain::join_in_child(&join_fds, subreaper));
+        }
         let started_at = Utc::now();
         let t0 = Instant::now();
         let child = cmd
             .spawn()
             .map_err(|e| ExecError::Start(format!("{program}: {e}")))?;
+        drop(procs_files);
         let pid = child.id();
         // `child` is dropped without wait: the pid is reaped by `reap` below.
         drop(child);
@@ -168,23 +203,49 @@ impl Executor for LocalExecutor {
             "runner_host".to_string(),
             serde_json::json!(store::lock::hostname()),
         );
+        if let Some(c) = &cgroup {
+            start_details.insert("cgroup".to_string(), serde_json::json!(c.paths()));
+        }
+        if let Some(why) = &fallback {
+            start_details.insert("containment_fallback".to_string(), serde_json::json!(why));
+        }
         (job.on_start)(StartInfo {
             runner_pid: Some(pid),
             details: start_details,
         });
-        let mut group = ProcessGroup::new(pid);
+        let mut group = RunProcesses::new(pid, job.run_key, cgroup);
+        let containment = group.tree.containment();
         let mut watch = OutputWatch::new(job.run_dir);
         let sup = supervise(&mut group, &job.policy, &mut watch, job.cancel);
-        // Leader ended (or the ladder gave up): nothing of the group survives.
+        // Leader ended (or the ladder gave up): nothing of the run survives.
         let stragglers = group.kill_stragglers(Duration::from_secs(2));
         let maxrss = group.reap();
         let ended_at = Utc::now();
         let exit = sup.exit.clone().or_else(|| group.exit.clone());
-        let peak = match (sup.peak_memory_bytes, maxrss) {
-            (Some(a), Some(b)) => Some(a.max(b)),
-            (a, b) => a.or(b),
-        };
         let mut details = BTreeMap::new();
+        let mut stop_reason = sup.stop_reason;
+        let mut oom_killed = stop_reason == Some(store::StopReason::MemoryLimit);
+        let peak = if let Some(cg) = group.tree.cgroup_mut() {
+            let oom_kills = cg.oom_kills();
+            if oom_kills > 0 {
+                // The kernel enforced the limit: the run ended by it, whoever
+                // signalled last.
+                oom_killed = true;
+                stop_reason.get_or_insert(store::StopReason::MemoryLimit);
+                details.insert("cgroup_oom_kills".to_string(), serde_json::json!(oom_kills));
+            }
+            let hits = cg.pids_limit_hits();
+            if hits > 0 {
+                details.insert("pids_limit_hits".to_string(), serde_json::json!(hits));
+            }
+            let peak = max_opt(cg.memory_peak(), sup.peak_memory_bytes);
+            if let Err(e) = cg.remove(Duration::from_secs(2)) {
+                details.insert("cgroup_remove_error".to_string(), serde_json::json!(e));
+            }
+            peak
+        } else {
+            max_opt(sup.peak_memory_bytes, maxrss)
+        };
         if stragglers > 0 {
             details.insert(
                 "stragglers_killed".to_string(),
@@ -193,8 +254,8 @@ impl Executor for LocalExecutor {
         }
         Ok(RunOutcome {
             exit,
-            oom_killed: sup.stop_reason == Some(store::StopReason::MemoryLimit),
-            stop_reason: sup.stop_reason,
+            oom_killed,
+            stop_reason,
             signals_sent: sup.signals_sent,
             started_at,
             ended_at,
@@ -202,17 +263,29 @@ impl Executor for LocalExecutor {
             stop_requested_at: sup.stop_requested_at,
             peak_memory_bytes: peak,
             poses_idle_at_stop_s: sup.poses_idle_at_stop_s,
+            containment: Some(containment),
             details,
         })
     }
 }
 
-/// The runner's process group (leader pid = group id).
-struct ProcessGroup {
+fn max_opt(a: Option<u64>, b: Option<u64>) -> Option<u64> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.max(b)),
+        (a, b) => a.or(b),
+    }
+}
+
+/// A running run: its leader (pid = process group id) and its whole tree.
+struct RunProcesses {
     pid: u32,
     pidfd: Option<OwnedFd>,
     exit: Option<ExitStatus>,
     reaped: bool,
+    tree: contain::RunTree,
+    /// The ladder's last signal: a SIGKILL is repeated while members remain.
+    last_signal: Option<Signal>,
+    last_scan: Instant,
 }
 
 fn exit_of(ws: WaitStatus) -> Option<ExitStatus> {
@@ -231,8 +304,12 @@ fn exit_of(ws: WaitStatus) -> Option<ExitStatus> {
     }
 }
 
-impl ProcessGroup {
-    fn new(pid: u32) -> Self {
+/// How often the run's tree is scanned while it runs (so a member is known
+/// before its parent dies and it re-parents).
+const TREE_SCAN: Duration = Duration::from_millis(50);
+
+impl RunProcesses {
+    fn new(pid: u32, run_key: &str, cgroup: Option<contain::Cgroup>) -> Self {
         // SAFETY: pidfd_open takes (pid, flags) and returns a new fd or -1.
         let fd = unsafe { libc::syscall(libc::SYS_pidfd_open, pid as libc::pid_t, 0) };
         let pidfd = if fd >= 0 {
@@ -241,11 +318,16 @@ impl ProcessGroup {
         } else {
             None
         };
-        ProcessGroup {
+        let mut tree = contain::RunTree::new(pid, run_key, cgroup);
+        tree.members(true);
+        RunProcesses {
             pid,
             pidfd,
             exit: None,
             reaped: false,
+            tree,
+            last_signal: None,
+            last_scan: Instant::now(),
         }
     }
 
@@ -294,30 +376,35 @@ impl ProcessGroup {
         self.check_leader()
     }
 
-    /// Live (non-zombie) members of the group other than the leader, and the
-    /// group's resident memory in bytes (all members).
-    fn members(&self) -> (Vec<u32>, u64) {
-        group_members(self.pid)
+    /// Live members other than the leader (and reap adopted zombies).
+    fn others(&mut self, fresh: bool) -> Vec<u32> {
+        self.last_scan = Instant::now();
+        self.tree.reap_adopted();
+        self.tree.members(fresh).others
     }
 
-    fn group_gone(&mut self) -> bool {
-        self.check_leader() && self.members().0.is_empty()
+    fn run_gone(&mut self) -> bool {
+        self.check_leader() && self.others(true).is_empty()
     }
 
-    /// SIGKILL whatever is left in the group after the leader ended; wait up
+    /// SIGKILL whatever is left of the run after the leader ended; wait up
     /// to `timeout` for it to go. Returns how many stragglers there were.
     fn kill_stragglers(&mut self, timeout: Duration) -> usize {
-        let (left, _) = self.members();
+        let left = self.others(true);
         if left.is_empty() {
             return 0;
         }
-        let _ = killpg(Pid::from_raw(self.pid as i32), Signal::SIGKILL);
         let deadline = Instant::now() + timeout;
-        while Instant::now() < deadline && !self.members().0.is_empty() {
+        let _ = self
+            .tree
+            .signal(Signal::SIGKILL, Duration::from_millis(100));
+        while Instant::now() < deadline && !self.others(true).is_empty() {
+            let _ = self.tree.signal(Signal::SIGKILL, Duration::ZERO);
             std::thread::sleep(Duration::from_millis(5));
         }
         // If the leader somehow still runs (ladder exhausted), wait for it too.
         self.wait_leader(deadline.saturating_duration_since(Instant::now()));
+        self.tree.reap_adopted();
         left.len()
     }
 
@@ -363,49 +450,58 @@ impl ProcessGroup {
     }
 }
 
-impl Drop for ProcessGroup {
+impl Drop for RunProcesses {
     fn drop(&mut self) {
         if !self.reaped {
+            let _ = self
+                .tree
+                .signal(Signal::SIGKILL, Duration::from_millis(200));
             let _ = killpg(Pid::from_raw(self.pid as i32), Signal::SIGKILL);
             let mut status = 0;
             // SAFETY: reap our own child so no zombie is left.
             unsafe { libc::waitpid(self.pid as libc::pid_t, &mut status, 0) };
+            self.tree.reap_adopted();
         }
     }
 }
 
-impl LadderTarget for ProcessGroup {
+impl LadderTarget for RunProcesses {
     fn signal(&mut self, signal: Signal) -> std::io::Result<bool> {
-        if self.group_gone() {
+        if self.run_gone() {
             return Ok(false);
         }
-        match killpg(Pid::from_raw(self.pid as i32), signal) {
-            Ok(()) => Ok(true),
-            Err(Errno::ESRCH) => Ok(false),
-            Err(e) => Err(std::io::Error::from(e)),
-        }
+        self.last_signal = Some(signal);
+        self.tree.signal(signal, Duration::from_millis(50))
     }
 
     fn wait_stopped(&mut self, timeout: Duration) -> bool {
         let deadline = Instant::now() + timeout;
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
-            if self.wait_leader(left.min(Duration::from_millis(10))) && self.members().0.is_empty()
-            {
+            let leader_done = self.wait_leader(left.min(Duration::from_millis(10)));
+            let others = self.others(false);
+            if leader_done && others.is_empty() {
                 return true;
+            }
+            if !others.is_empty() && self.last_signal == Some(Signal::SIGKILL) {
+                // Forked after the SIGKILL was sent: kill those too.
+                let _ = self.tree.signal(Signal::SIGKILL, Duration::ZERO);
             }
             if Instant::now() >= deadline {
                 return false;
             }
-            if self.exit.is_some() {
+            if leader_done {
                 std::thread::sleep(Duration::from_millis(5));
             }
         }
     }
 }
 
-impl Supervised for ProcessGroup {
+impl Supervised for RunProcesses {
     fn poll_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        if self.last_scan.elapsed() >= TREE_SCAN {
+            self.others(false);
+        }
         if self.wait_leader(timeout) {
             self.exit.clone()
         } else {
@@ -414,52 +510,29 @@ impl Supervised for ProcessGroup {
     }
 
     fn memory_bytes(&mut self) -> Option<u64> {
-        Some(self.members().1)
+        self.last_scan = Instant::now();
+        self.tree.reap_adopted();
+        Some(self.tree.members(false).memory_bytes)
     }
-}
 
-fn page_size() -> u64 {
-    // SAFETY: sysconf has no preconditions.
-    let p = unsafe { libc::sysconf(libc::_SC_PAGESIZE) };
-    if p > 0 {
-        p as u64
-    } else {
-        4096
+    fn memory_limit_hit(&mut self) -> bool {
+        self.tree.cgroup().is_some_and(|c| c.oom_kills() > 0)
     }
 }
 
 /// Scan `/proc` for the processes of group `pgid`: the live members other
 /// than the leader, and the resident memory of all members (bytes).
 pub fn group_members(pgid: u32) -> (Vec<u32>, u64) {
+    let table = contain::processes(Duration::ZERO);
     let mut others = Vec::new();
     let mut rss_pages = 0u64;
-    let Ok(rd) = std::fs::read_dir("/proc") else {
-        return (others, 0);
-    };
-    for e in rd.flatten() {
-        let name = e.file_name();
-        let Some(pid) = name.to_str().and_then(|s| s.parse::<u32>().ok()) else {
-            continue;
-        };
-        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else {
-            continue;
-        };
-        let Some(close) = stat.rfind(')') else {
-            continue;
-        };
-        // Fields after the command: state(3) ppid(4) pgrp(5) … rss(24).
-        let f: Vec<&str> = stat[close + 1..].split_whitespace().collect();
-        if f.len() < 22 {
-            continue;
-        }
-        if f[2].parse::<u32>().ok() != Some(pgid) {
-            continue;
-        }
-        let zombie = f[0] == "Z" || f[0] == "X";
-        rss_pages += f[21].parse::<u64>().unwrap_or(0);
-        if pid != pgid && !zombie {
-            others.push(pid);
+    for p in table.values().filter(|p| p.pgid == pgid) {
+        rss_pages += p.rss_pages;
+        if p.pid != pgid && !p.zombie {
+            others.push(p.pid);
         }
     }
-    (others, rss_pages * page_size())
+    // SAFETY: sysconf has no preconditions.
+    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(1) as u64;
+    (others, rss_pages * page)
 }

@@ -32,6 +32,7 @@
 //! [`ExecError`] and becomes state `failed` with the message — never an evalctl
 //! error. Exit codes, signals and OOM are outcomes, never errors.
 
+pub mod contain;
 pub mod docker;
 pub mod ladder;
 pub mod local;
@@ -218,6 +219,8 @@ pub struct RunOutcome {
     /// Seconds poses.txt had not changed when the ladder began (`None`: no
     /// poses.txt then, or no ladder).
     pub poses_idle_at_stop_s: Option<f64>,
+    /// How the run's processes were contained (local engine; `None` elsewhere).
+    pub containment: Option<store::Containment>,
     pub details: BTreeMap<String, serde_json::Value>,
 }
 
@@ -296,6 +299,11 @@ pub trait Supervised: LadderTarget {
     /// Current resident memory of the whole run in bytes, when measurable.
     fn memory_bytes(&mut self) -> Option<u64> {
         None
+    }
+    /// True once the engine's own memory limit struck (local: the kernel's
+    /// OOM killer in the run's cgroup): the run is then stopped at once.
+    fn memory_limit_hit(&mut self) -> bool {
+        false
     }
 }
 
@@ -424,6 +432,9 @@ pub fn supervise(
                     reason = Some(StopReason::MemoryLimit);
                 }
             }
+            if target.memory_limit_hit() {
+                reason = Some(StopReason::MemoryLimit);
+            }
         }
         if now >= next_watch {
             next_watch = now + WATCH_SAMPLE;
@@ -489,13 +500,16 @@ fn poses_nonempty(run_dir: &Path) -> bool {
 ///   initialised), else `failed`
 /// - ended by a signal nobody sent → `crashed`; any other exit code → `failed`
 pub fn classify(outcome: &RunOutcome, run_dir: &Path) -> (RunState, String) {
+    // Every message is a sentence with "the runner" as its subject:
+    // "the runner was killed by SIGKILL after evalctl sent SIGINT, then SIGTERM, then SIGKILL".
     let exit_text = match &outcome.exit {
         Some(ExitStatus {
             signal_name: Some(s),
             ..
-        }) => format!("killed by {s}"),
+        }) => format!("was killed by {s}"),
         Some(ExitStatus { code: Some(c), .. }) => format!("exited with code {c}"),
-        _ => "did not end after the whole ladder".to_string(),
+        _ if outcome.signals_sent.is_empty() => "was not seen to end".to_string(),
+        _ => "had not ended".to_string(),
     };
     let signals: Vec<&str> = outcome
         .signals_sent
@@ -505,26 +519,24 @@ pub fn classify(outcome: &RunOutcome, run_dir: &Path) -> (RunState, String) {
     let ladder_text = if signals.is_empty() {
         String::new()
     } else {
-        format!(" after {}", signals.join(" → "))
+        format!(" after evalctl sent {}", signals.join(", then "))
     };
+    let runner = format!("the runner {exit_text}{ladder_text}");
     match outcome.stop_reason {
         Some(StopReason::Cancelled) => {
             return (
                 RunState::Interrupted,
-                format!("evalctl was interrupted; the runner {exit_text}{ladder_text}"),
+                format!("evalctl was interrupted; {runner}"),
             )
         }
         Some(StopReason::MemoryLimit) => {
             return (
                 RunState::OomKilled,
-                format!("resident memory exceeded the limit; the runner {exit_text}"),
+                format!("the run's memory exceeded its limit; {runner}"),
             )
         }
         _ if outcome.oom_killed => {
-            return (
-                RunState::OomKilled,
-                format!("out of memory: the runner {exit_text}"),
-            )
+            return (RunState::OomKilled, format!("out of memory: {runner}"))
         }
         Some(reason @ (StopReason::Timeout | StopReason::IdleWatchdog)) => {
             let why = if reason == StopReason::Timeout {
@@ -532,6 +544,7 @@ pub fn classify(outcome: &RunOutcome, run_dir: &Path) -> (RunState, String) {
             } else {
                 "produced no output for the idle watchdog period"
             };
+            let it = format!("it {exit_text}{ladder_text}");
             let settled = reason == StopReason::IdleWatchdog
                 || outcome
                     .poses_idle_at_stop_s
@@ -539,32 +552,26 @@ pub fn classify(outcome: &RunOutcome, run_dir: &Path) -> (RunState, String) {
             if settled && poses_nonempty(run_dir) {
                 return (
                     RunState::SucceededForcedStop,
-                    format!("wrote poses.txt, then {why}; the runner {exit_text}{ladder_text}"),
+                    format!("the runner wrote poses.txt, then {why}; {it}"),
                 );
             }
-            return (
-                RunState::TimedOut,
-                format!("{why}; the runner {exit_text}{ladder_text}"),
-            );
+            return (RunState::TimedOut, format!("the runner {why}; {it}"));
         }
         None => {}
     }
     match &outcome.exit {
         Some(ExitStatus { code: Some(0), .. }) => {
             if run_dir.join(store::POSES_TXT).is_file() {
-                (RunState::Succeeded, "exited with code 0".to_string())
+                (RunState::Succeeded, runner)
             } else {
-                (
-                    RunState::Failed,
-                    "exited with code 0 but wrote no poses.txt".to_string(),
-                )
+                (RunState::Failed, format!("{runner} but wrote no poses.txt"))
             }
         }
         Some(ExitStatus {
             signal: Some(_), ..
-        }) => (RunState::Crashed, format!("the runner {exit_text}")),
-        Some(_) => (RunState::Failed, format!("the runner {exit_text}")),
-        None => (RunState::Crashed, format!("the runner {exit_text}")),
+        }) => (RunState::Crashed, runner),
+        Some(_) => (RunState::Failed, runner),
+        None => (RunState::Crashed, runner),
     }
 }
 
@@ -678,6 +685,7 @@ pub fn execute_run(
             record.signals_sent = outcome.signals_sent;
             record.peak_memory_bytes = outcome.peak_memory_bytes;
             record.oom_killed = state == RunState::OomKilled;
+            record.containment = outcome.containment;
             if record.timings.started_at.is_none() {
                 record.timings.started_at = Some(outcome.started_at);
             }
@@ -886,6 +894,7 @@ mod tests {
             peak_memory_bytes: None,
             oom_killed: false,
             poses_idle_at_stop_s: poses_idle,
+            containment: None,
             details: BTreeMap::new(),
         }
     }
@@ -903,6 +912,78 @@ mod tests {
             signal: Some(n),
             signal_name: Some(name.into()),
         }
+    }
+
+    fn sent(names: &[Signal]) -> Vec<SignalSent> {
+        names
+            .iter()
+            .enumerate()
+            .map(|(i, s)| SignalSent {
+                signal: ladder::SignalName(*s),
+                at: Utc::now(),
+                after_s: i as f64,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn stop_messages_read_as_sentences() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let d = dir.path();
+        let msg = |o: &RunOutcome| classify(o, d).1;
+        let mut o = outcome(signal(2, "SIGINT"), Some(StopReason::Cancelled), None);
+        o.signals_sent = sent(&[Signal::SIGINT]);
+        assert_eq!(
+            msg(&o),
+            "evalctl was interrupted; the runner was killed by SIGINT after evalctl sent SIGINT"
+        );
+        let mut o = outcome(signal(9, "SIGKILL"), Some(StopReason::Timeout), None);
+        o.signals_sent = sent(&[Signal::SIGINT, Signal::SIGTERM, Signal::SIGKILL]);
+        assert_eq!(
+            msg(&o),
+            "the runner reached its timeout; it was killed by SIGKILL after evalctl sent \
+             SIGINT, then SIGTERM, then SIGKILL"
+        );
+        o.exit = None;
+        assert_eq!(
+            msg(&o),
+            "the runner reached its timeout; it had not ended after evalctl sent \
+             SIGINT, then SIGTERM, then SIGKILL"
+        );
+        let mut o = outcome(signal(9, "SIGKILL"), Some(StopReason::MemoryLimit), None);
+        o.signals_sent = sent(&[Signal::SIGKILL]);
+        assert_eq!(
+            msg(&o),
+            "the run's memory exceeded its limit; the runner was killed by SIGKILL after \
+             evalctl sent SIGKILL"
+        );
+        let mut o = outcome(signal(9, "SIGKILL"), None, None);
+        o.oom_killed = true;
+        assert_eq!(msg(&o), "out of memory: the runner was killed by SIGKILL");
+        assert_eq!(
+            msg(&outcome(signal(11, "SIGSEGV"), None, None)),
+            "the runner was killed by SIGSEGV"
+        );
+        assert_eq!(
+            msg(&outcome(code(0), None, None)),
+            "the runner exited with code 0 but wrote no poses.txt"
+        );
+        assert_eq!(
+            msg(&outcome(code(3), None, None)),
+            "the runner exited with code 3"
+        );
+        std::fs::write(d.join(store::POSES_TXT), "1 0 0 0 0 0 0 1\n").expect("poses");
+        let mut o = outcome(
+            signal(2, "SIGINT"),
+            Some(StopReason::IdleWatchdog),
+            Some(2.0),
+        );
+        o.signals_sent = sent(&[Signal::SIGINT]);
+        assert_eq!(
+            msg(&o),
+            "the runner wrote poses.txt, then produced no output for the idle watchdog period; \
+             it was killed by SIGINT after evalctl sent SIGINT"
+        );
     }
 
     #[test]

@@ -111,7 +111,7 @@ pub fn run(work: &Path, sizes: BenchSizes) -> anyhow::Result<()> {
         r.state = RunState::Analysed;
         r.execution_state = Some(RunState::Succeeded);
         r.attempt = 1;
-        r.message = Some("exited with code 0".into());
+        r.message = Some("the runner exited with code 0".into());
         r.save(&p.dir)?;
     }
     // Warm the page cache once, then time.

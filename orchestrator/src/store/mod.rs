@@ -260,6 +260,37 @@ pub enum StopReason {
     MemoryLimit,
 }
 
+/// How a local run's processes were held together (run.json `containment`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Containment {
+    /// A cgroup v1 per run (memory, pids, freezer): limits enforced by the kernel.
+    #[serde(rename = "cgroup-v1")]
+    CgroupV1,
+    /// A cgroup v2 per run: limits enforced by the kernel.
+    #[serde(rename = "cgroup-v2")]
+    CgroupV2,
+    /// No cgroup: evalctl and the runner are child subreapers and evalctl
+    /// tracks the run's tree in /proc (memory limit sampled by evalctl).
+    #[serde(rename = "subreaper")]
+    Subreaper,
+}
+
+impl Containment {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Containment::CgroupV1 => "cgroup-v1",
+            Containment::CgroupV2 => "cgroup-v2",
+            Containment::Subreaper => "subreaper",
+        }
+    }
+}
+
+impl fmt::Display for Containment {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// The record of one run: `run.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
@@ -296,7 +327,12 @@ pub struct RunRecord {
     pub peak_memory_bytes: Option<u64>,
     #[serde(default)]
     pub oom_killed: bool,
-    /// A human explanation of the final state ("exited with code 3", …).
+    /// How the run's processes were contained (local engine; absent in
+    /// records written before this field, and for docker/slurm runs).
+    #[serde(default)]
+    pub containment: Option<Containment>,
+    /// A human explanation of the final state, one sentence ("the runner exited
+    /// with code 3", …).
     #[serde(default)]
     pub message: Option<String>,
     /// Why the analysis failed, when `state` is `analysis_failed`.
@@ -329,6 +365,7 @@ impl RunRecord {
             signals_sent: Vec::new(),
             peak_memory_bytes: None,
             oom_killed: false,
+            containment: None,
             message: None,
             analysis_error: None,
             details: BTreeMap::new(),
@@ -351,6 +388,7 @@ impl RunRecord {
         self.signals_sent.clear();
         self.peak_memory_bytes = None;
         self.oom_killed = false;
+        self.containment = None;
         self.message = None;
         self.analysis_error = None;
         self.details.clear();
