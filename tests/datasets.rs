@@ -434,6 +434,20 @@ fn a_mirror_serving_corrupted_bytes_is_discarded_and_the_next_mirror_used() {
     assert_eq!(sha256_of(&w.download("blob", "blob.bin")), want);
     let paths: Vec<_> = server.log().iter().map(|s| s.path.clone()).collect();
     assert_eq!(paths, ["/bad/f", "/good/f"]);
+    // The corrupted mirror is named, once, with both digests (issue 13, part 3).
+    let mut corrupted = vec![0u8; SIZE as usize];
+    http_server::fill(21, 0, &mut corrupted);
+    corrupted[1_234_567] ^= 0xFF;
+    let actual = hex::encode(sha2::Sha256::digest(&corrupted));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let warnings: Vec<&str> = err.lines().filter(|l| l.contains("warning")).collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(
+        warnings[0].contains(&format!("{} served wrong bytes", server.url("/bad/f")))
+            && warnings[0].contains(&format!("expected {want}"))
+            && warnings[0].contains(&format!("actual {actual}")),
+        "{err}"
+    );
 
     // Every mirror corrupt: an error naming both digests, nothing at the final path.
     server.put("/bad2/f", bad);
@@ -445,14 +459,17 @@ fn a_mirror_serving_corrupted_bytes_is_discarded_and_the_next_mirror_used() {
     let out = w.fetch("blob", &["--download-only"]);
     assert!(!out.status.success(), "{}", text(&out));
     let err = String::from_utf8_lossy(&out.stderr);
-    let mut corrupted = vec![0u8; SIZE as usize];
-    http_server::fill(21, 0, &mut corrupted);
-    corrupted[1_234_567] ^= 0xFF;
-    let actual = hex::encode(sha2::Sha256::digest(&corrupted));
     assert!(
         err.contains(&format!("expected {want}")) && err.contains(&format!("actual {actual}")),
         "{err}"
     );
+    for u in ["/bad/f", "/bad2/f"] {
+        let n = err
+            .lines()
+            .filter(|l| l.contains(&format!("warning: {} served wrong bytes", server.url(u))))
+            .count();
+        assert_eq!(n, 1, "one warning for {u}: {err}");
+    }
     assert!(!w.download("blob", "blob.bin").exists());
     assert!(
         !w.download("blob", "blob.bin.part").exists(),
@@ -644,8 +661,15 @@ fn free_space_is_checked_from_content_length() {
     let out = w.fetch("blob", &["--download-only"]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
+    // Download-only: the need is the download and the margin, both stated.
+    let need = (1u64 << 50) + (64 << 20);
     assert!(
-        err.contains("not enough free space") && err.contains(&format!("need {}", 1u64 << 50)),
+        err.contains("not enough free space")
+            && err.contains(&format!(
+                "need {need} bytes in all ({} to download + 0 to extract (not extracted) + {} kept free)",
+                1u64 << 50,
+                64 << 20
+            )),
         "{err}"
     );
     assert!(
@@ -653,6 +677,332 @@ fn free_space_is_checked_from_content_length() {
             && !w.download("blob", "blob.bin.part.json").exists(),
         "nothing stored"
     );
+}
+
+/// Run `cmd` to its end, or kill it after `limit` and fail (a fetch that
+/// never ends must not hang the test suite).
+fn output_within(mut cmd: Command, limit: Duration) -> (Output, Duration) {
+    let t0 = Instant::now();
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn evalctl");
+    let mut so = child.stdout.take().expect("stdout");
+    let mut se = child.stderr.take().expect("stderr");
+    let ho = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        let _ = std::io::Read::read_to_end(&mut so, &mut v);
+        v
+    });
+    let he = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        let _ = std::io::Read::read_to_end(&mut se, &mut v);
+        v
+    });
+    let status = loop {
+        if let Some(st) = child.try_wait().expect("wait") {
+            break st;
+        }
+        if t0.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            let err = he.join().unwrap_or_default();
+            panic!(
+                "still running after {limit:?}; stderr:\n{}",
+                String::from_utf8_lossy(&err)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let out = Output {
+        status,
+        stdout: ho.join().unwrap_or_default(),
+        stderr: he.join().unwrap_or_default(),
+    };
+    (out, t0.elapsed())
+}
+
+/// Body bytes the server sent for `path`.
+fn served(server: &Server, path: &str) -> u64 {
+    server
+        .log()
+        .iter()
+        .filter(|s| s.path == path)
+        .map(|s| s.end - s.start)
+        .sum()
+}
+
+/// Issue 13, part 2: a mirror that ignores Range and cuts every response at
+/// 3 MB restarts from 0 each time; a restart that cuts at the same point is no
+/// progress, so the mirror is given up after the retries — named as not
+/// honouring Range — and the next mirror finishes the file. (Before: every
+/// restart counted as progress and the fetch never ended.)
+#[test]
+fn a_range_ignoring_mirror_that_cuts_every_response_is_left_for_the_next() {
+    const SIZE: u64 = 12_000_000;
+    let server = Server::start();
+    let mut bad = Resource::seeded(31, SIZE);
+    bad.faults = Faults {
+        ignore_range: true,
+        cut_each_response: Some((3_000_000, 0)),
+        ..Faults::default()
+    };
+    server.put("/bad/f", bad);
+    server.put("/good/f", Resource::seeded(31, SIZE));
+    let want = seeded_sha256(31, SIZE);
+    let w = Work::new();
+    w.manifest(&single_file_manifest(
+        &[server.url("/bad/f"), server.url("/good/f")],
+        Some(&want),
+    ));
+    let (out, took) = output_within(
+        w.fetch_cmd("blob", &["--download-only"]),
+        Duration::from_secs(120),
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(sha256_of(&w.download("blob", "blob.bin")), want);
+    let err = String::from_utf8_lossy(&out.stderr);
+    let named: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains(&format!("{} does not honour Range", server.url("/bad/f"))))
+        .collect();
+    assert_eq!(named.len(), 1, "{err}");
+    // 1 + 5 retries of 3 MB each, nothing like the endless loop.
+    let bad_bytes = served(&server, "/bad/f");
+    assert!(bad_bytes <= 6 * 3_000_000, "{bad_bytes} bytes from /bad/f");
+    assert!(
+        served(&server, "/good/f") <= SIZE,
+        "the good mirror resumed"
+    );
+    eprintln!("took {took:?}, {bad_bytes} bytes from the Range-ignoring mirror");
+}
+
+/// Issue 13, part 2: when each restart gets a little further (so every
+/// attempt is progress), the transfer bound ends it: at most 3× the file's
+/// size from the mirror, then a clear error naming the mirror. (Before: the
+/// 20 MB file finished after ~209 MB.)
+#[test]
+fn a_range_ignoring_mirror_is_bounded_by_the_transfer_factor() {
+    const SIZE: u64 = 20_000_000;
+    let server = Server::start();
+    let mut r = Resource::seeded(32, SIZE);
+    r.faults = Faults {
+        ignore_range: true,
+        cut_each_response: Some((2_000_000, 1_000_000)),
+        ..Faults::default()
+    };
+    server.put("/f", r);
+    let w = Work::new();
+    w.manifest(&single_file_manifest(
+        &[server.url("/f")],
+        Some(&seeded_sha256(32, SIZE)),
+    ));
+    let (out, _) = output_within(
+        w.fetch_cmd("blob", &["--download-only"]),
+        Duration::from_secs(120),
+    );
+    assert!(!out.status.success(), "{}", text(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("{}: transferred ", server.url("/f")))
+            && err.contains("the limit of 3× its size (--max-transfer-factor)")
+            && err.contains("does not honour Range"),
+        "{err}"
+    );
+    // The client stops at 3 × 20 MB; the server may have a few writes in flight.
+    let bytes = served(&server, "/f");
+    assert!(
+        bytes <= 3 * SIZE + 8 * CHUNK as u64 * 16,
+        "{bytes} bytes served"
+    );
+    assert!(
+        bytes >= 2 * SIZE,
+        "{bytes} bytes served: the bound was not what stopped it"
+    );
+    assert!(!w.download("blob", "blob.bin").exists());
+
+    // A smaller factor stops it sooner.
+    let w2 = Work::new();
+    w2.manifest(&single_file_manifest(
+        &[server.url("/f")],
+        Some(&seeded_sha256(32, SIZE)),
+    ));
+    let before = served(&server, "/f");
+    let (out, _) = output_within(
+        w2.fetch_cmd("blob", &["--download-only", "--max-transfer-factor", "1.5"]),
+        Duration::from_secs(120),
+    );
+    assert!(!out.status.success(), "{}", text(&out));
+    let bytes = served(&server, "/f") - before;
+    assert!(
+        bytes <= 3 * SIZE / 2 + 8 * CHUNK as u64 * 16,
+        "{bytes} bytes served"
+    );
+}
+
+/// Issue 13, part 2: a small file on a Range-ignoring server still completes
+/// by restarting, as long as the restarts get further.
+#[test]
+fn a_small_file_on_a_range_ignoring_server_completes_by_restarting() {
+    const SIZE: u64 = 4_000_000;
+    let server = Server::start();
+    let mut r = Resource::seeded(33, SIZE);
+    r.faults = Faults {
+        ignore_range: true,
+        cuts: vec![1_000_000, 2_500_000],
+        ..Faults::default()
+    };
+    server.put("/f", r);
+    let w = Work::new();
+    w.manifest(&single_file_manifest(
+        &[server.url("/f")],
+        Some(&seeded_sha256(33, SIZE)),
+    ));
+    let (out, _) = output_within(
+        w.fetch_cmd("blob", &["--download-only"]),
+        Duration::from_secs(60),
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(
+        sha256_of(&w.download("blob", "blob.bin")),
+        seeded_sha256(33, SIZE)
+    );
+    let ends: Vec<(u16, u64, u64)> = server
+        .log()
+        .iter()
+        .map(|s| (s.status, s.start, s.end))
+        .collect();
+    assert_eq!(
+        ends,
+        [(200, 0, 1_000_000), (200, 0, 2_500_000), (200, 0, SIZE)]
+    );
+}
+
+/// A tmpfs of `mib` MiB mounted on `dir`, unmounted when dropped (needs
+/// root, as on CI).
+struct Tmpfs {
+    dir: PathBuf,
+}
+
+impl Tmpfs {
+    fn mount(dir: &Path, mib: u64) -> Self {
+        std::fs::create_dir_all(dir).expect("mount point");
+        let st = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={mib}m"), "tmpfs"])
+            .arg(dir)
+            .status()
+            .expect("run mount");
+        assert!(
+            st.success(),
+            "cannot mount a tmpfs (the free-space tests need root)"
+        );
+        Tmpfs {
+            dir: dir.to_path_buf(),
+        }
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.dir).status();
+    }
+}
+
+/// Issue 13, "Also": on a 100 MiB tmpfs, the free-space check counts the
+/// extraction too — the manifest's `extracted_size`, else at least the
+/// archive's size — states the margin and the total, and refuses before
+/// anything is stored; a zip is checked against its central directory
+/// before it is extracted (before: it downloaded, then extraction hit ENOSPC).
+#[test]
+fn free_space_counts_the_extraction_on_a_small_tmpfs() {
+    let server = Server::start();
+    let margin: u64 = 64 << 20;
+    // Each case: a fresh workspace whose data root is a 100 MiB tmpfs.
+    let fetch_into = |yaml: &str| {
+        let w = Work::new();
+        w.manifest(yaml);
+        let fs = Tmpfs::mount(&w.data(), 100);
+        let (out, _) = output_within(w.fetch_cmd("blob", &[]), Duration::from_secs(60));
+        let data = w.data();
+        let available = evalctl::fetch::space::available_bytes(&data).expect("statvfs");
+        (out, data, available, w, fs)
+    };
+
+    // (a) tar.gz with extracted_size: 20 MB + 60 MB + 64 MiB > 100 MiB.
+    server.put("/a.tgz", Resource::seeded(41, 20_000_000));
+    let (out, data, available, _w, _fs) = fetch_into(&format!(
+        "datasets:\n  blob:\n    kind: tum\n    sequences:\n      - name: s\n        urls: [\"{}\"]\n        extracted_size: 60000000\n",
+        server.url("/a.tgz")
+    ));
+    assert!(!out.status.success(), "{}", text(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let need = 20_000_000 + 60_000_000 + margin;
+    assert!(
+        err.contains(&format!(
+            "need {need} bytes in all (20000000 to download + 60000000 to extract (the manifest's extracted_size) + {margin} kept free), {available} available"
+        )),
+        "{err}"
+    );
+    assert!(
+        !data.join("blob/.downloads/a.tgz.part").exists(),
+        "nothing stored"
+    );
+
+    // (b) without extracted_size: at least the archive's size again
+    // (30 + 30 MB + 64 MiB > 100 MiB; the download alone would fit).
+    server.put("/b.tgz", Resource::seeded(42, 30_000_000));
+    let (out, data, _, _w, _fs) = fetch_into(&format!(
+        "datasets:\n  blob:\n    kind: tum\n    sequences:\n      - name: s\n        urls: [\"{}\"]\n",
+        server.url("/b.tgz")
+    ));
+    assert!(!out.status.success(), "{}", text(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!(
+            "need {} bytes in all (30000000 to download + 30000000 to extract (at least the archive's size, no extracted_size in the manifest) + {margin} kept free)",
+            60_000_000 + margin
+        )),
+        "{err}"
+    );
+    assert!(
+        !data.join("blob/.downloads/b.tgz.part").exists(),
+        "nothing stored"
+    );
+
+    // (c) a small zip holding 120 MB (zeros): the download fits, its central
+    // directory does not; refused before extracting, the download kept.
+    let zeros = vec![0u8; 120_000_000];
+    let z = zip_of(&[("big/zeros.bin".to_string(), zeros)], false);
+    let zlen = z.len() as u64;
+    server.put("/c.zip", Resource::bytes(z));
+    let (out, data, _, _w, _fs) = fetch_into(&format!(
+        "datasets:\n  blob:\n    kind: tum\n    sequences:\n      - name: s\n        urls: [\"{}\"]\n",
+        server.url("/c.zip")
+    ));
+    assert!(!out.status.success(), "{}", text(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!(
+            "need {} bytes in all (120000000 to extract {} (its central directory's sizes) + {margin} kept free; the download is kept)",
+            120_000_000 + margin,
+            data.join("blob/.downloads/c.zip").display()
+        )),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::metadata(data.join("blob/.downloads/c.zip"))
+            .map(|m| m.len())
+            .ok(),
+        Some(zlen)
+    );
+    let left: Vec<_> = std::fs::read_dir(data.join("blob"))
+        .expect("dataset dir")
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != ".downloads")
+        .collect();
+    assert!(left.is_empty(), "no staging or sequence left: {left:?}");
 }
 
 // ---------------------------------------------------------------------------

@@ -103,6 +103,10 @@ pub struct Faults {
     pub pause_per_write: Option<Duration>,
     /// Size of each write (default [`CHUNK`]); every cut, stall and pause falls between writes.
     pub write_size: Option<usize>,
+    /// `(first, growth)`: cut *every* response after `first + k·growth` body
+    /// bytes, k = 0, 1, … counting this resource's responses (a link that
+    /// breaks every few MB; with `ignore_range`, each retry restarts at 0).
+    pub cut_each_response: Option<(u64, u64)>,
 }
 
 #[derive(Clone)]
@@ -110,6 +114,8 @@ pub struct Resource {
     pub body: Body,
     pub version: u64,
     pub faults: Faults,
+    /// Body responses begun so far (for [`Faults::cut_each_response`]).
+    pub responses: u64,
 }
 
 impl Resource {
@@ -118,6 +124,7 @@ impl Resource {
             body: Body::Seeded { seed, size },
             version: 0,
             faults: Faults::default(),
+            responses: 0,
         }
     }
     pub fn bytes(b: Vec<u8>) -> Self {
@@ -125,6 +132,7 @@ impl Resource {
             body: Body::Bytes(Arc::new(b)),
             version: 0,
             faults: Faults::default(),
+            responses: 0,
         }
     }
     /// The seeded content written to `path` once, then served from disk with `sendfile(2)`.
@@ -149,6 +157,7 @@ impl Resource {
             },
             version: 0,
             faults: Faults::default(),
+            responses: 0,
         }
     }
     fn size(&self) -> u64 {
@@ -428,6 +437,16 @@ fn handle(conn: TcpStream, st: &State, mut active: Active) -> std::io::Result<()
         return Ok(());
     }
     let mut pos = start;
+    // This response's own cut (Faults::cut_each_response).
+    let response_cut = res.faults.cut_each_response.map(|(first, growth)| {
+        let k = {
+            let mut m = st.resources.lock().expect("lock");
+            let r = m.get_mut(&path).expect("resource exists");
+            r.responses += 1;
+            r.responses - 1
+        };
+        start + first + k * growth
+    });
     let write_size = res.faults.write_size.unwrap_or(CHUNK).max(1);
     let mut buf = vec![0u8; write_size];
     // The body file stays open for the whole response (sendfile reads it in the kernel).
@@ -459,7 +478,10 @@ fn handle(conn: TcpStream, st: &State, mut active: Active) -> std::io::Result<()
             )
         };
         let mut stop = end.min(pos + write_size as u64);
-        for b in [cut, change, stall.map(|s| s.0)].into_iter().flatten() {
+        for b in [cut, change, stall.map(|s| s.0), response_cut]
+            .into_iter()
+            .flatten()
+        {
             if b > pos {
                 stop = stop.min(b);
             }
@@ -504,6 +526,9 @@ fn handle(conn: TcpStream, st: &State, mut active: Active) -> std::io::Result<()
         }
         if let Some(d) = pause {
             std::thread::sleep(d);
+        }
+        if Some(pos) == response_cut && pos < end {
+            break Ok(());
         }
         if Some(pos) == cut {
             if let Some(r) = st.resources.lock().expect("lock").get_mut(&path) {

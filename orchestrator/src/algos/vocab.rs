@@ -1154,10 +1154,12 @@ mod tests {
                 crate::fetch::MirrorFailure {
                     url: u.into(),
                     reason: reason.clone(),
+                    unreachable: None,
                 },
                 crate::fetch::MirrorFailure {
                     url: "https://m/ORBvoc.txt.tar.gz".into(),
                     reason: "HTTP 404 Not Found".into(),
+                    unreachable: None,
                 },
             ],
         });

@@ -70,6 +70,10 @@ pub struct FetchArgs {
     /// Refuse an extraction beyond this many bytes (default 256 GiB).
     #[arg(long)]
     pub max_extract_bytes: Option<u64>,
+    /// Give a mirror up once it has sent this many times a file's size for
+    /// it (a server that ignores Range restarts at byte 0 after every cut).
+    #[arg(long, default_value_t = 3.0)]
+    pub max_transfer_factor: f64,
     /// Only download and verify the archives; do not extract or adapt.
     #[arg(long)]
     pub download_only: bool,
@@ -197,6 +201,7 @@ fn run_fetch(a: FetchArgs) -> anyhow::Result<ExitCode> {
         backoff_base: Duration::from_millis(a.backoff_ms),
         progress: !a.quiet,
         limits,
+        max_transfer_factor: a.max_transfer_factor.max(1.0),
         ..FetchOptions::default()
     };
     let selection = SequenceSelection {

@@ -17,8 +17,23 @@
 //! | 5xx / 429 / connection error / stall (no byte for `stall_timeout`) | retry with exponential backoff and full jitter, then next mirror |
 //!
 //! Retries are counted only while no progress is made: an attempt that
-//! delivered bytes resets the counter, so a link that keeps cutting but keeps
+//! delivered *new* bytes — the part grew beyond the longest prefix this mirror
+//! had reached — resets the counter, so a link that keeps cutting but keeps
 //! moving finishes (curl's `--retry` counts every failure; we do not on purpose).
+//! A restart from byte 0 (a server that ignores Range answers a resumed request
+//! with 200) that breaks again before that point is no progress. And every
+//! mirror may send at most [`FetchOptions::max_transfer_factor`] (3) × the
+//! file's size for it, over all attempts: a Range-ignoring mirror that cuts
+//! later each time still ends, with an error naming it, and the next mirror is
+//! tried. A mirror that answers a resumed request with the whole unchanged
+//! file (same validators) is named in one warning line ("does not honour
+//! Range").
+//!
+//! A mirror whose host name does not resolve or which refuses the connection
+//! is not retried: the host is marked for the batch ([`super::hosts`]) and
+//! the next mirror tried at once. A mirror that served wrong bytes (digest or
+//! size mismatch) is named in one warning line with both digests, even when a
+//! later mirror then serves the right ones.
 //!
 //! sha256 is computed while streaming ([`super::hash`]). When resuming, the
 //! bytes already in the part are hashed first — from the in-memory hasher when
@@ -81,6 +96,11 @@ pub trait Progress: Send + Sync {
     fn set_total(&self, _total: Option<u64>) {}
     fn set_position(&self, _pos: u64) {}
     fn message(&self, _msg: &str) {}
+    /// A line the user must see even when the fetch succeeds (a corrupted
+    /// mirror, a mirror that ignores Range, an unreachable host).
+    fn warn(&self, msg: &str) {
+        eprintln!("evalctl: warning: {msg}");
+    }
 }
 
 /// No progress display.
@@ -91,6 +111,8 @@ impl Progress for NoProgress {}
 enum AttemptError {
     /// Give this mirror up.
     Mirror(String),
+    /// Give this mirror up: its host cannot be reached (now marked for the batch).
+    Unreachable(super::hosts::Unreachable, String),
     /// Stop everything (local I/O, no space).
     Fatal(FetchError),
 }
@@ -122,13 +144,34 @@ pub(crate) enum Expected {
 }
 
 /// Fetch `dl` to `dest` (verified), trying its mirrors in order.
-/// `key` identifies the file in `datasets.lock`.
+/// `key` identifies the file in `datasets.lock`. The free-space check
+/// counts its whole extraction too (unless `opts.extract` is false).
 pub async fn fetch_file(
     client: &reqwest::Client,
     dl: &Download,
     key: &str,
     dest: &Path,
     opts: &FetchOptions,
+    lock: &Mutex<LockFile>,
+    progress: &dyn Progress,
+) -> Result<Fetched, FetchError> {
+    let extraction = if opts.extract {
+        super::space::extraction_estimate(dl)
+    } else {
+        super::space::Extraction::None
+    };
+    fetch_file_for(client, dl, key, dest, opts, &extraction, lock, progress).await
+}
+
+/// [`fetch_file`] with what extracting it will need (the free-space check).
+#[allow(clippy::too_many_arguments)]
+pub(crate) async fn fetch_file_for(
+    client: &reqwest::Client,
+    dl: &Download,
+    key: &str,
+    dest: &Path,
+    opts: &FetchOptions,
+    extraction: &super::space::Extraction,
     lock: &Mutex<LockFile>,
     progress: &dyn Progress,
 ) -> Result<Fetched, FetchError> {
@@ -174,7 +217,16 @@ pub async fn fetch_file(
     // In-memory hash of the part's prefix, so resuming after a cut does not re-read the disk.
     let mut cached: Option<(Sha256Stream, u64)> = None;
     for url in &dl.urls {
-        match fetch_from_mirror(client, url, dest, opts, progress, &mut cached).await {
+        // A host found unreachable earlier in this batch is not asked again.
+        if let Some(u) = opts.hosts.check(url) {
+            failures.push(MirrorFailure {
+                url: url.clone(),
+                reason: format!("skipped: {u} (found earlier in this batch)"),
+                unreachable: Some(u),
+            });
+            continue;
+        }
+        match fetch_from_mirror(client, url, dest, opts, extraction, progress, &mut cached).await {
             Ok((hasher, size)) => {
                 let digest = hasher.finish_hex();
                 cached = None;
@@ -195,9 +247,12 @@ pub async fn fetch_file(
                     }
                     Err(reason) => {
                         discard_part(dest);
+                        // Said even when a later mirror serves the right bytes.
+                        progress.warn(&format!("{url} served wrong bytes for {key}: {reason}"));
                         failures.push(MirrorFailure {
                             url: url.clone(),
                             reason,
+                            unreachable: None,
                         });
                     }
                 }
@@ -207,6 +262,15 @@ pub async fn fetch_file(
                 failures.push(MirrorFailure {
                     url: url.clone(),
                     reason,
+                    unreachable: None,
+                });
+                cached = None;
+            }
+            Err(AttemptError::Unreachable(u, reason)) => {
+                failures.push(MirrorFailure {
+                    url: url.clone(),
+                    reason,
+                    unreachable: Some(u),
                 });
                 cached = None;
             }
@@ -310,6 +374,7 @@ async fn fetch_from_mirror(
     url: &str,
     dest: &Path,
     opts: &FetchOptions,
+    extraction: &super::space::Extraction,
     progress: &dyn Progress,
     cached: &mut Option<(Sha256Stream, u64)>,
 ) -> Result<(Sha256Stream, u64), AttemptError> {
@@ -322,11 +387,31 @@ async fn fetch_from_mirror(
     };
     let mut failures_without_progress: u32 = 0;
     let mut last_error = String::new();
+    // Progress means new bytes beyond the longest prefix reached so far: a
+    // restart from byte 0 (Range ignored) that cuts again before that point
+    // has delivered nothing new.
+    let mut best: u64 = 0;
+    // Body bytes received from this mirror for this file, over all attempts,
+    // bounded by `max_transfer_factor` × the file's size.
+    let mut transferred: u64 = 0;
+    // Resumed requests this mirror answered with the whole file.
+    let mut range_ignored: u32 = 0;
+    let factor = opts.max_transfer_factor.max(1.0);
+    let no_range = |n: u32| {
+        if n > 0 {
+            format!(
+                "; {url} does not honour Range (it answered {n} resumed request(s) with the whole file)"
+            )
+        } else {
+            String::new()
+        }
+    };
     loop {
         if failures_without_progress > opts.retries {
             return Err(AttemptError::Mirror(format!(
-                "gave up after {} attempts without progress; last error: {last_error}",
-                failures_without_progress
+                "gave up after {} attempts without new bytes; last error: {last_error}{}",
+                failures_without_progress,
+                no_range(range_ignored)
             )));
         }
         if failures_without_progress > 0 {
@@ -345,6 +430,7 @@ async fn fetch_from_mirror(
             // Without a validator a resumed range could splice two versions: restart.
             offset = 0;
         }
+        best = best.max(offset);
         let mut req = client.get(url);
         if offset > 0 {
             req = req.header(RANGE, format!("bytes={offset}-"));
@@ -359,7 +445,28 @@ async fn fetch_from_mirror(
                 continue;
             }
             Ok(Err(e)) => {
-                last_error = format!("request failed: {}", error_chain(&e));
+                let chain = error_chain(&e);
+                if let Some(problem) = super::hosts::classify(&e) {
+                    // Not transient: no retry here, and none for the batch's
+                    // other files on this host.
+                    let reason = format!("request failed: {chain}");
+                    let u = match opts.hosts.mark(url, problem) {
+                        Some(u) => {
+                            progress.warn(&format!(
+                                "{u} ({}); its other downloads in this batch are skipped",
+                                root_cause(&e)
+                            ));
+                            u
+                        }
+                        None => match opts.hosts.check(url) {
+                            Some(u) => u,
+                            None => return Err(AttemptError::Mirror(reason)),
+                        },
+                    };
+                    let reason = format!("{u}: {reason}");
+                    return Err(AttemptError::Unreachable(u, reason));
+                }
+                last_error = format!("request failed: {chain}");
                 failures_without_progress += 1;
                 continue;
             }
@@ -390,6 +497,24 @@ async fn fetch_from_mirror(
                 // (the representation changed). Either way the part is worthless.
                 if offset > 0 {
                     progress.message("server restarted the transfer");
+                    // Same validators as the part: the representation did not
+                    // change, the server ignored our Range.
+                    let same = meta.as_ref().is_some_and(|m| {
+                        (m.etag.is_some() && m.etag == etag)
+                            || (m.etag.is_none()
+                                && m.last_modified.is_some()
+                                && m.last_modified == last_modified)
+                    });
+                    if same {
+                        range_ignored += 1;
+                        if range_ignored == 1 {
+                            progress.warn(&format!(
+                                "{url} does not honour Range: a resumed download of {} restarts from byte 0 \
+                                 (at most {factor}× its size is transferred from it)",
+                                dest.file_name().map(|n| n.to_string_lossy()).unwrap_or_default()
+                            ));
+                        }
+                    }
                 }
                 offset = 0;
                 *cached = None;
@@ -421,19 +546,11 @@ async fn fetch_from_mirror(
             s => return Err(AttemptError::Mirror(format!("HTTP {s}"))),
         }
 
-        // Free space for the rest of the file, with 64 MiB to spare.
+        // Free space for the rest of the file and its extraction, with a margin.
         if let Some(t) = total {
-            let need = t.saturating_sub(offset);
             let dir = dest.parent().unwrap_or(Path::new("."));
-            if let Ok(avail) = super::space::available_bytes(dir) {
-                if avail < need.saturating_add(64 << 20) {
-                    return Err(AttemptError::Fatal(FetchError::NoSpace {
-                        dir: dir.to_path_buf(),
-                        need,
-                        available: avail,
-                    }));
-                }
-            }
+            super::space::check_download(dir, t.saturating_sub(offset), t, extraction)
+                .map_err(AttemptError::Fatal)?;
         }
 
         let new_meta = PartMeta {
@@ -480,6 +597,8 @@ async fn fetch_from_mirror(
         let sink = Sink::start(raw_file, offset, hasher);
         let start_offset = offset;
         let mut received = offset;
+        let budget = total.map(|t| (t as f64 * factor).ceil() as u64);
+        let mut over_budget = false;
         let mut stream = resp.bytes_stream();
         let outcome: Result<(), String> = loop {
             match tokio::time::timeout(opts.stall_timeout, stream.next()).await {
@@ -497,6 +616,13 @@ async fn fetch_from_mirror(
                             break Err(format!("server sent more than the announced {t} bytes"));
                         }
                     }
+                    if let Some(b) = budget {
+                        if transferred + chunk.len() as u64 > b {
+                            over_budget = true;
+                            break Err(String::new());
+                        }
+                    }
+                    transferred += chunk.len() as u64;
                     received += chunk.len() as u64;
                     if !sink.send(chunk).await {
                         break Ok(()); // the writer failed; its error is reported below
@@ -517,6 +643,16 @@ async fn fetch_from_mirror(
             ));
         }
         offset = received;
+        if over_budget {
+            // The part stays (a later run may resume it from a better mirror).
+            *cached = Some((hasher, offset));
+            return Err(AttemptError::Mirror(format!(
+                "transferred {transferred} bytes for a {}-byte file without finishing it, \
+                 the limit of {factor}× its size (--max-transfer-factor){}",
+                total.unwrap_or(0),
+                no_range(range_ignored)
+            )));
+        }
         match outcome {
             Ok(()) => match total {
                 Some(t) if offset != t => {
@@ -528,8 +664,9 @@ async fn fetch_from_mirror(
         }
         // Keep the hash of what is on disk for the next attempt.
         *cached = Some((hasher, offset));
-        if offset > start_offset {
-            failures_without_progress = 1; // progress: back to the shortest backoff
+        if offset > best {
+            best = offset;
+            failures_without_progress = 1; // new bytes: back to the shortest backoff
         } else {
             failures_without_progress += 1;
         }
@@ -703,6 +840,15 @@ fn write_all_vectored(file: &mut std::fs::File, bufs: &[bytes::Bytes]) -> std::i
         }
     }
     Ok(())
+}
+
+/// The innermost error of a chain ("Connection refused (os error 111)").
+fn root_cause(e: &dyn std::error::Error) -> String {
+    let mut cur = e;
+    while let Some(c) = cur.source() {
+        cur = c;
+    }
+    cur.to_string()
 }
 
 fn error_chain(e: &dyn std::error::Error) -> String {

@@ -21,6 +21,7 @@
 
 pub mod download;
 pub mod hash;
+pub mod hosts;
 pub mod lock;
 pub mod space;
 
@@ -62,6 +63,15 @@ pub struct FetchOptions {
     pub progress: bool,
     /// Bounds on what one extraction may write.
     pub limits: crate::archive::Limits,
+    /// Body bytes one mirror may send for a file, over all its attempts, as
+    /// a multiple of the file's size (a Range-ignoring mirror that keeps
+    /// cutting restarts from byte 0 every time): then the next mirror.
+    pub max_transfer_factor: f64,
+    /// The downloads will be extracted (false: `--download-only`, whose
+    /// free-space check asks for the download alone).
+    pub extract: bool,
+    /// Hosts found unreachable so far (shared by every clone: one batch).
+    pub hosts: Arc<hosts::Hosts>,
 }
 
 impl Default for FetchOptions {
@@ -78,6 +88,9 @@ impl Default for FetchOptions {
             backoff_cap: Duration::from_secs(30),
             progress: true,
             limits: crate::archive::Limits::default(),
+            max_transfer_factor: 3.0,
+            extract: true,
+            hosts: Arc::new(hosts::Hosts::default()),
         }
     }
 }
@@ -87,6 +100,8 @@ impl Default for FetchOptions {
 pub struct MirrorFailure {
     pub url: String,
     pub reason: String,
+    /// Set when the mirror's host cannot be reached at all (not retried).
+    pub unreachable: Option<hosts::Unreachable>,
 }
 
 /// Why a fetch failed.
@@ -97,11 +112,14 @@ pub enum FetchError {
         key: String,
         failures: Vec<MirrorFailure>,
     },
-    #[error("not enough free space in {dir}: need {need} bytes, {available} available (free space or pass another --data-root)")]
+    #[error("not enough free space in {dir}: need {need} bytes in all ({detail}), {available} available (free space or pass another --data-root)")]
     NoSpace {
         dir: PathBuf,
+        /// Everything the check asked for, margin included.
         need: u64,
         available: u64,
+        /// The parts of `need` ("… to download + … to extract + … kept free").
+        detail: String,
     },
     #[error("{path}: {source}")]
     Io {
@@ -202,18 +220,24 @@ pub async fn download_sequences_async(
 ) -> anyhow::Result<Vec<Fetched>> {
     let (dataset, picked) = selected(manifest, dataset_name, selection)?;
     let dataset_dir = opts.data_root.join(dataset_name);
-    let mut wanted: BTreeMap<String, Download> = BTreeMap::new();
+    let mut wanted: BTreeMap<String, (Download, space::Extraction)> = BTreeMap::new();
     for s in picked {
         for (_, dl) in downloads_of(dataset, s) {
             wanted
                 .entry(format!("{dataset_name}/{}", dl.cache_name()))
-                .or_insert(dl);
+                .or_insert((dl, space::Extraction::None));
         }
     }
-    Ok(download_all(manifest, &dataset_dir, wanted, opts)
-        .await?
-        .into_values()
-        .collect())
+    let opts = FetchOptions {
+        extract: false,
+        ..opts.clone()
+    };
+    let (done, failed) = download_all(manifest, &dataset_dir, wanted, &opts).await?;
+    if !failed.is_empty() {
+        let errors: Vec<String> = failed.values().map(|e| e.to_string()).collect();
+        anyhow::bail!("{}", errors.join("\n"));
+    }
+    Ok(done.into_values().collect())
 }
 
 /// Fetch (when missing) and adapt the selected sequences of `dataset`.
@@ -252,21 +276,85 @@ pub(crate) fn off_runtime<T: Send>(
 }
 
 /// The async form of [`ensure_sequences`]. Dropping the future (Ctrl-C)
-/// leaves resumable `.part` files and no half-adapted sequence.
+/// leaves resumable `.part` files and no half-adapted sequence. A sequence
+/// that cannot be fetched is an error here (`evalctl fetch`); see
+/// [`fetch_available_async`] for the form that carries on without it.
 pub async fn ensure_sequences_async(
     manifest: &DatasetsManifest,
     dataset_name: &str,
     selection: &SequenceSelection,
     opts: &FetchOptions,
 ) -> anyhow::Result<Vec<SequenceDir>> {
+    let f = fetch_available_async(manifest, dataset_name, selection, opts).await?;
+    if !f.unavailable.is_empty() {
+        // One line per distinct reason (a shared archive fails for all its sequences).
+        let mut reasons: Vec<&str> = Vec::new();
+        for u in &f.unavailable {
+            if !reasons.contains(&u.reason.as_str()) {
+                reasons.push(&u.reason);
+            }
+        }
+        anyhow::bail!("{}", reasons.join("\n"));
+    }
+    Ok(f.sequences)
+}
+
+/// A selected sequence that could not be fetched (or extracted and adapted).
+#[derive(Debug, Clone)]
+pub struct Unavailable {
+    /// Where it would be (`fetched` false).
+    pub dir: SequenceDir,
+    /// Why: the download's error (every mirror's reason) or the extraction's.
+    pub reason: String,
+    /// When every mirror of its failed downloads is on a host that cannot be
+    /// reached: those hosts (the summary groups sequences by them).
+    pub hosts: Vec<hosts::Unreachable>,
+}
+
+/// What [`fetch_available`] made of a selection.
+#[derive(Debug, Clone, Default)]
+pub struct Availability {
+    /// The sequences in the canonical layout, in manifest order.
+    pub sequences: Vec<SequenceDir>,
+    /// The others, in manifest order.
+    pub unavailable: Vec<Unavailable>,
+}
+
+/// [`ensure_sequences`] that carries on without the sequences it cannot
+/// fetch: they come back as [`Unavailable`] with the reason, so a batch runs
+/// what is on disk (`evalctl run`, `evalctl nightly`). Errors only for what
+/// no sequence could survive (the manifest, the lock file, local I/O).
+pub fn fetch_available(
+    manifest: &DatasetsManifest,
+    dataset: &str,
+    selection: &SequenceSelection,
+    opts: &FetchOptions,
+) -> anyhow::Result<Availability> {
+    off_runtime(|| {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .build()?;
+        rt.block_on(fetch_available_async(manifest, dataset, selection, opts))
+    })
+}
+
+/// The async form of [`fetch_available`].
+pub async fn fetch_available_async(
+    manifest: &DatasetsManifest,
+    dataset_name: &str,
+    selection: &SequenceSelection,
+    opts: &FetchOptions,
+) -> anyhow::Result<Availability> {
     let (dataset, picked) = selected(manifest, dataset_name, selection)?;
     let dataset_dir = opts.data_root.join(dataset_name);
-    let mut out = Vec::new();
+    let mut out = Availability::default();
     let mut missing: Vec<&Sequence> = Vec::new();
     for s in &picked {
         let dir = dataset_dir.join(&s.name);
         if is_present(&dir, dataset.kind) {
-            out.push(seq_dir(dataset_name, dataset, s, dir, false));
+            out.sequences
+                .push(seq_dir(dataset_name, dataset, s, dir, false));
         } else {
             missing.push(s);
         }
@@ -275,20 +363,52 @@ pub async fn ensure_sequences_async(
         return Ok(out);
     }
 
-    // 1. Downloads, each distinct file once.
-    let mut wanted: BTreeMap<String, Download> = BTreeMap::new();
+    // 1. Downloads, each distinct file once; one that some sequence
+    // extracts whole counts its whole extraction in the free-space check.
+    let mut wanted: BTreeMap<String, (Download, space::Extraction)> = BTreeMap::new();
     for s in &missing {
-        for (_, dl) in downloads_of(dataset, s) {
-            wanted
+        for (members, dl) in downloads_of(dataset, s) {
+            let extraction = if members.is_empty() {
+                space::extraction_estimate(&dl)
+            } else {
+                space::Extraction::Members
+            };
+            let e = wanted
                 .entry(format!("{dataset_name}/{}", dl.cache_name()))
-                .or_insert(dl);
+                .or_insert((dl, space::Extraction::Members));
+            if e.1 == space::Extraction::Members {
+                e.1 = extraction;
+            }
         }
     }
-    let fetched = download_all(manifest, &dataset_dir, wanted, opts).await?;
+    let (fetched, failed) = download_all(manifest, &dataset_dir, wanted, opts).await?;
+    // Local trouble (the lock file, the data root) is no sequence's own fault.
+    if let Some(e) = failed
+        .values()
+        .find(|e| matches!(e, FetchError::Io { .. } | FetchError::Poisoned))
+    {
+        anyhow::bail!("{e}");
+    }
 
     // 2 + 3. Extract and adapt, one sequence at a time (CPU and disk bound).
     for s in missing {
         let dir = dataset_dir.join(&s.name);
+        let failed_here: Vec<&FetchError> = downloads_of(dataset, s)
+            .iter()
+            .filter_map(|(_, dl)| failed.get(&format!("{dataset_name}/{}", dl.cache_name())))
+            .collect();
+        if !failed_here.is_empty() {
+            out.unavailable.push(Unavailable {
+                dir: seq_dir(dataset_name, dataset, s, dir, false),
+                reason: failed_here
+                    .iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join("\n"),
+                hosts: unreachable_hosts(&failed_here),
+            });
+            continue;
+        }
         let ds = dataset.clone();
         let seq = (*s).clone();
         let name = dataset_name.to_string();
@@ -296,16 +416,96 @@ pub async fn ensure_sequences_async(
         let opts2 = opts.clone();
         let base = manifest.base_dir();
         let dir2 = dir.clone();
-        tokio::task::spawn_blocking(move || {
+        let r = tokio::task::spawn_blocking(move || {
             prepare_sequence(&name, &ds, &seq, &fetched, &base, &dir2, &opts2)
         })
         .await
-        .map_err(|e| anyhow::anyhow!("adapter task failed: {e}"))??;
-        out.push(seq_dir(dataset_name, dataset, s, dir, true));
+        .map_err(|e| anyhow::anyhow!("adapter task failed: {e}"))?;
+        match r {
+            Ok(()) => out
+                .sequences
+                .push(seq_dir(dataset_name, dataset, s, dir, true)),
+            Err(e) => out.unavailable.push(Unavailable {
+                dir: seq_dir(dataset_name, dataset, s, dir, false),
+                reason: format!("{e:#}"),
+                hosts: Vec::new(),
+            }),
+        }
     }
     // Manifest order.
-    out.sort_by_key(|d| picked.iter().position(|s| s.name == d.sequence));
+    let pos = |name: &str| picked.iter().position(|s| s.name == name);
+    out.sequences.sort_by_key(|d| pos(&d.sequence));
+    out.unavailable.sort_by_key(|u| pos(&u.dir.sequence));
     Ok(out)
+}
+
+/// The unreachable hosts behind failed downloads, when that is all that
+/// failed them (every mirror of each); else none.
+fn unreachable_hosts(failed: &[&FetchError]) -> Vec<hosts::Unreachable> {
+    let mut out = Vec::new();
+    for e in failed {
+        let FetchError::AllMirrorsFailed { failures, .. } = e else {
+            return Vec::new();
+        };
+        if failures.is_empty() {
+            return Vec::new();
+        }
+        for f in failures {
+            match &f.unreachable {
+                Some(u) => {
+                    if !out.contains(u) {
+                        out.push(u.clone());
+                    }
+                }
+                None => return Vec::new(),
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The summary of the sequences of `dataset` that could not be fetched: one
+/// line per cause, not per file ("65 sequences not fetched: cvg.cit.tum.de,
+/// vision.in.tum.de do not resolve; `evalctl datasets show tum_rgbd` lists
+/// them").
+pub fn unavailable_summary(dataset: &str, unavailable: &[Unavailable]) -> Vec<String> {
+    let mut by_hosts: BTreeMap<Vec<hosts::Unreachable>, usize> = BTreeMap::new();
+    let mut other: Vec<&Unavailable> = Vec::new();
+    for u in unavailable {
+        if u.hosts.is_empty() {
+            other.push(u);
+        } else {
+            *by_hosts.entry(u.hosts.clone()).or_default() += 1;
+        }
+    }
+    let n_seq = |n: usize| {
+        if n == 1 {
+            "1 sequence".to_string()
+        } else {
+            format!("{n} sequences")
+        }
+    };
+    let mut lines: Vec<String> = by_hosts
+        .into_iter()
+        .map(|(h, n)| {
+            format!(
+                "{} not fetched: {}; `evalctl datasets show {dataset}` lists them",
+                n_seq(n),
+                hosts::describe(&h)
+            )
+        })
+        .collect();
+    if let Some(first) = other.first() {
+        let first_line = first.reason.lines().next().unwrap_or("");
+        lines.push(format!(
+            "{} not fetched ({}: {first_line}{}); each reason is in its runs' run.json (`evalctl status`)",
+            n_seq(other.len()),
+            first.dir.sequence,
+            if first.reason.lines().count() > 1 { " …" } else { "" }
+        ));
+    }
+    lines
 }
 
 /// What [`ensure_sequences`] would do with one selected sequence, found
@@ -471,19 +671,20 @@ pub fn http_client(opts: &FetchOptions) -> reqwest::Result<reqwest::Client> {
 async fn download_all(
     manifest: &DatasetsManifest,
     dataset_dir: &Path,
-    wanted: BTreeMap<String, Download>,
+    wanted: BTreeMap<String, (Download, space::Extraction)>,
     opts: &FetchOptions,
-) -> anyhow::Result<BTreeMap<String, Fetched>> {
+) -> anyhow::Result<(BTreeMap<String, Fetched>, BTreeMap<String, FetchError>)> {
     let lock = Arc::new(Mutex::new(LockFile::load(&lock_path(manifest, opts))?));
     let bars = Bars::new(opts.progress);
     let n = wanted.len();
     let queue: VecDeque<Job> = wanted
         .into_iter()
-        .map(|(key, dl)| Job {
+        .map(|(key, (dl, extraction))| Job {
             dest: dataset_dir.join(".downloads").join(dl.cache_name()),
             bar: bars.file(&dl.cache_name()),
             key,
             dl,
+            extraction,
         })
         .collect();
     let queue = Arc::new(Mutex::new(queue));
@@ -496,32 +697,32 @@ async fn download_all(
     }
     drop(tx);
     let mut done = BTreeMap::new();
-    let mut errors = Vec::new();
+    let mut failed = BTreeMap::new();
     while let Some((key, r)) = rx.recv().await {
         match r {
             Ok(f) => {
                 done.insert(key, f);
             }
-            Err(e) => errors.push(e.to_string()),
+            Err(e) => {
+                failed.insert(key, e);
+            }
         }
     }
     bars.finish();
-    if done.len() + errors.len() < n {
-        errors.push(format!(
+    if done.len() + failed.len() < n {
+        anyhow::bail!(
             "{} downloads did not finish (a download thread stopped)",
-            n - done.len() - errors.len()
-        ));
+            n - done.len() - failed.len()
+        );
     }
-    if !errors.is_empty() {
-        anyhow::bail!("{}", errors.join("\n"));
-    }
-    Ok(done)
+    Ok((done, failed))
 }
 
 /// One file for a download worker.
 struct Job {
     key: String,
     dl: Download,
+    extraction: space::Extraction,
     dest: PathBuf,
     bar: FileBar,
 }
@@ -554,7 +755,7 @@ fn download_worker(
         let r = match &setup {
             Ok((rt, client)) => rt.block_on(async {
                 tokio::select! {
-                    r = fetch_file(client, &job.dl, &job.key, &job.dest, opts, lock, &job.bar) => Some(r),
+                    r = download::fetch_file_for(client, &job.dl, &job.key, &job.dest, opts, &job.extraction, lock, &job.bar) => Some(r),
                     _ = tx.closed() => None,
                 }
             }),
@@ -601,6 +802,11 @@ fn prepare_sequence(
                     .get(&key)
                     .ok_or_else(|| anyhow::anyhow!("{key} was not downloaded"))?;
                 let dest = raw.join(format!("{i}"));
+                // A zip's central directory tells what it will write: refuse
+                // before writing it rather than fail with ENOSPC midway.
+                if opts.extract {
+                    space::check_extraction(&f.path, &members, parent)?;
+                }
                 crate::archive::extract(&f.path, &dest, &members, &opts.limits)
                     .map_err(|e| anyhow::anyhow!("{}: {e}", f.path.display()))?;
                 sources.push(SourceInfo {
@@ -641,6 +847,7 @@ struct Bars {
 
 /// The per-file bar, feeding the overall bar with its deltas.
 pub struct FileBar {
+    multi: MultiProgress,
     bar: ProgressBar,
     overall: ProgressBar,
     last: std::sync::atomic::AtomicU64,
@@ -674,6 +881,7 @@ impl Bars {
         );
         bar.set_prefix(name.to_string());
         FileBar {
+            multi: self.multi.clone(),
             bar,
             overall: self.overall.clone(),
             last: std::sync::atomic::AtomicU64::new(0),
@@ -710,5 +918,8 @@ impl Progress for FileBar {
     }
     fn message(&self, msg: &str) {
         self.bar.set_message(msg.to_string());
+    }
+    fn warn(&self, msg: &str) {
+        self.multi.suspend(|| eprintln!("evalctl: warning: {msg}"));
     }
 }

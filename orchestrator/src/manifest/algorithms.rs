@@ -208,6 +208,7 @@ impl Asset {
             sha256: self.sha256.clone(),
             size: self.size,
             file_name: self.file_name.clone(),
+            extracted_size: None,
         }
     }
 

@@ -20,6 +20,7 @@
 //!         urls: [https://cvg.cit.tum.de/…/x.tgz, https://vision.in.tum.de/…/x.tgz]  # mirrors, in order
 //!         sha256: null              # optional; else trust-on-first-use in datasets.lock
 //!         size: null                # optional, bytes
+//!         extracted_size: null      # optional, bytes the extraction writes (free-space check)
 //!       - name: "00"
 //!         from:                     # instead of urls: parts of shared archives
 //!           - {archive: gray, members: [dataset/sequences/00/]}
@@ -159,6 +160,12 @@ pub struct Download {
     /// the first URL (ETH's `…/content` URLs need one).
     #[serde(default)]
     pub file_name: Option<String>,
+    /// Bytes its extraction writes, when known: the free-space check before
+    /// the download asks for this much besides the archive (without it, at
+    /// least the archive's size; a zip's central directory is checked
+    /// before extracting too).
+    #[serde(default)]
+    pub extracted_size: Option<u64>,
 }
 
 /// A part of a shared archive used by a sequence.
@@ -195,6 +202,9 @@ pub struct Sequence {
     pub size: Option<u64>,
     #[serde(default)]
     pub file_name: Option<String>,
+    /// Bytes its archive's extraction writes (see [`Download::extracted_size`]).
+    #[serde(default)]
+    pub extracted_size: Option<u64>,
     /// Parts of shared archives (instead of `urls`).
     #[serde(default)]
     pub from: Vec<SourceRef>,
@@ -217,6 +227,7 @@ impl Sequence {
             sha256: self.sha256.clone(),
             size: self.size,
             file_name: self.file_name.clone(),
+            extracted_size: self.extracted_size,
         })
     }
 }
