@@ -1008,3 +1008,243 @@ fn dry_run_key_from_a_known_checksum_is_the_key_after_the_fetch() {
     );
     assert_eq!(server.bytes_served(), size as u64);
 }
+
+/// Issue 13, part 5: sequences that cannot be fetched do not sink the batch.
+/// A data root holds one sequence; the manifest's others point at hosts
+/// whose names do not resolve (`.invalid`) and at a closed port on
+/// 127.0.0.1. `evalctl run` runs and analyses the present one, records the
+/// others' runs `unavailable` with the reason, says once per host that it
+/// is unreachable, summarises one line per cause, ends within seconds with
+/// exit 1 (not 2); `status` and the nightly report show the unavailable
+/// runs, and a sequence that becomes fetchable later replaces them.
+#[test]
+fn unreachable_sequences_become_unavailable_runs_and_the_rest_runs() {
+    let fx = Fx::new();
+    fx.runner("behave", "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"");
+    fx.manifest(&[("good", "behave", "")]);
+    let server = Server::start();
+    server.put(
+        "/toy.tgz",
+        Resource::bytes(tum_targz("rgbd_dataset_toy", 5)),
+    );
+    // A port with nothing listening: bound, then closed.
+    let closed = {
+        let l = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+        l.local_addr().expect("addr").port()
+    };
+    let datasets_yaml = |refused_a_url: &str| {
+        format!(
+            "datasets:\n  net:\n    kind: tum\n\
+             \x20   cameras:\n      c: {{width: 64, height: 48, fx: 50, fy: 50, cx: 32, cy: 24, fps: 10}}\n\
+             \x20   sequences:\n\
+             \x20     - name: seq_toy\n        camera: c\n        urls: [\"{toy}\"]\n\
+             {dns}{refused}",
+            toy = server.url("/toy.tgz"),
+            dns = ["a", "b", "c"]
+                .map(|x| format!(
+                    "      - name: seq_dns_{x}\n        camera: c\n        urls: [\"http://cvg.evalctl-test.invalid/dns_{x}.tgz\", \"https://vision.evalctl-test.invalid/dns_{x}.tgz\"]\n"
+                ))
+                .concat(),
+            refused = ["a", "b", "c"]
+                .map(|x| format!(
+                    "      - name: seq_refused_{x}\n        camera: c\n        urls: [\"{}\"]\n",
+                    if x == "a" {
+                        refused_a_url.to_string()
+                    } else {
+                        format!("http://127.0.0.1:{closed}/refused_{x}.tgz")
+                    }
+                ))
+                .concat(),
+        )
+    };
+    std::fs::write(
+        fx.root.join("datasets.yaml"),
+        datasets_yaml(&format!("http://127.0.0.1:{closed}/refused_a.tgz")),
+    )
+    .expect("write datasets.yaml");
+    // The present sequence, fetched earlier.
+    let out = Command::new(bin())
+        .args([
+            "fetch",
+            "--dataset",
+            "net",
+            "--sequence",
+            "seq_toy",
+            "--quiet",
+        ])
+        .arg("--manifest")
+        .arg(fx.root.join("datasets.yaml"))
+        .arg("--data-root")
+        .arg(&fx.data)
+        .output()
+        .expect("evalctl fetch");
+    assert!(out.status.success(), "{out:?}");
+    server.put("/toy.tgz", Resource::bytes(Vec::new())); // no second download
+
+    let t0 = Instant::now();
+    let out = fx.run(&["--algo", "good", "--dataset", "net", "--trials", "2"]);
+    let took = t0.elapsed();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(took < Duration::from_secs(30), "took {took:?}: {err}");
+    // One line per unreachable host, one summary line per cause.
+    for host in [
+        "cvg.evalctl-test.invalid does not resolve (",
+        "vision.evalctl-test.invalid does not resolve (",
+        &format!("127.0.0.1:{closed} refuses connections ("),
+    ] {
+        assert_eq!(err.matches(host).count(), 1, "{host}: {err}");
+    }
+    assert!(
+        err.contains(
+            "evalctl: 3 sequences not fetched: cvg.evalctl-test.invalid, vision.evalctl-test.invalid do not resolve; \
+             `evalctl datasets show net` lists them"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!(
+            "evalctl: 3 sequences not fetched: 127.0.0.1:{closed} refuses connections; `evalctl datasets show net` lists them"
+        )),
+        "{err}"
+    );
+    assert!(
+        err.contains("14 run(s): 2 analysed, 12 unavailable"),
+        "{err}"
+    );
+    let records = fx.records();
+    assert_eq!(records.len(), 14);
+    for (dir, rec) in &records {
+        if rec.spec.sequence == "seq_toy" {
+            assert_eq!(rec.state, RunState::Analysed, "{}", dir.display());
+            assert!(Metrics::load(dir).is_ok());
+            continue;
+        }
+        assert_eq!(rec.state, RunState::Unavailable, "{}", dir.display());
+        assert_eq!(count(dir), 0, "never started");
+        let msg = rec.message.as_deref().unwrap_or("");
+        let cause = if rec.spec.sequence.starts_with("seq_dns") {
+            "does not resolve"
+        } else {
+            "refuses connections"
+        };
+        assert!(
+            msg.starts_with("sequence not fetched: ") && msg.contains(cause),
+            "{msg}"
+        );
+    }
+    // The third file of each host was not tried: with 2 download workers it
+    // starts only after one of the first two failed and marked the host.
+    for seq in ["seq_dns_c", "seq_refused_c"] {
+        for (_, r) in records.iter().filter(|(_, r)| r.spec.sequence == seq) {
+            let m = r.message.as_deref().unwrap_or("");
+            assert!(
+                m.contains("skipped: ")
+                    && m.contains("(found earlier in this batch)")
+                    && !m.contains("request failed"),
+                "{seq}: {m}"
+            );
+        }
+    }
+
+    // status shows them.
+    let st = Command::new(bin())
+        .args(["status", "--results"])
+        .arg(&fx.results)
+        .output()
+        .expect("status");
+    let table = String::from_utf8_lossy(&st.stdout);
+    assert_eq!(
+        table
+            .lines()
+            .filter(|l| l.contains(" seq_dns_a ") && l.contains(" unavailable "))
+            .count(),
+        2,
+        "{table}"
+    );
+    assert!(
+        table.contains("14 run(s): 2 analysed, 12 unavailable"),
+        "{table}"
+    );
+
+    // Again: the placeholders are rewritten, not multiplied.
+    let out = fx.run(&["--algo", "good", "--dataset", "net", "--trials", "2"]);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    assert_eq!(fx.records().len(), 14);
+
+    // Through nightly: the report lists the unavailable cells; exit 1.
+    std::fs::write(
+        fx.root.join("nightly.yaml"),
+        format!(
+            "results: {}\nalgorithms_manifest: algorithms.yaml\ndata_root: {}\n\
+             matrix:\n  - algorithms: [good]\n    dataset: net\n    trials: 2\n",
+            fx.results.display(),
+            fx.data.display()
+        ),
+    )
+    .expect("nightly.yaml");
+    let t0 = Instant::now();
+    let out = Command::new(bin())
+        .args(["nightly", "--config"])
+        .arg(fx.root.join("nightly.yaml"))
+        .current_dir(&fx.root)
+        .stdin(Stdio::null())
+        .output()
+        .expect("evalctl nightly");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(t0.elapsed() < Duration::from_secs(60), "{text}");
+    assert!(text.contains("12 run(s) unavailable"), "{text}");
+    let reports: Vec<PathBuf> = std::fs::read_dir(fx.results.join("reports"))
+        .expect("reports")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    assert_eq!(reports.len(), 1, "{text}");
+    let md = std::fs::read_to_string(reports[0].join("report.md")).expect("report.md");
+    for seq in ["dns", "refused"]
+        .iter()
+        .flat_map(|k| ["a", "b", "c"].map(|x| format!("seq_{k}_{x}")))
+    {
+        assert!(md.contains(&seq), "{seq} missing from the report:\n{md}");
+    }
+    assert!(md.matches("unavailable ×2").count() >= 6, "{md}");
+    assert!(md.contains("analysed ×2"), "{md}");
+
+    // A sequence that can be fetched now replaces its placeholder runs.
+    server.put(
+        "/toy.tgz",
+        Resource::bytes(tum_targz("rgbd_dataset_toy", 5)),
+    );
+    server.put(
+        "/refused_a.tgz",
+        Resource::bytes(tum_targz("rgbd_dataset_a", 5)),
+    );
+    std::fs::write(
+        fx.root.join("datasets.yaml"),
+        datasets_yaml(&server.url("/refused_a.tgz")),
+    )
+    .expect("write datasets.yaml");
+    let out = fx.run(&["--algo", "good", "--dataset", "net", "--trials", "2"]);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let records = fx.records();
+    let of = |seq: &str| -> Vec<RunState> {
+        records
+            .iter()
+            .filter(|(_, r)| r.spec.sequence == seq)
+            .map(|(_, r)| r.state)
+            .collect()
+    };
+    assert_eq!(
+        of("seq_refused_a"),
+        [RunState::Analysed, RunState::Analysed]
+    );
+    assert_eq!(
+        of("seq_refused_b"),
+        [RunState::Unavailable, RunState::Unavailable]
+    );
+    assert_eq!(records.len(), 14);
+}

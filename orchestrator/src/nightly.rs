@@ -22,8 +22,9 @@
 //!    trend over the last `trend_nights` nights.
 //!
 //! The exit code is 0 without regression and [`EXIT_REGRESSION`] (3) with at least
-//! one (2 stays "evalctl itself failed"), so cron or a systemd timer's `OnFailure=`
-//! can alert on it.
+//! one, else 1 when some runs could not be made (`unavailable`: their sequence
+//! could not be fetched; the report lists those cells), and 2 stays "evalctl
+//! itself failed", so cron or a systemd timer's `OnFailure=` can alert on it.
 //!
 //! Steps 1–2 go through a [`Pipeline`]: [`LibraryPipeline`] (what the command
 //! uses) calls the runs pipeline's entry point in-process; [`ProcessPipeline`] runs
@@ -664,13 +665,18 @@ pub struct NightlyOutcome {
     /// (dataset, algorithm, configurations) with runs of more than one
     /// configuration in the report; only possible when it covers the whole tree.
     pub mixed_configurations: Vec<(String, String, usize)>,
+    /// Runs in tonight's report that could not be made (`unavailable`).
+    pub unavailable: usize,
 }
 
 impl NightlyOutcome {
-    /// 0 without regression, [`EXIT_REGRESSION`] with one or more.
+    /// [`EXIT_REGRESSION`] with one or more regressions, else 1 when some
+    /// runs are `unavailable`, else 0.
     pub fn exit_code(&self) -> u8 {
         if self.comparison.regressions > 0 {
             EXIT_REGRESSION
+        } else if self.unavailable > 0 {
+            1
         } else {
             0
         }
@@ -717,7 +723,7 @@ pub fn run_nightly(
                 Ok(o) => {
                     if o.failed {
                         step_errors.push(format!(
-                            "matrix[{i}]: some runs of {} on {} failed",
+                            "matrix[{i}]: some runs of {} on {} failed or could not be made (unavailable)",
                             entry.algorithms.join(","),
                             entry.dataset
                         ));
@@ -751,6 +757,15 @@ pub fn run_nightly(
     let runs = report::select_runs(&opts);
     let draft = Report::build(&name, &cfg.results, None, runs);
     let cells = snapshot_cells(&draft);
+    let unavailable = cells
+        .iter()
+        .map(|c| {
+            c.states
+                .get(crate::store::RunState::Unavailable.as_str())
+                .copied()
+                .unwrap_or(0)
+        })
+        .sum();
     let mut comparison = compare(&night, &cells, &history, &cfg.thresholds, cfg.trend_nights);
     comparison.step_errors = step_errors.clone();
     let out = report::generate_with(&opts, Some(comparison.clone()))?;
@@ -775,6 +790,7 @@ pub fn run_nightly(
         report_dir: out.dir,
         comparison,
         mixed_configurations,
+        unavailable,
     })
 }
 

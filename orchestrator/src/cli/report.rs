@@ -141,6 +141,12 @@ impl Command {
                         x.regressions.join(", ")
                     );
                 }
+                if out.unavailable > 0 {
+                    eprintln!(
+                        "evalctl nightly: {} run(s) unavailable (their sequences could not be fetched; see the report)",
+                        out.unavailable
+                    );
+                }
                 println!(
                     "nightly {}: {} cells, {} regression(s) → {}",
                     out.night,

@@ -3,7 +3,8 @@
 //! Thin: argument types, then calls into `plan`, `store`, `exec`, `evaluate`.
 //!
 //! Exit codes of `run` and `exec-run`: 0 when every run ended `succeeded*`
-//! (analysed or not), 1 when some run ended in a failure state, 130 when
+//! (analysed or not), 1 when some run ended in a failure state or could not
+//! be made (`unavailable`: its sequence could not be fetched), 130 when
 //! evalctl was interrupted (runs stopped through their ladders and marked
 //! `interrupted`), 2 for an evalctl error (bad manifest, lock held, …).
 
@@ -225,10 +226,12 @@ fn stop_orphan_runner(record: &RunRecord) {
 /// [`plan::SequenceInfo::pending`] (its checksum known beforehand or
 /// [`plan::AFTER_FETCH`]), together with what the fetch would do
 /// ([`crate::fetch::plan_sequences`]), so the matrix is still listed.
+/// Sequences that cannot be fetched come back apart ([`Sequences::unavailable`]),
+/// summarised in one line per cause; the batch runs the others.
 fn sequences_for(
     a: &RunArgs,
     datasets: Option<&crate::manifest::datasets::DatasetsManifest>,
-) -> anyhow::Result<(Vec<plan::SequenceInfo>, Vec<crate::fetch::PendingFetch>)> {
+) -> anyhow::Result<Sequences> {
     use crate::manifest::datasets::SequenceSelection;
     // Why the manifest does not know the dataset, for the error when the data
     // root has no folder of that name either.
@@ -275,14 +278,25 @@ fn sequences_for(
                         out.push(read(&p.dir)?);
                     }
                 }
-                return Ok((out, pending));
+                return Ok(Sequences {
+                    found: out,
+                    pending,
+                    unavailable: Vec::new(),
+                });
             }
-            let dirs = crate::fetch::ensure_sequences(dm, &a.dataset, &selection, &opts)
+            let fetched = crate::fetch::fetch_available(dm, &a.dataset, &selection, &opts)
                 .with_context(|| format!("fetching dataset {:?}", a.dataset))?;
-            for d in &dirs {
+            for d in &fetched.sequences {
                 out.push(read(d)?);
             }
-            return Ok((out, Vec::new()));
+            for line in crate::fetch::unavailable_summary(&a.dataset, &fetched.unavailable) {
+                eprintln!("evalctl: {line}");
+            }
+            return Ok(Sequences {
+                found: out,
+                pending: Vec::new(),
+                unavailable: fetched.unavailable,
+            });
         }
     }
     match plan::discover(&a.data_root, &a.dataset) {
@@ -294,8 +308,36 @@ fn sequences_for(
                 a.dataset
             )
         }
-        found => Ok((found?, Vec::new())),
+        found => Ok(Sequences {
+            found: found?,
+            pending: Vec::new(),
+            unavailable: Vec::new(),
+        }),
     }
+}
+
+/// The sequences of a batch.
+struct Sequences {
+    /// In the canonical layout (or, in a dry run, planned before the fetch).
+    found: Vec<plan::SequenceInfo>,
+    /// What a dry run would fetch first.
+    pending: Vec<crate::fetch::PendingFetch>,
+    /// Could not be fetched: their runs are recorded `unavailable`.
+    unavailable: Vec<crate::fetch::Unavailable>,
+}
+
+/// The placeholder run directory an `unavailable` record of `spec`'s run
+/// would have (its sequence's checksum replaced by [`plan::UNAVAILABLE`]).
+fn unavailable_dir(results: &Path, spec: &store::RunSpec) -> PathBuf {
+    let mut s = spec.clone();
+    s.sequence_sha256 = plan::UNAVAILABLE.to_string();
+    store::run_dir(
+        results,
+        &s.dataset,
+        &s.sequence,
+        &s.algorithm,
+        &plan::run_key(&s),
+    )
 }
 
 /// The `--dry-run` line of a sequence `evalctl run` would fetch first.
@@ -388,14 +430,18 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
             .with_context(|| format!("preparing algorithm {name:?}"))?;
         prepared.insert(name.clone(), p);
     }
-    let (sequences, pending) = sequences_for(&a, datasets.as_ref())?;
+    let Sequences {
+        found: sequences,
+        pending,
+        unavailable,
+    } = sequences_for(&a, datasets.as_ref())?;
     let selection = plan::Selection {
         include: a.sequences.clone(),
         exclude: a.exclude.clone(),
         tags: a.tags.clone(),
     };
     let sequences = selection.apply(sequences)?;
-    if sequences.is_empty() {
+    if sequences.is_empty() && unavailable.is_empty() {
         anyhow::bail!(
             "no sequence of dataset {:?} matches the selection (--sequence/--exclude/--tag)",
             a.dataset
@@ -404,6 +450,27 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
     let results = std::path::absolute(&a.results).unwrap_or_else(|_| a.results.clone());
     let planned = plan::plan(
         &manifest, &a.algo, &sequences, a.trials, &prepared, &results,
+    )?;
+    // The runs of sequences that could not be fetched, with placeholder keys.
+    let unavailable_infos: Vec<plan::SequenceInfo> = unavailable
+        .iter()
+        .map(|u| {
+            plan::SequenceInfo::pending(
+                &u.dir.dataset,
+                &u.dir.sequence,
+                &u.dir.path,
+                u.dir.tags.clone(),
+                Some(plan::UNAVAILABLE.to_string()),
+            )
+        })
+        .collect();
+    let planned_unavailable = plan::plan(
+        &manifest,
+        &a.algo,
+        &unavailable_infos,
+        a.trials,
+        &prepared,
+        &results,
     )?;
     let mode = if a.force {
         Mode::Force
@@ -432,7 +499,7 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
     }
     // A run whose key waits for the fetch has no directory yet (dry run only).
     let key_after_fetch = |p: &plan::PlannedRun| p.key == plan::AFTER_FETCH;
-    let planned_dirs: Vec<PathBuf> = planned
+    let mut planned_dirs: Vec<PathBuf> = planned
         .iter()
         .filter(|p| !key_after_fetch(p))
         .map(|p| p.dir.clone())
@@ -522,6 +589,41 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
             p.spec.sequence
         );
     }
+    // Runs that cannot be made: recorded, never executed. A placeholder
+    // record of a run whose sequence is here now is dropped (the real run
+    // has its own key).
+    for p in &planned {
+        let old = unavailable_dir(&results, &p.spec);
+        if RunRecord::load(&old).is_ok_and(|r| r.state == RunState::Unavailable) {
+            std::fs::remove_dir_all(&old)
+                .with_context(|| format!("cannot remove {}", old.display()))?;
+        }
+    }
+    let mut unavailable_states = Vec::new();
+    for p in planned_unavailable {
+        let u = unavailable
+            .iter()
+            .find(|u| u.dir.dataset == p.spec.dataset && u.dir.sequence == p.spec.sequence);
+        let executor = match a.executor {
+            ExecutorKind::Auto => p.spec.invocation.engine().to_string(),
+            k => k.as_str().to_string(),
+        };
+        let mut record = RunRecord::planned(p.key, p.spec, &executor);
+        record.state = RunState::Unavailable;
+        record.message = Some(format!(
+            "sequence not fetched: {}",
+            u.map_or("unknown reason", |u| u.reason.as_str())
+        ));
+        if let Some(u) = u.filter(|u| !u.hosts.is_empty()) {
+            record.details.insert(
+                "unreachable_hosts".into(),
+                serde_json::json!(u.hosts.iter().map(|h| h.to_string()).collect::<Vec<_>>()),
+            );
+        }
+        record.save(&p.dir)?;
+        unavailable_states.push(RunState::Unavailable);
+        planned_dirs.push(p.dir);
+    }
     let mut runs = Vec::new();
     for ((p, d), e) in planned.into_iter().zip(decisions).zip(existing) {
         match d {
@@ -570,8 +672,17 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
             .with_context(|| format!("cannot sync the results root {}", results.display()))?;
     }
     if runs.is_empty() {
-        eprintln!("evalctl: nothing to do: every planned run already succeeded");
-        return Ok((ExitCode::SUCCESS, planned_dirs));
+        if unavailable_states.is_empty() {
+            eprintln!("evalctl: nothing to do: every planned run already succeeded");
+            return Ok((ExitCode::SUCCESS, planned_dirs));
+        }
+        eprintln!(
+            "evalctl: {} run(s): {} unavailable (their sequences could not be fetched) — results in {}",
+            unavailable_states.len(),
+            unavailable_states.len(),
+            results.display()
+        );
+        return Ok((exit_for(&unavailable_states, false), planned_dirs));
     }
     let batch = Batch {
         results_root: results.clone(),
@@ -606,13 +717,14 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
     }
     // Summarise from the records on disk (the source of truth).
     let dirs: Vec<PathBuf> = batch.runs.iter().map(|r| r.dir.clone()).collect();
-    let states: Vec<RunState> = scan::load_many(&dirs)
+    let mut states: Vec<RunState> = scan::load_many(&dirs)
         .into_iter()
         .map(|r| match r {
             Some(Ok(rec)) => rec.state,
             _ => RunState::Failed,
         })
         .collect();
+    states.extend(unavailable_states);
     let mut counts: BTreeMap<RunState, usize> = BTreeMap::new();
     for s in &states {
         *counts.entry(*s).or_default() += 1;
@@ -765,5 +877,10 @@ fn status(a: StatusArgs) -> anyhow::Result<ExitCode> {
         runs.len(),
         summary.join(", ")
     );
+    if counts.contains_key(RunState::Unavailable.as_str()) {
+        println!(
+            "unavailable = the sequence could not be fetched; the reason is the run's `message` (`evalctl status --json`)"
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }

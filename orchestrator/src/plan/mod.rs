@@ -71,6 +71,11 @@ pub struct SequenceInfo {
 /// they are listed, but their keys are unknown until then and shown as this.
 pub const AFTER_FETCH: &str = "(after fetch)";
 
+/// The `sha256` planned for a sequence that could not be fetched: its runs
+/// get placeholder keys from it (one `unavailable` record per algorithm and
+/// trial, rewritten by every batch that still lacks the sequence).
+pub const UNAVAILABLE: &str = "(unavailable)";
+
 impl SequenceInfo {
     /// A sequence that `evalctl run` would fetch first: named and tagged from
     /// the dataset manifest, with the checksum the fetch will give it when

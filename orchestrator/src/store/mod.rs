@@ -72,6 +72,7 @@ pub fn run_dir(
 /// planned → running → succeeded | succeeded_forced_stop | failed | timed_out |
 ///                     oom_killed | crashed | interrupted
 /// succeeded* → analysed | analysis_failed
+/// unavailable      (its sequence could not be fetched; never started)
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -100,6 +101,11 @@ pub enum RunState {
     Analysed,
     /// Succeeded but the analysis failed (malformed poses, no overlap, …).
     AnalysisFailed,
+    /// Its sequence could not be fetched (unreachable host, every mirror
+    /// failed, refused archive): never started; `message` says why. The run
+    /// key is a placeholder (the sequence's checksum is unknown): the next
+    /// batch that has the sequence plans the real run and drops this record.
+    Unavailable,
 }
 
 impl RunState {
@@ -116,6 +122,7 @@ impl RunState {
             RunState::Interrupted => "interrupted",
             RunState::Analysed => "analysed",
             RunState::AnalysisFailed => "analysis_failed",
+            RunState::Unavailable => "unavailable",
         }
     }
 
@@ -544,6 +551,7 @@ mod tests {
             RunState::Interrupted,
             RunState::Analysed,
             RunState::AnalysisFailed,
+            RunState::Unavailable,
         ];
         for s in all {
             let j = serde_json::to_string(&s).expect("ser");
