@@ -45,6 +45,33 @@
 # groups: { NAME: [ALGORITHM, ...] }   a name for several algorithms: `--algo orb_slam2` runs
 #                                      each member (a group may not share an algorithm's name)
 #
+# images:                              per build context dockerfiles/IMAGE/ (issue 14)
+#   IMAGE:
+#     sources:                         upstream archives fetched on the host, never cloned in the build
+#       - name: NAME                   (required) unique in the image; letters, digits, _ - .
+#         urls: [URL, MIRROR...]       (required) http(s), in order; the GitHub archive of the
+#                                      commit first: https://github.com/OWNER/REPO/archive/COMMIT.tar.gz
+#         commit: HEX40                (required) the pinned upstream commit
+#         sha256: HEX64                of the archive; absent = trust on first use: the digest of the
+#                                      first download that extracts safely goes to algorithms.lock
+#                                      (key sources/<file name>) and is enforced ever after
+#         size: BYTES                  of the archive, when known
+#         strip: TOP                   the archive's top folder (its contents go to `into`)
+#         into: src/NAME               (required) where the tree goes in the build context: under
+#                                      src/, no `..`, not overlapping another source's
+#         file_name: NAME              cache and mirror file name (default NAME-COMMIT.tar.gz); sources
+#                                      of different images with one file name must agree on
+#                                      commit, sha256 and size
+#   `evalctl images build` (and `evalctl run` for the docker executor) fetches each source with the
+#   datasets' downloader (the --mirror DIR|URL / EVALCTL_MIRROR folder or server first, then
+#   `urls`; resumable; 5 s connect timeout) into <cache>/sources/, extracts it as untrusted input
+#   (executable bits kept, nested archives left alone) and puts the tree at `into`. Name, commit,
+#   sha256, strip and into enter the image's content tag (URLs do not). Patches:
+#   dockerfiles/IMAGE/patches/<S>/NNNN-what.patch apply to src/<S> in the build
+#   (fragment apply-patches.dockerfile, `patch -p1 --forward --fuzz=0`: one that does not apply
+#   fails the build naming itself). `evalctl mirror export DIR` copies every cached asset into DIR
+#   with a SHA256SUMS for machines that cannot reach the URLs.
+#
 # Real entries (ORB-SLAM3 via pyorbslam3, the Docker images) are added by their
 # owners below; keep one entry per block, alphabetical.
 algorithms:
@@ -179,3 +206,12 @@ algorithms:
 groups:
   orb_slam2: [orb_slam2_mono, orb_slam2_rgbd]
   orb_slam3: [orb_slam3_mono, orb_slam3_rgbd]
+images:
+  orb_slam2:
+    sources:
+      - name: ORB_SLAM2
+        urls:
+          - https://github.com/raulmur/ORB_SLAM2/archive/f2e6f51cdc8d067655d90a78c06261378e07e8f3.tar.gz
+        commit: f2e6f51cdc8d067655d90a78c06261378e07e8f3
+        strip: ORB_SLAM2-f2e6f51cdc8d067655d90a78c06261378e07e8f3
+        into: src/ORB_SLAM2

@@ -595,15 +595,6 @@ fn output_interruptible(
     })
 }
 
-fn interrupted_download() -> anyhow::Error {
-    crate::exec::Interrupted(
-        "the official vocabulary download stopped; the partial download is kept and resumes \
-         when you run the same command again"
-            .into(),
-    )
-    .into()
-}
-
 /// Restores the default SIGINT/SIGTERM dispositions when dropped.
 struct RestoreSignals;
 
@@ -655,33 +646,7 @@ pub fn install(
     Ok(rec)
 }
 
-/// How the official asset is fetched: bounded, so an offline machine falls
-/// back within seconds (here GitHub fails name resolution at once; a
-/// black-holed network costs at most mirrors × 2 × `connect_timeout`).
-#[derive(Debug, Clone)]
-pub struct FetchSettings {
-    pub connect_timeout: std::time::Duration,
-    /// An attempt with no byte for this long is cut (and retried once).
-    pub stall_timeout: std::time::Duration,
-    /// Attempts per mirror without progress, after the first.
-    pub retries: u32,
-    /// Trust-on-first-use lock (`algorithms.lock` beside the manifest).
-    pub lock_path: PathBuf,
-    /// Accept a digest that differs from the lock and record it.
-    pub update_lock: bool,
-}
-
-impl FetchSettings {
-    pub fn new(lock_path: PathBuf) -> Self {
-        FetchSettings {
-            connect_timeout: std::time::Duration::from_secs(5),
-            stall_timeout: std::time::Duration::from_secs(30),
-            retries: 1,
-            lock_path,
-            update_lock: false,
-        }
-    }
-}
+pub use crate::fetch::asset::FetchSettings;
 
 /// The lock file of the manifest in `manifest_dir`.
 pub fn lock_path_for(manifest_dir: &Path) -> PathBuf {
@@ -723,23 +688,6 @@ fn short_reason(reason: &str, url: &str) -> String {
     r.strip_prefix(sending.as_str()).unwrap_or(r).to_string()
 }
 
-/// indicatif bar for the download (hidden when stderr is no terminal).
-struct Bar(indicatif::ProgressBar);
-
-impl crate::fetch::Progress for Bar {
-    fn set_total(&self, total: Option<u64>) {
-        if let Some(t) = total {
-            self.0.set_length(t);
-        }
-    }
-    fn set_position(&self, pos: u64) {
-        self.0.set_position(pos);
-    }
-    fn message(&self, msg: &str) {
-        self.0.set_message(msg.to_string());
-    }
-}
-
 /// Download the official vocabulary `asset` (verified against the manifest or
 /// the lock), extract its member safely, check it and install it as `out`.
 /// Nothing reaches `out` unless every check passed.
@@ -753,101 +701,19 @@ pub fn fetch_official(
     let dir = out.parent().unwrap_or(Path::new("."));
     let dest = dir.join("downloads").join(dl.cache_name());
     let key = asset.lock_key();
-    let opts = crate::fetch::FetchOptions {
-        connect_timeout: settings.connect_timeout,
-        stall_timeout: settings.stall_timeout,
-        retries: settings.retries,
-        backoff_base: std::time::Duration::from_millis(200),
-        backoff_cap: std::time::Duration::from_secs(2),
-        update_lock: settings.update_lock,
-        ..crate::fetch::FetchOptions::default()
-    };
     say(&format!(
         "fetching the official ORB vocabulary ({})",
         dl.urls.join(", ")
     ));
-    // The fetcher verifies against a scratch copy of the lock entry; the real
-    // lock (trust on first use) records a digest only once the content has
-    // passed every check below — a captive portal's 200 page or a broken
-    // archive must not become the digest every later download is held to.
-    let mut real_lock = crate::fetch::LockFile::load(&settings.lock_path)?;
-    let known = real_lock.get(&key).cloned();
-    let lock_dir = tempfile::tempdir().context("temporary folder for the lock")?;
-    let mut scratch = crate::fetch::LockFile::load(&lock_dir.path().join("algorithms.lock"))?;
-    match &known {
-        Some(e) if !settings.update_lock => scratch
-            .record(&key, e.clone())
-            .context("temporary lock file")?,
-        _ => {
-            if settings.update_lock {
-                // A changed upstream is accepted only from a fresh download.
-                let _ = std::fs::remove_file(&dest);
-            }
-        }
-    }
-    let lock = std::sync::Mutex::new(scratch);
-    let bar =
-        indicatif::ProgressBar::with_draw_target(Some(0), indicatif::ProgressDrawTarget::stderr());
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "  ORBvoc.txt.tar.gz {bytes}/{total_bytes} {binary_bytes_per_sec} eta {eta} {msg}",
-    ) {
-        bar.set_style(style);
-    }
-    let progress = Bar(bar);
-    // Ctrl-C / SIGTERM: stop with the partial download kept as a resumable
-    // `.part` (like `evalctl fetch`), exit 130.
-    let fetch = async {
-        let client = crate::fetch::http_client(&opts)?;
-        let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
-        tokio::select! {
-            r = crate::fetch::fetch_file(&client, &dl, &key, &dest, &opts, &lock, &progress) => {
-                r.map_err(anyhow::Error::from)
-            }
-            _ = tokio::signal::ctrl_c() => Err(interrupted_download()),
-            _ = term.recv() => Err(interrupted_download()),
-        }
+    let describe = crate::fetch::asset::Describe {
+        label: "ORBvoc.txt.tar.gz",
+        update_hint: "evalctl vocab fetch --update-lock",
+        what: "the official vocabulary download",
     };
-    let fetched = crate::fetch::off_runtime(|| {
-        tokio::runtime::Builder::new_current_thread()
-            .enable_all()
-            .build()?
-            .block_on(fetch)
-    });
-    progress.0.finish_and_clear();
-    let fetched = fetched.with_context(|| match &known {
-        Some(e) if !settings.update_lock => format!(
-            "{} holds sha256 {} ({} bytes) for {key}; `evalctl vocab fetch --update-lock` \
-             accepts a changed upstream",
-            settings.lock_path.display(),
-            e.sha256,
-            e.size
-        ),
-        _ => format!("downloading {key}"),
-    })?;
-    // A download reused from the cache names no mirror: the lock knows which.
-    let url = fetched
-        .url
-        .clone()
-        .or_else(|| known.as_ref().and_then(|k| k.url.clone()))
-        .or_else(|| asset.urls.first().cloned());
-    let rec = match check_official(asset, &fetched, url, dir, out) {
-        Ok(r) => r,
-        Err(e) => {
-            // Not a vocabulary we accept: do not keep (or reuse) the download.
-            let _ = std::fs::remove_file(&fetched.path);
-            return Err(e);
-        }
-    };
-    let entry = crate::fetch::LockEntry {
-        size: fetched.size,
-        sha256: fetched.sha256.clone(),
-        url: rec.url.clone(),
-    };
-    if known.as_ref().map(|k| (&k.sha256, k.size)) != Some((&entry.sha256, entry.size)) {
-        real_lock
-            .record(&key, entry)
-            .with_context(|| format!("cannot write {}", settings.lock_path.display()))?;
-    }
+    let (rec, _) =
+        crate::fetch::asset::fetch_checked(&dl, &key, &dest, settings, &describe, |f, url| {
+            check_official(asset, f, url, dir, out)
+        })?;
     Ok(rec)
 }
 

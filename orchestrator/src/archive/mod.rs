@@ -143,6 +143,44 @@ pub fn extract(
     members: &[String],
     limits: &Limits,
 ) -> Result<Stats, ArchiveError> {
+    extract_with(archive, dest, members, limits, &ExtractOptions::default())
+}
+
+/// How a tree is laid out after extraction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExtractOptions {
+    /// Unpack `.zip` files found in the tree (datasets: EuRoC) and drop them.
+    pub nested_zips: bool,
+    /// Keep the executable bit of files (as 0755; never setuid): source trees
+    /// hold scripts. Off for datasets (files 0644).
+    pub executable_bits: bool,
+}
+
+impl Default for ExtractOptions {
+    fn default() -> Self {
+        ExtractOptions {
+            nested_zips: true,
+            executable_bits: false,
+        }
+    }
+}
+
+impl ExtractOptions {
+    /// A source tree: every entry as archived, nested archives kept as files.
+    pub const SOURCE_TREE: ExtractOptions = ExtractOptions {
+        nested_zips: false,
+        executable_bits: true,
+    };
+}
+
+/// [`extract`] with explicit [`ExtractOptions`].
+pub fn extract_with(
+    archive: &Path,
+    dest: &Path,
+    members: &[String],
+    limits: &Limits,
+    options: &ExtractOptions,
+) -> Result<Stats, ArchiveError> {
     if dest.exists() {
         return Err(ArchiveError::Exists(dest.to_path_buf()));
     }
@@ -163,11 +201,12 @@ pub fn extract(
         stats: Stats::default(),
         dirs: HashSet::new(),
         written: Vec::new(),
+        executable_bits: options.executable_bits,
     };
     x.extract_any(archive, Path::new(""), members)?;
     // Zip in zip: unpack each extracted .zip beside itself, then drop it.
     let mut i = 0;
-    while i < x.written.len() {
+    while options.nested_zips && i < x.written.len() {
         let rel = x.written[i].clone();
         i += 1;
         if rel
@@ -211,6 +250,8 @@ struct Extractor {
     dirs: HashSet<PathBuf>,
     /// Files written, relative to `root`, in order.
     written: Vec<PathBuf>,
+    /// Keep executable bits ([`ExtractOptions::executable_bits`]).
+    executable_bits: bool,
 }
 
 /// Check an entry's path and return it as a clean relative path.
@@ -313,7 +354,7 @@ impl Extractor {
                 };
                 self.count_entry()?;
                 let mut f = File::open(archive).map_err(io_err(archive))?;
-                self.write_file(&into.join(rel), &name, &mut f)
+                self.write_file(&into.join(rel), &name, &mut f, 0)
             }
         }
     }
@@ -372,6 +413,7 @@ impl Extractor {
         rel: &Path,
         entry: &str,
         r: &mut dyn Read,
+        mode: u32,
     ) -> Result<(), ArchiveError> {
         self.make_parents(rel, entry)?;
         let abs = self.root.join(rel);
@@ -388,6 +430,11 @@ impl Extractor {
         self.stats.bytes += n;
         if n > remaining {
             return Err(ArchiveError::TooLarge { limit: self.budget });
+        }
+        if self.executable_bits && mode & 0o111 != 0 {
+            use std::os::unix::fs::PermissionsExt;
+            f.set_permissions(std::fs::Permissions::from_mode(0o755))
+                .map_err(io_err(&abs))?;
         }
         self.stats.files += 1;
         self.written.push(rel.to_path_buf());
@@ -481,7 +528,8 @@ impl Extractor {
                     if self.stats.bytes.saturating_add(declared) > self.budget {
                         return Err(ArchiveError::TooLarge { limit: self.budget });
                     }
-                    self.write_file(&rel, &raw, &mut e)?
+                    let mode = e.header().mode().unwrap_or(0);
+                    self.write_file(&rel, &raw, &mut e, mode)?
                 }
                 T::Directory => {
                     self.make_parents(&rel, &raw)?;
@@ -564,7 +612,8 @@ impl Extractor {
                     if self.stats.bytes.saturating_add(e.size()) > self.budget {
                         return Err(ArchiveError::TooLarge { limit: self.budget });
                     }
-                    self.write_file(&rel, &raw, &mut e)?
+                    let mode = e.unix_mode().unwrap_or(0);
+                    self.write_file(&rel, &raw, &mut e, mode)?
                 }
             }
         }

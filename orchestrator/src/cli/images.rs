@@ -9,8 +9,8 @@ use anyhow::Context;
 use clap::Subcommand;
 
 use crate::images::bootstrap::{self, BootstrapOptions};
-use crate::images::{self, BuildContext, BuildOutcome, Images};
-use crate::manifest::algorithms::AlgorithmsManifest;
+use crate::images::{self, BuildOutcome, Images};
+use crate::manifest::algorithms::{AlgorithmsManifest, Source};
 
 /// Top-level `images` command.
 #[derive(Debug, Subcommand)]
@@ -39,6 +39,10 @@ pub enum ImagesCommand {
         /// Where build logs go (default: ~/.cache/evalctl/build-logs).
         #[arg(long)]
         log_dir: Option<PathBuf>,
+        /// Accept upstream source archives whose digest differs from
+        /// algorithms.lock (fresh download) and record the new digest.
+        #[arg(long)]
+        update_lock: bool,
     },
     /// List the images evalctl built, marking those that match the
     /// repository's contexts now.
@@ -71,9 +75,10 @@ pub enum ImagesCommand {
         /// Debian suite.
         #[arg(long, default_value = "bookworm")]
         suite: String,
-        /// Debian mirror (default: the one apt is configured with).
+        /// Debian mirror (default: the one apt is configured with). Not
+        /// evalctl's asset mirror (--mirror).
         #[arg(long)]
-        mirror: Option<String>,
+        debian_mirror: Option<String>,
         /// Re-create it even if it exists.
         #[arg(long)]
         force: bool,
@@ -87,8 +92,16 @@ fn repo_of(manifest: &Path) -> PathBuf {
     }
 }
 
-/// An image to build: `(context name, build args, label)`.
-type Target = (String, BTreeMap<String, String>, String);
+/// An image to build.
+struct Target {
+    /// Build context name.
+    context: String,
+    build_args: BTreeMap<String, String>,
+    /// The algorithm (or context) it was asked for by.
+    label: String,
+    /// Its upstream sources (`images.<context>.sources`).
+    sources: Vec<Source>,
+}
 
 /// The [`Target`] of each requested algorithm.
 fn targets(manifest: &Path, algos: &[String]) -> anyhow::Result<Vec<Target>> {
@@ -98,12 +111,17 @@ fn targets(manifest: &Path, algos: &[String]) -> anyhow::Result<Vec<Target>> {
     } else {
         None
     };
-    let mut out = Vec::new();
+    let sources = |ctx: &str| m.as_ref().map(|m| m.sources_of(ctx)).unwrap_or_default();
+    let mut out: Vec<Target> = Vec::new();
     let from_manifest = |name: &str| -> Option<Target> {
         let a = m.as_ref()?.algorithms.get(name)?;
         let d = a.docker.as_ref()?;
-        images::is_context_name(&d.image)
-            .then(|| (d.image.clone(), d.build_args.clone(), name.to_string()))
+        images::is_context_name(&d.image).then(|| Target {
+            context: d.image.clone(),
+            build_args: d.build_args.clone(),
+            label: name.to_string(),
+            sources: d.sources.clone(),
+        })
     };
     if algos.is_empty() {
         let m = m.as_ref().with_context(|| {
@@ -114,9 +132,13 @@ fn targets(manifest: &Path, algos: &[String]) -> anyhow::Result<Vec<Target>> {
         })?;
         for (name, a) in &m.algorithms {
             if let Some(d) = &a.docker {
-                if images::is_context_name(&d.image) && !out.iter().any(|t: &Target| t.0 == d.image)
-                {
-                    out.push((d.image.clone(), d.build_args.clone(), name.clone()));
+                if images::is_context_name(&d.image) && !out.iter().any(|t| t.context == d.image) {
+                    out.push(Target {
+                        context: d.image.clone(),
+                        build_args: d.build_args.clone(),
+                        label: name.clone(),
+                        sources: d.sources.clone(),
+                    });
                 }
             }
         }
@@ -130,7 +152,12 @@ fn targets(manifest: &Path, algos: &[String]) -> anyhow::Result<Vec<Target>> {
                 .join("Dockerfile")
                 .is_file()
             {
-                out.push((name.clone(), BTreeMap::new(), name.clone()));
+                out.push(Target {
+                    context: name.clone(),
+                    build_args: BTreeMap::new(),
+                    label: name.clone(),
+                    sources: sources(name),
+                });
             } else {
                 anyhow::bail!(
                     "{name:?} is neither an algorithm with a docker: image in {} nor a folder dockerfiles/{name}/",
@@ -157,7 +184,8 @@ impl Command {
                 algo,
                 manifest,
                 log_dir,
-            } => build(&manifest, &algo, log_dir),
+                update_lock,
+            } => build(&manifest, &algo, log_dir, update_lock),
             ImagesCommand::List { manifest, json } => list(&manifest, json),
             ImagesCommand::Bench {
                 seconds,
@@ -192,7 +220,7 @@ impl Command {
             ImagesCommand::Bootstrap {
                 image,
                 suite,
-                mirror,
+                debian_mirror: mirror,
                 force,
             } => {
                 let rt = runtime()?;
@@ -219,19 +247,28 @@ impl Command {
     }
 }
 
-fn build(manifest: &Path, algos: &[String], log_dir: Option<PathBuf>) -> anyhow::Result<ExitCode> {
+fn build(
+    manifest: &Path,
+    algos: &[String],
+    log_dir: Option<PathBuf>,
+    update_lock: bool,
+) -> anyhow::Result<ExitCode> {
     let repo = repo_of(manifest);
     let list = targets(manifest, algos)?;
     let log_dir = log_dir.unwrap_or_else(|| crate::algos::cache_root().join("build-logs"));
     let rt = runtime()?;
     rt.block_on(async {
-        let imgs = Images::open(&repo, &log_dir).await?;
+        let mut imgs = Images::open(&repo, &log_dir).await?;
+        imgs.fetch.update_lock = update_lock;
         let mut failed = 0;
-        for (ctx, args, label) in &list {
+        for t in &list {
+            let (ctx, label) = (&t.context, &t.label);
             let bar = indicatif::ProgressBar::new_spinner();
             bar.enable_steady_tick(Duration::from_millis(200));
             bar.set_message(format!("{ctx}: checking"));
-            let r = imgs.ensure(ctx, args, Some(&bar)).await;
+            let r = imgs
+                .ensure(ctx, &t.build_args, &t.sources, Some(&bar))
+                .await;
             bar.finish_and_clear();
             match r {
                 Ok(BuildOutcome::Cached { tag, .. }) => {
@@ -256,10 +293,19 @@ fn build(manifest: &Path, algos: &[String], log_dir: Option<PathBuf>) -> anyhow:
 
 fn list(manifest: &Path, json: bool) -> anyhow::Result<ExitCode> {
     let repo = repo_of(manifest);
+    let sources: BTreeMap<String, Vec<Source>> = if manifest.is_file() {
+        let m = AlgorithmsManifest::load(manifest)?;
+        m.images
+            .keys()
+            .map(|k| (k.clone(), m.sources_of(k)))
+            .collect()
+    } else {
+        BTreeMap::new()
+    };
     let rt = runtime()?;
     rt.block_on(async {
         let imgs = Images::open(&repo, &repo).await?;
-        let rows = imgs.list().await?;
+        let rows = imgs.list(&sources).await?;
         if json {
             println!("{}", serde_json::to_string_pretty(&rows)?);
             return Ok(ExitCode::SUCCESS);
@@ -288,11 +334,19 @@ fn list(manifest: &Path, json: bool) -> anyhow::Result<ExitCode> {
                 .collect();
             names.sort();
             for n in names {
-                if let Ok(ctx) = BuildContext::assemble(&repo, &n, &BTreeMap::new()) {
-                    let tag = ctx.tag();
-                    if !rows.iter().any(|r| r.tag == tag) {
+                let srcs = sources.get(&n).map(Vec::as_slice).unwrap_or(&[]);
+                match imgs.tag_of(&n, &BTreeMap::new(), srcs) {
+                    Ok(Some(tag)) if !rows.iter().any(|r| r.tag == tag) => {
                         println!("{n:<20} {tag:<40} {:<14} {:>9}  (not built)", "-", "-");
                     }
+                    Ok(None) => {
+                        let tag = format!("{}:?", images::context::repository(&n));
+                        println!(
+                            "{n:<20} {tag:<40} {:<14} {:>9}  (not built; sources not fetched yet)",
+                            "-", "-"
+                        );
+                    }
+                    _ => {}
                 }
             }
         }

@@ -13,6 +13,7 @@ pub mod analysis;
 pub mod datasets;
 pub mod demo;
 pub mod images;
+pub mod mirror;
 pub mod report;
 pub mod runs;
 pub mod scoring;
@@ -21,8 +22,24 @@ pub mod scoring;
 #[derive(Debug, Parser)]
 #[command(name = "evalctl", version, about, long_about = None)]
 pub struct Cli {
+    /// A folder (DIR, file://DIR) or server (http(s)://…) holding assets by
+    /// file name, tried before the manifests' URLs for every download:
+    /// dataset archives, the ORB vocabulary, image sources (default:
+    /// $EVALCTL_MIRROR). `evalctl mirror export DIR` makes one.
+    #[arg(long, global = true, value_name = "DIR|URL")]
+    pub mirror: Option<String>,
     #[command(subcommand)]
     pub command: Command,
+}
+
+impl Cli {
+    /// Apply the global options, then run the subcommand.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        if let Some(m) = &self.mirror {
+            crate::fetch::mirror::set(crate::fetch::mirror::Mirror::parse(m));
+        }
+        self.command.run()
+    }
 }
 
 /// Every subcommand of evalctl, grouped by pipeline area.
@@ -36,6 +53,8 @@ pub enum Command {
     Demo(demo::Command),
     #[command(flatten)]
     Images(images::Command),
+    #[command(flatten)]
+    Mirror(mirror::Command),
     #[command(flatten)]
     Report(report::Command),
     #[command(flatten)]
@@ -52,6 +71,7 @@ impl Command {
             Command::Datasets(c) => c.run(),
             Command::Demo(c) => c.run(),
             Command::Images(c) => c.run(),
+            Command::Mirror(c) => c.run(),
             Command::Report(c) => c.run(),
             Command::Runs(c) => c.run(),
             Command::Scoring(c) => c.run(),

@@ -322,17 +322,14 @@ impl Executor for DockerExecutor {
             ))
         })?;
         let (tag, id) = self.rt.block_on(async {
-            let imgs = Images {
-                docker: self.docker.clone(),
-                repo: manifest_dir.to_path_buf(),
-                log_dir: build_log_dir(),
-                wheel_cache: images::wheels::cache_dir(),
-            };
+            let imgs = Images::with(self.docker.clone(), manifest_dir, &build_log_dir());
             if images::is_context_name(&inv.image) {
                 let bar = indicatif::ProgressBar::new_spinner();
                 bar.enable_steady_tick(Duration::from_millis(200));
                 bar.set_message(format!("image {}", inv.image));
-                let r = imgs.ensure(&inv.image, &inv.build_args, Some(&bar)).await;
+                let r = imgs
+                    .ensure(&inv.image, &inv.build_args, &inv.sources, Some(&bar))
+                    .await;
                 bar.finish_and_clear();
                 let out = r.map_err(|e| ExecError::Start(format!("image for {name:?}: {e}")))?;
                 Ok::<_, ExecError>((out.tag().to_string(), out.id().to_string()))
@@ -850,13 +847,8 @@ pub fn benchmark(
     )?;
     let _ = repo_root;
     let tag = ex.rt.block_on(async {
-        let imgs = Images {
-            docker: ex.docker.clone(),
-            repo: ctx_repo.clone(),
-            log_dir: scratch.join("logs"),
-            wheel_cache: images::wheels::cache_dir(),
-        };
-        imgs.ensure("bench", &BTreeMap::new(), None)
+        let imgs = Images::with(ex.docker.clone(), &ctx_repo, &scratch.join("logs"));
+        imgs.ensure("bench", &BTreeMap::new(), &[], None)
             .await
             .map(|o| o.tag().to_string())
     })?;

@@ -9,7 +9,8 @@
 //! 1. **download** its archives (its own `urls`, or the shared `archives` it
 //!    takes members `from`) into `<data_root>/<dataset>/.downloads/`, each
 //!    once, at most `jobs` at a time, resumable and checksummed
-//!    ([`download::fetch_file`]; the lock file is [`lock::LockFile`]);
+//!    ([`download::fetch_file`], the mirror of `--mirror` / `EVALCTL_MIRROR`
+//!    first: [`mirror`]; the lock file is [`lock::LockFile`]);
 //! 2. **extract** them as untrusted input ([`crate::archive`]) into a staging
 //!    directory beside the target;
 //! 3. **adapt** the native layout to the canonical one ([`crate::adapt`]) in
@@ -19,9 +20,11 @@
 //! `local` sequences skip 1–2 (the folder is read in place, copied into the
 //! canonical layout); `synthetic` ones are rendered by their adapter.
 
+pub mod asset;
 pub mod download;
 pub mod hash;
 pub mod lock;
+pub mod mirror;
 pub mod space;
 
 use std::collections::{BTreeMap, VecDeque};
@@ -33,8 +36,10 @@ use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-pub use download::{fetch_file, Fetched, NoProgress, Progress};
+pub use download::{Fetched, NoProgress, Progress};
 pub use lock::{LockEntry, LockFile};
+/// The downloader with the mirror hook: every fetch goes through it.
+pub use mirror::fetch_file;
 
 pub use crate::manifest::datasets::SequenceSelection;
 use crate::manifest::datasets::{Dataset, DatasetKind, DatasetsManifest, Download, Sequence};
@@ -92,7 +97,7 @@ pub struct MirrorFailure {
 /// Why a fetch failed.
 #[derive(Debug, Error)]
 pub enum FetchError {
-    #[error("{key}: every mirror failed:{}", fmt_failures(.failures))]
+    #[error("{key}: every mirror failed:{}{}", fmt_failures(.failures), mirror::hint(.key))]
     AllMirrorsFailed {
         key: String,
         failures: Vec<MirrorFailure>,

@@ -10,6 +10,7 @@
 //! | `runners/<runner>/…`              | `runners/<runner>/…`            |
 //! | `runners/common/…`                | `runners/common/…`              |
 //! | wheels named in `context.yaml`    | `wheels/<file>` (sha256-checked) |
+//! | sources of `images.<name>` in algorithms.yaml | `<into>/…` (`src/<S>/…`) |
 //!
 //! `<runner>` is `<name>` unless `dockerfiles/<name>/context.yaml` says
 //! `runner: <other>` (the built-in ORB-SLAM3 image `orb_slam3_wheel` reuses
@@ -25,7 +26,12 @@
 //! fragment changes every image using it) and the build arguments (sorted
 //! `key=value`). Wheels enter through `context.yaml`, which pins their sha256,
 //! not through their bytes: the tag is computable without downloading them,
-//! which the docker executor does before every run. File modification times,
+//! which the docker executor does before every run. Upstream sources
+//! ([`super::sources`]) enter the same way, as a line per source with its
+//! name, commit, sha256 (the manifest's, else the one `algorithms.lock`
+//! trusted on first use), `strip` and `into` — not their URLs, so moving to a
+//! mirror rebuilds nothing, and any change of what lands in the context
+//! changes the tag. File modification times,
 //! owners and the order on disk do not enter, so a fresh clone gets the same
 //! tags. The base image does not enter either (it is named in the Dockerfile's
 //! `FROM` line, which does): re-bootstrapping the base under the same name
@@ -67,6 +73,8 @@ pub enum ContextError {
     ContextYaml { path: PathBuf, message: String },
     #[error("wheel {file}: {message}")]
     Wheel { file: String, message: String },
+    #[error("source {name}: {message}")]
+    Source { name: String, message: String },
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ContextError + '_ {
@@ -128,7 +136,19 @@ pub struct ContextFile {
     pub bytes: Vec<u8>,
 }
 
-/// An assembled build context (without the wheels' bytes; see [`BuildContext::tar`]).
+/// What of an upstream source enters the context hash (see the module docs).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SourcePin {
+    pub name: String,
+    pub commit: String,
+    /// The archive's sha256 (manifest or lock).
+    pub sha256: String,
+    pub strip: Option<String>,
+    /// Path inside the context, `src/…`.
+    pub into: String,
+}
+
+/// An assembled build context (without the wheels' or sources' bytes; see [`BuildContext::tar`]).
 #[derive(Debug, Clone)]
 pub struct BuildContext {
     /// Image name (folder under `dockerfiles/`).
@@ -137,6 +157,8 @@ pub struct BuildContext {
     pub files: Vec<ContextFile>,
     pub build_args: BTreeMap<String, String>,
     pub spec: ContextSpec,
+    /// Upstream sources put into the context at their `into`.
+    pub sources: Vec<SourcePin>,
     /// Hex SHA-256 of the context (see the module docs).
     pub hash: String,
 }
@@ -147,11 +169,22 @@ pub fn repository(name: &str) -> String {
 }
 
 impl BuildContext {
-    /// Assemble the context of image `name` from the repository at `repo`.
+    /// Assemble the context of image `name` from the repository at `repo`
+    /// (an image without upstream sources).
     pub fn assemble(
         repo: &Path,
         name: &str,
         build_args: &BTreeMap<String, String>,
+    ) -> Result<BuildContext, ContextError> {
+        Self::assemble_with(repo, name, build_args, &[])
+    }
+
+    /// Assemble the context of image `name` with its upstream `sources`.
+    pub fn assemble_with(
+        repo: &Path,
+        name: &str,
+        build_args: &BTreeMap<String, String>,
+        sources: &[SourcePin],
     ) -> Result<BuildContext, ContextError> {
         if name.is_empty()
             || name == FRAGMENTS_DIR
@@ -264,12 +297,30 @@ impl BuildContext {
             });
         }
         files.sort_by(|a, b| a.path.cmp(&b.path));
-        let hash = context_hash(files.iter().chain(hashed_extra.iter()), build_args);
+        // A source's tree must not collide with the repository's files.
+        for sp in sources {
+            let prefix = format!("{}/", sp.into);
+            if let Some(f) = files
+                .iter()
+                .find(|f| f.path == sp.into || f.path.starts_with(&prefix))
+            {
+                return Err(ContextError::Source {
+                    name: sp.name.clone(),
+                    message: format!(
+                        "its `into` {:?} is also a path of the build context ({}); \
+                         choose another `into`",
+                        sp.into, f.path
+                    ),
+                });
+            }
+        }
+        let hash = context_hash(files.iter().chain(hashed_extra.iter()), build_args, sources);
         Ok(BuildContext {
             name: name.to_string(),
             files,
             build_args: build_args.clone(),
             spec,
+            sources: sources.to_vec(),
             hash,
         })
     }
@@ -282,6 +333,17 @@ impl BuildContext {
     /// The context as a tar archive, with the wheels (already fetched into
     /// `wheel_dir`, see [`super::wheels`]) under `wheels/`.
     pub fn tar(&self, wheel_dir: Option<&Path>) -> Result<Vec<u8>, ContextError> {
+        self.tar_with(wheel_dir, &BTreeMap::new())
+    }
+
+    /// [`Self::tar`] with each source's extracted tree (`trees`: source name
+    /// → folder) under its `into`. Files keep their executable bit, symlinks
+    /// stay symlinks (their targets were checked at extraction).
+    pub fn tar_with(
+        &self,
+        wheel_dir: Option<&Path>,
+        trees: &BTreeMap<String, PathBuf>,
+    ) -> Result<Vec<u8>, ContextError> {
         let mut b = tar::Builder::new(Vec::new());
         let mut dirs = std::collections::BTreeSet::new();
         let mut entries: Vec<(String, bool, Vec<u8>)> = self
@@ -289,6 +351,15 @@ impl BuildContext {
             .iter()
             .map(|f| (f.path.clone(), f.executable, f.bytes.clone()))
             .collect();
+        let mut links: Vec<(String, PathBuf)> = Vec::new();
+        for sp in &self.sources {
+            let root = trees.get(&sp.name).ok_or_else(|| ContextError::Source {
+                name: sp.name.clone(),
+                message: "not fetched; sources must be fetched before the context is packed".into(),
+            })?;
+            tree_entries(root, root, &sp.into, &mut entries, &mut links)?;
+        }
+        entries.sort_by(|a, b| a.0.cmp(&b.0));
         if !self.spec.wheels.is_empty() {
             let wd = wheel_dir.ok_or_else(|| ContextError::Wheel {
                 file: self.spec.wheels[0].file.clone(),
@@ -309,24 +380,7 @@ impl BuildContext {
             entries.sort_by(|a, b| a.0.cmp(&b.0));
         }
         for (path, exec, bytes) in &entries {
-            // Parent folders first, once each, so extraction order is fixed.
-            let mut acc = String::new();
-            let parts: Vec<&str> = path.split('/').collect();
-            for part in &parts[..parts.len() - 1] {
-                acc.push_str(part);
-                acc.push('/');
-                if dirs.insert(acc.clone()) {
-                    let mut h = tar::Header::new_gnu();
-                    h.set_entry_type(tar::EntryType::Directory);
-                    h.set_mode(0o755);
-                    h.set_size(0);
-                    h.set_mtime(0);
-                    h.set_uid(0);
-                    h.set_gid(0);
-                    b.append_data(&mut h, &acc, std::io::empty())
-                        .map_err(io_err(Path::new(&acc)))?;
-                }
-            }
+            append_parents(&mut b, &mut dirs, path)?;
             let mut h = tar::Header::new_gnu();
             h.set_entry_type(tar::EntryType::Regular);
             h.set_mode(if *exec { 0o755 } else { 0o644 });
@@ -337,14 +391,96 @@ impl BuildContext {
             b.append_data(&mut h, path, bytes.as_slice())
                 .map_err(io_err(Path::new(path)))?;
         }
+        links.sort();
+        for (path, target) in &links {
+            append_parents(&mut b, &mut dirs, path)?;
+            let mut h = tar::Header::new_gnu();
+            h.set_entry_type(tar::EntryType::Symlink);
+            h.set_mode(0o777);
+            h.set_size(0);
+            h.set_mtime(0);
+            h.set_uid(0);
+            h.set_gid(0);
+            b.append_link(&mut h, path, target)
+                .map_err(io_err(Path::new(path)))?;
+        }
         b.into_inner().map_err(io_err(Path::new("<tar>")))
     }
+}
+
+/// Parent folders of `path` first, once each, so extraction order is fixed.
+fn append_parents(
+    b: &mut tar::Builder<Vec<u8>>,
+    dirs: &mut std::collections::BTreeSet<String>,
+    path: &str,
+) -> Result<(), ContextError> {
+    let mut acc = String::new();
+    let parts: Vec<&str> = path.split('/').collect();
+    for part in &parts[..parts.len() - 1] {
+        acc.push_str(part);
+        acc.push('/');
+        if dirs.insert(acc.clone()) {
+            let mut h = tar::Header::new_gnu();
+            h.set_entry_type(tar::EntryType::Directory);
+            h.set_mode(0o755);
+            h.set_size(0);
+            h.set_mtime(0);
+            h.set_uid(0);
+            h.set_gid(0);
+            b.append_data(&mut h, &acc, std::io::empty())
+                .map_err(io_err(Path::new(&acc)))?;
+        }
+    }
+    Ok(())
+}
+
+/// Every file and symlink under `dir` (a source's extracted tree rooted at
+/// `root`) as context entries under `into`. Symlinks are kept as links.
+fn tree_entries(
+    root: &Path,
+    dir: &Path,
+    into: &str,
+    entries: &mut Vec<(String, bool, Vec<u8>)>,
+    links: &mut Vec<(String, PathBuf)>,
+) -> Result<(), ContextError> {
+    use std::os::unix::fs::PermissionsExt;
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .map_err(io_err(dir))?
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(io_err(dir))?;
+    names.sort_by_key(|e| e.file_name());
+    for e in names {
+        let path = e.path();
+        let rel = path.strip_prefix(root).unwrap_or(&path);
+        let Some(rel) = rel.to_str() else {
+            return Err(ContextError::Io {
+                path: path.clone(),
+                source: std::io::Error::other("file name is not UTF-8"),
+            });
+        };
+        let full = format!("{into}/{rel}");
+        let meta = std::fs::symlink_metadata(&path).map_err(io_err(&path))?;
+        if meta.file_type().is_symlink() {
+            let target = std::fs::read_link(&path).map_err(io_err(&path))?;
+            links.push((full, target));
+        } else if meta.is_dir() {
+            tree_entries(root, &path, into, entries, links)?;
+        } else if meta.is_file() {
+            entries.push((
+                full,
+                meta.permissions().mode() & 0o111 != 0,
+                std::fs::read(&path).map_err(io_err(&path))?,
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// SHA-256 over the context (see the module docs for what enters).
 fn context_hash<'a>(
     files: impl Iterator<Item = &'a ContextFile>,
     build_args: &BTreeMap<String, String>,
+    sources: &[SourcePin],
 ) -> String {
     let mut h = Sha256::new();
     h.update(b"evalctl-image-context v1\n");
@@ -366,6 +502,23 @@ fn context_hash<'a>(
     for (k, v) in build_args {
         h.update(format!("arg {}={}\n", k.len(), k).as_bytes());
         h.update(format!("{}:{}\n", v.len(), v).as_bytes());
+    }
+    // Sources: one line each, every field length-prefixed (no field can fake
+    // another's boundary). Absent for an image without sources, so the tags
+    // of such images are what they were before sources existed.
+    for sp in sources {
+        let strip = sp.strip.as_deref().unwrap_or("");
+        h.update(b"source");
+        for f in [
+            &sp.name,
+            &sp.commit,
+            &sp.sha256.to_ascii_lowercase(),
+            strip,
+            &sp.into,
+        ] {
+            h.update(format!(" {}:{f}", f.len()).as_bytes());
+        }
+        h.update(b"\n");
     }
     hex::encode(h.finalize())
 }

@@ -14,6 +14,10 @@
 //! temporary name and renamed when the build ends) with an indicatif line
 //! showing the current `Step n/m`. A failed build is an error naming the log.
 //!
+//! Upstream sources (`images.<name>.sources` in algorithms.yaml) are fetched
+//! on the host before a build ([`sources`]) and put into the context; the
+//! build itself needs no network beyond Debian's packages.
+//!
 //! Machines without a registry cannot `FROM debian:…`, so
 //! [`bootstrap::bootstrap`] creates the base image `evalctl/base:bookworm`
 //! from a debootstrap root filesystem (`docker import`); the images evalctl
@@ -21,6 +25,7 @@
 
 pub mod bootstrap;
 pub mod context;
+pub mod sources;
 pub mod wheels;
 
 use std::collections::{BTreeMap, HashMap};
@@ -32,7 +37,8 @@ use bollard::Docker;
 use futures_util::StreamExt;
 use thiserror::Error;
 
-pub use context::{BuildContext, ContextError};
+use crate::manifest::algorithms::Source;
+pub use context::{BuildContext, ContextError, SourcePin};
 
 /// The base image evalctl bootstraps and its own images build on.
 pub const BASE_IMAGE: &str = "evalctl/base:bookworm";
@@ -64,6 +70,10 @@ pub enum ImageError {
     },
     #[error("bootstrap: {0}")]
     Bootstrap(String),
+    /// A source could not be fetched or extracted (the text names it, its
+    /// URLs and the mirror option).
+    #[error("{0}")]
+    Source(String),
 }
 
 /// Connect to the engine named by `DOCKER_HOST` (default: the local socket)
@@ -130,26 +140,83 @@ pub struct Images {
     pub log_dir: PathBuf,
     /// Where pinned wheels are cached.
     pub wheel_cache: PathBuf,
+    /// Where upstream source archives are cached ([`sources::cache_dir`]).
+    pub source_cache: PathBuf,
+    /// How sources are fetched; its lock is `algorithms.lock` beside the manifest.
+    pub fetch: crate::fetch::asset::FetchSettings,
 }
 
 impl Images {
     /// Connect to the engine; logs under `log_dir`, wheels in the default cache.
     pub async fn open(repo: &Path, log_dir: &Path) -> Result<Images, ImageError> {
-        Ok(Images {
-            docker: connect().await?,
+        Ok(Images::with(connect().await?, repo, log_dir))
+    }
+
+    /// The images stage of the repository at `repo` (the manifest's folder)
+    /// on engine `docker`: wheels and sources in the default caches, sources
+    /// locked in `<repo>/algorithms.lock`.
+    pub fn with(docker: Docker, repo: &Path, log_dir: &Path) -> Images {
+        Images {
+            docker,
             repo: repo.to_path_buf(),
             log_dir: log_dir.to_path_buf(),
             wheel_cache: wheels::cache_dir(),
-        })
+            source_cache: sources::cache_dir(),
+            fetch: crate::fetch::asset::FetchSettings::new(crate::algos::vocab::lock_path_for(
+                repo,
+            )),
+        }
     }
 
-    /// The tag image `name` would have now (no engine call).
+    /// The tag image `name` would have now (no engine call, no download);
+    /// `None` when a source's digest is not known yet (before its first
+    /// download, trust on first use).
     pub fn tag_of(
         &self,
         name: &str,
         build_args: &BTreeMap<String, String>,
-    ) -> Result<String, ImageError> {
-        Ok(BuildContext::assemble(&self.repo, name, build_args)?.tag())
+        sources: &[Source],
+    ) -> Result<Option<String>, ImageError> {
+        let lock = crate::fetch::LockFile::load(&self.fetch.lock_path)
+            .map_err(|e| ImageError::Source(format!("{e:#}")))?;
+        let Some(pins) = sources
+            .iter()
+            .map(|s| sources::pin(s, &lock))
+            .collect::<Option<Vec<_>>>()
+        else {
+            return Ok(None);
+        };
+        Ok(Some(
+            BuildContext::assemble_with(&self.repo, name, build_args, &pins)?.tag(),
+        ))
+    }
+
+    /// Fetch `source` of image `image` (see [`sources::fetch`]).
+    fn fetch_source(
+        &self,
+        image: &str,
+        source: &Source,
+        progress: Option<&indicatif::ProgressBar>,
+    ) -> Result<sources::SourceTree, ImageError> {
+        if let Some(p) = progress {
+            p.set_message(format!("{image}: fetching source {}", source.file_name()));
+        }
+        std::fs::create_dir_all(&self.source_cache).map_err(|e| ImageError::Io {
+            path: self.source_cache.clone(),
+            source: e,
+        })?;
+        let (cache, settings) = (self.source_cache.clone(), self.fetch.clone());
+        let (image, source) = (image.to_string(), source.clone());
+        // The downloader blocks on its own runtime: off this one's workers.
+        let r = std::thread::scope(|s| {
+            s.spawn(|| sources::fetch(&image, &source, &cache, &settings))
+                .join()
+                .unwrap_or_else(|_| Err(anyhow::anyhow!("the source fetch thread panicked")))
+        });
+        r.map_err(|e| match e.downcast::<crate::exec::Interrupted>() {
+            Ok(i) => ImageError::Source(i.0),
+            Err(e) => ImageError::Source(format!("{e:#}")),
+        })
     }
 
     /// The image ID of `reference`, or `None` when the engine has no such image.
@@ -163,25 +230,62 @@ impl Images {
         }
     }
 
-    /// Build image `name` unless its content tag exists already.
+    /// Build image `name` with its upstream `sources` unless its content tag
+    /// exists already. A source whose digest is not known yet is fetched
+    /// first (its digest enters the tag); the others only when a build runs.
     pub async fn ensure(
         &self,
         name: &str,
         build_args: &BTreeMap<String, String>,
+        sources: &[Source],
         progress: Option<&indicatif::ProgressBar>,
     ) -> Result<BuildOutcome, ImageError> {
-        let ctx = BuildContext::assemble(&self.repo, name, build_args)?;
+        let lock = crate::fetch::LockFile::load(&self.fetch.lock_path)
+            .map_err(|e| ImageError::Source(format!("{e:#}")))?;
+        let mut trees: BTreeMap<String, sources::SourceTree> = BTreeMap::new();
+        let mut pins = Vec::new();
+        for s in sources {
+            match sources::pin(s, &lock) {
+                Some(p) => pins.push(p),
+                None => {
+                    let t = self.fetch_source(name, s, progress)?;
+                    pins.push(t.pin.clone());
+                    trees.insert(s.name.clone(), t);
+                }
+            }
+        }
+        let ctx = BuildContext::assemble_with(&self.repo, name, build_args, &pins)?;
         let tag = ctx.tag();
         if let Some(id) = self.image_id(&tag).await? {
             return Ok(BuildOutcome::Cached { tag, id });
         }
-        self.build(&ctx, progress).await
+        for s in sources {
+            if !trees.contains_key(&s.name) {
+                let t = self.fetch_source(name, s, progress)?;
+                trees.insert(s.name.clone(), t);
+            }
+        }
+        let roots: BTreeMap<String, PathBuf> = trees
+            .iter()
+            .map(|(k, t)| (k.clone(), t.root.clone()))
+            .collect();
+        self.build_with(&ctx, &roots, progress).await
     }
 
-    /// Build `ctx` (always invokes the engine's build).
+    /// Build `ctx` (always invokes the engine's build; no upstream sources).
     pub async fn build(
         &self,
         ctx: &BuildContext,
+        progress: Option<&indicatif::ProgressBar>,
+    ) -> Result<BuildOutcome, ImageError> {
+        self.build_with(ctx, &BTreeMap::new(), progress).await
+    }
+
+    /// Build `ctx` with the sources' extracted trees (source name → folder).
+    pub async fn build_with(
+        &self,
+        ctx: &BuildContext,
+        trees: &BTreeMap<String, PathBuf>,
         progress: Option<&indicatif::ProgressBar>,
     ) -> Result<BuildOutcome, ImageError> {
         let tag = ctx.tag();
@@ -195,7 +299,7 @@ impl Images {
             }
             wheels::fetch(&ctx.spec.wheels, &self.wheel_cache)?;
         }
-        let tar = ctx.tar(Some(&self.wheel_cache))?;
+        let tar = ctx.tar_with(Some(&self.wheel_cache), trees)?;
         std::fs::create_dir_all(&self.log_dir).map_err(|source| ImageError::Io {
             path: self.log_dir.clone(),
             source,
@@ -289,8 +393,12 @@ impl Images {
     }
 
     /// Every image evalctl built (label `evalctl.image`), newest first, with
-    /// whether it matches the repository's context now.
-    pub async fn list(&self) -> Result<Vec<ImageRow>, ImageError> {
+    /// whether it matches the repository's context now (`sources`: each
+    /// image's upstream sources, from the manifest's `images:`).
+    pub async fn list(
+        &self,
+        sources: &BTreeMap<String, Vec<Source>>,
+    ) -> Result<Vec<ImageRow>, ImageError> {
         let filters = HashMap::from([("label", vec![LABEL_IMAGE])]);
         let opts = ListImagesOptionsBuilder::default()
             .filters(&filters)
@@ -305,7 +413,15 @@ impl Images {
             // compares against the no-argument context, the usual case.
             let cur = current_tags
                 .entry(name.clone())
-                .or_insert_with(|| self.tag_of(&name, &BTreeMap::new()).ok())
+                .or_insert_with(|| {
+                    self.tag_of(
+                        &name,
+                        &BTreeMap::new(),
+                        sources.get(&name).map(Vec::as_slice).unwrap_or(&[]),
+                    )
+                    .ok()
+                    .flatten()
+                })
                 .clone();
             let tags = if img.repo_tags.is_empty() {
                 vec!["<none>".to_string()]

@@ -64,6 +64,133 @@ pub struct AlgorithmsManifest {
     /// every member (e.g. its mono and RGB-D variants).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub groups: BTreeMap<String, Vec<String>>,
+    /// Per build context (`dockerfiles/<name>/`): what evalctl fetches on the
+    /// host and puts into the context (see [`ImageSpec`]).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub images: BTreeMap<String, ImageSpec>,
+}
+
+/// `images.<name>:` — what the build context `dockerfiles/<name>/` needs
+/// besides its own files.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImageSpec {
+    /// Upstream source archives, fetched on the host (the datasets'
+    /// downloader: mirrors, resume, sha256 or trust on first use in
+    /// `algorithms.lock` under `sources/<file name>`), extracted safely and put
+    /// into the build context at their `into` path.
+    #[serde(default)]
+    pub sources: Vec<serde_saphyr::Spanned<Source>>,
+}
+
+/// One upstream source archive of an image (`images.<name>.sources[i]`).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Source {
+    /// Unique within the image; the default file name's stem.
+    pub name: String,
+    /// Mirrors in order (the GitHub archive of the commit first).
+    pub urls: Vec<String>,
+    /// The pinned upstream commit (40 hex digits).
+    pub commit: String,
+    /// sha256 of the archive; absent: trust on first use (`algorithms.lock`,
+    /// key `sources/<file name>`, recorded only after a safe extraction).
+    #[serde(default)]
+    pub sha256: Option<String>,
+    /// Size of the archive in bytes, when known.
+    #[serde(default)]
+    pub size: Option<u64>,
+    /// The archive's top folder, whose contents go to `into` (absent: the
+    /// archive's root is the tree).
+    #[serde(default)]
+    pub strip: Option<String>,
+    /// Where the tree goes inside the build context: `src/<...>`.
+    pub into: String,
+    /// Cache and mirror file name (default `<name>-<commit>.tar.gz`).
+    #[serde(default)]
+    pub file_name: Option<String>,
+}
+
+impl Source {
+    /// The file the cache and a mirror hold: `file_name`, else `<name>-<commit>.tar.gz`.
+    pub fn file_name(&self) -> String {
+        self.file_name
+            .clone()
+            .unwrap_or_else(|| format!("{}-{}.tar.gz", self.name, self.commit))
+    }
+
+    /// The download as the fetcher sees it.
+    pub fn download(&self) -> crate::manifest::datasets::Download {
+        crate::manifest::datasets::Download {
+            urls: self.urls.clone(),
+            sha256: self.sha256.as_ref().map(|s| s.to_ascii_lowercase()),
+            size: self.size,
+            file_name: Some(self.file_name()),
+        }
+    }
+
+    /// Its key in `algorithms.lock`: `sources/<file name>`.
+    pub fn lock_key(&self) -> String {
+        format!("sources/{}", self.file_name())
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        let plain = |s: &str| {
+            !s.is_empty()
+                && !s.starts_with('.')
+                && s.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "._-".contains(c))
+        };
+        if !plain(&self.name) {
+            return Err(format!(
+                "name {:?} may use letters, digits, '_', '-', '.' only (it names the cached file)",
+                self.name
+            ));
+        }
+        if self.urls.is_empty() {
+            return Err("`urls` is empty; list at least one mirror".into());
+        }
+        for u in &self.urls {
+            if !(u.starts_with("https://") || u.starts_with("http://")) {
+                return Err(format!("url {u:?} must start with https:// or http://"));
+            }
+        }
+        if !(self.commit.len() == 40 && self.commit.chars().all(|c| c.is_ascii_hexdigit())) {
+            return Err(format!(
+                "commit {:?} must be the full 40-hex-digit commit id",
+                self.commit
+            ));
+        }
+        crate::manifest::datasets::check_sha(self.sha256.as_deref())?;
+        if let Some(f) = &self.file_name {
+            if !plain(f) {
+                return Err(format!(
+                    "file_name {f:?} must be one plain file name (letters, digits, '_', '-', '.')"
+                ));
+            }
+        }
+        if let Some(s) = &self.strip {
+            if crate::archive::clean_rel(s).is_none_or(|p| p.components().count() != 1) {
+                return Err(format!(
+                    "strip {s:?} must be the archive's top folder (one path component)"
+                ));
+            }
+        }
+        let into_ok = !self.into.starts_with('/')
+            && self
+                .into
+                .split('/')
+                .all(|c| !c.is_empty() && c != "." && c != "..")
+            && self.into.split('/').count() >= 2
+            && self.into.starts_with("src/");
+        if !into_ok {
+            return Err(format!(
+                "into {:?} must be a path under src/ (e.g. src/{}) without `..`",
+                self.into, self.name
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// The camera setup an algorithm consumes.
@@ -305,6 +432,11 @@ pub struct DockerInvocation {
     pub network: bool,
     #[serde(default)]
     pub env: BTreeMap<String, String>,
+    /// The `images.<image>.sources` of the manifest, bound at load (not a
+    /// key of `docker:`), so whoever builds the image from this entry alone
+    /// (the docker executor) fetches the same sources as `images build`.
+    #[serde(skip)]
+    pub sources: Vec<Source>,
 }
 
 fn default_docker_runner() -> String {
@@ -454,16 +586,32 @@ impl SequenceFilter {
 impl AlgorithmsManifest {
     /// Load and validate `algorithms.yaml`.
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
-        let m: AlgorithmsManifest = super::load_yaml(path)?;
+        let mut m: AlgorithmsManifest = super::load_yaml(path)?;
         m.validate(&path.display().to_string())?;
+        m.bind_sources();
         Ok(m)
     }
 
     /// Parse and validate manifest text (`label` names it in errors).
     pub fn from_str_labeled(text: &str, label: &str) -> Result<Self, ManifestError> {
-        let m: AlgorithmsManifest = super::from_yaml_str(text, label)?;
+        let mut m: AlgorithmsManifest = super::from_yaml_str(text, label)?;
         m.validate(label)?;
+        m.bind_sources();
         Ok(m)
+    }
+
+    /// Give every `docker:` invocation the sources of its image.
+    fn bind_sources(&mut self) {
+        let images = std::mem::take(&mut self.images);
+        for a in self.algorithms.values_mut() {
+            if let Some(d) = a.docker.as_mut() {
+                d.sources = images
+                    .get(&d.image)
+                    .map(|s| s.sources.iter().map(|x| x.value.clone()).collect())
+                    .unwrap_or_default();
+            }
+        }
+        self.images = images;
     }
 
     /// Cross-field rules serde cannot express.
@@ -569,6 +717,7 @@ impl AlgorithmsManifest {
                 ));
             }
         }
+        self.validate_images(label)?;
         // One download file, one definition: assets share the download cache
         // and the lock by file name, so two different definitions under one
         // name would fight over both.
@@ -595,6 +744,100 @@ impl AlgorithmsManifest {
             }
         }
         Ok(())
+    }
+
+    /// The `images:` rules: context names, each source valid, names and
+    /// `into` paths unique in an image (no `into` inside another), and one
+    /// definition per cached file name across images (they share the cache
+    /// and the lock). Errors name `file:line:column` of the source entry.
+    fn validate_images(&self, label: &str) -> Result<(), ManifestError> {
+        let at = |loc: &serde_saphyr::Location, what: String| {
+            let path = if loc.line() > 0 {
+                format!("{label}:{}:{}", loc.line(), loc.column())
+            } else {
+                label.to_string()
+            };
+            ManifestError::Invalid {
+                path,
+                message: what,
+            }
+        };
+        let mut files: BTreeMap<String, (String, &Source)> = BTreeMap::new();
+        for (image, spec) in &self.images {
+            if image.is_empty()
+                || image.starts_with('.')
+                || image == "fragments"
+                || !image
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "_-.".contains(c))
+            {
+                return Err(ManifestError::Invalid {
+                    path: label.to_string(),
+                    message: format!(
+                        "images.{image}: image names are folders under dockerfiles/ \
+                         (lower-case letters, digits, '_', '-', '.')"
+                    ),
+                });
+            }
+            let mut names: Vec<&str> = Vec::new();
+            let mut intos: Vec<&str> = Vec::new();
+            for (i, sp) in spec.sources.iter().enumerate() {
+                let s = &sp.value;
+                let loc = &sp.referenced;
+                let here = format!("images.{image}.sources[{i}] ({})", s.name);
+                s.validate().map_err(|m| at(loc, format!("{here}: {m}")))?;
+                if names.contains(&s.name.as_str()) {
+                    return Err(at(
+                        loc,
+                        format!("{here}: another source of image {image:?} has this name"),
+                    ));
+                }
+                names.push(&s.name);
+                let nested = |a: &str, b: &str| a == b || a.starts_with(&format!("{b}/"));
+                if let Some(o) = intos
+                    .iter()
+                    .find(|o| nested(&s.into, o) || nested(o, &s.into))
+                {
+                    return Err(at(
+                        loc,
+                        format!(
+                            "{here}: into {:?} overlaps {o:?} of another source of image {image:?}",
+                            s.into
+                        ),
+                    ));
+                }
+                intos.push(&s.into);
+                let f = s.file_name();
+                match files.get(&f) {
+                    Some((other, first))
+                        if (&first.commit, &first.sha256, first.size)
+                            != (&s.commit, &s.sha256, s.size) =>
+                    {
+                        return Err(at(
+                            loc,
+                            format!(
+                                "{here}: file name {f:?} is also used by {other} with another \
+                                 commit, sha256 or size; they share the cache and \
+                                 algorithms.lock: give one a different `file_name`"
+                            ),
+                        ));
+                    }
+                    Some(_) => {}
+                    None => {
+                        files.insert(f, (here.clone(), s));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The sources of build context `image` (none when it has no `images:` entry).
+    pub fn sources_of(&self, image: &str) -> Vec<Source> {
+        self.images
+            .get(image)
+            .map(|s| s.sources.iter().map(|x| x.value.clone()).collect())
+            .unwrap_or_default()
     }
 
     /// `--algo` names with groups replaced by their members, in order, each

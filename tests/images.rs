@@ -1,0 +1,616 @@
+//! End-to-end tests: image sources as assets (issue 14) — fetched on the host
+//! with the datasets' downloader (resumable, locked, mirrored), patched in the
+//! build, built on the local base with the shared build-dependency fragment,
+//! run by the docker executor and analysed; the mirror's export and use; and
+//! the offline failure of the real ORB-SLAM2 image.
+//!
+//! The upstream is a small C++/CMake project the test writes (it reads the
+//! sequence's rgb.txt and writes the ground truth with ±NOISE metres on x,
+//! alternating, as poses.txt), packed like a GitHub archive
+//! (`toyslam-<commit>/…`, a pax global header with the commit) and served on
+//! 127.0.0.1 by tests/support/http_server.rs with connection cuts. Under CI
+//! (`CI=true`) a missing engine fails the tests; elsewhere they are skipped.
+
+#[path = "support/http_server.rs"]
+mod http_server;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use http_server::{Resource, Server};
+use serde_json::Value;
+
+const BIN: &str = env!("CARGO_BIN_EXE_evalctl");
+const COMMIT: &str = "5ca1ab1e0ddba11c0ffee0123456789abcdef012";
+
+fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn base_image() -> String {
+    std::env::var("EVALCTL_BASE_IMAGE").unwrap_or_else(|_| "evalctl/base:bookworm".into())
+}
+
+/// Is the engine there, with the base image? Under CI its absence is a failure.
+fn docker_ready() -> bool {
+    let ok = |args: &[&str]| {
+        Command::new("docker")
+            .args(args)
+            .output()
+            .map(|o| o.status.success())
+            .unwrap_or(false)
+    };
+    if ok(&["info"]) && ok(&["image", "inspect", &base_image()]) {
+        return true;
+    }
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!(
+            "image tests need the engine and {} under CI (source .ci/setup)",
+            base_image()
+        );
+    }
+    eprintln!("skipping image test: no Docker engine or base image (source .ci/setup)");
+    false
+}
+
+fn evalctl(dir: &Path, cache: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env("EVALCTL_CACHE", cache)
+        .env_remove("EVALCTL_MIRROR")
+        .stdin(Stdio::null())
+        .output()
+        .expect("run evalctl")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "status {:?}\n--- stdout\n{}\n--- stderr\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+fn sha256_hex(b: &[u8]) -> String {
+    use sha2::Digest;
+    hex::encode(sha2::Sha256::digest(b))
+}
+
+/// The toy upstream's main.cpp: `toyslam SEQ OUT`.
+const MAIN_CPP: &str = r#"// toyslam: ground truth at every rgb.txt stamp with +-NOISE m on x, alternating.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#define NOISE 0.02
+
+struct Pose {
+    double t;
+    double v[7];
+};
+
+static std::vector<Pose> read_tum(const std::string& path) {
+    std::vector<Pose> out;
+    std::ifstream f(path);
+    std::string line;
+    while (std::getline(f, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream s(line);
+        Pose p;
+        s >> p.t;
+        for (double& x : p.v) s >> x;
+        if (s) out.push_back(p);
+    }
+    return out;
+}
+
+int main(int argc, char** argv) {
+    if (argc < 3) {
+        std::fprintf(stderr, "usage: toyslam SEQUENCE_DIR OUTPUT_DIR\n");
+        return 2;
+    }
+    const std::string seq = argv[1], out = argv[2];
+    const std::vector<Pose> gt = read_tum(seq + "/groundtruth.txt");
+    std::ifstream rgb(seq + "/rgb.txt");
+    std::FILE* poses = std::fopen((out + "/poses.txt").c_str(), "w");
+    if (!poses) {
+        std::perror("poses.txt");
+        return 1;
+    }
+    const cv::Mat unit = cv::Mat::eye(3, 3, CV_64F);  // OpenCV from the cv-dev layer
+    const Eigen::Vector3d noise(NOISE * unit.at<double>(0, 0), 0.0, 0.0);
+    std::string line;
+    size_t n = 0;
+    while (std::getline(rgb, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        const double t = std::stod(line.substr(0, line.find(' ')));
+        const Pose* best = nullptr;
+        double gap = 1e9;
+        for (const Pose& g : gt) {
+            if (std::fabs(g.t - t) < gap) {
+                gap = std::fabs(g.t - t);
+                best = &g;
+            }
+        }
+        if (!best || gap > 0.02) continue;
+        const double sign = (n++ % 2 == 0) ? 1.0 : -1.0;
+        const Eigen::Vector3d p = Eigen::Vector3d(best->v[0], best->v[1], best->v[2]) + sign * noise;
+        std::fprintf(poses, "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", t, p.x(), p.y(), p.z(),
+                     best->v[3], best->v[4], best->v[5], best->v[6]);
+    }
+    std::fclose(poses);
+    std::fprintf(stderr, "toyslam: %zu poses\n", n);
+    return 0;
+}
+"#;
+
+const CMAKELISTS: &str = "cmake_minimum_required(VERSION 3.16)\nproject(toyslam CXX)\n\
+set(CMAKE_CXX_STANDARD 14)\nset(CMAKE_CXX_FLAGS \"${CMAKE_CXX_FLAGS} $ENV{EVALCTL_MARCH}\")\n\
+find_package(Eigen3 REQUIRED NO_MODULE)\nfind_package(OpenCV REQUIRED COMPONENTS core)\n\
+add_executable(toyslam main.cpp)\ntarget_link_libraries(toyslam Eigen3::Eigen ${OpenCV_LIBS})\n";
+
+/// The upstream archive as GitHub serves one: `toyslam-<commit>/…` with a
+/// pax global header, an executable script, a symlink and an incompressible
+/// blob (so the download is long enough to be cut).
+fn upstream_archive() -> Vec<u8> {
+    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    let mut b = tar::Builder::new(gz);
+    let top = format!("toyslam-{COMMIT}");
+    let mut h = tar::Header::new_ustar();
+    let pax = format!("52 comment={COMMIT}\n");
+    h.set_entry_type(tar::EntryType::XGlobalHeader);
+    h.set_size(pax.len() as u64);
+    h.set_mode(0o644);
+    b.append_data(&mut h, "pax_global_header", pax.as_bytes())
+        .unwrap();
+    let mut blob = vec![0u8; 300_000];
+    http_server::fill(14, 0, &mut blob);
+    let files: Vec<(String, u32, Vec<u8>)> = vec![
+        (
+            "CMakeLists.txt".into(),
+            0o644,
+            CMAKELISTS.as_bytes().to_vec(),
+        ),
+        ("main.cpp".into(), 0o644, MAIN_CPP.as_bytes().to_vec()),
+        ("LICENSE.txt".into(), 0o644, b"toy licence\n".to_vec()),
+        (
+            "tools/check.sh".into(),
+            0o755,
+            b"#!/bin/sh\necho toyslam sources present\n".to_vec(),
+        ),
+        ("data/blob.bin".into(), 0o644, blob),
+    ];
+    for d in ["", "tools/", "data/"] {
+        let mut h = tar::Header::new_gnu();
+        h.set_entry_type(tar::EntryType::Directory);
+        h.set_mode(0o775);
+        h.set_size(0);
+        b.append_data(&mut h, format!("{top}/{d}"), std::io::empty())
+            .unwrap();
+    }
+    for (p, mode, bytes) in &files {
+        let mut h = tar::Header::new_gnu();
+        h.set_mode(*mode);
+        h.set_size(bytes.len() as u64);
+        b.append_data(&mut h, format!("{top}/{p}"), bytes.as_slice())
+            .unwrap();
+    }
+    let mut h = tar::Header::new_gnu();
+    h.set_entry_type(tar::EntryType::Symlink);
+    h.set_size(0);
+    h.set_mode(0o777);
+    b.append_link(&mut h, format!("{top}/COPYING"), "LICENSE.txt")
+        .unwrap();
+    b.into_inner().unwrap().finish().unwrap()
+}
+
+/// A unified diff of main.cpp from `from` to `to` (made with diff(1)), with
+/// the header the patch convention asks for.
+fn patch_of(header: &str, from: &str, to: &str) -> String {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("a"), from).unwrap();
+    std::fs::write(d.path().join("b"), to).unwrap();
+    let o = Command::new("diff")
+        .args([
+            "-u",
+            "--label",
+            "a/main.cpp",
+            "--label",
+            "b/main.cpp",
+            "a",
+            "b",
+        ])
+        .current_dir(d.path())
+        .output()
+        .expect("diff");
+    assert_eq!(o.status.code(), Some(1), "diff found no difference");
+    format!("{header}\n\n{}", String::from_utf8_lossy(&o.stdout))
+}
+
+const CALIBRATION: &str = "schema: 1\ncamera_model: pinhole\nwidth: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 320\ncy: 240\ndistortion_model: radtan\nk1: 0\nk2: 0\np1: 0\np2: 0\nk3: 0\nfps: 10\ndepth_factor: null\ncolor: gray\n";
+
+/// A helix ground truth of `n` frames at 10 Hz.
+fn groundtruth(n: usize) -> String {
+    (0..n)
+        .map(|i| {
+            let t = 1.0 + i as f64 * 0.1;
+            let a = i as f64 * 0.3;
+            format!(
+                "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.6} {:.6}\n",
+                a.cos(),
+                a.sin(),
+                0.05 * i as f64,
+                (a / 2.0).sin(),
+                (a / 2.0).cos()
+            )
+        })
+        .collect()
+}
+
+/// The test repository: the toyslam algorithm and image (the real fragments),
+/// its source served at `url`, one patch, and the sequence data/ds/seq1.
+fn repository(url: &str) -> tempfile::TempDir {
+    let d = tempfile::tempdir().expect("tempdir");
+    let p = d.path();
+    for dir in [
+        "dockerfiles/fragments",
+        "dockerfiles/toyslam/patches/toyslam",
+        "runners/toyslam",
+        "data/ds/seq1",
+    ] {
+        std::fs::create_dir_all(p.join(dir)).unwrap();
+    }
+    for f in ["cv-dev.dockerfile", "apply-patches.dockerfile"] {
+        std::fs::copy(
+            repo_root().join("dockerfiles/fragments").join(f),
+            p.join("dockerfiles/fragments").join(f),
+        )
+        .unwrap();
+    }
+    std::fs::write(
+        p.join("dockerfiles/toyslam/Dockerfile"),
+        format!(
+            "FROM {}\n# evalctl-include: cv-dev.dockerfile\n# evalctl-include: apply-patches.dockerfile\n\
+             RUN /build/src/toyslam/tools/check.sh && test -L /build/src/toyslam/COPYING \\\n \
+             && cmake -S /build/src/toyslam -B /build/out -DCMAKE_BUILD_TYPE=Release \\\n \
+             && cmake --build /build/out -j2 && install -D /build/out/toyslam /opt/toyslam/bin/toyslam\n\
+             COPY runners/toyslam/ /opt/runner/\n",
+            base_image()
+        ),
+    )
+    .unwrap();
+    let good = patch_of(
+        "Make the toy's noise 1 cm (upstream: 2 cm), so the results show that the patch applied.",
+        MAIN_CPP,
+        &MAIN_CPP.replace("#define NOISE 0.02", "#define NOISE 0.01"),
+    );
+    std::fs::write(
+        p.join("dockerfiles/toyslam/patches/toyslam/0001-noise-1cm.patch"),
+        good,
+    )
+    .unwrap();
+    std::fs::write(
+        p.join("runners/toyslam/run"),
+        "#!/bin/sh\n# runner API: run SEQUENCE CALIBRATION OUTPUT PARAMS\nexec /opt/toyslam/bin/toyslam \"$1\" \"$3\"\n",
+    )
+    .unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(
+        p.join("runners/toyslam/run"),
+        std::fs::Permissions::from_mode(0o755),
+    )
+    .unwrap();
+    std::fs::write(
+        p.join("algorithms.yaml"),
+        format!(
+            "algorithms:\n  toyslam:\n    description: toy upstream built from a source asset\n    \
+             sensor: mono\n    executors: [docker]\n    docker: {{ image: toyslam }}\n    alignment: se3\n\
+             images:\n  toyslam:\n    sources:\n      - name: toyslam\n        urls: [{url}]\n        \
+             commit: {COMMIT}\n        strip: toyslam-{COMMIT}\n        into: src/toyslam\n"
+        ),
+    )
+    .unwrap();
+    let sd = p.join("data/ds/seq1");
+    let gt = groundtruth(40);
+    let rgb: String = gt
+        .lines()
+        .enumerate()
+        .map(|(i, l)| format!("{} rgb/{i:03}.png\n", l.split(' ').next().unwrap()))
+        .collect();
+    std::fs::write(sd.join("rgb.txt"), rgb).unwrap();
+    std::fs::write(sd.join("groundtruth.txt"), gt).unwrap();
+    std::fs::write(sd.join("calibration.yaml"), CALIBRATION).unwrap();
+    d
+}
+
+fn remove_images(label: &str) {
+    let o = Command::new("docker")
+        .args([
+            "images",
+            "-q",
+            "--filter",
+            &format!("label=evalctl.image={label}"),
+        ])
+        .output()
+        .expect("docker images");
+    let ids: Vec<String> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(str::to_string)
+        .filter(|l| !l.is_empty())
+        .collect();
+    if !ids.is_empty() {
+        let mut c = Command::new("docker");
+        c.args(["rmi", "-f"]).args(&ids);
+        let _ = c.output();
+    }
+}
+
+/// The one run.json under `results` and the ATE rmse of its analysis.
+fn analysed_ate(results: &Path) -> (Value, f64) {
+    let mut found = Vec::new();
+    let mut stack = vec![results.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.file_name().is_some_and(|n| n == "run.json") {
+                found.push(p);
+            }
+        }
+    }
+    assert_eq!(found.len(), 1, "one run expected: {found:?}");
+    let rec: Value = serde_json::from_str(&std::fs::read_to_string(&found[0]).unwrap()).unwrap();
+    let dir = found[0].parent().unwrap();
+    let m: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("analysis/metrics.json")).expect("metrics.json"),
+    )
+    .unwrap();
+    let ate = m["ate"]["rmse"].as_f64().expect("ate rmse");
+    (rec, ate)
+}
+
+#[test]
+fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
+    if !docker_ready() {
+        return;
+    }
+    remove_images("toyslam");
+    let archive = upstream_archive();
+    let digest = sha256_hex(&archive);
+    let server = Server::start();
+    let path = format!("/toy/toyslam/archive/{COMMIT}.tar.gz");
+    let mut res = Resource::bytes(archive.clone());
+    res.faults.cuts = vec![70_000, 210_000];
+    server.put(&path, res);
+    let url = server.url(&path);
+    let repo = repository(&url);
+    let p = repo.path();
+    let cache = p.join("cache");
+    let file = format!("toyslam-{COMMIT}.tar.gz");
+
+    // 1. Fetched through two cuts (resumed), locked after a safe extraction,
+    //    patched, built on the base with the cv-dev layer.
+    let o = evalctl(p, &cache, &["images", "build", "--algo", "toyslam"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("built"),
+        "{}",
+        text(&o)
+    );
+    let log = server.log();
+    assert!(
+        log.iter().any(|s| s.status == 206 && s.start > 0),
+        "the cut download was not resumed: {} responses",
+        log.len()
+    );
+    assert_eq!(
+        std::fs::read(cache.join("sources").join(&file)).expect("cached archive"),
+        archive
+    );
+    let lock = std::fs::read_to_string(p.join("algorithms.lock")).expect("algorithms.lock");
+    assert!(
+        lock.contains(&format!("sources/{file}")) && lock.contains(&digest),
+        "lock: {lock}"
+    );
+    let tags = String::from_utf8_lossy(
+        &Command::new("docker")
+            .args([
+                "images",
+                "--format",
+                "{{.Repository}}:{{.Tag}}",
+                "evalctl/toyslam",
+            ])
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .to_string();
+    let tag = tags
+        .lines()
+        .next()
+        .expect("an evalctl/toyslam image")
+        .to_string();
+    // The same again: nothing fetched, nothing built.
+    let served = server.log().len();
+    let o = evalctl(p, &cache, &["images", "build", "--algo", "toyslam"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("up to date"),
+        "{}",
+        text(&o)
+    );
+    assert_eq!(server.log().len(), served, "a cached image needs no source");
+
+    // 2. Run by the docker executor and analysed: the patch made the noise 1 cm.
+    let run = [
+        "run",
+        "--algo",
+        "toyslam",
+        "--dataset",
+        "ds",
+        "--data-root",
+        "data",
+    ];
+    let mut a = run.to_vec();
+    a.extend(["--results", "results"]);
+    let o = evalctl(p, &cache, &a);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (rec, ate) = analysed_ate(&p.join("results"));
+    assert_eq!(rec["state"], "analysed", "{rec}");
+    assert_eq!(rec["executor"], "docker", "{rec}");
+    assert!(
+        (ate - 0.01).abs() < 5e-4,
+        "ATE {ate} m, expected 0.010 (patched noise)"
+    );
+
+    // 3. A patch that does not apply fails the build, naming itself.
+    let broken = patch_of(
+        "A fix written against another version of main.cpp: must fail the build.",
+        &MAIN_CPP.replace("#define NOISE 0.02", "#define NOISE 0.05"),
+        &MAIN_CPP.replace("#define NOISE 0.02", "#define NOISE 0.03"),
+    );
+    let bad = p.join("dockerfiles/toyslam/patches/toyslam/0002-other-version.patch");
+    std::fs::write(&bad, broken).unwrap();
+    let o = evalctl(p, &cache, &["images", "build", "--algo", "toyslam"]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("0002-other-version.patch") && err.contains("does not apply"),
+        "{}",
+        text(&o)
+    );
+    std::fs::remove_file(&bad).unwrap();
+
+    // 4. Export a mirror: every cached asset + SHA256SUMS that sha256sum accepts.
+    let mirror = p.join("mirror");
+    let o = evalctl(p, &cache, &["mirror", "export", mirror.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(std::fs::read(mirror.join(&file)).unwrap(), archive);
+    let sums = std::fs::read_to_string(mirror.join("SHA256SUMS")).unwrap();
+    assert!(sums.contains(&format!("{digest}  {file}\n")), "{sums}");
+    let check = Command::new("sha256sum")
+        .args(["-c", "SHA256SUMS"])
+        .current_dir(&mirror)
+        .output()
+        .expect("sha256sum");
+    assert!(check.status.success(), "{}", text(&check));
+
+    // 5. The server gone, a fresh cache, the image removed: a tampered mirror
+    //    copy is refused by the lock; the exported one builds and runs.
+    drop(server);
+    remove_images("toyslam");
+    let cache2 = p.join("cache2");
+    let m = mirror.to_str().unwrap();
+    let mut tampered = archive.clone();
+    tampered[1000] ^= 0xff;
+    std::fs::write(mirror.join(&file), &tampered).unwrap();
+    let o = evalctl(
+        p,
+        &cache2,
+        &["--mirror", m, "images", "build", "--algo", "toyslam"],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("does not match") && err.contains(&url) && err.contains(&digest),
+        "{}",
+        text(&o)
+    );
+    std::fs::write(mirror.join(&file), &archive).unwrap();
+    let mut a = vec!["--mirror", m];
+    a.extend(run);
+    a.extend(["--results", "results2"]);
+    let o = evalctl(p, &cache2, &a);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (rec, ate) = analysed_ate(&p.join("results2"));
+    assert_eq!(rec["state"], "analysed", "{rec}");
+    assert!(
+        (ate - 0.01).abs() < 5e-4,
+        "ATE {ate} m from the mirror build"
+    );
+    assert_eq!(
+        std::fs::read(cache2.join("sources").join(&file)).unwrap(),
+        archive
+    );
+    assert_eq!(
+        std::fs::read_to_string(p.join("algorithms.lock")).unwrap(),
+        lock,
+        "the mirror copy was checked against the lock, not re-trusted"
+    );
+    let _ = tag;
+    remove_images("toyslam");
+}
+
+/// Offline (github.com does not resolve here), the real ORB-SLAM2 entry fails
+/// within seconds, naming the source, its URL and the mirror option — from
+/// `images build` and from `run` (the docker executor builds the image).
+#[test]
+fn offline_orb_slam2_fails_in_seconds_naming_the_source_its_urls_and_the_mirror() {
+    if !docker_ready() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let cache = d.path().join("cache");
+    let manifest = repo_root().join("algorithms.yaml");
+    let m = manifest.to_str().unwrap();
+    let url = "https://github.com/raulmur/ORB_SLAM2/archive/f2e6f51cdc8d067655d90a78c06261378e07e8f3.tar.gz";
+    let check = |o: &Output, code: i32, took: Duration| {
+        assert_eq!(o.status.code(), Some(code), "{}", text(o));
+        let err = String::from_utf8_lossy(&o.stderr);
+        for want in [
+            "ORB_SLAM2",
+            "ORB_SLAM2-f2e6f51cdc8d067655d90a78c06261378e07e8f3.tar.gz",
+            url,
+            "--mirror",
+            "EVALCTL_MIRROR",
+        ] {
+            assert!(err.contains(want), "{want:?} missing: {}", text(o));
+        }
+        assert!(took < Duration::from_secs(30), "took {took:?}: {}", text(o));
+    };
+    let t = Instant::now();
+    let o = evalctl(
+        d.path(),
+        &cache,
+        &[
+            "images",
+            "build",
+            "--algo",
+            "orb_slam2_mono",
+            "--manifest",
+            m,
+        ],
+    );
+    check(&o, 1, t.elapsed());
+    let t = Instant::now();
+    let o = evalctl(
+        d.path(),
+        &cache,
+        &[
+            "run",
+            "--algo",
+            "orb_slam2",
+            "--dataset",
+            "tum",
+            "--manifest",
+            m,
+            "--data-root",
+            "data",
+            "--results",
+            "results",
+        ],
+    );
+    check(&o, 2, t.elapsed());
+    assert!(!cache
+        .join("sources/ORB_SLAM2-f2e6f51cdc8d067655d90a78c06261378e07e8f3.tar.gz")
+        .exists());
+}
