@@ -105,20 +105,23 @@ algorithms:
   # --- end of built-in ------------------------------------------------------------------------
   # --- Docker images (issue 5): build contexts under dockerfiles/, `evalctl images build` ------
   # Built and run on these machines: orb_slam3_*_docker (FROM the debootstrap base, pinned
-  # wheels). Written with pinned upstream commits but NOT buildable here (they need
-  # ubuntu/ros base images and GitHub): orb_slam2_*, orb_slam3_upstream_mono, lsd_slam, svo.
+  # wheels). From source (issue 14), FROM the same base with Debian 12 packages, upstream
+  # sources as assets (`images:` below), patched for gcc 12 / OpenCV 4.6 / Boost 1.74: orb_slam2_*,
+  # lsd_slam, svo (and orb_slam3_upstream_mono, see its Dockerfile). They build wherever the
+  # archives can be fetched (or a mirror holds them); these machines cannot reach GitHub.
   lsd_slam:
-    description: LSD-SLAM (tum-vision, ROS Indigo catkin build, viewer off), monocular, image folder input
+    description: LSD-SLAM (lsd_slam_noros + g2o 2017, plain CMake, no ROS/viewer), monocular, every frame tracked blocking, evalctl's headless main
     sensor: mono
     executors: [docker]
     docker: {image: lsd_slam}
-    parameters: {kf_usage: 5.0, kf_dist: 5.0, min_use_grad: 5.0}
+    # LSD-SLAM's own defaults (runners/lsd_slam takes kf_usage, kf_dist, min_use_grad).
+    parameters: {}
     timeout: {factor: 5, constant: 120}
     ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
     watchdog: {idle: 120}
     limits: {memory: 4G, cpus: 2, pids: 512}
   orb_slam2_mono:
-    description: ORB-SLAM2 monocular (raulmur/ORB_SLAM2, Pangolin viewer off), mono_tum
+    description: ORB-SLAM2 monocular (raulmur/ORB_SLAM2 on Debian 12, viewer compiled out), mono_tum, every frame, real-time pacing
     sensor: mono
     executors: [docker]
     docker: {image: orb_slam2}
@@ -128,7 +131,7 @@ algorithms:
     watchdog: {idle: 120}
     limits: {memory: 4G, cpus: 2, pids: 512}
   orb_slam2_rgbd:
-    description: ORB-SLAM2 RGB-D (raulmur/ORB_SLAM2, Pangolin viewer off), rgbd_tum
+    description: ORB-SLAM2 RGB-D (raulmur/ORB_SLAM2 on Debian 12, viewer compiled out), rgbd_tum, real-time pacing
     sensor: rgbd
     executors: [docker]
     docker: {image: orb_slam2}
@@ -166,7 +169,7 @@ algorithms:
     watchdog: {idle: 120}
     limits: {memory: 4G, cpus: 2, pids: 512}
   svo:
-    description: SVO 1.0 (uzh-rpg/rpg_svo, plain CMake without ROS, g2o off), monocular
+    description: SVO 1.0 (uzh-rpg/rpg_svo + vikit, old Sophus, fast; plain CMake, no ROS, g2o off), monocular, evalctl's headless main
     sensor: mono
     executors: [docker]
     docker: {image: svo}
@@ -179,3 +182,58 @@ algorithms:
 groups:
   orb_slam2: [orb_slam2_mono, orb_slam2_rgbd]
   orb_slam3: [orb_slam3_mono, orb_slam3_rgbd]
+images:
+  # Upstream sources of the C++ images (issue 14): GitHub archives of pinned commits, fetched on
+  # the host into each build context (`into`), patched in the build (dockerfiles/IMAGE/patches/).
+  # No sha256 is published for any of them and GitHub is not reachable from the machines this was
+  # written on: trust on first use (algorithms.lock); commit the lock once recorded.
+  orb_slam2:
+    sources:
+      - name: ORB_SLAM2
+        urls:
+          - https://github.com/raulmur/ORB_SLAM2/archive/f2e6f51cdc8d067655d90a78c06261378e07e8f3.tar.gz
+        commit: f2e6f51cdc8d067655d90a78c06261378e07e8f3
+        strip: ORB_SLAM2-f2e6f51cdc8d067655d90a78c06261378e07e8f3
+        into: src/ORB_SLAM2
+  lsd_slam:
+    sources:
+      - name: lsd_slam_noros
+        urls:
+          - https://github.com/IshitaTakeshi/lsd_slam_noros/archive/ab647979e409199b1ee47dd2ca23e0e56169ceda.tar.gz
+        commit: ab647979e409199b1ee47dd2ca23e0e56169ceda
+        strip: lsd_slam_noros-ab647979e409199b1ee47dd2ca23e0e56169ceda
+        into: src/lsd_slam_noros
+      # tag 20170730_git: the last g2o with the raw-pointer solver API LSD-SLAM uses
+      - name: g2o
+        urls:
+          - https://github.com/RainerKuemmerle/g2o/archive/17fce87df9d5b2aa7b4239be1fbac9d40c95d72f.tar.gz
+        commit: 17fce87df9d5b2aa7b4239be1fbac9d40c95d72f
+        strip: g2o-17fce87df9d5b2aa7b4239be1fbac9d40c95d72f
+        into: src/g2o
+  svo:
+    sources:
+      - name: rpg_svo
+        urls:
+          - https://github.com/uzh-rpg/rpg_svo/archive/d6161063b47f36ce78252ee4c4fedf3f6d8f2898.tar.gz
+        commit: d6161063b47f36ce78252ee4c4fedf3f6d8f2898
+        strip: rpg_svo-d6161063b47f36ce78252ee4c4fedf3f6d8f2898
+        into: src/rpg_svo
+      - name: rpg_vikit
+        urls:
+          - https://github.com/uzh-rpg/rpg_vikit/archive/10871da6d84c8324212053c40f468c6ab4862ee0.tar.gz
+        commit: 10871da6d84c8324212053c40f468c6ab4862ee0
+        strip: rpg_vikit-10871da6d84c8324212053c40f468c6ab4862ee0
+        into: src/rpg_vikit
+      # the old, non-templated Sophus (Sophus::SE3) SVO 1.0 is written against
+      - name: Sophus
+        urls:
+          - https://github.com/strasdat/Sophus/archive/a621ff2e56c56c839a6c40418d42c3c254424b5c.tar.gz
+        commit: a621ff2e56c56c839a6c40418d42c3c254424b5c
+        strip: Sophus-a621ff2e56c56c839a6c40418d42c3c254424b5c
+        into: src/Sophus
+      - name: fast
+        urls:
+          - https://github.com/uzh-rpg/fast/archive/1153981a7d0263909e998789a5b5029412c28f5a.tar.gz
+        commit: 1153981a7d0263909e998789a5b5029412c28f5a
+        strip: fast-1153981a7d0263909e998789a5b5029412c28f5a
+        into: src/fast

@@ -1,33 +1,119 @@
-# LSD-SLAM (Engel, Schöps, Cremers, ECCV 2014), pinned upstream commit; only
-# lsd_slam_core is built (the viewer is a separate node we never build or run).
-# ROS Melodic / Ubuntu 18.04 rather than the original Indigo / 14.04: the
-# runner needs Python ≥ 3.7, which trusty never shipped. The two known
-# Melodic build fixes are applied below (C++11 flag, g2o from ros-melodic-libg2o
-# instead of the bundled lookup; no -march=native so the image runs anywhere).
-# NOT buildable on the evalctl build machines (no registry for ubuntu:18.04,
-# no GitHub, no ROS apt repository): written to be built where they are.
-FROM ubuntu:18.04
-# evalctl-include: ros-melodic.dockerfile
-ARG LSD_SLAM_COMMIT=5ecf22c99c497301a04dbf5e69fe1791e545b49e
-COPY patch_main.py /opt/src/patch_main.py
-RUN mkdir -p /opt/lsd_ws/src && cd /opt/lsd_ws/src \
- && git clone https://github.com/tum-vision/lsd_slam.git && cd lsd_slam && git checkout "${LSD_SLAM_COMMIT}" \
- && rm -rf lsd_slam_viewer \
- && python3 /opt/src/patch_main.py lsd_slam_core/src/main_on_images.cpp \
- && sed -i 's/-march=native//g; s/set(CMAKE_CXX_FLAGS$/set(CMAKE_CXX_FLAGS -std=c++11/' lsd_slam_core/CMakeLists.txt \
- && sed -i 's/^bool displayDepthMap = true;/bool displayDepthMap = false;/; s/^bool onSceenInfoDisplay = true;/bool onSceenInfoDisplay = false;/' \
-      lsd_slam_core/src/util/settings.cpp \
- && grep -q '^bool displayDepthMap = false;' lsd_slam_core/src/util/settings.cpp \
- && cd /opt/lsd_ws && /bin/bash -c "source /opt/ros/melodic/setup.bash && catkin_make -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-std=c++11"
-# What `source devel/setup.bash` sets, as plain ENV (no shell at run time).
-ENV ROS_ROOT=/opt/ros/melodic/share/ros \
-    ROS_PACKAGE_PATH=/opt/lsd_ws/src:/opt/ros/melodic/share \
-    ROS_MASTER_URI=http://127.0.0.1:11311 \
-    CMAKE_PREFIX_PATH=/opt/lsd_ws/devel:/opt/ros/melodic \
-    LD_LIBRARY_PATH=/opt/lsd_ws/devel/lib:/opt/ros/melodic/lib \
-    PATH=/usr/local/bin:/opt/lsd_ws/devel/bin:/opt/ros/melodic/bin:/usr/local/sbin:/usr/sbin:/usr/bin:/sbin:/bin \
-    PYTHONPATH=/opt/lsd_ws/devel/lib/python2.7/dist-packages:/opt/ros/melodic/lib/python2.7/dist-packages \
-    LSD_SLAM_WS=/opt/lsd_ws
+# LSD-SLAM (Engel, Schöps, Cremers, ECCV 2014): IshitaTakeshi/lsd_slam_noros (tum-vision's
+# lsd_slam_core with ROS removed; the original needs rosbuild, Qt4 and QGLViewer, none in
+# Debian 12) with RainerKuemmerle/g2o tag 20170730_git (the last tag with the raw-pointer solver
+# API LSD-SLAM uses), at the commits pinned in algorithms.yaml `images: lsd_slam` (fetched by
+# evalctl into src/), on evalctl's Debian 12 base. Plain CMake, no ROS, no viewer, no FabMap.
+# Upstream's main_on_images uses fake timestamps, a display, and writes no trajectory: it is
+# replaced by headless/lsd_run.cc (evalctl's; see its header).
+# Fixes for gcc 12 / OpenCV 4.6 / Boost 1.74: patches/lsd_slam_noros/*.patch (header says why),
+# the scripted edits below, each followed by a grep that fails the build if it did not happen,
+# and headless/lsd_compat.h (force-included; see its header).
+
+FROM evalctl/base:bookworm AS build
+# evalctl-include: cv-dev.dockerfile
+# LSD-SLAM's CMake asks Boost for `atomic` besides system and thread.
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends libboost-atomic-dev \
+ && rm -rf /var/lib/apt/lists/*
+# evalctl-include: apply-patches.dockerfile
+COPY headless/ /build/headless/
+WORKDIR /build/src
+# CMake must not read or write ~/.cmake/packages.
+ARG EVALCTL_CMAKE="-DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON -DCMAKE_EXPORT_NO_PACKAGE_REGISTRY=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_SHARED_LINKER_FLAGS=-Wl,--as-needed -DCMAKE_EXE_LINKER_FLAGS=-Wl,--as-needed"
+
+# g2o 2017 into /opt/g2o; -march=native (its CMakeLists.txt, Release flags) → $EVALCTL_MARCH,
+# the same as LSD-SLAM's (Eigen's alignment must agree across them).
+RUN set -eu; f=g2o/CMakeLists.txt; \
+    grep -q -- '-march=native' "$f" || { echo "evalctl: $f: no -march=native: upstream changed" >&2; exit 1; }; \
+    sed -i "s/-march=native/${EVALCTL_MARCH}/g" "$f"; grep -q -- "${EVALCTL_MARCH}" "$f"; \
+    if grep -rn --include=CMakeLists.txt --include='*.cmake' -- '-march=native' g2o; then exit 1; fi
+RUN cmake -S g2o -B g2o/build ${EVALCTL_CMAKE} -DG2O_BUILD_APPS=OFF -DG2O_BUILD_EXAMPLES=OFF \
+      -DCMAKE_INSTALL_PREFIX=/opt/g2o \
+ && make -C g2o/build -j"$(nproc)" && make -C g2o/build install
+
+WORKDIR /build/src/lsd_slam_noros
+# Edit 1 — portable code: -march=native (cmake/LsdSlamUtil.cmake) → $EVALCTL_MARCH.
+RUN set -eu; f=cmake/LsdSlamUtil.cmake; \
+    grep -q -- '-march=native' "$f" || { echo "evalctl: $f: no -march=native: upstream changed" >&2; exit 1; }; \
+    sed -i "s/-march=native/${EVALCTL_MARCH}/g" "$f"; grep -q -- "${EVALCTL_MARCH}" "$f"; \
+    if grep -rn --include=CMakeLists.txt --include='*.cmake' -- '-march=native' . | grep -vi fabmap; then \
+      echo "evalctl: -march=native left (above)" >&2; exit 1; fi
+
+# Edit 2 — no FabMap: -DHAVE_FABMAP, the openFABMAP library and the openFabMap subdirectory go
+# (it needs OpenCV 2's nonfree module; LSD-SLAM only uses it, #ifdef HAVE_FABMAP, for loop
+# candidates beyond its own constraint search).
+RUN set -eu; \
+    grep -rqI --include=CMakeLists.txt --include='*.cmake' 'HAVE_FABMAP' . || { echo "evalctl: no HAVE_FABMAP: upstream changed" >&2; exit 1; }; \
+    for f in $(grep -rlI --include=CMakeLists.txt --include='*.cmake' -iE 'fabmap' .); do \
+      sed -i -E '/HAVE_FABMAP/d; /FABMAP_LIB[[:space:]]+openFABMAP/d; /add_subdirectory\([^)]*[Ff]ab[Mm]ap/d' "$f"; \
+    done; \
+    if grep -rnI --include=CMakeLists.txt --include='*.cmake' -E 'HAVE_FABMAP|FABMAP_LIB[[:space:]]+openFABMAP|add_subdirectory\([^)]*[Ff]ab[Mm]ap' .; then \
+      echo "evalctl: FabMap left in the build (above)" >&2; exit 1; fi
+
+# Edit 3 — cmake/LsdSlamDependencies.cmake (line 40) links G2O_SIMULATOR / G2O_SIMULATOR_DEBUG,
+# a library g2o builds only with its apps (G2O_BUILD_APPS=ON) and LSD-SLAM never uses:
+# configure fails with NOTFOUND. Drop that line.
+RUN set -eu; f=cmake/LsdSlamDependencies.cmake; \
+    grep -q 'G2O_SIMULATOR' "$f" || { echo "evalctl: $f: no G2O_SIMULATOR: upstream changed" >&2; exit 1; }; \
+    sed -i '/G2O_SIMULATOR/d' "$f"; if grep -n 'G2O_SIMULATOR' "$f"; then exit 1; fi; \
+    grep -q 'G2O_CORE_LIBRARY' "$f"
+
+# Edit 4 — the two OpenCVImageStreamThread files (OpenCV C API capture) go: the library's
+# source glob would compile them. (The sample_app target that uses them is never built: only
+# main_on_images is.)
+RUN set -eu; n=$(find . -name 'OpenCVImageStreamThread.*' | wc -l); \
+    [ "$n" -ge 1 ] || { echo "evalctl: no OpenCVImageStreamThread files: upstream changed" >&2; exit 1; }; \
+    find . -name 'OpenCVImageStreamThread.*' -delete; \
+    [ "$(find . -name 'OpenCVImageStreamThread.*' | wc -l)" -eq 0 ]
+
+# Edit 5 — headless inside the library: no depth-map window (lsd_slam/util/settings.cc
+# displayDepthMap = false), and Util::waitKey / waitKeyNoConsume (io_wrapper's
+# ImageDisplay_OpenCV) return -1 instead of waiting on a window (slam_system.cc, relocalizer.cc
+# and sim3_tracker.cc call them; defining them again in the main would clash at link time).
+RUN set -eu; f=lsd_slam/util/settings.cc; \
+    grep -qE '^bool displayDepthMap[[:space:]]*=[[:space:]]*true;' "$f" || { echo "evalctl: $f: no displayDepthMap = true" >&2; exit 1; }; \
+    sed -i -E 's/^(bool displayDepthMap[[:space:]]*=[[:space:]]*)true;/\1false;/' "$f"; \
+    grep -qE '^bool displayDepthMap[[:space:]]*=[[:space:]]*false;' "$f"; \
+    d=$(find . -name 'ImageDisplay_OpenCV.c*'); [ "$(echo "$d" | wc -w)" -eq 1 ] || { echo "evalctl: ImageDisplay_OpenCV: found '$d'" >&2; exit 1; }; \
+    grep -qE 'cv::waitKey|cvWaitKey' "$d" || { echo "evalctl: $d: no waitKey call: upstream changed" >&2; exit 1; }; \
+    sed -i -E 's/(cv::waitKey|cvWaitKey)[[:space:]]*\([^)]*\)/-1/g' "$d"; \
+    if grep -nE 'cv::waitKey|cvWaitKey' "$d"; then echo "evalctl: waitKey left in $d (above)" >&2; exit 1; fi; \
+    grep -qE 'return[[:space:]]+-1;' "$d"
+
+# Edit 6 — evalctl's main in place of main_on_images (its target has LSD-SLAM's include paths
+# and libraries already).
+RUN set -eu; m=$(find . -name 'main_on_images.c*'); [ "$(echo "$m" | wc -w)" -eq 1 ] || { echo "evalctl: main_on_images: found '$m'" >&2; exit 1; }; \
+    cp /build/headless/lsd_run.cc "$m"; grep -q 'evalctl lsd_run' "$m"
+
+# Build: Release (the build type selects the optimised flags), the image's -march and the
+# compatibility header through CMAKE_CXX_FLAGS_RELEASE (LSD-SLAM resets CMAKE_CXX_FLAGS);
+# g2o from /opt/g2o (FindG2O only hints /usr/local; the libraries are linked by bare name
+# through link_directories(${G2O_ROOT}/lib)).
+RUN cmake -S . -B build ${EVALCTL_CMAKE} \
+      -DCMAKE_CXX_FLAGS_RELEASE="-O3 -DNDEBUG ${EVALCTL_MARCH} -I/build/headless -include /build/headless/lsd_compat.h" \
+      -DCMAKE_PREFIX_PATH=/opt/g2o -DG2O_ROOT=/opt/g2o \
+ && make -C build -j"$(nproc)" main_on_images
+
+ENV EVALCTL_INSTALL=/opt/lsd_slam
+RUN set -eu; mkdir -p /opt/lsd_slam/bin /opt/lsd_slam/lib /opt/lsd_slam/licences; \
+    b=$(find . -type f -name main_on_images -perm -u+x); [ "$(echo "$b" | wc -w)" -eq 1 ] || { echo "evalctl: built main_on_images: found '$b'" >&2; exit 1; }; \
+    cp "$b" /opt/lsd_slam/bin/lsd_run; \
+    cp -a /opt/g2o/lib/*.so* /opt/lsd_slam/lib/; \
+    for l in LICENSE LICENSE.txt COPYING; do [ -f "$l" ] && cp "$l" /opt/lsd_slam/licences/lsd_slam-$l; \
+      [ -f "../g2o/doc/$l" ] && cp "../g2o/doc/$l" /opt/lsd_slam/licences/g2o-$l; done; true
+# evalctl-include: runtime-packages.dockerfile
+
+# Runtime: the Debian packages the binary loads (computed above), python3 for the runner.
+FROM evalctl/base:bookworm
+COPY --from=build /opt/lsd_slam/ /opt/lsd_slam/
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+      python3 $(cat /opt/lsd_slam/runtime-packages.txt) \
+ && rm -rf /var/lib/apt/lists/* \
+ && echo /opt/lsd_slam/lib > /etc/ld.so.conf.d/lsd_slam.conf && ldconfig \
+ && if ldd /opt/lsd_slam/bin/lsd_run | grep 'not found'; then echo "evalctl: a runtime library is missing (above)" >&2; exit 1; fi
+ENV LSD_RUN=/opt/lsd_slam/bin/lsd_run
 # evalctl-include: runner-layout.dockerfile
 COPY runners/lsd_slam/ /opt/runner/
+RUN chmod 0755 /opt/runner/run && chmod -R a+rX /opt/runner /opt/common /opt/lsd_slam
 ENTRYPOINT ["/opt/runner/run"]

@@ -171,6 +171,37 @@ def snap_to_frames(t: float, stamps: list[float], tol: float = 1e-3):
     return None if best is None else stamps[best]
 
 
+def parse_tum_trajectory(text: str, stamps: list[float], tol: float = 1e-3):
+    """Rows (t, (x,y,z), (qx,qy,qz,qw)) of a TUM trajectory an algorithm wrote ("t tx ty tz qx
+    qy qz qw", camera-to-world), each snapped to the frame stamp it belongs to (within tol),
+    sorted, one per stamp (the first wins); and the number of lines skipped (malformed, not
+    finite, zero quaternion, no such frame, duplicate). Blank and '#' lines are ignored."""
+    rows, skipped, seen = [], 0, set()
+    for line in text.splitlines():
+        s = line.strip()
+        if not s or s.startswith("#"):
+            continue
+        f = s.split()
+        try:
+            if len(f) != 8:
+                raise ValueError
+            v = [float(x) for x in f]
+            if not all(math.isfinite(x) for x in v):
+                raise ValueError
+            q = normalise_quat(*v[4:8])
+        except ValueError:
+            skipped += 1
+            continue
+        t = snap_to_frames(v[0], stamps, tol)
+        if t is None or t in seen:
+            skipped += 1
+            continue
+        seen.add(t)
+        rows.append((t, (v[1], v[2], v[3]), q))
+    rows.sort(key=lambda r: r[0])
+    return rows, skipped
+
+
 def format_tum(rows) -> str:
     """TUM lines; stamps with 9 decimals (EuRoC's nanoseconds survive as far as a double holds them)."""
     return "".join(

@@ -15,10 +15,17 @@ writes its own rgb.txt with a three-line header in a work folder whose `rgb`
 (and `depth`) entries link to the read-only sequence. RGB-D takes an
 association file "t_rgb rgb/… t_depth depth/…" (TUM associate.py, 20 ms).
 
-Output: mono_tum saves `KeyFrameTrajectory.txt`, rgbd_tum also
-`CameraTrajectory.txt`; both TUM, camera-to-world, timestamps printed with 6
-decimals. poses.txt = CameraTrajectory when present, else the keyframes;
-keyframes.txt = KeyFrameTrajectory. Timestamps are snapped back to the frame
+Output: both examples save `CameraTrajectory.txt` (every tracked frame) and
+`KeyFrameTrajectory.txt` in the working directory (upstream's mono_tum saves
+only the keyframes and SaveTrajectoryTUM refuses monocular: the image's patches
+dockerfiles/orb_slam2/patches/ORB_SLAM2/0002, 0003 change both); TUM,
+camera-to-world, timestamps printed with 6 decimals. poses.txt =
+CameraTrajectory when present, else the keyframes (an ORB-SLAM3 v1.0 build, or
+a run stopped before the all-frame file was written); keyframes.txt =
+KeyFrameTrajectory.
+
+Vocabulary: $ORB_SLAM_VOCABULARY, which the image sets to the ORB vocabulary
+evalctl caches on the host (the official ORBvoc.txt, else a trained one). Timestamps are snapped back to the frame
 stamps of rgb.txt (DESIGN.md: poses carry the frame's timestamp); malformed
 lines are skipped and counted.
 """
@@ -30,7 +37,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 from evalctl_runner import (  # noqa: E402
-    RunnerError, associate, format_tum, normalise_quat, read_frame_list, snap_to_frames,
+    RunnerError, associate, format_tum, parse_tum_trajectory, read_frame_list,
 )
 
 INSTALL = os.environ.get("ORB_SLAM_ROOT", "/opt/orb_slam")
@@ -112,32 +119,8 @@ def prepare(seq: str, cal: dict, params: dict, work: str) -> dict:
 
 
 def parse_trajectory(text: str, stamps: list[float]):
-    """Rows (t, (x,y,z), (qx,qy,qz,qw)) of an ORB-SLAM TUM file, snapped to
-    frame stamps, sorted, one per stamp; and the number of lines skipped."""
-    rows, skipped, seen = [], 0, set()
-    for line in text.splitlines():
-        s = line.strip()
-        if not s or s.startswith("#"):
-            continue
-        f = s.split()
-        try:
-            if len(f) != 8:
-                raise ValueError
-            v = [float(x) for x in f]
-            if not all(map(lambda x: x == x and abs(x) != float("inf"), v)):
-                raise ValueError
-            q = normalise_quat(*v[4:8])
-        except ValueError:
-            skipped += 1
-            continue
-        t = snap_to_frames(v[0], stamps)
-        if t is None or t in seen:
-            skipped += 1
-            continue
-        seen.add(t)
-        rows.append((t, (v[1], v[2], v[3]), q))
-    rows.sort(key=lambda r: r[0])
-    return rows, skipped
+    """Rows of an ORB-SLAM TUM file, snapped to frame stamps (its 6 decimals), and lines skipped."""
+    return parse_tum_trajectory(text, stamps)
 
 
 def convert(work: str, stamps: list[float]) -> dict:

@@ -1,0 +1,2 @@
+// evalctl: OpenCV 4 has no <opencv/cv.h> (an OpenCV 2 header); lsd_compat.h provides what it did.
+#include "../lsd_compat.h"
