@@ -43,6 +43,8 @@
 
 #include <opencv2/opencv.hpp>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
@@ -116,7 +118,7 @@ void write_tum(std::ostream& o, double t, Pose* p) {
   const Eigen::Matrix3d R = camToWorld.rotationMatrix().template cast<double>();
   const Eigen::Vector3d x = camToWorld.translation().template cast<double>();
   const Eigen::Quaterniond q(R);
-  o << std::setprecision(9) << t << " " << x[0] << " " << x[1] << " " << x[2] << " " << q.x() << " " << q.y()
+  o << std::fixed << std::setprecision(9) << t << " " << x[0] << " " << x[1] << " " << x[2] << " " << q.x() << " " << q.y()
     << " " << q.z() << " " << q.w() << "\n";
 }
 
@@ -162,7 +164,7 @@ int main(int argc, char** argv) {
   if (frames.empty()) return fail(seq + "/rgb.txt lists no frames");
 
   // Undistortion to a pinhole image of a size LSD-SLAM accepts.
-  const cv::Size in_size(int(c["width"]), int(c["height"]));
+  const cv::Size in_size(static_cast<int>(c["width"]), static_cast<int>(c["height"]));
   const cv::Size out_size(in_size.width / 16 * 16, in_size.height / 16 * 16);
   if (out_size.width < 16 || out_size.height < 16) return fail("image too small for LSD-SLAM");
   const cv::Mat K = (cv::Mat_<double>(3, 3) << c["fx"], 0, c["cx"], 0, c["fy"], c["cy"], 0, 0, 1);
