@@ -107,8 +107,11 @@ algorithms:
   # Built and run on these machines: orb_slam3_*_docker (FROM the debootstrap base, pinned
   # wheels). From source (issue 14), FROM the same base with Debian 12 packages, upstream
   # sources as assets (`images:` below), patched for gcc 12 / OpenCV 4.6 / Boost 1.74: orb_slam2_*,
-  # lsd_slam, svo (and orb_slam3_upstream_mono, see its Dockerfile). They build wherever the
-  # archives can be fetched (or a mirror holds them); these machines cannot reach GitHub.
+  # lsd_slam, svo. They build wherever the archives can be fetched (or a mirror holds them);
+  # these machines cannot reach GitHub. ORB-SLAM3 from source (orb_slam3_upstream_mono) was
+  # removed in issue 14: ORB-SLAM3 is the pyorbslam3 entries above, and its upstream build on
+  # Debian 12 (Pangolin woven through System/Tracking/MapDrawer, Boost.Serialization, OpenSSL,
+  # C++14) has no facts checked on a real tree yet; README "Docker images" says what it takes.
   lsd_slam:
     description: LSD-SLAM (lsd_slam_noros + g2o 2017, plain CMake, no ROS/viewer), monocular, every frame tracked blocking, evalctl's headless main
     sensor: mono
@@ -158,16 +161,6 @@ algorithms:
     timeout: {factor: 4, constant: 120}
     watchdog: {idle: 90}
     limits: {memory: 6G, cpus: 2, pids: 1024}
-  orb_slam3_upstream_mono:
-    description: ORB-SLAM3 v1.0 monocular built from source (UZ-SLAMLab/ORB_SLAM3, viewer off), mono_tum
-    sensor: mono
-    executors: [docker]
-    docker: {image: orb_slam3_upstream}
-    parameters: {sensor: mono, variant: orb_slam3, n_features: auto}
-    timeout: {factor: 5, constant: 120}
-    ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
-    watchdog: {idle: 120}
-    limits: {memory: 4G, cpus: 2, pids: 512}
   svo:
     description: SVO 1.0 (uzh-rpg/rpg_svo + vikit, old Sophus, fast; plain CMake, no ROS, g2o off), monocular, evalctl's headless main
     sensor: mono
