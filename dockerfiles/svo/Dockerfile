@@ -67,9 +67,10 @@ RUN cmake -S rpg_vikit/vikit_common -B rpg_vikit/vikit_common/build ${EVALCTL_CM
 ENV EVALCTL_INSTALL=/opt/svo
 RUN set -eu; mkdir -p /opt/svo/bin /opt/svo/lib /opt/svo/licences; \
     cp rpg_svo/svo/bin/svo_run /opt/svo/bin/; \
-    for pat in 'libSophus*.so*' 'libfast*.so*' 'libvikit_common*.so*' 'libsvo*.so*'; do \
-      n=0; for l in $(find Sophus fast rpg_vikit rpg_svo -iname "$pat" \( -type f -o -type l \)); do cp -a "$l" /opt/svo/lib/; n=$((n+1)); done; \
-      [ "$n" -gt 0 ] || { echo "evalctl: no $pat built" >&2; exit 1; }; \
+    for lib in libSophus libfast libvikit_common libsvo; do \
+      n=0; for l in $(find Sophus fast rpg_vikit rpg_svo -iname "$lib*.so*" \( -type f -o -type l \)); do cp -a "$l" /opt/svo/lib/; n=$((n+1)); done; \
+      [ "$n" -gt 0 ] || [ -n "$(find Sophus fast rpg_vikit rpg_svo -iname "$lib*.a" -type f)" ] \
+        || { echo "evalctl: $lib was not built (neither shared nor static)" >&2; exit 1; }; \
     done; \
     for s in rpg_svo rpg_vikit fast Sophus; do for l in LICENSE LICENCE LICENSE.txt COPYING; do \
       [ -f "$s/$l" ] && cp "$s/$l" "/opt/svo/licences/$s-$l"; done; done; true
