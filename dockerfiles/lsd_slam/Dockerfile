@@ -25,8 +25,10 @@ ARG EVALCTL_CMAKE="-DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON -DCMAKE_EXPORT_NO
 # the same as LSD-SLAM's (Eigen's alignment must agree across them).
 RUN set -eu; f=g2o/CMakeLists.txt; \
     grep -q -- '-march=native' "$f" || { echo "evalctl: $f: no -march=native: upstream changed" >&2; exit 1; }; \
-    sed -i "s/-march=native/${EVALCTL_MARCH}/g" "$f"; grep -q -- "${EVALCTL_MARCH}" "$f"; \
-    if grep -rn --include=CMakeLists.txt --include='*.cmake' -- '-march=native' g2o; then exit 1; fi
+    for m in $(grep -rlI --include=CMakeLists.txt --include='*.cmake' -- '-march=native' g2o); do \
+      sed -i "s/-march=native/${EVALCTL_MARCH}/g" "$m"; done; \
+    grep -q -- "${EVALCTL_MARCH}" "$f"; \
+    if grep -rnI --include=CMakeLists.txt --include='*.cmake' -- '-march=native' g2o; then exit 1; fi
 RUN cmake -S g2o -B g2o/build ${EVALCTL_CMAKE} -DG2O_BUILD_APPS=OFF -DG2O_BUILD_EXAMPLES=OFF \
       -DCMAKE_INSTALL_PREFIX=/opt/g2o \
  && make -C g2o/build -j"$(nproc)" && make -C g2o/build install
@@ -35,8 +37,10 @@ WORKDIR /build/src/lsd_slam_noros
 # Edit 1 — portable code: -march=native (cmake/LsdSlamUtil.cmake) → $EVALCTL_MARCH.
 RUN set -eu; f=cmake/LsdSlamUtil.cmake; \
     grep -q -- '-march=native' "$f" || { echo "evalctl: $f: no -march=native: upstream changed" >&2; exit 1; }; \
-    sed -i "s/-march=native/${EVALCTL_MARCH}/g" "$f"; grep -q -- "${EVALCTL_MARCH}" "$f"; \
-    if grep -rn --include=CMakeLists.txt --include='*.cmake' -- '-march=native' . | grep -vi fabmap; then \
+    for m in $(grep -rlI --include=CMakeLists.txt --include='*.cmake' -- '-march=native' .); do \
+      sed -i "s/-march=native/${EVALCTL_MARCH}/g" "$m"; done; \
+    grep -q -- "${EVALCTL_MARCH}" "$f"; \
+    if grep -rnI --include=CMakeLists.txt --include='*.cmake' -- '-march=native' .; then \
       echo "evalctl: -march=native left (above)" >&2; exit 1; fi
 
 # Edit 2 — no FabMap: -DHAVE_FABMAP, the openFABMAP library and the openFabMap subdirectory go

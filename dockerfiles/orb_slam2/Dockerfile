@@ -13,27 +13,33 @@ COPY headless/ /build/headless/
 WORKDIR /build/src/ORB_SLAM2
 
 # Edit 1 — portable code: -march=native (in CMakeLists.txt, Thirdparty/DBoW2/CMakeLists.txt and
-# Thirdparty/g2o/CMakeLists.txt) becomes $EVALCTL_MARCH, the same for ORB-SLAM2 and both
-# libraries (Eigen's alignment must agree across them).
+# Thirdparty/g2o/CMakeLists.txt, and the unused Examples/ROS one) becomes $EVALCTL_MARCH, the
+# same for ORB-SLAM2 and both libraries (Eigen's alignment must agree across them).
 RUN set -eu; \
     for f in CMakeLists.txt Thirdparty/DBoW2/CMakeLists.txt Thirdparty/g2o/CMakeLists.txt; do \
       grep -q -- '-march=native' "$f" || { echo "evalctl: no -march=native in $f: upstream changed" >&2; exit 1; }; \
+    done; \
+    for f in $(grep -rlI --include=CMakeLists.txt --include='*.cmake' -- '-march=native' .); do \
       sed -i "s/-march=native/${EVALCTL_MARCH}/g" "$f"; \
+    done; \
+    for f in CMakeLists.txt Thirdparty/DBoW2/CMakeLists.txt Thirdparty/g2o/CMakeLists.txt; do \
       grep -q -- "${EVALCTL_MARCH}" "$f"; \
     done; \
-    if grep -rn --include=CMakeLists.txt --include='*.cmake' -- '-march=native' .; then \
+    if grep -rnI --include=CMakeLists.txt --include='*.cmake' -- '-march=native' .; then \
       echo "evalctl: -march=native left (above)" >&2; exit 1; fi
 
-# Edit 2 — OpenCV 4: `find_package(OpenCV 3.0 …)` (ORB-SLAM2 and DBoW2) refuses 4.6 (OpenCV's
-# version file accepts only its own major version); ask for 4. The 2.4.3 fallback after it is
-# then never reached.
+# Edit 2 — OpenCV 4: `find_package(OpenCV 3.0 …)` (ORB-SLAM2 and DBoW2, and the unused
+# Examples/ROS) refuses 4.6 (OpenCV's version file accepts only its own major version); ask for
+# 4. The 2.4.3 fallback after it is then never reached.
 RUN set -eu; \
     for f in CMakeLists.txt Thirdparty/DBoW2/CMakeLists.txt; do \
       grep -q 'find_package(OpenCV 3\.0' "$f" || { echo "evalctl: no find_package(OpenCV 3.0 in $f" >&2; exit 1; }; \
-      sed -i 's/find_package(OpenCV 3\.0/find_package(OpenCV 4/' "$f"; \
-      grep -q 'find_package(OpenCV 4' "$f"; \
     done; \
-    if grep -rn --include=CMakeLists.txt 'find_package(OpenCV 3' .; then exit 1; fi
+    for f in $(grep -rlI --include=CMakeLists.txt 'find_package(OpenCV 3\.0' .); do \
+      sed -i 's/find_package(OpenCV 3\.0/find_package(OpenCV 4/' "$f"; \
+    done; \
+    grep -q 'find_package(OpenCV 4' CMakeLists.txt; grep -q 'find_package(OpenCV 4' Thirdparty/DBoW2/CMakeLists.txt; \
+    if grep -rnI --include=CMakeLists.txt 'find_package(OpenCV 3' .; then exit 1; fi
 
 # Edit 3 — the viewer compiled out, CMake side: no find_package(Pangolin), no Pangolin include
 # dirs or libraries, src/Viewer.cc and src/MapDrawer.cc not in the library; instead
