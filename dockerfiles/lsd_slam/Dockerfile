@@ -93,7 +93,7 @@ RUN set -eu; m=$(find . -name 'main_on_images.c*'); [ "$(echo "$m" | wc -w)" -eq
 # compatibility header through CMAKE_CXX_FLAGS_RELEASE (LSD-SLAM resets CMAKE_CXX_FLAGS);
 # g2o from /opt/g2o (FindG2O only hints /usr/local; the libraries are linked by bare name
 # through link_directories(${G2O_ROOT}/lib)).
-RUN cmake -S . -B build ${EVALCTL_CMAKE} \
+RUN G2O_ROOT=/opt/g2o cmake -S . -B build ${EVALCTL_CMAKE} \
       -DCMAKE_CXX_FLAGS_RELEASE="-O3 -DNDEBUG ${EVALCTL_MARCH} -I/build/headless -include /build/headless/lsd_compat.h" \
       -DCMAKE_PREFIX_PATH=/opt/g2o -DG2O_ROOT=/opt/g2o \
  && make -C build -j"$(nproc)" main_on_images
@@ -102,9 +102,10 @@ ENV EVALCTL_INSTALL=/opt/lsd_slam
 RUN set -eu; mkdir -p /opt/lsd_slam/bin /opt/lsd_slam/lib /opt/lsd_slam/licences; \
     b=$(find . -type f -name main_on_images -perm -u+x); [ "$(echo "$b" | wc -w)" -eq 1 ] || { echo "evalctl: built main_on_images: found '$b'" >&2; exit 1; }; \
     cp "$b" /opt/lsd_slam/bin/lsd_run; \
-    cp -a /opt/g2o/lib/*.so* /opt/lsd_slam/lib/; \
-    for l in LICENSE LICENSE.txt COPYING; do [ -f "$l" ] && cp "$l" /opt/lsd_slam/licences/lsd_slam-$l; \
-      [ -f "../g2o/doc/$l" ] && cp "../g2o/doc/$l" /opt/lsd_slam/licences/g2o-$l; done; true
+    n=0; for l in $(find /opt/g2o -name 'libg2o*.so*' \( -type f -o -type l \)); do cp -a "$l" /opt/lsd_slam/lib/; n=$((n+1)); done; \
+    [ "$n" -gt 0 ] || { echo "evalctl: no g2o shared library under /opt/g2o" >&2; exit 1; }; \
+    for l in LICENSE LICENSE.txt COPYING; do [ ! -f "$l" ] || cp "$l" /opt/lsd_slam/licences/lsd_slam-$l; done; \
+    for l in ../g2o/doc/license-*.txt ../g2o/LICENSE; do [ ! -f "$l" ] || cp "$l" /opt/lsd_slam/licences/g2o-$(basename "$l"); done
 # evalctl-include: runtime-packages.dockerfile
 
 # Runtime: the Debian packages the binary loads (computed above), python3 for the runner.
