@@ -160,6 +160,7 @@ pub async fn fetch_file(
                 MirrorFailure {
                     url: src.display().to_string(),
                     reason: reason.into(),
+                    unreachable: None,
                 },
             );
             Err(FetchError::AllMirrorsFailed { key, failures })

@@ -126,6 +126,7 @@ impl Source {
             sha256: self.sha256.as_ref().map(|s| s.to_ascii_lowercase()),
             size: self.size,
             file_name: Some(self.file_name()),
+            extracted_size: None,
         }
     }
 
