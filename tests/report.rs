@@ -103,6 +103,7 @@ fn write_run(
                 n_groundtruth: 300,
                 n_estimate: (300.0 * m1) as usize,
                 n_matched: (300.0 * m1) as usize,
+                counted: None,
                 m1: Some(m1),
                 m2_u1: Some(rng.random_range(0.0..0.5)),
                 m2_u2: Some(rng.random_range(0.5..1.0)),

@@ -351,7 +351,10 @@ fn metrics_by_hand() {
     assert_eq!(v["ate"]["n"], 5);
     assert!((f(&v["ate"], "max") - 0.2).abs() < 1e-6);
     // m from a frame list: 8 frames at 5 Hz inside the ground truth's span
-    // (and two outside) → M1 = 5/8, M3 = Σf/8.
+    // (and two outside). The estimate runs at 10 Hz, twice the camera: only the
+    // frames 101.0 (d = 0.055, f = 3), 101.2 (0.01, f = 4) and 101.4 (0.2, f = 0)
+    // have an estimate → n = 3, M1 = 3/8, M3 = 7/8 (counting every estimate
+    // pose gave 5/8, and 20/8 for an estimate at 4× the frame rate).
     let frames = dir.path().join("rgb.txt");
     let mut text = String::from("# timestamp filename\n99.0 rgb/a.png\n");
     for k in 0..8 {
@@ -370,8 +373,14 @@ fn metrics_by_hand() {
         s(&frames),
     ]);
     assert_eq!(v["n_groundtruth"], 8);
-    assert!((f(&v, "m1") - 5.0 / 8.0).abs() < 1e-12);
-    assert!((f(&v, "m3") - sum / 8.0).abs() < 1e-6);
+    assert_eq!(v["n_matched"], 3);
+    assert_eq!(v["ate"]["n"], 5, "the ATE keeps every matched pose");
+    assert!((f(&v, "m1") - 3.0 / 8.0).abs() < 1e-12);
+    assert!((f(&v, "m3") - 7.0 / 8.0).abs() < 1e-6);
+    assert!(
+        v["counted"].as_str().is_some_and(|c| c.contains("frames")),
+        "{v}"
+    );
     // The table labels m as the frame count, not as ground-truth poses (D9).
     let out = evalctl(&["metrics", &g, &e, "--align", "none", "--frames", s(&frames)]);
     let text = String::from_utf8_lossy(&out.stdout);

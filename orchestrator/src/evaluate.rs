@@ -18,7 +18,9 @@ use std::path::Path;
 use chrono::Utc;
 
 use crate::manifest::algorithms::Alignment;
-use crate::store::{self, ErrorStats, Metrics, Registration, RunRecord, RunState, StoreError};
+use crate::store::{
+    self, ErrorStats, Metrics, Registration, RunRecord, RunState, StoreError, ThesisCounts,
+};
 
 /// Thesis thresholds u1 = 1 cm, u2 = 10 cm (DESIGN.md "The thesis metrics").
 pub const U1: f64 = 0.01;
@@ -37,46 +39,125 @@ fn stats(s: posetools::stats::Statistics) -> ErrorStats {
     }
 }
 
-/// The `m` of the thesis metrics: the number of frames the algorithm could
-/// have tracked = the frames of rgb.txt inside the ground truth's time span,
-/// capped by the ground truth's sample count (TUM's mocap runs at 100 Hz
-/// against 30 Hz frames: counting mocap samples would cap M1 at 0.3).
-fn trackable_frames(sequence_dir: &Path, gt: &posetools::Track) -> usize {
-    let (Some(&t0), Some(&t1)) = (gt.stamps.first(), gt.stamps.last()) else {
-        return 0;
-    };
-    let Ok(text) = std::fs::read_to_string(sequence_dir.join("rgb.txt")) else {
-        return gt.len();
-    };
-    let frames = text
+/// The sequence's frame stamps (the first number of every rgb.txt line); `None`
+/// without a readable rgb.txt (the thesis metrics then count ground-truth
+/// samples). Lines that do not start with a number are skipped: the runner
+/// read the same file, and the analysis must not fail on a comment.
+fn frame_stamps(sequence_dir: &Path) -> Option<Vec<f64>> {
+    let text = std::fs::read_to_string(sequence_dir.join("rgb.txt")).ok()?;
+    let frames: Vec<f64> = text
         .lines()
         .filter(|l| !l.trim_start().starts_with('#'))
         .filter_map(|l| l.split_whitespace().next()?.parse::<f64>().ok())
-        .filter(|t| {
-            *t >= t0 - posetools::sync::DEFAULT_MAX_DIFF
-                && *t <= t1 + posetools::sync::DEFAULT_MAX_DIFF
-        })
-        .count();
-    if frames == 0 {
-        gt.len()
-    } else {
-        frames.min(gt.len())
+        .filter(|t| t.is_finite())
+        .collect();
+    (!frames.is_empty()).then_some(frames)
+}
+
+/// What the analysis computed from the tracks (before it is laid out as
+/// [`Metrics`]).
+#[derive(Debug)]
+struct Scored {
+    thesis: posetools::metrics::thesis::ThesisMetrics,
+    /// The association (estimate already registered); `None` for an empty estimate.
+    association: Option<posetools::sync::Association>,
+    alignment: Option<posetools::register::Sim3>,
+    ate: Option<ErrorStats>,
+    rpe: Option<ErrorStats>,
+}
+
+/// The analysis on tracks, no I/O (see [`analyse`]).
+///
+/// The thesis metrics count the *frames*: `m` = the frames inside the ground
+/// truth's span, `n` = those frames with an estimate pose (paired one-to-one,
+/// |Δt| < 10 ms, among the poses that matched the ground truth), so an estimate
+/// reporting faster than the camera (a VIO at IMU rate, an interpolating
+/// tracker, a runner writing the 100 Hz ground truth) tracks each frame once:
+/// M1 ≤ 1 and M3 ∈ [0, 5]. The ATE and RPE keep every matched pose.
+fn score(
+    gt: &posetools::Track,
+    frames: Option<&[f64]>,
+    est: &posetools::Track,
+    alignment: Alignment,
+) -> Result<Scored, String> {
+    use posetools::metrics::thesis::{thesis_metrics_on, Reference, Thresholds};
+    use posetools::metrics::{ape, prepare, rpe, PoseRelation, PrepareOptions};
+    use posetools::register::align::AlignMode;
+    use posetools::sync::{SyncMethod, SyncOptions, DEFAULT_MAX_DIFF};
+    if gt.is_empty() {
+        return Err("the ground truth has no pose".into());
     }
+    let tolerance = DEFAULT_MAX_DIFF;
+    let reference = match frames {
+        Some(f) => Reference::frames(f, gt, tolerance),
+        None => Reference::groundtruth(gt),
+    };
+    let thresholds = Thresholds { u1: U1, u2: U2 };
+    let gt0 = gt.stamps[0];
+    if est.is_empty() {
+        // Never initialised: a valid result (DESIGN.md runner API), scored
+        // n = 0 — M1 = M3 = 0, no error statistics, M6 never reached.
+        let thesis = thesis_metrics_on(&reference, gt0, &[], &[], tolerance, &thresholds)
+            .map_err(|e| format!("thesis metrics: {e}"))?;
+        return Ok(Scored {
+            thesis,
+            association: None,
+            alignment: None,
+            ate: None,
+            rpe: None,
+        });
+    }
+    let opts = PrepareOptions {
+        sync: SyncOptions {
+            method: SyncMethod::OneToOne,
+            max_diff: tolerance,
+            ..SyncOptions::default()
+        },
+        align: match alignment {
+            Alignment::Sim3 => AlignMode::Sim3,
+            Alignment::Se3 => AlignMode::Se3,
+            Alignment::None => AlignMode::None,
+        },
+        ..PrepareOptions::default()
+    };
+    let prepared = prepare(gt, est, &opts).map_err(|e| format!("time sync / registration: {e}"))?;
+    let assoc = prepared.association;
+    let ape_series = ape::ape(&assoc, PoseRelation::Trans).map_err(|e| format!("APE: {e}"))?;
+    // RPE needs two poses; a one-pose estimate simply has none.
+    let rpe = rpe::rpe(&assoc, &rpe::RpeOptions::default())
+        .ok()
+        .map(|(series, _)| stats(series.stats));
+    let offset = assoc.options.offset;
+    let stamps: Vec<f64> = assoc.estimate.stamps.iter().map(|t| t + offset).collect();
+    let thesis = thesis_metrics_on(
+        &reference,
+        gt0,
+        &stamps,
+        &ape_series.errors,
+        tolerance,
+        &thresholds,
+    )
+    .map_err(|e| format!("thesis metrics: {e}"))?;
+    Ok(Scored {
+        thesis,
+        ate: Some(stats(ape_series.stats)),
+        rpe,
+        alignment: Some(prepared.alignment),
+        association: Some(assoc),
+    })
 }
 
 /// Analyse one run directory; `Err` is a human reason for `analysis_failed`.
 ///
 /// Steps (all posetools, `metrics::prepare` then the metrics): read both TUM
-/// files; associate one-to-one by timestamp (TUM `associate.py`, tolerance
-/// 10 ms — one estimate pose per frame, so M1 ≤ 1); register with the
-/// algorithm's alignment (Umeyama, Sim3 or SE3) on all pairs; then ATE = APE
-/// of the translation part (evo `ape -a [-s]`), RPE = translation part over
+/// files and the frame stamps of rgb.txt; associate one-to-one by timestamp
+/// (TUM `associate.py`, tolerance 10 ms); register with the algorithm's
+/// alignment (Umeyama, Sim3 or SE3) on all pairs; then ATE = APE of the
+/// translation part (evo `ape -a [-s]`), RPE = translation part over
 /// consecutive pairs (evo `rpe --delta 1 --delta_unit f`), and M1–M6 from the
-/// same per-pose errors d_i.
+/// same per-pose errors d_i, counted per frame (see [`score`]; metrics.json
+/// `counted` says what m and n counted).
 pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
-    use posetools::metrics::{ape, prepare, rpe, PoseRelation, PrepareOptions};
-    use posetools::register::align::AlignMode;
-    use posetools::sync::{SyncMethod, SyncOptions};
     let spec = &record.spec;
     let gt_path = spec.sequence_dir.join("groundtruth.txt");
     let est_path = run_dir.join(store::POSES_TXT);
@@ -89,112 +170,31 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
     if gt.is_empty() {
         return Err(format!("{} has no pose", gt_path.display()));
     }
-    let m = trackable_frames(&spec.sequence_dir, &gt);
-    let thresholds = posetools::metrics::thesis::Thresholds { u1: U1, u2: U2 };
-    let gt0 = gt.stamps[0];
-    if est.is_empty() {
-        // Never initialised: a valid result (DESIGN.md runner API), scored
-        // n = 0 — M1 = M3 = 0, no error statistics, M6 never reached.
-        let t = posetools::metrics::thesis::thesis_metrics(m, gt0, &[], &[], &thresholds)
-            .map_err(|e| format!("thesis metrics: {e}"))?;
-        return Ok(Metrics {
-            algorithm: spec.algorithm.clone(),
-            dataset: spec.dataset.clone(),
-            sequence: spec.sequence.clone(),
-            trial: spec.trial,
-            run_key: record.run_key.clone(),
-            alignment: spec.alignment.as_str().to_string(),
-            u1: U1,
-            u2: U2,
-            n_groundtruth: m,
-            n_estimate: 0,
-            n_matched: 0,
-            m1: Some(t.m1),
-            m2_u1: Some(t.m2_u1),
-            m2_u2: Some(t.m2_u2),
-            m3: Some(t.m3),
-            m3_star: Some(t.m3_star),
-            m4: t.m4,
-            m5: t.m5,
-            m6: Some(t.m6),
-            ate: None,
-            rpe: None,
-            path_length: Some(gt.path_length()),
-            registration: None,
-        });
+    let frames = frame_stamps(&spec.sequence_dir);
+    let scored = score(&gt, frames.as_deref(), &est, spec.alignment)?;
+    if let Some(assoc) = &scored.association {
+        // Per-run plots (posetools::plot::run): position / orientation error over
+        // time and the trajectory views. Drawing is a convenience for people: a
+        // plot that cannot be drawn or written never turns a computed analysis
+        // into a failure.
+        let title = format!(
+            "{} · {}/{} · trial {}",
+            spec.algorithm, spec.dataset, spec.sequence, spec.trial
+        );
+        let _ = posetools::plot::write_run_plots(
+            &run_dir.join(store::ANALYSIS_DIR).join("plots"),
+            &posetools::plot::RunPlotInput {
+                groundtruth: &gt,
+                estimate: &assoc.estimate,
+                matched_groundtruth: &assoc.reference,
+                title: &title,
+            },
+        );
     }
-    let opts = PrepareOptions {
-        sync: SyncOptions {
-            method: SyncMethod::OneToOne,
-            ..SyncOptions::default()
-        },
-        align: match spec.alignment {
-            Alignment::Sim3 => AlignMode::Sim3,
-            Alignment::Se3 => AlignMode::Se3,
-            Alignment::None => AlignMode::None,
-        },
-        ..PrepareOptions::default()
-    };
-    let prepared =
-        prepare(&gt, &est, &opts).map_err(|e| format!("time sync / registration: {e}"))?;
-    let assoc = &prepared.association;
-    let tf = prepared.alignment;
-    // Per-run plots (posetools::plot::run): position / orientation error over time
-    // and the trajectory views. Drawing is a convenience for people: a plot that
-    // cannot be drawn or written never turns a computed analysis into a failure.
-    let title = format!(
-        "{} · {}/{} · trial {}",
-        spec.algorithm, spec.dataset, spec.sequence, spec.trial
-    );
-    let _ = posetools::plot::write_run_plots(
-        &run_dir.join(store::ANALYSIS_DIR).join("plots"),
-        &posetools::plot::RunPlotInput {
-            groundtruth: &gt,
-            estimate: &assoc.estimate,
-            matched_groundtruth: &assoc.reference,
-            title: &title,
-        },
-    );
-    let ape_series = ape::ape(assoc, PoseRelation::Trans).map_err(|e| format!("APE: {e}"))?;
-    let errors = &ape_series.errors;
-    let ate = Some(stats(ape_series.stats));
-    // RPE needs two poses; a one-pose estimate simply has none.
-    let rpe = rpe::rpe(assoc, &rpe::RpeOptions::default())
-        .ok()
-        .map(|(series, _)| stats(series.stats));
-    let thesis = posetools::metrics::thesis::thesis_metrics(
-        m,
-        gt0,
-        &assoc.estimate.stamps,
-        errors,
-        &thresholds,
-    )
-    .map_err(|e| format!("thesis metrics: {e}"))?;
-    let r = tf.rotation_matrix();
-    Ok(Metrics {
-        algorithm: spec.algorithm.clone(),
-        dataset: spec.dataset.clone(),
-        sequence: spec.sequence.clone(),
-        trial: spec.trial,
-        run_key: record.run_key.clone(),
-        alignment: spec.alignment.as_str().to_string(),
-        u1: U1,
-        u2: U2,
-        n_groundtruth: m,
-        n_estimate: est.len(),
-        n_matched: assoc.len(),
-        m1: Some(thesis.m1),
-        m2_u1: Some(thesis.m2_u1),
-        m2_u2: Some(thesis.m2_u2),
-        m3: Some(thesis.m3),
-        m3_star: Some(thesis.m3_star),
-        m4: thesis.m4,
-        m5: thesis.m5,
-        m6: Some(thesis.m6),
-        ate,
-        rpe,
-        path_length: Some(gt.path_length()),
-        registration: Some(Registration {
+    let t = &scored.thesis;
+    let registration = scored.alignment.map(|tf| {
+        let r = tf.rotation_matrix();
+        Registration {
             rotation: [
                 r[(0, 0)],
                 r[(0, 1)],
@@ -208,8 +208,51 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
             ],
             translation: [tf.translation.x, tf.translation.y, tf.translation.z],
             scale: tf.scale,
-        }),
+        }
+    });
+    let tolerance = posetools::sync::DEFAULT_MAX_DIFF;
+    Ok(Metrics {
+        algorithm: spec.algorithm.clone(),
+        dataset: spec.dataset.clone(),
+        sequence: spec.sequence.clone(),
+        trial: spec.trial,
+        run_key: record.run_key.clone(),
+        alignment: spec.alignment.as_str().to_string(),
+        u1: U1,
+        u2: U2,
+        n_groundtruth: gt.len(),
+        n_estimate: est.len(),
+        n_matched: scored.association.as_ref().map_or(0, |a| a.len()),
+        counted: Some(counts(t, tolerance)),
+        m1: Some(t.m1),
+        m2_u1: Some(t.m2_u1),
+        m2_u2: Some(t.m2_u2),
+        m3: Some(t.m3),
+        m3_star: Some(t.m3_star),
+        m4: t.m4,
+        m5: t.m5,
+        m6: Some(t.m6),
+        ate: scored.ate,
+        rpe: scored.rpe,
+        path_length: Some(gt.path_length()),
+        registration,
     })
+}
+
+/// metrics.json `counted`: m, n and what they counted.
+fn counts(t: &posetools::metrics::thesis::ThesisMetrics, tolerance: f64) -> ThesisCounts {
+    use posetools::metrics::thesis::ReferenceKind;
+    ThesisCounts {
+        m: t.n_groundtruth,
+        n: t.n_matched,
+        reference: match t.reference {
+            ReferenceKind::Frames => "frames",
+            ReferenceKind::GroundTruth => "ground_truth",
+        }
+        .to_string(),
+        tolerance,
+        description: t.reference.describe(tolerance),
+    }
 }
 
 /// A short human summary (analysis/metrics.txt).
@@ -226,6 +269,9 @@ pub fn metrics_text(m: &Metrics) -> String {
         m.n_estimate,
         m.n_matched
     );
+    if let Some(c) = &m.counted {
+        s += &format!("M1 = n / m = {} / {}: {}\n", c.n, c.m, c.description);
+    }
     let pct = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{:.1} %", v * 100.0));
     let num = |v: Option<f64>, unit: &str| v.map_or("–".to_string(), |v| format!("{v:.4}{unit}"));
     s += &format!(
@@ -284,4 +330,75 @@ pub fn analyse_and_record(run_dir: &Path, record: &mut RunRecord) -> Result<(), 
     }
     record.timings.analysed_at = Some(Utc::now());
     record.save(run_dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{UnitQuaternion, Vector3};
+    use posetools::Track;
+
+    /// The ground truth at 100 Hz over 1.93 s (194 poses, a helix) and the
+    /// sequence's 20 frames at 10 Hz — the toy sequence.
+    fn sequence() -> (Track, Vec<f64>) {
+        let mut gt = Track::new();
+        for k in 0..194 {
+            let t = 0.01 * k as f64;
+            gt.push(
+                100.0 + t,
+                Vector3::new(t.cos(), t.sin(), 0.2 * t),
+                UnitQuaternion::identity(),
+            );
+        }
+        let frames = (0..20).map(|k| 100.0 + 0.1 * k as f64).collect();
+        (gt, frames)
+    }
+
+    /// An exact estimate at `per_frame` × the frame rate (poses on the ground
+    /// truth's own 100 Hz stamps, every `10 / per_frame`-th one).
+    fn estimate(gt: &Track, per_frame: f64) -> Track {
+        let step = (10.0 / per_frame).round() as usize;
+        let keep: Vec<usize> = (0..gt.len()).step_by(step).collect();
+        gt.select(&keep)
+    }
+
+    #[test]
+    fn estimates_faster_than_the_camera_score_each_frame_once() {
+        let (gt, frames) = sequence();
+        // 10×: the runner wrote the ground truth itself (194 poses at 100 Hz).
+        // Before the fix: m = 20 frames, n = 194 matched poses → M1 970 %.
+        let s = score(&gt, Some(&frames), &estimate(&gt, 10.0), Alignment::Sim3).expect("10×");
+        assert_eq!(s.association.as_ref().map(|a| a.len()), Some(194));
+        assert_eq!((s.thesis.n_groundtruth, s.thesis.n_matched), (20, 20));
+        assert!((s.thesis.m1 - 1.0).abs() < 1e-12, "{:?}", s.thesis);
+        assert!((s.thesis.m3 - 5.0).abs() < 1e-3 && s.thesis.m3 <= 5.0);
+        // 1×: one pose per frame.
+        let s = score(&gt, Some(&frames), &estimate(&gt, 1.0), Alignment::Sim3).expect("1×");
+        assert_eq!((s.thesis.n_groundtruth, s.thesis.n_matched), (20, 20));
+        assert!((s.thesis.m1 - 1.0).abs() < 1e-12);
+        // 0.5×: every other frame.
+        let s = score(&gt, Some(&frames), &estimate(&gt, 0.5), Alignment::Sim3).expect("0.5×");
+        assert_eq!((s.thesis.n_groundtruth, s.thesis.n_matched), (20, 10));
+        assert!((s.thesis.m1 - 0.5).abs() < 1e-12);
+        assert!((s.thesis.m3 - 2.5).abs() < 1e-3, "{:?}", s.thesis);
+        assert!((s.thesis.m3_star - 5.0).abs() < 1e-3);
+        // Without rgb.txt the ground-truth samples are the reference.
+        let s = score(&gt, None, &estimate(&gt, 10.0), Alignment::Sim3).expect("no frames");
+        assert_eq!((s.thesis.n_groundtruth, s.thesis.n_matched), (194, 194));
+        let c = counts(&s.thesis, 0.01);
+        assert_eq!((c.m, c.n, c.reference.as_str()), (194, 194, "ground_truth"));
+    }
+
+    #[test]
+    fn metrics_json_says_what_m_and_n_counted() {
+        let (gt, frames) = sequence();
+        let s = score(&gt, Some(&frames), &estimate(&gt, 0.5), Alignment::Se3).expect("score");
+        let c = counts(&s.thesis, 0.01);
+        assert_eq!((c.m, c.n, c.reference.as_str()), (20, 10, "frames"));
+        assert!(c.description.contains("frames"), "{}", c.description);
+        let v = serde_json::to_value(&c).expect("json");
+        assert_eq!(v["m"], 20);
+        assert_eq!(v["n"], 10);
+        assert_eq!(v["reference"], "frames");
+    }
 }

@@ -370,6 +370,19 @@ fn nearest_pairs(gt: &[f64], est: &[f64], max_diff: f64, offset: f64) -> (Vec<us
 }
 
 /// TUM associate.py's greedy one-to-one association; pairs in GT order.
+/// TUM `associate.py` on bare timestamps: pairs `(reference index, estimate
+/// index)` with |Δt| < `max_diff`, greedy by |Δt|, each stamp used at most once,
+/// sorted by reference index. `reference` must be sorted (the estimate need not).
+/// The thesis metrics use it to find the camera frames that have an estimate.
+pub fn one_to_one_stamps(
+    reference: &[f64],
+    estimate: &[f64],
+    max_diff: f64,
+) -> Vec<(usize, usize)> {
+    let (ri, ei) = one_to_one_pairs(reference, estimate, max_diff, 0.0);
+    ri.into_iter().zip(ei).collect()
+}
+
 fn one_to_one_pairs(
     gt: &[f64],
     est: &[f64],

@@ -15,7 +15,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use posetools::io::Format;
 use posetools::metrics::kitti::{kitti_tracks, KittiConfig, KITTI_LENGTHS, KITTI_STEP};
 use posetools::metrics::thesis::{
-    frames_in_span, register_associated, score_tracks, ScoreOptions, Thresholds, DEFAULT_U1,
+    register_associated, score_tracks, ReferenceKind, ScoreOptions, Thresholds, DEFAULT_U1,
     DEFAULT_U2,
 };
 use posetools::register::presets::{Preset, RegistrationMethod};
@@ -566,20 +566,22 @@ fn metrics(
     let gt = input.read_gt(gt_path)?;
     let est = input.read_est(est_path)?;
     let sync = input.sync()?;
-    let reference_count = match frames {
-        Some(p) => Some(frames_in_span(&read_frame_stamps(p)?, &gt, sync.max_diff)),
-        None => None,
-    };
+    let frame_stamps = frames.map(read_frame_stamps).transpose()?;
     let opts = ScoreOptions {
         sync,
         registration: method_of(align, robust.robust, robust.seed)?,
         thresholds,
-        reference_count,
+        frames: frame_stamps.as_deref(),
     };
     let s = score_tracks(&gt, &est, &opts)
         .with_context(|| format!("{} vs {}", gt_path.display(), est_path.display()))?;
     let m = &s.metrics;
-    warn_sparse(m.n_matched, s.n_estimate, gt.len(), &opts.sync);
+    warn_sparse(
+        s.ate.as_ref().map_or(0, |a| a.n),
+        s.n_estimate,
+        gt.len(),
+        &opts.sync,
+    );
     if json {
         let v = json!({
             "alignment": opts.registration.describe(),
@@ -588,6 +590,7 @@ fn metrics(
             "n_groundtruth": m.n_groundtruth,
             "n_estimate": s.n_estimate,
             "n_matched": m.n_matched,
+            "counted": m.reference.describe(opts.sync.max_diff),
             "m1": m.m1,
             "m2_u1": m.m2_u1,
             "m2_u2": m.m2_u2,
@@ -610,19 +613,22 @@ fn metrics(
             opts.registration.describe()
         );
         // m (the denominator of M1/M3) is the ground truth's sample count, or
-        // with --frames the frames inside its span: label it as what it is.
-        match frames {
-            Some(p) => println!(
+        // with --frames the frames inside its span; n those with an estimate
+        // pose (one each): label both as what they are.
+        let matched = s.ate.as_ref().map_or(0, |a| a.n);
+        match (frames, m.reference) {
+            (Some(p), ReferenceKind::Frames) => println!(
                 "m = {} frames of {} inside the ground truth's span (ground truth {} poses), \
-                 estimate {} poses, matched {}",
+                 estimate {} poses, matched {matched}, n = {} frames with an estimate",
                 m.n_groundtruth,
                 p.display(),
                 gt.len(),
                 s.n_estimate,
                 m.n_matched
             ),
-            None => println!(
-                "m = ground truth {} poses, estimate {} poses, matched {}",
+            _ => println!(
+                "m = ground truth {} poses, estimate {} poses, matched {matched}, \
+                 n = {} samples with an estimate",
                 m.n_groundtruth, s.n_estimate, m.n_matched
             ),
         }

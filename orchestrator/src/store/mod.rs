@@ -455,9 +455,15 @@ pub struct Metrics {
     /// Quality thresholds in metres (thesis defaults 0.01 and 0.10).
     pub u1: f64,
     pub u2: f64,
+    /// Poses in groundtruth.txt.
     pub n_groundtruth: usize,
+    /// Poses in poses.txt.
     pub n_estimate: usize,
+    /// Estimate poses matched with a ground-truth pose (the ATE's pairs).
     pub n_matched: usize,
+    /// What the thesis metrics' `m` and `n` counted (M1 = n / m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub counted: Option<ThesisCounts>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub m1: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -488,6 +494,22 @@ pub struct Metrics {
     pub path_length: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub registration: Option<Registration>,
+}
+
+/// `m` and `n` of M1 = n / m and M3 = (1/m) Σ f(d_i), and what they counted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ThesisCounts {
+    /// The samples the algorithm could have tracked.
+    pub m: usize,
+    /// Those samples that have an estimate pose (each at most once), so n ≤ m.
+    pub n: usize,
+    /// What m counts: `frames` (rgb.txt frames inside the ground truth's time
+    /// span) or `ground_truth` (its samples).
+    pub reference: String,
+    /// The pairing tolerance |Δt| (seconds).
+    pub tolerance: f64,
+    /// The same in words.
+    pub description: String,
 }
 
 impl Metrics {
@@ -568,6 +590,7 @@ mod tests {
             n_groundtruth: 10,
             n_estimate: 9,
             n_matched: 9,
+            counted: None,
             m1: Some(0.9),
             m2_u1: None,
             m2_u2: None,

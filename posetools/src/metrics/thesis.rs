@@ -20,17 +20,20 @@
 //! ```
 //!
 //! Choices where DESIGN.md leaves room (documented, tested):
-//! - `n` counts the estimate poses that **got a ground-truth match** (the
-//!   association's pairs: estimate poses inside the ground truth's time span
-//!   and within the tolerance). Poses before the ground truth starts or after it
-//!   ends carry no error and do not count; so M1 ≤ 1 when each ground-truth
-//!   sample is matched at most once (one-to-one or interpolated sync at the
-//!   ground-truth rate). `m` is the caller's choice of reference count; the
-//!   natural one is the ground truth's sample count, which is the number of
-//!   frames the algorithm could have tracked when the ground truth is sampled
-//!   at the frame rate (KITTI, ICL-NUIM, TUM via one-to-one association). For
-//!   a ground truth sampled faster than the camera (TUM's 100 Hz mocap vs
-//!   30 Hz frames), pass the number of frames inside the ground truth's span.
+//! - `m` counts the **samples the algorithm could have tracked** ([`Reference`]):
+//!   the camera frames (rgb.txt stamps) inside the ground truth's time span
+//!   (± the association tolerance), or the ground-truth samples when no frame
+//!   list is given, no frame falls inside (stamps in another clock), or the
+//!   ground truth is sampled more sparsely than the camera.
+//! - `n` counts **those samples that have an estimate** ([`tracked_samples`]):
+//!   each reference sample is paired with at most one estimate pose and each
+//!   estimate pose with at most one sample (TUM `associate.py`, greedy by |Δt|,
+//!   |Δt| < tolerance), among the estimate poses that got a ground-truth match
+//!   (they carry `d_i`). So `n ≤ m`, M1 ∈ [0, 1] and M3 ∈ [0, 5] whatever the
+//!   estimate's rate: a VIO reporting at IMU rate or an interpolating tracker
+//!   tracks each frame once, not ten times. [`thesis_metrics`] refuses `n > m`.
+//!   The `d_i` of M2–M4 and the stamps of M5/M6 are those of the paired poses.
+//!   (The ATE of [`score_tracks`] stays over every ground-truth match, as evo's.)
 //! - M5 and M6 use the first **associated** estimate pose: an estimate that
 //!   starts before the ground truth (EuRoC's ground truth starts late) is then
 //!   initialised at the ground truth's start, not at a negative time.
@@ -43,7 +46,7 @@ use crate::register::presets::RegistrationMethod;
 use crate::register::umeyama::RegistrationError;
 use crate::register::Sim3;
 use crate::stats::Statistics;
-use crate::sync::{associate, Association, SyncError, SyncOptions};
+use crate::sync::{associate, one_to_one_stamps, Association, SyncError, SyncOptions};
 use crate::track::Track;
 
 /// Default `u1`: 1 cm.
@@ -78,6 +81,119 @@ pub enum ThesisError {
     LengthMismatch { stamps: usize, errors: usize },
     #[error("position error {value} of pose {index} is not a finite, non-negative number")]
     BadError { index: usize, value: f64 },
+    #[error(
+        "{n} tracked samples for m = {m}: pass at most one pose per reference sample \
+         (see thesis::tracked_samples)"
+    )]
+    MoreTrackedThanReference { n: usize, m: usize },
+}
+
+/// What `m` (and so `n`) counts; see the module docs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceKind {
+    /// The camera frames inside the ground truth's time span.
+    Frames,
+    /// The ground-truth samples.
+    #[default]
+    GroundTruth,
+}
+
+impl ReferenceKind {
+    /// What m and n count, for people (metrics.json, metrics.txt, CLI).
+    pub fn describe(self, tolerance: f64) -> String {
+        match self {
+            ReferenceKind::Frames => format!(
+                "m = camera frames (rgb.txt) inside the ground truth's time span (± {tolerance} s); \
+                 n = those frames with an estimate pose within {tolerance} s \
+                 (each frame and each pose counted at most once)"
+            ),
+            ReferenceKind::GroundTruth => format!(
+                "m = ground-truth samples; n = those samples with an estimate pose within \
+                 {tolerance} s (each sample and each pose counted at most once)"
+            ),
+        }
+    }
+}
+
+/// The samples an estimate could have tracked: the `m` of M1/M3.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    pub kind: ReferenceKind,
+    /// Their stamps, sorted.
+    pub stamps: Vec<f64>,
+}
+
+impl Reference {
+    /// Every ground-truth sample.
+    pub fn groundtruth(gt: &Track) -> Reference {
+        Reference {
+            kind: ReferenceKind::GroundTruth,
+            stamps: gt.stamps.clone(),
+        }
+    }
+
+    /// The frames (camera stamps) inside the ground truth's time span, widened by
+    /// `tolerance` on both ends: the natural reference for a ground truth sampled
+    /// faster than the camera (TUM's 100 Hz motion capture against 30 Hz frames).
+    /// Falls back to the ground-truth samples when no frame falls inside (stamps
+    /// in another clock) or when the ground truth has fewer samples than that.
+    pub fn frames(frame_stamps: &[f64], gt: &Track, tolerance: f64) -> Reference {
+        let (Some(&t0), Some(&t1)) = (gt.stamps.first(), gt.stamps.last()) else {
+            return Reference::groundtruth(gt);
+        };
+        let mut inside: Vec<f64> = frame_stamps
+            .iter()
+            .copied()
+            .filter(|&t| t >= t0 - tolerance && t <= t1 + tolerance)
+            .collect();
+        if inside.is_empty() || inside.len() > gt.len() {
+            return Reference::groundtruth(gt);
+        }
+        inside.sort_by(f64::total_cmp);
+        Reference {
+            kind: ReferenceKind::Frames,
+            stamps: inside,
+        }
+    }
+
+    /// `m`.
+    pub fn len(&self) -> usize {
+        self.stamps.len()
+    }
+
+    /// True when there is no sample (an empty ground truth).
+    pub fn is_empty(&self) -> bool {
+        self.stamps.is_empty()
+    }
+}
+
+/// The reference samples that have an estimate, each with the stamp and `d_i`
+/// of its estimate pose, in time order: reference samples and estimate poses
+/// paired one-to-one (greedy by |Δt|, |Δt| < `tolerance`). `stamps[i]` and
+/// `errors[i]` belong to the same estimate pose; estimate stamps must be in
+/// the reference's clock (add the sync offset first).
+pub fn tracked_samples(
+    reference: &[f64],
+    stamps: &[f64],
+    errors: &[f64],
+    tolerance: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut sorted_ref;
+    let reference = if reference.windows(2).all(|w| w[0] <= w[1]) {
+        reference
+    } else {
+        sorted_ref = reference.to_vec();
+        sorted_ref.sort_by(f64::total_cmp);
+        &sorted_ref[..]
+    };
+    let k = stamps.len().min(errors.len());
+    let mut pairs: Vec<(f64, f64)> = one_to_one_stamps(reference, &stamps[..k], tolerance)
+        .into_iter()
+        .map(|(_, j)| (stamps[j], errors[j]))
+        .collect();
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    pairs.into_iter().unzip()
 }
 
 /// M1–M6 and M3* of one estimate (field names as in `analysis/metrics.json`).
@@ -85,10 +201,13 @@ pub enum ThesisError {
 pub struct ThesisMetrics {
     pub u1: f64,
     pub u2: f64,
-    /// `m`.
+    /// `m`: the samples the estimate could have tracked (see `reference`).
     pub n_groundtruth: usize,
-    /// `n`.
+    /// `n`: those samples that have an estimate pose.
     pub n_matched: usize,
+    /// What `m` and `n` count.
+    #[serde(default)]
+    pub reference: ReferenceKind,
     pub m1: f64,
     pub m2_u1: f64,
     pub m2_u2: f64,
@@ -111,9 +230,10 @@ pub fn quality(x: f64, u1: f64, u2: f64) -> f64 {
     }
 }
 
-/// Compute the metrics.
+/// Compute the metrics from `n ≤ m` tracked samples (the low-level formulas;
+/// [`thesis_metrics_on`] pairs the samples first).
 ///
-/// - `m`: number of ground-truth samples (see the module docs);
+/// - `m`: number of reference samples (see the module docs);
 /// - `gt_first_stamp`: the ground truth's first timestamp;
 /// - `stamps`, `errors`: per associated estimate pose, its timestamp and its
 ///   registered position error `d_i`, in time order.
@@ -145,6 +265,9 @@ pub fn thesis_metrics(
         return Err(ThesisError::BadError { index, value });
     }
     let n = errors.len();
+    if n > m {
+        return Err(ThesisError::MoreTrackedThanReference { n, m });
+    }
     let mf = m as f64;
     let nf = n as f64;
     let sum_f: f64 = errors.iter().map(|&d| quality(d, u1, u2)).sum();
@@ -170,6 +293,7 @@ pub fn thesis_metrics(
         u2,
         n_groundtruth: m,
         n_matched: n,
+        reference: ReferenceKind::GroundTruth,
         m1: nf / mf,
         m2_u1,
         m2_u2,
@@ -179,6 +303,32 @@ pub fn thesis_metrics(
         m5,
         m6,
     })
+}
+
+/// M1–M6 of an estimate against a [`Reference`]: pairs each reference sample
+/// with at most one estimate pose ([`tracked_samples`]), then [`thesis_metrics`]
+/// with `m` = the reference's samples and `n` = the paired ones.
+///
+/// `stamps`, `errors`: every estimate pose that got a ground-truth match, its
+/// stamp (in the ground truth's clock) and `d_i`.
+pub fn thesis_metrics_on(
+    reference: &Reference,
+    gt_first_stamp: f64,
+    stamps: &[f64],
+    errors: &[f64],
+    tolerance: f64,
+    thresholds: &Thresholds,
+) -> Result<ThesisMetrics, ThesisError> {
+    if stamps.len() != errors.len() {
+        return Err(ThesisError::LengthMismatch {
+            stamps: stamps.len(),
+            errors: errors.len(),
+        });
+    }
+    let (s, d) = tracked_samples(&reference.stamps, stamps, errors, tolerance);
+    let mut t = thesis_metrics(reference.len(), gt_first_stamp, &s, &d, thresholds)?;
+    t.reference = reference.kind;
+    Ok(t)
 }
 
 /// Matched pairs with the estimate registered onto the ground truth.
@@ -227,34 +377,14 @@ pub fn register_associated(
 
 /// Options of [`score_tracks`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ScoreOptions {
+pub struct ScoreOptions<'a> {
     pub sync: SyncOptions,
     pub registration: RegistrationMethod,
     pub thresholds: Thresholds,
-    /// `m`, the number of samples the estimate could have tracked; `None`: the
-    /// ground truth's sample count. Pass [`frames_in_span`] of the sequence's
-    /// frame stamps when the ground truth is sampled faster than the camera.
-    pub reference_count: Option<usize>,
-}
-
-/// The number of frames (camera stamps) inside the ground truth's time span,
-/// widened by `tolerance` on both ends and capped at the ground truth's sample
-/// count: the natural `m` of M1/M3 for a ground truth sampled faster than the
-/// camera (TUM's 100 Hz motion capture against 30 Hz frames). Falls back to the
-/// ground truth's count when no frame falls inside (stamps in another clock).
-pub fn frames_in_span(frame_stamps: &[f64], gt: &Track, tolerance: f64) -> usize {
-    let (Some(&t0), Some(&t1)) = (gt.stamps.first(), gt.stamps.last()) else {
-        return 0;
-    };
-    let n = frame_stamps
-        .iter()
-        .filter(|&&t| t >= t0 - tolerance && t <= t1 + tolerance)
-        .count();
-    if n == 0 {
-        gt.len()
-    } else {
-        n.min(gt.len())
-    }
+    /// The sequence's frame stamps (rgb.txt): `m` counts the frames inside the
+    /// ground truth's span ([`Reference::frames`]); `None`: the ground-truth
+    /// samples. Pass them when the ground truth is sampled faster than the camera.
+    pub frames: Option<&'a [f64]>,
 }
 
 /// The thesis metrics of an estimate, with the ATE and the registration used.
@@ -268,15 +398,17 @@ pub struct Score {
     pub transform: Sim3,
     /// Pairs the registration was estimated from.
     pub registration_inliers: usize,
-    /// Per matched pose, in time order: estimate stamp (+ offset) and `d_i`.
+    /// Per matched pose (every ground-truth match, the ATE's poses), in time
+    /// order: estimate stamp (+ offset) and `d_i`.
     pub stamps: Vec<f64>,
     pub errors: Vec<f64>,
 }
 
 /// Score an estimate against a ground truth: associate (with `opts.sync`),
-/// register (with `opts.registration`), then compute M1–M6 with `m` =
-/// `opts.reference_count` (default: the ground truth's sample count) and the
-/// ATE of the `d_i`.
+/// register (with `opts.registration`), then compute M1–M6 against the
+/// [`Reference`] (the frames of `opts.frames` inside the ground truth's span,
+/// else the ground-truth samples; `n` = those with an estimate, one pose each)
+/// and the ATE of every matched pose.
 ///
 /// An empty estimate (an algorithm that never initialised) scores n = 0:
 /// M1 = M3 = 0 and no ATE, rather than an error. Stamps are the estimate's
@@ -285,9 +417,20 @@ pub fn score_tracks(gt: &Track, est: &Track, opts: &ScoreOptions) -> Result<Scor
     if gt.is_empty() {
         return Err(ThesisError::EmptyGroundTruth.into());
     }
+    let tolerance = opts.sync.max_diff;
+    let reference = match opts.frames {
+        Some(f) => Reference::frames(f, gt, tolerance),
+        None => Reference::groundtruth(gt),
+    };
     if est.is_empty() {
-        let m = opts.reference_count.unwrap_or(gt.len());
-        let metrics = thesis_metrics(m, gt.stamps[0], &[], &[], &opts.thresholds)?;
+        let metrics = thesis_metrics_on(
+            &reference,
+            gt.stamps[0],
+            &[],
+            &[],
+            tolerance,
+            &opts.thresholds,
+        )?;
         return Ok(Score {
             metrics,
             n_estimate: 0,
@@ -313,8 +456,14 @@ pub fn score_tracks(gt: &Track, est: &Track, opts: &ScoreOptions) -> Result<Scor
     // depend on it.
     pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
     let (stamps, errors): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
-    let m = opts.reference_count.unwrap_or(gt.len());
-    let metrics = thesis_metrics(m, gt.stamps[0], &stamps, &errors, &opts.thresholds)?;
+    let metrics = thesis_metrics_on(
+        &reference,
+        gt.stamps[0],
+        &stamps,
+        &errors,
+        tolerance,
+        &opts.thresholds,
+    )?;
     Ok(Score {
         metrics,
         n_estimate: est.len(),
@@ -437,7 +586,7 @@ mod tests {
             sync: SyncOptions::default(),
             registration: RegistrationMethod::LeastSquares(Fit::SIM3),
             thresholds: Thresholds::default(),
-            reference_count: None,
+            frames: None,
         };
         let s = score_tracks(&gt, &est, &opts).expect("score");
         assert_eq!(s.metrics.n_groundtruth, 20);
@@ -465,20 +614,122 @@ mod tests {
         assert!((s.metrics.m5.expect("m5") - 0.4).abs() < 1e-9);
         // m from the frames: of frames at 10 Hz from 4.8 s to 7.2 s, the 20
         // inside the ground truth's span 5.0…6.9 s (± 10 ms) count; frames in
-        // another clock fall back to the ground-truth count.
+        // another clock fall back to the ground-truth samples.
         let frames: Vec<f64> = (0..25).map(|k| 4.8 + 0.1 * k as f64).collect();
-        assert_eq!(frames_in_span(&frames, &gt, 0.01), 20);
-        assert_eq!(frames_in_span(&[0.0, 1.0], &gt, 0.01), 20); // no overlap: fallback
+        let r = Reference::frames(&frames, &gt, 0.01);
+        assert_eq!((r.len(), r.kind), (20, ReferenceKind::Frames));
+        let r = Reference::frames(&[0.0, 1.0], &gt, 0.01); // no overlap: fallback
+        assert_eq!((r.len(), r.kind), (20, ReferenceKind::GroundTruth));
         let sparse: Vec<f64> = (0..5).map(|k| 5.0 + 0.4 * k as f64).collect();
-        assert_eq!(frames_in_span(&sparse, &gt, 0.01), 5);
-        let with_m = ScoreOptions {
-            reference_count: Some(32),
+        assert_eq!(Reference::frames(&sparse, &gt, 0.01).len(), 5);
+        // Frames at 2.5 Hz, the estimate at 10 Hz from 5.4 s: of the frames
+        // 5.0, 5.4, 5.8, 6.2, 6.6 the last four have an estimate → M1 = 4/5,
+        // not 16/5 (every estimate pose counted).
+        let with_frames = ScoreOptions {
+            frames: Some(&sparse),
             ..robust
         };
-        let s = score_tracks(&gt, &est, &with_m).expect("score");
-        assert!((s.metrics.m1 - 0.5).abs() < 1e-12);
+        let s = score_tracks(&gt, &est, &with_frames).expect("score");
+        assert_eq!((s.metrics.n_groundtruth, s.metrics.n_matched), (5, 4));
+        assert_eq!(s.metrics.reference, ReferenceKind::Frames);
+        assert!((s.metrics.m1 - 0.8).abs() < 1e-12);
+        assert_eq!(s.ate.expect("ate").n, 16, "the ATE keeps every match");
         // An empty estimate: nothing tracked, no error.
         let s = score_tracks(&gt, &Track::new(), &opts).expect("score");
         assert_eq!((s.metrics.m1, s.metrics.m6), (0.0, None));
+    }
+
+    /// Frames at 10 Hz over 10 s, a ground truth at 100 Hz, and an estimate at
+    /// `rate` × the frame rate with error 0.02 m everywhere (f = 3.95…).
+    fn rate_case(rate: f64) -> ThesisMetrics {
+        let frames: Vec<f64> = (0..100).map(|k| 10.0 + 0.1 * k as f64).collect();
+        let mut gt = Track::new();
+        for k in 0..1000 {
+            gt.push(
+                10.0 + 0.01 * k as f64,
+                nalgebra::Vector3::zeros(),
+                nalgebra::UnitQuaternion::identity(),
+            );
+        }
+        let n_est = (100.0 * rate).round() as usize;
+        let stamps: Vec<f64> = (0..n_est).map(|k| 10.0 + 0.1 / rate * k as f64).collect();
+        let errors = vec![0.02; stamps.len()];
+        let r = Reference::frames(&frames, &gt, 0.01);
+        thesis_metrics_on(&r, 10.0, &stamps, &errors, 0.01, &T).expect("metrics")
+    }
+
+    #[test]
+    fn estimates_faster_than_the_camera_track_each_frame_once() {
+        let f = quality(0.02, T.u1, T.u2);
+        // 10×: 1000 poses for 100 frames → every frame tracked once.
+        let r = rate_case(10.0);
+        assert_eq!((r.n_groundtruth, r.n_matched), (100, 100));
+        assert_eq!(r.reference, ReferenceKind::Frames);
+        assert!((r.m1 - 1.0).abs() < 1e-12);
+        assert!((r.m3 - f).abs() < 1e-12 && r.m3 <= 5.0);
+        // 1×: the same.
+        let r = rate_case(1.0);
+        assert_eq!((r.n_groundtruth, r.n_matched), (100, 100));
+        assert!((r.m1 - 1.0).abs() < 1e-12);
+        // 0.5×: every other frame.
+        let r = rate_case(0.5);
+        assert_eq!((r.n_groundtruth, r.n_matched), (100, 50));
+        assert!((r.m1 - 0.5).abs() < 1e-12);
+        assert!((r.m3 - 0.5 * f).abs() < 1e-12);
+        assert!((r.m3_star - f).abs() < 1e-12);
+        // The low-level formulas refuse more tracked samples than m.
+        assert_eq!(
+            thesis_metrics(1, 0.0, &[0.0, 0.1], &[0.0, 0.0], &T),
+            Err(ThesisError::MoreTrackedThanReference { n: 2, m: 1 })
+        );
+    }
+
+    #[test]
+    fn m1_and_m3_stay_in_range_for_random_inputs() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+        for case in 0..500 {
+            // Random frames, ground truth and estimate rates, spans, offsets,
+            // duplicates and errors (0 … 0.3 m, beyond u2).
+            let n_frames = rng.random_range(1..60);
+            let mut frames: Vec<f64> = (0..n_frames).map(|_| rng.random_range(0.0..3.0)).collect();
+            frames.sort_by(f64::total_cmp);
+            let mut gt = Track::new();
+            let g0: f64 = rng.random_range(-0.5..1.0);
+            let dg: f64 = rng.random_range(0.002..0.2);
+            for k in 0..rng.random_range(1..300) {
+                gt.push(
+                    g0 + dg * k as f64,
+                    nalgebra::Vector3::zeros(),
+                    nalgebra::UnitQuaternion::identity(),
+                );
+            }
+            let n_est = rng.random_range(0..2000);
+            let mut stamps: Vec<f64> = (0..n_est)
+                .map(|_| {
+                    if rng.random_bool(0.3) {
+                        frames[rng.random_range(0..frames.len())]
+                    } else {
+                        rng.random_range(-0.5..3.5)
+                    }
+                })
+                .collect();
+            stamps.sort_by(f64::total_cmp);
+            let errors: Vec<f64> = stamps.iter().map(|_| rng.random_range(0.0..0.3)).collect();
+            let tol = rng.random_range(0.001..0.05);
+            let with_frames = rng.random_bool(0.7);
+            let r = if with_frames {
+                Reference::frames(&frames, &gt, tol)
+            } else {
+                Reference::groundtruth(&gt)
+            };
+            let t = thesis_metrics_on(&r, gt.stamps[0], &stamps, &errors, tol, &T)
+                .unwrap_or_else(|e| panic!("case {case}: {e}"));
+            assert!(t.n_matched <= t.n_groundtruth, "case {case}: {t:?}");
+            assert!((0.0..=1.0).contains(&t.m1), "case {case}: M1 {}", t.m1);
+            assert!((0.0..=5.0).contains(&t.m3), "case {case}: M3 {}", t.m3);
+            assert!((0.0..=5.0).contains(&t.m3_star), "case {case}: {t:?}");
+            assert!((0.0..=1.0).contains(&t.m2_u1) && (0.0..=1.0).contains(&t.m2_u2));
+        }
     }
 }
