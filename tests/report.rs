@@ -864,3 +864,229 @@ fn a_degraded_algorithm_is_flagged_by_the_second_nightly() {
     assert!(!text.contains("drifty on synth has"), "{text}");
     assert_eq!(newest(&results)["runs"].as_array().expect("runs").len(), 13);
 }
+
+/// The issue's tree: `easy_only` ran fr1_xyz only (easy); the long-named
+/// algorithm ran fr1_xyz (better than easy_only there) and fr1_rpy (hard).
+const LONG: &str = "orb_slam3_rgbd_docker_tried_on_both_sequences";
+
+fn write_uneven_tree(root: &Path) {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+    for trial in 0..3 {
+        write_run(
+            root,
+            "fr1_xyz",
+            "easy_only",
+            trial,
+            Outcome::Analysed { ate: 0.03 },
+            &mut rng,
+        );
+        write_run(
+            root,
+            "fr1_xyz",
+            LONG,
+            trial,
+            Outcome::Analysed { ate: 0.01 },
+            &mut rng,
+        );
+        write_run(
+            root,
+            "fr1_rpy",
+            LONG,
+            trial,
+            Outcome::Analysed { ate: 0.2 },
+            &mut rng,
+        );
+    }
+}
+
+#[test]
+fn dataset_tables_compare_only_the_sequences_every_algorithm_ran() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let root = tmp.path().join("results");
+    write_uneven_tree(&root);
+    let dir = generate(&root);
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).expect("read"))
+            .expect("report json");
+    let tables = json["tables"].as_array().expect("tables");
+    let all = tables
+        .iter()
+        .find(|t| t["sequence"].is_null())
+        .expect("dataset-wide table");
+    assert_eq!(all["sequences"], serde_json::json!(["fr1_rpy", "fr1_xyz"]));
+    assert_eq!(all["compared"], serde_json::json!(["fr1_xyz"]));
+    assert_eq!(all["coverage"]["easy_only"], serde_json::json!(["fr1_xyz"]));
+    assert_eq!(
+        all["coverage"][LONG],
+        serde_json::json!(["fr1_rpy", "fr1_xyz"])
+    );
+    // Over fr1_xyz alone the long-named algorithm is better (ATE 1 cm vs 3 cm);
+    // over all its runs (median M3 pulled down by fr1_rpy) it ranked second.
+    let cells = all["cells"].as_array().expect("cells");
+    let order: Vec<(&str, i64, i64)> = cells
+        .iter()
+        .map(|c| {
+            (
+                c["algorithm"].as_str().expect("algo"),
+                c["rank"].as_i64().expect("rank"),
+                c["runs"].as_i64().expect("runs"),
+            )
+        })
+        .collect();
+    assert_eq!(order, vec![(LONG, 1, 3), ("easy_only", 2, 3)]);
+    // The runs on fr1_rpy are listed apart, unranked.
+    let apart = all["apart"].as_array().expect("apart");
+    assert_eq!(apart.len(), 1);
+    assert_eq!(apart[0]["algorithm"], LONG);
+    assert_eq!(apart[0]["runs"], 3);
+    assert!(apart[0]["rank"].is_null());
+    // The per-sequence table of fr1_xyz agrees with the compared cells.
+    let xyz = tables
+        .iter()
+        .find(|t| t["sequence"] == "fr1_xyz")
+        .expect("fr1_xyz");
+    for (c, x) in cells.iter().zip(xyz["cells"].as_array().expect("cells")) {
+        assert_eq!(c["algorithm"], x["algorithm"]);
+        assert_eq!(c["metrics"], x["metrics"]);
+    }
+    // People see which sequences were compared and each algorithm's coverage.
+    let md = std::fs::read_to_string(dir.join("report.md")).expect("md");
+    assert!(
+        md.contains("## synth (1 of 2 sequences: those every algorithm ran)"),
+        "{md}"
+    );
+    assert!(md.contains("Ranked only over the 1 of 2 sequences every algorithm ran: fr1_xyz."));
+    assert!(md.contains(&format!("Not compared (listed apart): {LONG} on fr1_rpy.")));
+    assert!(md.contains("| 2 | easy_only | 3/3 | 1/2 |"), "{md}");
+    let html = std::fs::read_to_string(dir.join("report.html")).expect("html");
+    for (tag, tds) in rows(&html) {
+        if attr(&tag, "data-sequence") == Some("*") {
+            let algo = attr(&tag, "data-algorithm").expect("algorithm");
+            let want = if algo == "easy_only" { "1/2" } else { "2/2" };
+            assert!(
+                tds.iter().any(|td| attr(td, "data-coverage") == Some(want)),
+                "{algo}: {tds:?}"
+            );
+        }
+    }
+    assert_eq!(html.matches("data-apart=\"1\"").count(), 1);
+    assert!(html.contains("class=\"sortable apart\""));
+}
+
+/// pdflatex (Debian's texlive, `.ci/setup.d/50-texlive.sh`).
+fn pdflatex() -> PathBuf {
+    let p = std::env::var("PDFLATEX").map_or_else(|_| PathBuf::from("pdflatex"), PathBuf::from);
+    let ok = Command::new(&p)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok,
+        "pdflatex not found ({}): install it with `source .ci/setup` \
+         (.ci/setup.d/50-texlive.sh: texlive-latex-base texlive-latex-recommended)",
+        p.display()
+    );
+    p
+}
+
+/// Compile `report.tex` of `dir` in a portrait A4 article; returns the log.
+fn compile_tex(dir: &Path, tmp: &Path, name: &str) -> String {
+    let doc = tmp.join(format!("{name}.tex"));
+    let report = dir.join("report.tex");
+    std::fs::write(
+        &doc,
+        format!(
+            "\\documentclass[a4paper]{{article}}\n\\usepackage{{booktabs}}\n\
+             \\usepackage{{graphicx}}\n\\begin{{document}}\n\\input{{{}}}\n\\end{{document}}\n",
+            report.display()
+        ),
+    )
+    .expect("write document");
+    let out = Command::new(pdflatex())
+        .args(["-interaction=nonstopmode", "-halt-on-error"])
+        .arg(format!("-output-directory={}", tmp.display()))
+        .arg(&doc)
+        .current_dir(tmp)
+        .output()
+        .expect("run pdflatex");
+    let log = std::fs::read_to_string(tmp.join(format!("{name}.log"))).unwrap_or_default();
+    assert!(
+        out.status.success(),
+        "pdflatex failed on {}:\n{}",
+        report.display(),
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(tmp.join(format!("{name}.pdf")).is_file());
+    log
+}
+
+#[test]
+fn report_tex_compiles_on_portrait_a4_without_overfull_boxes() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let root = tmp.path().join("results");
+    write_batch(&root, 7, false);
+    write_uneven_tree(&root);
+    // The compact default, every column (14: rank, algorithm, coverage, runs,
+    // ten metrics, states), and a chosen set.
+    for (name, columns) in [
+        ("compact", None),
+        ("every", Some("all")),
+        ("chosen", Some("m1,m3,m3_star,ate,rpe,states")),
+    ] {
+        let mut args = vec![
+            "report",
+            "--results",
+            root.to_str().expect("utf8"),
+            "--name",
+            name,
+        ];
+        if let Some(c) = columns {
+            args.extend(["--columns", c]);
+        }
+        let out = evalctl(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let dir = root.join("reports").join(name);
+        let tex = std::fs::read_to_string(dir.join("report.tex")).expect("tex");
+        let header_of_first = tex
+            .lines()
+            .find(|l| l.starts_with("\\#"))
+            .expect("a header line");
+        match columns {
+            None => assert_eq!(
+                header_of_first,
+                "\\# & algorithm & runs & M1 [\\%] & M3 & ATE rmse [m] \\\\"
+            ),
+            Some("all") => assert_eq!(header_of_first.matches(" & ").count(), 13),
+            _ => assert!(header_of_first.contains("M3* & ATE rmse [m] & RPE rmse [m] & states")),
+        }
+        // Failures stay visible without the states column.
+        assert!(tex.contains("timed\\_out"), "{name}");
+        let log = compile_tex(&dir, tmp.path(), name);
+        assert!(
+            !log.contains("Overfull \\hbox"),
+            "{name}: a table is wider than \\linewidth:\n{}",
+            log.lines()
+                .filter(|l| l.contains("Overfull"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        );
+    }
+    // An unknown column is a clear error naming the accepted ones.
+    let out = evalctl(&[
+        "report",
+        "--results",
+        root.to_str().expect("utf8"),
+        "--columns",
+        "m1,speed",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("unknown column \"speed\"") && err.contains("m3_star"),
+        "{err}"
+    );
+}

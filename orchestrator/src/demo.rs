@@ -178,6 +178,7 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
         dataset: Some(o.dataset.clone()),
         name: o.report_name.clone(),
         only: Some(planned),
+        tex_columns: None,
     }) {
         Ok(out) => Some(out.dir.join("report.html")).filter(|p| p.is_file()),
         Err(e) => {

@@ -746,6 +746,7 @@ pub fn run_nightly(
         dataset: None,
         name: name.clone(),
         only: planned,
+        tex_columns: None,
     };
     // Build once to get tonight's cells, compare, then write with the section.
     let runs = report::select_runs(&opts);

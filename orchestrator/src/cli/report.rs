@@ -43,6 +43,12 @@ pub enum Command {
         /// Report name (folder under <results>/reports/).
         #[arg(long, default_value = "latest")]
         name: String,
+        /// The columns of report.tex, comma separated: runs, m1, m2_u1, m2_u2, m3,
+        /// m3_star, m4, m5, m6, ate, rpe, states, or all (default: runs,m1,m3,ate —
+        /// what a portrait A4 page has room for; wider tables are scaled to
+        /// \linewidth). The other formats show every column.
+        #[arg(long, value_name = "COL,…")]
+        columns: Option<String>,
     },
     /// Verify, re-run the configured matrix (--force), report and compare with the
     /// previous nightly. Exit code 3 when a cell regressed.
@@ -99,12 +105,19 @@ impl Command {
                 results,
                 dataset,
                 name,
+                columns,
             } => {
+                let tex_columns = columns
+                    .as_deref()
+                    .map(report::Column::parse_list)
+                    .transpose()
+                    .map_err(|e| anyhow::anyhow!("--columns: {e}"))?;
                 let out = report::generate(&ReportOptions {
                     results,
                     dataset,
                     name,
                     only: None,
+                    tex_columns,
                 })?;
                 warn_mixed(
                     "report",

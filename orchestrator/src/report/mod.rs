@@ -137,6 +137,77 @@ impl MetricId {
     }
 }
 
+/// A column of the human tables besides the rank and the algorithm (always
+/// shown) and, in dataset-wide tables, the coverage (always shown there).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Column {
+    /// analysed / runs.
+    Runs,
+    Metric(MetricId),
+    /// The runs' states (`analysed ×2, crashed ×1`).
+    States,
+}
+
+impl Column {
+    /// Every column, in table order (what report.md and report.html show).
+    pub fn all() -> Vec<Column> {
+        let mut v = vec![Column::Runs];
+        v.extend(MetricId::ALL.iter().map(|&m| Column::Metric(m)));
+        v.push(Column::States);
+        v
+    }
+
+    /// report.tex's default: the columns a thesis page has room for.
+    pub const TEX_DEFAULT: &'static str = "runs,m1,m3,ate";
+
+    /// Names accepted by `--columns`.
+    pub const NAMES: &'static str =
+        "runs, m1, m2_u1, m2_u2, m3, m3_star, m4, m5, m6, ate (ate_rmse), rpe (rpe_rmse), states, all";
+
+    /// Parse `m1,m3,ate,…` (the metric keys of metrics.json, `ate`/`rpe` for their
+    /// rmse, `runs`, `states`, `all`).
+    pub fn parse_list(spec: &str) -> Result<Vec<Column>, String> {
+        let mut out = Vec::new();
+        for name in spec.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+            let col = match name.to_ascii_lowercase().as_str() {
+                "all" => {
+                    out.extend(Column::all());
+                    continue;
+                }
+                "runs" => Column::Runs,
+                "states" => Column::States,
+                "ate" => Column::Metric(MetricId::AteRmse),
+                "rpe" => Column::Metric(MetricId::RpeRmse),
+                n => match MetricId::ALL.iter().find(|m| m.key() == n) {
+                    Some(&m) => Column::Metric(m),
+                    None => {
+                        return Err(format!(
+                            "unknown column {name:?}: use {} (comma separated)",
+                            Column::NAMES
+                        ))
+                    }
+                },
+            };
+            if !out.contains(&col) {
+                out.push(col);
+            }
+        }
+        if out.is_empty() {
+            return Err(format!("no column given: use {}", Column::NAMES));
+        }
+        Ok(out)
+    }
+
+    /// Column header for people.
+    pub fn header(self) -> &'static str {
+        match self {
+            Column::Runs => "runs",
+            Column::Metric(m) => m.header(),
+            Column::States => "states",
+        }
+    }
+}
+
 /// Lengths in metres with enough digits for millimetre-level errors.
 fn format_length(v: f64) -> String {
     if v != 0.0 && v.abs() < 0.001 {
@@ -279,21 +350,104 @@ pub fn rank_cells(cells: &mut [Cell]) {
 }
 
 /// One ranked table: a sequence of a dataset, or the whole dataset (`sequence: None`).
+///
+/// A dataset-wide table is **fair**: it ranks the algorithms only over the
+/// sequences every one of them ran (`compared`; an algorithm with no analysed
+/// run anywhere does not narrow it — it is unranked anyway), shows each
+/// algorithm's coverage (sequences it ran / `sequences`), and keeps the runs on
+/// the other sequences apart (`apart`, unranked). Otherwise an algorithm run on
+/// an easy sequence only would outrank one that was also tried on a hard one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Table {
     pub dataset: String,
-    /// None: the dataset-wide table over all sequences.
+    /// None: the dataset-wide table.
     pub sequence: Option<String>,
     pub cells: Vec<Cell>,
+    /// Dataset-wide: every sequence of the dataset in the report.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sequences: Vec<String>,
+    /// Dataset-wide: the sequences the ranking compares over (run by every
+    /// algorithm that has an analysed run); `cells` hold only their runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compared: Option<Vec<String>>,
+    /// Dataset-wide: per algorithm, the sequences it ran (any state).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub coverage: BTreeMap<String, Vec<String>>,
+    /// Dataset-wide: per algorithm, its runs on the sequences outside
+    /// `compared` (unranked, `rank` None).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub apart: Vec<Cell>,
 }
 
 impl Table {
-    /// "tum / fr1_xyz" or "tum (all sequences)".
+    /// "tum / fr1_xyz", "tum (all sequences)", or "tum (1 of 2 sequences: those
+    /// every algorithm ran)" when the comparison leaves sequences out.
     pub fn title(&self) -> String {
-        match &self.sequence {
-            Some(s) => format!("{} / {}", self.dataset, s),
-            None => format!("{} (all sequences)", self.dataset),
+        match (&self.sequence, &self.compared) {
+            (Some(s), _) => format!("{} / {}", self.dataset, s),
+            (None, Some(c)) if c.len() < self.sequences.len() => format!(
+                "{} ({} of {} sequences: those every algorithm ran)",
+                self.dataset,
+                c.len(),
+                self.sequences.len()
+            ),
+            (None, _) => format!("{} (all sequences)", self.dataset),
         }
+    }
+
+    /// "3/4": the sequences `algorithm` ran of the table's sequences (dataset-wide
+    /// tables only).
+    pub fn coverage_text(&self, algorithm: &str) -> Option<String> {
+        if self.sequence.is_some() {
+            return None;
+        }
+        let n = self.coverage.get(algorithm).map_or(0, Vec::len);
+        Some(format!("{n}/{}", self.sequences.len()))
+    }
+
+    /// For people: which sequences the ranking compares over, and what is apart
+    /// (dataset-wide tables only).
+    pub fn comparison_note(&self) -> Option<String> {
+        if self.sequence.is_some() {
+            return None;
+        }
+        let compared = self.compared.as_deref().unwrap_or(&[]);
+        let mut note = if compared.is_empty() {
+            "Not ranked: no sequence was run by every algorithm.".to_string()
+        } else if compared.len() == self.sequences.len() {
+            format!(
+                "Ranked over all {} sequences (every algorithm ran each): {}.",
+                compared.len(),
+                compared.join(", ")
+            )
+        } else {
+            format!(
+                "Ranked only over the {} of {} sequences every algorithm ran: {}.",
+                compared.len(),
+                self.sequences.len(),
+                compared.join(", ")
+            )
+        };
+        if !self.apart.is_empty() {
+            let others: Vec<String> = self
+                .apart
+                .iter()
+                .map(|c| {
+                    let seqs = self.coverage.get(&c.algorithm).map_or(Vec::new(), |v| {
+                        v.iter()
+                            .filter(|s| !compared.contains(s))
+                            .cloned()
+                            .collect()
+                    });
+                    format!("{} on {}", c.algorithm, seqs.join(", "))
+                })
+                .collect();
+            note.push_str(&format!(
+                " Not compared (listed apart): {}.",
+                others.join("; ")
+            ));
+        }
+        Some(note)
     }
 
     /// A stable identifier for anchors and chart names.
@@ -387,6 +541,10 @@ impl Report {
             order.push(&None);
             for seq in order {
                 let Some(algos) = seqs.get(seq) else { continue };
+                if seq.is_none() {
+                    tables.push(dataset_table(dataset, algos));
+                    continue;
+                }
                 let mut cells: Vec<Cell> = algos
                     .iter()
                     .map(|(algo, rs)| Cell::from_runs(algo, rs))
@@ -396,6 +554,10 @@ impl Report {
                     dataset: dataset.to_string(),
                     sequence: seq.map(str::to_string),
                     cells,
+                    sequences: Vec::new(),
+                    compared: None,
+                    coverage: BTreeMap::new(),
+                    apart: Vec::new(),
                 });
             }
         }
@@ -419,8 +581,80 @@ impl Report {
     }
 }
 
+/// The fair dataset-wide table of `dataset` from every run of each algorithm
+/// (see [`Table`]).
+fn dataset_table(dataset: &str, algos: &BTreeMap<&str, Vec<&RunRow>>) -> Table {
+    use std::collections::BTreeSet;
+    let ran =
+        |rs: &[&RunRow]| -> BTreeSet<String> { rs.iter().map(|r| r.sequence.clone()).collect() };
+    let coverage: BTreeMap<String, Vec<String>> = algos
+        .iter()
+        .map(|(a, rs)| (a.to_string(), ran(rs).into_iter().collect()))
+        .collect();
+    let sequences: Vec<String> = coverage
+        .values()
+        .flatten()
+        .cloned()
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    // The sequences every algorithm with a result ran; an algorithm whose
+    // every run failed is unranked anyway and must not narrow the comparison
+    // (with no such algorithm at all: every algorithm counts).
+    let with_result: Vec<&str> = algos
+        .iter()
+        .filter(|(_, rs)| rs.iter().any(|r| r.metrics.is_some()))
+        .map(|(a, _)| *a)
+        .collect();
+    let counted: Vec<&str> = if with_result.is_empty() {
+        algos.keys().copied().collect()
+    } else {
+        with_result
+    };
+    let mut common: Option<BTreeSet<String>> = None;
+    for a in &counted {
+        let mine: BTreeSet<String> = coverage[*a].iter().cloned().collect();
+        common = Some(match common {
+            None => mine,
+            Some(c) => c.intersection(&mine).cloned().collect(),
+        });
+    }
+    let common = common.unwrap_or_default();
+    let mut cells = Vec::new();
+    let mut apart = Vec::new();
+    for (algo, rs) in algos {
+        let (inside, outside): (Vec<&RunRow>, Vec<&RunRow>) =
+            rs.iter().partition(|r| common.contains(&r.sequence));
+        if !inside.is_empty() || common.is_empty() {
+            cells.push(Cell::from_runs(algo, &inside));
+        }
+        if !outside.is_empty() {
+            apart.push(Cell::from_runs(algo, &outside));
+        }
+    }
+    if common.is_empty() {
+        // Nothing in common: nothing to rank; every run is listed apart.
+        cells.clear();
+    } else {
+        rank_cells(&mut cells);
+    }
+    rank_cells(&mut apart);
+    for c in &mut apart {
+        c.rank = None;
+    }
+    Table {
+        dataset: dataset.to_string(),
+        sequence: None,
+        cells,
+        sequences,
+        compared: Some(common.into_iter().collect()),
+        coverage,
+        apart,
+    }
+}
+
 /// Options of [`generate`].
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct ReportOptions {
     /// The results root.
     pub results: PathBuf,
@@ -431,6 +665,8 @@ pub struct ReportOptions {
     /// Only these run directories (e.g. the runs one batch planned); `None`:
     /// every run of the tree.
     pub only: Option<Vec<PathBuf>>,
+    /// The columns of report.tex (`None`: [`Column::TEX_DEFAULT`]).
+    pub tex_columns: Option<Vec<Column>>,
 }
 
 /// What [`generate`] wrote.
@@ -507,7 +743,11 @@ pub fn generate_with(
     let dir = report_dir(&opts.results, &opts.name);
     let mut files = Vec::new();
     report.charts = charts::write_charts(&report, &dir, &mut files)?;
-    files.extend(format::write_all(&report, &dir)?);
+    let tex_columns = match &opts.tex_columns {
+        Some(c) => c.clone(),
+        None => Column::parse_list(Column::TEX_DEFAULT).unwrap_or_else(|_| Column::all()),
+    };
+    files.extend(format::write_all(&report, &dir, &tex_columns)?);
     Ok(ReportOutput { dir, files, report })
 }
 

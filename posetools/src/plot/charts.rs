@@ -80,8 +80,14 @@ enum Slot {
 /// One bar: its height and an optional (min, max) whisker; None: missing.
 pub type BarValue = Option<(f64, Option<(f64, f64)>)>;
 
-/// Pixels reserved right of the plot for the legend.
-const LEGEND_W: u32 = 170;
+/// Legend layout right of the plot: gap to the plot, colour swatch + gap, the
+/// longest label (measured with the embedded font), right padding.
+const LEGEND_GAP: u32 = 16;
+const LEGEND_SWATCH: u32 = 20;
+const LEGEND_PAD: u32 = 14;
+/// The legend's font size and line height (pixels).
+const LEGEND_FONT: f64 = 15.0;
+const LEGEND_LINE: u32 = 24;
 
 /// A box plot or bar chart over groups × series (see the module documentation).
 pub struct CategoryChart {
@@ -166,6 +172,25 @@ impl CategoryChart {
         })
     }
 
+    /// Pixels right of the plot for the legend: as wide as the longest series
+    /// name in the legend font, so no name is cut (`orb_slam3_rgbd_docker_…`).
+    pub fn legend_width(&self) -> u32 {
+        super::ensure_fonts();
+        let font = ("sans-serif", LEGEND_FONT).into_font();
+        let text = self
+            .series
+            .iter()
+            // Measured with the font; without glyph metrics, 0.62 em per char.
+            .map(|l| {
+                font.box_size(l)
+                    .map(|(w, _)| w)
+                    .unwrap_or((l.chars().count() as f64 * 0.62 * LEGEND_FONT) as u32)
+            })
+            .max()
+            .unwrap_or(0);
+        LEGEND_GAP + LEGEND_SWATCH + text + LEGEND_PAD
+    }
+
     fn data_range(&self) -> (f64, f64) {
         let mut vals = vec![0.0];
         for s in self.slots.iter().flatten() {
@@ -192,8 +217,10 @@ impl CategoryChart {
 
 impl Figure for CategoryChart {
     fn size(&self) -> (u32, u32) {
-        let w = 300 + LEGEND_W + 60 * (self.groups.len() * self.series.len()) as u32;
-        (w.clamp(700, 2400), 480)
+        // The plot's own width from the slots, plus the legend's (never squeezed).
+        let plot = (300 + 60 * (self.groups.len() * self.series.len()) as u32).clamp(530, 2230);
+        let legend_h = 80 + LEGEND_LINE * self.series.len() as u32;
+        (plot + self.legend_width(), legend_h.max(480))
     }
 
     fn name(&self) -> &str {
@@ -209,7 +236,7 @@ impl Figure for CategoryChart {
             .caption(&self.title, ("sans-serif", 22))
             .margin(14)
             // Room on the right for the legend, so it never hides a box or a bar.
-            .margin_right(LEGEND_W)
+            .margin_right(self.legend_width())
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..ng, y0..y1)
@@ -309,16 +336,20 @@ impl Figure for CategoryChart {
         // The legend right of the plot area (drawn on the root: the plot area clips).
         let (px0, py0) = chart.plotting_area().get_base_pixel();
         let plot_w = chart.plotting_area().dim_in_pixel().0 as i32;
-        let lx = px0 + plot_w + 16;
+        let lx = px0 + plot_w + LEGEND_GAP as i32;
         for (k, label) in self.series.iter().enumerate() {
-            let y = py0 + 10 + 24 * k as i32;
+            let y = py0 + 10 + (LEGEND_LINE * k as u32) as i32;
             root.draw(&Rectangle::new(
                 [(lx, y), (lx + 14, y + 14)],
                 color(k).filled(),
             ))
             .map_err(de(name))?;
-            root.draw(&Text::new(label.as_str(), (lx + 20, y), ("sans-serif", 15)))
-                .map_err(de(name))?;
+            root.draw(&Text::new(
+                label.as_str(),
+                (lx + LEGEND_SWATCH as i32, y),
+                ("sans-serif", LEGEND_FONT),
+            ))
+            .map_err(de(name))?;
         }
         // Group names centred under their groups (plotters' own x labels sit at
         // numeric ticks, not at category centres).
@@ -381,5 +412,52 @@ mod tests {
         bc.y_range = Some((0.0, 5.0));
         assert!(bc.render_svg().expect("svg").contains("×"));
         assert!(CategoryChart::bars("bad", "", vec!["a".into()], vec!["s".into()], &[]).is_err());
+    }
+
+    #[test]
+    fn legend_fits_long_names() {
+        // The legend grows with the longest name; the right-most pixel column of
+        // the PNG stays white (nothing cut at the edge).
+        let groups = vec!["fr1_xyz".to_string()];
+        let short = vec!["a".to_string(), "b".to_string()];
+        let long = vec![
+            "a".to_string(),
+            "orb_slam3_rgbd_docker_with_a_very_long_variant_name".to_string(),
+        ];
+        let v = vec![vec![Some((3.0, None))], vec![Some((4.0, None))]];
+        let s = CategoryChart::bars("M3", "M3", groups.clone(), short, &v).expect("short");
+        let l = CategoryChart::bars("M3", "M3", groups, long, &v).expect("long");
+        let font = ("sans-serif", LEGEND_FONT).into_font();
+        let (text_w, _) = font
+            .box_size("orb_slam3_rgbd_docker_with_a_very_long_variant_name")
+            .expect("measure");
+        assert!(text_w > 300, "{text_w}");
+        assert_eq!(
+            l.legend_width(),
+            LEGEND_GAP + LEGEND_SWATCH + text_w + LEGEND_PAD
+        );
+        assert!(l.size().0 >= s.size().0 + text_w - 20);
+        let png = l.render_png().expect("png");
+        let mut reader = png::Decoder::new(std::io::Cursor::new(&png))
+            .read_info()
+            .expect("decode");
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).expect("frame");
+        let (w, h) = (info.width as usize, info.height as usize);
+        let channels = info.color_type.samples();
+        // The legend text's last columns: ink right of the plot, then white margin.
+        let ink_in = |x0: usize, x1: usize| {
+            (0..h).any(|y| {
+                (x0..x1).any(|x| {
+                    let p = &buf[y * info.line_size + x * channels..][..3];
+                    p.iter().any(|&c| c < 128)
+                })
+            })
+        };
+        assert!(!ink_in(w - 6, w), "something is drawn at the right edge");
+        assert!(
+            ink_in(w - LEGEND_PAD as usize - 40, w - LEGEND_PAD as usize + 2),
+            "the end of the long name is drawn"
+        );
     }
 }

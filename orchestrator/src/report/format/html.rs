@@ -130,50 +130,20 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
         }
         for t in r.tables.iter().filter(|t| t.dataset == dataset) {
             let _ = writeln!(o, "<h3 id=\"{}\">{}</h3>", t.id(), esc(&t.title()));
-            let _ = write!(
-                o,
-                "<table class=\"sortable ranked\" data-dataset=\"{}\" data-sequence=\"{}\">\n<thead><tr>\
-                 <th>#</th><th class=\"name\">algorithm</th><th>runs</th>",
-                esc(&t.dataset),
-                esc(t.sequence.as_deref().unwrap_or("*"))
-            );
-            for m in MetricId::ALL {
-                let _ = write!(o, "<th>{}</th>", esc(m.header()));
+            if let Some(note) = t.comparison_note() {
+                let _ = writeln!(o, "<p class=\"note comparison\">{}</p>", esc(&note));
             }
-            o.push_str("<th class=\"name\">states</th></tr></thead>\n<tbody>\n");
-            for c in &t.cells {
-                let _ = write!(
+            if t.sequence.is_some() || !t.cells.is_empty() {
+                ranked_table(&mut o, t, &t.cells, false);
+            }
+            if !t.apart.is_empty() {
+                let _ = writeln!(
                     o,
-                    "<tr class=\"{cls}\" data-dataset=\"{ds}\" data-sequence=\"{seq}\" data-algorithm=\"{algo}\">\
-                     <td data-v=\"{rankv}\">{rank}</td><td class=\"name\">{algo}</td>\
-                     <td data-v=\"{an}\">{an}/{runs}</td>",
-                    cls = if c.analysed == 0 { "failed" } else { "" },
-                    ds = esc(&t.dataset),
-                    seq = esc(t.sequence.as_deref().unwrap_or("*")),
-                    algo = esc(&c.algorithm),
-                    rankv = c.rank.map(|x| x.to_string()).unwrap_or_default(),
-                    rank = rank_text(c),
-                    an = c.analysed,
-                    runs = c.runs,
+                    "<p class=\"note\">Not compared: each algorithm's runs on the sequences \
+                     outside the comparison (unranked).</p>"
                 );
-                for m in MetricId::ALL {
-                    let attrs = match c.get(m) {
-                        Some(s) => format!(
-                            " data-v=\"{}\" data-min=\"{}\" data-max=\"{}\" data-n=\"{}\"",
-                            s.median, s.min, s.max, s.n
-                        ),
-                        None => String::new(),
-                    };
-                    let _ = write!(
-                        o,
-                        "<td data-metric=\"{}\"{attrs}>{}</td>",
-                        m.key(),
-                        esc(&cell_text(c, m))
-                    );
-                }
-                let _ = writeln!(o, "<td class=\"state\">{}</td></tr>", esc(&c.states_text()));
+                ranked_table(&mut o, t, &t.apart, true);
             }
-            o.push_str("</tbody></table>\n");
         }
     }
     o.push_str("<h2 id=\"runs\">All runs</h2>\n<table class=\"sortable runs\">\n<thead><tr>\
@@ -221,6 +191,84 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
         "</tbody></table>\n<script>{SCRIPT}</script>\n</body></html>\n"
     );
     Ok(o)
+}
+
+/// One table of cells: a ranked table, or (`apart`) the unranked runs of a
+/// dataset-wide table outside its comparison. Dataset-wide tables add the
+/// coverage column (sequences ran / sequences in the table).
+fn ranked_table(
+    o: &mut String,
+    t: &crate::report::Table,
+    cells: &[crate::report::Cell],
+    apart: bool,
+) {
+    let wide = t.sequence.is_none();
+    let _ = write!(
+        o,
+        "<table class=\"sortable {kind}\" data-dataset=\"{ds}\" data-sequence=\"{seq}\">\n<thead><tr>\
+         <th>#</th><th class=\"name\">algorithm</th><th>runs</th>{cov}",
+        kind = if apart { "apart" } else { "ranked" },
+        ds = esc(&t.dataset),
+        seq = esc(t.sequence.as_deref().unwrap_or("*")),
+        cov = if wide {
+            "<th title=\"sequences ran / sequences in the table\">sequences</th>"
+        } else {
+            ""
+        },
+    );
+    for m in MetricId::ALL {
+        let _ = write!(o, "<th>{}</th>", esc(m.header()));
+    }
+    o.push_str("<th class=\"name\">states</th></tr></thead>\n<tbody>\n");
+    for c in cells {
+        // Rows outside the comparison carry `data-apart` instead of
+        // `data-sequence`: their numbers are not the dataset-wide cell's.
+        let place = if apart {
+            "data-apart=\"1\"".to_string()
+        } else {
+            format!(
+                "data-sequence=\"{}\"",
+                esc(t.sequence.as_deref().unwrap_or("*"))
+            )
+        };
+        let _ = write!(
+            o,
+            "<tr class=\"{cls}\" data-dataset=\"{ds}\" {place} data-algorithm=\"{algo}\">\
+             <td data-v=\"{rankv}\">{rank}</td><td class=\"name\">{algo}</td>\
+             <td data-v=\"{an}\">{an}/{runs}</td>",
+            cls = if c.analysed == 0 { "failed" } else { "" },
+            ds = esc(&t.dataset),
+            algo = esc(&c.algorithm),
+            rankv = c.rank.map(|x| x.to_string()).unwrap_or_default(),
+            rank = rank_text(c),
+            an = c.analysed,
+            runs = c.runs,
+        );
+        if let Some(cov) = t.coverage_text(&c.algorithm) {
+            let _ = write!(
+                o,
+                "<td data-coverage=\"{cov}\" data-v=\"{n}\">{cov}</td>",
+                n = t.coverage.get(&c.algorithm).map_or(0, Vec::len)
+            );
+        }
+        for m in MetricId::ALL {
+            let attrs = match c.get(m) {
+                Some(s) => format!(
+                    " data-v=\"{}\" data-min=\"{}\" data-max=\"{}\" data-n=\"{}\"",
+                    s.median, s.min, s.max, s.n
+                ),
+                None => String::new(),
+            };
+            let _ = write!(
+                o,
+                "<td data-metric=\"{}\"{attrs}>{}</td>",
+                m.key(),
+                esc(&cell_text(c, m))
+            );
+        }
+        let _ = writeln!(o, "<td class=\"state\">{}</td></tr>", esc(&c.states_text()));
+    }
+    o.push_str("</tbody></table>\n");
 }
 
 #[cfg(test)]

@@ -10,6 +10,32 @@ fn esc(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
 
+/// One table of cells; dataset-wide tables add the coverage column.
+fn table(o: &mut String, t: &crate::report::Table, cells: &[crate::report::Cell]) {
+    let mut header = vec!["#".to_string(), "algorithm".into(), "runs".into()];
+    if t.sequence.is_none() {
+        header.push("sequences".into());
+    }
+    header.extend(MetricId::ALL.iter().map(|m| m.header().to_string()));
+    header.push("states".into());
+    let _ = writeln!(o, "| {} |", header.join(" | "));
+    let _ = writeln!(o, "|{}", "---|".repeat(header.len()));
+    for c in cells {
+        let mut row = vec![
+            rank_text(c),
+            esc(&c.algorithm),
+            format!("{}/{}", c.analysed, c.runs),
+        ];
+        if let Some(cov) = t.coverage_text(&c.algorithm) {
+            row.push(cov);
+        }
+        row.extend(MetricId::ALL.iter().map(|&m| cell_text(c, m)));
+        row.push(esc(&c.states_text()));
+        let _ = writeln!(o, "| {} |", row.join(" | "));
+    }
+    o.push('\n');
+}
+
 /// Render the whole report.
 pub fn render(r: &Report) -> String {
     let mut o = String::new();
@@ -29,22 +55,16 @@ pub fn render(r: &Report) -> String {
     }
     for t in &r.tables {
         let _ = writeln!(o, "## {}\n", esc(&t.title()));
-        let mut header = vec!["#".to_string(), "algorithm".into(), "runs".into()];
-        header.extend(MetricId::ALL.iter().map(|m| m.header().to_string()));
-        header.push("states".into());
-        let _ = writeln!(o, "| {} |", header.join(" | "));
-        let _ = writeln!(o, "|{}", "---|".repeat(header.len()));
-        for c in &t.cells {
-            let mut row = vec![
-                rank_text(c),
-                esc(&c.algorithm),
-                format!("{}/{}", c.analysed, c.runs),
-            ];
-            row.extend(MetricId::ALL.iter().map(|&m| cell_text(c, m)));
-            row.push(esc(&c.states_text()));
-            let _ = writeln!(o, "| {} |", row.join(" | "));
+        if let Some(note) = t.comparison_note() {
+            let _ = writeln!(o, "{}\n", esc(&note));
         }
-        o.push('\n');
+        if t.sequence.is_some() || !t.cells.is_empty() {
+            table(&mut o, t, &t.cells);
+        }
+        if !t.apart.is_empty() {
+            let _ = writeln!(o, "Not compared (unranked):\n");
+            table(&mut o, t, &t.apart);
+        }
     }
     for c in &r.charts {
         let _ = writeln!(o, "![{}]({})\n", esc(&c.title), c.png);

@@ -13,11 +13,16 @@ pub mod markdown;
 
 use std::path::{Path, PathBuf};
 
-use super::{Cell, MetricId, Report, ReportError, Summary};
+use super::{Cell, Column, MetricId, Report, ReportError, Summary};
 use crate::fsutil::write_atomic;
 
-/// Write `report.{md,csv,json,tex,html}` and `runs.csv` into `dir`.
-pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+/// Write `report.{md,csv,json,tex,html}` and `runs.csv` into `dir`; report.tex
+/// with `tex_columns`.
+pub fn write_all(
+    report: &Report,
+    dir: &Path,
+    tex_columns: &[Column],
+) -> Result<Vec<PathBuf>, ReportError> {
     let json = serde_json::to_vec_pretty(report).map_err(|e| ReportError::Write {
         path: dir.join("report.json"),
         source: std::io::Error::other(e),
@@ -27,7 +32,10 @@ pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, ReportErro
         ("report.csv", csv::render_cells(report).into_bytes()),
         ("runs.csv", csv::render_runs(report).into_bytes()),
         ("report.json", json),
-        ("report.tex", latex::render(report).into_bytes()),
+        (
+            "report.tex",
+            latex::render(report, tex_columns).into_bytes(),
+        ),
         ("report.html", html::render(report, dir)?.into_bytes()),
     ];
     let mut files = Vec::new();
@@ -80,6 +88,15 @@ pub fn run_value_text(m: Option<&crate::store::Metrics>, id: MetricId) -> String
             None if id == MetricId::M6 && super::never_converged(m) => "never".into(),
             None => "—".into(),
         },
+    }
+}
+
+/// The text of a [`Column`] of a cell.
+pub fn column_text(cell: &Cell, col: Column) -> String {
+    match col {
+        Column::Runs => format!("{}/{}", cell.analysed, cell.runs),
+        Column::Metric(m) => cell_text(cell, m),
+        Column::States => cell.states_text(),
     }
 }
 
