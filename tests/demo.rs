@@ -1056,3 +1056,58 @@ fn ctrl_c_during_the_official_download_keeps_a_resumable_part() {
         "not resumed: {last:?}"
     );
 }
+
+#[test]
+fn demo_checks_its_prerequisites_first_and_names_the_missing_packages() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let empty = tmp.path().join("empty");
+    std::fs::create_dir_all(&empty).expect("empty dir");
+    let (results, data) = (tmp.path().join("results"), tmp.path().join("data"));
+    // A PATH without python3, and (through the library-folder seam) none of
+    // the wheel's GL/X libraries.
+    let out = evalctl()
+        .arg("demo")
+        .arg("--results")
+        .arg(&results)
+        .arg("--data-root")
+        .arg(&data)
+        .env("PATH", &empty)
+        .env_remove("EVALCTL_PYTHON")
+        .env("EVALCTL_LIBRARY_DIRS", &empty)
+        .output()
+        .expect("start evalctl");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(
+        err.contains("python3 (not on PATH) — Debian package python3"),
+        "{err}"
+    );
+    assert!(
+        err.contains("libGL.so.1") && err.contains("Debian package libgl1"),
+        "{err}"
+    );
+    assert!(
+        err.contains("sudo apt-get install -y python3 libgl1 libegl1 libopengl0 libsm6 libice6 libx11-6 libxext6"),
+        "{err}"
+    );
+    assert!(err.contains("bash scripts/setup-demo"), "{err}");
+    // Checked before anything else: no sequence rendered, no run planned.
+    assert!(!data.exists() && !results.exists());
+    // With this machine's python3 (and its venv) only the libraries are missing.
+    let out = evalctl()
+        .arg("demo")
+        .arg("--results")
+        .arg(&results)
+        .arg("--data-root")
+        .arg(&data)
+        .env("EVALCTL_LIBRARY_DIRS", &empty)
+        .output()
+        .expect("start evalctl");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(!err.contains("Debian package python3"), "{err}");
+    assert!(
+        err.contains("sudo apt-get install -y libgl1 libegl1"),
+        "{err}"
+    );
+}

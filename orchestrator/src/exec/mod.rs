@@ -35,6 +35,7 @@
 pub mod docker;
 pub mod ladder;
 pub mod local;
+pub mod progress;
 pub mod slurm;
 
 use std::collections::{BTreeMap, VecDeque};
@@ -50,6 +51,7 @@ use thiserror::Error;
 use crate::manifest::algorithms::{Algorithm, Engine};
 use crate::store::{self, ExitStatus, Invocation, Owner, RunRecord, RunSpec, RunState, StopReason};
 use ladder::{LadderTarget, SignalLadder, SignalSent};
+pub use progress::Progress;
 
 /// How `evalctl run` dispatches runs (`--executor`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -733,65 +735,6 @@ pub enum BatchEnd {
     Interrupted,
 }
 
-/// Progress of a batch: runs done / running / failed with an ETA (indicatif;
-/// hidden when stderr is not a terminal).
-pub struct Progress {
-    bar: indicatif::ProgressBar,
-    counts: Mutex<(u64, u64, u64)>,
-}
-
-impl Progress {
-    pub fn new(total: u64) -> Self {
-        let bar = indicatif::ProgressBar::new(total);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} runs  {msg}  ETA {eta}",
-        ) {
-            bar.set_style(style);
-        }
-        bar.enable_steady_tick(Duration::from_millis(250));
-        Progress {
-            bar,
-            counts: Mutex::new((0, 0, 0)),
-        }
-    }
-
-    fn update(&self, f: impl FnOnce(&mut (u64, u64, u64))) {
-        let mut c = match self.counts.lock() {
-            Ok(g) => g,
-            Err(p) => p.into_inner(),
-        };
-        f(&mut c);
-        self.bar
-            .set_message(format!("done {}  running {}  failed {}", c.0, c.1, c.2));
-    }
-
-    /// A run started.
-    pub fn started(&self) {
-        self.update(|c| c.1 += 1);
-    }
-
-    /// A run ended in `state`.
-    pub fn finished(&self, state: RunState) {
-        self.update(|c| {
-            c.0 += 1;
-            c.1 = c.1.saturating_sub(1);
-            if !state.is_success() {
-                c.2 += 1;
-            }
-        });
-        self.bar.inc(1);
-    }
-
-    /// Print a line above the bar.
-    pub fn println(&self, line: impl AsRef<str>) {
-        self.bar.println(line.as_ref());
-    }
-
-    pub fn finish(&self) {
-        self.bar.finish_and_clear();
-    }
-}
-
 /// Run a batch in this process with `--jobs` worker threads, each taking the
 /// next run, executing it with the engine of its spec, and analysing it.
 /// Returns [`BatchEnd::Interrupted`] when `cancel` fired.
@@ -803,13 +746,15 @@ pub fn run_pool(batch: &Batch, cancel: &CancelToken) -> anyhow::Result<BatchEnd>
             v.insert(engine(e)?);
         }
     }
-    let queue: Mutex<VecDeque<&BatchRun>> = Mutex::new(batch.runs.iter().collect());
-    let progress = Progress::new(batch.runs.len() as u64);
+    let queue: Mutex<VecDeque<(u64, &BatchRun)>> =
+        Mutex::new((0u64..).zip(batch.runs.iter()).collect());
     let errors: Mutex<Vec<String>> = Mutex::new(Vec::new());
     let jobs = batch.jobs.max(1).min(batch.runs.len().max(1));
+    let progress = Progress::new(batch.runs.iter().map(|r| (&r.record, r.analyse_only)), jobs);
     std::thread::scope(|scope| {
+        let mut workers = Vec::new();
         for _ in 0..jobs {
-            scope.spawn(|| loop {
+            workers.push(scope.spawn(|| loop {
                 // After an interruption, runs not started stay `planned`
                 // (resume runs them); only running ones become `interrupted`.
                 if cancel.is_cancelled() {
@@ -819,9 +764,9 @@ pub fn run_pool(batch: &Batch, cancel: &CancelToken) -> anyhow::Result<BatchEnd>
                     Ok(mut q) => q.pop_front(),
                     Err(p) => p.into_inner().pop_front(),
                 };
-                let Some(run) = next else { break };
+                let Some((id, run)) = next else { break };
                 let mut record = run.record.clone();
-                progress.started();
+                progress.started(id, &run.dir, &record, run.analyse_only);
                 let result = if run.analyse_only {
                     crate::evaluate::analyse_and_record(&run.dir, &mut record).map(|_| record.state)
                 } else {
@@ -843,16 +788,21 @@ pub fn run_pool(batch: &Batch, cancel: &CancelToken) -> anyhow::Result<BatchEnd>
                                 record.message.as_deref().unwrap_or("")
                             ));
                         }
-                        progress.finished(state);
+                        progress.finished(id, state);
                     }
                     Err(e) => {
-                        progress.finished(RunState::Failed);
+                        progress.finished(id, RunState::Failed);
                         if let Ok(mut v) = errors.lock() {
                             v.push(e.to_string());
                         }
                     }
                 }
-            });
+            }));
+        }
+        // The ticker: the running runs' frames and the ETA move between runs.
+        while !workers.iter().all(|w| w.is_finished()) {
+            std::thread::sleep(Duration::from_millis(500));
+            progress.refresh();
         }
     });
     progress.finish();
