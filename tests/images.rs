@@ -526,6 +526,30 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
         text(&o)
     );
     std::fs::write(mirror.join(&file), &archive).unwrap();
+    // A server mirror (EVALCTL_MIRROR=URL) is tried first, under the same checks.
+    let bad_mirror = Server::start();
+    bad_mirror.put(&format!("/m/{file}"), Resource::bytes(tampered.clone()));
+    let o = Command::new(BIN)
+        .args(["images", "build", "--algo", "toyslam"])
+        .current_dir(p)
+        .env("EVALCTL_CACHE", &cache2)
+        .env("EVALCTL_MIRROR", bad_mirror.url("/m"))
+        .stdin(Stdio::null())
+        .output()
+        .expect("evalctl");
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&bad_mirror.url(&format!("/m/{file}"))) && err.contains("sha256 mismatch"),
+        "{}",
+        text(&o)
+    );
+    assert_eq!(
+        bad_mirror.log().len(),
+        1,
+        "the server mirror was asked once"
+    );
+    drop(bad_mirror);
     let mut a = vec!["--mirror", m];
     a.extend(run);
     a.extend(["--results", "results2"]);
@@ -613,4 +637,129 @@ fn offline_orb_slam2_fails_in_seconds_naming_the_source_its_urls_and_the_mirror(
     assert!(!cache
         .join("sources/ORB_SLAM2-f2e6f51cdc8d067655d90a78c06261378e07e8f3.tar.gz")
         .exists());
+}
+
+/// The mirror serves every kind of asset, not only image sources: a dataset
+/// archive (`fetch --download-only`) and the ORB vocabulary (`vocab fetch`)
+/// come from `--mirror DIR` when their URLs are dead, verified as usual (a
+/// wrong copy is refused), and `mirror export` collects both back.
+#[test]
+fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let cache = p.join("cache");
+    let mirror = p.join("mirror");
+    std::fs::create_dir_all(&mirror).unwrap();
+    // Port 9 (discard) on loopback: refused at once, like an unreachable host.
+    let dead = "http://127.0.0.1:9/files";
+    let mut blob = vec![0u8; 100_000];
+    http_server::fill(77, 0, &mut blob);
+    let blob_sha = sha256_hex(&blob);
+    std::fs::write(mirror.join("blob.bin"), &blob).unwrap();
+    std::fs::write(
+        p.join("datasets.yaml"),
+        format!(
+            "datasets:\n  blob:\n    kind: tum\n    sequences:\n      - name: s\n        \
+             file_name: blob.bin\n        urls: [\"{dead}/blob.bin\"]\n        sha256: {blob_sha}\n"
+        ),
+    )
+    .unwrap();
+    let m = mirror.to_str().unwrap();
+    let fetch = ["fetch", "--dataset", "blob", "--download-only"];
+    let o = evalctl(p, &cache, &fetch);
+    assert_ne!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--mirror"),
+        "{}",
+        text(&o)
+    );
+    let mut a = vec!["--mirror", m];
+    a.extend(fetch);
+    let o = evalctl(p, &cache, &a);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(
+        std::fs::read(p.join("data/blob/.downloads/blob.bin")).unwrap(),
+        blob
+    );
+
+    // The vocabulary: a small DBoW2 tree (k=3, L=2) packed as ORBvoc.txt.tar.gz.
+    let node = |parent: usize, leaf: bool, w: f64| {
+        format!("{parent} {} {} {w}", leaf as u8, vec!["7"; 32].join(" "))
+    };
+    let voc = [
+        "3 2  0 0".to_string(),
+        node(0, false, 0.0),
+        node(0, false, 0.0),
+        node(1, true, 0.5),
+        node(1, true, 0.2),
+        node(2, true, 1.0),
+    ]
+    .join("\n");
+    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    let mut b = tar::Builder::new(gz);
+    let mut h = tar::Header::new_gnu();
+    h.set_mode(0o644);
+    h.set_size(voc.len() as u64);
+    b.append_data(&mut h, "ORBvoc.txt", voc.as_bytes()).unwrap();
+    let voc_tgz = b.into_inner().unwrap().finish().unwrap();
+    std::fs::write(
+        p.join("algorithms.yaml"),
+        format!(
+            "algorithms:\n  orb_slam3_mono:\n    description: vocabulary holder\n    sensor: mono\n    \
+             executors: [local]\n    local: {{command: [runners/orb/run]}}\n    assets:\n      vocabulary:\n        \
+             kind: orb_vocabulary\n        urls: [\"{dead}/ORBvoc.txt.tar.gz\"]\n        \
+             member: ORBvoc.txt\n        expect: {{k: 3, levels: 2}}\n"
+        ),
+    )
+    .unwrap();
+    // The runner folder with its pinned environment (never installed here:
+    // fetching needs none).
+    std::fs::create_dir_all(p.join("runners/orb")).unwrap();
+    std::fs::write(p.join("runners/orb/requirements.txt"), "numpy\n").unwrap();
+    std::fs::write(p.join("runners/orb/run"), "#!/bin/sh\n").unwrap();
+    // A wrong copy first: trust on first use still needs a vocabulary inside.
+    std::fs::write(
+        mirror.join("ORBvoc.txt.tar.gz"),
+        b"<html>captive portal</html>",
+    )
+    .unwrap();
+    let out = cache.join("vocab/ORBvoc.txt");
+    let vf = ["vocab", "fetch"];
+    let mut a = vec!["--mirror", m];
+    a.extend(vf);
+    let o = evalctl(p, &cache, &a);
+    assert_ne!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("ORBvoc.txt"),
+        "{}",
+        text(&o)
+    );
+    assert!(!out.exists());
+    assert!(
+        !p.join("algorithms.lock").exists()
+            || !std::fs::read_to_string(p.join("algorithms.lock"))
+                .unwrap()
+                .contains("ORBvoc"),
+        "a refused download must not be trusted"
+    );
+    std::fs::write(mirror.join("ORBvoc.txt.tar.gz"), &voc_tgz).unwrap();
+    let o = evalctl(p, &cache, &a);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), voc);
+    let lock = std::fs::read_to_string(p.join("algorithms.lock")).unwrap();
+    assert!(
+        lock.contains("assets/ORBvoc.txt.tar.gz") && lock.contains(&sha256_hex(&voc_tgz)),
+        "{lock}"
+    );
+
+    // Export collects both from the caches.
+    let again = p.join("again");
+    let o = evalctl(p, &cache, &["mirror", "export", again.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let sums = std::fs::read_to_string(again.join("SHA256SUMS")).unwrap();
+    let voc_sha = sha256_hex(&voc_tgz);
+    assert_eq!(
+        sums,
+        format!("{voc_sha}  ORBvoc.txt.tar.gz\n{blob_sha}  blob.bin\n")
+    );
 }

@@ -4,8 +4,8 @@
 //!
 //! - **official** — the `orb_vocabulary` asset of the algorithm in
 //!   `algorithms.yaml` (`ORBvoc.txt.tar.gz` of the ORB-SLAM3 repository, a
-//!   mirror in ORB-SLAM2's), fetched like a dataset archive by
-//!   [`crate::fetch::fetch_file`] (mirrors in order, resumable, sha256 from the
+//!   mirror in ORB-SLAM2's), fetched like a dataset archive through
+//!   [`crate::fetch::asset`] (the `--mirror` first, then the URLs in order, resumable, sha256 from the
 //!   manifest or trust on first use in `algorithms.lock` beside it; a mismatch
 //!   is discarded before anything reaches the cache), with a 5 s connect
 //!   timeout so an offline machine gives up within seconds; extracted as

@@ -27,6 +27,9 @@ pub enum Command {
 pub enum ImagesCommand {
     /// Build the images of algorithms (all with a `docker:` entry when no
     /// --algo is given). An image whose content tag exists is not rebuilt.
+    /// Upstream sources (`images:` in algorithms.yaml) are fetched first on
+    /// this host — the --mirror folder or server, then their URLs — verified
+    /// (sha256 or algorithms.lock) and put into the build context.
     Build {
         /// Algorithm name from algorithms.yaml, or a build-context name under
         /// dockerfiles/ (repeatable).

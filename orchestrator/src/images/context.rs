@@ -782,6 +782,103 @@ mod tests {
         assert!(e.contains("itself"), "{e}");
     }
 
+    fn pin() -> SourcePin {
+        SourcePin {
+            name: "Up".into(),
+            commit: "0123456789abcdef0123456789abcdef01234567".into(),
+            sha256: "ab".repeat(32),
+            strip: Some("up-0123".into()),
+            into: "src/Up".into(),
+        }
+    }
+
+    #[test]
+    fn each_source_field_but_urls_enters_the_hash_and_trees_enter_the_tar() {
+        let d = repo();
+        let p = d.path();
+        let none = BTreeMap::new();
+        let plain = BuildContext::assemble(p, "toy", &none).unwrap().hash;
+        // No sources: the hash is what it was before sources existed.
+        assert_eq!(
+            BuildContext::assemble_with(p, "toy", &none, &[])
+                .unwrap()
+                .hash,
+            plain
+        );
+        let base = BuildContext::assemble_with(p, "toy", &none, &[pin()]).unwrap();
+        assert_ne!(base.hash, plain);
+        let variants: [fn(&mut SourcePin); 5] = [
+            |s| s.name = "Up2".into(),
+            |s| s.commit = "1123456789abcdef0123456789abcdef01234567".into(),
+            |s| s.sha256 = "cd".repeat(32),
+            |s| s.strip = None,
+            |s| s.into = "src/Other".into(),
+        ];
+        let mut seen = vec![base.hash.clone()];
+        for v in variants {
+            let mut s = pin();
+            v(&mut s);
+            let h = BuildContext::assemble_with(p, "toy", &none, &[s])
+                .unwrap()
+                .hash;
+            assert!(!seen.contains(&h), "a field change left the hash unchanged");
+            seen.push(h);
+        }
+        // The digest's case does not matter.
+        let mut upper = pin();
+        upper.sha256 = upper.sha256.to_ascii_uppercase();
+        assert_eq!(
+            BuildContext::assemble_with(p, "toy", &none, &[upper])
+                .unwrap()
+                .hash,
+            base.hash
+        );
+        // The tree goes under `into`, with its executable bits and symlinks.
+        let tree = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(tree.path().join("tools")).unwrap();
+        std::fs::write(tree.path().join("CMakeLists.txt"), "project(up)\n").unwrap();
+        std::fs::write(tree.path().join("tools/gen.sh"), "#!/bin/sh\n").unwrap();
+        std::fs::set_permissions(
+            tree.path().join("tools/gen.sh"),
+            std::fs::Permissions::from_mode(0o755),
+        )
+        .unwrap();
+        std::os::unix::fs::symlink("CMakeLists.txt", tree.path().join("link")).unwrap();
+        assert!(base.tar(None).is_err(), "a source must be fetched first");
+        let trees = BTreeMap::from([("Up".to_string(), tree.path().to_path_buf())]);
+        let t = base.tar_with(None, &trees).unwrap();
+        assert_eq!(t, base.tar_with(None, &trees).unwrap(), "deterministic");
+        let mut ar = tar::Archive::new(t.as_slice());
+        let mut seen = Vec::new();
+        for e in ar.entries().unwrap() {
+            let e = e.unwrap();
+            let link = e.link_name().unwrap().map(|l| l.display().to_string());
+            seen.push((
+                e.path().unwrap().display().to_string(),
+                e.header().mode().unwrap(),
+                link,
+            ));
+        }
+        for want in [
+            ("src/Up/CMakeLists.txt".to_string(), 0o644, None),
+            ("src/Up/tools/gen.sh".to_string(), 0o755, None),
+            (
+                "src/Up/link".to_string(),
+                0o777,
+                Some("CMakeLists.txt".to_string()),
+            ),
+        ] {
+            assert!(seen.contains(&want), "{want:?} not in {seen:?}");
+        }
+        // A source may not land on the repository's own files.
+        let mut clash = pin();
+        clash.into = "runners/toy".into();
+        let e = BuildContext::assemble_with(p, "toy", &none, &[clash])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("runners/toy/run"), "{e}");
+    }
+
     #[test]
     fn wheels_are_checked_against_their_pin() {
         let d = repo();

@@ -1094,6 +1094,89 @@ algorithms:
             .expect("identical definitions are fine");
     }
 
+    const IMAGES: &str = r#"
+images:
+  depth:
+    sources:
+      - name: Up
+        urls: [https://github.com/o/up/archive/0123456789abcdef0123456789abcdef01234567.tar.gz]
+        commit: 0123456789abcdef0123456789abcdef01234567
+        strip: up-0123456789abcdef0123456789abcdef01234567
+        into: src/Up
+      - name: Lib
+        urls: [http://mirror.example/lib.tar.gz]
+        commit: 89abcdef0123456789abcdef0123456789abcdef
+        sha256: 9f86d081884c7d659a2feaa0c55ad015a3bf4f1b2b0b822cd15d6c15b0f00a08
+        into: src/Lib
+"#;
+
+    #[test]
+    fn image_sources_parse_bind_and_are_validated_with_locations() {
+        let text = format!("{GOOD}{IMAGES}");
+        let m = AlgorithmsManifest::from_str_labeled(&text, "a.yaml").expect("valid");
+        let s = m.sources_of("depth");
+        assert_eq!(s.len(), 2);
+        assert_eq!(
+            s[0].file_name(),
+            "Up-0123456789abcdef0123456789abcdef01234567.tar.gz"
+        );
+        assert_eq!(
+            s[0].lock_key(),
+            "sources/Up-0123456789abcdef0123456789abcdef01234567.tar.gz"
+        );
+        assert_eq!(s[1].download().sha256.as_deref().map(str::len), Some(64));
+        // The docker invocation of the image's algorithm carries them.
+        assert_eq!(m.get("depth").unwrap().docker.as_ref().unwrap().sources, s);
+        assert!(m.sources_of("toy").is_empty());
+
+        // Each rule, with the entry's line (the second source starts on line 27).
+        for (from, to, what) in [
+            ("commit: 89abcdef", "commit: 89abcdeg", "40-hex-digit"),
+            ("into: src/Lib", "into: Lib", "under src/"),
+            ("into: src/Lib", "into: src/../Lib", "under src/"),
+            ("into: src/Lib", "into: src/Up/x", "overlaps"),
+            ("name: Lib", "name: Up", "has this name"),
+            ("http://mirror", "ftp://mirror", "https://"),
+            ("sha256: 9f86", "sha256: 9f8", "64 hexadecimal"),
+        ] {
+            let text = format!("{GOOD}{}", IMAGES.replace(from, to));
+            let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.contains("a.yaml:27:") && err.contains("images.depth.sources[1]"),
+                "{to}: {err}"
+            );
+            assert!(err.contains(what), "{to}: {err}");
+        }
+        let text = format!("{GOOD}{}", IMAGES.replace("strip: up-", "strip: a/up-"));
+        let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("a.yaml:22:") && err.contains("top folder"),
+            "{err}"
+        );
+        // One cached file name, one definition across images.
+        let other = IMAGES
+            .replace("images:\n  depth:", "  other:")
+            .replace("sha256: 9f86", "sha256: 0f86");
+        let text = format!("{GOOD}{IMAGES}{}", other.trim_start_matches('\n'));
+        let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("also used by images.depth.sources[1]"),
+            "{err}"
+        );
+        // An unknown key is serde's located error.
+        let text = format!("{GOOD}{}", IMAGES.replace("strip:", "stirp:"));
+        let err = AlgorithmsManifest::from_str_labeled(&text, "a.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("stirp") && err.contains("a.yaml:25"), "{err}");
+    }
+
     #[test]
     fn sizes() {
         assert_eq!("4G".parse::<ByteSize>().unwrap().0, 4 << 30);
