@@ -643,6 +643,62 @@ mod tests {
     }
 
     #[test]
+    fn source_trees_keep_executable_bits_and_nested_archives() {
+        use std::io::Write;
+        use std::os::unix::fs::PermissionsExt;
+        let mut zipped = Vec::new();
+        {
+            let mut z = zip::ZipWriter::new(std::io::Cursor::new(&mut zipped));
+            z.start_file("inner.txt", zip::write::SimpleFileOptions::default())
+                .unwrap();
+            z.write_all(b"inner").unwrap();
+            z.finish().unwrap();
+        }
+        let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        let mut b = tar::Builder::new(gz);
+        for (name, mode, bytes) in [
+            ("top/build.sh", 0o4755, b"#!/bin/sh\n".to_vec()),
+            ("top/data.zip", 0o644, zipped),
+        ] {
+            let mut h = tar::Header::new_gnu();
+            h.set_mode(mode);
+            h.set_size(bytes.len() as u64);
+            b.append_data(&mut h, name, bytes.as_slice()).unwrap();
+        }
+        let d = tempfile::tempdir().unwrap();
+        let a = d.path().join("src.tar.gz");
+        std::fs::write(&a, b.into_inner().unwrap().finish().unwrap()).unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o7777;
+        let tree = d.path().join("tree");
+        extract_with(
+            &a,
+            &tree,
+            &[],
+            &Limits::default(),
+            &ExtractOptions::SOURCE_TREE,
+        )
+        .unwrap();
+        assert_eq!(
+            mode(&tree.join("top/build.sh")),
+            0o755,
+            "exec kept, setuid never"
+        );
+        assert!(
+            tree.join("top/data.zip").is_file(),
+            "a nested archive stays a file"
+        );
+        assert!(!tree.join("top/inner.txt").exists());
+        let data = d.path().join("data");
+        extract(&a, &data, &[], &Limits::default()).unwrap();
+        assert_eq!(
+            mode(&data.join("top/build.sh")) & 0o111,
+            0,
+            "datasets: no exec bits"
+        );
+        assert!(!data.join("top/data.zip").exists() && data.join("top/inner.txt").is_file());
+    }
+
+    #[test]
     fn members_select_prefixes_and_their_parents() {
         let m = vec!["dataset/sequences/00/".to_string()];
         assert!(selected(Path::new("dataset/sequences/00/times.txt"), &m));
