@@ -480,3 +480,98 @@ fn planar_tracks_are_reported_and_collinear_ones_refused() {
     assert!(!ok);
     assert!(err.contains("collinear"), "{err}");
 }
+
+/// Write `src` (TUM) with every stamp shifted by `delta` seconds into `dir`.
+fn shifted_copy(src: &Path, delta: f64, dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(src).expect("read fixture");
+    let mut out = String::new();
+    for line in text.lines() {
+        let mut it = line.split_whitespace();
+        match it.next().and_then(|t| t.parse::<f64>().ok()) {
+            Some(t) if !line.starts_with('#') => {
+                out.push_str(&format!("{:.6}", t + delta));
+                for f in it {
+                    out.push(' ');
+                    out.push_str(f);
+                }
+                out.push('\n');
+            }
+            _ => {}
+        }
+    }
+    let p = dir.join(format!("shifted_{delta}.txt"));
+    std::fs::write(&p, out).expect("write");
+    p
+}
+
+#[test]
+fn offset_auto_recovers_a_shift_and_its_ate_equals_the_fixed_offset() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let gt = data().join("groundtruth.txt");
+    for (delta, cmd) in [(0.3, "ape"), (-0.2, "rpe")] {
+        let est = shifted_copy(&data().join("rgbdslam.txt"), delta, tmp.path());
+        let (g, e) = (gt.to_str().expect("utf8"), est.to_str().expect("utf8"));
+        let auto = json(&[cmd, g, e, "--align", "sim3", "--offset", "auto", "--json"]);
+        let o = &auto["offset"];
+        assert_eq!(o["method"], "auto", "{o}");
+        assert_eq!(o["search"], 1.0, "{o}");
+        let value = o["value"].as_f64().expect("value");
+        // The unshifted estimate's own offset is +5.6 ms (posetools::offset tests).
+        assert!((value + delta - 0.0056).abs() < 0.002, "{delta}: {o}");
+        assert!(o["coarse"].as_f64().is_some(), "{o}");
+        // The reported error is that of the fixed offset, to the last bit.
+        let fixed = json(&[
+            cmd,
+            g,
+            e,
+            "--align",
+            "sim3",
+            "--offset",
+            &value.to_string(),
+            "--json",
+        ]);
+        assert_eq!(fixed["offset"]["method"], "fixed");
+        assert_eq!(auto["rmse"], fixed["rmse"], "{cmd} {delta}");
+        assert_eq!(auto["matched"], fixed["matched"]);
+    }
+    // The table says which offset was used.
+    let est = shifted_copy(&data().join("rgbdslam.txt"), 0.3, tmp.path());
+    let (ok, out, err) = evalctl(&[
+        "ape",
+        gt.to_str().expect("utf8"),
+        est.to_str().expect("utf8"),
+        "--align",
+        "sim3",
+        "--offset",
+        "auto:0.5",
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("time offset: -0.29") && out.contains("±0.5 s"),
+        "{out}"
+    );
+}
+
+#[test]
+fn offset_auto_refuses_a_track_without_rotation() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let p = tmp.path().join("straight.txt");
+    let mut s = String::new();
+    for i in 0..600 {
+        s.push_str(&format!(
+            "{:.3} {} 0 0 0 0 0 1\n",
+            i as f64 * 0.01,
+            i as f64 * 0.01
+        ));
+    }
+    std::fs::write(&p, &s).expect("write");
+    let f = p.to_str().expect("utf8");
+    let (ok, _, err) = evalctl(&["ape", f, f, "--align", "sim3", "--offset", "auto"]);
+    assert!(!ok);
+    assert!(
+        err.contains("too little rotation") && err.contains("--offset S"),
+        "{err}"
+    );
+    let (ok, _, err) = evalctl(&["ape", f, f, "--offset", "auto:zero"]);
+    assert!(!ok && err.contains("auto:MAX_S"), "{err}");
+}

@@ -19,9 +19,11 @@
 //! - [`track`]: the track model and its transformations.
 //! - [`io`]: one file per format, plus detection by content.
 //! - [`sync`]: association by nearest timestamp, one-to-one, interpolation.
+//! - [`offset`]: automatic time offset (angular-speed correlation + aligned ATE).
 //! - [`register`]: closed-form and robust registration.
 //! - [`metrics`]: APE, RPE, KITTI, thesis metrics.
 //! - [`stats`]: summary statistics of an error series.
+//! - [`significance`]: bootstrap CIs, Mann–Whitney U, Wilcoxon, Holm (rankings with confidence).
 //! - [`plot`]: PNG/SVG plots of tracks and error series.
 //!
 //! ## An evaluation in five lines (what `evalctl ape` does)
@@ -49,8 +51,10 @@
 
 pub mod io;
 pub mod metrics;
+pub mod offset;
 pub mod plot;
 pub mod register;
+pub mod significance;
 pub mod stats;
 pub mod sync;
 pub mod track;

@@ -12,6 +12,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use posetools::io::{self, Format, Loaded};
 use posetools::metrics::rpe::{self, DeltaUnit, RpeOptions};
 use posetools::metrics::{ape, prepare_owned, Plane, PoseRelation, PrepareOptions, Prepared};
+use posetools::offset::{OffsetReport, OffsetSpec};
 use posetools::register::align::{AlignMode, AlignWindow};
 use posetools::register::presets::Preset;
 use posetools::register::umeyama::ShapeKind;
@@ -63,14 +64,17 @@ pub struct CommonArgs {
     /// Largest time difference of an associated pair (seconds; evo --t_max_diff).
     #[arg(long, default_value_t = posetools::sync::DEFAULT_MAX_DIFF, value_name = "S")]
     pub max_diff: f64,
-    /// Added to the estimate's timestamps before matching (seconds; evo --t_offset).
+    /// Added to the estimate's timestamps before matching (seconds; evo --t_offset),
+    /// or `auto` / `auto:MAX_S`: estimate it within ±MAX_S (default 1 s) by
+    /// angular-speed correlation, refined by minimising the aligned ATE.
     #[arg(
         long,
-        default_value_t = 0.0,
-        value_name = "S",
+        default_value = "0",
+        value_name = "S|auto[:MAX_S]",
+        value_parser = parse_offset,
         allow_negative_numbers = true
     )]
-    pub offset: f64,
+    pub offset: OffsetSpec,
     /// Interpolation: largest ground-truth gap to interpolate across (seconds;
     /// default 4× the median ground-truth interval).
     #[arg(long, value_name = "S")]
@@ -308,7 +312,10 @@ fn prepare_options(c: &CommonArgs) -> anyhow::Result<PrepareOptions> {
                 SyncArg::Interpolate => SyncMethod::Interpolate,
             },
             max_diff: c.max_diff,
-            offset: c.offset,
+            offset: match c.offset {
+                OffsetSpec::Fixed(v) => v,
+                OffsetSpec::Auto { .. } => 0.0, // resolved by resolve_offset()
+            },
             max_gap: c.max_gap,
         },
         t_start: c.t_start,
@@ -342,6 +349,8 @@ struct Report<'a> {
     n_estimate: usize,
     alignment_mode: &'static str,
     alignment: Sim3Record,
+    /// The time offset used (`value`, `method` fixed|auto, `coarse`, `search`).
+    offset: OffsetReport,
     /// Shape of the positions the alignment was fitted on (`kind`, `spreads`).
     #[serde(skip_serializing_if = "Option::is_none")]
     geometry: Option<posetools::register::umeyama::Shape>,
@@ -393,6 +402,20 @@ fn print_report(r: &Report, json: bool) -> anyhow::Result<()> {
         r.n_groundtruth,
         r.pairs.map(|p| format!(", {p} pairs")).unwrap_or_default()
     )?;
+    let o = &r.offset;
+    match (o.coarse, o.search) {
+        (Some(coarse), Some(search)) => writeln!(
+            out,
+            "time offset: {} s (auto within ±{search} s; coarse {coarse:.4} s by angular-speed \
+             correlation{}, refined by the aligned ATE)",
+            o.value,
+            o.correlation
+                .map(|r| format!(" {r:.3}"))
+                .unwrap_or_default()
+        )?,
+        _ if o.value != 0.0 => writeln!(out, "time offset: {} s (given)", o.value)?,
+        _ => {}
+    }
     if r.alignment_mode != "none" {
         let a = &r.alignment;
         writeln!(
@@ -453,6 +476,41 @@ fn save_registered(c: &CommonArgs, est: Option<&Track>, p: &Prepared) -> anyhow:
     Ok(())
 }
 
+/// Parse `--offset`: seconds, `auto` or `auto:MAX_S`.
+pub(crate) fn parse_offset(s: &str) -> Result<OffsetSpec, String> {
+    s.parse()
+}
+
+/// Resolve `--offset auto[:MAX_S]` on the loaded tracks (the ground truth
+/// cropped to --t-start/--t-end like the evaluation), set it into `opts`, and
+/// return what was used. The fine stage aligns SE3 when the evaluation does,
+/// else Sim3 (an offset needs an alignment, whatever the evaluation's).
+pub(crate) fn resolve_offset(
+    spec: OffsetSpec,
+    gt: &Track,
+    est: &Track,
+    opts: &mut PrepareOptions,
+) -> anyhow::Result<OffsetReport> {
+    match spec {
+        OffsetSpec::Fixed(v) => {
+            opts.sync.offset = v;
+            Ok(OffsetReport::fixed(v))
+        }
+        OffsetSpec::Auto { max } => {
+            let cropped;
+            let g = if opts.t_start.is_some() || opts.t_end.is_some() {
+                cropped = gt.crop(opts.t_start, opts.t_end);
+                &cropped
+            } else {
+                gt
+            };
+            let e = posetools::offset::estimate(g, est, max, opts.align != AlignMode::Se3)?;
+            opts.sync.offset = e.value;
+            Ok(e.report())
+        }
+    }
+}
+
 /// Estimate poses that can match at all: all of them, or with `--t-start` /
 /// `--t-end` those whose stamp (+ offset) lies in the window (± max-diff), so a
 /// deliberate window does not count as a poor match.
@@ -479,8 +537,9 @@ pub(crate) fn warn_sparse(matched: usize, n_matchable: usize, n_gt: usize, sync:
 
 fn run_ape(a: ApeArgs) -> anyhow::Result<ExitCode> {
     let c = &a.common;
-    let opts = prepare_options(c)?;
+    let mut opts = prepare_options(c)?;
     let (gt, est) = load_pair(c)?;
+    let offset = resolve_offset(c.offset, &gt, &est, &mut opts)?;
     let (n_gt, n_est, n_matchable) = (gt.len(), est.len(), matchable(&est, &opts));
     let whole_est = c.save_registered.as_ref().map(|_| est.clone());
     let p = prepare_owned(gt, est, &opts)
@@ -500,6 +559,7 @@ fn run_ape(a: ApeArgs) -> anyhow::Result<ExitCode> {
             n_estimate: n_est,
             alignment_mode: opts.align.name(),
             alignment: Sim3Record::from(&p.alignment),
+            offset,
             geometry: p.geometry,
             delta: None,
             delta_unit: None,
@@ -513,7 +573,7 @@ fn run_ape(a: ApeArgs) -> anyhow::Result<ExitCode> {
 
 fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
     let c = &a.common;
-    let opts = prepare_options(c)?;
+    let mut opts = prepare_options(c)?;
     let unit = match a.delta_unit {
         DeltaUnitArg::F => DeltaUnit::Frames,
         DeltaUnitArg::M => DeltaUnit::Meters,
@@ -522,9 +582,10 @@ fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
         DeltaUnitArg::Rad => DeltaUnit::Radians,
     };
     let (gt, est) = load_pair(c)?;
+    let offset = resolve_offset(c.offset, &gt, &est, &mut opts)?;
     let rel = relation(c.relation);
     if a.tum_fixed_delta {
-        let r = rpe::tum_fixed_delta(&gt, &est, a.delta, unit, c.offset, 1.0)?;
+        let r = rpe::tum_fixed_delta(&gt, &est, a.delta, unit, opts.sync.offset, 1.0)?;
         print_report(
             &Report {
                 metric: "RPE (TUM evaluate_rpe.py --fixed_delta)",
@@ -536,6 +597,7 @@ fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
                 n_estimate: est.len(),
                 alignment_mode: "none",
                 alignment: Sim3Record::from(&posetools::Sim3::identity()),
+                offset,
                 geometry: None,
                 delta: Some(a.delta),
                 delta_unit: Some(unit),
@@ -575,6 +637,7 @@ fn run_rpe(a: RpeArgs) -> anyhow::Result<ExitCode> {
             n_estimate: n_est,
             alignment_mode: opts.align.name(),
             alignment: Sim3Record::from(&p.alignment),
+            offset,
             geometry: p.geometry,
             delta: Some(a.delta),
             delta_unit: Some(unit),

@@ -18,6 +18,7 @@ use posetools::metrics::thesis::{
     frames_in_span, register_associated, score_tracks, ScoreOptions, Thresholds, DEFAULT_U1,
     DEFAULT_U2,
 };
+use posetools::offset::{OffsetReport, OffsetSpec};
 use posetools::register::presets::{Preset, RegistrationMethod};
 use posetools::register::scale::{Fit, ScaleEstimator};
 use posetools::register::{Sim3, Sim3Record};
@@ -157,9 +158,16 @@ pub struct InputArgs {
     /// Largest time difference of a match (seconds).
     #[arg(long, default_value_t = DEFAULT_MAX_DIFF)]
     max_diff: f64,
-    /// Added to the estimate's timestamps (seconds).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    offset: f64,
+    /// Added to the estimate's timestamps (seconds), or `auto` / `auto:MAX_S`:
+    /// estimated within ±MAX_S (default 1 s; see `evalctl ape --help`).
+    #[arg(
+        long,
+        default_value = "0",
+        value_name = "S|auto[:MAX_S]",
+        value_parser = super::analysis::parse_offset,
+        allow_hyphen_values = true
+    )]
+    offset: OffsetSpec,
     /// KITTI ground truth: its times.txt (seconds per pose; else time = frame index).
     #[arg(long, value_name = "FILE")]
     gt_times: Option<PathBuf>,
@@ -258,12 +266,26 @@ impl InputArgs {
         }
     }
 
-    fn sync(&self) -> anyhow::Result<SyncOptions> {
+    /// The association options with `--offset` resolved on the two tracks
+    /// (`auto`: [`posetools::offset::estimate`], Sim3 unless `align` is SE3).
+    fn sync_for(
+        &self,
+        gt: &Track,
+        est: &Track,
+        align: AlignArg,
+    ) -> anyhow::Result<(SyncOptions, OffsetReport)> {
+        match self.offset {
+            OffsetSpec::Fixed(v) => Ok((self.sync_with(v)?, OffsetReport::fixed(v))),
+            OffsetSpec::Auto { max } => {
+                let e = posetools::offset::estimate(gt, est, max, align != AlignArg::Se3)?;
+                Ok((self.sync_with(e.value)?, e.report()))
+            }
+        }
+    }
+
+    fn sync_with(&self, offset: f64) -> anyhow::Result<SyncOptions> {
         if !(self.max_diff.is_finite() && self.max_diff >= 0.0) {
             bail!("--max-diff must be a non-negative number of seconds");
-        }
-        if !self.offset.is_finite() {
-            bail!("--offset must be a finite number of seconds");
         }
         Ok(SyncOptions {
             method: match self.sync {
@@ -272,7 +294,7 @@ impl InputArgs {
                 SyncArg::Interpolate => SyncMethod::Interpolate,
             },
             max_diff: self.max_diff,
-            offset: self.offset,
+            offset,
             max_gap: None,
         })
     }
@@ -443,7 +465,7 @@ fn kitti(
     let gt = input.read_gt(gt_path)?;
     let est = input.read_est(est_path)?;
     let method = method_of(align, None, 0)?;
-    let sync = input.sync()?;
+    let (sync, offset) = input.sync_for(&gt, &est, align)?;
     let reg = register_associated(&gt, &est, &sync, &method)
         .with_context(|| format!("{} vs {}", gt_path.display(), est_path.display()))?;
     warn_sparse(reg.association.len(), est.len(), gt.len(), &sync);
@@ -487,6 +509,7 @@ fn kitti(
             "segment_errors": r.segment_errors,
             "alignment": method.describe(),
             "registration": Sim3Record::from(&reg.transform),
+            "offset": offset,
             "note": note,
         });
         println!("{}", serde_json::to_string_pretty(&v)?);
@@ -501,6 +524,7 @@ fn kitti(
             r.path_length,
             method.describe()
         );
+        print_offset(&offset);
         println!("segments            {}", r.segments);
         println!("t_err               {} %", fmt_opt(r.t_err_percent, 4));
         println!(
@@ -526,6 +550,19 @@ fn kitti(
         eprintln!("evalctl: note: {n}");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The table line of the time offset used (nothing for a given 0).
+fn print_offset(o: &OffsetReport) {
+    match (o.coarse, o.search) {
+        (Some(c), Some(m)) => println!(
+            "time offset {} s (auto within ±{m} s; coarse {c:.4} s by angular-speed correlation, \
+             refined by the aligned ATE)",
+            o.value
+        ),
+        _ if o.value != 0.0 => println!("time offset {} s (given)", o.value),
+        _ => {}
+    }
 }
 
 /// Frame stamps from an `rgb.txt`-like file: the first number of every
@@ -565,7 +602,7 @@ fn metrics(
 ) -> anyhow::Result<ExitCode> {
     let gt = input.read_gt(gt_path)?;
     let est = input.read_est(est_path)?;
-    let sync = input.sync()?;
+    let (sync, offset) = input.sync_for(&gt, &est, align)?;
     let reference_count = match frames {
         Some(p) => Some(frames_in_span(&read_frame_stamps(p)?, &gt, sync.max_diff)),
         None => None,
@@ -599,6 +636,7 @@ fn metrics(
             "ate": s.ate,
             "registration": Sim3Record::from(&s.transform),
             "registration_inliers": s.registration_inliers,
+            "offset": offset,
         });
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
@@ -609,6 +647,7 @@ fn metrics(
             m.u2,
             opts.registration.describe()
         );
+        print_offset(&offset);
         // m (the denominator of M1/M3) is the ground truth's sample count, or
         // with --frames the frames inside its span: label it as what it is.
         match frames {
@@ -703,7 +742,7 @@ fn register(
             bail!("register needs a registration: use --align se3 or sim3 (or --use-tf)");
         };
         let method = RegistrationMethod::Robust { preset, fit, seed };
-        let sync = input.sync()?;
+        let (sync, _) = input.sync_for(&gt, &est, align)?;
         let reg = register_associated(&gt, &est, &sync, &method)
             .with_context(|| format!("{} vs {}", gt_path.display(), est_path.display()))?;
         warn_sparse(reg.association.len(), est.len(), gt.len(), &sync);

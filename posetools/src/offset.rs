@@ -1,0 +1,582 @@
+//! Automatic estimation of a constant time offset between an estimate and its
+//! ground truth (`--offset auto`).
+//!
+//! The offset `o` is the one of [`crate::sync::SyncOptions::offset`]: it is
+//! added to the estimate's stamps, so the estimate pose stamped `t` is matched
+//! with the ground truth at `t + o`. The search runs over `|o| ≤ max`
+//! (`--offset auto:MAX_S`, default [`DEFAULT_MAX`] = 1 s) in two stages:
+//!
+//! 1. **Coarse — angular-speed cross-correlation** (rotation only, needs no
+//!    spatial alignment). Each track's orientation is sampled by slerp on a
+//!    common absolute grid `t_k = k·h` (`h` = a quarter of the sparser track's
+//!    median sampling interval, clamped to [2 ms, 20 ms]; never across a gap of
+//!    more than 4 median intervals), and its angular speed is
+//!    `ω(t_k) = ∠(q(t_{k−m})⁻¹ q(t_{k+m})) / (2mh)` with `2mh ≈ W`,
+//!    `W = max(4 × the sparser track's median interval, 50 ms)` (the same
+//!    smoothing for both). `ω` is invariant to the unknown world frame and
+//!    camera-to-body rotation (a relative rotation's angle is invariant under
+//!    `q ↦ A q B`). For each lag `j` (|j·h| ≤ max) the Pearson correlation
+//!    `ρ(j) = corr_k(ω_est(t_k), ω_gt(t_{k+j}))` over the samples both define;
+//!    the best lag is refined by a parabola through `ρ(j−1), ρ(j), ρ(j+1)`:
+//!    `o_coarse = h·(j + (ρ₋ − ρ₊) / (2(ρ₋ − 2ρ₀ + ρ₊)))`.
+//! 2. **Fine — aligned ATE.** `f(o)` = rmse of the translation APE after
+//!    Umeyama alignment (Sim3, or SE3 when the evaluation aligns SE3), the
+//!    ground truth *interpolated* at `t + o` ([`SyncMethod::Interpolate`]:
+//!    re-associated at every `o`, so `f` is continuous in `o`, which nearest
+//!    matching is not). The estimate poses used are fixed for the whole search
+//!    (those inside the ground truth's span for every `o` of the bracket), so
+//!    `f` does not jump when a pose enters or leaves the overlap. `f` is
+//!    scanned at 21 points over `o_coarse ± w` (`w = max(4h, 50 ms)`), then
+//!    minimised by golden-section search in the bracket around the best point
+//!    to 10 µs.
+//!
+//! **Refusal.** The offset is undecidable when the motion hardly rotates: the
+//! search refuses ([`OffsetError::TooLittleRotation`]) when the standard
+//! deviation of either track's angular speed is below [`MIN_OMEGA_STD`]
+//! (0.5 °/s), or when the best correlation is below [`MIN_CORRELATION`]
+//! (0.5), or when the best lag lies on the search bound (widen `auto:MAX_S`).
+
+use std::fmt;
+use std::str::FromStr;
+
+use nalgebra::UnitQuaternion;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::metrics::rotation_angle;
+use crate::register::umeyama::umeyama;
+use crate::sync::{associate, slerp, SyncMethod, SyncOptions};
+use crate::track::Track;
+
+/// The default search half-width of `--offset auto` (seconds).
+pub const DEFAULT_MAX: f64 = 1.0;
+/// Below this angular-speed standard deviation (rad/s, = 0.5 °/s) the coarse
+/// stage has nothing to correlate.
+pub const MIN_OMEGA_STD: f64 = 0.5 * std::f64::consts::PI / 180.0;
+/// Below this peak correlation the angular-speed profiles do not match.
+pub const MIN_CORRELATION: f64 = 0.5;
+
+/// An offset as given on the command line or in algorithms.yaml: a number of
+/// seconds, `auto` or `auto:MAX_S`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum OffsetSpec {
+    Fixed(f64),
+    Auto { max: f64 },
+}
+
+impl Default for OffsetSpec {
+    fn default() -> Self {
+        OffsetSpec::Fixed(0.0)
+    }
+}
+
+impl FromStr for OffsetSpec {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let s = s.trim();
+        if s == "auto" {
+            return Ok(OffsetSpec::Auto { max: DEFAULT_MAX });
+        }
+        if let Some(m) = s.strip_prefix("auto:") {
+            let max: f64 = m.trim().parse().map_err(|_| {
+                format!("offset `{s}`: auto:MAX_S needs a number of seconds after `auto:`")
+            })?;
+            if !(max.is_finite() && max > 0.0) {
+                return Err(format!(
+                    "offset `{s}`: the search bound must be a positive number of seconds"
+                ));
+            }
+            return Ok(OffsetSpec::Auto { max });
+        }
+        let v: f64 = s.parse().map_err(|_| {
+            format!("offset `{s}`: expected a number of seconds, `auto` or `auto:MAX_S`")
+        })?;
+        if !v.is_finite() {
+            return Err(format!("offset `{s}` must be a finite number of seconds"));
+        }
+        Ok(OffsetSpec::Fixed(v))
+    }
+}
+
+impl fmt::Display for OffsetSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            OffsetSpec::Fixed(v) => write!(f, "{v}"),
+            OffsetSpec::Auto { max } if *max == DEFAULT_MAX => write!(f, "auto"),
+            OffsetSpec::Auto { max } => write!(f, "auto:{max}"),
+        }
+    }
+}
+
+impl Serialize for OffsetSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            OffsetSpec::Fixed(v) => s.serialize_f64(*v),
+            auto => s.serialize_str(&auto.to_string()),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for OffsetSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            Num(f64),
+            Text(String),
+        }
+        match Raw::deserialize(d)? {
+            Raw::Num(v) if v.is_finite() => Ok(OffsetSpec::Fixed(v)),
+            Raw::Num(_) => Err(serde::de::Error::custom("offset must be finite")),
+            Raw::Text(t) => t.parse().map_err(serde::de::Error::custom),
+        }
+    }
+}
+
+/// The offset an evaluation used (`--json` `offset`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OffsetReport {
+    /// Seconds added to the estimate's stamps.
+    pub value: f64,
+    /// `fixed` (given) or `auto` (estimated here).
+    pub method: String,
+    /// The coarse (angular-speed correlation) estimate; `None` for `fixed`.
+    pub coarse: Option<f64>,
+    /// The search half-width (seconds); `None` for `fixed`.
+    pub search: Option<f64>,
+    /// The peak correlation of the coarse stage; `None` for `fixed`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correlation: Option<f64>,
+}
+
+impl OffsetReport {
+    pub fn fixed(value: f64) -> OffsetReport {
+        OffsetReport {
+            value,
+            method: "fixed".into(),
+            coarse: None,
+            search: None,
+            correlation: None,
+        }
+    }
+}
+
+/// Why no offset could be estimated.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum OffsetError {
+    #[error(
+        "cannot estimate the time offset: {0}; give it by hand (--offset S, or offset: S in \
+         algorithms.yaml)"
+    )]
+    TooLittleRotation(String),
+    #[error("cannot estimate the time offset: {0}")]
+    Other(String),
+}
+
+/// The result of [`estimate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OffsetEstimate {
+    pub value: f64,
+    pub coarse: f64,
+    pub correlation: f64,
+    pub search: f64,
+    /// The aligned ATE rmse (interpolated ground truth) at `value`.
+    pub fine_rmse: f64,
+}
+
+impl OffsetEstimate {
+    pub fn report(&self) -> OffsetReport {
+        OffsetReport {
+            value: self.value,
+            method: "auto".into(),
+            coarse: Some(self.coarse),
+            search: Some(self.search),
+            correlation: Some(self.correlation),
+        }
+    }
+}
+
+fn median_interval(stamps: &[f64]) -> Option<f64> {
+    let d: Vec<f64> = stamps
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
+    (!d.is_empty()).then(|| crate::stats::median(&d))
+}
+
+/// Orientation on the grid `k·h`, k ∈ [k0, k0 + len); `None` inside gaps.
+fn sample_orientations(t: &Track, h: f64, max_gap: f64) -> (i64, Vec<Option<UnitQuaternion<f64>>>) {
+    let n = t.len();
+    let k0 = (t.stamps[0] / h).ceil() as i64;
+    let k1 = (t.stamps[n - 1] / h).floor() as i64;
+    let mut out = Vec::with_capacity((k1 - k0 + 1).max(0) as usize);
+    let mut i = 0;
+    for k in k0..=k1 {
+        let s = k as f64 * h;
+        while i + 2 < n && t.stamps[i + 1] < s {
+            i += 1;
+        }
+        let (a, b) = (t.stamps[i], t.stamps[(i + 1).min(n - 1)]);
+        let dt = b - a;
+        if dt > max_gap {
+            out.push(None);
+            continue;
+        }
+        let frac = if dt > 0.0 {
+            ((s - a) / dt).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        out.push(Some(slerp(
+            &t.orientations[i],
+            &t.orientations[(i + 1).min(n - 1)],
+            frac,
+        )));
+    }
+    (k0, out)
+}
+
+/// Angular speed (rad/s) by a central difference over ±m grid steps.
+fn angular_speed(q: &[Option<UnitQuaternion<f64>>], m: usize, h: f64) -> Vec<f64> {
+    let mut w = vec![f64::NAN; q.len()];
+    for k in m..q.len().saturating_sub(m) {
+        if let (Some(a), Some(b)) = (q[k - m], q[k + m]) {
+            w[k] = rotation_angle(&(a.inverse() * b)) / (2.0 * m as f64 * h);
+        }
+    }
+    w
+}
+
+fn std_of(v: &[f64]) -> f64 {
+    let x: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if x.len() < 2 {
+        return 0.0;
+    }
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+/// Pearson correlation of `a[k]` with `b[k + lag]` over the finite pairs.
+fn correlation(a: &[f64], a0: i64, b: &[f64], b0: i64, lag: i64) -> Option<(f64, usize)> {
+    let (mut n, mut sa, mut sb, mut saa, mut sbb, mut sab) = (0usize, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for (i, &x) in a.iter().enumerate() {
+        let jb = a0 + i as i64 + lag - b0;
+        if jb < 0 || jb as usize >= b.len() {
+            continue;
+        }
+        let y = b[jb as usize];
+        if !(x.is_finite() && y.is_finite()) {
+            continue;
+        }
+        n += 1;
+        sa += x;
+        sb += y;
+        saa += x * x;
+        sbb += y * y;
+        sab += x * y;
+    }
+    if n < 10 {
+        return None;
+    }
+    let nf = n as f64;
+    let cov = sab / nf - sa / nf * sb / nf;
+    let va = saa / nf - (sa / nf).powi(2);
+    let vb = sbb / nf - (sb / nf).powi(2);
+    if va <= 0.0 || vb <= 0.0 {
+        return None;
+    }
+    Some((cov / (va * vb).sqrt(), n))
+}
+
+/// The coarse stage: (offset, peak correlation, grid step).
+pub fn coarse(gt: &Track, est: &Track, max: f64) -> Result<(f64, f64, f64), OffsetError> {
+    if gt.len() < 3 || est.len() < 3 {
+        return Err(OffsetError::Other(
+            "each track needs at least 3 poses".into(),
+        ));
+    }
+    let (Some(dg), Some(de)) = (median_interval(&gt.stamps), median_interval(&est.stamps)) else {
+        return Err(OffsetError::Other("the stamps do not advance".into()));
+    };
+    let sparse = dg.max(de);
+    let h = (sparse / 4.0).clamp(0.002, 0.02);
+    let window = (4.0 * sparse).max(0.05);
+    let m = ((window / (2.0 * h)).round() as usize).max(1);
+    let (g0, qg) = sample_orientations(gt, h, 4.0 * dg);
+    let (e0, qe) = sample_orientations(est, h, 4.0 * de);
+    let wg = angular_speed(&qg, m, h);
+    let we = angular_speed(&qe, m, h);
+    let (sg, se) = (std_of(&wg), std_of(&we));
+    if sg < MIN_OMEGA_STD || se < MIN_OMEGA_STD {
+        return Err(OffsetError::TooLittleRotation(format!(
+            "the motion has too little rotation to decide (angular-speed standard deviation: \
+             ground truth {:.2} °/s, estimate {:.2} °/s; at least {:.1} °/s needed)",
+            sg.to_degrees(),
+            se.to_degrees(),
+            MIN_OMEGA_STD.to_degrees()
+        )));
+    }
+    let jmax = (max / h).floor() as i64;
+    let mut rho: Vec<Option<f64>> = Vec::with_capacity((2 * jmax + 1) as usize);
+    for j in -jmax..=jmax {
+        rho.push(correlation(&we, e0, &wg, g0, j).map(|(r, _)| r));
+    }
+    let (best, r0) = rho
+        .iter()
+        .enumerate()
+        .filter_map(|(i, r)| r.map(|r| (i, r)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .ok_or_else(|| {
+            OffsetError::Other(format!("the tracks do not overlap in time within ±{max} s"))
+        })?;
+    if r0 < MIN_CORRELATION {
+        return Err(OffsetError::TooLittleRotation(format!(
+            "the angular-speed profiles of the two tracks do not match (best correlation {r0:.2} \
+             < {MIN_CORRELATION}): too little or too different rotation to decide"
+        )));
+    }
+    if best == 0 || best + 1 == rho.len() {
+        return Err(OffsetError::Other(format!(
+            "the best angular-speed match lies on the search bound ±{max} s: widen the search \
+             (--offset auto:MAX_S)"
+        )));
+    }
+    let mut sub = 0.0;
+    if let (Some(a), Some(c)) = (rho[best - 1], rho[best + 1]) {
+        let den = a - 2.0 * r0 + c;
+        if den < 0.0 {
+            sub = ((a - c) / (2.0 * den)).clamp(-0.5, 0.5);
+        }
+    }
+    let j = best as i64 - jmax;
+    Ok(((j as f64 + sub) * h, r0, h))
+}
+
+/// Window length of the fine stage's piecewise alignment (seconds).
+pub const FINE_WINDOW: f64 = 10.0;
+
+/// The fine stage's objective: the rmse of the ATE with each [`FINE_WINDOW`]
+/// of the estimate aligned on its own (Umeyama), the ground truth
+/// interpolated at `t + o`, on the fixed estimate subset `est`.
+fn aligned_rmse(gt: &Track, est: &Track, o: f64, with_scale: bool) -> f64 {
+    let opts = SyncOptions {
+        method: SyncMethod::Interpolate,
+        max_diff: 1e6,
+        offset: o,
+        max_gap: None,
+    };
+    let Ok(a) = associate(gt, est, &opts) else {
+        return f64::INFINITY;
+    };
+    let n = a.len();
+    let t0 = a.estimate.stamps[0];
+    let span = a.estimate.stamps[n - 1] - t0;
+    let windows = ((span / FINE_WINDOW).floor() as usize).max(1);
+    let mut sse = 0.0;
+    let mut start = 0;
+    for w in 0..windows {
+        let end = if w + 1 == windows {
+            n
+        } else {
+            let limit = t0 + (w + 1) as f64 * span / windows as f64;
+            a.estimate.stamps.partition_point(|&t| t < limit)
+        };
+        let (src, dst) = (
+            &a.estimate.positions[start..end],
+            &a.reference.positions[start..end],
+        );
+        let Ok(tf) = umeyama(src, dst, with_scale) else {
+            return f64::INFINITY;
+        };
+        sse += src
+            .iter()
+            .zip(dst)
+            .map(|(p, q)| (tf.apply_point(p) - q).norm_squared())
+            .sum::<f64>();
+        start = end;
+    }
+    (sse / n as f64).sqrt()
+}
+
+/// Estimate the offset (see the module docs). `with_scale`: Sim3 (true) or
+/// SE3 alignment in the fine stage.
+pub fn estimate(
+    gt: &Track,
+    est: &Track,
+    max: f64,
+    with_scale: bool,
+) -> Result<OffsetEstimate, OffsetError> {
+    if !(max.is_finite() && max > 0.0) {
+        return Err(OffsetError::Other(
+            "the search bound must be a positive number of seconds".into(),
+        ));
+    }
+    let (c, correlation, h) = coarse(gt, est, max)?;
+    let w = (4.0 * h).max(0.05);
+    let (g0, g1) = (gt.stamps[0], gt.stamps[gt.len() - 1]);
+    let keep: Vec<usize> = (0..est.len())
+        .filter(|&i| {
+            let t = est.stamps[i];
+            t + c - w >= g0 && t + c + w <= g1
+        })
+        .collect();
+    if keep.len() < 3 {
+        return Err(OffsetError::Other(
+            "fewer than 3 estimate poses overlap the ground truth".into(),
+        ));
+    }
+    let sub = est.select(&keep);
+    let f = |o: f64| aligned_rmse(gt, &sub, o, with_scale);
+    const SCAN: usize = 21;
+    let xs: Vec<f64> = (0..SCAN)
+        .map(|i| c - w + 2.0 * w * i as f64 / (SCAN - 1) as f64)
+        .collect();
+    let fs: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
+    let best = (0..SCAN)
+        .min_by(|&a, &b| fs[a].total_cmp(&fs[b]))
+        .unwrap_or(SCAN / 2);
+    if !fs[best].is_finite() {
+        return Err(OffsetError::Other(
+            "the aligned ATE is undefined around the coarse offset".into(),
+        ));
+    }
+    let (mut a, mut b) = (xs[best.saturating_sub(1)], xs[(best + 1).min(SCAN - 1)]);
+    // Golden-section search on [a, b].
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let mut x1 = b - g * (b - a);
+    let mut x2 = a + g * (b - a);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    while b - a > 1e-5 {
+        if f1 <= f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = f(x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = f(x2);
+        }
+    }
+    let value = 0.5 * (a + b);
+    Ok(OffsetEstimate {
+        value,
+        coarse: c,
+        correlation,
+        search: max,
+        fine_rmse: f(value),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_spellings() {
+        assert_eq!("auto".parse(), Ok(OffsetSpec::Auto { max: 1.0 }));
+        assert_eq!("auto:0.25".parse(), Ok(OffsetSpec::Auto { max: 0.25 }));
+        assert_eq!("-0.5".parse(), Ok(OffsetSpec::Fixed(-0.5)));
+        assert!("auto:-1".parse::<OffsetSpec>().is_err());
+        assert!("auto:x".parse::<OffsetSpec>().is_err());
+        assert!("soon".parse::<OffsetSpec>().is_err());
+        assert!("nan".parse::<OffsetSpec>().is_err());
+    }
+
+    #[test]
+    fn refuses_a_track_without_rotation() {
+        let mut gt = Track::new();
+        for i in 0..500 {
+            gt.push(
+                i as f64 * 0.01,
+                nalgebra::Vector3::new(i as f64 * 0.01, 0.0, 0.0),
+                UnitQuaternion::identity(),
+            );
+        }
+        let est = gt.clone();
+        let e = estimate(&gt, &est, 1.0, true).expect_err("refuses");
+        assert!(matches!(e, OffsetError::TooLittleRotation(_)), "{e}");
+        assert!(e.to_string().contains("too little rotation"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod data_tests {
+    //! Real tracks: the RGBD-SLAM estimate of TUM fr1/xyz and KITTI seq 07's
+    //! ground truth (both `../shared/data`, read-only), shifted by known offsets.
+    use super::*;
+    use nalgebra::Vector3;
+    use rand::{Rng, SeedableRng};
+    use std::path::Path;
+
+    fn data(rel: &str) -> Track {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../shared/data")
+            .join(rel);
+        crate::io::tum::read(&p)
+            .unwrap_or_else(|e| panic!("fixture {rel}: {e}"))
+            .track
+    }
+
+    fn shifted(t: &Track, delta: f64) -> Track {
+        let mut s = t.clone();
+        s.shift_time(delta);
+        s
+    }
+
+    /// An estimate of KITTI 07 from its ground truth (fixed seed): a similarity
+    /// away (s = 0.7, a rotation, a translation), a smooth drift (an
+    /// integrated random walk, as odometry drifts: ~0.5 m over the 1101 poses)
+    /// and per-pose noise (±5 cm, ±0.2°).
+    fn kitti_estimate() -> (Track, Track) {
+        let gt = data("kitti07_first160/groundtruth_full_seq07.txt");
+        let tf = crate::Sim3::new(
+            UnitQuaternion::from_euler_angles(0.2, -0.1, 1.0),
+            Vector3::new(3.0, -1.0, 0.5),
+            0.7,
+        );
+        let mut est = gt.transformed(&tf);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(16);
+        let (mut drift, mut rate) = (Vector3::zeros(), Vector3::zeros());
+        let mut n = || rng.random_range(-1.0..1.0);
+        for (p, q) in est.positions.iter_mut().zip(est.orientations.iter_mut()) {
+            rate += Vector3::new(n(), n(), n()) * 3e-5;
+            drift += rate;
+            *p += drift + Vector3::new(n(), n(), n()) * 0.05;
+            let (a, b, c) = (n() * 0.0035, n() * 0.0035, n() * 0.0035);
+            *q *= UnitQuaternion::from_euler_angles(a, b, c);
+        }
+        (gt, est)
+    }
+
+    const DELTAS: [f64; 7] = [-0.5, -0.3, -0.1, 0.0, 0.1, 0.3, 0.5];
+
+    #[test]
+    fn recovers_known_shifts_of_the_tum_estimate() {
+        let gt = data("tum_fr1_xyz/groundtruth.txt");
+        let est = data("tum_fr1_xyz/rgbdslam.txt");
+        // Unshifted, this real estimate's ATE is smallest at +5.6 ms (measured;
+        // evo agrees in direction: REFERENCE.md has a lower ATE at --t_offset
+        // 0.005 than at 0): less than a sixth of its 33 ms frame interval.
+        let base = estimate(&gt, &est, 1.0, true).expect("offset").value;
+        assert!(base.abs() < 0.008, "unshifted: {base}");
+        for d in DELTAS {
+            let e = estimate(&gt, &shifted(&est, d), 1.0, true).expect("offset");
+            assert!((e.value - (base - d)).abs() < 0.002, "shift {d}: {e:?}");
+            assert!(e.correlation > 0.9, "{e:?}");
+        }
+    }
+
+    #[test]
+    fn recovers_known_shifts_of_a_kitti_track() {
+        let (gt, est) = kitti_estimate();
+        for d in DELTAS {
+            let e = estimate(&gt, &shifted(&est, d), 1.0, true).expect("offset");
+            assert!((e.value + d).abs() < 0.002, "shift {d}: {e:?}");
+        }
+    }
+}
