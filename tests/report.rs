@@ -78,6 +78,7 @@ fn write_run(
         ladder: SignalLadder::default(),
         limits: Limits::default(),
         alignment: Alignment::Sim3,
+        analysis: Default::default(),
     };
     let mut rec = RunRecord::planned(key.clone(), spec, "local");
     let dir = evalctl::store::run_dir(root, "synth", seq, algo, &key);
@@ -116,6 +117,8 @@ fn write_run(
                 rpe: Some(stats(rng, ate / 4.0)),
                 path_length: Some(5.75),
                 registration: None,
+                offset: None,
+                keyframes: None,
             };
             evalctl::fsutil::write_json_atomic(&dir.join("analysis/metrics.json"), &m)
                 .expect("write metrics");
@@ -177,6 +180,7 @@ fn metrics_files(dirs: &[PathBuf]) -> BTreeMap<String, Value> {
 fn metric(v: &Value, key: &str) -> Option<f64> {
     match key {
         "ate_rmse" => v["ate"]["rmse"].as_f64(),
+        "kf_ate_rmse" => v["keyframes"]["ate"]["rmse"].as_f64(),
         "rpe_rmse" => v["rpe"]["rmse"].as_f64(),
         k => v.get(k).and_then(Value::as_f64),
     }

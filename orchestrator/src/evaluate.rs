@@ -18,7 +18,10 @@ use std::path::Path;
 use chrono::Utc;
 
 use crate::manifest::algorithms::Alignment;
-use crate::store::{self, ErrorStats, Metrics, Registration, RunRecord, RunState, StoreError};
+use crate::store::{
+    self, ErrorStats, KeyframeMetrics, Metrics, Registration, RunRecord, RunState, StoreError,
+};
+use posetools::offset::{OffsetReport, OffsetSpec};
 
 /// Thesis thresholds u1 = 1 cm, u2 = 10 cm (DESIGN.md "The thesis metrics").
 pub const U1: f64 = 0.01;
@@ -121,9 +124,11 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
             rpe: None,
             path_length: Some(gt.path_length()),
             registration: None,
+            offset: None,
+            keyframes: None,
         });
     }
-    let opts = PrepareOptions {
+    let mut opts = PrepareOptions {
         sync: SyncOptions {
             method: SyncMethod::OneToOne,
             ..SyncOptions::default()
@@ -134,6 +139,20 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
             Alignment::None => AlignMode::None,
         },
         ..PrepareOptions::default()
+    };
+    // algorithms.yaml `analysis: {offset: …}`: a given or estimated time offset.
+    let offset = match spec.analysis.offset {
+        None => None,
+        Some(OffsetSpec::Fixed(v)) => {
+            opts.sync.offset = v;
+            Some(OffsetReport::fixed(v))
+        }
+        Some(OffsetSpec::Auto { max }) => {
+            let e = posetools::offset::estimate(&gt, &est, max, opts.align != AlignMode::Se3)
+                .map_err(|e| format!("time offset (analysis: offset: auto): {e}"))?;
+            opts.sync.offset = e.value;
+            Some(e.report())
+        }
     };
     let prepared =
         prepare(&gt, &est, &opts).map_err(|e| format!("time sync / registration: {e}"))?;
@@ -209,6 +228,71 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
             translation: [tf.translation.x, tf.translation.y, tf.translation.z],
             scale: tf.scale,
         }),
+        offset,
+        keyframes: keyframes(run_dir, &gt, &opts),
+    })
+}
+
+fn registration(tf: &posetools::Sim3) -> Registration {
+    let r = tf.rotation_matrix();
+    Registration {
+        rotation: [
+            r[(0, 0)],
+            r[(0, 1)],
+            r[(0, 2)],
+            r[(1, 0)],
+            r[(1, 1)],
+            r[(1, 2)],
+            r[(2, 0)],
+            r[(2, 1)],
+            r[(2, 2)],
+        ],
+        translation: [tf.translation.x, tf.translation.y, tf.translation.z],
+        scale: tf.scale,
+    }
+}
+
+/// metrics.json `keyframes`: keyframes.txt (DESIGN.md runner API, optional)
+/// through the same association, offset and alignment mode as poses.txt,
+/// aligned on its own (as the ORB-SLAM papers' keyframe ATE). `None` without
+/// the file; a file that cannot be evaluated is recorded with its `error`
+/// (the all-frame analysis stands).
+fn keyframes(
+    run_dir: &Path,
+    gt: &posetools::Track,
+    opts: &posetools::metrics::PrepareOptions,
+) -> Option<KeyframeMetrics> {
+    let path = run_dir.join(store::KEYFRAMES_TXT);
+    if !path.is_file() {
+        return None;
+    }
+    let failed = |n: usize, e: String| KeyframeMetrics {
+        n,
+        n_matched: 0,
+        ate: None,
+        registration: None,
+        error: Some(e),
+    };
+    let kf = match posetools::io::tum::read(&path) {
+        Ok(l) => l.track,
+        Err(e) => return Some(failed(0, format!("keyframes.txt: {e}"))),
+    };
+    if kf.is_empty() {
+        return Some(failed(0, "keyframes.txt has no pose".into()));
+    }
+    let p = match posetools::metrics::prepare(gt, &kf, opts) {
+        Ok(p) => p,
+        Err(e) => return Some(failed(kf.len(), format!("time sync / registration: {e}"))),
+    };
+    let ate = posetools::metrics::ape::ape(&p.association, posetools::metrics::PoseRelation::Trans)
+        .ok()
+        .map(|s| stats(s.stats));
+    Some(KeyframeMetrics {
+        n: kf.len(),
+        n_matched: p.association.len(),
+        ate,
+        registration: Some(registration(&p.alignment)),
+        error: None,
     })
 }
 
@@ -252,6 +336,21 @@ pub fn metrics_text(m: &Metrics) -> String {
     if let Some(r) = &m.rpe {
         s += &format!("RPE rmse {:.4}  mean {:.4}  (n {})\n", r.rmse, r.mean, r.n);
     }
+    if let Some(k) = &m.keyframes {
+        match (&k.ate, &k.error) {
+            (Some(a), _) => {
+                s += &format!(
+                    "keyframe ATE rmse {:.4} m  ({} of {} keyframes matched)\n",
+                    a.rmse, k.n_matched, k.n
+                )
+            }
+            (None, Some(e)) => s += &format!("keyframes: {e}\n"),
+            (None, None) => {}
+        }
+    }
+    if let Some(o) = &m.offset {
+        s += &format!("time offset {} s ({})\n", o.value, o.method);
+    }
     s
 }
 
@@ -284,4 +383,103 @@ pub fn analyse_and_record(run_dir: &Path, record: &mut RunRecord) -> Result<(), 
     }
     record.timings.analysed_at = Some(Utc::now());
     record.save(run_dir)
+}
+
+#[cfg(test)]
+mod keyframe_and_offset_tests {
+    //! Real tracks of `../shared/data/tum_fr1_xyz` (read-only; copied into a
+    //! temporary run folder at test time): RGBD-SLAM's poses, ORB-SLAM's keyframes.
+    use std::collections::BTreeMap;
+    use std::path::{Path, PathBuf};
+
+    use super::*;
+    use crate::manifest::algorithms::{AnalysisOptions, Limits};
+    use crate::store::{Invocation, RunSpec};
+
+    fn data() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/tum_fr1_xyz")
+    }
+
+    fn record(analysis: AnalysisOptions) -> RunRecord {
+        let spec = RunSpec {
+            algorithm: "a".into(),
+            build_identity: "t".into(),
+            params_hash: "0".into(),
+            parameters: BTreeMap::new(),
+            dataset: "tum".into(),
+            sequence: "fr1_xyz".into(),
+            sequence_sha256: "0".into(),
+            trial: 0,
+            sequence_dir: data(),
+            sequence_duration_s: 30.0,
+            invocation: Invocation::Local {
+                command: vec!["true".into()],
+                env: BTreeMap::new(),
+            },
+            timeout_s: 60.0,
+            idle_s: None,
+            ladder: Default::default(),
+            limits: Limits::default(),
+            alignment: Alignment::Sim3,
+            analysis,
+        };
+        RunRecord::planned("k".into(), spec, "local")
+    }
+
+    /// Copy `name` into `dir/to` with every stamp shifted by `delta` s.
+    fn put(dir: &Path, name: &str, to: &str, delta: f64) {
+        let text = std::fs::read_to_string(data().join(name)).expect("fixture");
+        let mut out = String::new();
+        for line in text.lines().filter(|l| !l.starts_with('#')) {
+            let mut it = line.split_whitespace();
+            if let Some(t) = it.next().and_then(|t| t.parse::<f64>().ok()) {
+                out += &format!("{:.6} {}\n", t + delta, it.collect::<Vec<_>>().join(" "));
+            }
+        }
+        std::fs::write(dir.join(to), out).expect("write");
+    }
+
+    #[test]
+    fn keyframes_are_evaluated_beside_the_frames() {
+        let tmp = tempfile::tempdir().expect("tmp");
+        put(tmp.path(), "rgbdslam.txt", store::POSES_TXT, 0.0);
+        let m = analyse(tmp.path(), &record(AnalysisOptions::default())).expect("analysis");
+        assert!(m.keyframes.is_none(), "no keyframes.txt, no entry");
+        assert!(m.offset.is_none());
+        put(tmp.path(), "orb_kf_mono.txt", store::KEYFRAMES_TXT, 0.0);
+        let m = analyse(tmp.path(), &record(AnalysisOptions::default())).expect("analysis");
+        let k = m.keyframes.expect("keyframes");
+        assert_eq!((k.n, k.n_matched), (32, 32));
+        // REFERENCE.md ape_fr1orbkf_sim3 (evo_ape -as): rmse 0.0097545819 over 32.
+        let ate = k.ate.expect("ate");
+        assert!((ate.rmse - 0.0097545819).abs() < 1e-9, "{ate:?}");
+        assert!(k.registration.is_some() && k.error.is_none());
+        // The all-frame ATE is unchanged by the keyframes.
+        assert!((m.ate.expect("ate").rmse - 0.0134).abs() < 1e-3);
+        // A broken keyframes.txt is recorded, the analysis stands.
+        std::fs::write(tmp.path().join(store::KEYFRAMES_TXT), "1 2 3\n").expect("write");
+        let m = analyse(tmp.path(), &record(AnalysisOptions::default())).expect("analysis");
+        let k = m.keyframes.expect("keyframes");
+        assert!(k.ate.is_none() && k.error.expect("error").contains("keyframes.txt"));
+    }
+
+    #[test]
+    fn analysis_offset_auto_recovers_a_shifted_run() {
+        let tmp = tempfile::tempdir().expect("tmp");
+        put(tmp.path(), "rgbdslam.txt", store::POSES_TXT, 0.3);
+        // Without an offset the pairs are 0.3 s apart in time.
+        let plain = analyse(tmp.path(), &record(AnalysisOptions::default())).expect("analysis");
+        assert!(plain.offset.is_none());
+        let auto = AnalysisOptions {
+            offset: Some(posetools::offset::OffsetSpec::Auto { max: 1.0 }),
+        };
+        let m = analyse(tmp.path(), &record(auto)).expect("analysis");
+        let o = m.offset.expect("offset");
+        assert_eq!(o.method, "auto");
+        // The unshifted estimate's own offset is +5.6 ms (posetools::offset tests).
+        assert!((o.value + 0.3 - 0.0056).abs() < 0.002, "{o:?}");
+        let (with, without) = (m.ate.expect("ate").rmse, plain.ate.expect("ate").rmse);
+        assert!(with < 0.015 && without > 2.0 * with, "{with} vs {without}");
+        assert!(m.n_matched > 700, "{}", m.n_matched);
+    }
 }

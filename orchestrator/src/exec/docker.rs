@@ -891,6 +891,7 @@ pub fn benchmark(
         ladder: crate::exec::ladder::SignalLadder::default(),
         limits: crate::manifest::algorithms::Limits::default(),
         alignment: crate::manifest::algorithms::Alignment::Se3,
+        analysis: Default::default(),
     };
     let cancel = super::CancelToken::new();
     let mut report = BenchReport {

@@ -6,7 +6,8 @@
 //! (`executors`) and how it is invoked there (`local`, `docker`), what it is
 //! given (`parameters`, written to the `params.yaml` handed to the runner), how
 //! its output is analysed (`alignment`, default Sim3 for monocular, SE3 for
-//! stereo and RGB-D, since a monocular track is only known up to scale), and how
+//! stereo and RGB-D, since a monocular track is only known up to scale;
+//! `analysis: { offset: auto | "auto:MAX_S" | seconds }`, the time offset), and how
 //! it is bounded (`timeout`, `ladder`, `watchdog`, `limits`) and on which
 //! sequences it must or must not run (`sequences`).
 //!
@@ -137,6 +138,9 @@ pub struct Algorithm {
     /// Registration for the analysis; default from `sensor`.
     #[serde(default)]
     pub alignment: Option<Alignment>,
+    /// How the output is analysed beyond the alignment (`offset: auto`).
+    #[serde(default)]
+    pub analysis: AnalysisOptions,
     #[serde(default)]
     pub timeout: TimeoutPolicy,
     #[serde(default)]
@@ -150,6 +154,22 @@ pub struct Algorithm {
     /// Files the algorithm needs besides its runner, by role name.
     #[serde(default)]
     pub assets: BTreeMap<String, Asset>,
+}
+
+/// `analysis:` of an algorithm: `{ offset: auto }`, `{ offset: "auto:0.5" }`
+/// or `{ offset: 0.02 }` (seconds added to the estimate's stamps; `auto`:
+/// estimated per run by [`posetools::offset::estimate`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisOptions {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<posetools::offset::OffsetSpec>,
+}
+
+impl AnalysisOptions {
+    pub fn is_default(&self) -> bool {
+        *self == AnalysisOptions::default()
+    }
 }
 
 /// What an asset is, so evalctl knows how to check it and what to do when it
@@ -672,6 +692,31 @@ algorithms:
     executors: [docker]
     docker: { image: depth }
 "#;
+
+    #[test]
+    fn analysis_offset_parses_auto_seconds_and_refuses_nonsense() {
+        let with = |v: &str| {
+            GOOD.replace(
+                "    docker: { image: depth }\n",
+                &format!("    docker: {{ image: depth }}\n    analysis: {{ offset: {v} }}\n"),
+            )
+        };
+        use posetools::offset::OffsetSpec;
+        for (v, want) in [
+            ("auto", OffsetSpec::Auto { max: 1.0 }),
+            ("\"auto:0.5\"", OffsetSpec::Auto { max: 0.5 }),
+            ("-0.02", OffsetSpec::Fixed(-0.02)),
+        ] {
+            let m = AlgorithmsManifest::from_str_labeled(&with(v), "a.yaml").expect(v);
+            assert_eq!(m.get("depth").expect("depth").analysis.offset, Some(want));
+        }
+        let m = AlgorithmsManifest::from_str_labeled(GOOD, "a.yaml").expect("valid");
+        assert_eq!(m.get("toy").expect("toy").analysis.offset, None);
+        let e = AlgorithmsManifest::from_str_labeled(&with("soon"), "a.yaml")
+            .expect_err("refused")
+            .to_string();
+        assert!(e.contains("auto:MAX_S") && e.contains("a.yaml"), "{e}");
+    }
 
     #[test]
     fn parses_with_defaults() {

@@ -338,6 +338,7 @@ pub fn plan(
                     ladder: algo.ladder.clone(),
                     limits: algo.limits,
                     alignment: algo.alignment(),
+                    analysis: algo.analysis,
                 };
                 // No key without the sequence's checksum (a dry run before the fetch).
                 let key = if seq.key_after_fetch() {
@@ -448,6 +449,7 @@ mod tests {
             ladder: SignalLadder::default(),
             limits: Limits::default(),
             alignment: Alignment::Sim3,
+            analysis: Default::default(),
         }
     }
 

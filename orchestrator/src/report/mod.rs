@@ -30,6 +30,7 @@
 
 pub mod charts;
 pub mod collect;
+pub mod confidence;
 pub mod format;
 
 use std::collections::BTreeMap;
@@ -53,12 +54,14 @@ pub enum MetricId {
     M5,
     M6,
     AteRmse,
+    /// The keyframe trajectory's ATE rmse (metrics.json `keyframes.ate.rmse`).
+    KfAteRmse,
     RpeRmse,
 }
 
 impl MetricId {
     /// Every column, in table order.
-    pub const ALL: [MetricId; 10] = [
+    pub const ALL: [MetricId; 11] = [
         MetricId::M1,
         MetricId::M2U1,
         MetricId::M2U2,
@@ -68,6 +71,7 @@ impl MetricId {
         MetricId::M5,
         MetricId::M6,
         MetricId::AteRmse,
+        MetricId::KfAteRmse,
         MetricId::RpeRmse,
     ];
 
@@ -84,6 +88,7 @@ impl MetricId {
             MetricId::M5 => "m5",
             MetricId::M6 => "m6",
             MetricId::AteRmse => "ate_rmse",
+            MetricId::KfAteRmse => "kf_ate_rmse",
             MetricId::RpeRmse => "rpe_rmse",
         }
     }
@@ -100,6 +105,7 @@ impl MetricId {
             MetricId::M5 => "M5 [s]",
             MetricId::M6 => "M6 [s]",
             MetricId::AteRmse => "ATE rmse [m]",
+            MetricId::KfAteRmse => "KF ATE rmse [m]",
             MetricId::RpeRmse => "RPE rmse [m]",
         }
     }
@@ -117,6 +123,7 @@ impl MetricId {
             MetricId::M5 => m.m5,
             MetricId::M6 => m.m6.flatten(),
             MetricId::AteRmse => m.ate.map(|a| a.rmse),
+            MetricId::KfAteRmse => m.keyframes.as_ref().and_then(|k| k.ate).map(|a| a.rmse),
             MetricId::RpeRmse => m.rpe.map(|a| a.rmse),
         }
     }
@@ -349,6 +356,9 @@ pub struct Report {
     /// Extra sections (the nightly comparison), rendered after the tables.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nightly: Option<crate::nightly::Comparison>,
+    /// Rankings with confidence, one per table ([`confidence`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub confidence: Vec<confidence::TableConfidence>,
 }
 
 impl Report {
@@ -399,7 +409,7 @@ impl Report {
                 });
             }
         }
-        Report {
+        let mut report = Report {
             name: name.to_string(),
             generated_at: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
             results: results.to_path_buf(),
@@ -408,7 +418,16 @@ impl Report {
             runs,
             charts: Vec::new(),
             nightly: None,
-        }
+            confidence: Vec::new(),
+        };
+        report.confidence = confidence::compute(&report);
+        report
+    }
+
+    /// The confidence section of a table, if computed.
+    pub fn confidence_of(&self, table: &Table) -> Option<&confidence::TableConfidence> {
+        let id = table.id();
+        self.confidence.iter().find(|c| c.table == id)
     }
 
     /// The datasets of the report, sorted.

@@ -219,6 +219,12 @@ pub struct RunSpec {
     pub limits: Limits,
     /// Registration for the analysis.
     pub alignment: Alignment,
+    /// Analysis options of the algorithm (algorithms.yaml `analysis:`).
+    #[serde(
+        default,
+        skip_serializing_if = "crate::manifest::algorithms::AnalysisOptions::is_default"
+    )]
+    pub analysis: crate::manifest::algorithms::AnalysisOptions,
 }
 
 /// Start/end times of a run.
@@ -488,6 +494,30 @@ pub struct Metrics {
     pub path_length: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub registration: Option<Registration>,
+    /// The time offset used (`analysis: {offset: …}`; absent: 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<posetools::offset::OffsetReport>,
+    /// The keyframe trajectory's evaluation, when the runner wrote keyframes.txt.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keyframes: Option<KeyframeMetrics>,
+}
+
+/// metrics.json `keyframes`: keyframes.txt evaluated like poses.txt (same
+/// association and offset), aligned on its own — the keyframe ATE the
+/// ORB-SLAM papers report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KeyframeMetrics {
+    /// Keyframes in keyframes.txt.
+    pub n: usize,
+    /// Keyframes matched with the ground truth.
+    pub n_matched: usize,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ate: Option<ErrorStats>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub registration: Option<Registration>,
+    /// Why it could not be evaluated (the run's analysis still stands).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
 }
 
 impl Metrics {
@@ -580,6 +610,8 @@ mod tests {
             rpe: None,
             path_length: None,
             registration: None,
+            offset: None,
+            keyframes: None,
         };
         let j = serde_json::to_value(&m).expect("ser");
         assert!(j.get("m6").is_none());

@@ -229,6 +229,7 @@ mod tests {
             ladder: SignalLadder::default(),
             limits: Limits::default(),
             alignment: Alignment::Sim3,
+            analysis: Default::default(),
         }
     }
 

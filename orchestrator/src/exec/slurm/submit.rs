@@ -295,6 +295,7 @@ mod tests {
                 pids: None,
             },
             alignment: Alignment::Sim3,
+            analysis: Default::default(),
         }
     }
 

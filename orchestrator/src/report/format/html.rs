@@ -174,6 +174,9 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
                 let _ = writeln!(o, "<td class=\"state\">{}</td></tr>", esc(&c.states_text()));
             }
             o.push_str("</tbody></table>\n");
+            if let Some(c) = r.confidence_of(t) {
+                o.push_str(&crate::report::confidence::html(c, |s: &str| esc(s)));
+            }
         }
     }
     o.push_str("<h2 id=\"runs\">All runs</h2>\n<table class=\"sortable runs\">\n<thead><tr>\

@@ -45,6 +45,9 @@ pub fn render(r: &Report) -> String {
             let _ = writeln!(o, "| {} |", row.join(" | "));
         }
         o.push('\n');
+        if let Some(c) = r.confidence_of(t) {
+            o.push_str(&crate::report::confidence::markdown(c, esc));
+        }
     }
     for c in &r.charts {
         let _ = writeln!(o, "![{}]({})\n", esc(&c.title), c.png);
