@@ -676,3 +676,50 @@ fn bench_registration_rejects_bad_grids() {
     let r = evalctl(&["bench-registration", "--tracks", "0"]);
     assert!(!r.status.success());
 }
+
+/// `metrics` and `kitti` take `--offset auto` too: KITTI 07's ground truth
+/// against a similarity-transformed copy 0.4 s late — the offset comes back,
+/// and the scores equal those of `--offset <recovered value>`.
+#[test]
+fn metrics_and_kitti_estimate_the_offset() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let gt_path = data("kitti07_first160/groundtruth_full_seq07.txt");
+    let gt = read(&gt_path);
+    let tf = Sim3::new(
+        UnitQuaternion::from_euler_angles(0.1, 0.2, -0.7),
+        Vector3::new(2.0, 1.0, -3.0),
+        1.0,
+    );
+    let mut est = gt.transformed(&tf);
+    est.shift_time(0.4);
+    let est_path = tmp.path().join("est.txt");
+    std::fs::write(&est_path, posetools::io::tum::to_string(&est)).expect("write");
+    let (g, e) = (
+        gt_path.to_str().expect("utf8"),
+        est_path.to_str().expect("utf8"),
+    );
+    for cmd in ["metrics", "kitti"] {
+        let auto = ok_json(&[cmd, g, e, "--align", "se3", "--offset", "auto", "--json"]);
+        let o = &auto["offset"];
+        assert_eq!(o["method"], "auto", "{cmd}: {o}");
+        let v = o["value"].as_f64().expect("value");
+        assert!((v + 0.4).abs() < 0.002, "{cmd}: {o}");
+        let fixed = ok_json(&[
+            cmd,
+            g,
+            e,
+            "--align",
+            "se3",
+            "--offset",
+            &v.to_string(),
+            "--json",
+        ]);
+        assert_eq!(fixed["offset"]["method"], "fixed");
+        let key = if cmd == "metrics" {
+            "m3"
+        } else {
+            "t_err_percent"
+        };
+        assert_eq!(auto[key], fixed[key], "{cmd}");
+    }
+}
