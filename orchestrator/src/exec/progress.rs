@@ -403,6 +403,7 @@ mod tests {
                 ladder: Default::default(),
                 limits: Default::default(),
                 alignment: crate::manifest::algorithms::Alignment::Sim3,
+                analysis: Default::default(),
             },
             "local",
         );

@@ -65,6 +65,9 @@ pub fn render(r: &Report) -> String {
             let _ = writeln!(o, "Not compared (unranked):\n");
             table(&mut o, t, &t.apart);
         }
+        if let Some(c) = r.confidence_of(t) {
+            o.push_str(&crate::report::confidence::markdown(c, esc));
+        }
     }
     for c in &r.charts {
         let _ = writeln!(o, "![{}]({})\n", esc(&c.title), c.png);
