@@ -372,3 +372,77 @@ fn the_pids_limit_is_enforced_in_a_cgroup() {
         .unwrap_or(0);
     assert!(hits >= 1, "{r:?}");
 }
+
+/// evalctl SIGKILLed mid-run cannot stop anything; the next evalctl on this
+/// machine finds the dead instance's run cgroup, SIGKILLs what is in it (a
+/// `setsid` helper the old process-group kill of a resume would miss) and
+/// removes it.
+#[test]
+fn the_next_evalctl_empties_and_removes_a_dead_evalctls_cgroup() {
+    if !containments().contains(&"cgroup") {
+        return;
+    }
+    let fx = Fx::new();
+    fx.runner(
+        "orphaned",
+        "trap '' INT TERM\nsetsid sh -c 'trap \"\" INT TERM; echo $$ > \"$0/helper.pid\"; \
+         while :; do sleep 0.05; done' \"$3\" &\nsleep 600",
+    );
+    fx.runner("quick", "exit 0");
+    fx.manifest(&[
+        ("orphaned", "timeout: { factor: 0, constant: 60 }"),
+        ("quick", ""),
+    ]);
+    let mut first = Command::new(bin())
+        .args(["run", "--algo", "orphaned", "--dataset", "toy"])
+        .arg("--manifest")
+        .arg(fx.root.join("algorithms.yaml"))
+        .arg("--data-root")
+        .arg(fx.root.join("data"))
+        .arg("--results")
+        .arg(fx.root.join("results"))
+        .env("EVALCTL_CONTAINMENT", "cgroup")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn evalctl");
+    let t0 = std::time::Instant::now();
+    let helper = loop {
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(30),
+            "run never started"
+        );
+        let recs = store::scan::scan(&fx.root.join("results"));
+        if let Some(r) = recs.iter().find(|r| r.dir.join("helper.pid").is_file()) {
+            if let Ok(text) = std::fs::read_to_string(r.dir.join("helper.pid")) {
+                if let Ok(pid) = text.trim().parse::<u32>() {
+                    break pid;
+                }
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    first.kill().expect("SIGKILL evalctl");
+    first.wait().expect("reaped");
+    let (_, r) = fx.record("orphaned");
+    let cgroups: Vec<String> = r.details["cgroup"]
+        .as_array()
+        .expect("cgroup paths in run.json")
+        .iter()
+        .map(|v| v.as_str().expect("path").to_string())
+        .collect();
+    // The helper outlives the SIGKILLed evalctl (nothing can act then); not
+    // asserted: an evalctl of a test running in parallel may sweep it first.
+
+    let out = fx.run("quick", "cgroup");
+    assert_eq!(out.status.code(), Some(1), "quick wrote no poses.txt");
+    assert!(
+        !alive(helper),
+        "helper {helper} of the dead evalctl survived"
+    );
+    assert!(processes_of_run(&r.run_key).is_empty());
+    for p in &cgroups {
+        assert!(!Path::new(p).exists(), "{p} not removed");
+    }
+}

@@ -10,7 +10,9 @@
 //!   pids and freezer hierarchies are mounted; both need the right to create
 //!   cgroups, i.e. root or a delegated subtree). The cgroup is made under the
 //!   cgroup evalctl itself is in (so a Slurm job's or a container's limits
-//!   still bound the run), named `evalctl-<evalctl pid>-<n>`; the runner joins
+//!   still bound the run), named `evalctl-<evalctl pid>-<its start time>-<n>`
+//!   (the cgroups of an evalctl that died without removing them are emptied
+//!   with SIGKILL and removed by the next evalctl); the runner joins
 //!   it between fork and exec (it writes `0` to `cgroup.procs`), so its first
 //!   instruction already runs inside, and everything it forks inherits it —
 //!   no process can leave a cgroup on its own. The kernel enforces
@@ -315,11 +317,13 @@ impl Cgroup {
     /// unified hierarchy offers memory and pids, else v1 (memory, pids and
     /// freezer all needed). `Err` says why neither works.
     pub fn create(mounts: &CgroupMounts, limits: CgroupLimits) -> Result<Cgroup, String> {
+        let me = std::process::id();
         let name = format!(
-            "evalctl-{}-{}",
-            std::process::id(),
+            "evalctl-{me}-{}-{}",
+            read_proc(me).map_or(0, |p| p.start),
             CGROUP_SEQ.fetch_add(1, Ordering::SeqCst)
         );
+        sweep_dead(mounts);
         let mut why = Vec::new();
         if let Some(parent) = &mounts.v2 {
             match Self::create_v2(parent, &name, limits) {
@@ -586,6 +590,72 @@ impl Drop for Cgroup {
             let _ = self.remove(Duration::from_secs(2));
         }
     }
+}
+
+/// The evalctl instance a run cgroup's name `evalctl-<pid>-<start>-<n>` names.
+fn owner_of(name: &str) -> Option<(u32, u64)> {
+    let mut it = name.strip_prefix("evalctl-")?.split('-');
+    let pid = it.next()?.parse().ok()?;
+    let start = it.next()?.parse().ok()?;
+    it.next()?.parse::<u64>().ok()?;
+    Some((pid, start))
+}
+
+/// Remove the run cgroups that an evalctl killed without cleaning up (SIGKILL,
+/// a crash) left beside ours: every member is SIGKILLed (they are the runs of
+/// a dead evalctl, which nothing else would ever stop — as the docker engine
+/// removes a dead instance's containers), then the cgroup is removed. Once
+/// per evalctl process.
+fn sweep_dead(mounts: &CgroupMounts) {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        let parents: Vec<(Containment, Vec<PathBuf>)> = match &mounts.v2 {
+            Some(v2) => vec![(Containment::CgroupV2, vec![v2.clone()])],
+            None => vec![],
+        }
+        .into_iter()
+        .chain(std::iter::once((
+            Containment::CgroupV1,
+            ["memory", "pids", "freezer"]
+                .iter()
+                .filter_map(|c| mounts.v1.get(*c).cloned())
+                .collect(),
+        )))
+        .collect();
+        for (version, dirs) in parents {
+            if dirs.is_empty() || (version == Containment::CgroupV1 && dirs.len() < 3) {
+                continue;
+            }
+            let Ok(rd) = std::fs::read_dir(&dirs[0]) else {
+                continue;
+            };
+            for e in rd.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                let Some((pid, start)) = owner_of(&name) else {
+                    continue;
+                };
+                if read_proc(pid).is_some_and(|p| p.start == start) {
+                    continue;
+                }
+                let mut cg = Cgroup {
+                    version,
+                    dirs: dirs.iter().map(|d| d.join(&name)).collect(),
+                    removed: false,
+                };
+                for _ in 0..20 {
+                    if cg.procs().is_empty() {
+                        break;
+                    }
+                    cg.signal(Signal::SIGKILL);
+                    std::thread::sleep(Duration::from_millis(10));
+                }
+                if let Err(e) = cg.remove(Duration::from_millis(500)) {
+                    eprintln!("evalctl: warning: a dead evalctl's run cgroup stays: {e}");
+                }
+                cg.removed = true;
+            }
+        }
+    });
 }
 
 /// Between fork and exec of the runner: join the cgroup (write "0", i.e.
@@ -927,6 +997,18 @@ mod tests {
         let m = CgroupMounts::parse(mountinfo, "4:memory:/\n");
         assert_eq!(m.v2, None);
         assert!(!m.v1.contains_key("pids"));
+    }
+
+    #[test]
+    fn run_cgroup_names_name_their_evalctl() {
+        assert_eq!(owner_of("evalctl-4242-987654-3"), Some((4242, 987654)));
+        assert_eq!(
+            owner_of("evalctl-4242-3"),
+            None,
+            "older names are not ours to sweep"
+        );
+        assert_eq!(owner_of("docker"), None);
+        assert_eq!(owner_of("evalctl-x-1-2"), None);
     }
 
     #[test]
