@@ -9,8 +9,8 @@
 //! reap the process after SIGKILL before reporting it as not stopped.
 //!
 //! The ladder is engine-neutral: [`SignalLadder::climb`] drives any
-//! [`LadderTarget`] — a process group for `local` (`killpg`), a container for
-//! `docker` (the kill API). It is used on a timeout, on the idle watchdog, and
+//! [`LadderTarget`] — a run's whole process tree for `local` (its cgroup, or its
+//! tracked members: see [`super::contain`]), a container for `docker` (the kill API). It is used on a timeout, on the idle watchdog, and
 //! when evalctl itself is interrupted (see [`super::supervise`]).
 //!
 //! In `algorithms.yaml` a ladder is written as a list:

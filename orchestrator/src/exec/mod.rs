@@ -165,8 +165,8 @@ pub struct StopPolicy {
     pub timeout: Duration,
     pub idle: Option<Duration>,
     pub ladder: SignalLadder,
-    /// Bytes of resident memory (local: enforced by [`supervise`]; docker: by
-    /// the container's cgroup).
+    /// Bytes of memory (local: by the run's cgroup, else by [`supervise`] from
+    /// RSS samples; docker: by the container's cgroup).
     pub memory_limit: Option<u64>,
 }
 

@@ -255,8 +255,9 @@ pub enum StopReason {
     IdleWatchdog,
     /// evalctl was interrupted (or the run was cancelled).
     Cancelled,
-    /// Memory above the limit (local engine: killed with SIGKILL at once, as the
-    /// kernel OOM killer would).
+    /// Memory above the limit (local engine: the kernel's OOM kill in the run's
+    /// cgroup, or evalctl's RSS samples above the limit; the whole run is then
+    /// killed with SIGKILL at once).
     MemoryLimit,
 }
 
