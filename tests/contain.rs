@@ -289,12 +289,13 @@ fn helpers_that_leave_the_group_do_not_outlive_the_run() {
         let (dir, r) = fx.record("fork_and_leave");
         assert_eq!(r.state, RunState::Failed, "{mode}: {r:?}");
         assert_eq!(r.exit.as_ref().and_then(|e| e.code), Some(0));
-        // The grandchild (and the `sleep` it may be running at that moment).
+        // The grandchild (with the `sleep` it may be running, and the subshell
+        // that forked it if it has not finished exiting).
         assert!(
             r.details
                 .get("stragglers_killed")
                 .and_then(|v| v.as_u64())
-                .is_some_and(|n| (1..=2).contains(&n)),
+                .is_some_and(|n| (1..=3).contains(&n)),
             "{mode}: {r:?}"
         );
         assert!(r.signals_sent.is_empty());
