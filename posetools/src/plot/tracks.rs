@@ -1,20 +1,62 @@
 //! Several tracks drawn together: the thesis's trajectory visualiser.
 //!
 //! Top (x–y) and side (x–z) views with equal axis scales, one colour per track,
-//! start ▷ / stop □ markers, lines broken at tracking gaps, and optionally the
+//! start ▷ / stop □ markers, lines broken at tracking gaps (drawn segment by
+//! segment, so a jittery track shows no mitre spikes), and optionally the
 //! camera's viewing direction every K poses: the optical axis is the camera
 //! frame's +z (TUM / OpenCV convention), drawn as R·(0, 0, 1) from the position,
 //! projected on the view, with a length of 4 % of the view's extent.
 //!
-//! Tracks are drawn as given (no registration): register them first if they are
-//! in different frames.
+//! Tracks are drawn as given: register them first if they are in different
+//! frames — [`register_onto`] does it with exactly the steps of `ape` (time
+//! association, alignment, APE of the translation part), so the ATE it returns
+//! for a legend is the number `evalctl ape` prints for the same options.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::run::{de, draw_legend, line_glyph, start_marker, stop_marker, view_chart, View};
 use super::{color, split_at_gaps, Figure, PlotError, Result, GAP_FACTOR};
+use crate::metrics::{ape, prepare, MetricError, PoseRelation, PrepareOptions};
+use crate::register::Sim3;
+use crate::stats::Statistics;
 use crate::track::Track;
+
+/// An estimate registered onto a reference (see [`register_onto`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Registered {
+    /// The whole estimate (every pose, matched or not) mapped by `alignment`
+    /// (and projected when the options project).
+    pub track: Track,
+    /// The transform applied: `p_ref ≈ alignment · p_est`.
+    pub alignment: Sim3,
+    /// APE of the translation part over the matched pairs (the ATE).
+    pub ate: Statistics,
+    /// Number of matched pairs.
+    pub matched: usize,
+}
+
+/// Register `estimate` onto `reference` as `ape` does: [`prepare`] (crop,
+/// associate, align, project) then the APE of the translation part. Returns the
+/// whole estimate transformed, for drawing, and the ATE of the matched pairs.
+pub fn register_onto(
+    reference: &Track,
+    estimate: &Track,
+    opts: &PrepareOptions,
+) -> std::result::Result<Registered, MetricError> {
+    let p = prepare(reference, estimate, opts)?;
+    let ate = ape::ape(&p.association, PoseRelation::Trans)?.stats;
+    let mut track = estimate.transformed(&p.alignment);
+    if let Some(plane) = opts.project {
+        plane.project(&mut track);
+    }
+    Ok(Registered {
+        track,
+        alignment: p.alignment,
+        ate,
+        matched: p.association.len(),
+    })
+}
 
 /// Several named tracks in top and side view.
 pub struct TracksFigure<'a> {
@@ -76,10 +118,21 @@ impl Figure for TracksFigure<'_> {
                     .into_iter()
                     .enumerate()
                 {
-                    let pts = run.map(|i| view.project(&track.positions[i]));
-                    let drawn = chart
-                        .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                        .map_err(de(name))?;
+                    // One path per segment: plotters joins a wide polyline with
+                    // mitred corners, which turn every sharp zig-zag of a jittery
+                    // estimate into a long spike in the PNG.
+                    let pts: Vec<(f64, f64)> =
+                        run.map(|i| view.project(&track.positions[i])).collect();
+                    let style = c.stroke_width(2);
+                    let drawn = if pts.len() < 2 {
+                        chart.draw_series(LineSeries::new(pts, style))
+                    } else {
+                        chart.draw_series(
+                            pts.windows(2)
+                                .map(|w| PathElement::new(vec![w[0], w[1]], style)),
+                        )
+                    }
+                    .map_err(de(name))?;
                     if j == 0 {
                         drawn.label(label.as_str()).legend(line_glyph(c));
                     }
@@ -145,6 +198,91 @@ mod tests {
         assert!(svg.contains("\na\n") && svg.contains("\nb\n"));
         let png = fig.render_png().expect("png");
         assert_eq!(&png[1..4], b"PNG");
+    }
+
+    #[test]
+    fn register_onto_undoes_a_similarity_and_reports_the_ate() {
+        use crate::register::align::AlignMode;
+        let gt = Track::synthetic(200, 30.0, 10.0, 7);
+        let tf = Sim3::new(
+            UnitQuaternion::from_euler_angles(0.1, -0.2, 0.7),
+            Vector3::new(1.3, -0.4, 2.0),
+            0.5,
+        );
+        let est = gt.transformed(&tf);
+        let opts = |align| PrepareOptions {
+            align,
+            ..PrepareOptions::default()
+        };
+        let r = register_onto(&gt, &est, &opts(AlignMode::Sim3)).expect("sim3");
+        assert_eq!(r.matched, 200);
+        assert!(r.ate.rmse < 1e-9, "ate {}", r.ate.rmse);
+        assert!((r.alignment.scale - 2.0).abs() < 1e-9);
+        for i in [0, 99, 199] {
+            assert!((r.track.positions[i] - gt.positions[i]).norm() < 1e-9);
+        }
+        // No alignment: the estimate stays where it is and the ATE says how far.
+        let none = register_onto(&gt, &est, &opts(AlignMode::None)).expect("none");
+        assert_eq!(none.track, est);
+        let by_hand = (0..200)
+            .map(|i| (est.positions[i] - gt.positions[i]).norm_squared())
+            .sum::<f64>()
+            / 200.0;
+        assert!((none.ate.rmse - by_hand.sqrt()).abs() < 1e-12);
+    }
+
+    /// A jittery track (white noise on a slow path: sharp reversals) stays
+    /// inside its own band in the PNG: no mitre spike leaves it.
+    #[test]
+    fn a_jittery_track_draws_no_spikes() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut t = Track::new();
+        for i in 0..240 {
+            let x = i as f64 * 0.005 + rng.random_range(-0.03..0.03);
+            let y = 0.15 + rng.random_range(-0.03..0.03);
+            t.push(
+                i as f64 * 0.1,
+                Vector3::new(x, y, y),
+                UnitQuaternion::identity(),
+            );
+        }
+        let flat = line(2, 2.0); // widens the y range so the track sits mid-panel
+        let fig = TracksFigure::new("zig", vec![("flat".into(), &flat), ("zig".into(), &t)])
+            .expect("figure");
+        let png = fig.render_png().expect("png");
+        let mut reader = png::Decoder::new(std::io::Cursor::new(&png))
+            .read_info()
+            .expect("decode");
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).expect("frame");
+        let n = info.color_type.samples();
+        let c = color(1);
+        // Rows (in the left panel) holding the zig-zag's colour.
+        let mut rows = Vec::new();
+        for y in 0..info.height as usize {
+            let row = &buf[y * info.line_size..];
+            let hit = (0..info.width as usize / 2).any(|x| {
+                let p = &row[x * n..x * n + 3];
+                p[0] == c.0 && p[1] == c.1 && p[2] == c.2
+            });
+            if hit {
+                rows.push(y);
+            }
+        }
+        // Clusters of rows (the legend's glyph is one of its own); the largest
+        // is the track: y ∈ [0.12, 0.18] of a ~[0, 2] range over ~500 px, ~22 px
+        // with its markers (measured); mitred joins spike to ~78 px.
+        let mut clusters: Vec<Vec<usize>> = Vec::new();
+        for y in rows {
+            match clusters.last_mut() {
+                Some(c) if y - c[c.len() - 1] <= 5 => c.push(y),
+                _ => clusters.push(vec![y]),
+            }
+        }
+        let zig = clusters.iter().max_by_key(|c| c.len()).expect("drawn");
+        let span = zig[zig.len() - 1] - zig[0];
+        assert!(span < 45, "the jittery track spans {span} px rows");
     }
 
     #[test]
