@@ -171,6 +171,20 @@ pub enum AlignArg {
     Posyaw,
 }
 
+impl AlignArg {
+    /// The posetools alignment of the option.
+    pub fn mode(self) -> AlignMode {
+        match self {
+            AlignArg::None => AlignMode::None,
+            AlignArg::Origin => AlignMode::Origin,
+            AlignArg::Se3 => AlignMode::Se3,
+            AlignArg::Sim3 => AlignMode::Sim3,
+            AlignArg::Scale => AlignMode::Scale,
+            AlignArg::Posyaw => AlignMode::PosYaw,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SyncArg {
     Nearest,
@@ -246,7 +260,12 @@ fn relation(r: RelationArg) -> PoseRelation {
     }
 }
 
-fn load_one(path: &Path, format: FormatArg, times: Option<&Path>) -> anyhow::Result<Loaded> {
+/// Read one trajectory file as the analysis commands do (also `evalctl plot`).
+pub(crate) fn load_one(
+    path: &Path,
+    format: FormatArg,
+    times: Option<&Path>,
+) -> anyhow::Result<Loaded> {
     let f = match format {
         FormatArg::Auto => None,
         FormatArg::Tum => Some(Format::Tum),
@@ -286,14 +305,7 @@ fn prepare_options(c: &CommonArgs) -> anyhow::Result<PrepareOptions> {
         Some(name) => Some(name.parse::<Preset>().map_err(anyhow::Error::msg)?),
         None => None,
     };
-    let align = match c.align {
-        AlignArg::None => AlignMode::None,
-        AlignArg::Origin => AlignMode::Origin,
-        AlignArg::Se3 => AlignMode::Se3,
-        AlignArg::Sim3 => AlignMode::Sim3,
-        AlignArg::Scale => AlignMode::Scale,
-        AlignArg::Posyaw => AlignMode::PosYaw,
-    };
+    let align = c.align.mode();
     if robust.is_some() && !matches!(align, AlignMode::Se3 | AlignMode::Sim3) {
         bail!("--robust needs --align se3 or --align sim3");
     }

@@ -13,6 +13,7 @@ pub mod analysis;
 pub mod datasets;
 pub mod demo;
 pub mod images;
+pub mod plot;
 pub mod report;
 pub mod runs;
 pub mod scoring;

@@ -3,10 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::Subcommand;
-use posetools::plot::tracks::TracksFigure;
-use posetools::plot::Figure;
 
 use crate::nightly::{self, LibraryPipeline, NightlyConfig};
 use crate::report::{self, ReportOptions};
@@ -14,24 +11,9 @@ use crate::report::{self, ReportOptions};
 /// Plot, report and nightly subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Draw several TUM trajectories together (top and side view).
-    Plot {
-        /// Trajectory files (TUM format: "t tx ty tz qx qy qz qw").
-        #[arg(required = true)]
-        tracks: Vec<PathBuf>,
-        /// Draw the camera's viewing direction every K poses.
-        #[arg(long, value_name = "K")]
-        orientation_every: Option<usize>,
-        /// Legend names, comma separated, one per track (default: file names).
-        #[arg(long, value_delimiter = ',', value_name = "N,…")]
-        names: Vec<String>,
-        /// Output file; `.svg` writes SVG, anything else PNG.
-        #[arg(long, default_value = "tracks.png")]
-        out: PathBuf,
-        /// Figure title.
-        #[arg(long, default_value = "trajectories")]
-        title: String,
-    },
+    /// Draw several trajectories together (top and side view); with --ref, each
+    /// registered onto the reference as `ape` does, its ATE in the legend.
+    Plot(super::plot::PlotArgs),
     /// Ranked tables and charts of a results tree → <results>/reports/<name>/.
     Report {
         /// Results root.
@@ -56,45 +38,7 @@ pub enum Command {
 impl Command {
     pub fn run(self) -> anyhow::Result<ExitCode> {
         match self {
-            Command::Plot {
-                tracks,
-                orientation_every,
-                names,
-                out,
-                title,
-            } => {
-                if !names.is_empty() && names.len() != tracks.len() {
-                    anyhow::bail!(
-                        "--names has {} names for {} tracks: give one name per track",
-                        names.len(),
-                        tracks.len()
-                    );
-                }
-                let mut loaded = Vec::new();
-                for p in &tracks {
-                    let l = posetools::io::tum::read(p)
-                        .with_context(|| format!("cannot read {}", p.display()))?;
-                    loaded.push(l.track);
-                }
-                let labelled = loaded
-                    .iter()
-                    .enumerate()
-                    .map(|(i, t)| {
-                        let name = names.get(i).cloned().unwrap_or_else(|| {
-                            tracks[i]
-                                .file_name()
-                                .map(|n| n.to_string_lossy().into_owned())
-                                .unwrap_or_else(|| format!("track {i}"))
-                        });
-                        (name, t)
-                    })
-                    .collect();
-                let mut fig = TracksFigure::new(&title, labelled)?;
-                fig.orientation_every = orientation_every;
-                fig.save_as(&out)?;
-                println!("wrote {}", out.display());
-                Ok(ExitCode::SUCCESS)
-            }
+            Command::Plot(a) => super::plot::run(a),
             Command::Report {
                 results,
                 dataset,

@@ -27,10 +27,15 @@
 //! `data:` URIs, sortable tables by inline JavaScript, no network fetch), and the
 //! charts as PNG + SVG under `charts/`: box plots of ATE rmse per algorithm and
 //! sequence, and bar charts of the median M3 with the min–max range.
+//! `report.html` links every run to its page `runs/<run key>.html` and every
+//! sequence table to `sequences/<dataset>--<sequence>.html` ([`pages`], the 3D
+//! view in [`view3d`]).
 
 pub mod charts;
 pub mod collect;
 pub mod format;
+pub mod pages;
+pub mod view3d;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -508,6 +513,7 @@ pub fn generate_with(
     let mut files = Vec::new();
     report.charts = charts::write_charts(&report, &dir, &mut files)?;
     files.extend(format::write_all(&report, &dir)?);
+    pages::write_pages(&report, &dir, &mut files)?;
     Ok(ReportOutput { dir, files, report })
 }
 

@@ -10,6 +10,9 @@
 //! `data-dataset`, `data-sequence` (`*` for the dataset-wide table) and
 //! `data-algorithm`; every row of the "all runs" table has `data-run-key` and
 //! `data-state`, and its metric cells carry the run's own value in `data-v`.
+//! Links to the drill-down pages ([`crate::report::pages`]): the run key of
+//! every "all runs" row (`data-run-page`) and a link after every sequence
+//! table's title (`data-sequence-page`).
 
 use std::fmt::Write;
 use std::path::Path;
@@ -129,7 +132,20 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
             );
         }
         for t in r.tables.iter().filter(|t| t.dataset == dataset) {
-            let _ = writeln!(o, "<h3 id=\"{}\">{}</h3>", t.id(), esc(&t.title()));
+            match &t.sequence {
+                Some(seq) => {
+                    let _ = writeln!(
+                        o,
+                        "<h3 id=\"{}\">{} <a class=\"page\" data-sequence-page href=\"{}\">sequence page →</a></h3>",
+                        t.id(),
+                        esc(&t.title()),
+                        esc(&crate::report::pages::sequence_page(&t.dataset, seq))
+                    );
+                }
+                None => {
+                    let _ = writeln!(o, "<h3 id=\"{}\">{}</h3>", t.id(), esc(&t.title()));
+                }
+            }
             let _ = write!(
                 o,
                 "<table class=\"sortable ranked\" data-dataset=\"{}\" data-sequence=\"{}\">\n<thead><tr>\
@@ -211,7 +227,8 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
         }
         let _ = writeln!(
             o,
-            "<td class=\"name\"><code>{}</code></td><td class=\"name\">{}</td></tr>",
+            "<td class=\"name\"><a data-run-page href=\"{}\"><code>{}</code></a></td><td class=\"name\">{}</td></tr>",
+            esc(&crate::report::pages::run_page(&run.run_key)),
             esc(&run.run_key),
             esc(run.message.as_deref().unwrap_or(""))
         );
