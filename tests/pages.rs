@@ -440,6 +440,22 @@ fn every_run_and_sequence_has_its_page_with_the_facts_of_its_files() {
         let key = rec["run_key"].as_str().expect("key");
         assert!(page.contains(&format!("href=\"../runs/{key}.html\"")));
     }
+
+    // A relative --results root gives the same pages (folders shown absolute).
+    let rel = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+        .args(["report", "--results", "results", "--name", "rel"])
+        .current_dir(tmp.path())
+        .output()
+        .expect("start evalctl");
+    ok(&rel);
+    let rel_dir = results.join("reports/rel");
+    let page = std::fs::read_to_string(rel_dir.join(href)).expect("sequence page");
+    assert_eq!(view_data(&page)["tracks"].as_array().expect("t").len(), 6);
+    let (run_dir, rec, _) = &all[0];
+    let key = rec["run_key"].as_str().expect("key");
+    let run_page = std::fs::read_to_string(rel_dir.join(format!("runs/{key}.html"))).expect("page");
+    assert!(run_page.contains(&format!("<code data-run-dir>{}</code>", run_dir.display())));
+    assert!(run_page.contains("data-plot=\"trajectory\""));
 }
 
 /// Write a TUM file of `t` under `dir`.

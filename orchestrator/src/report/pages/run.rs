@@ -45,7 +45,7 @@ pub fn render(report: &Report, run: &RunRow) -> String {
         esc(&run.dataset),
         esc(&run.sequence),
         esc(&title),
-        esc(&dir.display().to_string()),
+        esc(&std::path::absolute(&dir).unwrap_or_else(|_| dir.clone()).display().to_string()),
         k = esc(&run.run_key),
     );
     o.push_str("<h2>Record</h2>\n");
