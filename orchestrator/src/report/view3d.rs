@@ -6,8 +6,8 @@
 //! `three/addons/OrbitControls.js`), so the page needs no network and no
 //! server — Chromium refuses ES modules from `file://` but loads `data:` ones.
 //! `three.module.min.js` imports `./three.core.min.js`; that one specifier is
-//! pointed at the core's `data:` URL when the page is written (the vendored
-//! files stay byte-identical to the npm tarball).
+//! renamed to the map's `three/core` (the core's `data:` URL) when the page is
+//! written (the vendored files stay byte-identical to the npm tarball).
 //!
 //! What the view does (all in the page's script, [`SCRIPT`]): ground truth
 //! and every trial of every algorithm (the palette of the 2D plots) as
@@ -92,10 +92,12 @@ fn import_map() -> &'static str {
     static MAP: OnceLock<String> = OnceLock::new();
     MAP.get_or_init(|| {
         debug_assert!(THREE_MODULE.contains(CORE_SPECIFIER));
-        let core = data_url(THREE_CORE);
-        let module = data_url(&THREE_MODULE.replace(CORE_SPECIFIER, &format!("\"{core}\"")));
+        // The core gets its own (bare) name in the map instead of being nested
+        // in the module's data: URL, which would encode it twice.
+        let module = data_url(&THREE_MODULE.replace(CORE_SPECIFIER, "\"three/core\""));
         serde_json::json!({
             "imports": {
+                "three/core": data_url(THREE_CORE),
                 "three": module,
                 "three/addons/OrbitControls.js": data_url(ORBIT_CONTROLS),
             }
