@@ -14,6 +14,7 @@ pub mod datasets;
 pub mod demo;
 pub mod images;
 pub mod mirror;
+pub mod plot;
 pub mod report;
 pub mod runs;
 pub mod scoring;

@@ -27,11 +27,16 @@
 //! `data:` URIs, sortable tables by inline JavaScript, no network fetch), and the
 //! charts as PNG + SVG under `charts/`: box plots of ATE rmse per algorithm and
 //! sequence, and bar charts of the median M3 with the min–max range.
+//! `report.html` links every run to its page `runs/<run key>.html` and every
+//! sequence table to `sequences/<dataset>--<sequence>.html` ([`pages`], the 3D
+//! view in [`view3d`]).
 
 pub mod charts;
 pub mod collect;
 pub mod confidence;
 pub mod format;
+pub mod pages;
+pub mod view3d;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -767,6 +772,7 @@ pub fn generate_with(
         None => Column::parse_list(Column::TEX_DEFAULT).unwrap_or_else(|_| Column::all()),
     };
     files.extend(format::write_all(&report, &dir, &tex_columns)?);
+    pages::write_pages(&report, &dir, &mut files)?;
     Ok(ReportOutput { dir, files, report })
 }
 
