@@ -112,6 +112,28 @@ pub async fn fetch_file(
     lock: &Mutex<LockFile>,
     progress: &dyn Progress,
 ) -> Result<Fetched, FetchError> {
+    let extraction = if opts.extract {
+        super::space::extraction_estimate(dl)
+    } else {
+        super::space::Extraction::None
+    };
+    fetch_file_for(client, dl, key, dest, opts, &extraction, lock, progress).await
+}
+
+/// [`super::download::fetch_file_for`] (what extracting it will need, for the
+/// free-space check) with the mirror in effect tried first: every download of
+/// evalctl — dataset archives, vocabularies, image sources — goes through here.
+#[allow(clippy::too_many_arguments)]
+pub(crate) async fn fetch_file_for(
+    client: &reqwest::Client,
+    dl: &Download,
+    key: &str,
+    dest: &Path,
+    opts: &FetchOptions,
+    extraction: &super::space::Extraction,
+    lock: &Mutex<LockFile>,
+    progress: &dyn Progress,
+) -> Result<Fetched, FetchError> {
     let name = dl.cache_name();
     let mut with = dl.clone();
     // The cache name must not change when a mirror URL comes first.
@@ -126,7 +148,10 @@ pub async fn fetch_file(
         Some(Mirror::Dir(d)) => Some(d.join(&name)),
     };
     let Some(src) = dir else {
-        return super::download::fetch_file(client, &with, key, dest, opts, lock, progress).await;
+        return super::download::fetch_file_for(
+            client, &with, key, dest, opts, extraction, lock, progress,
+        )
+        .await;
     };
     let mut staged = false;
     if !dest.exists() && src.is_file() {
@@ -134,12 +159,17 @@ pub async fn fetch_file(
         stage(&src, dest).await?;
         staged = true;
     }
-    let mut r = super::download::fetch_file(client, &with, key, dest, opts, lock, progress).await;
+    let mut r =
+        super::download::fetch_file_for(client, &with, key, dest, opts, extraction, lock, progress)
+            .await;
     // A stale file at `dest` was discarded without the mirror being tried.
     if !staged && src.is_file() && !dest.exists() && r.is_err() {
         stage(&src, dest).await?;
         staged = true;
-        r = super::download::fetch_file(client, &with, key, dest, opts, lock, progress).await;
+        r = super::download::fetch_file_for(
+            client, &with, key, dest, opts, extraction, lock, progress,
+        )
+        .await;
     }
     match r {
         Ok(mut f) => {

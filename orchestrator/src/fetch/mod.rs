@@ -760,7 +760,7 @@ fn download_worker(
         let r = match &setup {
             Ok((rt, client)) => rt.block_on(async {
                 tokio::select! {
-                    r = download::fetch_file_for(client, &job.dl, &job.key, &job.dest, opts, &job.extraction, lock, &job.bar) => Some(r),
+                    r = mirror::fetch_file_for(client, &job.dl, &job.key, &job.dest, opts, &job.extraction, lock, &job.bar) => Some(r),
                     _ = tx.closed() => None,
                 }
             }),
