@@ -5,12 +5,24 @@
 //! Every archive is treated as hostile (the uv discipline):
 //! - an entry with an absolute path, a `..` component or a drive prefix is
 //!   refused — the whole archive fails, nothing is kept;
-//! - a symlink is created only when its target, resolved from the link's own
-//!   folder, stays inside the target; a hard link only to an entry already
-//!   extracted inside it; nothing is ever written *through* a symlink (every
-//!   ancestor of an entry is checked with `lstat`);
-//! - device nodes and fifos are refused; permissions from the archive are
-//!   ignored (files 0644, no setuid);
+//! - every entry is reached by descending from a directory fd of the staging
+//!   root one component at a time with `openat(O_NOFOLLOW | O_DIRECTORY)`:
+//!   a component that is a link or a file (whatever an earlier member made
+//!   it) refuses the entry, so nothing is ever written *through* a link, and
+//!   no path is cached between entries (a later member cannot invalidate a
+//!   check made for an earlier one);
+//! - an entry may replace an earlier regular file, but never a folder or a
+//!   link, and a link never replaces anything: what a link target resolves
+//!   through cannot change after the link was checked;
+//! - a symlink is created only when its target, resolved *physically* from
+//!   the link's own folder — following the links the archive created before
+//!   it, as the kernel will — stays inside the target; `..` after a component
+//!   that does not exist yet (whose meaning a later member could choose) is
+//!   refused; after extraction every link is resolved once more by the
+//!   kernel (`canonicalize`) and must land inside;
+//! - a hard link only to a regular file already extracted, reached without
+//!   links; device nodes and fifos are refused; permissions from the archive
+//!   are ignored (files 0644, no setuid);
 //! - the bytes actually written (not the sizes the headers claim — a sparse or
 //!   deflate bomb lies) are bounded by [`Limits`]: an absolute cap, and a
 //!   ratio to the archive's size with a floor, as is usual for zip-bomb
@@ -23,12 +35,18 @@
 //! (KITTI's 22 GB zip holds all sequences; a sequence needs one folder).
 
 use std::collections::HashSet;
+use std::ffi::{OsStr, OsString};
 use std::fs::File;
-use std::io::{BufReader, Read};
+use std::io::{BufReader, Read, Seek};
+use std::os::fd::{AsFd, OwnedFd};
+use std::os::unix::ffi::OsStrExt;
 use std::path::{Component, Path, PathBuf};
 
+use nix::errno::Errno;
+use nix::fcntl::{AtFlags, OFlag};
+use nix::sys::stat::Mode;
+use nix::unistd::UnlinkatFlags;
 use thiserror::Error;
-
 /// Bounds on one extraction (nested archives included).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
@@ -102,9 +120,9 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ArchiveError + '_ {
     }
 }
 
-fn detect(path: &Path) -> Result<Format, ArchiveError> {
+/// The format of `f` (named `path`) from its first bytes, then its name; `f` is rewound.
+fn detect(f: &mut File, path: &Path) -> Result<Format, ArchiveError> {
     let mut head = [0u8; 512];
-    let mut f = File::open(path).map_err(io_err(path))?;
     let mut n = 0;
     while n < head.len() {
         let k = f.read(&mut head[n..]).map_err(io_err(path))?;
@@ -113,6 +131,7 @@ fn detect(path: &Path) -> Result<Format, ArchiveError> {
         }
         n += k;
     }
+    f.rewind().map_err(io_err(path))?;
     if n >= 2 && head[0] == 0x1f && head[1] == 0x8b {
         return Ok(Format::TarGz);
     }
@@ -155,16 +174,26 @@ pub fn extract(
         .prefix(".extract-")
         .tempdir_in(parent)
         .map_err(io_err(parent))?;
-    let size = std::fs::metadata(archive).map_err(io_err(archive))?.len();
+    let root = tmp.path().to_path_buf();
+    let root_fd = nix::fcntl::open(
+        &root,
+        OFlag::O_RDONLY | OFlag::O_DIRECTORY | OFlag::O_NOFOLLOW | OFlag::O_CLOEXEC,
+        Mode::empty(),
+    )
+    .map_err(|e| io_err(&root)(e.into()))?;
+    let mut file = File::open(archive).map_err(io_err(archive))?;
+    let size = file.metadata().map_err(io_err(archive))?.len();
     let mut x = Extractor {
-        root: tmp.path().to_path_buf(),
+        root,
+        root_fd,
         limits: *limits,
         budget: budget(limits, size),
         stats: Stats::default(),
-        dirs: HashSet::new(),
         written: Vec::new(),
+        files: HashSet::new(),
+        links: Vec::new(),
     };
-    x.extract_any(archive, Path::new(""), members)?;
+    x.extract_any(&mut file, archive, Path::new(""), members)?;
     // Zip in zip: unpack each extracted .zip beside itself, then drop it.
     let mut i = 0;
     while i < x.written.len() {
@@ -179,16 +208,20 @@ pub fn extract(
             continue;
         }
         let abs = x.root.join(&rel);
-        let inner_size = std::fs::metadata(&abs).map_err(io_err(&abs))?.len();
+        let mut inner = x.open_extracted(&rel)?;
+        let inner_size = inner.metadata().map_err(io_err(&abs))?.len();
         x.budget = x
             .budget
             .max(x.stats.bytes + budget(limits, inner_size))
             .min(limits.max_total_bytes);
         let into = rel.parent().map(Path::to_path_buf).unwrap_or_default();
-        x.extract_any(&abs, &into, &[])?;
-        std::fs::remove_file(&abs).map_err(io_err(&abs))?;
+        x.extract_any(&mut inner, &abs, &into, &[])?;
+        drop(inner);
+        x.remove_extracted(&rel)?;
     }
+    x.recheck_links()?;
     let stats = x.stats;
+    drop(x);
     let kept = tmp.keep();
     std::fs::rename(&kept, dest).map_err(|e| {
         let _ = std::fs::remove_dir_all(&kept);
@@ -202,15 +235,40 @@ fn budget(limits: &Limits, archive_size: u64) -> u64 {
     by_ratio.max(limits.ratio_floor).min(limits.max_total_bytes)
 }
 
+/// Links followed while checking one symlink target (the kernel's `MAXSYMLINKS`).
+const MAX_LINK_HOPS: u32 = 40;
+
 struct Extractor {
+    /// The staging root (for messages; every access goes through `root_fd`).
     root: PathBuf,
+    root_fd: OwnedFd,
     limits: Limits,
     budget: u64,
     stats: Stats,
-    /// Folders known to be real directories inside `root`.
-    dirs: HashSet<PathBuf>,
-    /// Files written, relative to `root`, in order.
+    /// Files written, relative to `root`, in order (nested zips are found here).
     written: Vec<PathBuf>,
+    /// The same, for hard-link checks.
+    files: HashSet<PathBuf>,
+    /// Symlinks created, relative to `root`.
+    links: Vec<PathBuf>,
+}
+
+/// What an entry's name holds now, never following a link.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Existing {
+    Nothing,
+    Dir,
+    File,
+    Link,
+    Other,
+}
+
+/// Where a symlink target leads, as far as the tree can tell when it is checked.
+struct Resolved {
+    /// Physical path from the root (no links in it), then `tail` names not there yet.
+    path: Vec<OsString>,
+    /// Set once a component did not exist or was not a folder: the rest is names only.
+    tail: bool,
 }
 
 /// Check an entry's path and return it as a clean relative path.
@@ -263,46 +321,140 @@ fn selected(rel: &Path, members: &[String]) -> bool {
     })
 }
 
-/// Does `target` (a symlink's contents) resolved from `link_dir` stay inside the root?
-fn link_stays_inside(link_dir: &Path, target: &Path) -> bool {
-    if target.is_absolute() {
-        return false;
-    }
-    let mut depth: i64 = link_dir.components().count() as i64;
-    for c in target.components() {
-        match c {
-            Component::Normal(_) => depth += 1,
-            Component::CurDir => {}
-            Component::ParentDir => {
-                depth -= 1;
-                if depth < 0 {
-                    return false;
-                }
-            }
-            _ => return false,
-        }
-    }
-    true
+fn dir_flags() -> OFlag {
+    OFlag::O_RDONLY | OFlag::O_DIRECTORY | OFlag::O_NOFOLLOW | OFlag::O_CLOEXEC
+}
+
+fn show(parts: &[OsString]) -> String {
+    let p: PathBuf = parts.iter().collect();
+    p.display().to_string()
 }
 
 impl Extractor {
+    fn refuse(entry: &str, reason: String) -> ArchiveError {
+        ArchiveError::Refused {
+            entry: entry.to_string(),
+            reason,
+        }
+    }
+
+    fn nix_err(&self, rel: &Path) -> impl FnOnce(Errno) -> ArchiveError + '_ {
+        let path = self.root.join(rel);
+        move |e| ArchiveError::Io {
+            path,
+            source: e.into(),
+        }
+    }
+
+    /// Open the folder `parts` (relative to the root) by descending one component at a
+    /// time, never following a link; missing folders are created when `create`.
+    /// `Ok(None)`: a component is missing (and `create` is off).
+    fn open_dir(
+        &self,
+        parts: &[&OsStr],
+        create: bool,
+        entry: &str,
+    ) -> Result<Option<OwnedFd>, ArchiveError> {
+        let mut fd = self.root_fd.try_clone().map_err(io_err(&self.root))?;
+        for (i, name) in parts.iter().enumerate() {
+            let here = || parts[..=i].iter().collect::<PathBuf>();
+            let next = match nix::fcntl::openat(fd.as_fd(), *name, dir_flags(), Mode::empty()) {
+                Ok(f) => f,
+                Err(Errno::ENOENT) if create => {
+                    match nix::sys::stat::mkdirat(
+                        fd.as_fd(),
+                        *name,
+                        Mode::from_bits_truncate(0o755),
+                    ) {
+                        Ok(()) | Err(Errno::EEXIST) => {}
+                        Err(e) => return Err(self.nix_err(&here())(e)),
+                    }
+                    nix::fcntl::openat(fd.as_fd(), *name, dir_flags(), Mode::empty())
+                        .map_err(|e| self.not_a_folder(e, &here(), entry))?
+                }
+                Err(Errno::ENOENT) => return Ok(None),
+                Err(e) => return Err(self.not_a_folder(e, &here(), entry)),
+            };
+            fd = next;
+        }
+        Ok(Some(fd))
+    }
+
+    fn not_a_folder(&self, e: Errno, rel: &Path, entry: &str) -> ArchiveError {
+        match e {
+            Errno::ELOOP | Errno::ENOTDIR => Self::refuse(
+                entry,
+                format!("`{}` is a link or file, not a folder", rel.display()),
+            ),
+            e => self.nix_err(rel)(e),
+        }
+    }
+
+    /// The folder holding `rel` (created as needed) and `rel`'s last name.
+    fn parent_of<'a>(
+        &self,
+        rel: &'a Path,
+        create: bool,
+        entry: &str,
+    ) -> Result<Option<(OwnedFd, &'a OsStr)>, ArchiveError> {
+        let parts: Vec<&OsStr> = rel.iter().collect();
+        let Some((name, dirs)) = parts.split_last() else {
+            return Err(Self::refuse(entry, "empty path".into()));
+        };
+        Ok(self.open_dir(dirs, create, entry)?.map(|fd| (fd, *name)))
+    }
+
+    fn existing(&self, dir: &OwnedFd, name: &OsStr, rel: &Path) -> Result<Existing, ArchiveError> {
+        match nix::sys::stat::fstatat(dir.as_fd(), name, AtFlags::AT_SYMLINK_NOFOLLOW) {
+            Ok(st) => Ok(match st.st_mode & libc::S_IFMT {
+                libc::S_IFDIR => Existing::Dir,
+                libc::S_IFREG => Existing::File,
+                libc::S_IFLNK => Existing::Link,
+                _ => Existing::Other,
+            }),
+            Err(Errno::ENOENT) => Ok(Existing::Nothing),
+            Err(e) => Err(self.nix_err(rel)(e)),
+        }
+    }
+
+    /// Make room for a new file or hard link at `name`: only an earlier regular file
+    /// may be replaced; a folder or a link may not.
+    fn make_room(
+        &self,
+        dir: &OwnedFd,
+        name: &OsStr,
+        rel: &Path,
+        entry: &str,
+    ) -> Result<(), ArchiveError> {
+        match self.existing(dir, name, rel)? {
+            Existing::Nothing => Ok(()),
+            Existing::File => nix::unistd::unlinkat(dir.as_fd(), name, UnlinkatFlags::NoRemoveDir)
+                .map_err(self.nix_err(rel)),
+            Existing::Dir => Err(Self::refuse(
+                entry,
+                format!("it would replace the folder `{}`", rel.display()),
+            )),
+            Existing::Link | Existing::Other => Err(Self::refuse(
+                entry,
+                format!("it would replace the link `{}`", rel.display()),
+            )),
+        }
+    }
+
     fn extract_any(
         &mut self,
+        file: &mut File,
         archive: &Path,
         into: &Path,
         members: &[String],
     ) -> Result<(), ArchiveError> {
-        match detect(archive)? {
-            Format::Tar => {
-                let f = File::open(archive).map_err(io_err(archive))?;
-                self.extract_tar(BufReader::with_capacity(1 << 20, f), into, members)
-            }
+        match detect(file, archive)? {
+            Format::Tar => self.extract_tar(BufReader::with_capacity(1 << 20, file), into, members),
             Format::TarGz => {
-                let f = File::open(archive).map_err(io_err(archive))?;
-                let gz = flate2::read::MultiGzDecoder::new(BufReader::with_capacity(1 << 20, f));
+                let gz = flate2::read::MultiGzDecoder::new(BufReader::with_capacity(1 << 20, file));
                 self.extract_tar(gz, into, members)
             }
-            Format::Zip => self.extract_zip(archive, into, members),
+            Format::Zip => self.extract_zip(file, archive, into, members),
             Format::Plain => {
                 let name = archive
                     .file_name()
@@ -312,8 +464,7 @@ impl Extractor {
                     return Ok(());
                 };
                 self.count_entry()?;
-                let mut f = File::open(archive).map_err(io_err(archive))?;
-                self.write_file(&into.join(rel), &name, &mut f)
+                self.write_file(&into.join(rel), &name, file)
             }
         }
     }
@@ -328,43 +479,10 @@ impl Extractor {
         Ok(())
     }
 
-    /// Create the parents of `rel`, refusing to pass through anything but real directories.
-    fn make_parents(&mut self, rel: &Path, entry: &str) -> Result<(), ArchiveError> {
-        let mut cur = PathBuf::new();
-        let comps: Vec<_> = rel.components().collect();
-        for c in comps.iter().take(comps.len().saturating_sub(1)) {
-            cur.push(c.as_os_str());
-            if self.dirs.contains(&cur) {
-                continue;
-            }
-            self.make_dir(&cur, entry)?;
-        }
-        Ok(())
-    }
-
     fn make_dir(&mut self, rel: &Path, entry: &str) -> Result<(), ArchiveError> {
-        let abs = self.root.join(rel);
-        match std::fs::symlink_metadata(&abs) {
-            Ok(m) if m.is_dir() => {}
-            Ok(_) => {
-                return Err(ArchiveError::Refused {
-                    entry: entry.to_string(),
-                    reason: format!("`{}` is a link or file, not a folder", rel.display()),
-                })
-            }
-            Err(_) => std::fs::create_dir(&abs).map_err(io_err(&abs))?,
-        }
-        self.dirs.insert(rel.to_path_buf());
+        let parts: Vec<&OsStr> = rel.iter().collect();
+        self.open_dir(&parts, true, entry)?;
         Ok(())
-    }
-
-    /// Remove whatever is at `abs` (never following a link) so a new entry can take its place.
-    fn clear(&mut self, abs: &Path) -> Result<(), ArchiveError> {
-        match std::fs::symlink_metadata(abs) {
-            Ok(m) if m.is_dir() => std::fs::remove_dir_all(abs).map_err(io_err(abs)),
-            Ok(_) => std::fs::remove_file(abs).map_err(io_err(abs)),
-            Err(_) => Ok(()),
-        }
     }
 
     fn write_file(
@@ -373,15 +491,19 @@ impl Extractor {
         entry: &str,
         r: &mut dyn Read,
     ) -> Result<(), ArchiveError> {
-        self.make_parents(rel, entry)?;
+        let Some((dir, name)) = self.parent_of(rel, true, entry)? else {
+            unreachable!("parent_of creates folders")
+        };
+        self.make_room(&dir, name, rel, entry)?;
         let abs = self.root.join(rel);
-        self.clear(&abs)?;
-        self.dirs.remove(rel);
-        let mut f = std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&abs)
-            .map_err(io_err(&abs))?;
+        let fd = nix::fcntl::openat(
+            dir.as_fd(),
+            name,
+            OFlag::O_WRONLY | OFlag::O_CREAT | OFlag::O_EXCL | OFlag::O_NOFOLLOW | OFlag::O_CLOEXEC,
+            Mode::from_bits_truncate(0o644),
+        )
+        .map_err(self.nix_err(rel))?;
+        let mut f = File::from(fd);
         // Copy at most the remaining budget + 1 byte: one byte over proves the bomb.
         let remaining = self.budget.saturating_sub(self.stats.bytes);
         let n = std::io::copy(&mut r.take(remaining + 1), &mut f).map_err(io_err(&abs))?;
@@ -391,24 +513,128 @@ impl Extractor {
         }
         self.stats.files += 1;
         self.written.push(rel.to_path_buf());
+        self.files.insert(rel.to_path_buf());
         Ok(())
     }
 
-    fn make_symlink(&mut self, rel: &Path, entry: &str, target: &Path) -> Result<(), ArchiveError> {
-        let dir = rel.parent().unwrap_or(Path::new(""));
-        if !link_stays_inside(dir, target) {
-            return Err(ArchiveError::Refused {
-                entry: entry.to_string(),
-                reason: format!(
-                    "symlink to `{}` points outside the target",
-                    target.display()
-                ),
-            });
+    /// Resolve `target`, a link's contents, from the folder `from` the way the kernel
+    /// will — following the links already in the tree — and refuse it if it leaves
+    /// the root or depends on a name a later member could still define.
+    fn resolve(
+        &self,
+        from: Vec<OsString>,
+        target: &Path,
+        hops: &mut u32,
+        entry: &str,
+    ) -> Result<Resolved, ArchiveError> {
+        let t = target.display();
+        if target.as_os_str().is_empty() {
+            return Err(Self::refuse(entry, "symlink with an empty target".into()));
         }
-        self.make_parents(rel, entry)?;
-        let abs = self.root.join(rel);
-        self.clear(&abs)?;
-        std::os::unix::fs::symlink(target, &abs).map_err(io_err(&abs))
+        let mut cur = Resolved {
+            path: from,
+            tail: false,
+        };
+        for c in target.components() {
+            match c {
+                Component::CurDir => {}
+                Component::RootDir | Component::Prefix(_) => {
+                    return Err(Self::refuse(
+                        entry,
+                        format!("symlink to `{t}` points outside the target (absolute)"),
+                    ))
+                }
+                Component::ParentDir => {
+                    if cur.tail {
+                        return Err(Self::refuse(
+                            entry,
+                            format!(
+                                "symlink to `{t}`: `..` after `{}`, which is not a folder of the \
+                                 archive (yet)",
+                                show(&cur.path)
+                            ),
+                        ));
+                    }
+                    if cur.path.pop().is_none() {
+                        return Err(Self::refuse(
+                            entry,
+                            format!(
+                                "symlink to `{t}` points outside the target once the archive's \
+                                 own links are followed"
+                            ),
+                        ));
+                    }
+                }
+                Component::Normal(name) => {
+                    if cur.tail {
+                        cur.path.push(name.to_os_string());
+                        continue;
+                    }
+                    let parts: Vec<&OsStr> = cur.path.iter().map(OsString::as_os_str).collect();
+                    let here: PathBuf = parts.iter().chain([&name]).collect();
+                    let dir = self.open_dir(&parts, false, entry)?;
+                    let kind = match &dir {
+                        Some(d) => self.existing(d, name, &here)?,
+                        None => Existing::Nothing,
+                    };
+                    match (kind, dir) {
+                        (Existing::Dir, _) => cur.path.push(name.to_os_string()),
+                        (Existing::Link, Some(d)) => {
+                            *hops += 1;
+                            if *hops > MAX_LINK_HOPS {
+                                return Err(Self::refuse(
+                                    entry,
+                                    format!("symlink to `{t}`: too many levels of links"),
+                                ));
+                            }
+                            let next = nix::fcntl::readlinkat(d.as_fd(), name)
+                                .map_err(self.nix_err(&here))?;
+                            let r = self.resolve(
+                                std::mem::take(&mut cur.path),
+                                Path::new(&next),
+                                hops,
+                                entry,
+                            )?;
+                            cur = r;
+                        }
+                        _ => {
+                            cur.tail = true;
+                            cur.path.push(name.to_os_string());
+                        }
+                    }
+                }
+            }
+        }
+        Ok(cur)
+    }
+
+    fn make_symlink(&mut self, rel: &Path, entry: &str, target: &Path) -> Result<(), ArchiveError> {
+        let Some((dir, name)) = self.parent_of(rel, true, entry)? else {
+            unreachable!("parent_of creates folders")
+        };
+        let from: Vec<OsString> = rel
+            .parent()
+            .unwrap_or(Path::new(""))
+            .iter()
+            .map(OsStr::to_os_string)
+            .collect();
+        let mut hops = 0;
+        self.resolve(from, target, &mut hops, entry)?;
+        match self.existing(&dir, name, rel)? {
+            Existing::Nothing => {}
+            _ => {
+                return Err(Self::refuse(
+                    entry,
+                    format!(
+                        "`{}` exists already; a link may not replace it",
+                        rel.display()
+                    ),
+                ))
+            }
+        }
+        nix::unistd::symlinkat(target, dir.as_fd(), name).map_err(self.nix_err(rel))?;
+        self.links.push(rel.to_path_buf());
+        Ok(())
     }
 
     fn make_hardlink(
@@ -417,34 +643,102 @@ impl Extractor {
         entry: &str,
         target_raw: &str,
     ) -> Result<(), ArchiveError> {
-        let refuse = |reason: String| ArchiveError::Refused {
-            entry: entry.to_string(),
-            reason,
+        let outside = || {
+            Self::refuse(
+                entry,
+                format!("hard link to `{target_raw}` points outside the target"),
+            )
         };
         let target = match clean_path(target_raw) {
             Ok(Some(t)) => t,
-            _ => {
-                return Err(refuse(format!(
-                    "hard link to `{target_raw}` points outside the target"
-                )))
-            }
+            _ => return Err(outside()),
         };
-        let src = self.root.join(&target);
+        let not_extracted = || {
+            Self::refuse(
+                entry,
+                format!("hard link to `{target_raw}`, which is not a file extracted before it"),
+            )
+        };
         // The source must be a regular file we extracted, reached without links.
-        let ok = self.written.contains(&target)
-            && std::fs::symlink_metadata(&src)
-                .map(|m| m.is_file())
-                .unwrap_or(false);
-        if !ok {
-            return Err(refuse(format!(
-                "hard link to `{target_raw}`, which is not a file extracted before it"
-            )));
+        if !self.files.contains(&target) {
+            return Err(not_extracted());
         }
-        self.make_parents(rel, entry)?;
-        let abs = self.root.join(rel);
-        self.clear(&abs)?;
-        std::fs::hard_link(&src, &abs).map_err(io_err(&abs))?;
+        let Some((src_dir, src_name)) = self.parent_of(&target, false, entry)? else {
+            return Err(not_extracted());
+        };
+        if self.existing(&src_dir, src_name, &target)? != Existing::File {
+            return Err(not_extracted());
+        }
+        let Some((dir, name)) = self.parent_of(rel, true, entry)? else {
+            unreachable!("parent_of creates folders")
+        };
+        if rel == target.as_path() {
+            return Err(Self::refuse(entry, "hard link to itself".into()));
+        }
+        self.make_room(&dir, name, rel, entry)?;
+        nix::unistd::linkat(
+            src_dir.as_fd(),
+            src_name,
+            dir.as_fd(),
+            name,
+            AtFlags::empty(),
+        )
+        .map_err(self.nix_err(rel))?;
         self.written.push(rel.to_path_buf());
+        self.files.insert(rel.to_path_buf());
+        Ok(())
+    }
+
+    /// An extracted regular file, opened without following links.
+    fn open_extracted(&self, rel: &Path) -> Result<File, ArchiveError> {
+        let entry = rel.to_string_lossy();
+        let missing = || Self::refuse(&entry, "extracted file vanished".into());
+        let Some((dir, name)) = self.parent_of(rel, false, &entry)? else {
+            return Err(missing());
+        };
+        let fd = nix::fcntl::openat(
+            dir.as_fd(),
+            name,
+            OFlag::O_RDONLY | OFlag::O_NOFOLLOW | OFlag::O_CLOEXEC,
+            Mode::empty(),
+        )
+        .map_err(|e| match e {
+            Errno::ENOENT => missing(),
+            Errno::ELOOP => Self::refuse(&entry, "replaced by a link".into()),
+            e => self.nix_err(rel)(e),
+        })?;
+        Ok(File::from(fd))
+    }
+
+    fn remove_extracted(&mut self, rel: &Path) -> Result<(), ArchiveError> {
+        let entry = rel.to_string_lossy();
+        if let Some((dir, name)) = self.parent_of(rel, false, &entry)? {
+            match nix::unistd::unlinkat(dir.as_fd(), name, UnlinkatFlags::NoRemoveDir) {
+                Ok(()) | Err(Errno::ENOENT) => {}
+                Err(e) => return Err(self.nix_err(rel)(e)),
+            }
+        }
+        self.files.remove(rel);
+        Ok(())
+    }
+
+    /// A second, independent check: the kernel resolves every link created and each
+    /// must land inside the root (or nowhere: a dangling link cannot reach outside).
+    fn recheck_links(&self) -> Result<(), ArchiveError> {
+        if self.links.is_empty() {
+            return Ok(());
+        }
+        let root = std::fs::canonicalize(&self.root).map_err(io_err(&self.root))?;
+        for l in &self.links {
+            if let Ok(p) = std::fs::canonicalize(self.root.join(l)) {
+                if !p.starts_with(&root) {
+                    return Err(Self::refuse(
+                        &l.to_string_lossy(),
+                        "symlink resolves outside the target".into(),
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 
@@ -483,15 +777,11 @@ impl Extractor {
                     }
                     self.write_file(&rel, &raw, &mut e)?
                 }
-                T::Directory => {
-                    self.make_parents(&rel, &raw)?;
-                    self.make_dir(&rel, &raw)?
-                }
+                T::Directory => self.make_dir(&rel, &raw)?,
                 T::Symlink => {
                     let target = e
-                        .link_name()
-                        .map_err(io_err(&self.root))?
-                        .map(|c| c.into_owned())
+                        .link_name_bytes()
+                        .map(|b| PathBuf::from(OsStr::from_bytes(&b)))
                         .unwrap_or_default();
                     self.make_symlink(&rel, &raw, &target)?
                 }
@@ -523,12 +813,12 @@ impl Extractor {
 
     fn extract_zip(
         &mut self,
+        file: &mut File,
         archive: &Path,
         into: &Path,
         members: &[String],
     ) -> Result<(), ArchiveError> {
-        let f = File::open(archive).map_err(io_err(archive))?;
-        let mut z = zip::ZipArchive::new(BufReader::with_capacity(1 << 20, f))?;
+        let mut z = zip::ZipArchive::new(BufReader::with_capacity(1 << 20, file))?;
         for i in 0..z.len() {
             let mut e = z.by_index(i)?;
             let raw = e.name().to_string();
@@ -543,12 +833,15 @@ impl Extractor {
             let mode = e.unix_mode().unwrap_or(0) & 0o170000;
             match mode {
                 0o120000 => {
-                    let mut t = String::new();
+                    let mut t = Vec::new();
                     (&mut e)
                         .take(4096)
-                        .read_to_string(&mut t)
+                        .read_to_end(&mut t)
                         .map_err(io_err(archive))?;
-                    self.make_symlink(&rel, &raw, Path::new(&t))?
+                    if t.contains(&0) {
+                        return Err(Self::refuse(&raw, "NUL in symlink target".into()));
+                    }
+                    self.make_symlink(&rel, &raw, Path::new(OsStr::from_bytes(&t)))?
                 }
                 0o020000 | 0o060000 | 0o010000 | 0o140000 => {
                     return Err(ArchiveError::Refused {
@@ -556,10 +849,7 @@ impl Extractor {
                         reason: "device node, fifo or socket".into(),
                     })
                 }
-                _ if e.is_dir() => {
-                    self.make_parents(&rel, &raw)?;
-                    self.make_dir(&rel, &raw)?
-                }
+                _ if e.is_dir() => self.make_dir(&rel, &raw)?,
                 _ => {
                     if self.stats.bytes.saturating_add(e.size()) > self.budget {
                         return Err(ArchiveError::TooLarge { limit: self.budget });
@@ -583,14 +873,6 @@ mod tests {
         assert!(clean_path("C:\\x").is_err());
         assert_eq!(clean_path("./a/b").expect("ok"), Some(PathBuf::from("a/b")));
         assert_eq!(clean_path("./").expect("ok"), None);
-    }
-
-    #[test]
-    fn symlink_targets_are_resolved_from_the_link() {
-        assert!(link_stays_inside(Path::new("a/b"), Path::new("../c")));
-        assert!(link_stays_inside(Path::new("a"), Path::new("../c")));
-        assert!(!link_stays_inside(Path::new("a"), Path::new("../../c")));
-        assert!(!link_stays_inside(Path::new(""), Path::new("/etc")));
     }
 
     #[test]
