@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""Write the seed corpora of the fuzz targets into fuzz/corpus/<target>/.
+
+Run from anywhere: `python3 fuzz/seeds.py`. The seeds mirror the fixtures the
+tests build (tests/archive.rs, tests/datasets.rs, tests/analysis.rs,
+tests/demo.rs): small trajectories in each format, a calibration.yaml, a tiny
+DBoW2 vocabulary, the repository's own datasets.yaml / algorithms.yaml, and
+benign and hostile archives (links through earlier links, folders replaced by
+links, hard links, zip in zip). Nothing is copied from ../shared/data.
+"""
+import gzip
+import io
+import os
+import shutil
+import tarfile
+import zipfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+CORPUS = os.path.join(HERE, "corpus")
+
+
+def put(target, name, data):
+    d = os.path.join(CORPUS, target)
+    os.makedirs(d, exist_ok=True)
+    if isinstance(data, str):
+        data = data.encode()
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(data)
+
+
+# --- archives -------------------------------------------------------------
+# A member: ("d", name) | ("f", name, bytes) | ("l", name, target) | ("h", name, target)
+
+
+def tar_of(members):
+    out = io.BytesIO()
+    with tarfile.open(fileobj=out, mode="w", format=tarfile.GNU_FORMAT) as t:
+        for m in members:
+            ti = tarfile.TarInfo(m[1].rstrip("/"))
+            if m[0] == "d":
+                ti.type = tarfile.DIRTYPE
+                ti.mode = 0o755
+                t.addfile(ti)
+            elif m[0] == "f":
+                ti.size = len(m[2])
+                t.addfile(ti, io.BytesIO(m[2]))
+            else:
+                ti.type = tarfile.SYMTYPE if m[0] == "l" else tarfile.LNKTYPE
+                ti.linkname = m[2]
+                t.addfile(ti)
+    return out.getvalue()
+
+
+def zip_of(members):
+    out = io.BytesIO()
+    with zipfile.ZipFile(out, "w") as z:
+        for m in members:
+            if m[0] == "d":
+                zi = zipfile.ZipInfo(m[1].rstrip("/") + "/")
+                zi.external_attr = (0o40755 << 16) | 0x10
+                z.writestr(zi, b"")
+            elif m[0] == "f":
+                z.writestr(m[1], m[2])
+            elif m[0] == "l":
+                zi = zipfile.ZipInfo(m[1])
+                zi.create_system = 3
+                zi.external_attr = 0o120777 << 16
+                z.writestr(zi, m[2])
+    return out.getvalue()
+
+
+UP = [("d", "c1/c2/c3/c4/"), ("l", "c1/c2/c3/c4/up", "../../../..")]
+ARCHIVES = {
+    "benign": [
+        ("d", "seq/rgb/"),
+        ("f", "seq/rgb/1.png", b"p"),
+        ("l", "seq/latest", "rgb/1.png"),
+        ("l", "seq/r", "rgb"),
+        ("l", "seq/back", "r/../rgb/1.png"),
+        ("f", "seq/notes.txt", b"notes"),
+        ("h", "seq/hl", "seq/notes.txt"),
+    ],
+    "write_through": UP + [
+        ("d", "x/"),
+        ("l", "x", "c1/c2/c3/c4/up/../../../canary"),
+        ("f", "x/PWNED", b"pwned"),
+    ],
+    "rgb_link": UP + [
+        ("d", "rgb/"),
+        ("l", "rgb/PWNED", "../c1/c2/c3/c4/up/../../../canary"),
+    ],
+    "chain": [
+        ("d", "q1/q2/q3/"),
+        ("l", "q1/q2/q3/up", "../../.."),
+        ("l", "q1/q2/q3/up2", "up"),
+        ("l", "q1/q2/q3/esc", "up2/../../../canary"),
+    ],
+    "late": [("l", "l", "p/.."), ("l", "p", ".")],
+    "hard": UP + [("d", "x/"), ("f", "x/f", b"f"), ("h", "h", "x/f")],
+}
+
+
+def archives():
+    for name, members in ARCHIVES.items():
+        t = tar_of(members)
+        z = zip_of(members)
+        # The target's first byte picks the container (see fuzz_targets/archive.rs).
+        put("archive", f"{name}-tar", b"\x00" + t)
+        put("archive", f"{name}-targz", b"\x01" + t)
+        put("archive", f"{name}-rawtgz", b"\x02" + gzip.compress(t))
+        put("archive", f"{name}-zip", b"\x03" + z)
+        put("archive", f"{name}-zipinzip", b"\x04" + z)
+
+
+# --- text readers ---------------------------------------------------------
+def texts():
+    put("trajectory_tum", "fr1", "# timestamp tx ty tz qx qy qz qw\n"
+        "1305031098.6659 1.3563 0.6305 1.6380 0.6132 0.5962 -0.3311 -0.3986\n"
+        "1305031098.6758 1.3543 0.6306 1.6360 0.6129 0.5966 -0.3316 -0.3980\n")
+    put("trajectory_tum", "icl", "0 0 0 -2.25 0 0 0 1\n1 0.000790207 0.0205082 -2.24628 "
+        "-0.000341 0.000905 0.000124 1\n2 0.00157 0.0410 -2.2425 -0.0007 0.0018 0.00025 1\n")
+    put("trajectory_tum", "bad", "1305031102.16 1 2 3 0 0 0 1\n1305031102.20 1 2 x 0 0 0 1\n")
+    put("trajectory_tum", "ns", "1305031102160407000 1 2 3 0 0 0 1\n1305031102194330000 1 2 3 0 0 0 1\n")
+    kitti = ("1 0 0 0 0 1 0 0 0 0 1 0\n"
+             "0.9999 0.0001 -0.0105 0.0483 -0.0001 1 0.0008 -0.0231 0.0105 -0.0008 0.9999 0.5021\n")
+    put("trajectory_kitti", "poses", kitti)
+    put("trajectory_kitti", "times", kitti + "---\n0.0\n0.103\n")
+    put("trajectory_kitti", "short_times", kitti + "---\n0.0\n")
+    put("trajectory_euroc", "gt", "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], "
+        "q_RS_x [], q_RS_y [], q_RS_z [], v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], "
+        "b_w_RS_S_x [rad s^-1], b_w_RS_S_y [rad s^-1], b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], "
+        "b_a_RS_S_y [m s^-2], b_a_RS_S_z [m s^-2]\n"
+        "1403636579758555392,4.688319,-1.786938,0.783338,0.534108,-0.153029,-0.827383,-0.082152,"
+        "-0.027876,0.033207,0.800006,-0.003172,0.021267,0.078502,-0.025266,0.136696,0.075593\n"
+        "1403636579763555584,4.688177,-1.786770,0.787350,0.534640,-0.152990,-0.826976,-0.082863,"
+        "-0.029272,0.033992,0.804771,-0.003172,0.021267,0.078502,-0.025266,0.136696,0.075593\n")
+    put("trajectory_euroc", "eight", "#timestamp [ns],x,y,z,qw,qx,qy,qz\n"
+        "1403636579758555392,4.688319,-1.786938,0.783338,0.534108,-0.153029,-0.827383,-0.082152\n")
+    put("calibration", "tum", "# evalctl canonical calibration (schema 1)\nschema: 1\n"
+        "camera_model: pinhole\nwidth: 640\nheight: 480\nfx: 517.306408\nfy: 516.469215\n"
+        "cx: 318.64304\ncy: 255.313989\ndistortion_model: radtan\nk1: 0.262383\nk2: -0.953104\n"
+        "p1: -0.005358\np2: 0.002628\nk3: 1.163314\nfps: 30\ndepth_factor: 5000\ncolor: rgb\n")
+    put("calibration", "kitti", "schema: 1\ncamera_model: pinhole\nwidth: 1226\nheight: 370\n"
+        "fx: 707.0912\nfy: 707.0912\ncx: 601.8873\ncy: 183.1104\ndistortion_model: radtan\n"
+        "k1: 0\nk2: 0\np1: 0\np2: 0\nk3: 0\nfps: 10\ndepth_factor: null\ncolor: gray\n")
+    # A k = 2, L = 2 vocabulary: 2 inner nodes, 4 leaves.
+    desc = " ".join(["0"] * 32)
+    lines = ["2 2 0 0"]
+    lines += [f"0 0 {desc} 0", f"0 0 {desc} 0"]
+    lines += [f"{p} 1 {desc} 0.5" for p in (1, 1, 2, 2)]
+    put("vocabulary", "k2l2", "\n".join(lines) + "\n")
+    put("vocabulary", "bad_header", "10 6 0\n")
+    for name in ("datasets", "algorithms"):
+        d = os.path.join(CORPUS, f"{name}_manifest")
+        os.makedirs(d, exist_ok=True)
+        shutil.copy(os.path.join(REPO, f"{name}.yaml"), os.path.join(d, f"{name}.yaml"))
+    put("datasets_manifest", "small", "datasets:\n  blob:\n    kind: tum\n    sequences:\n"
+        "      - name: s\n        file_name: blob.bin\n        urls: [\"http://127.0.0.1:1/x\"]\n")
+
+
+if __name__ == "__main__":
+    archives()
+    texts()
+    for t in sorted(os.listdir(CORPUS)):
+        print(t, len(os.listdir(os.path.join(CORPUS, t))))
