@@ -64,6 +64,16 @@ fn parse_input(input: Input<'_>, name: &str, stamps: Option<&[f64]>) -> Result<L
         for (i, slot) in v.iter_mut().enumerate() {
             *slot = parse_f64(f[i], i + 1)?;
         }
+        // A rotation's entries are at most 1 in magnitude (printed with ~9 digits: allow
+        // rounding). Far larger ones make nalgebra's projection below loop forever (fuzzing).
+        for i in [0, 1, 2, 4, 5, 6, 8, 9, 10] {
+            if v[i].abs() > 1.5 {
+                return Err(RowError::NotARotation {
+                    column: i + 1,
+                    value: v[i],
+                });
+            }
+        }
         let m = Matrix3::new(v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10]);
         let rot = Rotation3::from_matrix_eps(&m, 1e-15, 100, Rotation3::identity());
         let q = UnitQuaternion::from_rotation_matrix(&rot);
@@ -137,6 +147,21 @@ pub fn times_to_string(track: &Track) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Found by `fuzz/` (trajectory_kitti): a rotation entry of 3.3e59 made the
+    /// projection onto SO(3) loop forever; it is now a row error naming the column.
+    #[test]
+    fn a_huge_rotation_entry_is_an_error_not_a_hang() {
+        let text = format!("1 0 0 0 0 1 0 0 0 {} 1 0\n", "3".repeat(60));
+        let e = parse(&text, "poses.txt", None).expect_err("refused");
+        let msg = e.to_string();
+        assert!(
+            msg.contains("column 10") && msg.contains("rotation"),
+            "{msg}"
+        );
+        // Rounded entries just above 1 are still read.
+        parse("1.0000001 0 0 0 0 1 0 0 0 0 1 0\n", "ok.txt", None).expect("read");
+    }
 
     #[test]
     fn reads_the_shared_kitti_poses_against_its_tum_conversion() {

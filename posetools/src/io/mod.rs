@@ -154,6 +154,11 @@ pub enum RowError {
     StampNotInteger { text: String },
     #[error("KITTI times file has {times} entries but the poses file has {poses} rows")]
     TimesMismatch { times: usize, poses: usize },
+    #[error(
+        "column {column}: {value} cannot be a rotation matrix entry (|r| <= 1): \
+         the 3x3 block of a KITTI pose is a rotation"
+    )]
+    NotARotation { column: usize, value: f64 },
 }
 
 /// Why a trajectory file could not be read.
