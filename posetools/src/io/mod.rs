@@ -17,10 +17,10 @@
 //! ## Speed
 //! Files are streamed in 4 MB chunks (constant memory), validated as UTF-8 per
 //! chunk, split into lines and fields by
-//! hand (no regex, no per-line allocation) and numbers are parsed with the
-//! standard library's `f64::from_str`, which since Rust 1.55 implements the
-//! Eisel–Lemire algorithm (the same as the `fast-float` crates), so no extra
-//! dependency buys speed here. See the README for measured figures.
+//! hand (no regex, no per-line allocation) and numbers are parsed by
+//! `fast-float2` (exact: bit-for-bit what `str::parse::<f64>` gives, with
+//! `str::parse` itself on every token it does not accept, so refusals are
+//! unchanged). See the README for measured figures.
 
 pub mod euroc;
 pub mod kitti;
@@ -308,8 +308,25 @@ pub(crate) fn split_fields<'a>(line: &'a str, out: &mut [&'a str; MAX_COLS]) -> 
 }
 
 /// Parse one field as a finite `f64` (`column` is 1-based, for messages).
+///
+/// The fast path is `fast-float2` (Eisel–Lemire with a big-decimal fallback:
+/// correctly rounded, so bit-for-bit what `str::parse` gives — checked by
+/// `parse_f64_equals_std_bit_for_bit`). Anything it does not turn into a
+/// finite number (a typo, `nan`, `inf`, an overflow) goes to `str::parse`,
+/// so what is accepted and how a refusal is worded are exactly as before.
 #[inline]
 pub(crate) fn parse_f64(tok: &str, column: usize) -> Result<f64, RowError> {
+    if let Ok(v) = fast_float2::parse::<f64, _>(tok) {
+        if v.is_finite() {
+            return Ok(v);
+        }
+    }
+    parse_f64_std(tok, column)
+}
+
+/// The reference (and the error path): `str::parse::<f64>`, finite only.
+#[cold]
+fn parse_f64_std(tok: &str, column: usize) -> Result<f64, RowError> {
     match tok.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(_) => Err(RowError::NonFinite {
@@ -582,6 +599,170 @@ mod tests {
             e.ends_with(":70001: found 7 columns, expected 8 (timestamp tx ty tz qx qy qz qw)"),
             "{e}"
         );
+    }
+
+    /// `parse_f64` must give exactly what `str::parse` gives: the same bits
+    /// for every number, the same refusal for everything else.
+    fn assert_same_as_std(tok: &str) {
+        let ours = parse_f64(tok, 3);
+        let std = parse_f64_std(tok, 3);
+        match (&ours, &std) {
+            (Ok(a), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits(), "{tok:?}: {a:e} vs {b:e}"),
+            (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{tok:?}"),
+            _ => panic!("{tok:?}: fast parse {ours:?}, str::parse {std:?}"),
+        }
+    }
+
+    #[test]
+    fn parse_f64_equals_std_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let edge = [
+            "0",
+            "-0",
+            "+0",
+            "0.0",
+            "-0.0",
+            "1",
+            "+1",
+            "-1",
+            "+1.5",
+            "1.",
+            ".5",
+            "-.5",
+            "+.5",
+            "1e5",
+            "1E5",
+            "1e+5",
+            "1e-5",
+            "1.e5",
+            ".5e-3",
+            "-1.25E+02",
+            "1e308",
+            "1.7976931348623157e308",
+            "1.7976931348623158e308",
+            "1.7976931348623159e308",
+            "1e309",
+            "-1e309",
+            "4.9e-324",
+            "2.4703282292062327e-324",
+            "2.4703282292062328e-324",
+            "1e-325",
+            "1e-400",
+            "2.2250738585072011e-308",
+            "2.2250738585072014e-308",
+            "9007199254740993",
+            "9007199254740992.5",
+            "0.1",
+            "0.30000000000000004",
+            "1403636579.758555392",
+            "1305031102.175304",
+            "00000000000000000000001.5",
+            "1_0",
+            "1,5",
+            "1.5.",
+            "1e",
+            "e5",
+            "1e+",
+            "--1",
+            "+-1",
+            "++1",
+            "+",
+            "-",
+            ".",
+            "",
+            " 1",
+            "1 ",
+            "0x10",
+            "1d",
+            "1f",
+            "١",
+            "inf",
+            "-inf",
+            "+inf",
+            "Inf",
+            "INF",
+            "infinity",
+            "-Infinity",
+            "nan",
+            "NaN",
+            "-nan",
+            "+nan",
+            "NAN",
+            "in",
+            "na",
+            "infx",
+            "nanx",
+        ];
+        for tok in edge {
+            assert_same_as_std(tok);
+        }
+        assert!(matches!(
+            parse_f64("inf", 2),
+            Err(RowError::NonFinite { column: 2, .. })
+        ));
+        assert!(matches!(
+            parse_f64("nan", 2),
+            Err(RowError::NonFinite { column: 2, .. })
+        ));
+        assert!(matches!(
+            parse_f64("1e400", 2),
+            Err(RowError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            parse_f64("1,5", 2),
+            Err(RowError::NotANumber { .. })
+        ));
+        // Huge digit counts: the big-decimal slow path (a halfway case decided
+        // by the 800th digit, and 5000 digits of a repeating fraction).
+        let halfway = format!("9007199254740993{}", "0".repeat(800));
+        assert_same_as_std(&halfway);
+        assert_same_as_std(&format!("{halfway}1"));
+        assert_same_as_std(&format!("0.{}e-300", "3".repeat(5000)));
+        assert_same_as_std(&format!("{}.{}", "7".repeat(400), "1".repeat(400)));
+        assert_same_as_std(&format!("1.{}1e-320", "0".repeat(760)));
+
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let digits = |rng: &mut rand_chacha::ChaCha8Rng, n: usize| -> String {
+            (0..n)
+                .map(|_| char::from(b'0' + rng.random_range(0..10u8)))
+                .collect()
+        };
+        for _ in 0..200_000 {
+            // Decimal text as files have it: sign, integer, fraction, exponent.
+            let mut t = String::new();
+            match rng.random_range(0..4) {
+                0 => t.push('-'),
+                1 => t.push('+'),
+                _ => {}
+            }
+            let int_len = rng.random_range(0..22);
+            t.push_str(&digits(&mut rng, int_len));
+            if rng.random_bool(0.8) {
+                t.push('.');
+                let frac_len = rng.random_range(0..26);
+                t.push_str(&digits(&mut rng, frac_len));
+            }
+            if rng.random_bool(0.3) {
+                t.push(if rng.random_bool(0.5) { 'e' } else { 'E' });
+                match rng.random_range(0..3) {
+                    0 => t.push('-'),
+                    1 => t.push('+'),
+                    _ => {}
+                }
+                let exp_len = rng.random_range(1..4);
+                t.push_str(&digits(&mut rng, exp_len));
+            }
+            assert_same_as_std(&t);
+            // Any f64 (subnormals included), printed shortest, in full and in
+            // the fixed notation of trajectory writers.
+            let v = f64::from_bits(rng.random::<u64>());
+            if v.is_finite() {
+                assert_same_as_std(&format!("{v}"));
+                assert_same_as_std(&format!("{v:e}"));
+                assert_same_as_std(&format!("{v:.20e}"));
+                assert_same_as_std(&format!("{:.9}", v.rem_euclid(1e10)));
+            }
+        }
     }
 
     #[test]
