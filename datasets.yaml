@@ -10,6 +10,9 @@
 #                               urls (own archive, mirrors in order) [+ sha256, size, file_name]
 #                               from: [{archive, members: [entry prefixes]}]   (shared archives)
 #                               path (kind local, relative to this file)   params (kind synthetic)
+#                               (path on tum|euroc|kitti: a folder on disk in that native layout)
+# Your own sequences go into datasets.local.yaml beside this file (`evalctl datasets add`), which
+# every command reads together with this one (names may not collide); this file stays as published.
 # No dataset publishes checksums: where sha256 is absent, `evalctl fetch` records size and
 # sha256 in datasets.lock (beside this file) on the first complete download and verifies
 # against it ever after (trust on first use; `--update-lock` accepts a changed upstream).
@@ -662,17 +665,6 @@ datasets:
       - name: "21"
         tags: [test_split]
         from: [{archive: gray, members: [dataset/sequences/21/]}]
-  kitti_local:
-    kind: local
-    description: Real KITTI odometry sequence 07, frames 0-159, already in TUM-like layout (shared fixture)
-    licence: CC BY-NC-SA 3.0
-    cameras:
-      kitti07: {width: 1226, height: 370, fx: 707.0912, fy: 707.0912, cx: 601.8873, cy: 183.1104, fps: 10}
-    sequences:
-      - name: kitti07_first160
-        camera: kitti07
-        tags: [outdoor, car]
-        path: ../shared/data/kitti07_first160
   # Built-in (issue 8): rendered by `evalctl synth`'s renderer (orchestrator/src/synth/), nothing
   # downloaded. `params` are SynthConfig keys (seed, frames, fps, width, height, speed, noise,
   # motion_blur, blur_samples); the output is a pure function of them.

@@ -685,9 +685,11 @@ fn the_shipped_manifest_lists_and_shows() {
         .expect("run");
     assert!(out.status.success(), "{}", text(&out));
     let s = String::from_utf8_lossy(&out.stdout);
-    for d in ["tum_rgbd", "icl_nuim", "euroc", "kitti", "kitti_local"] {
+    for d in ["tum_rgbd", "icl_nuim", "euroc", "kitti"] {
         assert!(s.contains(d), "{s}");
     }
+    // Nothing outside the repository: the shared KITTI fixture is the tests' own.
+    assert!(!s.contains("kitti_local"), "{s}");
     let out = evalctl()
         .args(["datasets", "show", "tum_rgbd", "--manifest"])
         .arg(&manifest)

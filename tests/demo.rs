@@ -343,6 +343,25 @@ fn kitti07_first160_tracks_in_at_least_9_of_10_trials() {
     let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = tempfile::tempdir().expect("tempdir");
     let (results, data) = (tmp.path().join("results"), tmp.path().join("data"));
+    // README's pair: `datasets add` the shared fixture (outside the
+    // repository, so not in the shipped manifest), then `demo` it. The
+    // manifest is a copy of the shipped one so the repository stays untouched.
+    let manifest = tmp.path().join("datasets.yaml");
+    std::fs::copy(repo().join("datasets.yaml"), &manifest).expect("copy datasets.yaml");
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    run_ok(
+        evalctl()
+            .args(["datasets", "add", "kitti_local", "--path"])
+            .arg(&fixture)
+            .args([
+                "--camera",
+                "707.0912,707.0912,601.8873,183.1104",
+                "--fps",
+                "10",
+            ])
+            .arg("--manifest")
+            .arg(&manifest),
+    );
     run_ok(
         evalctl()
             .args([
@@ -363,7 +382,9 @@ fn kitti07_first160_tracks_in_at_least_9_of_10_trials() {
             .arg("--results")
             .arg(&results)
             .arg("--data-root")
-            .arg(&data),
+            .arg(&data)
+            .arg("--manifest")
+            .arg(&manifest),
     );
     let ms = metrics_of(&results, "kitti_local", "orb_slam3_mono");
     assert_eq!(ms.len(), 10, "ten analysed trials");

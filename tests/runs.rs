@@ -897,6 +897,22 @@ fn row_free(text: &str, seq: &str) -> bool {
 
 /// A TUM-layout `.tgz` of `n` tiny frames at 10 Hz with ground truth.
 fn tum_targz(root: &str, n: usize) -> Vec<u8> {
+    let files = tum_files(root, n);
+    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    let mut b = tar::Builder::new(gz);
+    for (name, data) in &files {
+        let mut h = tar::Header::new_gnu();
+        h.set_size(data.len() as u64);
+        h.set_mode(0o644);
+        h.set_entry_type(tar::EntryType::Regular);
+        b.append_data(&mut h, name, &data[..]).expect("tar entry");
+    }
+    b.into_inner().expect("tar").finish().expect("gz")
+}
+
+/// The files of a TUM-layout sequence folder `root` (rgb.txt and
+/// groundtruth.txt with TUM's header lines, `n` 64×48 PNGs at 10 Hz).
+fn tum_files(root: &str, n: usize) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     let mut rgb = String::from("# color images\n# timestamp filename\n");
     let mut gt = String::from("# ground truth trajectory\n# timestamp tx ty tz qx qy qz qw\n");
@@ -924,16 +940,195 @@ fn tum_targz(root: &str, n: usize) -> Vec<u8> {
     }
     files.push((format!("{root}/rgb.txt"), rgb.into_bytes()));
     files.push((format!("{root}/groundtruth.txt"), gt.into_bytes()));
-    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-    let mut b = tar::Builder::new(gz);
-    for (name, data) in &files {
-        let mut h = tar::Header::new_gnu();
-        h.set_size(data.len() as u64);
-        h.set_mode(0o644);
-        h.set_entry_type(tar::EntryType::Regular);
-        b.append_data(&mut h, name, &data[..]).expect("tar entry");
+    files
+}
+
+/// `evalctl datasets add`: a researcher's own TUM-layout folder becomes a
+/// dataset of the user manifest (`datasets.local.yaml` beside the shipped
+/// `datasets.yaml`, which stays as it was); the TUM adapter checks the folder
+/// and names the first missing file; names may not collide with the shipped
+/// manifest's or with earlier additions; every command re-reads the user
+/// manifest; and the printed `evalctl run` line runs the sequence.
+#[test]
+fn datasets_add_checks_the_folder_and_its_run_line_runs_it() {
+    let fx = Fx::new();
+    fx.runner("behave", "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"");
+    fx.manifest(&[("orb_slam3_mono", "behave", "")]);
+    let shipped = fx.root.join("datasets.yaml");
+    let shipped_text =
+        "datasets:\n  taken:\n    kind: synthetic\n    aliases: [tk]\n    sequences:\n\
+                        \x20     - name: s\n        params: {seed: 1, frames: 3}\n";
+    std::fs::write(&shipped, shipped_text).expect("write datasets.yaml");
+    let user = fx.root.join("datasets.local.yaml");
+    let folder = fx.root.join("recordings/lab_walk");
+    for (name, bytes) in tum_files("lab_walk", 6) {
+        let p = fx.root.join("recordings").join(name);
+        std::fs::create_dir_all(p.parent().expect("parent")).expect("mkdir");
+        std::fs::write(p, bytes).expect("write");
     }
-    b.into_inner().expect("tar").finish().expect("gz")
+    let folder_s = folder.display().to_string();
+    let evalctl = |args: &[&str]| -> Output {
+        Command::new(bin())
+            .args(args)
+            .arg("--manifest")
+            .arg(&shipped)
+            .current_dir(&fx.root)
+            .output()
+            .expect("evalctl runs")
+    };
+    let add = |name: &str| -> Output {
+        evalctl(&[
+            "datasets",
+            "add",
+            name,
+            "--path",
+            &folder_s,
+            "--kind",
+            "tum",
+            "--camera",
+            "50,50,32,24",
+            "--fps",
+            "10",
+        ])
+    };
+    let stderr = |o: &Output| String::from_utf8_lossy(&o.stderr).into_owned();
+
+    // The first missing file is named (by the TUM adapter), nothing is written.
+    let gt = folder.join("groundtruth.txt");
+    std::fs::rename(&gt, folder.join("gt.bak")).expect("hide gt");
+    let out = add("lab");
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains(&format!(
+            "lab/lab_walk: expected groundtruth.txt in the extracted data under {} (",
+            folder.display()
+        )),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::rename(folder.join("gt.bak"), &gt).expect("restore gt");
+    let rgb = std::fs::read_to_string(folder.join("rgb.txt")).expect("rgb.txt");
+    let img = rgb
+        .lines()
+        .nth(4)
+        .expect("a frame")
+        .split(' ')
+        .nth(1)
+        .expect("path")
+        .to_string();
+    std::fs::rename(folder.join(&img), folder.join("img.bak")).expect("hide image");
+    let out = add("lab");
+    assert!(
+        stderr(&out).contains(&format!(
+            "{}:5: image `{img}` is listed but missing",
+            folder.join("rgb.txt").display()
+        )),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::rename(folder.join("img.bak"), folder.join(&img)).expect("restore image");
+    std::fs::rename(folder.join("rgb.txt"), folder.join("rgb.bak")).expect("hide rgb.txt");
+    assert!(stderr(&add("lab")).contains("expected rgb.txt"));
+    std::fs::rename(folder.join("rgb.bak"), folder.join("rgb.txt")).expect("restore rgb.txt");
+    assert!(!user.exists(), "a refused folder wrote the user manifest");
+
+    // Added: the entry in the user manifest, the shipped one untouched.
+    let out = add("lab");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(out.status.success(), "{stdout}{}", stderr(&out));
+    assert!(
+        stdout.contains(&format!(
+            "added lab/lab_walk (6 frames, 0.5 s, ground truth: yes, depth: no) to {}",
+            user.display()
+        )),
+        "{stdout}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&shipped).expect("shipped"),
+        shipped_text
+    );
+    let entry = std::fs::read_to_string(&user).expect("user manifest");
+    assert!(
+        entry.contains("kind: tum") && entry.contains(&folder_s),
+        "{entry}"
+    );
+
+    // Names may not collide: the shipped manifest's names and aliases, or an
+    // earlier addition.
+    for (name, owner) in [("taken", &shipped), ("tk", &shipped), ("lab", &user)] {
+        let out = add(name);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        assert!(
+            stderr(&out).contains(&format!(
+                "dataset `{name}` already exists in {}",
+                owner.display()
+            )),
+            "{}",
+            stderr(&out)
+        );
+    }
+    // Every command reads both manifests.
+    let out = evalctl(&["datasets", "list"]);
+    let list = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(list.contains("taken") && list.contains("lab "), "{list}");
+    let out = evalctl(&["datasets", "show", "lab"]);
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains(&folder_s),
+        "{}",
+        stderr(&out)
+    );
+    // A collision written by hand is refused wherever the manifests load.
+    std::fs::write(
+        &user,
+        format!("{entry}  taken:\n    kind: local\n    sequences: []\n"),
+    )
+    .expect("edit");
+    let out = evalctl(&["datasets", "list"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("dataset `taken` is also in")
+            && stderr(&out).contains("may not collide"),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::write(&user, &entry).expect("restore");
+
+    // The printed run line runs it (fetch copies the folder first).
+    let line = stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("evalctl run "))
+        .unwrap_or_else(|| panic!("no run line: {stdout}"));
+    assert!(line.contains("--dataset lab --sequence lab_walk"), "{line}");
+    let args: Vec<&str> = line.split_whitespace().skip(1).collect();
+    let out = Command::new(bin())
+        .args(&args)
+        .arg("--data-root")
+        .arg(&fx.data)
+        .arg("--results")
+        .arg(&fx.results)
+        .current_dir(&fx.root)
+        .stdin(Stdio::null())
+        .output()
+        .expect("evalctl run");
+    assert!(out.status.success(), "{}", stderr(&out));
+    let (_, r) = fx.record("orb_slam3_mono");
+    assert_eq!(
+        (r.spec.dataset.as_str(), r.spec.sequence.as_str()),
+        ("lab", "lab_walk")
+    );
+    assert_eq!(r.execution_state, Some(RunState::Succeeded), "{r:?}");
+    let meta: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(fx.data.join("lab/lab_walk/sequence.json")).expect("meta"),
+    )
+    .expect("json");
+    assert_eq!(meta["kind"], "tum");
+    assert_eq!(meta["frames"], 6);
+    assert_eq!(meta["sha256"].as_str().map(str::len), Some(64));
+    // The folder was only read: TUM's header lines are still in it.
+    assert_eq!(
+        std::fs::read_to_string(folder.join("rgb.txt")).expect("rgb.txt"),
+        rgb
+    );
 }
 
 /// The key a dry run predicts from the manifest's checksum is the key of the

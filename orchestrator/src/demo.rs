@@ -50,6 +50,9 @@ pub struct DemoOptions {
     pub trials: u32,
     /// Report folder name under `<results>/reports/`.
     pub report_name: String,
+    /// The dataset manifest (default `<repo>/datasets.yaml`; its
+    /// `datasets.local.yaml` from `evalctl datasets add` is read too).
+    pub datasets_manifest: Option<PathBuf>,
 }
 
 impl DemoOptions {
@@ -65,6 +68,7 @@ impl DemoOptions {
             algorithms: vec!["orb_slam3_mono".into(), "orb_slam3_rgbd".into()],
             trials: 3,
             report_name: "demo".into(),
+            datasets_manifest: None,
         }
     }
 }
@@ -98,7 +102,10 @@ pub struct DemoOutcome {
 /// Run the demo pipeline. `say` receives one line per stage.
 pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
     let start = Instant::now();
-    let datasets_yaml = o.repo.join("datasets.yaml");
+    let datasets_yaml = o
+        .datasets_manifest
+        .clone()
+        .unwrap_or_else(|| o.repo.join("datasets.yaml"));
     let algorithms_yaml = o.repo.join("algorithms.yaml");
 
     let dm = DatasetsManifest::load(&datasets_yaml)?;

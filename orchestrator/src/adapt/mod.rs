@@ -254,6 +254,9 @@ pub fn adapt_sequence(input: &AdaptInput) -> Result<SequenceMeta, AdaptError> {
     let sha256 = match (&adapted.content_sha256, input.sources) {
         (Some(s), _) => s.clone(),
         (None, [one]) => one.sha256.clone(),
+        // A folder on disk of a downloadable kind (`path`): the digest of
+        // what the adapter made of it (calibration.yaml included).
+        (None, []) => tree_digest(input.out)?,
         (None, many) => {
             // Several inputs (KITTI: images + poses): digest of "file sha256\n" lines.
             use sha2::Digest;
@@ -285,6 +288,110 @@ pub fn adapt_sequence(input: &AdaptInput) -> Result<SequenceMeta, AdaptError> {
     let meta_path = input.out.join("sequence.json");
     crate::fsutil::write_json_atomic(&meta_path, &meta).map_err(io_err(&meta_path))?;
     Ok(meta)
+}
+
+/// SHA-256 over every file under `root`: relative path, length and bytes, in
+/// sorted order.
+fn tree_digest(root: &Path) -> Result<String, AdaptError> {
+    use sha2::Digest;
+    fn walk(dir: &Path, rel: &str, h: &mut sha2::Sha256) -> Result<(), AdaptError> {
+        let mut entries: Vec<_> = std::fs::read_dir(dir)
+            .map_err(io_err(dir))?
+            .filter_map(Result::ok)
+            .collect();
+        entries.sort_by_key(|e| e.file_name());
+        for e in entries {
+            let name = format!("{rel}{}", e.file_name().to_string_lossy());
+            let path = e.path();
+            if path.is_dir() {
+                walk(&path, &format!("{name}/"), h)?;
+            } else {
+                let bytes = std::fs::read(&path).map_err(io_err(&path))?;
+                h.update(name.as_bytes());
+                h.update([0]);
+                h.update((bytes.len() as u64).to_le_bytes());
+                h.update(&bytes);
+            }
+        }
+        Ok(())
+    }
+    let mut h = sha2::Sha256::new();
+    walk(root, "", &mut h)?;
+    Ok(hex::encode(h.finalize()))
+}
+
+/// Adapt a sequence whose `path` is a folder on disk (read only): the `local`
+/// adapter reads it in place; the others move files out of their input, so
+/// they adapt a copy made under `scratch`. `fetch` uses this for every
+/// `path` sequence and `evalctl datasets add` to check a folder (into a
+/// temporary `out`), so both apply the adapters' own expectations — the first
+/// file missing is named by the adapter's [`AdaptError::Missing`].
+pub fn adapt_folder(
+    dataset_name: &str,
+    dataset: &Dataset,
+    sequence: &Sequence,
+    folder: &Path,
+    scratch: &Path,
+    out: &Path,
+) -> Result<SequenceMeta, AdaptError> {
+    if !folder.is_dir() {
+        return Err(AdaptError::Other(format!(
+            "{dataset_name}/{}: folder {} does not exist (relative paths are relative to the manifest's folder)",
+            sequence.name,
+            folder.display()
+        )));
+    }
+    let raw = match dataset.kind {
+        DatasetKind::Local => folder.to_path_buf(),
+        _ => {
+            let raw = scratch.join("raw");
+            copy_tree(folder, &raw)?;
+            raw
+        }
+    };
+    // Errors name the folder, not the copy the adapter read.
+    let mend = |p: PathBuf| match p.strip_prefix(&raw) {
+        Ok(rel) if rel.as_os_str().is_empty() => folder.to_path_buf(),
+        Ok(rel) => folder.join(rel),
+        Err(_) => p,
+    };
+    adapt_sequence(&AdaptInput {
+        dataset_name,
+        dataset,
+        sequence,
+        raw: &raw,
+        out,
+        sources: &[],
+    })
+    .map_err(|e| match e {
+        AdaptError::Missing {
+            dataset,
+            sequence,
+            expected,
+            root,
+            hint,
+        } => AdaptError::Missing {
+            dataset,
+            sequence,
+            expected,
+            root: mend(root),
+            hint,
+        },
+        AdaptError::Format {
+            file,
+            line,
+            message,
+        } => AdaptError::Format {
+            file: mend(file),
+            line,
+            message,
+        },
+        AdaptError::Io { path, source } => AdaptError::Io {
+            path: mend(path),
+            source,
+        },
+        other => other,
+    })
 }
 
 // ---------------------------------------------------------------------------

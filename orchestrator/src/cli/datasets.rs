@@ -1,14 +1,16 @@
-//! Dataset commands: `fetch`, `datasets list|show|verify`.
+//! Dataset commands: `fetch`, `datasets list|show|verify|add`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
-use anyhow::Context;
+use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 
 use crate::fetch::{self, FetchOptions, SequenceSelection};
-use crate::manifest::datasets::DatasetsManifest;
+use crate::manifest::datasets::{
+    user_manifest_path, Camera, Dataset, DatasetKind, DatasetsManifest, Sequence,
+};
 
 /// Dataset subcommands.
 #[derive(Debug, Subcommand)]
@@ -25,7 +27,7 @@ pub enum Command {
 /// Options shared by the dataset commands.
 #[derive(Debug, Args, Clone)]
 pub struct Common {
-    /// The dataset manifest.
+    /// The dataset manifest (its user manifest, datasets.local.yaml beside it, is read too).
     #[arg(long, default_value = "datasets.yaml")]
     pub manifest: PathBuf,
     /// Root of the canonical layout (<data-root>/<dataset>/<sequence>/).
@@ -92,6 +94,10 @@ pub enum DatasetsCommand {
         /// Dataset name.
         name: String,
     },
+    /// Add your own sequence (a folder on disk) as a dataset: check the folder
+    /// with the adapter of its layout, write the entry into the user manifest
+    /// beside the shipped one (datasets.local.yaml), print the `evalctl run` line.
+    Add(AddArgs),
     /// Re-hash downloaded archives against the manifest / datasets.lock and
     /// check that fetched sequences are complete.
     Verify {
@@ -101,6 +107,206 @@ pub enum DatasetsCommand {
         #[arg(long)]
         dataset: Option<String>,
     },
+}
+
+/// Arguments of `evalctl datasets add`.
+#[derive(Debug, Args)]
+pub struct AddArgs {
+    #[command(flatten)]
+    pub common: Common,
+    /// Name of the new dataset (a folder name; may not be one the manifests know).
+    pub name: String,
+    /// The sequence folder (read only; fetch copies it into the data root).
+    #[arg(long)]
+    pub path: PathBuf,
+    /// Its layout: local (TUM-like rgb.txt + rgb/, the default), tum, euroc
+    /// (mav0/cam0/…) or kitti (dataset/sequences/NN/…; give --sequence NN).
+    #[arg(long, value_enum, default_value_t = AddKind::Local)]
+    pub kind: AddKind,
+    /// Sequence name (default: the folder's name).
+    #[arg(long)]
+    pub sequence: Option<String>,
+    /// Intrinsics `fx,fy,cx,cy[,k1,k2,p1,p2,k3]` (default: from the folder:
+    /// calibration.yaml or a KITTI calib.txt, EuRoC's sensor.yaml).
+    #[arg(long, allow_hyphen_values = true)]
+    pub camera: Option<String>,
+    /// Frame rate in Hz (with --camera; default: from the timestamps).
+    #[arg(long, requires = "camera")]
+    pub fps: Option<f64>,
+}
+
+/// The layouts `datasets add` accepts (the adapters of folders on disk).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AddKind {
+    Local,
+    Tum,
+    Euroc,
+    Kitti,
+}
+
+impl AddKind {
+    fn kind(self) -> DatasetKind {
+        match self {
+            AddKind::Local => DatasetKind::Local,
+            AddKind::Tum => DatasetKind::Tum,
+            AddKind::Euroc => DatasetKind::Euroc,
+            AddKind::Kitti => DatasetKind::Kitti,
+        }
+    }
+}
+
+/// `fx,fy,cx,cy[,k1,k2,p1,p2,k3]` → a manifest camera.
+fn parse_camera(text: &str, fps: Option<f64>) -> anyhow::Result<Camera> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|t| {
+            let t = t.trim();
+            t.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| anyhow::anyhow!("--camera: `{t}` is not a finite number"))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    if v.len() != 4 && v.len() != 9 {
+        bail!(
+            "--camera takes fx,fy,cx,cy or fx,fy,cx,cy,k1,k2,p1,p2,k3 (4 or 9 numbers), got {}",
+            v.len()
+        );
+    }
+    if let Some(f) = fps {
+        if !(f.is_finite() && f > 0.0) {
+            bail!("--fps must be a positive number of frames per second, got {f}");
+        }
+    }
+    let k = |i: usize| v.get(i).copied().unwrap_or(0.0);
+    Ok(Camera {
+        fx: v[0],
+        fy: v[1],
+        cx: v[2],
+        cy: v[3],
+        k1: k(4),
+        k2: k(5),
+        p1: k(6),
+        p2: k(7),
+        k3: k(8),
+        fps,
+        ..Camera::default()
+    })
+}
+
+fn run_add(a: AddArgs) -> anyhow::Result<ExitCode> {
+    let shipped = &a.common.manifest;
+    let user_path = user_manifest_path(shipped);
+    let all = load(&a.common)?;
+    if all.knows(&a.name) {
+        let owner = if DatasetsManifest::load_one(shipped)?.knows(&a.name) {
+            shipped
+        } else {
+            &user_path
+        };
+        bail!(
+            "dataset `{}` already exists in {}: choose another name (names may not collide)",
+            a.name,
+            owner.display()
+        );
+    }
+    let folder =
+        std::fs::canonicalize(&a.path).with_context(|| format!("--path {}", a.path.display()))?;
+    if !folder.is_dir() {
+        bail!("--path {}: not a folder", folder.display());
+    }
+    let seq_name = match &a.sequence {
+        Some(s) => s.clone(),
+        None => folder
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+    };
+    let camera = a
+        .camera
+        .as_deref()
+        .map(|c| parse_camera(c, a.fps))
+        .transpose()?;
+    let mut cameras = std::collections::BTreeMap::new();
+    if let Some(c) = camera {
+        cameras.insert(a.name.clone(), c);
+    }
+    let dataset = Dataset {
+        kind: a.kind.kind(),
+        aliases: Vec::new(),
+        description: Some(format!(
+            "added by `evalctl datasets add` from {}",
+            folder.display()
+        )),
+        licence: None,
+        homepage: None,
+        archives: Default::default(),
+        sequences: vec![Sequence {
+            name: seq_name.clone(),
+            camera: (!cameras.is_empty()).then(|| a.name.clone()),
+            tags: vec!["user".into()],
+            path: Some(folder.clone()),
+            ..Sequence::default()
+        }],
+        cameras,
+    };
+    // The user manifest as it is on disk (not merged), plus the new entry.
+    let mut user = if user_path.is_file() {
+        DatasetsManifest::load_one(&user_path)?
+    } else {
+        DatasetsManifest {
+            datasets: Default::default(),
+            source_path: Some(user_path.clone()),
+        }
+    };
+    user.datasets.insert(a.name.clone(), dataset);
+    user.validate(&user_path.display().to_string())?;
+    let d = &user.datasets[&a.name];
+    // The adapter of the layout checks the folder (into a throw-away output).
+    let scratch = tempfile::tempdir().context("cannot create a temporary folder")?;
+    let out = scratch.path().join("out");
+    std::fs::create_dir_all(&out)?;
+    let meta =
+        crate::adapt::adapt_folder(&a.name, d, &d.sequences[0], &folder, scratch.path(), &out)
+            .with_context(|| {
+                format!(
+                    "{} is not a usable `{}` sequence folder",
+                    folder.display(),
+                    d.kind.as_str()
+                )
+            })?;
+    let text = format!(
+        "# {}: your own sequences, written by `evalctl datasets add` (schema: the\n\
+         # comments of {}), read together with it; names may not collide.\n{}",
+        user_path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        shipped.display(),
+        user.to_yaml()?
+    );
+    crate::fsutil::write_atomic(&user_path, text.as_bytes())
+        .with_context(|| format!("cannot write {}", user_path.display()))?;
+    println!(
+        "added {}/{} ({} frames, {:.1} s, ground truth: {}, depth: {}) to {}",
+        a.name,
+        seq_name,
+        meta.frames,
+        meta.duration,
+        if meta.has_groundtruth { "yes" } else { "no" },
+        if meta.has_depth { "yes" } else { "no" },
+        user_path.display()
+    );
+    let dir = shipped.parent().filter(|p| !p.as_os_str().is_empty());
+    let manifest_arg = match dir {
+        Some(d) => format!(" --manifest {}", d.join("algorithms.yaml").display()),
+        None => String::new(),
+    };
+    println!(
+        "run it with:\n  evalctl run --algo orb_slam3_mono --dataset {} --sequence {seq_name}{manifest_arg}",
+        a.name
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn load(common: &Common) -> anyhow::Result<DatasetsManifest> {
@@ -172,6 +378,7 @@ impl Command {
                     }
                     Ok(ExitCode::SUCCESS)
                 }
+                DatasetsCommand::Add(a) => run_add(a),
                 DatasetsCommand::Verify { common, dataset } => {
                     run_verify(&common, dataset.as_deref())
                 }

@@ -101,6 +101,10 @@ pub struct DemoArgs {
     /// Report name under <results>/reports/ (default: demo).
     #[arg(long)]
     pub report: Option<String>,
+    /// The dataset manifest (default: <repo>/datasets.yaml; the
+    /// datasets.local.yaml of `evalctl datasets add` beside it is read too).
+    #[arg(long)]
+    pub manifest: Option<PathBuf>,
     /// Where the ORB vocabulary comes from (default: $EVALCTL_VOCAB_SOURCE, else auto:
     /// cached, else the official asset, else trained).
     #[arg(long, value_enum)]
@@ -334,6 +338,7 @@ impl Command {
                 if let Some(r) = a.report {
                     o.report_name = r;
                 }
+                o.datasets_manifest = a.manifest;
                 let bar = spinner();
                 let out = crate::demo::run(&o, &say(&bar))?;
                 bar.finish_and_clear();

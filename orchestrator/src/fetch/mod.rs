@@ -350,7 +350,7 @@ pub fn plan_sequences(
         let missing = !is_present(&path, dataset.kind);
         let dir = seq_dir(dataset_name, dataset, s, path, false);
         let (action, bytes, sha256) = match dataset.kind {
-            DatasetKind::Local => (
+            _ if s.path.is_some() => (
                 "copy",
                 tree_size(&local_source(s, &manifest.base_dir())),
                 None,
@@ -588,6 +588,24 @@ fn prepare_sequence(
     let staging = tempfile::Builder::new()
         .prefix(&format!(".staging-{}-", seq.name))
         .tempdir_in(parent)?;
+    if seq.path.is_some() {
+        // A folder on disk (kind `local`, or another kind's native layout).
+        let out = staging.path().join("out");
+        std::fs::create_dir_all(&out)?;
+        crate::adapt::adapt_folder(
+            dataset_name,
+            dataset,
+            seq,
+            &local_source(seq, base_dir),
+            staging.path(),
+            &out,
+        )?;
+        if target.exists() {
+            std::fs::rename(target, staging.path().join("old"))?;
+        }
+        std::fs::rename(&out, target)?;
+        return Ok(());
+    }
     let mut sources = Vec::new();
     let raw: PathBuf = match dataset.kind {
         DatasetKind::Local => local_source(seq, base_dir),

@@ -258,12 +258,87 @@ fn sanitize_file_name(s: &str) -> String {
 
 /// A manifest read from a file or from text.
 impl DatasetsManifest {
-    /// Load and validate `datasets.yaml`.
+    /// Load and validate `datasets.yaml` together with the user manifest
+    /// beside it ([`user_manifest_path`], written by `evalctl datasets add`),
+    /// when that exists. A name (or alias) in both is an error naming both files.
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
+        let mut m = Self::load_one(path)?;
+        let user_path = user_manifest_path(path);
+        if user_path.is_file() {
+            let user = Self::load_one(&user_path)?;
+            m.merge_user(user, &user_path)?;
+        }
+        Ok(m)
+    }
+
+    /// Load and validate one manifest file, without its user manifest.
+    pub fn load_one(path: &Path) -> Result<Self, ManifestError> {
         let mut m: DatasetsManifest = super::load_yaml(path)?;
         m.source_path = Some(path.to_path_buf());
         m.validate(&path.display().to_string())?;
         Ok(m)
+    }
+
+    /// Whether `name` is a dataset's name or alias here.
+    pub fn knows(&self, name: &str) -> bool {
+        self.datasets.contains_key(name)
+            || self
+                .datasets
+                .values()
+                .any(|d| d.aliases.iter().any(|a| a == name))
+    }
+
+    /// Add the user manifest's datasets; none may reuse a name or alias.
+    fn merge_user(
+        &mut self,
+        user: DatasetsManifest,
+        user_path: &Path,
+    ) -> Result<(), ManifestError> {
+        for (name, d) in user.datasets {
+            for n in std::iter::once(&name).chain(&d.aliases) {
+                if self.knows(n) {
+                    return Err(ManifestError::Invalid {
+                        path: user_path.display().to_string(),
+                        message: format!(
+                            "dataset `{n}` is also in {}: names may not collide; \
+                             rename or remove the entry in {}",
+                            self.label(),
+                            user_path.display()
+                        ),
+                    });
+                }
+            }
+            self.datasets.insert(name, d);
+        }
+        Ok(())
+    }
+
+    /// The manifest as YAML text (`evalctl datasets add` writes the user
+    /// manifest with it): empty lists and absent values are left out.
+    pub fn to_yaml(&self) -> Result<String, ManifestError> {
+        fn prune(v: &mut serde_json::Value) {
+            if let serde_json::Value::Object(m) = v {
+                m.values_mut().for_each(prune);
+                // `sequences` is required, even when empty.
+                m.retain(|k, x| {
+                    k == "sequences"
+                        || !(x.is_null()
+                            || x.as_array().is_some_and(|a| a.is_empty())
+                            || x.as_object().is_some_and(|o| o.is_empty()))
+                });
+            } else if let serde_json::Value::Array(a) = v {
+                a.iter_mut().for_each(prune);
+            }
+        }
+        let mut v = serde_json::to_value(self).map_err(|e| ManifestError::Invalid {
+            path: self.label(),
+            message: e.to_string(),
+        })?;
+        prune(&mut v);
+        serde_saphyr::to_string(&v).map_err(|e| ManifestError::Invalid {
+            path: self.label(),
+            message: e.to_string(),
+        })
     }
 
     /// Parse and validate manifest text; `label` names it in errors.
@@ -368,15 +443,17 @@ impl DatasetsManifest {
                 .iter()
                 .filter(|b| **b)
                 .count();
+                // `path` on a downloadable kind: a folder already on disk in
+                // that dataset's native layout (`evalctl datasets add --kind`).
                 let wanted = match d.kind {
                     DatasetKind::Local => "`path`",
                     DatasetKind::Synthetic => "`params`",
-                    _ => "`urls` or `from`",
+                    _ => "`urls`, `from` or `path`",
                 };
                 let ok = match d.kind {
                     DatasetKind::Local => s.path.is_some() && sources == 1,
                     DatasetKind::Synthetic => s.params.is_some() && sources == 1,
-                    _ => (!s.urls.is_empty() || !s.from.is_empty()) && sources == 1,
+                    _ => sources == 1 && s.params.is_none(),
                 };
                 if !ok {
                     return Err(err(format!(
@@ -406,7 +483,18 @@ impl DatasetsManifest {
     }
 }
 
-fn is_safe_component(s: &str) -> bool {
+/// The user manifest read beside `shipped` (`datasets.yaml` →
+/// `datasets.local.yaml`): the researcher's own sequences, written by
+/// `evalctl datasets add`, so the shipped file stays as published.
+pub fn user_manifest_path(shipped: &Path) -> PathBuf {
+    let stem = shipped
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "datasets".into());
+    shipped.with_file_name(format!("{stem}.local.yaml"))
+}
+
+pub(crate) fn is_safe_component(s: &str) -> bool {
     !s.is_empty()
         && s != "."
         && s != ".."
