@@ -58,6 +58,7 @@ pub mod significance;
 pub mod stats;
 pub mod sync;
 pub mod track;
+pub mod transform;
 
 pub use register::Sim3;
 pub use track::Track;

@@ -36,11 +36,12 @@
 //!   just outside the ground truth's span (by at most `max_diff`) takes the
 //!   first/last pose, as evo's `interpolate(extrapolate=False)` clamps.
 
-use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::track::Track;
+// Pose interpolation lives with the track model; re-exported for existing callers.
+pub use crate::track::{interpolate_pose, slerp};
 
 /// How to pair estimate poses with ground-truth poses (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -441,37 +442,6 @@ fn median_interval(stamps: &[f64]) -> Option<f64> {
     }
 }
 
-/// Spherical linear interpolation on the shorter arc.
-pub fn slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, t: f64) -> UnitQuaternion<f64> {
-    let qa = a.quaternion().coords;
-    let mut qb = b.quaternion().coords;
-    let mut dot = qa.dot(&qb);
-    if dot < 0.0 {
-        qb = -qb;
-        dot = -dot;
-    }
-    let v = if dot > 0.999_999_999 {
-        qa + (qb - qa) * t // nearly equal: linear, renormalised below
-    } else {
-        let theta = dot.min(1.0).acos();
-        let s = theta.sin();
-        qa * (((1.0 - t) * theta).sin() / s) + qb * ((t * theta).sin() / s)
-    };
-    UnitQuaternion::from_quaternion(nalgebra::Quaternion::from(v))
-}
-
-/// Interpolate `track` between poses `i` and `i+1` at fraction `frac` ∈ [0, 1]:
-/// `p = p_i + frac·(p_{i+1} − p_i)` (evo's formula) and slerp for the orientation.
-pub fn interpolate_pose(track: &Track, i: usize, frac: f64) -> (Vector3<f64>, UnitQuaternion<f64>) {
-    let p0 = track.positions[i];
-    let p1 = track.positions[i + 1];
-    let p = p0 + (p1 - p0) * frac;
-    (
-        p,
-        slerp(&track.orientations[i], &track.orientations[i + 1], frac),
-    )
-}
-
 fn interpolate(
     gt: &Track,
     est: &Track,
@@ -525,6 +495,7 @@ fn interpolate(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{UnitQuaternion, Vector3};
 
     fn track(stamps: &[f64]) -> Track {
         let mut t = Track::new();

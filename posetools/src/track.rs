@@ -11,8 +11,6 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use crate::register::Sim3;
-
 /// One pose of a track: where the camera is (`position`, world frame) and how it
 /// is oriented (`orientation`, camera-to-world).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,24 +145,6 @@ impl Track {
         out
     }
 
-    /// Apply a similarity transform to every pose (in place):
-    /// `p ← s·R·p + t`, `q ← R·q` (the orientation is not scaled).
-    pub fn transform(&mut self, tf: &Sim3) {
-        for p in &mut self.positions {
-            *p = tf.apply_point(p);
-        }
-        for q in &mut self.orientations {
-            *q = tf.rotation * *q;
-        }
-    }
-
-    /// A transformed copy of this track (see [`Track::transform`]).
-    pub fn transformed(&self, tf: &Sim3) -> Track {
-        let mut out = self.clone();
-        out.transform(tf);
-        out
-    }
-
     /// Add `offset` seconds to every timestamp.
     pub fn shift_time(&mut self, offset: f64) {
         for t in &mut self.stamps {
@@ -187,7 +167,7 @@ impl Track {
 impl Track {
     /// Resample at a constant `period` (seconds) from the first stamp to the
     /// last: positions linearly, orientations by slerp
-    /// ([`crate::sync::interpolate_pose`]). Samples that fall inside a gap of
+    /// ([`interpolate_pose`]). Samples that fall inside a gap of
     /// more than `max_gap` seconds between two poses are skipped (never
     /// interpolate across a hole). Returns an empty track for `period <= 0`.
     pub fn resample(&self, period: f64, max_gap: Option<f64>) -> Track {
@@ -219,7 +199,7 @@ impl Track {
             if frac > 0.0 && frac < 1.0 && max_gap.is_some_and(|g| dt > g) {
                 continue;
             }
-            let (p, q) = crate::sync::interpolate_pose(self, i, frac);
+            let (p, q) = interpolate_pose(self, i, frac);
             out.push(t, p, q);
         }
         out
@@ -260,6 +240,37 @@ impl Track {
         }
         t
     }
+}
+
+/// Spherical linear interpolation on the shorter arc.
+pub fn slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, t: f64) -> UnitQuaternion<f64> {
+    let qa = a.quaternion().coords;
+    let mut qb = b.quaternion().coords;
+    let mut dot = qa.dot(&qb);
+    if dot < 0.0 {
+        qb = -qb;
+        dot = -dot;
+    }
+    let v = if dot > 0.999_999_999 {
+        qa + (qb - qa) * t // nearly equal: linear, renormalised below
+    } else {
+        let theta = dot.min(1.0).acos();
+        let s = theta.sin();
+        qa * (((1.0 - t) * theta).sin() / s) + qb * ((t * theta).sin() / s)
+    };
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::from(v))
+}
+
+/// Interpolate `track` between poses `i` and `i+1` at fraction `frac` ∈ [0, 1]:
+/// `p = p_i + frac·(p_{i+1} − p_i)` (evo's formula) and slerp for the orientation.
+pub fn interpolate_pose(track: &Track, i: usize, frac: f64) -> (Vector3<f64>, UnitQuaternion<f64>) {
+    let p0 = track.positions[i];
+    let p1 = track.positions[i + 1];
+    let p = p0 + (p1 - p0) * frac;
+    (
+        p,
+        slerp(&track.orientations[i], &track.orientations[i + 1], frac),
+    )
 }
 
 #[cfg(test)]
@@ -329,16 +340,5 @@ mod tests {
         assert_eq!(a, Track::synthetic(100, 30.0, 5.0, 1));
         assert_ne!(a, Track::synthetic(100, 30.0, 5.0, 2));
         assert!((a.stamps[99] - (5.0 + 99.0 / 30.0)).abs() < 1e-12);
-    }
-
-    #[test]
-    fn transform_scales_positions_not_orientations() {
-        let mut t = line_track(3, 1.0);
-        let rot = UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_2);
-        let tf = Sim3::new(rot, Vector3::new(1.0, 2.0, 3.0), 2.0);
-        t.transform(&tf);
-        // (2,0,0) rotated 90° about z, scaled ×2, shifted: (1, 2+4, 3)
-        assert!((t.positions[2] - Vector3::new(1.0, 6.0, 3.0)).norm() < 1e-12);
-        assert!(t.orientations[2].angle_to(&rot) < 1e-12);
     }
 }
