@@ -13,6 +13,7 @@
 pub mod adapt;
 pub mod algos;
 pub mod archive;
+pub mod cache;
 pub mod cli;
 pub mod demo;
 pub mod evaluate;
@@ -24,6 +25,7 @@ pub mod manifest;
 pub mod nightly;
 pub mod plan;
 pub mod report;
+pub mod signals;
 pub mod store;
 pub mod study;
 pub mod synth;

@@ -42,8 +42,19 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::fetch::SourceInfo;
 use crate::manifest::datasets::{Camera, Dataset, DatasetKind, Sequence};
+
+/// Provenance of one downloaded file, recorded in `sequence.json`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SourceInfo {
+    pub file: String,
+    pub url: Option<String>,
+    pub urls: Vec<String>,
+    pub sha256: String,
+    pub size: u64,
+    #[serde(default)]
+    pub members: Vec<String>,
+}
 
 /// Everything an adapter needs.
 pub struct AdaptInput<'a> {

@@ -37,17 +37,8 @@ use crate::fsutil::write_json_atomic;
 use crate::manifest::algorithms::Algorithm;
 use crate::store::Invocation;
 
-/// The cache root for venvs and vocabularies.
-pub fn cache_root() -> PathBuf {
-    if let Some(p) = std::env::var_os("EVALCTL_CACHE") {
-        return PathBuf::from(p);
-    }
-    if let Some(p) = std::env::var_os("XDG_CACHE_HOME") {
-        return PathBuf::from(p).join("evalctl");
-    }
-    let home = std::env::var_os("HOME").unwrap_or_else(|| "/tmp".into());
-    PathBuf::from(home).join(".cache/evalctl")
-}
+// The cache root moved to `crate::cache`; re-exported for existing callers.
+pub use crate::cache::cache_root;
 
 /// A managed Python environment: its name, folder and pinned requirements.
 #[derive(Debug, Clone, PartialEq)]

@@ -428,10 +428,10 @@ pub fn train(
         .context("runner folder of the environment")?;
     // Ctrl-C / SIGTERM stop the training cleanly (temporary folder removed,
     // nothing installed, exit 130) instead of killing evalctl mid-way.
-    crate::exec::install_interrupt_handler();
+    crate::signals::install_interrupt_handler();
     let _restore = RestoreSignals;
     let stopped = || {
-        crate::exec::Interrupted(
+        crate::signals::Interrupted(
             "vocabulary training stopped, nothing installed; run the same command again".into(),
         )
     };
@@ -456,7 +456,7 @@ pub fn train(
             };
             let dir = tmp.path().join(format!("s{seed}"));
             synth::render_sequence(&cfg, &dir, &|_| {})?;
-            if crate::exec::interrupted() {
+            if crate::signals::interrupted() {
                 return Err(stopped().into());
             }
             inputs.push(dir.join("rgb"));
@@ -520,13 +520,13 @@ fn frames_per_room(n: usize) -> [usize; 3] {
 }
 
 /// `cmd.output()` that honours Ctrl-C / SIGTERM once the caller installed
-/// [`crate::exec::install_interrupt_handler`]: the child (in its own process
+/// [`crate::signals::install_interrupt_handler`]: the child (in its own process
 /// group, so the terminal's SIGINT reaches only evalctl) gets SIGTERM, then
 /// SIGKILL after 2 s, and `stopped()` is returned — the callers' temporary
 /// folders are removed on the way out and nothing is installed.
 fn output_interruptible(
     cmd: &mut Command,
-    stopped: impl Fn() -> crate::exec::Interrupted,
+    stopped: impl Fn() -> crate::signals::Interrupted,
 ) -> anyhow::Result<std::process::Output> {
     use std::io::Read;
     use std::os::unix::process::CommandExt;
@@ -566,7 +566,7 @@ fn output_interruptible(
         if let Some(st) = child.try_wait()? {
             break st;
         }
-        if crate::exec::interrupted() {
+        if crate::signals::interrupted() {
             let pgid = nix::unistd::Pid::from_raw(-(child.id() as i32));
             match term_sent {
                 None => {
@@ -600,7 +600,7 @@ struct RestoreSignals;
 
 impl Drop for RestoreSignals {
     fn drop(&mut self) {
-        crate::exec::restore_default_signals();
+        crate::signals::restore_default_signals();
     }
 }
 
@@ -648,10 +648,8 @@ pub fn install(
 
 pub use crate::fetch::asset::FetchSettings;
 
-/// The lock file of the manifest in `manifest_dir`.
-pub fn lock_path_for(manifest_dir: &Path) -> PathBuf {
-    manifest_dir.join("algorithms.lock")
-}
+// The lock file's place is the manifest's business; re-exported for existing callers.
+pub use crate::manifest::algorithms::lock_path_for;
 
 /// A short one-line reason from a fetch error: per mirror the last error
 /// without the URL repeated, mirrors with the same reason grouped.
@@ -857,7 +855,7 @@ pub fn ensure_vocabulary(
                     say(&format!("ORB vocabulary: {}", r.describe()));
                     Ok(r)
                 }
-                Err(e) if e.downcast_ref::<crate::exec::Interrupted>().is_some() => Err(e),
+                Err(e) if e.downcast_ref::<crate::signals::Interrupted>().is_some() => Err(e),
                 Err(e) if fallback => {
                     let reason = one_line(&e);
                     say(&format!(

@@ -241,7 +241,7 @@ fn build_log_dir() -> PathBuf {
     if let Some(p) = std::env::var_os("EVALCTL_BUILD_LOGS") {
         return PathBuf::from(p);
     }
-    crate::algos::cache_root().join("build-logs")
+    crate::cache::cache_root().join("build-logs")
 }
 
 /// `nobody:nogroup` on Debian, the user a root invoker's containers run as.

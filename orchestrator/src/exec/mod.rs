@@ -34,7 +34,6 @@
 
 pub mod contain;
 pub mod docker;
-pub mod ladder;
 pub mod local;
 pub mod progress;
 pub mod slurm;
@@ -53,6 +52,12 @@ use crate::manifest::algorithms::{Algorithm, Engine};
 use crate::store::{self, ExitStatus, Invocation, Owner, RunRecord, RunSpec, RunState, StopReason};
 use ladder::{LadderTarget, SignalLadder, SignalSent};
 pub use progress::Progress;
+// Interrupt handling and the signal ladder live in `crate::signals`; re-exported
+// here for the callers that name them through `exec`.
+pub use crate::signals::ladder;
+pub use crate::signals::{
+    install_interrupt_handler, interrupted, restore_default_signals, Interrupted,
+};
 
 /// How `evalctl run` dispatches runs (`--executor`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -228,52 +233,6 @@ pub struct RunOutcome {
 
 // ---------------------------------------------------------------------------
 // Cancellation
-
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-/// Work stopped by Ctrl-C / SIGTERM after cleaning up; `evalctl` exits 130.
-/// The text says what was kept and how to resume.
-#[derive(Debug, Error)]
-#[error("interrupted: {0}")]
-pub struct Interrupted(pub String);
-
-extern "C" fn on_interrupt(_: libc::c_int) {
-    // Only an atomic store: async-signal-safe.
-    INTERRUPTED.store(true, Ordering::SeqCst);
-}
-
-/// Make SIGINT and SIGTERM to evalctl cancel every [`CancelToken`] (instead of
-/// killing evalctl): runs are then stopped through their ladders and marked
-/// `interrupted`. Runners live in their own process groups, so a terminal's
-/// Ctrl-C reaches only evalctl.
-pub fn install_interrupt_handler() {
-    use nix::sys::signal::{sigaction, SaFlags, SigAction, SigHandler, SigSet};
-    let action = SigAction::new(
-        SigHandler::Handler(on_interrupt),
-        SaFlags::SA_RESTART,
-        SigSet::empty(),
-    );
-    for sig in [Signal::SIGINT, Signal::SIGTERM] {
-        // SAFETY: the handler only stores to an atomic.
-        let _ = unsafe { sigaction(sig, &action) };
-    }
-}
-
-/// Give SIGINT and SIGTERM their default meaning again (after a batch, so a
-/// library caller — `evalctl demo` — stays interruptible the usual way).
-pub fn restore_default_signals() {
-    use nix::sys::signal::{sigaction, SaFlags, SigAction, SigHandler, SigSet};
-    let action = SigAction::new(SigHandler::SigDfl, SaFlags::empty(), SigSet::empty());
-    for sig in [Signal::SIGINT, Signal::SIGTERM] {
-        // SAFETY: restoring the default disposition.
-        let _ = unsafe { sigaction(sig, &action) };
-    }
-}
-
-/// True once evalctl received SIGINT/SIGTERM (after [`install_interrupt_handler`]).
-pub fn interrupted() -> bool {
-    INTERRUPTED.load(Ordering::SeqCst)
-}
 
 /// Cancellation shared by all runs of a batch; also set by the interrupt handler.
 #[derive(Debug, Clone, Default)]

@@ -119,7 +119,7 @@ pub fn fetch_checked<T>(
     }
     let progress = Bar(bar);
     let interrupted = || -> anyhow::Error {
-        crate::exec::Interrupted(format!(
+        crate::signals::Interrupted(format!(
             "{} stopped; the partial download is kept and resumes when you run the same \
              command again",
             describe.what

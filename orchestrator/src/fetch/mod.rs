@@ -167,17 +167,9 @@ impl SequenceDir {
     }
 }
 
-/// Provenance of one downloaded file, recorded in `sequence.json`.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct SourceInfo {
-    pub file: String,
-    pub url: Option<String>,
-    pub urls: Vec<String>,
-    pub sha256: String,
-    pub size: u64,
-    #[serde(default)]
-    pub members: Vec<String>,
-}
+// `SourceInfo` is part of the canonical sequence's metadata (`crate::adapt`);
+// re-exported for the callers that name it through `fetch`.
+pub use crate::adapt::SourceInfo;
 
 /// Is the canonical sequence at `dir` complete and written by the current adapter?
 pub fn is_present(dir: &Path, kind: DatasetKind) -> bool {

@@ -107,7 +107,7 @@ pub struct ContextSpec {
 #[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HostFile {
-    /// Path relative to evalctl's cache root (`crate::algos::cache_root`).
+    /// Path relative to evalctl's cache root (`crate::cache::cache_root`).
     pub cache: String,
     /// Path inside the context.
     pub dest: String,
@@ -271,7 +271,7 @@ impl BuildContext {
                     ),
                 });
             }
-            let src = crate::algos::cache_root().join(&hf.cache);
+            let src = crate::cache::cache_root().join(&hf.cache);
             let bytes = std::fs::read(&src).map_err(|e| ContextError::ContextYaml {
                 path: spec_path.clone(),
                 message: format!(

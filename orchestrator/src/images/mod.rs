@@ -162,9 +162,9 @@ impl Images {
             log_dir: log_dir.to_path_buf(),
             wheel_cache: wheels::cache_dir(),
             source_cache: sources::cache_dir(),
-            fetch: crate::fetch::asset::FetchSettings::new(crate::algos::vocab::lock_path_for(
-                repo,
-            )),
+            fetch: crate::fetch::asset::FetchSettings::new(
+                crate::manifest::algorithms::lock_path_for(repo),
+            ),
         }
     }
 
@@ -213,7 +213,7 @@ impl Images {
                 .join()
                 .unwrap_or_else(|_| Err(anyhow::anyhow!("the source fetch thread panicked")))
         });
-        r.map_err(|e| match e.downcast::<crate::exec::Interrupted>() {
+        r.map_err(|e| match e.downcast::<crate::signals::Interrupted>() {
             Ok(i) => ImageError::Source(i.0),
             Err(e) => ImageError::Source(format!("{e:#}")),
         })

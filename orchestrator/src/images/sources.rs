@@ -27,7 +27,7 @@ use crate::manifest::algorithms::Source;
 
 /// Where source archives are cached: `<cache>/sources/`.
 pub fn cache_dir() -> PathBuf {
-    crate::algos::cache_root().join("sources")
+    crate::cache::cache_root().join("sources")
 }
 
 /// The pin of `source` if its digest is known now (the manifest's sha256,

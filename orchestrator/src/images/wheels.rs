@@ -3,7 +3,7 @@
 //! No registry is reachable from a build on these machines except PyPI on the
 //! host, so the wheels a context pins in `context.yaml` are downloaded on the
 //! host with `pip download` into a cache (`$EVALCTL_WHEEL_CACHE`, else
-//! `<cache>/wheels` with evalctl's cache root, `crate::algos::cache_root`), checked
+//! `<cache>/wheels` with evalctl's cache root, `crate::cache::cache_root`), checked
 //! against their sha256, and copied into the build context. The target
 //! interpreter and platform come from the pinned file name
 //! (`name-version-cp311-cp311-manylinux_2_28_x86_64.whl` → `--python-version
@@ -22,7 +22,7 @@ pub fn cache_dir() -> PathBuf {
     if let Some(p) = std::env::var_os("EVALCTL_WHEEL_CACHE") {
         return PathBuf::from(p);
     }
-    crate::algos::cache_root().join("wheels")
+    crate::cache::cache_root().join("wheels")
 }
 
 fn sha256_file(p: &Path) -> std::io::Result<String> {

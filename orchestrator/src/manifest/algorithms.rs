@@ -53,7 +53,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::ManifestError;
-use crate::exec::ladder::SignalLadder;
+use crate::signals::ladder::SignalLadder;
 
 /// The whole `algorithms.yaml`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -913,6 +913,11 @@ pub fn resolve_command(command: &[String], manifest_dir: &Path) -> Vec<String> {
         }
     }
     out
+}
+
+/// The lock file of the manifest in `manifest_dir`.
+pub fn lock_path_for(manifest_dir: &Path) -> PathBuf {
+    manifest_dir.join("algorithms.lock")
 }
 
 #[cfg(test)]

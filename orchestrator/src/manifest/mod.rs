@@ -83,4 +83,32 @@ mod tests {
         let text = "name: a\nsize: big\n";
         assert!(from_yaml_str::<Entry>(text, "m.yaml").is_err());
     }
+
+    #[test]
+    fn signal_ladder_parse_and_validate() {
+        use crate::signals::ladder::{Rung, SignalLadder, SignalName};
+        use nix::sys::signal::Signal;
+        use std::time::Duration;
+        let l: SignalLadder = from_yaml_str(
+            "- { signal: INT, grace: 0.1 }\n- { signal: sigkill }\n",
+            "t",
+        )
+        .expect("parse");
+        assert_eq!(l.rungs[0].signal.0, Signal::SIGINT);
+        assert_eq!(l.rungs[1].grace, 2.0);
+        assert!(l.validate().is_ok());
+        assert!((l.total_grace().as_secs_f64() - 2.1).abs() < 1e-9);
+        let bad = SignalLadder {
+            rungs: vec![Rung {
+                signal: SignalName(Signal::SIGTERM),
+                grace: 1.0,
+            }],
+        };
+        assert!(bad.validate().unwrap_err().contains("SIGKILL"));
+        assert!("SIGFOO".parse::<SignalName>().is_err());
+        assert_eq!(
+            SignalLadder::default().total_grace(),
+            Duration::from_secs(9)
+        );
+    }
 }

@@ -429,8 +429,8 @@ pub fn decide(existing: Option<&Result<RunRecord, StoreError>>, mode: Mode) -> D
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::exec::ladder::SignalLadder;
     use crate::manifest::algorithms::{Alignment, Limits};
+    use crate::signals::ladder::SignalLadder;
     use crate::store::{Invocation, Owner};
 
     fn spec() -> RunSpec {

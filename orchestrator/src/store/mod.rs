@@ -31,8 +31,8 @@ use chrono::{DateTime, Utc};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::exec::ladder::{SignalLadder, SignalSent};
 use crate::manifest::algorithms::{Alignment, Engine, Limits};
+use crate::signals::ladder::{SignalLadder, SignalSent};
 pub use lock::{Liveness, Owner, ResultsLock};
 
 /// File names inside a run directory.

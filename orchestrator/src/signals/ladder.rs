@@ -10,8 +10,8 @@
 //!
 //! The ladder is engine-neutral: [`SignalLadder::climb`] drives any
 //! [`LadderTarget`] — a run's whole process tree for `local` (its cgroup, or its
-//! tracked members: see [`super::contain`]), a container for `docker` (the kill API). It is used on a timeout, on the idle watchdog, and
-//! when evalctl itself is interrupted (see [`super::supervise`]).
+//! tracked members: see [`crate::exec::contain`]), a container for `docker` (the kill API). It is used on a timeout, on the idle watchdog, and
+//! when evalctl itself is interrupted (see [`crate::exec::supervise`]).
 //!
 //! In `algorithms.yaml` a ladder is written as a list:
 //!
@@ -260,30 +260,5 @@ mod tests {
         assert_eq!(t.received, vec![Signal::SIGINT, Signal::SIGTERM]);
         assert_eq!(c.sent.len(), 2);
         assert_eq!(c.sent[1].signal.as_str(), "SIGTERM");
-    }
-
-    #[test]
-    fn parse_and_validate() {
-        let l: SignalLadder = crate::manifest::from_yaml_str(
-            "- { signal: INT, grace: 0.1 }\n- { signal: sigkill }\n",
-            "t",
-        )
-        .expect("parse");
-        assert_eq!(l.rungs[0].signal.0, Signal::SIGINT);
-        assert_eq!(l.rungs[1].grace, 2.0);
-        assert!(l.validate().is_ok());
-        assert!((l.total_grace().as_secs_f64() - 2.1).abs() < 1e-9);
-        let bad = SignalLadder {
-            rungs: vec![Rung {
-                signal: SignalName(Signal::SIGTERM),
-                grace: 1.0,
-            }],
-        };
-        assert!(bad.validate().unwrap_err().contains("SIGKILL"));
-        assert!("SIGFOO".parse::<SignalName>().is_err());
-        assert_eq!(
-            SignalLadder::default().total_grace(),
-            Duration::from_secs(9)
-        );
     }
 }
