@@ -10,7 +10,7 @@
 //!    Python environment (the pinned `pyorbslam3` wheel) and the ORB
 //!    vocabulary, once;
 //! 3. **execution + analysis** — `evalctl run` itself
-//!    ([`crate::cli::runs::RunArgs`]): plan algorithms × sequence × trials with
+//!    ([`crate::batch::RunArgs`]): plan algorithms × sequence × trials with
 //!    run keys, execute on the local executor bounded by timeout, watchdog and
 //!    signal ladder, and hand every run to the analysis (metrics.json);
 //! 4. **summary** — from the results store alone (run.json + metrics.json):
@@ -30,7 +30,7 @@ use std::collections::BTreeMap;
 
 use anyhow::bail;
 
-use crate::cli::runs::{RunArgs, SlurmArgs};
+use crate::batch::{RunArgs, SlurmArgs};
 use crate::exec::ExecutorKind;
 use crate::fetch::{ensure_sequences, FetchOptions, SequenceSelection};
 use crate::manifest::algorithms::AlgorithmsManifest;
@@ -306,7 +306,7 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
     // `planned`: exactly the runs this configuration plans. Runs of an earlier
     // one (another vocabulary, other parameters, more trials) stay in the tree
     // but are not mixed into the figures.
-    let (runs_exit, planned) = crate::cli::runs::run_batch(args)?;
+    let (runs_exit, planned) = crate::batch::run_batch(args)?;
 
     say("[4/4] summary");
     let rows = summarise(&planned, &o.algorithms);

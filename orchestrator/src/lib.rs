@@ -13,6 +13,7 @@
 pub mod adapt;
 pub mod algos;
 pub mod archive;
+pub mod batch;
 pub mod cache;
 pub mod cli;
 pub mod demo;

@@ -33,6 +33,7 @@
 
 pub mod charts;
 pub mod collect;
+pub mod compare;
 pub mod confidence;
 pub mod format;
 pub mod pages;
@@ -514,7 +515,7 @@ pub struct Report {
     pub charts: Vec<ChartFile>,
     /// Extra sections (the nightly comparison), rendered after the tables.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub nightly: Option<crate::nightly::Comparison>,
+    pub nightly: Option<compare::Comparison>,
     /// Rankings with confidence, one per table ([`confidence`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub confidence: Vec<confidence::TableConfidence>,
@@ -746,7 +747,7 @@ pub fn generate(opts: &ReportOptions) -> Result<ReportOutput, ReportError> {
 /// [`generate`] with an optional nightly comparison section.
 pub fn generate_with(
     opts: &ReportOptions,
-    nightly: Option<crate::nightly::Comparison>,
+    nightly: Option<compare::Comparison>,
 ) -> Result<ReportOutput, ReportError> {
     let valid = !opts.name.is_empty()
         && opts.name != "."

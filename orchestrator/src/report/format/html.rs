@@ -108,7 +108,7 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
             .unwrap_or_default(),
     );
     if let Some(n) = &r.nightly {
-        o.push_str(&crate::nightly::render_html(n));
+        o.push_str(&crate::report::compare::render_html(n));
     }
     for dataset in r.datasets() {
         let _ = writeln!(

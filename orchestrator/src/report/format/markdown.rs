@@ -51,7 +51,7 @@ pub fn render(r: &Report) -> String {
             .unwrap_or_default()
     );
     if let Some(n) = &r.nightly {
-        o.push_str(&crate::nightly::render_markdown(n));
+        o.push_str(&crate::report::compare::render_markdown(n));
     }
     for t in &r.tables {
         let _ = writeln!(o, "## {}\n", esc(&t.title()));
