@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod analysis;
+pub mod bench;
 pub mod datasets;
 pub mod demo;
 pub mod images;
