@@ -5,7 +5,7 @@
 //!
 //! 1. **datasets** — [`crate::fetch::ensure_sequences`] on the `synthetic`
 //!    dataset of `datasets.yaml`: its adapter renders the sequence with
-//!    [`crate::synth`] (once; later demos reuse it);
+//!    [`crate::adapt::synth`] (once; later demos reuse it);
 //! 2. **installation** — [`crate::algos::prepare`] creates the algorithms'
 //!    Python environment (the pinned `pyorbslam3` wheel) and the ORB
 //!    vocabulary, once;

@@ -23,10 +23,11 @@ pub mod fetch;
 pub mod fsutil;
 pub mod images;
 pub mod manifest;
+#[cfg(test)]
+mod module_graph;
 pub mod nightly;
 pub mod plan;
 pub mod report;
 pub mod signals;
 pub mod store;
 pub mod study;
-pub mod synth;

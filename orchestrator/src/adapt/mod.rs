@@ -34,6 +34,7 @@ pub mod euroc;
 pub mod icl_nuim;
 pub mod kitti;
 pub mod local;
+pub mod synth;
 pub mod tum;
 
 use std::io::Read;
@@ -257,7 +258,7 @@ pub fn adapt_sequence(input: &AdaptInput) -> Result<SequenceMeta, AdaptError> {
         DatasetKind::Kitti => kitti::adapt(input)?,
         DatasetKind::Local => local::adapt(input)?,
         // Rendered by the synth module from the sequence's `params`.
-        DatasetKind::Synthetic => crate::synth::adapt(input)?,
+        DatasetKind::Synthetic => crate::adapt::synth::adapt(input)?,
     };
     let calib_path = input.out.join("calibration.yaml");
     crate::fsutil::write_atomic(&calib_path, adapted.calibration.to_yaml().as_bytes())

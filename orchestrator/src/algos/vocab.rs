@@ -49,8 +49,8 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::{cache_root, PythonEnv};
+use crate::adapt::synth::{self, SynthConfig};
 use crate::manifest::algorithms::Asset;
-use crate::synth::{self, SynthConfig};
 
 /// Branching factor and depth of the default vocabulary (the official ones).
 pub const K: usize = 10;

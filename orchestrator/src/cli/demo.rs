@@ -7,9 +7,9 @@ use std::process::ExitCode;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::adapt::synth::{self, SynthConfig};
 use crate::algos::vocab::{self, VocabSource};
 use crate::manifest::algorithms::AlgorithmsManifest;
-use crate::synth::{self, SynthConfig};
 
 /// Options of `evalctl synth`.
 #[derive(Debug, Args)]

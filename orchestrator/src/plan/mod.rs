@@ -589,4 +589,97 @@ mod tests {
             Decision::Skip(_)
         ));
     }
+
+    /// (Moved from `algos`: it plans runs, and `plan` depends on `algos`.)
+    #[test]
+    fn the_vocabulary_digest_is_part_of_the_run_key_and_build_identity() {
+        use crate::algos::{vocab, vocabulary_binding};
+        use crate::manifest::algorithms::AlgorithmsManifest;
+        use sha2::{Digest, Sha256};
+        use std::path::{Path, PathBuf};
+        let d = tempfile::tempdir().expect("tempdir");
+        let runner = d.path().join("runners/orb_slam3");
+        std::fs::create_dir_all(&runner).expect("mkdir");
+        std::fs::write(runner.join("run"), "#!/bin/sh\n").expect("runner");
+        std::fs::write(runner.join("requirements.txt"), "numpy==2\n").expect("reqs");
+        let (a, b) = (d.path().join("a.txt"), d.path().join("b.txt"));
+        std::fs::write(&a, "10 6  0 0\na").expect("a");
+        std::fs::write(&b, "10 6  0 0\nb").expect("b");
+        let text = |voc: &Path| {
+            format!(
+                "algorithms:\n  orb:\n    description: x\n    sensor: mono\n    executors: [local]\n    \
+                 local: {{command: [runners/orb_slam3/run]}}\n    parameters: {{vocabulary: {}}}\n  \
+                 other:\n    description: y\n    sensor: mono\n    executors: [local]\n    \
+                 local: {{command: [runners/orb_slam3/run]}}\n",
+                voc.display()
+            )
+        };
+        let seq = crate::plan::SequenceInfo {
+            dataset: "d".into(),
+            name: "s".into(),
+            dir: d.path().join("s"),
+            sha256: "seq".into(),
+            duration_s: 1.0,
+            tags: vec![],
+        };
+        let plan_with = |voc: &Path| {
+            let m = AlgorithmsManifest::from_str_labeled(&text(voc), "a.yaml").expect("manifest");
+            let algo = m.get("orb").expect("orb");
+            use crate::exec::Executor;
+            let prep = crate::exec::local::LocalExecutor::new()
+                .prepare("orb", algo, d.path())
+                .expect("prepare");
+            let prepared = [("orb".to_string(), prep)].into_iter().collect();
+            let runs = crate::plan::plan(
+                &m,
+                &["orb".to_string()],
+                std::slice::from_ref(&seq),
+                1,
+                &prepared,
+                d.path(),
+            )
+            .expect("plan");
+            if let Invocation::Local { env, .. } = &runs[0].spec.invocation {
+                assert_eq!(
+                    env.get("EVALCTL_ORB_VOCAB").map(PathBuf::from),
+                    Some(std::path::absolute(voc).expect("abs"))
+                );
+                assert_eq!(
+                    env.get("EVALCTL_ORB_VOCAB_SHA256").cloned(),
+                    vocab::sha256_file(voc).ok()
+                );
+            }
+            (runs[0].key.clone(), runs[0].spec.build_identity.clone())
+        };
+        let (ka, ia) = plan_with(&a);
+        let (kb, ib) = plan_with(&b);
+        let sha_a = hex::encode(Sha256::digest(std::fs::read(&a).expect("a")));
+        assert!(ia.ends_with(&format!("+vocabulary:sha256:{sha_a}")), "{ia}");
+        assert!(
+            ib.contains("+vocabulary:sha256:") && !ib.contains(&sha_a),
+            "{ib}"
+        );
+        assert_ne!(ka, kb);
+        // The same path with other bytes: another key (the parameter, hence
+        // the path, is in the key too; the content is what this adds).
+        std::fs::write(&a, "10 6  0 0\nchanged").expect("rewrite a");
+        assert_ne!(plan_with(&a).0, ka);
+        let (km, im) = plan_with(&d.path().join("absent.txt"));
+        assert!(im.ends_with("+vocabulary:missing") && km != ka, "{im}");
+        // A runner without a vocabulary keeps its plain identity.
+        let m = AlgorithmsManifest::from_str_labeled(
+            &text(&a).replace(
+                "runners/orb_slam3/run]}\n    parameters",
+                "/bin/true]}\n    parameters",
+            ),
+            "a.yaml",
+        )
+        .expect("manifest");
+        let algo = m.get("orb").expect("orb");
+        let inv = Invocation::Local {
+            command: vec!["/bin/true".into()],
+            env: Default::default(),
+        };
+        assert_eq!(vocabulary_binding(algo, &algo.parameters, &inv), None);
+    }
 }
