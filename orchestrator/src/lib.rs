@@ -13,6 +13,8 @@
 pub mod adapt;
 pub mod algos;
 pub mod archive;
+pub mod batch;
+pub mod cache;
 pub mod cli;
 pub mod demo;
 pub mod evaluate;
@@ -21,9 +23,11 @@ pub mod fetch;
 pub mod fsutil;
 pub mod images;
 pub mod manifest;
+#[cfg(test)]
+mod module_graph;
 pub mod nightly;
 pub mod plan;
 pub mod report;
+pub mod signals;
 pub mod store;
 pub mod study;
-pub mod synth;

@@ -34,6 +34,7 @@ pub mod euroc;
 pub mod icl_nuim;
 pub mod kitti;
 pub mod local;
+pub mod synth;
 pub mod tum;
 
 use std::io::Read;
@@ -42,8 +43,19 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::fetch::SourceInfo;
 use crate::manifest::datasets::{Camera, Dataset, DatasetKind, Sequence};
+
+/// Provenance of one downloaded file, recorded in `sequence.json`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SourceInfo {
+    pub file: String,
+    pub url: Option<String>,
+    pub urls: Vec<String>,
+    pub sha256: String,
+    pub size: u64,
+    #[serde(default)]
+    pub members: Vec<String>,
+}
 
 /// Everything an adapter needs.
 pub struct AdaptInput<'a> {
@@ -246,7 +258,7 @@ pub fn adapt_sequence(input: &AdaptInput) -> Result<SequenceMeta, AdaptError> {
         DatasetKind::Kitti => kitti::adapt(input)?,
         DatasetKind::Local => local::adapt(input)?,
         // Rendered by the synth module from the sequence's `params`.
-        DatasetKind::Synthetic => crate::synth::adapt(input)?,
+        DatasetKind::Synthetic => crate::adapt::synth::adapt(input)?,
     };
     let calib_path = input.out.join("calibration.yaml");
     crate::fsutil::write_atomic(&calib_path, adapted.calibration.to_yaml().as_bytes())
