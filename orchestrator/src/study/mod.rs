@@ -367,7 +367,9 @@ fn run_trial(cfg: &StudyConfig, track: usize, transform: usize) -> TrialOutcome 
                 // Keyed by the cell's values, not its grid position: a cell gives the
                 // same numbers whatever the rest of the grid is.
                 let seed = mix(&[trial.seed, sigma.to_bits(), pct.to_bits(), *preset as u64]);
-                if let Ok(r) = preset.register(&src, &dst, &Fit::SIM3, seed) {
+                // The study knows its noise: `gnc-tls` bounds residuals by 4σ.
+                let method = preset.method_for_noise(Some(sigma));
+                if let Ok(r) = method.register(&src, &dst, &Fit::SIM3, seed) {
                     out[cell_index(cfg, p, s, f)] = (
                         point_error(&r.transform, &trial.transform, &trial.track),
                         residual(&r.transform, &trial.transform),

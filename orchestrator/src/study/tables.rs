@@ -161,6 +161,10 @@ fn value(r: &StudyResult, p: Preset, s: f64, f: f64, q: Quantity) -> Option<f64>
 ///    least 90 % of their trials fail. The mechanism: the threshold is the 25th
 ///    percentile of the LS residuals, which lies among the inliers' residuals
 ///    only while at least ~25 % of the points are inliers.
+/// 4. Not the thesis's but issue 16's goal for our GNC-TLS (`gnc-tls`): at
+///    σ = 0.5 dm it fails in ≤ 2 % of the trials at 80 % outliers and ≤ 25 % at
+///    95 %, and below 50 % outliers its mean point error is nowhere above
+///    gRANSAC²\*(25%)'s. Checked only when `gnc-tls` is in the study.
 ///
 /// A finding whose cells are not in the grid is reported as not holding.
 pub fn findings(r: &StudyResult) -> Vec<Finding> {
@@ -188,6 +192,7 @@ pub fn findings(r: &StudyResult) -> Vec<Finding> {
         .config
         .presets
         .iter()
+        .filter(|p| p.in_thesis())
         .filter_map(|&p| value(r, p, s2, 50.0, Quantity::PointErrorMean).map(|v| (p, v)))
         .collect();
     ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
@@ -245,6 +250,60 @@ pub fn findings(r: &StudyResult) -> Vec<Finding> {
             fmt_value(fixed80)
         ),
     });
+
+    // 4.
+    if r.config.presets.contains(&Preset::GncTls) {
+        let fail = |f| value(r, Preset::GncTls, s2, f, Quantity::FailureRate);
+        let below: Vec<f64> = r
+            .config
+            .outlier_percents
+            .iter()
+            .copied()
+            .filter(|&f| f < 50.0)
+            .collect();
+        let mut worse = Vec::new();
+        let mut compared = 0;
+        for &f in &below {
+            let g = value(r, Preset::GncTls, s2, f, Quantity::PointErrorMean);
+            let b = value(
+                r,
+                Preset::GRansac2Star25pct,
+                s2,
+                f,
+                Quantity::PointErrorMean,
+            );
+            if let (Some(g), Some(b)) = (g, b) {
+                compared += 1;
+                if g > b {
+                    worse.push(format!(
+                        "{f} %: {} vs {}",
+                        fmt_value(Some(g)),
+                        fmt_value(Some(b))
+                    ));
+                }
+            }
+        }
+        let holds = matches!((fail(80.0), fail(95.0)), (Some(a), Some(b)) if a <= 0.02 && b <= 0.25)
+            && compared > 0
+            && worse.is_empty();
+        out.push(Finding {
+            statement: "GNC-TLS (not in the thesis) fails ≤ 2 % at 80 % and ≤ 25 % at 95 % \
+                        outliers, σ = 0.5 dm, with no larger error than gRANSAC²*(25%) below 50 %"
+                .into(),
+            holds,
+            evidence: format!(
+                "failure rate {} at 80 %, {} at 95 %; mean point error above gRANSAC²*(25%)'s \
+                 below 50 %: {} (of {compared} compared cells)",
+                fmt_value(fail(80.0)),
+                fmt_value(fail(95.0)),
+                if worse.is_empty() {
+                    "none".to_string()
+                } else {
+                    worse.join(", ")
+                }
+            ),
+        });
+    }
     out
 }
 

@@ -6,6 +6,7 @@
 //! [`umeyama`]; robust variants build on it.
 
 pub mod align;
+pub mod gnc;
 pub mod presets;
 pub mod ransac;
 pub mod robust;

@@ -12,6 +12,7 @@
 //! | `ncransac-5cm-1m`     | ncRANSAC(5cm/1m) | exponential fitness (7.16), kernel 5 cm, cut at 1 m |
 //! | `gransac22-5cm-1m`    | gRANSAC²'²(5cm/1m) | double threshold (7.17): squared error truncated at 1 m, consensus 5 cm |
 //! | `gransac2-star-25pct` | gRANSAC²*(25%)   | truncated squared error, τ = 25th percentile, + LS* filter |
+//! | `gnc-tls`             | GNC-TLS (ours, not in the thesis) | scale vote + maximum clique, then GNC with a truncated LS cost ([`super::gnc`]), c̄ = 4σ or 0.2 m |
 //!
 //! The mapping of the names to the fitness equations is our reading of the
 //! thesis (its text is not available here): "g" is the generic RANSAC of
@@ -29,6 +30,7 @@ use std::str::FromStr;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::gnc::GncConfig;
 use super::ransac::{Fitness, RansacConfig, Threshold};
 use super::robust::{filtered_least_squares, least_squares, OutlierFilter, Registration};
 use super::scale::Fit;
@@ -62,11 +64,22 @@ pub enum Preset {
     GRansac22_5cm1m,
     #[serde(rename = "gransac2-star-25pct")]
     GRansac2Star25pct,
+    /// Not in the thesis: GNC-TLS with the TEASER-style initialisation.
+    #[serde(rename = "gnc-tls")]
+    GncTls,
 }
 
+/// The TLS bound of `gnc-tls` per unit of noise σ (per axis): `c̄ = 4σ`. The
+/// residual norm of an inlier is σ·χ₃, and P(χ₃ > 4) ≈ 0.1 %.
+pub const GNC_BOUND_PER_SIGMA: f64 = 4.0;
+/// The TLS bound of `gnc-tls` when the noise is unknown: 0.2 m (4σ at σ = 5 cm).
+pub const GNC_DEFAULT_BOUND: f64 = 0.2;
+/// The smallest TLS bound derived from a noise level (σ = 0 still gets 1 cm).
+pub const GNC_MIN_BOUND: f64 = 0.01;
+
 impl Preset {
-    /// All presets, in the appendix's order.
-    pub const ALL: [Preset; 10] = [
+    /// All presets: the appendix's ten in its order, then ours.
+    pub const ALL: [Preset; 11] = [
         Preset::Ls,
         Preset::LsStar,
         Preset::Ls2Star,
@@ -77,7 +90,13 @@ impl Preset {
         Preset::NcRansac5cm1m,
         Preset::GRansac22_5cm1m,
         Preset::GRansac2Star25pct,
+        Preset::GncTls,
     ];
+
+    /// True for the ten methods of the thesis's appendix (false for ours).
+    pub fn in_thesis(&self) -> bool {
+        *self != Preset::GncTls
+    }
 
     /// The ASCII name used on the command line.
     pub fn cli_name(&self) -> &'static str {
@@ -92,6 +111,7 @@ impl Preset {
             Preset::NcRansac5cm1m => "ncransac-5cm-1m",
             Preset::GRansac22_5cm1m => "gransac22-5cm-1m",
             Preset::GRansac2Star25pct => "gransac2-star-25pct",
+            Preset::GncTls => "gnc-tls",
         }
     }
 
@@ -108,6 +128,7 @@ impl Preset {
             Preset::NcRansac5cm1m => "ncRANSAC(5cm/1m)",
             Preset::GRansac22_5cm1m => "gRANSAC²'²(5cm/1m)",
             Preset::GRansac2Star25pct => "gRANSAC²*(25%)",
+            Preset::GncTls => "GNC-TLS",
         }
     }
 
@@ -117,6 +138,19 @@ impl Preset {
             self,
             Preset::GRansac25pct | Preset::GRansacStar25pct | Preset::GRansac2Star25pct
         )
+    }
+
+    /// The method this preset names, for data of a known noise level σ
+    /// (metres per axis): `gnc-tls` then bounds inlier residuals by
+    /// `max(4σ, 1 cm)` instead of [`GNC_DEFAULT_BOUND`]. The other presets do
+    /// not use σ.
+    pub fn method_for_noise(&self, sigma: Option<f64>) -> Method {
+        match (self, sigma) {
+            (Preset::GncTls, Some(s)) if s.is_finite() && s >= 0.0 => {
+                Method::Gnc(GncConfig::new((GNC_BOUND_PER_SIGMA * s).max(GNC_MIN_BOUND)))
+            }
+            _ => self.method(),
+        }
     }
 
     /// The method this preset names.
@@ -156,6 +190,7 @@ impl Preset {
             Preset::GRansac2Star25pct => {
                 Method::Ransac(RansacConfig::new(Fitness::TruncatedSquared, adaptive).starred(star))
             }
+            Preset::GncTls => Method::Gnc(GncConfig::new(GNC_DEFAULT_BOUND)),
         }
     }
 
@@ -194,7 +229,7 @@ impl FromStr for Preset {
     }
 }
 
-/// A registration method: plain LS, filtered LS, or a RANSAC.
+/// A registration method: plain LS, filtered LS, a RANSAC, or GNC-TLS.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
     LeastSquares,
@@ -203,6 +238,8 @@ pub enum Method {
         max_rounds: usize,
     },
     Ransac(RansacConfig),
+    /// GNC-TLS ([`super::gnc`]).
+    Gnc(GncConfig),
 }
 
 impl Method {
@@ -220,6 +257,7 @@ impl Method {
                 filtered_least_squares(src, dst, fit, filter, *max_rounds, None)
             }
             Method::Ransac(cfg) => cfg.register(src, dst, fit, seed),
+            Method::Gnc(cfg) => cfg.register(src, dst, fit),
         }
     }
 }

@@ -134,6 +134,74 @@ pub fn umeyama(
     }
     cov *= inv_n;
     sigma_x *= inv_n;
+    closed_form(cov, sigma_x, mu_x, mu_y, with_scale)
+}
+
+/// Weighted Umeyama: minimise `Σ w_i ‖y_i − (s·R·x_i + t)‖²` (`w_i ≥ 0`).
+///
+/// The same closed form with weighted means `μx = Σ w_i x_i / W`, weighted
+/// cross-covariance `Σxy = (1/W) Σ w_i (y_i − μy)(x_i − μx)ᵀ` and spread
+/// `σx² = (1/W) Σ w_i ‖x_i − μx‖²` (`W = Σ w_i`). Equal weights give
+/// [`umeyama`]. Needs at least three pairs of positive weight; negative or
+/// non-finite weights count as 0. The non-minimal solver of GNC
+/// ([`super::gnc`]).
+pub fn weighted_umeyama(
+    src: &[Vector3<f64>],
+    dst: &[Vector3<f64>],
+    weights: &[f64],
+    with_scale: bool,
+) -> Result<Sim3, RegistrationError> {
+    let n = src.len().min(dst.len()).min(weights.len());
+    let w = |i: usize| {
+        let v = weights[i];
+        if v.is_finite() && v > 0.0 {
+            v
+        } else {
+            0.0
+        }
+    };
+    let positive = (0..n).filter(|&i| w(i) > 0.0).count();
+    if positive < 3 {
+        return Err(RegistrationError::TooFewPoints {
+            needed: 3,
+            got: positive,
+        });
+    }
+    let total: f64 = (0..n).map(w).sum();
+    let inv_w = 1.0 / total;
+    let mut mu_x = Vector3::zeros();
+    let mut mu_y = Vector3::zeros();
+    for i in 0..n {
+        mu_x += src[i] * w(i);
+        mu_y += dst[i] * w(i);
+    }
+    mu_x *= inv_w;
+    mu_y *= inv_w;
+    let mut cov = Matrix3::zeros();
+    let mut sigma_x = 0.0;
+    for i in 0..n {
+        let wi = w(i);
+        if wi == 0.0 {
+            continue;
+        }
+        let dx = src[i] - mu_x;
+        let dy = dst[i] - mu_y;
+        cov += dy * dx.transpose() * wi;
+        sigma_x += dx.norm_squared() * wi;
+    }
+    cov *= inv_w;
+    sigma_x *= inv_w;
+    closed_form(cov, sigma_x, mu_x, mu_y, with_scale)
+}
+
+/// The SVD step shared by [`umeyama`] and [`weighted_umeyama`].
+fn closed_form(
+    cov: Matrix3<f64>,
+    sigma_x: f64,
+    mu_x: Vector3<f64>,
+    mu_y: Vector3<f64>,
+    with_scale: bool,
+) -> Result<Sim3, RegistrationError> {
     if sigma_x <= f64::MIN_POSITIVE {
         return Err(RegistrationError::ZeroSpread);
     }
@@ -252,6 +320,58 @@ mod tests {
         assert!((est.scale - tf.scale).abs() < 1e-12);
         assert!(est.rotation.angle_to(&tf.rotation) < 1e-12);
         assert!((est.translation - tf.translation).norm() < 1e-12);
+    }
+
+    #[test]
+    fn weighted_umeyama_with_equal_weights_is_umeyama() {
+        let tf = Sim3::new(
+            UnitQuaternion::from_euler_angles(-0.9, 0.5, 1.3),
+            Vector3::new(-2.0, 0.5, 7.0),
+            3.1,
+        );
+        let src: Vec<Vector3<f64>> = (0..30)
+            .map(|i| {
+                let f = i as f64;
+                Vector3::new((0.7 * f).sin(), f.cos() * 1.5, 0.1 * f)
+            })
+            .collect();
+        // Noisy targets, so the fit is not exact and the comparison is real.
+        let dst: Vec<Vector3<f64>> = src
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let f = i as f64;
+                tf.apply_point(p)
+                    + Vector3::new((3.1 * f).sin(), (1.7 * f).cos(), (2.3 * f).sin()) * 0.05
+            })
+            .collect();
+        for with_scale in [true, false] {
+            let a = umeyama(&src, &dst, with_scale).expect("fit");
+            for w in [1.0, 0.37] {
+                let b = weighted_umeyama(&src, &dst, &vec![w; src.len()], with_scale).expect("fit");
+                assert!(a.rotation.angle_to(&b.rotation) < 1e-12);
+                assert!((a.scale - b.scale).abs() < 1e-12);
+                assert!((a.translation - b.translation).norm() < 1e-12);
+            }
+        }
+        // Zero weights drop pairs: weighting a subset 1 and the rest 0 is the
+        // subset's fit, and a wrecked pair of weight 0 does not matter.
+        let mut bad = dst.clone();
+        bad[3] += Vector3::new(50.0, 0.0, 0.0);
+        let mut w = vec![1.0; src.len()];
+        w[3] = 0.0;
+        let sub: Vec<usize> = (0..src.len()).filter(|&i| i != 3).collect();
+        let xs: Vec<_> = sub.iter().map(|&i| src[i]).collect();
+        let ys: Vec<_> = sub.iter().map(|&i| dst[i]).collect();
+        let a = umeyama(&xs, &ys, true).expect("fit");
+        let b = weighted_umeyama(&src, &bad, &w, true).expect("fit");
+        assert!(a.rotation.angle_to(&b.rotation) < 1e-12);
+        assert!((a.scale - b.scale).abs() < 1e-12);
+        assert!((a.translation - b.translation).norm() < 1e-12);
+        assert!(matches!(
+            weighted_umeyama(&src, &dst, &[1.0, 1.0, 0.0], true),
+            Err(RegistrationError::TooFewPoints { got: 2, .. })
+        ));
     }
 
     #[test]
