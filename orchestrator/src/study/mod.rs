@@ -460,6 +460,7 @@ pub fn write_outputs(
         "failure_point_error": FAILURE_POINT_ERROR,
         "interrupted": r.interrupted,
         "findings": tables::findings(r),
+        "gnc_goal": tables::gnc_goal(r),
         "cells": r.cells,
     });
     put(

@@ -161,7 +161,7 @@ fn value(r: &StudyResult, p: Preset, s: f64, f: f64, q: Quantity) -> Option<f64>
 ///    least 90 % of their trials fail. The mechanism: the threshold is the 25th
 ///    percentile of the LS residuals, which lies among the inliers' residuals
 ///    only while at least ~25 % of the points are inliers.
-/// 4. Not the thesis's but issue 16's goal for our GNC-TLS (`gnc-tls`): at
+/// 4. (In [`gnc_goal`], not checked here.) Not the thesis's but issue 16's goal for our GNC-TLS (`gnc-tls`): at
 ///    σ = 0.5 dm it fails in ≤ 2 % of the trials at 80 % outliers and ≤ 25 % at
 ///    95 %, and below 50 % outliers its mean point error is nowhere above
 ///    gRANSAC²\*(25%)'s. Checked only when `gnc-tls` is in the study.
@@ -251,8 +251,17 @@ pub fn findings(r: &StudyResult) -> Vec<Finding> {
         ),
     });
 
-    // 4.
-    if r.config.presets.contains(&Preset::GncTls) {
+    out
+}
+
+/// Issue 16's goal for GNC-TLS (finding 4 of the list above; not one of the
+/// thesis's findings, so `--check` does not test it). `None` without `gnc-tls`.
+pub fn gnc_goal(r: &StudyResult) -> Option<Finding> {
+    let s2 = CASE_B2_NOISE;
+    if !r.config.presets.contains(&Preset::GncTls) {
+        return None;
+    }
+    {
         let fail = |f| value(r, Preset::GncTls, s2, f, Quantity::FailureRate);
         let below: Vec<f64> = r
             .config
@@ -286,7 +295,7 @@ pub fn findings(r: &StudyResult) -> Vec<Finding> {
         let holds = matches!((fail(80.0), fail(95.0)), (Some(a), Some(b)) if a <= 0.02 && b <= 0.25)
             && compared > 0
             && worse.is_empty();
-        out.push(Finding {
+        Some(Finding {
             statement: "GNC-TLS (not in the thesis) fails ≤ 2 % at 80 % and ≤ 25 % at 95 % \
                         outliers, σ = 0.5 dm, with no larger error than gRANSAC²*(25%) below 50 %"
                 .into(),
@@ -302,9 +311,8 @@ pub fn findings(r: &StudyResult) -> Vec<Finding> {
                     worse.join(", ")
                 }
             ),
-        });
+        })
     }
-    out
 }
 
 /// The study's summary in Markdown: configuration, findings, case tables.
@@ -337,6 +345,16 @@ pub fn summary_markdown(r: &StudyResult) -> String {
             if f.holds { "x" } else { " " },
             f.statement,
             f.evidence
+        );
+    }
+    if let Some(g) = gnc_goal(r) {
+        let _ = writeln!(md, "\n## Beyond the thesis\n");
+        let _ = writeln!(
+            md,
+            "- [{}] {} — {}",
+            if g.holds { "x" } else { " " },
+            g.statement,
+            g.evidence
         );
     }
     md.push('\n');
