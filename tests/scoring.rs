@@ -575,7 +575,8 @@ fn register_refuses_a_transform_that_is_not_a_similarity() {
 
 /// The appendix's findings on a reduced study (the debug build; the default
 /// 100 × 20 is a release-mode command): 10 × 10 trials per cell, the full
-/// outlier grid, the two noise levels of cases B-I and B-II, all ten methods.
+/// outlier grid, the two noise levels of cases B-I and B-II, all eleven methods (the
+/// thesis's ten + GNC-TLS).
 #[test]
 fn bench_registration_reproduces_the_appendix_findings() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -606,12 +607,20 @@ fn bench_registration_reproduces_the_appendix_findings() {
     let findings = study["findings"].as_array().expect("findings");
     assert_eq!(findings.len(), 3);
     assert!(findings.iter().all(|f| f["holds"] == true), "{findings:?}");
-    assert_eq!(study["cells"].as_array().expect("cells").len(), 10 * 2 * 15);
+    assert_eq!(study["cells"].as_array().expect("cells").len(), 11 * 2 * 15);
+    assert!(
+        study.get("gnc_goal").is_some(),
+        "the GNC-TLS goal is reported"
+    );
 
     // The tables: B-I / B-II in Markdown and CSV, one row per method.
     let csv = std::fs::read_to_string(out.join("case_B-II_point_error.csv")).expect("csv");
     let rows: Vec<&str> = csv.lines().collect();
-    assert_eq!(rows.len(), 11);
+    assert_eq!(rows.len(), 12, "a header and one row per method");
+    assert!(
+        rows.iter().any(|r| r.split(',').nth(1) == Some("gnc-tls")),
+        "{csv}"
+    );
     assert_eq!(rows[0].split(',').count(), 2 + 15);
     let md = std::fs::read_to_string(out.join("case_B-I_point_error.md")).expect("md");
     assert!(md.contains("| gRANSAC²*(25%) |") && md.contains("95%"));
@@ -667,7 +676,7 @@ fn bench_registration_reproduces_the_appendix_findings() {
     };
     let a = pick(std::fs::read_to_string(out.join("cells.csv")).expect("a"));
     let b = pick(std::fs::read_to_string(out2.join("cells.csv")).expect("b"));
-    assert_eq!(a.len(), 20);
+    assert_eq!(a.len(), 2 * 11, "two outlier rates × eleven methods");
     assert_eq!(a, b);
 }
 

@@ -133,7 +133,7 @@ pub enum Command {
         /// Outlier fractions in percent, comma-separated (default: the appendix's grid).
         #[arg(long, value_delimiter = ',')]
         outliers: Option<Vec<f64>>,
-        /// Methods, comma-separated (default: all ten).
+        /// Methods, comma-separated (default: all eleven — the thesis's ten and gnc-tls).
         #[arg(long, value_delimiter = ',', value_parser = parse_preset)]
         methods: Option<Vec<Preset>>,
         /// Which side of the registration carries noise and outliers: `target`
