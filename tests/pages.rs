@@ -328,7 +328,11 @@ fn every_run_and_sequence_has_its_page_with_the_facts_of_its_files() {
                                 .unwrap_or_else(|| panic!("{k}: no data-v in {row}"));
                             assert_eq!(shown, n.as_f64().expect("f64"), "{k}");
                         }
-                        Value::String(s) => assert!(row.contains(&s), "{k}"),
+                        // Shown HTML-escaped (e.g. the apostrophe of counted.description).
+                        Value::String(s) => assert!(
+                            row.contains(&evalctl::report::format::html::esc(&s)),
+                            "{k}: {row}"
+                        ),
                         _ => {}
                     }
                 }

@@ -1064,7 +1064,7 @@ fn report_tex_compiles_on_portrait_a4_without_overfull_boxes() {
                 header_of_first,
                 "\\# & algorithm & runs & M1 [\\%] & M3 & ATE rmse [m] \\\\"
             ),
-            Some("all") => assert_eq!(header_of_first.matches(" & ").count(), 13),
+            Some("all") => assert_eq!(header_of_first.matches(" & ").count(), 14),
             _ => assert!(header_of_first.contains("M3* & ATE rmse [m] & RPE rmse [m] & states")),
         }
         // Failures stay visible without the states column.

@@ -175,7 +175,7 @@ impl Column {
 
     /// Names accepted by `--columns`.
     pub const NAMES: &'static str =
-        "runs, m1, m2_u1, m2_u2, m3, m3_star, m4, m5, m6, ate (ate_rmse), rpe (rpe_rmse), states, all";
+        "runs, m1, m2_u1, m2_u2, m3, m3_star, m4, m5, m6, ate (ate_rmse), kf_ate (kf_ate_rmse), rpe (rpe_rmse), states, all";
 
     /// Parse `m1,m3,ate,…` (the metric keys of metrics.json, `ate`/`rpe` for their
     /// rmse, `runs`, `states`, `all`).
@@ -190,6 +190,7 @@ impl Column {
                 "runs" => Column::Runs,
                 "states" => Column::States,
                 "ate" => Column::Metric(MetricId::AteRmse),
+                "kf_ate" => Column::Metric(MetricId::KfAteRmse),
                 "rpe" => Column::Metric(MetricId::RpeRmse),
                 n => match MetricId::ALL.iter().find(|m| m.key() == n) {
                     Some(&m) => Column::Metric(m),
