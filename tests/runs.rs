@@ -512,7 +512,22 @@ fn sigkill_of_evalctl_resumes_exactly_the_unfinished_runs() {
         .iter()
         .filter(|(_, r)| r.state == RunState::Running)
         .collect();
-    let counts_before: Vec<usize> = before.iter().map(|(d, _)| count(d)).collect();
+    // A runner the killed evalctl had forked just before the kill, while its
+    // record still said `planned`, counts its own invocation a moment later (it
+    // outlives its evalctl until the next one sweeps it): take the counts once
+    // they have been stable for 200 ms (at most 3 s), so that invocation is
+    // seen as "before" instead of racing the snapshot.
+    let snapshot = || -> Vec<usize> { before.iter().map(|(d, _)| count(d)).collect() };
+    let mut counts_before = snapshot();
+    let settle = std::time::Instant::now();
+    while settle.elapsed() < Duration::from_secs(3) {
+        std::thread::sleep(Duration::from_millis(200));
+        let now = snapshot();
+        if now == counts_before {
+            break;
+        }
+        counts_before = now;
+    }
 
     // A lock left by the killed evalctl is stale and taken over.
     let out = fx.run(&args);
