@@ -143,27 +143,11 @@ pub(crate) enum Expected {
     None,
 }
 
-/// Fetch `dl` to `dest` (verified), trying its mirrors in order.
-/// `key` identifies the file in `datasets.lock`. The free-space check
-/// counts its whole extraction too (unless `opts.extract` is false).
-pub async fn fetch_file(
-    client: &reqwest::Client,
-    dl: &Download,
-    key: &str,
-    dest: &Path,
-    opts: &FetchOptions,
-    lock: &Mutex<LockFile>,
-    progress: &dyn Progress,
-) -> Result<Fetched, FetchError> {
-    let extraction = if opts.extract {
-        super::space::extraction_estimate(dl)
-    } else {
-        super::space::Extraction::None
-    };
-    fetch_file_for(client, dl, key, dest, opts, &extraction, lock, progress).await
-}
-
-/// [`fetch_file`] with what extracting it will need (the free-space check).
+/// Fetch `dl` to `dest` (verified), trying its mirrors in order; `key`
+/// identifies the file in `datasets.lock`. The free-space check counts
+/// `extraction`, what extracting it will need. Callers go through
+/// [`super::mirror::fetch_file_for`] (the `--mirror` hook) or
+/// [`super::mirror::fetch_file`], which estimates the extraction.
 #[allow(clippy::too_many_arguments)]
 pub(crate) async fn fetch_file_for(
     client: &reqwest::Client,

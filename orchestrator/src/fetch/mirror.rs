@@ -10,7 +10,7 @@
 //! source's `<name>-<commit>.tar.gz`).
 //!
 //! This module is the hook where a download's URL list is built
-//! ([`fetch_file`] wraps [`super::download::fetch_file`]): a server mirror
+//! ([`fetch_file`] wraps [`super::download::fetch_file_for`]): a server mirror
 //! becomes the first URL; a folder mirror's file is copied to the download's
 //! final path (temporary name, then rename) and then verified by the
 //! downloader exactly like a file already downloaded: against the manifest's
@@ -102,7 +102,8 @@ pub fn hint(key: &str) -> String {
     }
 }
 
-/// [`super::download::fetch_file`] with the mirror in effect tried first.
+/// [`super::download::fetch_file_for`] with the mirror in effect tried first and the
+/// extraction estimated from the manifest (`opts.extract`).
 pub async fn fetch_file(
     client: &reqwest::Client,
     dl: &Download,

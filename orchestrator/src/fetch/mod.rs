@@ -9,7 +9,7 @@
 //! 1. **download** its archives (its own `urls`, or the shared `archives` it
 //!    takes members `from`) into `<data_root>/<dataset>/.downloads/`, each
 //!    once, at most `jobs` at a time, resumable and checksummed
-//!    ([`download::fetch_file`], the mirror of `--mirror` / `EVALCTL_MIRROR`
+//!    ([`download::fetch_file_for`], the mirror of `--mirror` / `EVALCTL_MIRROR`
 //!    first: [`mirror`]; the lock file is [`lock::LockFile`]);
 //! 2. **extract** them as untrusted input ([`crate::archive`]) into a staging
 //!    directory beside the target;
@@ -661,7 +661,7 @@ pub fn http_client(opts: &FetchOptions) -> reqwest::Result<reqwest::Client> {
 /// tokio runtime and its own client: hyper's connection task (which copies the
 /// bytes out of the socket) and the receive loop share that thread, with no
 /// hand-over between runtime workers, while hashing and writing run on two
-/// blocking threads beside it ([`download::fetch_file`]). Measured against
+/// blocking threads beside it ([`download::fetch_file_for`]). Measured against
 /// the shared multi-thread runtime: 687–769 MB/s against 558–716 on loopback.
 /// Dropping the returned future (Ctrl-C) makes every worker drop its download
 /// at the next await, leaving resumable `.part` files.
