@@ -116,18 +116,24 @@ pub fn reconcile_run(
         "Slurm task {job_id}_{task_id} ended {} (Reason={}, {exit})",
         t.state, t.reason
     );
+    // A shell runner whose child Slurm killed exits 128 + the signal before
+    // the shell's own signal is delivered: exec-run saw an exit code, not a
+    // signal, and recorded `failed`. It is the same stop as `crashed`.
+    let signalled = record.state == RunState::Crashed
+        || (record.state == RunState::Failed && shell_reported_slurm_signal(&record));
     let target = if record.state.is_final() {
         match (&record.state, &t.state) {
-            (
-                RunState::Interrupted | RunState::Crashed,
-                SlurmState::Timeout | SlurmState::Deadline,
-            ) => Some(RunState::TimedOut),
-            (RunState::Interrupted | RunState::Crashed, SlurmState::OutOfMemory) => {
+            (_, SlurmState::Timeout | SlurmState::Deadline)
+                if signalled || record.state == RunState::Interrupted =>
+            {
+                Some(RunState::TimedOut)
+            }
+            (_, SlurmState::OutOfMemory) if signalled || record.state == RunState::Interrupted => {
                 Some(RunState::OomKilled)
             }
             // scancel signals the runner directly too: a runner "killed by
             // SIGTERM" that nobody in exec-run sent is the cancellation.
-            (RunState::Crashed, SlurmState::Cancelled | SlurmState::Preempted) => {
+            (_, SlurmState::Cancelled | SlurmState::Preempted) if signalled => {
                 Some(RunState::Interrupted)
             }
             _ => None,
@@ -164,6 +170,17 @@ pub fn reconcile_run(
         marked: true,
         finished: true,
     })
+}
+
+/// The runner exited with 128 + SIGTERM or 128 + SIGKILL — the signals
+/// Slurm sends a task it stops (time limit, memory limit, scancel), as a
+/// shell reports a child they killed.
+fn shell_reported_slurm_signal(record: &RunRecord) -> bool {
+    record
+        .exit
+        .as_ref()
+        .and_then(|e| e.code)
+        .is_some_and(|c| c == 128 + libc::SIGTERM || c == 128 + libc::SIGKILL)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -337,6 +354,40 @@ mod tests {
         .expect("reconcile");
         assert_eq!(r.state, RunState::OomKilled);
         assert!(after(d.path()).oom_killed);
+    }
+
+    /// `sh -c 'sleep 600'` under Slurm's time limit: Slurm signals the
+    /// shell and `sleep`; when `sleep` dies first the shell exits 143 and
+    /// exec-run records `failed` (seen in CI). A runner that failed by
+    /// itself (exit 3) stays failed whatever Slurm says afterwards.
+    #[test]
+    fn shell_exit_128_plus_slurm_signal_is_the_slurm_stop() {
+        let cases = [
+            (143, SlurmState::Timeout, RunState::TimedOut),
+            (137, SlurmState::Timeout, RunState::TimedOut),
+            (143, SlurmState::Deadline, RunState::TimedOut),
+            (137, SlurmState::OutOfMemory, RunState::OomKilled),
+            (143, SlurmState::Cancelled, RunState::Interrupted),
+            (3, SlurmState::Timeout, RunState::Failed),
+            (3, SlurmState::Cancelled, RunState::Failed),
+            (143, SlurmState::Completed, RunState::Failed),
+            (143, SlurmState::Failed, RunState::Failed),
+        ];
+        for (code, slurm, want) in cases {
+            let dir = tempfile::tempdir().expect("tempdir");
+            let mut r = RunRecord::planned("k".into(), spec(), "slurm");
+            r.state = RunState::Failed;
+            r.exit = Some(crate::store::ExitStatus {
+                code: Some(code),
+                signal: None,
+                signal_name: None,
+            });
+            r.save(dir.path()).expect("save");
+            let got = reconcile_run(dir.path(), 7, 2, Some(&task(slurm.clone(), "x")), true)
+                .expect("reconcile");
+            assert_eq!(got.state, want, "exit {code}, Slurm {slurm}");
+            assert_eq!(after(dir.path()).state, want, "exit {code}, Slurm {slurm}");
+        }
     }
 
     #[test]
