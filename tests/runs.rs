@@ -582,6 +582,86 @@ fn sigkill_of_evalctl_resumes_exactly_the_unfinished_runs() {
     }
 }
 
+/// The window between the runner's spawn and the record of its pid: an
+/// evalctl SIGKILLed there leaves a `planned` record that names it as owner
+/// and no runner pid, while the runner goes on (here it even left its
+/// process group). The state is made by hand — a real kill cannot hit that
+/// window reliably: the record of a finished run is put back to `planned`
+/// with an owner whose process is gone, and an orphan carrying the run's
+/// `EVALCTL_RUN_KEY` sleeps in a group of its own. The resume must stop the
+/// orphan (it would otherwise go on writing into the run folder while the
+/// new attempt runs) and run the key again.
+#[test]
+fn resume_stops_the_runner_of_a_record_left_planned_by_a_killed_evalctl() {
+    let fx = Fx::new();
+    write_sequence(&fx.data, "toy", "s0", 12, 7, &[]);
+    fx.runner("ok", "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"");
+    fx.manifest(&[("a", "ok", "timeout: { factor: 0, constant: 30 }")]);
+    let args = ["--algo", "a", "--dataset", "toy"];
+    let out = fx.run(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (dir, mut rec) = fx.record("a");
+    assert_eq!(rec.state, RunState::Analysed);
+
+    // An owner on this host whose process is gone: a child that has exited.
+    let mut gone = Command::new("true").spawn().expect("spawn true");
+    let gone_pid = gone.id();
+    gone.wait().expect("wait true");
+    let mut owner = store::lock::Owner::current();
+    owner.pid = gone_pid;
+    owner.start_ticks = owner.start_ticks.wrapping_add(1);
+    assert_eq!(owner.liveness(), store::lock::Liveness::Dead);
+    rec.state = RunState::Planned;
+    rec.execution_state = None;
+    rec.owner = Some(owner);
+    rec.runner_pid = None;
+    rec.save(&dir).expect("save planned record");
+
+    use std::os::unix::process::CommandExt;
+    let mut orphan = Command::new("sleep")
+        .arg("600")
+        .env("EVALCTL_RUN_KEY", &rec.run_key)
+        .process_group(0)
+        .stdin(Stdio::null())
+        .spawn()
+        .expect("spawn orphan");
+    // A bystander with another run's key is left alone.
+    let mut bystander = Command::new("sleep")
+        .arg("600")
+        .env("EVALCTL_RUN_KEY", format!("{}x", rec.run_key))
+        .process_group(0)
+        .stdin(Stdio::null())
+        .spawn()
+        .expect("spawn bystander");
+
+    let out = fx.run(&args);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let orphan_status = orphan.try_wait().expect("try_wait orphan");
+    let bystander_status = bystander.try_wait().expect("try_wait bystander");
+    let _ = orphan.kill();
+    let _ = orphan.wait();
+    let _ = bystander.kill();
+    let _ = bystander.wait();
+    assert!(out.status.success(), "{stderr}");
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(
+        orphan_status.and_then(|s| s.signal()),
+        Some(9),
+        "the orphan of the killed evalctl was not stopped: {stderr}"
+    );
+    assert!(
+        bystander_status.is_none(),
+        "another run's process was killed"
+    );
+    let (_, after) = fx.record("a");
+    assert_eq!(after.state, RunState::Analysed);
+    assert_eq!(after.attempt, rec.attempt + 1, "the key ran again");
+}
+
 #[test]
 fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_evalctl() {
     let fx = Fx::new();

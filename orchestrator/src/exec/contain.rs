@@ -128,6 +128,31 @@ pub fn read_proc(pid: u32) -> Option<ProcInfo> {
     parse_stat(pid, &stat)
 }
 
+/// Live processes of this machine (other than evalctl itself) whose
+/// environment carries `EVALCTL_RUN_KEY=<run_key>` exactly — every process a
+/// run's runner started inherits it unless it cleared its environment. Only
+/// processes whose environment this user may read are seen (one's own, or
+/// all as root). Used to find a run's orphans when no runner pid was
+/// recorded (an evalctl killed between the spawn and the record).
+pub fn processes_with_run_key(run_key: &str) -> Vec<ProcInfo> {
+    let mut key_env = format!("EVALCTL_RUN_KEY={run_key}").into_bytes();
+    key_env.push(0);
+    let me = std::process::id();
+    let mut found: Vec<ProcInfo> = processes(Duration::ZERO)
+        .values()
+        .filter(|p| p.pid != me && !p.zombie)
+        .filter(|p| {
+            std::fs::read(format!("/proc/{}/environ", p.pid)).is_ok_and(|env| {
+                env.split_inclusive(|&b| b == 0)
+                    .any(|kv| kv == key_env.as_slice())
+            })
+        })
+        .cloned()
+        .collect();
+    found.sort_by_key(|p| p.pid);
+    found
+}
+
 type Table = Arc<HashMap<u32, ProcInfo>>;
 
 static TABLE: Mutex<Option<(Instant, Table)>> = Mutex::new(None);
