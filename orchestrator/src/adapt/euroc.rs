@@ -191,6 +191,7 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
         has_groundtruth,
         groundtruth_frame: "body".into(),
         extrinsics,
+        conventions: None,
         notes,
         content_sha256: None,
     })

@@ -154,6 +154,7 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
         has_groundtruth,
         groundtruth_frame: "camera".into(),
         extrinsics: None,
+        conventions: None,
         notes,
         content_sha256: None,
     })

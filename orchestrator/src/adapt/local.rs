@@ -116,6 +116,7 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
         has_groundtruth,
         groundtruth_frame: "camera".into(),
         extrinsics: None,
+        conventions: None,
         notes,
         content_sha256: Some(hex::encode(digest.finalize())),
     })

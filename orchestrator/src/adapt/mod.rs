@@ -13,16 +13,19 @@
 //!
 //! `calibration.yaml` (schema 1) is flat so any YAML reader (or a few lines of
 //! shell) can use it:
-//! `schema, camera_model (pinhole), width, height, fx, fy, cx, cy,
-//! distortion_model (radtan = OpenCV plumb_bob order k1 k2 p1 p2 k3), k1, k2, p1, p2, k3,
+//! `schema, camera_model (pinhole | equidistant), width, height, fx, fy, cx, cy,
+//! distortion_model (radtan = OpenCV plumb_bob order k1 k2 p1 p2 k3 | equidistant =
+//! Kannala–Brandt k1 k2 k3 k4 with p1 = p2 = 0 and a `k4` line), k1, k2, p1, p2, k3, [k4,]
 //! fps, depth_factor (depth PNG units per metre, or null), color (rgb | gray)`.
+//! Runners that only model pinhole + radtan refuse `equidistant` (runners/common).
 //! Intrinsics are kept exactly as published — ICL-NUIM's negative fy included.
 //!
 //! `sequence.json` (schema 1): `dataset, sequence, kind, adapter_version, tags,
 //! source_url, sha256` (the input's identity: the archive's digest, or a digest
 //! over several), `sources` (each file with url, sha256, size), `frames,
 //! duration, has_depth, has_groundtruth, groundtruth_frame` (`camera` or `body`),
-//! `extrinsics` (e.g. EuRoC's T_BS), `notes`.
+//! `extrinsics` (e.g. EuRoC's T_BS), `conventions` (units, quaternion order,
+//! frames and the conversions done; stated by the adapters added in issue 17), `notes`.
 //!
 //! The registry is [`adapt_sequence`]'s one `match` on [`DatasetKind`]
 //! (KISS-ICP's `dataset_factory`, as an enum). To add a kind: a variant in
@@ -30,12 +33,18 @@
 //! `fn adapt(&AdaptInput) -> Result<Adapted, AdaptError>`, one arm below and
 //! one in [`adapter_version`].
 
+pub mod bonn;
+pub mod eth3d;
 pub mod euroc;
 pub mod icl_nuim;
 pub mod kitti;
 pub mod local;
+pub mod replica;
+pub mod seven_scenes;
 pub mod synth;
+pub mod tartanair;
 pub mod tum;
+pub mod tum_vi;
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -81,6 +90,9 @@ pub struct Adapted {
     /// `camera` (camera-to-world, DESIGN.md) or `body` (EuRoC: the IMU frame).
     pub groundtruth_frame: String,
     pub extrinsics: Option<serde_json::Value>,
+    /// Units, quaternion order, frames and the conversions the adapter did
+    /// (`sequence.json` `conventions`); the newer adapters state them.
+    pub conventions: Option<serde_json::Value>,
     pub notes: Vec<String>,
     /// Identity of the input when there is no downloaded archive (local, synthetic).
     pub content_sha256: Option<String>,
@@ -140,6 +152,9 @@ pub struct Calibration {
     pub p1: f64,
     pub p2: f64,
     pub k3: f64,
+    /// Kannala–Brandt's fourth coefficient; only with `distortion_model: equidistant`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k4: Option<f64>,
     pub fps: f64,
     pub depth_factor: Option<f64>,
     pub color: String,
@@ -163,6 +178,7 @@ impl Calibration {
             p1: c.p1,
             p2: c.p2,
             k3: c.k3,
+            k4: None,
             fps: c.fps.unwrap_or(fps),
             depth_factor: c.depth_factor,
             color: color.into(),
@@ -180,11 +196,22 @@ impl Calibration {
             Some(d) => format!("{d}"),
             None => "null".into(),
         };
-        format!(
+        // k4 only exists for the equidistant model, so pinhole files stay byte-identical.
+        let k4 = match self.k4 {
+            Some(k) => format!("k4: {k}\n"),
+            None => String::new(),
+        };
+        // Pinhole files keep their original header, byte for byte (run keys hash the file).
+        let header = if self.k4.is_some() || self.camera_model == "equidistant" {
+            "# evalctl canonical calibration (schema 1): intrinsics as published,\n\
+             # equidistant (Kannala-Brandt) distortion k1 k2 k3 k4 (p1 = p2 = 0), depth_factor = depth PNG units per metre.\n"
+        } else {
             "# evalctl canonical calibration (schema 1): pinhole intrinsics as published,\n\
-             # radtan distortion in OpenCV order (k1 k2 p1 p2 k3), depth_factor = depth PNG units per metre.\n\
-             schema: 1\ncamera_model: {}\nwidth: {}\nheight: {}\nfx: {}\nfy: {}\ncx: {}\ncy: {}\n\
-             distortion_model: {}\nk1: {}\nk2: {}\np1: {}\np2: {}\nk3: {}\nfps: {}\ndepth_factor: {depth}\ncolor: {}\n",
+             # radtan distortion in OpenCV order (k1 k2 p1 p2 k3), depth_factor = depth PNG units per metre.\n"
+        };
+        format!(
+            "{header}schema: 1\ncamera_model: {}\nwidth: {}\nheight: {}\nfx: {}\nfy: {}\ncx: {}\ncy: {}\n\
+             distortion_model: {}\nk1: {}\nk2: {}\np1: {}\np2: {}\nk3: {}\n{k4}fps: {}\ndepth_factor: {depth}\ncolor: {}\n",
             self.camera_model,
             self.width,
             self.height,
@@ -223,6 +250,10 @@ pub struct SequenceMeta {
     pub groundtruth_frame: String,
     #[serde(default)]
     pub extrinsics: Option<serde_json::Value>,
+    /// What the adapter states about units, quaternion order, frames and
+    /// the conversions it did (the newer adapters; absent for the others).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub conventions: Option<serde_json::Value>,
     pub notes: Vec<String>,
 }
 
@@ -245,6 +276,12 @@ pub fn adapter_version(kind: DatasetKind) -> u32 {
         DatasetKind::Kitti => 1,
         DatasetKind::Local => 1,
         DatasetKind::Synthetic => 1,
+        DatasetKind::TumVi => 1,
+        DatasetKind::Eth3d => 1,
+        DatasetKind::Bonn => 1,
+        DatasetKind::SevenScenes => 1,
+        DatasetKind::Replica => 1,
+        DatasetKind::TartanAir => 1,
     }
 }
 
@@ -259,6 +296,12 @@ pub fn adapt_sequence(input: &AdaptInput) -> Result<SequenceMeta, AdaptError> {
         DatasetKind::Local => local::adapt(input)?,
         // Rendered by the synth module from the sequence's `params`.
         DatasetKind::Synthetic => crate::adapt::synth::adapt(input)?,
+        DatasetKind::TumVi => tum_vi::adapt(input)?,
+        DatasetKind::Eth3d => eth3d::adapt(input)?,
+        DatasetKind::Bonn => bonn::adapt(input)?,
+        DatasetKind::SevenScenes => seven_scenes::adapt(input)?,
+        DatasetKind::Replica => replica::adapt(input)?,
+        DatasetKind::TartanAir => tartanair::adapt(input)?,
     };
     let calib_path = input.out.join("calibration.yaml");
     crate::fsutil::write_atomic(&calib_path, adapted.calibration.to_yaml().as_bytes())
@@ -295,6 +338,7 @@ pub fn adapt_sequence(input: &AdaptInput) -> Result<SequenceMeta, AdaptError> {
         has_groundtruth: adapted.has_groundtruth,
         groundtruth_frame: adapted.groundtruth_frame.clone(),
         extrinsics: adapted.extrinsics.clone(),
+        conventions: adapted.conventions.clone(),
         notes: adapted.notes.clone(),
     };
     let meta_path = input.out.join("sequence.json");

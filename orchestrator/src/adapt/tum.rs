@@ -28,31 +28,13 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
         ));
     }
 
-    let mut rgb = read_frame_list(&root.join("rgb.txt"), &root)?;
-    if rgb.is_empty() {
-        return Err(input.missing("frames in rgb.txt", "rgb.txt lists no image"));
-    }
+    let gt_hint = (!validation).then_some("only *_validation archives come without ground truth");
+    let TumLayout {
+        rgb,
+        has_depth,
+        has_groundtruth,
+    } = copy_tum_layout(input, &root, gt_hint)?;
     let out = input.out;
-    move_dir(&root.join("rgb"), &out.join("rgb"))?;
-    write_frame_list(&out.join("rgb.txt"), &mut rgb)?;
-
-    let has_depth = root.join("depth.txt").is_file();
-    if has_depth {
-        let mut depth = read_frame_list(&root.join("depth.txt"), &root)?;
-        move_dir(&root.join("depth"), &out.join("depth"))?;
-        write_frame_list(&out.join("depth.txt"), &mut depth)?;
-    }
-    let gt_path = root.join("groundtruth.txt");
-    let has_groundtruth = gt_path.is_file();
-    if has_groundtruth {
-        let mut gt = read_tum_groundtruth(&gt_path)?;
-        write_groundtruth(&out.join("groundtruth.txt"), &mut gt)?;
-    } else if !validation {
-        return Err(input.missing(
-            "groundtruth.txt",
-            "only *_validation archives come without ground truth",
-        ));
-    }
     if root.join("accelerometer.txt").is_file() {
         let src = root.join("accelerometer.txt");
         std::fs::rename(&src, out.join("accelerometer.txt")).map_err(io_err(&src))?;
@@ -86,7 +68,54 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
         has_groundtruth,
         groundtruth_frame: "camera".into(),
         extrinsics: None,
+        conventions: None,
         notes,
         content_sha256: None,
+    })
+}
+
+/// What [`copy_tum_layout`] moved into the output.
+pub(crate) struct TumLayout {
+    pub rgb: Vec<Frame>,
+    pub has_depth: bool,
+    pub has_groundtruth: bool,
+}
+
+/// Move a TUM-layout folder (`rgb.txt`, `rgb/`, optional `depth.txt` + `depth/`,
+/// `groundtruth.txt`) into the output: lists and ground truth rewritten sorted
+/// and without `#` headers, every listed file checked. `gt_required` is the
+/// hint of the error when `groundtruth.txt` is missing; `None` = optional.
+/// Shared by the TUM-like datasets (TUM RGB-D, Bonn, ETH3D).
+pub(crate) fn copy_tum_layout(
+    input: &AdaptInput,
+    root: &Path,
+    gt_required: Option<&str>,
+) -> Result<TumLayout, AdaptError> {
+    let mut rgb = read_frame_list(&root.join("rgb.txt"), root)?;
+    if rgb.is_empty() {
+        return Err(input.missing("frames in rgb.txt", "rgb.txt lists no image"));
+    }
+    let out = input.out;
+    move_dir(&root.join("rgb"), &out.join("rgb"))?;
+    write_frame_list(&out.join("rgb.txt"), &mut rgb)?;
+
+    let has_depth = root.join("depth.txt").is_file();
+    if has_depth {
+        let mut depth = read_frame_list(&root.join("depth.txt"), root)?;
+        move_dir(&root.join("depth"), &out.join("depth"))?;
+        write_frame_list(&out.join("depth.txt"), &mut depth)?;
+    }
+    let gt_path = root.join("groundtruth.txt");
+    let has_groundtruth = gt_path.is_file();
+    if has_groundtruth {
+        let mut gt = read_tum_groundtruth(&gt_path)?;
+        write_groundtruth(&out.join("groundtruth.txt"), &mut gt)?;
+    } else if let Some(hint) = gt_required {
+        return Err(input.missing("groundtruth.txt", hint));
+    }
+    Ok(TumLayout {
+        rgb,
+        has_depth,
+        has_groundtruth,
     })
 }

@@ -4,7 +4,8 @@
 //! ```yaml
 //! datasets:
 //!   tum_rgbd:                       # dataset name = folder under <data_root>
-//!     kind: tum                     # adapter: tum | icl_nuim | euroc | kitti | local | synthetic
+//!     kind: tum                     # adapter: tum | icl_nuim | euroc | kitti | local | synthetic |
+//!                                   #   tum_vi | eth3d | bonn | seven_scenes | replica | tartanair
 //!     description: TUM RGB-D benchmark
 //!     licence: CC BY 4.0
 //!     cameras:                      # named cameras, referenced by sequences
@@ -75,6 +76,19 @@ pub enum DatasetKind {
     Local,
     /// Rendered by `synth` from the sequence's `params`; nothing is downloaded.
     Synthetic,
+    /// TUM-VI exported in EuRoC format (`mav0/`, `dso/camchain.yaml`; equidistant fisheye).
+    TumVi,
+    /// ETH3D SLAM (`<seq>_rgbd.zip`: TUM-like lists + `calibration.txt`).
+    Eth3d,
+    /// Bonn RGB-D Dynamic (`rgbd_bonn_<seq>.zip`, TUM layout, its own camera).
+    Bonn,
+    /// 7-Scenes (`seq-XX/frame-XXXXXX.{color,depth}.png`, `.pose.txt` 4×4 camera-to-world).
+    SevenScenes,
+    /// Replica as distributed by NICE-SLAM (`results/`, `traj.txt`, `cam_params.json`).
+    Replica,
+    /// TartanAir (`image_left/`, `depth_left/*.npy`, `pose_left.txt` in NED).
+    #[serde(rename = "tartanair")]
+    TartanAir,
 }
 
 impl DatasetKind {
@@ -87,6 +101,12 @@ impl DatasetKind {
             DatasetKind::Kitti => "kitti",
             DatasetKind::Local => "local",
             DatasetKind::Synthetic => "synthetic",
+            DatasetKind::TumVi => "tum_vi",
+            DatasetKind::Eth3d => "eth3d",
+            DatasetKind::Bonn => "bonn",
+            DatasetKind::SevenScenes => "seven_scenes",
+            DatasetKind::Replica => "replica",
+            DatasetKind::TartanAir => "tartanair",
         }
     }
 }

@@ -247,6 +247,7 @@ pub fn calibration(config: &SynthConfig) -> Calibration {
         p1: 0.0,
         p2: 0.0,
         k3: 0.0,
+        k4: None,
         fps: config.fps,
         depth_factor: Some(DEPTH_FACTOR),
         color: "rgb".into(),
@@ -394,6 +395,7 @@ pub fn adapt(input: &AdaptInput<'_>) -> Result<Adapted, AdaptError> {
         has_groundtruth: true,
         groundtruth_frame: "camera".into(),
         extrinsics: None,
+        conventions: None,
         notes: vec![format!(
             "rendered by evalctl synth {GENERATOR_VERSION} (seed {}, {} frames at {} Hz), path {:.3} m",
             config.seed, config.frames, config.fps, r.path_length
@@ -458,6 +460,7 @@ pub fn generate(
         has_groundtruth: true,
         groundtruth_frame: "camera".into(),
         extrinsics: None,
+        conventions: None,
         notes: vec![format!(
             "rendered by evalctl synth {GENERATOR_VERSION}, path {:.3} m",
             r.path_length
