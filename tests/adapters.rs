@@ -635,3 +635,148 @@ fn replica_traj_rows_become_tum_at_assumed_30_hz_with_cam_params() {
     let w = Work::new(&manifest(&bad));
     assert_expected_file(&w.fetch("replica"), "<scene>/traj.txt");
 }
+
+// ---------------------------------------------------------------------------
+// TartanAir
+
+/// A `.npy` (format 1.0) of little-endian float32, C order, as numpy writes it.
+fn npy_f32(h: usize, w: usize, v: &[f32]) -> Vec<u8> {
+    let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({h}, {w}), }}");
+    while !(10 + header.len() + 1).is_multiple_of(64) {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut out = b"\x93NUMPY\x01\x00".to_vec();
+    out.extend((header.len() as u16).to_le_bytes());
+    out.extend(header.as_bytes());
+    for x in v {
+        out.extend(x.to_le_bytes());
+    }
+    out
+}
+
+#[test]
+fn tartanair_ned_poses_become_camera_frame_tum_and_npy_depth_becomes_png() {
+    let (env, diff, traj) = ("abandonedfactory", "Easy", "P000");
+    let base = format!("{env}/{diff}/{traj}");
+    let a = 0.6f64; // yaw about NED down
+    let pose = |i: usize| {
+        let b = a * i as f64;
+        format!(
+            "{:e} {:e} {:e} {:e} {:e} {:e} {:e}\n",
+            1.0 + i as f64,
+            2.0,
+            -3.0,
+            0.0,
+            0.0,
+            (b / 2.0).sin(),
+            (b / 2.0).cos()
+        )
+    };
+    let mut images = Vec::new();
+    let mut depths = Vec::new();
+    let mut poses = String::new();
+    let (h, w) = (480, 640);
+    for i in 0..3 {
+        images.push((
+            format!("{base}/image_left/{i:06}_left.png"),
+            png(640, 480, false, false, i as u8),
+        ));
+        let mut d = vec![2.5f32; h * w];
+        d[0] = 10000.0; // the sky
+        d[1] = 1.2345;
+        depths.push((
+            format!("{base}/depth_left/{i:06}_left_depth.npy"),
+            npy_f32(h, w, &d),
+        ));
+        poses.push_str(&pose(i));
+    }
+    let mut images_good = images.clone();
+    images_good.push((format!("{base}/pose_left.txt"), poses.into_bytes()));
+    let server = Server::start();
+    let manifest = |img: &str, dep: &str| {
+        format!(
+            "datasets:\n  tartanair:\n    kind: tartanair\n    archives:\n\
+             \x20     img: {{urls: {img}, file_name: {env}_{diff}_image_left.zip}}\n\
+             \x20     dep: {{urls: {dep}, file_name: {env}_{diff}_depth_left.zip}}\n    sequences:\n\
+             \x20     - {{name: {env}_{diff}_{traj}, from: [{{archive: img, members: [{base}/]}}, {{archive: dep, members: [{base}/]}}]}}\n"
+        )
+    };
+    let img = serve(
+        &server,
+        &format!("/tartanair/{env}/{diff}/image_left.zip"),
+        zip_of(&images_good),
+    );
+    let dep = serve(
+        &server,
+        &format!("/tartanair/{env}/{diff}/depth_left.zip"),
+        zip_of(&depths),
+    );
+    let w = Work::new(&manifest(&img, &dep));
+    let out = w.fetch("tartanair");
+    assert!(out.status.success(), "{}", text(&out));
+    let dir = w.data().join(format!("tartanair/{env}_{diff}_{traj}"));
+    assert_eq!(
+        lines(&dir.join("rgb.txt")),
+        [
+            "0.000000 rgb/000000_left.png",
+            "0.100000 rgb/000001_left.png",
+            "0.200000 rgb/000002_left.png"
+        ]
+    );
+    // NED (north 3, east 2, down -3), yaw 1.2 → camera convention: t = (east, down, north),
+    // rotation about the new y (down) by 1.2 → quaternion (0, sin 0.6, 0, cos 0.6).
+    let gt = lines(&dir.join("groundtruth.txt"));
+    assert!(gt[2].starts_with("0.200000 "), "{}", gt[2]);
+    assert_close(
+        &numbers(&gt[2])[1..],
+        &[2.0, -3.0, 3.0, 0.0, 0.6f64.sin(), 0.0, 0.6f64.cos()],
+        1e-9,
+    );
+    // Depth: 16-bit PNG in millimetres; the sky (10 km) is no depth.
+    let depth = lines(&dir.join("depth.txt"));
+    assert_eq!(depth[1], "0.100000 depth/000001_left_depth.png");
+    let dec = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(dir.join("depth/000001_left_depth.png")).expect("png"),
+    ));
+    let mut r = dec.read_info().expect("png info");
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).expect("frame");
+    assert_eq!(
+        (info.width, info.height, info.bit_depth),
+        (640, 480, png::BitDepth::Sixteen)
+    );
+    let px = |k: usize| u16::from_be_bytes([buf[2 * k], buf[2 * k + 1]]);
+    assert_eq!((px(0), px(1), px(2)), (0, 1235, 2500));
+    let c = calib(&dir);
+    assert_eq!(
+        (
+            c.fx,
+            c.fy,
+            c.cx,
+            c.cy,
+            c.width,
+            c.height,
+            c.fps,
+            c.depth_factor
+        ),
+        (320.0, 320.0, 320.0, 240.0, 640, 480, 10.0, Some(1000.0))
+    );
+    let m = seq_json(&dir);
+    assert!(
+        m["conventions"]["frame_conversion"]
+            .as_str()
+            .expect("conv")
+            .starts_with("NED -> camera"),
+        "{m}"
+    );
+    assert!(m["conventions"]["timestamps"]
+        .as_str()
+        .expect("ts")
+        .contains("10 Hz (assumed)"));
+
+    // An image archive without pose_left.txt (and a depth archive without one either).
+    let img = serve(&server, "/bad/image_left.zip", zip_of(&images));
+    let w = Work::new(&manifest(&img, &dep));
+    assert_expected_file(&w.fetch("tartanair"), "Pnnn/pose_left.txt");
+}
