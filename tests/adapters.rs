@@ -94,7 +94,6 @@ fn png(width: u32, height: u32, gray: bool, sixteen: bool, shade: u8) -> Vec<u8>
     out
 }
 
-#[allow(dead_code)]
 fn tar_of(files: &[(String, Vec<u8>)]) -> Vec<u8> {
     let mut b = tar::Builder::new(Vec::new());
     for (name, data) in files {
@@ -126,7 +125,6 @@ fn lines(p: &Path) -> Vec<String> {
     read(p).lines().map(str::to_string).collect()
 }
 
-#[allow(dead_code)]
 fn numbers(line: &str) -> Vec<f64> {
     line.split_whitespace()
         .map(|v| {
@@ -136,7 +134,6 @@ fn numbers(line: &str) -> Vec<f64> {
         .collect()
 }
 
-#[allow(dead_code)]
 fn assert_close(got: &[f64], want: &[f64], tol: f64) {
     assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
     for (g, w) in got.iter().zip(want) {
@@ -779,4 +776,199 @@ fn tartanair_ned_poses_become_camera_frame_tum_and_npy_depth_becomes_png() {
     let img = serve(&server, "/bad/image_left.zip", zip_of(&images));
     let w = Work::new(&manifest(&img, &dep));
     assert_expected_file(&w.fetch("tartanair"), "Pnnn/pose_left.txt");
+}
+
+// ---------------------------------------------------------------------------
+// TUM-VI (EuRoC-format export, 512×512 16-bit)
+
+const TUMVI_CAMCHAIN: &str = "cam0:
+  T_cam_imu:
+  - [-0.9995250378696743, 0.0075019185074052044, -0.02989013031643309, 0.045574835649698026]
+  - [0.029615343885863205, -0.03439736061393144, -0.998969345370175, -0.071161801837997044]
+  - [-0.008522328211654736, -0.9993800792498829, 0.03415885127385616, -0.044681254117144367]
+  - [0.0, 0.0, 0.0, 1.0]
+  camera_model: pinhole
+  distortion_coeffs: [0.0034823894022493434, 0.0007150348452162257, -0.0020532361418706202,
+    0.00020293673591811182]
+  distortion_model: equidistant
+  intrinsics: [190.97847715128717, 190.9733070521226, 254.93170605935475, 256.8974428996504]
+  resolution: [512, 512]
+  rostopic: /cam0/image_raw
+cam1:
+  T_cam_imu:
+  - [-0.9995110484978581, 0.030299116376600627, -0.0077218830287333565, -0.053697434688869734]
+  - [0.008104079263822521, 0.012511643720192351, -0.9998888851620987, -0.046131737923635924]
+  - [-0.030199136245891378, -0.9994625667418545, -0.012751072573940885, -0.07149261284195751]
+  - [0.0, 0.0, 0.0, 1.0]
+  camera_model: pinhole
+  distortion_coeffs: [0.0034003170790442797, 0.001766278153469831, -0.00266312569781606,
+    0.0003299517423931039]
+  distortion_model: equidistant
+  intrinsics: [190.44236969414825, 190.4344384721956, 252.59949716835982, 254.91723064636983]
+  resolution: [512, 512]
+  rostopic: /cam1/image_raw
+";
+
+fn tumvi_tar(root: &str, with_camchain: bool) -> Vec<u8> {
+    let t0: u64 = 1520530308199447626;
+    let mut files = Vec::new();
+    let mut cam = String::from("#timestamp [ns],filename\n");
+    for i in 0..3u64 {
+        let t = t0 + i * 50_000_000;
+        cam.push_str(&format!("{t},{t}.png\n"));
+        files.push((
+            format!("{root}/mav0/cam0/data/{t}.png"),
+            png(512, 512, true, true, i as u8),
+        ));
+        files.push((
+            format!("{root}/mav0/cam1/data/{t}.png"),
+            png(512, 512, true, true, 1),
+        ));
+    }
+    files.push((
+        format!("{root}/mav0/cam0/data.csv"),
+        cam.clone().into_bytes(),
+    ));
+    files.push((format!("{root}/mav0/cam1/data.csv"), cam.into_bytes()));
+    files.push((
+        format!("{root}/mav0/imu0/data.csv"),
+        format!("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n{t0},-0.0387,0.0105,0.0129,9.5612,0.1287,-1.9163\n").into_bytes(),
+    ));
+    files.push((
+        format!("{root}/mav0/mocap0/data.csv"),
+        format!(
+            "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n\
+             {},0.9572,-0.4215,1.3624,0.0178,-0.3659,0.9303,0.0212\n\
+             {},0.9573,-0.4214,1.3625,0.0179,-0.3658,0.9304,0.0211\n",
+            t0 - 1_000_000,
+            t0 + 7_333_333
+        )
+        .into_bytes(),
+    ));
+    if with_camchain {
+        files.push((
+            format!("{root}/dso/camchain.yaml"),
+            TUMVI_CAMCHAIN.as_bytes().to_vec(),
+        ));
+        files.push((
+            format!("{root}/dso/imu_config.yaml"),
+            b"accelerometer_noise_density: 0.0028\n".to_vec(),
+        ));
+    }
+    tar_of(&files)
+}
+
+// The camchain's published digits, parsed like the adapter parses them.
+#[allow(clippy::excessive_precision)]
+#[test]
+fn tum_vi_tar_adapts_ns_wxyz_and_an_equidistant_calibration() {
+    let server = Server::start();
+    let url = "/tumvi/exported/euroc/512_16/dataset-room1_512_16.tar";
+    let good = serve(&server, url, tumvi_tar("dataset-room1_512_16", true));
+    let manifest = |urls: &str| {
+        format!(
+            "datasets:\n  tum_vi:\n    kind: tum_vi\n    sequences:\n\
+             \x20     - {{name: dataset-room1_512_16, tags: [room], urls: {urls}}}\n"
+        )
+    };
+    let w = Work::new(&manifest(&good));
+    let out = w.fetch("tum_vi");
+    assert!(out.status.success(), "{}", text(&out));
+    let dir = w.data().join("tum_vi/dataset-room1_512_16");
+    let rgb = lines(&dir.join("rgb.txt"));
+    assert_eq!(rgb[0], "1520530308.199447626 rgb/1520530308199447626.png");
+    assert_eq!(rgb[2], "1520530308.299447626 rgb/1520530308299447626.png");
+    // ns → s exactly, w x y z → x y z w.
+    assert_eq!(
+        lines(&dir.join("groundtruth.txt")),
+        [
+            "1520530308.198447626 0.957200000 -0.421500000 1.362400000 -0.365900000 0.930300000 0.021200000 0.017800000",
+            "1520530308.206780959 0.957300000 -0.421400000 1.362500000 -0.365800000 0.930400000 0.021100000 0.017900000"
+        ]
+    );
+    let c = calib(&dir);
+    assert_eq!(
+        (
+            c.camera_model.as_str(),
+            c.distortion_model.as_str(),
+            c.width,
+            c.height,
+            c.color.as_str()
+        ),
+        ("equidistant", "equidistant", 512, 512, "gray")
+    );
+    assert_eq!(
+        (c.fx, c.fy, c.cx, c.cy),
+        (
+            190.97847715128717,
+            190.9733070521226,
+            254.93170605935475,
+            256.8974428996504
+        )
+    );
+    assert_eq!(
+        (c.k1, c.k2, c.k3, c.k4, c.p1, c.p2),
+        (
+            0.0034823894022493434,
+            0.0007150348452162257,
+            -0.0020532361418706202,
+            Some(0.00020293673591811182),
+            0.0,
+            0.0
+        )
+    );
+    assert_eq!((c.fps, c.depth_factor), (20.0, None));
+    assert!(read(&dir.join("calibration.yaml")).contains("\nk4: 0.00020293673591811182\n"));
+    let m = seq_json(&dir);
+    assert_eq!(
+        (m["groundtruth_frame"].as_str(), m["has_depth"].as_bool()),
+        (Some("body"), Some(false))
+    );
+    // T_BS = T_cam_imu⁻¹: its translation is −Rᵀ t of the camchain's row.
+    let t_bs: Vec<f64> = m["extrinsics"]["T_BS"]
+        .as_array()
+        .expect("T_BS")
+        .iter()
+        .map(|v| v.as_f64().expect("number"))
+        .collect();
+    let r = [
+        [
+            -0.9995250378696743,
+            0.0075019185074052044,
+            -0.02989013031643309,
+        ],
+        [
+            0.029615343885863205,
+            -0.03439736061393144,
+            -0.998969345370175,
+        ],
+        [
+            -0.008522328211654736,
+            -0.9993800792498829,
+            0.03415885127385616,
+        ],
+    ];
+    let t = [
+        0.045574835649698026,
+        -0.071161801837997044,
+        -0.044681254117144367,
+    ];
+    for i in 0..3 {
+        let want = -(0..3).map(|k| r[k][i] * t[k]).sum::<f64>();
+        assert!((t_bs[4 * i + 3] - want).abs() < 1e-12, "{t_bs:?}");
+        assert!((t_bs[4 * i] - r[0][i]).abs() < 1e-15);
+    }
+    assert!(m["conventions"]["groundtruth"]
+        .as_str()
+        .expect("gt")
+        .contains("w x y z"));
+
+    // Without the Kalibr camchain there is no calibration: named.
+    let bad = serve(
+        &server,
+        "/bad/dataset-room2_512_16.tar",
+        tumvi_tar("dataset-room2_512_16", false),
+    );
+    let w = Work::new(&manifest(&bad));
+    assert_expected_file(&w.fetch("tum_vi"), "dso/camchain.yaml");
 }

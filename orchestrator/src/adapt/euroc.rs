@@ -39,36 +39,7 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
     let out = input.out;
 
     // Images.
-    let list = cam.join("data.csv");
-    let mut rgb = Vec::new();
-    for (line, cols) in read_rows(&list)? {
-        if cols.len() < 2 {
-            return Err(AdaptError::Format {
-                file: list.clone(),
-                line,
-                message: "expected `timestamp [ns],filename`".into(),
-            });
-        }
-        let ns: u64 = cols[0].parse().map_err(|_| AdaptError::Format {
-            file: list.clone(),
-            line,
-            message: format!("timestamp `{}` is not integer nanoseconds", cols[0]),
-        })?;
-        let name = &cols[1];
-        if crate::archive::clean_rel(name).is_none() || !cam.join("data").join(name).is_file() {
-            return Err(AdaptError::Format {
-                file: list.clone(),
-                line,
-                message: format!("image `data/{name}` is listed but missing"),
-            });
-        }
-        let t_text = ns_to_s_text(ns);
-        rgb.push(Frame {
-            t: t_text.parse().unwrap_or(0.0),
-            t_text,
-            path: format!("rgb/{name}"),
-        });
-    }
+    let mut rgb = read_asl_camera(&cam)?;
     if rgb.is_empty() {
         return Err(input.missing("frames in mav0/cam0/data.csv", hint));
     }
@@ -146,30 +117,7 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
     let mut notes = vec!["groundtruth.txt is the body (IMU) frame from state_groundtruth_estimate0, not cam0 (compose with extrinsics.T_BS for the camera)".to_string()];
     let has_groundtruth = gt.is_file();
     if has_groundtruth {
-        let mut rows = Vec::new();
-        for (line, cols) in read_rows(&gt)? {
-            if cols.len() < 8 {
-                return Err(AdaptError::Format {
-                    file: gt.clone(),
-                    line,
-                    message: format!(
-                        "expected at least 8 columns `timestamp, p x y z, q w x y z`, found {}",
-                        cols.len()
-                    ),
-                });
-            }
-            let ns: u64 = cols[0].parse().map_err(|_| AdaptError::Format {
-                file: gt.clone(),
-                line,
-                message: format!("timestamp `{}` is not integer nanoseconds", cols[0]),
-            })?;
-            let mut v = [0.0; 7];
-            for (k, x) in v.iter_mut().enumerate() {
-                *x = parse_f64(&gt, line, &cols[k + 1], "pose value")?;
-            }
-            let [px, py, pz, qw, qx, qy, qz] = v;
-            rows.push((ns_to_s_text(ns), [px, py, pz, qx, qy, qz, qw]));
-        }
+        let mut rows = read_asl_poses(&gt)?;
         if let (Some(g), Some(f)) = (rows.first(), rgb.first()) {
             let g0: f64 = g.0.parse().unwrap_or(0.0);
             if g0 > f.t {
@@ -195,4 +143,72 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
         notes,
         content_sha256: None,
     })
+}
+
+/// An ASL camera folder's `data.csv` (`#timestamp [ns],filename`) → frames
+/// `rgb/<filename>` at exact seconds, each image checked under `data/`.
+/// Shared with TUM-VI's EuRoC-format export.
+pub(crate) fn read_asl_camera(cam: &Path) -> Result<Vec<Frame>, AdaptError> {
+    let list = cam.join("data.csv");
+    let mut rgb = Vec::new();
+    for (line, cols) in read_rows(&list)? {
+        if cols.len() < 2 {
+            return Err(AdaptError::Format {
+                file: list.clone(),
+                line,
+                message: "expected `timestamp [ns],filename`".into(),
+            });
+        }
+        let ns: u64 = cols[0].parse().map_err(|_| AdaptError::Format {
+            file: list.clone(),
+            line,
+            message: format!("timestamp `{}` is not integer nanoseconds", cols[0]),
+        })?;
+        let name = &cols[1];
+        if crate::archive::clean_rel(name).is_none() || !cam.join("data").join(name).is_file() {
+            return Err(AdaptError::Format {
+                file: list.clone(),
+                line,
+                message: format!("image `data/{name}` is listed but missing"),
+            });
+        }
+        let t_text = ns_to_s_text(ns);
+        rgb.push(Frame {
+            t: t_text.parse().unwrap_or(0.0),
+            t_text,
+            path: format!("rgb/{name}"),
+        });
+    }
+    Ok(rgb)
+}
+
+/// ASL poses (`#timestamp [ns], p x y z [m], q w x y z, …`; EuRoC's
+/// state_groundtruth_estimate0, TUM-VI's mocap0) → TUM rows: ns → s exactly,
+/// quaternion w x y z → x y z w. Columns after the eighth are ignored.
+pub(crate) fn read_asl_poses(gt: &Path) -> Result<Vec<GtRow>, AdaptError> {
+    let mut rows = Vec::new();
+    for (line, cols) in read_rows(gt)? {
+        if cols.len() < 8 {
+            return Err(AdaptError::Format {
+                file: gt.to_path_buf(),
+                line,
+                message: format!(
+                    "expected at least 8 columns `timestamp, p x y z, q w x y z`, found {}",
+                    cols.len()
+                ),
+            });
+        }
+        let ns: u64 = cols[0].parse().map_err(|_| AdaptError::Format {
+            file: gt.to_path_buf(),
+            line,
+            message: format!("timestamp `{}` is not integer nanoseconds", cols[0]),
+        })?;
+        let mut v = [0.0; 7];
+        for (k, x) in v.iter_mut().enumerate() {
+            *x = parse_f64(gt, line, &cols[k + 1], "pose value")?;
+        }
+        let [px, py, pz, qw, qx, qy, qz] = v;
+        rows.push((ns_to_s_text(ns), [px, py, pz, qx, qy, qz, qw]));
+    }
+    Ok(rows)
 }
