@@ -972,3 +972,67 @@ fn tum_vi_tar_adapts_ns_wxyz_and_an_equidistant_calibration() {
     let w = Work::new(&manifest(&bad));
     assert_expected_file(&w.fetch("tum_vi"), "dso/camchain.yaml");
 }
+
+/// The runners that only model pinhole + radtan refuse TUM-VI's equidistant
+/// calibration with a clear message (exit 2), before starting any algorithm.
+/// orb_slam3 and colmap_sfm run under the system python3 here (EVALCTL_VENV =
+/// its prefix: PyYAML is all they import before the check).
+#[test]
+fn pinhole_only_runners_refuse_an_equidistant_calibration() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let cal = evalctl::adapt::Calibration {
+        schema: 1,
+        camera_model: "equidistant".into(),
+        width: 512,
+        height: 512,
+        fx: 190.97847715128717,
+        fy: 190.9733070521226,
+        cx: 254.93170605935475,
+        cy: 256.8974428996504,
+        distortion_model: "equidistant".into(),
+        k1: 0.0034823894022493434,
+        k2: 0.0007150348452162257,
+        p1: 0.0,
+        p2: 0.0,
+        k3: -0.0020532361418706202,
+        k4: Some(0.00020293673591811182),
+        fps: 20.0,
+        depth_factor: None,
+        color: "gray".into(),
+    };
+    let calib = dir.path().join("calibration.yaml");
+    std::fs::write(&calib, cal.to_yaml()).expect("write");
+    assert_eq!(
+        evalctl::adapt::Calibration::load(&calib).expect("load"),
+        cal
+    );
+    let seq = dir.path().join("seq");
+    std::fs::create_dir_all(&seq).expect("seq");
+    std::fs::write(seq.join("rgb.txt"), "0.0 rgb/0.png\n").expect("rgb.txt");
+    let prefix = Command::new("python3")
+        .args(["-c", "import sys; print(sys.prefix)"])
+        .output()
+        .expect("python3");
+    let prefix = String::from_utf8_lossy(&prefix.stdout).trim().to_string();
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    for runner in ["orb_slam2", "lsd_slam", "orb_slam3", "colmap_sfm"] {
+        let out = dir.path().join(format!("out_{runner}"));
+        std::fs::create_dir_all(&out).expect("out");
+        let o = Command::new("python3")
+            .arg(repo.join("runners").join(runner).join("run"))
+            .arg(&seq)
+            .arg(&calib)
+            .arg(&out)
+            .env("EVALCTL_VENV", &prefix)
+            .output()
+            .expect("runner");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.code() == Some(2)
+                && err.contains("'equidistant'")
+                && err.contains("not supported"),
+            "{runner}: {}",
+            text(&o)
+        );
+    }
+}
