@@ -24,8 +24,10 @@
 //!    ground truth *interpolated* at `t + o` ([`SyncMethod::Interpolate`]:
 //!    re-associated at every `o`, so `f` is continuous in `o`, which nearest
 //!    matching is not). The estimate poses used are fixed for the whole search
-//!    (those inside the ground truth's span for every `o` of the bracket), so
-//!    `f` does not jump when a pose enters or leaves the overlap. `f` is
+//!    (those inside the ground truth's span and outside its gaps — more than
+//!    4 median intervals, where the association does not interpolate — for
+//!    every `o` of the bracket), so `f` does not jump when a pose enters or
+//!    leaves the overlap or a gap. `f` is
 //!    scanned at 21 points over `o_coarse ± w` (`w = max(4h, 50 ms)`), then
 //!    minimised by golden-section search in the bracket around the best point
 //!    to 10 µs.
@@ -399,6 +401,29 @@ fn aligned_rmse(gt: &Track, est: &Track, o: f64, with_scale: bool) -> f64 {
     (sse / n as f64).sqrt()
 }
 
+/// The estimate poses the fine stage uses for every offset of `[lo, hi]`: those
+/// whose shifted stamps `t + o` stay inside the ground truth's span and out of
+/// its gaps for every such `o`. A gap is an interval of more than 4 median
+/// intervals, across which [`SyncMethod::Interpolate`] (with its default
+/// `max_gap`) does not interpolate: a pose that could fall into one would drop
+/// out of the association at some offsets and `f` would jump there.
+fn fine_subset(gt: &Track, est: &Track, lo: f64, hi: f64) -> Vec<usize> {
+    let (g0, g1) = (gt.stamps[0], gt.stamps[gt.len() - 1]);
+    let max_gap = median_interval(&gt.stamps).map_or(f64::INFINITY, |m| 4.0 * m);
+    let gaps: Vec<(f64, f64)> = gt
+        .stamps
+        .windows(2)
+        .filter(|p| p[1] - p[0] > max_gap)
+        .map(|p| (p[0], p[1]))
+        .collect();
+    (0..est.len())
+        .filter(|&i| {
+            let (a, b) = (est.stamps[i] + lo, est.stamps[i] + hi);
+            a >= g0 && b <= g1 && gaps.iter().all(|&(ga, gb)| b <= ga || a >= gb)
+        })
+        .collect()
+}
+
 /// Estimate the offset (see the module docs). `with_scale`: Sim3 (true) or
 /// SE3 alignment in the fine stage.
 pub fn estimate(
@@ -414,13 +439,7 @@ pub fn estimate(
     }
     let (c, correlation, h) = coarse(gt, est, max)?;
     let w = (4.0 * h).max(0.05);
-    let (g0, g1) = (gt.stamps[0], gt.stamps[gt.len() - 1]);
-    let keep: Vec<usize> = (0..est.len())
-        .filter(|&i| {
-            let t = est.stamps[i];
-            t + c - w >= g0 && t + c + w <= g1
-        })
-        .collect();
+    let keep = fine_subset(gt, est, c - w, c + w);
     if keep.len() < 3 {
         return Err(OffsetError::Other(
             "fewer than 3 estimate poses overlap the ground truth".into(),
@@ -561,13 +580,87 @@ mod data_tests {
         let est = data("tum_fr1_xyz/rgbdslam.txt");
         // Unshifted, this real estimate's ATE is smallest at +5.6 ms (measured;
         // evo agrees in direction: REFERENCE.md has a lower ATE at --t_offset
-        // 0.005 than at 0): less than a sixth of its 33 ms frame interval.
+        // 0.005 than at 0): less than a sixth of its 33 ms frame interval. The
+        // data do not pin its offset down to 2 ms (README, "Automatic time
+        // offset": the minimiser is smooth and unique, but the halves of the
+        // track give +0.5 and +13.1 ms and the rotation alone −15.8 ms), so 0 is
+        // checked on a track whose offset is known to be 0
+        // (`recovers_zero_and_known_shifts_of_a_tum_estimate_with_zero_offset`).
         let base = estimate(&gt, &est, 1.0, true).expect("offset").value;
         assert!(base.abs() < 0.008, "unshifted: {base}");
         for d in DELTAS {
             let e = estimate(&gt, &shifted(&est, d), 1.0, true).expect("offset");
             assert!((e.value - (base - d)).abs() < 0.002, "shift {d}: {e:?}");
             assert!(e.correlation > 0.9, "{e:?}");
+        }
+    }
+
+    /// The fine stage's pose set is fixed over its whole bracket: at every
+    /// offset the interpolated association matches each of its poses. fr1/xyz's
+    /// ground truth has one 110 ms gap (11 intervals), across which the
+    /// association does not interpolate; without leaving out the poses that can
+    /// fall into it, the matched count (and `f`) jumped with the offset.
+    #[test]
+    fn the_fine_stage_keeps_one_pose_set_across_its_bracket() {
+        let gt = data("tum_fr1_xyz/groundtruth.txt");
+        let est = data("tum_fr1_xyz/rgbdslam.txt");
+        let (c, w) = (-0.0158, 0.05);
+        let keep = fine_subset(&gt, &est, c - w, c + w);
+        let sub = est.select(&keep);
+        assert!(keep.len() > 700 && keep.len() < est.len(), "{}", keep.len());
+        for k in 0..=400 {
+            let o = c - w + 2.0 * w * k as f64 / 400.0;
+            let opts = SyncOptions {
+                method: SyncMethod::Interpolate,
+                max_diff: 1e6,
+                offset: o,
+                max_gap: None,
+            };
+            let a = associate(&gt, &sub, &opts).expect("associate");
+            assert_eq!(a.len(), keep.len(), "offset {o}");
+        }
+    }
+
+    /// An estimate of fr1/xyz with a known zero offset: the ground truth
+    /// interpolated at the real RGBD-SLAM estimate's stamps (30 Hz against the
+    /// ground truth's 100 Hz, with its jitter and dropped frames), a similarity
+    /// away, with a smooth drift (an integrated random walk, ~1 cm) and per-pose
+    /// noise (±1 cm, ±0.3°), fixed seed.
+    fn tum_estimate_with_zero_offset() -> (Track, Track) {
+        let gt = data("tum_fr1_xyz/groundtruth.txt");
+        let real = data("tum_fr1_xyz/rgbdslam.txt");
+        let opts = SyncOptions {
+            method: SyncMethod::Interpolate,
+            max_diff: 1e6,
+            offset: 0.0,
+            max_gap: None,
+        };
+        let at_stamps = associate(&gt, &real, &opts).expect("associate").reference;
+        let tf = crate::Sim3::new(
+            UnitQuaternion::from_euler_angles(-0.4, 0.3, 2.0),
+            Vector3::new(-1.0, 2.0, 0.3),
+            1.3,
+        );
+        let mut est = at_stamps.transformed(&tf);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1616);
+        let (mut drift, mut rate) = (Vector3::zeros(), Vector3::zeros());
+        let mut n = || rng.random_range(-1.0..1.0);
+        for (p, q) in est.positions.iter_mut().zip(est.orientations.iter_mut()) {
+            rate += Vector3::new(n(), n(), n()) * 2e-6;
+            drift += rate;
+            *p += drift + Vector3::new(n(), n(), n()) * 0.01;
+            let (a, b, c) = (n() * 0.005, n() * 0.005, n() * 0.005);
+            *q *= UnitQuaternion::from_euler_angles(a, b, c);
+        }
+        (gt, est)
+    }
+
+    #[test]
+    fn recovers_zero_and_known_shifts_of_a_tum_estimate_with_zero_offset() {
+        let (gt, est) = tum_estimate_with_zero_offset();
+        for d in DELTAS {
+            let e = estimate(&gt, &shifted(&est, d), 1.0, true).expect("offset");
+            assert!((e.value + d).abs() < 0.002, "shift {d}: {e:?}");
         }
     }
 
