@@ -269,6 +269,67 @@ fn metrics_of(results: &Path, dataset: &str, algorithm: &str) -> Vec<serde_json:
     out
 }
 
+/// The demo's `report.html` (issues 15 and 16): a run page per run and the
+/// sequence page, each linked from it; the 95 % bootstrap CI of each
+/// algorithm's median ATE rmse — recomputed here from the runs' metrics.json —
+/// and the tie of the two algorithms, which three trials each cannot separate
+/// (the smallest two-sided exact Mann–Whitney p of 3 vs 3 trials is 2/20 = 0.1
+/// > α = 0.05).
+fn demo_report_has_pages_confidence_and_ties(results: &Path) {
+    use evalctl::report::{confidence, pages, MetricId};
+    use posetools::significance::{bootstrap_median_ci, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED};
+    let dir = results.join("reports/demo");
+    let html = std::fs::read_to_string(dir.join("report.html")).expect("report.html");
+    let seq_page = pages::sequence_page("synthetic", "room_s1_300f_30hz");
+    assert!(
+        html.contains(&format!("data-sequence-page href=\"{seq_page}\"")),
+        "report.html does not link {seq_page}"
+    );
+    let seq_html = std::fs::read_to_string(dir.join(&seq_page)).expect("the sequence page");
+    for algo in ["orb_slam3_mono", "orb_slam3_rgbd"] {
+        assert!(seq_html.contains(algo), "{seq_page} lacks {algo}");
+        let ms = metrics_of(results, "synthetic", algo);
+        assert_eq!(ms.len(), 3, "{algo}");
+        for m in &ms {
+            let key = m["run_key"].as_str().expect("run_key");
+            let page = pages::run_page(key);
+            assert!(
+                html.contains(&format!("data-run-page href=\"{page}\"")),
+                "report.html does not link {page}"
+            );
+            let run_html = std::fs::read_to_string(dir.join(&page)).expect("a run page");
+            assert!(run_html.contains(key) && run_html.contains(algo), "{page}");
+        }
+        let ate: Vec<f64> = ms
+            .iter()
+            .map(|m| m["ate"]["rmse"].as_f64().expect("ate"))
+            .collect();
+        let median = posetools::stats::median(&ate);
+        let ci = bootstrap_median_ci(&ate, 0.95, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED).expect("ci");
+        let (lo, hi) = ate
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        assert!(lo <= ci.lo && ci.lo <= median && median <= ci.hi && ci.hi <= hi);
+        let ci_text = confidence::value_ci_text(MetricId::AteRmse, Some(median), Some(ci));
+        // The sequence table's confidence row: rank "1 (tied)", the CI of the median ATE.
+        let row = format!(
+            "<tr data-algorithm=\"{algo}\" data-tied=\"true\"><td>1 (tied)</td><td>{algo}</td>"
+        );
+        let at = html
+            .find(&row)
+            .unwrap_or_else(|| panic!("no tied confidence row of {algo} in report.html"));
+        let end = at + html[at..].find("</tr>").expect("row end");
+        assert!(
+            html[at..end].contains(&ci_text),
+            "{algo}: the row {} lacks the median ATE with its CI {ci_text}",
+            &html[at..end]
+        );
+    }
+    assert!(html.contains("95 % bootstrap CI"), "no CI caption");
+}
+
 #[test]
 fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
     let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
@@ -306,6 +367,7 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
     }
     let summary = std::fs::read_to_string(results.join("reports/demo/summary.md")).expect("md");
     assert_eq!(summary.matches(" | 3/3 | ").count(), 2, "{summary}");
+    demo_report_has_pages_confidence_and_ties(&results);
 
     // A run of an earlier configuration (another build identity: e.g. another
     // vocabulary) left in the tree must not be mixed into the demo's figures.
