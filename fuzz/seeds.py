@@ -155,6 +155,26 @@ def texts():
         d = os.path.join(CORPUS, f"{name}_manifest")
         os.makedirs(d, exist_ok=True)
         shutil.copy(os.path.join(REPO, f"{name}.yaml"), os.path.join(d, f"{name}.yaml"))
+    # One seed per top-level entry as well (a manifest of one dataset / one
+    # algorithm): small inputs keep the per-execution cost low, so the runs
+    # reach 10^7 executions; the whole files stay seeds too.
+    for name in ("datasets", "algorithms"):
+        with open(os.path.join(REPO, f"{name}.yaml")) as f:
+            text = f.read()
+        section, chunk = None, []
+        def flush():
+            if section and chunk:
+                put(f"{name}_manifest", f"entry_{section}_{flush.n:03}", f"{section}:\n" + "".join(chunk))
+                flush.n += 1
+        flush.n = 0
+        for line in text.splitlines(keepends=True):
+            if line and not line[0].isspace() and not line.startswith("#") and line.rstrip().endswith(":"):
+                flush(); chunk = []; section = line.rstrip()[:-1]
+            elif line.startswith("  ") and not line.startswith("   ") and line.rstrip().endswith(":") and section:
+                flush(); chunk = [line]
+            elif section:
+                chunk.append(line)
+        flush()
     put("datasets_manifest", "small", "datasets:\n  blob:\n    kind: tum\n    sequences:\n"
         "      - name: s\n        file_name: blob.bin\n        urls: [\"http://127.0.0.1:1/x\"]\n")
 
