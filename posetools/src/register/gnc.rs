@@ -41,21 +41,28 @@
 //!   within `α_ij = 2c̄ / ‖x_i − x_j‖` of the true scale if `i` and `j` are both
 //!   inliers (triangle inequality). Adaptive voting: the scale is the point
 //!   covered by the most intervals `[s_ij − α_ij, s_ij + α_ij]` (the middle of
-//!   the deepest overlap). A few of the deepest separate candidates are kept
-//!   ([`SCALE_CANDIDATES`]).
-//! - **maximum clique**: with a candidate scale `ŝ`, pairs `i` and `j` are
+//!   the deepest overlap). The [`SCALE_CANDIDATES`] deepest separate overlaps
+//!   (≥ 5 % apart in log scale) are candidates.
+//! - **maximum cliques**: with a candidate scale `ŝ`, pairs `i` and `j` are
 //!   consistent when `|‖y_i − y_j‖ − ŝ‖x_i − x_j‖| ≤ 2c̄`. All inliers are
-//!   mutually consistent, so the inlier set lies in a clique of this graph; the
-//!   largest clique (exact, Bron–Kerbosch with pivoting, on bitsets) is the
-//!   inlier estimate. Of the scale candidates the one with the largest clique
-//!   wins. On sets of more than [`CLIQUE_MAX_POINTS`] pairs the clique is
-//!   searched on an evenly spaced subset of that size (the graph search is
-//!   exponential in the worst case).
+//!   mutually consistent, so the inlier set lies in a clique of this graph.
+//!   Per candidate the [`CLIQUES_PER_SCALE`] largest maximal cliques (exact,
+//!   Bron–Kerbosch with pivoting on bitsets, pruned by the size of the k-th
+//!   largest found) are inlier estimates. On sets of more than
+//!   [`CLIQUE_MAX_POINTS`] pairs the cliques are searched on an evenly spaced
+//!   subset of that size (the graph search is exponential in the worst case).
 //!
-//! The weighted Umeyama fit on the clique is GNC's starting point; GNC then
-//! re-admits every pair whose residual fits (also those the subset left out)
-//! and refines. Without outliers and noise every residual vanishes and the
-//! result is exactly Umeyama's. Deterministic (no random numbers).
+//! **Multi-start.** The weighted Umeyama fit on each distinct inlier estimate is
+//! a starting point; GNC runs from every one (re-admitting every pair whose
+//! residual fits, also those the subset left out), and the result with the
+//! lowest TLS cost `Σ_i min(r_i², c̄²)` over all pairs wins (the first, i.e.
+//! the largest set, on a tie). At very high outlier rates the largest clique is
+//! often one of chance-consistent outliers — pairwise consistency does not make
+//! them one rigid motion — and its fit then keeps fewer pairs than the true
+//! inliers'; the TLS cost, the objective GNC minimises, tells them apart, the
+//! clique size does not. Without outliers and noise every residual vanishes,
+//! all pairs form the one clique, and the result is exactly Umeyama's.
+//! Deterministic (no random numbers).
 
 use nalgebra::Vector3;
 
@@ -69,7 +76,9 @@ pub const GNC_MU_FACTOR: f64 = 1.4;
 /// Round limit of GNC.
 pub const GNC_MAX_ITERATIONS: usize = 1000;
 /// Scale candidates tried by the initialisation.
-pub const SCALE_CANDIDATES: usize = 3;
+pub const SCALE_CANDIDATES: usize = 10;
+/// Largest maximal cliques kept per scale candidate (each a GNC start).
+pub const CLIQUES_PER_SCALE: usize = 5;
 /// Largest set on which the maximum clique is searched.
 pub const CLIQUE_MAX_POINTS: usize = 200;
 /// Node-visit budget of one clique search (then the best clique so far is used).
@@ -106,17 +115,34 @@ impl GncConfig {
         let cbar = self.bound.max(f64::MIN_POSITIVE);
         let all = vec![1.0; n];
         let ls = weighted_umeyama(src, dst, &all, fit.with_scale)?;
-        let init = if self.clique_init {
-            let clique = initial_inliers(src, dst, cbar, fit.with_scale);
-            let mut w = vec![0.0; n];
-            for &i in &clique {
-                w[i] = 1.0;
+        let mut starts: Vec<Sim3> = Vec::new();
+        if self.clique_init {
+            for set in initial_inlier_sets(src, dst, cbar, fit.with_scale) {
+                let mut w = vec![0.0; n];
+                for &i in &set {
+                    w[i] = 1.0;
+                }
+                if let Ok(tf) = weighted_umeyama(src, dst, &w, fit.with_scale) {
+                    starts.push(tf);
+                }
             }
-            weighted_umeyama(src, dst, &w, fit.with_scale).unwrap_or(ls)
-        } else {
-            ls
-        };
-        let (transform, weights, iterations) = gnc_tls(src, dst, init, cbar, fit.with_scale);
+        }
+        if starts.is_empty() {
+            starts.push(ls);
+        }
+        // Multi-start: GNC from every start, the lowest TLS cost wins (the
+        // first on a tie: starts come largest set first).
+        let mut best: Option<(f64, Sim3, Vec<f64>)> = None;
+        let mut iterations = 0; // GNC rounds, summed over the starts
+        for init in starts {
+            let (tf, weights, rounds) = gnc_tls(src, dst, init, cbar, fit.with_scale);
+            iterations += rounds;
+            let cost = tls_cost(&tf, src, dst, cbar);
+            if best.as_ref().is_none_or(|b| cost < b.0) {
+                best = Some((cost, tf, weights));
+            }
+        }
+        let (_, transform, weights) = best.expect("at least one start");
         Ok(Registration {
             transform,
             inliers: (0..n).filter(|&i| weights[i] > 0.5).collect(),
@@ -124,6 +150,15 @@ impl GncConfig {
             threshold: Some(cbar),
         })
     }
+}
+
+/// The truncated least-squares cost `Σ_i min(r_i², c̄²)` of `tf` on all pairs.
+pub fn tls_cost(tf: &Sim3, src: &[Vector3<f64>], dst: &[Vector3<f64>], cbar: f64) -> f64 {
+    let c2 = cbar * cbar;
+    residual_norms(tf, src, dst)
+        .iter()
+        .map(|r| (r * r).min(c2))
+        .sum()
 }
 
 /// The GNC weight of a residual `r` at `μ` (the module docs' formula).
@@ -190,15 +225,16 @@ pub fn gnc_tls(
     (tf, final_w, rounds)
 }
 
-/// TEASER-style inlier estimate: scale candidates by adaptive voting on the
-/// pairwise distance ratios, then the maximum clique of the consistency graph
-/// for each; returns the largest clique (indices into `src`, ascending).
-pub fn initial_inliers(
+/// TEASER-style inlier estimates: scale candidates by adaptive voting on the
+/// pairwise distance ratios, then for each the [`CLIQUES_PER_SCALE`] largest
+/// maximal cliques of the consistency graph; returns the distinct sets
+/// (indices into `src`, ascending), largest first.
+pub fn initial_inlier_sets(
     src: &[Vector3<f64>],
     dst: &[Vector3<f64>],
     cbar: f64,
     with_scale: bool,
-) -> Vec<usize> {
+) -> Vec<Vec<usize>> {
     let n = src.len();
     let idx: Vec<usize> = if n > CLIQUE_MAX_POINTS {
         (0..CLIQUE_MAX_POINTS)
@@ -222,7 +258,7 @@ pub fn initial_inliers(
     } else {
         vec![1.0]
     };
-    let mut best: Vec<usize> = Vec::new();
+    let mut sets: Vec<Vec<usize>> = Vec::new();
     for s in scales {
         let mut adj = vec![Bits::new(m); m];
         for a in 0..m {
@@ -233,14 +269,17 @@ pub fn initial_inliers(
                 }
             }
         }
-        let clique = max_clique(&adj);
-        if clique.len() > best.len() {
-            best = clique;
+        for clique in largest_cliques(&adj, CLIQUES_PER_SCALE) {
+            let mut set: Vec<usize> = clique.into_iter().map(|a| idx[a]).collect();
+            set.sort_unstable();
+            if !sets.contains(&set) {
+                sets.push(set);
+            }
         }
     }
-    let mut out: Vec<usize> = best.into_iter().map(|a| idx[a]).collect();
-    out.sort_unstable();
-    out
+    // Stable: equal sizes keep the order of the scale candidates (deepest vote first).
+    sets.sort_by_key(|s| std::cmp::Reverse(s.len()));
+    sets
 }
 
 /// The centres of the [`SCALE_CANDIDATES`] deepest overlaps of the intervals
@@ -333,19 +372,49 @@ impl Bits {
     }
 }
 
-/// The maximum clique of a graph given by adjacency bitsets (Bron–Kerbosch
-/// with Tomita pivoting, pruned by `|R| + |P| ≤ best`), within [`CLIQUE_BUDGET`].
-fn max_clique(adj: &[Bits]) -> Vec<usize> {
+/// The `k` largest maximal cliques of a graph given by adjacency bitsets,
+/// largest first (Bron–Kerbosch with Tomita pivoting, which enumerates every
+/// maximal clique once, pruned by `|R| + |P| ≤` the size of the `k`-th largest
+/// found so far), within [`CLIQUE_BUDGET`]. `k = 1`: the maximum clique.
+fn largest_cliques(adj: &[Bits], k: usize) -> Vec<Vec<usize>> {
     let n = adj.len();
     let mut all = Bits::new(n);
     for i in 0..n {
         all.set(i);
     }
-    let mut best = Vec::new();
+    let mut found = TopCliques {
+        k: k.max(1),
+        cliques: Vec::new(),
+    };
     let mut budget = CLIQUE_BUDGET;
     let mut r = Vec::new();
-    expand(adj, &mut r, all, Bits::new(n), &mut best, &mut budget);
-    best
+    expand(adj, &mut r, all, Bits::new(n), &mut found, &mut budget);
+    found.cliques
+}
+
+/// The largest cliques found so far, largest first.
+struct TopCliques {
+    k: usize,
+    cliques: Vec<Vec<usize>>,
+}
+
+impl TopCliques {
+    /// A branch that cannot exceed this size is pruned.
+    fn bound(&self) -> usize {
+        if self.cliques.len() < self.k {
+            0
+        } else {
+            self.cliques.last().map_or(0, |c| c.len())
+        }
+    }
+    fn offer(&mut self, c: &[usize]) {
+        if c.len() <= self.bound() {
+            return;
+        }
+        let at = self.cliques.partition_point(|x| x.len() >= c.len());
+        self.cliques.insert(at, c.to_vec());
+        self.cliques.truncate(self.k);
+    }
 }
 
 fn expand(
@@ -353,7 +422,7 @@ fn expand(
     r: &mut Vec<usize>,
     mut p: Bits,
     mut x: Bits,
-    best: &mut Vec<usize>,
+    found: &mut TopCliques,
     budget: &mut usize,
 ) {
     if *budget == 0 {
@@ -361,12 +430,12 @@ fn expand(
     }
     *budget -= 1;
     if p.is_empty() {
-        if x.is_empty() && r.len() > best.len() {
-            *best = r.clone();
+        if x.is_empty() {
+            found.offer(r);
         }
         return;
     }
-    if r.len() + p.count() <= best.len() {
+    if r.len() + p.count() <= found.bound() {
         return;
     }
     // Pivot: the vertex of P ∪ X with the most neighbours in P.
@@ -383,11 +452,11 @@ fn expand(
     }
     for v in p.and_not(&adj[pivot]).ones() {
         r.push(v);
-        expand(adj, r, p.and(&adj[v]), x.and(&adj[v]), best, budget);
+        expand(adj, r, p.and(&adj[v]), x.and(&adj[v]), found, budget);
         r.pop();
         p.clear(v);
         x.set(v);
-        if r.len() + p.count() <= best.len() {
+        if r.len() + p.count() <= found.bound() {
             return;
         }
     }
@@ -507,6 +576,65 @@ mod tests {
         }
     }
 
+    type Points = Vec<Vector3<f64>>;
+
+    /// One trial of the study's noise model at σ = 0.5 dm: (clean track,
+    /// source = T·track, target = the noisy track with `k` gross outliers).
+    fn trial(seed: u64, k: usize) -> (Points, Points, Points) {
+        let sigma = 0.05;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let track = walk(&mut rng, 100);
+        let src: Vec<_> = track.iter().map(|p| truth().apply_point(p)).collect();
+        let mut dst: Vec<_> = track
+            .iter()
+            .map(|p| {
+                p + Vector3::new(
+                    rng.sample::<f64, _>(StandardNormal),
+                    rng.sample(StandardNormal),
+                    rng.sample(StandardNormal),
+                ) * sigma
+            })
+            .collect();
+        for i in rand::seq::index::sample(&mut rng, 100, k).into_vec() {
+            let dir: [f64; 3] = UnitSphere.sample(&mut rng);
+            dst[i] += Vector3::from(dir) * rng.random_range(1.0..10.0);
+        }
+        (track, src, dst)
+    }
+
+    /// At 95 % outliers (5 inliers) the largest clique is often one of
+    /// chance-consistent outliers; GNC from it ends far off. Started from every
+    /// candidate set, the lowest TLS cost picks the inliers' fit. (Seeds where
+    /// the largest-clique start alone — the selection before — fails.)
+    #[test]
+    fn the_lowest_tls_cost_of_the_starts_wins_over_the_largest_clique() {
+        let cbar = 0.2;
+        for seed in [1021u64, 1044, 1063] {
+            let (track, src, dst) = trial(seed, 95);
+            let sets = initial_inlier_sets(&src, &dst, cbar, true);
+            assert!(sets.len() > 1 && sets[0].len() >= sets[sets.len() - 1].len());
+            let mut w = vec![0.0; 100];
+            for &i in &sets[0] {
+                w[i] = 1.0;
+            }
+            let init = weighted_umeyama(&src, &dst, &w, true).expect("fit");
+            let (largest, _, _) = gnc_tls(&src, &dst, init, cbar, true);
+            assert!(
+                point_error(&largest, &truth(), &track) > 0.25,
+                "seed {seed}"
+            );
+            let r = GncConfig::new(cbar)
+                .register(&src, &dst, &Fit::SIM3)
+                .expect("register");
+            let e = point_error(&r.transform, &truth(), &track);
+            assert!(e < 0.15, "seed {seed}: {e}");
+            assert!(
+                tls_cost(&r.transform, &src, &dst, cbar) < tls_cost(&largest, &src, &dst, cbar),
+                "seed {seed}"
+            );
+        }
+    }
+
     #[test]
     fn max_clique_of_a_small_graph() {
         // Triangle 0-1-2 plus 2-3, 3-4, and a 4-clique 4-5-6-7.
@@ -528,7 +656,7 @@ mod tests {
             adj[a].set(b);
             adj[b].set(a);
         }
-        let mut c = max_clique(&adj);
+        let mut c = largest_cliques(&adj, 1).remove(0);
         c.sort_unstable();
         assert_eq!(c, vec![4, 5, 6, 7]);
     }

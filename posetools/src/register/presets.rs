@@ -12,7 +12,7 @@
 //! | `ncransac-5cm-1m`     | ncRANSAC(5cm/1m) | exponential fitness (7.16), kernel 5 cm, cut at 1 m |
 //! | `gransac22-5cm-1m`    | gRANSAC²'²(5cm/1m) | double threshold (7.17): squared error truncated at 1 m, consensus 5 cm |
 //! | `gransac2-star-25pct` | gRANSAC²*(25%)   | truncated squared error, τ = 25th percentile, + LS* filter |
-//! | `gnc-tls`             | GNC-TLS (ours, not in the thesis) | scale vote + maximum clique, then GNC with a truncated LS cost ([`super::gnc`]), c̄ = 4σ or 0.2 m |
+//! | `gnc-tls`             | GNC-TLS (ours, not in the thesis) | scale vote + largest cliques, GNC with a truncated LS cost from each, lowest cost wins ([`super::gnc`]), c̄ = 4σ or 0.2 m |
 //!
 //! The mapping of the names to the fitness equations is our reading of the
 //! thesis (its text is not available here): "g" is the generic RANSAC of
