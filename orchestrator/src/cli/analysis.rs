@@ -1,6 +1,8 @@
 //! Analysis commands: `evalctl ape`, `evalctl rpe` (thin wrappers over
-//! `posetools`, ground truth first like evo); `evalctl bench analysis` is
-//! dispatched here and lives in [`super::bench`].
+//! `posetools`, ground truth first like evo); `evalctl bench analysis` and
+//! `evalctl convert` are dispatched here and live in [`super::bench`] and
+//! [`super::convert`]; how a track is read (format, recording topics) is
+//! [`super::input`].
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -8,7 +10,8 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand, ValueEnum};
-use posetools::io::{self, Format, Loaded};
+use posetools::io::bag::Selection;
+use posetools::io::Loaded;
 use posetools::metrics::rpe::{self, DeltaUnit, RpeOptions};
 use posetools::metrics::{ape, prepare_owned, Plane, PoseRelation, PrepareOptions, Prepared};
 use posetools::offset::{OffsetReport, OffsetSpec};
@@ -21,6 +24,8 @@ use posetools::sync::{SyncMethod, SyncOptions};
 use posetools::Track;
 use serde::Serialize;
 
+pub use super::input::FormatArg;
+use super::input::{load, BagArgs};
 use crate::fsutil::write_atomic;
 
 /// Analysis subcommands.
@@ -33,14 +38,18 @@ pub enum Command {
     /// Benchmarks (whole processes, release build).
     #[command(subcommand)]
     Bench(BenchCommand),
+    /// Write any track evalctl reads (text, or a topic of a ROS 1/ROS 2 bag or
+    /// MCAP file) as a text track (TUM, KITTI or EuRoC csv).
+    Convert(super::convert::ConvertArgs),
 }
 
 /// Options shared by ape and rpe.
 #[derive(Debug, Args)]
 pub struct CommonArgs {
-    /// Ground-truth trajectory file.
+    /// Ground-truth trajectory: a file (TUM, KITTI, EuRoC csv) or a recording
+    /// (ROS 1 bag, ROS 2 bag folder, MCAP: with --gt-topic).
     pub gt: PathBuf,
-    /// Estimated trajectory file.
+    /// Estimated trajectory (as GT; may be the same recording, with --est-topic).
     pub est: PathBuf,
     /// Alignment applied to the estimate before measuring.
     #[arg(long, value_enum, default_value_t = AlignArg::None)]
@@ -90,9 +99,11 @@ pub struct CommonArgs {
     /// Which error is measured.
     #[arg(long, value_enum, default_value_t = RelationArg::Trans)]
     pub relation: RelationArg,
-    /// File format of both files (auto: detect by content).
+    /// File format of both files (auto: detect by magic bytes, layout, content).
     #[arg(long, value_enum, default_value_t = FormatArg::Auto)]
     pub format: FormatArg,
+    #[command(flatten)]
+    pub bag: BagArgs,
     /// KITTI ground truth: its times.txt (seconds per pose; else time = frame index).
     #[arg(long, value_name = "FILE")]
     pub gt_times: Option<PathBuf>,
@@ -197,14 +208,6 @@ pub enum RelationArg {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FormatArg {
-    Auto,
-    Tum,
-    Kitti,
-    Euroc,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum DeltaUnitArg {
     /// frames
     F,
@@ -226,6 +229,7 @@ impl Command {
             Command::Ape(a) => run_ape(a),
             Command::Rpe(a) => run_rpe(a),
             Command::Bench(BenchCommand::Analysis(b)) => super::bench::run_bench(b),
+            Command::Convert(a) => super::convert::run(a),
         }
     }
 }
@@ -244,38 +248,22 @@ fn relation(r: RelationArg) -> PoseRelation {
     }
 }
 
-/// Read one trajectory file as the analysis commands do (also `evalctl plot`).
+/// Read one trajectory as the analysis commands do (also `evalctl plot`).
 pub(crate) fn load_one(
     path: &Path,
     format: FormatArg,
     times: Option<&Path>,
+    sel: &Selection,
 ) -> anyhow::Result<Loaded> {
-    let f = match format {
-        FormatArg::Auto => None,
-        FormatArg::Tum => Some(Format::Tum),
-        FormatArg::Kitti => Some(Format::Kitti),
-        FormatArg::Euroc => Some(Format::Euroc),
-    };
-    let loaded = match times {
-        Some(t) => {
-            if matches!(f, Some(Format::Tum) | Some(Format::Euroc)) {
-                bail!("a times file (--gt-times/--est-times) only applies to KITTI poses");
-            }
-            io::kitti::read_with_times(path, t)?
-        }
-        None => io::read(path, f)?,
-    };
-    for w in &loaded.warnings {
-        eprintln!("evalctl: warning: {}: {w}", path.display());
-    }
-    Ok(loaded)
+    load(path, format, times, sel)
 }
 
 /// Read both files (in parallel: parsing dominates on large tracks).
 fn load_pair(c: &CommonArgs) -> anyhow::Result<(Track, Track)> {
     let (gt, est) = std::thread::scope(|s| {
-        let g = s.spawn(|| load_one(&c.gt, c.format, c.gt_times.as_deref()));
-        let e = load_one(&c.est, c.format, c.est_times.as_deref());
+        let (gsel, esel) = (c.bag.gt(), c.bag.est());
+        let g = s.spawn(move || load_one(&c.gt, c.format, c.gt_times.as_deref(), &gsel));
+        let e = load_one(&c.est, c.format, c.est_times.as_deref(), &esel);
         let g = g
             .join()
             .map_err(|_| anyhow::anyhow!("reader thread panicked"));
@@ -462,7 +450,7 @@ fn save_registered(c: &CommonArgs, est: Option<&Track>, p: &Prepared) -> anyhow:
         if let Some(plane) = prepare_options(c)?.project {
             plane.project(&mut whole);
         }
-        write_atomic(path, io::tum::to_string(&whole).as_bytes())
+        write_atomic(path, posetools::io::tum::to_string(&whole).as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(())

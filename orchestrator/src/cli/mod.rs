@@ -11,9 +11,11 @@ use clap::{Parser, Subcommand};
 
 pub mod analysis;
 pub mod bench;
+pub mod convert;
 pub mod datasets;
 pub mod demo;
 pub mod images;
+pub mod input;
 pub mod mirror;
 pub mod plot;
 pub mod report;

@@ -20,6 +20,7 @@ use posetools::sync::{SyncMethod, SyncOptions};
 use posetools::Track;
 
 use super::analysis::{load_one, AlignArg, FormatArg, SyncArg};
+use super::input::{parse_tf, selection};
 
 /// Options of `evalctl plot`.
 #[derive(Debug, Args)]
@@ -40,9 +41,21 @@ pub struct PlotArgs {
     /// Largest time difference of an associated pair (seconds, as `ape --max-diff`).
     #[arg(long, default_value_t = posetools::sync::DEFAULT_MAX_DIFF, value_name = "S")]
     pub max_diff: f64,
-    /// File format of every file (auto: detect by content).
+    /// File format of every file (auto: detect by magic bytes, layout, content).
     #[arg(long, value_enum, default_value_t = FormatArg::Auto)]
     pub format: FormatArg,
+    /// Recordings: the topic of each track, comma separated (one topic: for every track).
+    #[arg(long, value_delimiter = ',', value_name = "TOPIC,…")]
+    pub topic: Vec<String>,
+    /// Recording: the topic of --ref.
+    #[arg(long, value_name = "TOPIC")]
+    pub ref_topic: Option<String>,
+    /// tf2_msgs/TFMessage topics: the transform to follow (as `ape --tf`).
+    #[arg(long, value_name = "PARENT:CHILD", value_parser = parse_tf)]
+    pub tf: Option<(String, String)>,
+    /// Recordings: stamps from the recorder's time instead of the message header.
+    #[arg(long)]
+    pub bag_time: bool,
     /// Draw the camera's viewing direction every K poses.
     #[arg(long, value_name = "K")]
     pub orientation_every: Option<usize>,
@@ -75,10 +88,19 @@ pub fn run(a: PlotArgs) -> anyhow::Result<ExitCode> {
     if !(a.max_diff.is_finite() && a.max_diff >= 0.0) {
         bail!("--max-diff must be a non-negative number of seconds");
     }
+    if a.topic.len() > 1 && a.topic.len() != a.tracks.len() {
+        bail!(
+            "--topic has {} topics for {} tracks: give one per track, or one for all",
+            a.topic.len(),
+            a.tracks.len()
+        );
+    }
     let mut loaded: Vec<Track> = Vec::new();
-    for p in &a.tracks {
-        let l =
-            load_one(p, a.format, None).with_context(|| format!("cannot read {}", p.display()))?;
+    for (i, p) in a.tracks.iter().enumerate() {
+        let topic = a.topic.get(i).or(a.topic.first()).cloned();
+        let sel = selection(&topic, a.tf.as_ref(), a.bag_time);
+        let l = load_one(p, a.format, None, &sel)
+            .with_context(|| format!("cannot read {}", p.display()))?;
         loaded.push(l.track);
     }
     let names: Vec<String> = (0..a.tracks.len())
@@ -91,7 +113,13 @@ pub fn run(a: PlotArgs) -> anyhow::Result<ExitCode> {
         .collect();
     let reference = match &a.reference {
         Some(p) => Some((
-            load_one(p, a.format, None).with_context(|| format!("cannot read {}", p.display()))?,
+            load_one(
+                p,
+                a.format,
+                None,
+                &selection(&a.ref_topic, a.tf.as_ref(), a.bag_time),
+            )
+            .with_context(|| format!("cannot read {}", p.display()))?,
             p,
         )),
         None => None,

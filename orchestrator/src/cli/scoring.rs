@@ -12,7 +12,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use posetools::io::Format;
 use posetools::metrics::kitti::{kitti_tracks, KittiConfig, KITTI_LENGTHS, KITTI_STEP};
 use posetools::metrics::thesis::{
     register_associated, score_tracks, ReferenceKind, ScoreOptions, Thresholds, DEFAULT_U1,
@@ -27,6 +26,7 @@ use posetools::track::Track;
 use serde_json::json;
 
 use super::analysis::warn_sparse;
+use super::input::{load, BagArgs, FormatArg};
 use crate::fsutil::{write_atomic, write_json_atomic};
 use crate::study::{self, tables, StudyConfig};
 
@@ -36,9 +36,9 @@ pub enum Command {
     /// KITTI odometry metric: t_err %, r_err deg/100 m, per segment length
     /// (the devkit's evaluate_odometry: lengths 100…800 m, a start every 10 frames).
     Kitti {
-        /// Ground-truth trajectory.
+        /// Ground-truth trajectory (a file, or a recording with --gt-topic).
         gt: PathBuf,
-        /// Estimated trajectory.
+        /// Estimated trajectory (may be the same recording, with --est-topic).
         est: PathBuf,
         #[command(flatten)]
         input: InputArgs,
@@ -57,9 +57,9 @@ pub enum Command {
     },
     /// The thesis metrics M1–M6, M3* and the ATE of an estimate.
     Metrics {
-        /// Ground-truth trajectory.
+        /// Ground-truth trajectory (a file, or a recording with --gt-topic).
         gt: PathBuf,
-        /// Estimated trajectory.
+        /// Estimated trajectory (may be the same recording, with --est-topic).
         est: PathBuf,
         #[command(flatten)]
         input: InputArgs,
@@ -85,9 +85,9 @@ pub enum Command {
     },
     /// Register an estimate onto a ground truth and write it (TUM format).
     Register {
-        /// Ground-truth trajectory.
+        /// Ground-truth trajectory (a file, or a recording with --gt-topic).
         gt: PathBuf,
-        /// Estimated trajectory.
+        /// Estimated trajectory (may be the same recording, with --est-topic).
         est: PathBuf,
         /// Output: the whole estimate, transformed (TUM).
         out: PathBuf,
@@ -149,9 +149,11 @@ pub enum Command {
 /// How to read and associate the two tracks.
 #[derive(Debug, Clone, Args)]
 pub struct InputArgs {
-    /// File format of both tracks.
+    /// File format of both tracks (auto: detect by magic bytes, layout, content).
     #[arg(long, value_enum, default_value_t = FormatArg::Auto)]
     format: FormatArg,
+    #[command(flatten)]
+    bag: BagArgs,
     /// Time association.
     #[arg(long, value_enum, default_value_t = SyncArg::Nearest)]
     sync: SyncArg,
@@ -185,14 +187,6 @@ pub struct RobustArgs {
     /// Seed of the robust methods' sampling.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FormatArg {
-    Auto,
-    Tum,
-    Kitti,
-    Euroc,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -257,15 +251,6 @@ fn parse_preset(s: &str) -> Result<Preset, String> {
 }
 
 impl InputArgs {
-    fn format(&self) -> Option<Format> {
-        match self.format {
-            FormatArg::Auto => None,
-            FormatArg::Tum => Some(Format::Tum),
-            FormatArg::Kitti => Some(Format::Kitti),
-            FormatArg::Euroc => Some(Format::Euroc),
-        }
-    }
-
     /// The association options with `--offset` resolved on the two tracks
     /// (`auto`: [`posetools::offset::estimate`], Sim3 unless `align` is SE3).
     fn sync_for(
@@ -300,28 +285,20 @@ impl InputArgs {
     }
 
     fn read_gt(&self, path: &Path) -> anyhow::Result<Track> {
-        self.read(path, self.gt_times.as_deref(), "ground-truth")
+        load(path, self.format, self.gt_times.as_deref(), &self.bag.gt())
+            .context("cannot read the ground-truth trajectory")
+            .map(|l| l.track)
     }
 
     fn read_est(&self, path: &Path) -> anyhow::Result<Track> {
-        self.read(path, self.est_times.as_deref(), "estimated")
-    }
-
-    fn read(&self, path: &Path, times: Option<&Path>, what: &str) -> anyhow::Result<Track> {
-        let loaded = match times {
-            Some(t) => {
-                if matches!(self.format(), Some(Format::Tum) | Some(Format::Euroc)) {
-                    bail!("a times file (--gt-times/--est-times) only applies to KITTI poses");
-                }
-                posetools::io::kitti::read_with_times(path, t)
-            }
-            None => posetools::io::read(path, self.format()),
-        }
-        .with_context(|| format!("cannot read the {what} trajectory"))?;
-        for w in &loaded.warnings {
-            eprintln!("evalctl: warning: {}: {w}", path.display());
-        }
-        Ok(loaded.track)
+        load(
+            path,
+            self.format,
+            self.est_times.as_deref(),
+            &self.bag.est(),
+        )
+        .context("cannot read the estimated trajectory")
+        .map(|l| l.track)
     }
 }
 
@@ -762,7 +739,7 @@ fn register(
     let registered = est.transformed(&tf);
     write_atomic(
         out,
-        posetools::io::to_string(&registered, Format::Tum).as_bytes(),
+        posetools::io::to_string(&registered, posetools::io::Format::Tum).as_bytes(),
     )
     .with_context(|| format!("cannot write {}", out.display()))?;
     if let Some(p) = &store_tf {

@@ -5,6 +5,12 @@
 //! | [`tum`] | `groundtruth.txt`, `poses.txt` | `t tx ty tz qx qy qz qw` (space, comma or tab separated, `#` comments) | seconds | Hamilton quaternion, `x y z w` |
 //! | [`kitti`] | `poses/07.txt` | `r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz` (3×4, row-major) | `times.txt` if given, else the frame index | rotation matrix |
 //! | [`euroc`] | `state_groundtruth_estimate0/data.csv` (17 columns) and its 8-column cousins | `t[ns], px, py, pz, qw, qx, qy, qz, …` | nanoseconds (integers) | quaternion, `w x y z` |
+//! | `bag` ([`rosbag`]) | ROS 1 `.bag` | one topic's messages ([`rosmsg`]) | header stamp (or record time) | message quaternion |
+//! | `bag2` ([`ros2`]) | ROS 2 bag folder (`metadata.yaml` + `.db3` or `.mcap`) | as above, CDR | as above | as above |
+//! | `mcap` ([`mod@mcap`]) | standalone `.mcap` (`cdr` or `ros1` messages) | as above | as above | as above |
+//!
+//! The three recording formats are read through [`bag`] (topic selection, tf
+//! chains, [`read_with`]); they are detected by magic bytes and layout.
 //!
 //! Every reader returns a [`Loaded`] track plus [`Warning`]s (the library never
 //! prints), or a [`ReadError`] naming the file, the line and the reason:
@@ -22,8 +28,13 @@
 //! `str::parse` itself on every token it does not accept, so refusals are
 //! unchanged). See the README for measured figures.
 
+pub mod bag;
 pub mod euroc;
 pub mod kitti;
+pub mod mcap;
+pub mod ros2;
+pub mod rosbag;
+pub mod rosmsg;
 pub mod tum;
 
 use std::path::{Path, PathBuf};
@@ -41,6 +52,12 @@ pub enum Format {
     Tum,
     Kitti,
     Euroc,
+    /// ROS 1 bag.
+    Bag,
+    /// ROS 2 bag (folder, `.db3` or `.mcap` storage).
+    Bag2,
+    /// Standalone MCAP.
+    Mcap,
 }
 
 impl Format {
@@ -50,7 +67,15 @@ impl Format {
             Format::Tum => "tum",
             Format::Kitti => "kitti",
             Format::Euroc => "euroc",
+            Format::Bag => "bag",
+            Format::Bag2 => "bag2",
+            Format::Mcap => "mcap",
         }
+    }
+
+    /// A recording (bag, bag2, mcap) rather than a text track.
+    pub fn is_recording(self) -> bool {
+        matches!(self, Format::Bag | Format::Bag2 | Format::Mcap)
     }
 }
 
@@ -178,14 +203,31 @@ pub enum ReadError {
     },
     #[error("{file}: {reason}")]
     Format { file: String, reason: String },
+    /// A damaged or truncated recording: where, and what was found there.
+    #[error("{file}: at byte {offset}: {reason}")]
+    Corrupt {
+        file: String,
+        offset: u64,
+        reason: String,
+    },
 }
 
 /// Read a trajectory in the given format (`None`: detect by content).
 /// KITTI files are read without a times file (time = frame index); use
 /// [`kitti::read_with_times`] to give one.
 pub fn read(path: &Path, format: Option<Format>) -> Result<Loaded, ReadError> {
+    read_with(path, format, &bag::Selection::default())
+}
+
+/// [`read`] with the topic (and tf transform, stamp source) to take from a
+/// recording; `sel` is ignored for text formats.
+pub fn read_with(
+    path: &Path,
+    format: Option<Format>,
+    sel: &bag::Selection,
+) -> Result<Loaded, ReadError> {
     let name = path.display().to_string();
-    let format = match format {
+    let format = match format.or_else(|| bag::detect(path)) {
         Some(f) => f,
         None => {
             let prefix = read_prefix(path, 64 << 10)?;
@@ -208,6 +250,7 @@ pub fn read(path: &Path, format: Option<Format>) -> Result<Loaded, ReadError> {
         Format::Tum => tum::read(path),
         Format::Kitti => kitti::read(path),
         Format::Euroc => euroc::read(path),
+        Format::Bag | Format::Bag2 | Format::Mcap => bag::read(path, format, sel),
     }
 }
 
@@ -252,18 +295,24 @@ fn read_prefix(path: &Path, max: usize) -> Result<String, ReadError> {
 }
 
 /// Parse text in the given format; `name` is used in error messages.
+/// Recordings are binary: [`read_with`] reads them.
 pub fn parse(text: &str, name: &str, format: Format) -> Result<Loaded, ReadError> {
     match format {
         Format::Tum => tum::parse(text, name),
         Format::Kitti => kitti::parse(text, name, None),
         Format::Euroc => euroc::parse(text, name),
+        Format::Bag | Format::Bag2 | Format::Mcap => Err(ReadError::Format {
+            file: name.into(),
+            reason: format!("{format} is a binary recording, not text"),
+        }),
     }
 }
 
-/// Serialise a track in the given format.
+/// Serialise a track in the given text format (a recording format writes TUM:
+/// evalctl writes no recordings).
 pub fn to_string(track: &Track, format: Format) -> String {
     match format {
-        Format::Tum => tum::to_string(track),
+        Format::Tum | Format::Bag | Format::Bag2 | Format::Mcap => tum::to_string(track),
         Format::Kitti => kitti::to_string(track),
         Format::Euroc => euroc::to_string(track),
     }
