@@ -8,9 +8,9 @@ SECS=${2:-0}
 BIN=target/x86_64-unknown-linux-gnu/release
 python3 seeds.py > /dev/null
 for t in archive trajectory_tum trajectory_kitti trajectory_euroc datasets_manifest \
-         algorithms_manifest vocabulary calibration; do
+         algorithms_manifest vocabulary calibration recording; do
   case $t in
-    archive|*_manifest) len=65536 ;;
+    archive|*_manifest|recording) len=65536 ;;
     *) len=8192 ;;
   esac
   mkdir -p "artifacts/$t" logs

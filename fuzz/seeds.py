@@ -8,10 +8,12 @@ DBoW2 vocabulary, the repository's own datasets.yaml / algorithms.yaml, and
 benign and hostile archives (links through earlier links, folders replaced by
 links, hard links, zip in zip). Nothing is copied from ../shared/data.
 """
+import bz2
 import gzip
 import io
 import os
 import shutil
+import struct
 import tarfile
 import zipfile
 
@@ -159,8 +161,81 @@ def texts():
         "      - name: s\n        file_name: blob.bin\n        urls: [\"http://127.0.0.1:1/x\"]\n")
 
 
+# --- recordings (target `recording`: first byte 0 bag, 1 mcap, 2 db3) ------
+def ros1_msg(sec, nsec, frame, p, q):
+    f = frame.encode()
+    return struct.pack("<III", 0, sec, nsec) + struct.pack("<I", len(f)) + f + struct.pack("<7d", *p, *q)
+
+
+def ros1_record(fields, data):
+    h = b"".join(struct.pack("<I", len(k) + 1 + len(v)) + k + b"=" + v for k, v in fields)
+    return struct.pack("<I", len(h)) + h + struct.pack("<I", len(data)) + data
+
+
+def ros1_bag(compression):
+    conn_hdr = b"".join(struct.pack("<I", len(x)) + x for x in
+                        (b"topic=/gt", b"type=geometry_msgs/PoseStamped", b"md5sum=d3812c3cbc69362b77dc0b19b345f8f5"))
+    conn = ros1_record([(b"op", b"\x07"), (b"conn", struct.pack("<I", 0)), (b"topic", b"/gt")], conn_hdr)
+    msgs = b"".join(
+        ros1_record([(b"op", b"\x02"), (b"conn", struct.pack("<I", 0)), (b"time", struct.pack("<II", 10 + i, 0))],
+                    ros1_msg(10 + i, 0, "world", (i, 0.5, 0.25), (0, 0, 0, 1)))
+        for i in range(3))
+    inner = conn + msgs
+    data = {b"none": inner, b"bz2": bz2.compress(inner)}[compression]
+    chunk = ros1_record([(b"op", b"\x05"), (b"compression", compression), (b"size", struct.pack("<I", len(inner)))], data)
+    header = ros1_record([(b"op", b"\x03"), (b"index_pos", struct.pack("<Q", 0)),
+                          (b"conn_count", struct.pack("<I", 1)), (b"chunk_count", struct.pack("<I", 1))], b" " * 16)
+    return b"#ROSBAG V2.0\n" + header + chunk + conn
+
+
+def mcap_file():
+    def s(x):
+        x = x.encode()
+        return struct.pack("<I", len(x)) + x
+
+    def rec(op, body):
+        return bytes([op]) + struct.pack("<Q", len(body)) + body
+    out = b"\x89MCAP0\r\n" + rec(1, s("ros2") + s("seeds"))
+    out += rec(3, struct.pack("<H", 1) + s("geometry_msgs/msg/PoseStamped") + s("ros2msg") + s(""))
+    out += rec(4, struct.pack("<HH", 1, 1) + s("/gt") + s("cdr") + struct.pack("<I", 0))
+    for i in range(3):
+        cdr = b"\x00\x01\x00\x00" + struct.pack("<iI", 10 + i, 0) + s("world\0") + b"\0" * 6
+        cdr += struct.pack("<7d", i, 0.5, 0.25, 0, 0, 0, 1)
+        out += rec(5, struct.pack("<HIQQ", 1, i, (10 + i) * 10**9, (10 + i) * 10**9) + cdr)
+    out += rec(0x0F, struct.pack("<I", 0)) + rec(2, struct.pack("<QQI", 0, 0, 0)) + b"\x89MCAP0\r\n"
+    return out
+
+
+def db3_file():
+    import sqlite3
+    import tempfile
+    with tempfile.TemporaryDirectory() as d:
+        p = os.path.join(d, "x.db3")
+        db = sqlite3.connect(p)
+        db.execute("CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT, "
+                   "serialization_format TEXT, offered_qos_profiles TEXT)")
+        db.execute("CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER, timestamp INTEGER, data BLOB)")
+        db.execute("INSERT INTO topics VALUES (1, '/gt', 'geometry_msgs/msg/PoseStamped', 'cdr', '')")
+        for i in range(3):
+            cdr = b"\x00\x01\x00\x00" + struct.pack("<iI", 10 + i, 0) + struct.pack("<I", 6) + b"world\0" + b"\0" * 6
+            cdr += struct.pack("<7d", i, 0.5, 0.25, 0, 0, 0, 1)
+            db.execute("INSERT INTO messages VALUES (?, 1, ?, ?)", (i + 1, (10 + i) * 10**9, cdr))
+        db.commit()
+        db.close()
+        with open(p, "rb") as f:
+            return f.read()
+
+
+def recordings():
+    put("recording", "bag_none", b"\x00" + ros1_bag(b"none"))
+    put("recording", "bag_bz2", b"\x00" + ros1_bag(b"bz2"))
+    put("recording", "mcap", b"\x01" + mcap_file())
+    put("recording", "db3", b"\x02" + db3_file())
+
+
 if __name__ == "__main__":
     archives()
     texts()
+    recordings()
     for t in sorted(os.listdir(CORPUS)):
         print(t, len(os.listdir(os.path.join(CORPUS, t))))

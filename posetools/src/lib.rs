@@ -1,8 +1,8 @@
 //! # posetools — trajectory analysis for visual SLAM
 //!
 //! `posetools` is the analysis pillar of evalctl, usable on its own: it reads
-//! trajectories (TUM, KITTI, EuRoC), brings an estimate and a ground truth into a
-//! common time frame, registers them in space (SE3, Sim3, robust variants), and
+//! trajectories (TUM, KITTI, EuRoC; topics of ROS 1/ROS 2 bags and MCAP
+//! files), brings an estimate and a ground truth into a common time frame, registers them in space (SE3, Sim3, robust variants), and
 //! measures errors (APE, RPE, the KITTI segment metric, the thesis metrics M1–M6).
 //!
 //! It is a pure library: no async runtime, no containers, no network — computation
