@@ -515,6 +515,210 @@ fn tf_chain(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::rosmsg::tests::Writer;
+
+    fn pose_msg(enc: Encoding, i: u32) -> Vec<u8> {
+        let mut w = Writer::new(enc);
+        w.header(10 + i, 0, "world");
+        w.pose([i as f64, 0.5, 0.25], [0.0, 0.0, 0.0, 1.0]);
+        w.buf
+    }
+
+    fn ros1_record(fields: &[(&str, &[u8])], data: &[u8]) -> Vec<u8> {
+        let mut h = Vec::new();
+        for (k, v) in fields {
+            h.extend_from_slice(&((k.len() + 1 + v.len()) as u32).to_le_bytes());
+            h.extend_from_slice(k.as_bytes());
+            h.push(b'=');
+            h.extend_from_slice(v);
+        }
+        let mut r = (h.len() as u32).to_le_bytes().to_vec();
+        r.extend_from_slice(&h);
+        r.extend_from_slice(&(data.len() as u32).to_le_bytes());
+        r.extend_from_slice(data);
+        r
+    }
+
+    /// A ROS 1 bag of three /gt PoseStamped in one chunk.
+    fn ros1_bag(compression: &str) -> Vec<u8> {
+        let mut conn_hdr = Vec::new();
+        for f in ["topic=/gt", "type=geometry_msgs/PoseStamped"] {
+            conn_hdr.extend_from_slice(&(f.len() as u32).to_le_bytes());
+            conn_hdr.extend_from_slice(f.as_bytes());
+        }
+        let zero = 0u32.to_le_bytes();
+        let mut inner = ros1_record(
+            &[("op", &[7]), ("conn", &zero), ("topic", b"/gt")],
+            &conn_hdr,
+        );
+        for i in 0..3u32 {
+            let mut time = (10 + i).to_le_bytes().to_vec();
+            time.extend_from_slice(&zero);
+            inner.extend(ros1_record(
+                &[("op", &[2]), ("conn", &zero), ("time", &time)],
+                &pose_msg(Encoding::Ros1, i),
+            ));
+        }
+        let data = match compression {
+            "none" => inner.clone(),
+            "bz2" => {
+                use std::io::Write;
+                let mut e = bzip2::write::BzEncoder::new(Vec::new(), bzip2::Compression::fast());
+                e.write_all(&inner).expect("bz2");
+                e.finish().expect("bz2")
+            }
+            _ => {
+                use std::io::Write;
+                let mut e = lz4_flex::frame::FrameEncoder::new(Vec::new());
+                e.write_all(&inner).expect("lz4");
+                e.finish().expect("lz4")
+            }
+        };
+        let size = (inner.len() as u32).to_le_bytes();
+        let mut bag = b"#ROSBAG V2.0\n".to_vec();
+        bag.extend(ros1_record(
+            &[("op", &[3]), ("index_pos", &0u64.to_le_bytes())],
+            &[b' '; 16],
+        ));
+        bag.extend(ros1_record(
+            &[
+                ("op", &[5]),
+                ("compression", compression.as_bytes()),
+                ("size", &size),
+            ],
+            &data,
+        ));
+        bag
+    }
+
+    fn gt() -> Selection {
+        Selection {
+            topic: Some("/gt".into()),
+            ..Selection::default()
+        }
+    }
+
+    #[test]
+    fn a_ros1_bag_reads_in_every_compression_and_every_cut_is_an_error_with_an_offset() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("x.bag");
+        let header_len = ros1_record(
+            &[("op", &[3]), ("index_pos", &0u64.to_le_bytes())],
+            &[b' '; 16],
+        )
+        .len();
+        for c in ["none", "bz2", "lz4"] {
+            let bag = ros1_bag(c);
+            std::fs::write(&p, &bag).expect("write");
+            assert_eq!(detect(&p), Some(Format::Bag));
+            let l = read(&p, Format::Bag, &gt()).expect(c);
+            assert_eq!(l.track.stamps, vec![10.0, 11.0, 12.0], "{c}");
+            assert_eq!(l.track.positions[2], Vector3::new(2.0, 0.5, 0.25));
+            let empty = 13 + header_len;
+            for cut in 13..bag.len() {
+                std::fs::write(&p, &bag[..cut]).expect("write");
+                match read(&p, Format::Bag, &gt()) {
+                    Err(ReadError::Corrupt { offset, .. }) => assert!(offset <= cut as u64),
+                    // Right after the bag header record: an empty unindexed bag
+                    // (what an interrupted recorder leaves), not a damaged one.
+                    Err(ReadError::Format { reason, .. }) if cut == empty => {
+                        assert!(reason.contains("no topic"), "{reason}")
+                    }
+                    other => panic!("{c} cut at {cut}: {other:?}"),
+                }
+            }
+        }
+        // A lying length is refused before anything is allocated for it.
+        let mut bag = ros1_bag("none");
+        let at = 13 + header_len;
+        bag[at..at + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+        std::fs::write(&p, &bag).expect("write");
+        let e = read(&p, Format::Bag, &gt())
+            .expect_err("lying length")
+            .to_string();
+        assert!(
+            e.contains(&format!("at byte {at}")) && e.contains("4294967295"),
+            "{e}"
+        );
+    }
+
+    /// An unchunked MCAP of three /gt PoseStamped (CDR).
+    fn mcap_file() -> Vec<u8> {
+        fn s(x: &str) -> Vec<u8> {
+            let mut v = (x.len() as u32).to_le_bytes().to_vec();
+            v.extend_from_slice(x.as_bytes());
+            v
+        }
+        fn rec(op: u8, body: &[u8]) -> Vec<u8> {
+            let mut v = vec![op];
+            v.extend_from_slice(&(body.len() as u64).to_le_bytes());
+            v.extend_from_slice(body);
+            v
+        }
+        let mut out = ::mcap::MAGIC.to_vec();
+        out.extend(rec(1, &[s("ros2"), s("test")].concat()));
+        out.extend(rec(
+            3,
+            &[
+                1u16.to_le_bytes().to_vec(),
+                s("geometry_msgs/msg/PoseStamped"),
+                s("ros2msg"),
+                s(""),
+            ]
+            .concat(),
+        ));
+        out.extend(rec(
+            4,
+            &[
+                1u16.to_le_bytes().to_vec(),
+                1u16.to_le_bytes().to_vec(),
+                s("/gt"),
+                s("cdr"),
+                0u32.to_le_bytes().to_vec(),
+            ]
+            .concat(),
+        ));
+        for i in 0..3u32 {
+            let t = ((10 + i) as u64 * 1_000_000_000).to_le_bytes();
+            let body = [
+                1u16.to_le_bytes().to_vec(),
+                i.to_le_bytes().to_vec(),
+                t.to_vec(),
+                t.to_vec(),
+                pose_msg(Encoding::Cdr, i),
+            ]
+            .concat();
+            out.extend(rec(5, &body));
+        }
+        out.extend(rec(0x0f, &0u32.to_le_bytes()));
+        out.extend(rec(2, &[0u8; 20]));
+        out.extend_from_slice(::mcap::MAGIC);
+        out
+    }
+
+    #[test]
+    fn an_mcap_file_reads_and_every_cut_is_an_error_with_an_offset() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("x.mcap");
+        let m = mcap_file();
+        std::fs::write(&p, &m).expect("write");
+        assert_eq!(detect(&p), Some(Format::Mcap));
+        let l = read(&p, Format::Mcap, &gt()).expect("mcap");
+        assert_eq!(l.track.stamps, vec![10.0, 11.0, 12.0]);
+        for cut in 0..m.len() {
+            std::fs::write(&p, &m[..cut]).expect("write");
+            match read(&p, Format::Mcap, &gt()) {
+                Err(ReadError::Corrupt { offset, .. }) => assert!(offset <= cut as u64),
+                other => panic!("cut at {cut}: {other:?}"),
+            }
+        }
+        // A record claiming 2^60 bytes: "truncated" at the file's end, nothing allocated.
+        let mut bad = m.clone();
+        bad[9..17].copy_from_slice(&(1u64 << 60).to_le_bytes());
+        std::fs::write(&p, &bad).expect("write");
+        let e = read(&p, Format::Mcap, &gt()).expect_err("huge").to_string();
+        assert!(e.contains("at byte"), "{e}");
+    }
 
     fn sp(sec: i64, parent: &str, child: &str, t: [f64; 3], q: [f64; 4]) -> StampedPose {
         StampedPose {

@@ -25,6 +25,7 @@ use super::ReadError;
 
 const MAGIC: &[u8] = b"#ROSBAG V2.0\n";
 const OP_MSG_DATA: u8 = 0x02;
+const OP_BAG_HEADER: u8 = 0x03;
 const OP_CHUNK: u8 = 0x05;
 const OP_CONNECTION: u8 = 0x07;
 /// Largest uncompressed chunk accepted (rosbag's default chunks are 768 KiB).
@@ -286,6 +287,13 @@ pub(crate) fn scan(
         on,
     };
     let mut pos = 13u64;
+    if len == 13 {
+        return Err(corrupt(
+            13,
+            "the file ends after the magic, before the bag header record (truncated?)".into(),
+        ));
+    }
+    let mut first = true;
     while pos < len {
         let rec = pos;
         let truncated = |what: &str| {
@@ -322,6 +330,31 @@ pub(crate) fn scan(
         let dl = read_len(&mut r, &mut pos, "data length")?;
         let f = fields(&h).map_err(|e| corrupt(rec, e))?;
         let op = op_of(&f).map_err(|e| corrupt(rec, e))?;
+        if first {
+            if op != OP_BAG_HEADER {
+                return Err(corrupt(
+                    rec,
+                    format!("the first record is op {op:#04x}, not the bag header"),
+                ));
+            }
+            // A finished bag says where its index is: past the end means cut.
+            if let Some(v) = field(&f, "index_pos") {
+                let at =
+                    u64::from_le_bytes(v.try_into().map_err(|_| {
+                        corrupt(rec, "an index_pos field that is not 8 bytes".into())
+                    })?);
+                if at > len {
+                    return Err(corrupt(
+                        rec,
+                        format!(
+                            "the bag header puts the index at byte {at}, past the end of the \
+                             file ({len} bytes): truncated"
+                        ),
+                    ));
+                }
+            }
+            first = false;
+        }
         match op {
             OP_CHUNK | OP_CONNECTION | OP_MSG_DATA => {
                 let mut d = vec![0u8; dl as usize];
