@@ -772,6 +772,45 @@ mod tests {
     }
 
     #[test]
+    fn equidistant_calibration_carries_k4_and_pinhole_files_keep_their_bytes() {
+        let pinhole = Calibration::from_camera(
+            &Camera {
+                fx: 500.0,
+                fy: 500.0,
+                cx: 320.0,
+                cy: 240.0,
+                ..Default::default()
+            },
+            (640, 480),
+            30.0,
+            "rgb",
+        );
+        let text = pinhole.to_yaml();
+        assert!(!text.contains("k4"), "{text}");
+        assert!(text.starts_with("# evalctl canonical calibration (schema 1): pinhole intrinsics as published,\n# radtan distortion in OpenCV order (k1 k2 p1 p2 k3)"));
+        let fisheye = Calibration {
+            camera_model: "equidistant".into(),
+            distortion_model: "equidistant".into(),
+            k1: 0.0034823894022493434,
+            k2: 0.0007150348452162257,
+            k3: -0.0020532361418706202,
+            k4: Some(0.00020293673591811182),
+            ..pinhole.clone()
+        };
+        let text = fisheye.to_yaml();
+        assert!(
+            text.contains("\nk3: -0.0020532361418706202\nk4: 0.00020293673591811182\nfps: 30\n"),
+            "{text}"
+        );
+        let back: Calibration = crate::manifest::from_yaml_str(&text, "c").expect("parse");
+        assert_eq!(back, fisheye);
+        // A file without k4 (every calibration.yaml written before) still loads.
+        let old: Calibration =
+            crate::manifest::from_yaml_str(&pinhole.to_yaml(), "c").expect("parse");
+        assert_eq!(old.k4, None);
+    }
+
+    #[test]
     fn fps_from_median_spacing() {
         assert_eq!(fps_of(&[0.0, 0.05, 0.1, 0.15, 0.5]), 20.0);
     }
