@@ -772,6 +772,26 @@ fn tartanair_ned_poses_become_camera_frame_tum_and_npy_depth_becomes_png() {
         .expect("ts")
         .contains("10 Hz (assumed)"));
 
+    // One pose fewer than images, and a quaternion that is not unit: errors naming the file.
+    for (poses, want) in [
+        (pose(0) + &pose(1), "2 poses but image_left/ has 3 frames"),
+        (
+            pose(0) + &pose(1) + "1 2 3 0 0 0 2\n",
+            "pose_left.txt:3: quaternion norm 2 is not 1",
+        ),
+    ] {
+        let mut files = images.clone();
+        files.push((format!("{base}/pose_left.txt"), poses.into_bytes()));
+        let img = serve(&server, "/short/image_left.zip", zip_of(&files));
+        let w = Work::new(&manifest(&img, &dep));
+        let o = w.fetch("tartanair");
+        assert!(
+            !o.status.success() && String::from_utf8_lossy(&o.stderr).contains(want),
+            "{want}: {}",
+            text(&o)
+        );
+    }
+
     // An image archive without pose_left.txt (and a depth archive without one either).
     let img = serve(&server, "/bad/image_left.zip", zip_of(&images));
     let w = Work::new(&manifest(&img, &dep));
@@ -1034,5 +1054,47 @@ fn pinhole_only_runners_refuse_an_equidistant_calibration() {
             "{runner}: {}",
             text(&o)
         );
+    }
+}
+
+/// The shipped manifest lists every sequence of the six datasets under its adapter.
+#[test]
+fn the_shipped_manifest_lists_the_six_new_datasets_with_every_sequence() {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets.yaml");
+    let o = evalctl()
+        .args(["datasets", "list", "--manifest"])
+        .arg(&manifest)
+        .arg("--data-root")
+        .arg(tempfile::tempdir().expect("tmp").path())
+        .output()
+        .expect("list");
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for (name, kind, n) in [
+        ("tum_vi", "tum_vi", 28),
+        ("eth3d", "eth3d", 86),
+        ("bonn_rgbd", "bonn", 26),
+        ("seven_scenes", "seven_scenes", 46),
+        ("replica", "replica", 8),
+        ("tartanair", "tartanair", 369),
+    ] {
+        let line = out
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .unwrap_or_else(|| panic!("{name} not listed: {out}"));
+        let cols: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!((cols[1], cols[2]), (kind, n.to_string().as_str()), "{line}");
+    }
+    // The shipped entries point at the published hosts.
+    let text = read(&manifest);
+    for host in [
+        "https://cdn3.vision.in.tum.de/tumvi/exported/euroc/512_16/dataset-corridor1_512_16.tar",
+        "https://www.eth3d.net/data/slam/datasets/sofa_1_rgbd.zip",
+        "https://www.ipb.uni-bonn.de/html/projects/rgbd_dynamic2019/rgbd_bonn_balloon.zip",
+        "http://download.microsoft.com/download/2/8/5/28564B23-0828-408F-8631-23B1EFF1DAC8/chess.zip",
+        "https://cvg-data.inf.ethz.ch/nice-slam/data/Replica.zip",
+        "https://airlab-share.andrew.cmu.edu:8081/tartanair/westerndesert/Hard/depth_left.zip",
+    ] {
+        assert!(text.contains(host), "{host}");
     }
 }
