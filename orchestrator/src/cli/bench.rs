@@ -263,22 +263,31 @@ pub fn run_bench(b: BenchArgs) -> anyhow::Result<ExitCode> {
     if let Some(&n) = b.sizes.iter().max() {
         let (gt, _) = bench_pair(&b.dir, n)?;
         let text = std::fs::read_to_string(&gt)?;
-        let (ours, rows) = best_of(3, || {
-            io::tum::parse(&text, "bench")
-                .map(|l| l.track.len())
-                .unwrap_or(0)
-        });
-        let (plain, prow) = best_of(3, || plain_parse(&text).len());
+        // Alternated, best of 7 each: a load that comes and goes hits both.
+        let (mut ours, mut plain) = (f64::INFINITY, f64::INFINITY);
+        let (mut rows, mut prow) = (0, 0);
+        for _ in 0..7 {
+            let (t, n) = best_of(1, || {
+                io::tum::parse(&text, "bench")
+                    .map(|l| l.track.len())
+                    .unwrap_or(0)
+            });
+            (ours, rows) = (ours.min(t), n);
+            let (t, n) = best_of(1, || plain_parse(&text).len());
+            (plain, prow) = (plain.min(t), n);
+        }
         if rows != prow {
             bail!("parse mismatch: {rows} vs {prow} rows");
         }
         println!();
         println!(
-            "parse {n} poses ({:.0} MB): posetools {:.3} s, plain split+parse {:.3} s, ratio {:.2}",
+            "parse {n} poses ({:.0} MB, best of 7, alternated): posetools {:.3} s, plain \
+             split+parse {:.3} s, ratio {:.2} ({:.2}× faster)",
             text.len() as f64 / 1e6,
             ours,
             plain,
-            ours / plain
+            ours / plain,
+            plain / ours
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -14,7 +14,10 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::{for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder};
+use super::{
+    for_each_numeric_row, for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError,
+    TrackBuilder,
+};
 use crate::track::Track;
 
 /// Read a KITTI poses file; time is the frame index.
@@ -52,18 +55,8 @@ fn parse_input(input: Input<'_>, name: &str, stamps: Option<&[f64]>) -> Result<L
     let mut b = TrackBuilder::with_capacity(input.estimate_rows(80));
     let mut row = 0usize;
     let mut last_line = 0usize;
-    for_each_row(input, name, |line, f, n| {
+    for_each_numeric_row::<12, _>(input, name, "12 (3x4 row-major pose)", |line, v| {
         last_line = line;
-        if n != 12 {
-            return Err(RowError::ColumnCount {
-                expected: "12 (3x4 row-major pose)",
-                found: n,
-            });
-        }
-        let mut v = [0.0f64; 12];
-        for (i, slot) in v.iter_mut().enumerate() {
-            *slot = parse_f64(f[i], i + 1)?;
-        }
         // A rotation's entries are at most 1 in magnitude (printed with ~9 digits: allow
         // rounding). Far larger ones make nalgebra's projection below loop forever (fuzzing).
         for i in [0, 1, 2, 4, 5, 6, 8, 9, 10] {

@@ -21,12 +21,14 @@
 //! first because every association below assumes sorted time.)
 //!
 //! ## Speed
-//! Files are streamed in 4 MB chunks (constant memory), validated as UTF-8 per
-//! chunk, split into lines and fields by
-//! hand (no regex, no per-line allocation) and numbers are parsed by
-//! `fast-float2` (exact: bit-for-bit what `str::parse::<f64>` gives, with
-//! `str::parse` itself on every token it does not accept, so refusals are
-//! unchanged). See the README for measured figures.
+//! Files are streamed in 4 MB chunks through one reused buffer (constant
+//! memory), validated as UTF-8 per chunk and split into lines by hand (no
+//! regex, no per-line allocation). TUM and KITTI rows are scanned once
+//! (`fast_row`: split and parse in the same pass, plain decimals by
+//! Clinger's exact fast path); other tokens are parsed by `fast-float2`
+//! (`parse_f64`); both are bit-for-bit what `str::parse::<f64>` gives, and
+//! anything they do not take goes through `str::parse` itself, so refusals
+//! are unchanged. See the README for measured figures.
 
 pub mod bag;
 pub mod euroc;
@@ -464,8 +466,38 @@ pub(crate) fn for_each_row_with_text<F>(
 where
     F: FnMut(usize, &str, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
 {
+    for_each_chunk(input, name, |text, first| lines(text, first, name, &mut f))
+}
+
+/// Rows of exactly `N` numbers (TUM: 8, KITTI: 12): calls `f(line_number,
+/// values)`. Each line is scanned once, splitting and parsing in the same pass
+/// ([`fast_row`]); a line the scan does not take whole (a wrong column count, a
+/// token that is not a plain finite number) goes through [`split_fields`] and
+/// [`parse_f64`], so every value and every refusal is exactly what the
+/// two-pass path gives (`ColumnCount` with `expected`, `NotANumber`, …).
+pub(crate) fn for_each_numeric_row<const N: usize, F>(
+    input: Input<'_>,
+    name: &str,
+    expected: &'static str,
+    mut f: F,
+) -> Result<(), ReadError>
+where
+    F: FnMut(usize, &[f64; N]) -> Result<(), RowError>,
+{
+    for_each_chunk(input, name, |text, first| {
+        numeric_lines(text, first, name, expected, &mut f)
+    })
+}
+
+/// Hand `text` (complete lines, numbered from `first + 1`) to `g` in one piece
+/// (in memory) or in chunks of [`CHUNK`] bytes cut at line ends (a file, read
+/// in constant memory); `g` returns the number of the last line it saw.
+fn for_each_chunk<G>(input: Input<'_>, name: &str, mut g: G) -> Result<(), ReadError>
+where
+    G: FnMut(&str, usize) -> Result<usize, ReadError>,
+{
     match input {
-        Input::Text(text) => lines(text, 0, name, &mut f).map(|_| ()),
+        Input::Text(text) => g(text, 0).map(|_| ()),
         Input::File(path) => {
             use std::io::Read;
             let io_err = |source| ReadError::Io {
@@ -473,26 +505,32 @@ where
                 source,
             };
             let mut file = std::fs::File::open(path).map_err(io_err)?;
-            let mut buf: Vec<u8> = Vec::with_capacity(CHUNK + 4096);
+            // One buffer, zeroed once (by the allocator, lazily): `filled`
+            // bytes are valid; the tail of an incomplete line moves to the front.
+            let mut buf: Vec<u8> = vec![0; 2 * CHUNK];
+            let mut filled = 0usize;
             let mut line_no = 0usize;
             loop {
-                let start = buf.len();
-                buf.resize(start + CHUNK, 0);
+                if buf.len() - filled < CHUNK {
+                    // A line longer than the buffer: grow it.
+                    buf.resize(filled + CHUNK, 0);
+                }
+                let start = filled;
                 let got = loop {
-                    match file.read(&mut buf[start..]) {
+                    match file.read(&mut buf[start..start + CHUNK]) {
                         Ok(n) => break n,
                         Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
                         Err(e) => return Err(io_err(e)),
                     }
                 };
-                buf.truncate(start + got);
+                filled = start + got;
                 let eof = got == 0;
                 // Process every complete line; keep the tail for the next chunk.
                 let end = if eof {
-                    buf.len()
+                    filled
                 } else {
-                    match buf.iter().rposition(|&b| b == b'\n') {
-                        Some(i) => i + 1,
+                    match buf[start..filled].iter().rposition(|&b| b == b'\n') {
+                        Some(i) => start + i + 1,
                         None => continue, // a very long line: read more
                     }
                 };
@@ -509,14 +547,206 @@ where
                         kind: RowError::NotUtf8,
                     }
                 })?;
-                line_no = lines(text, line_no, name, &mut f)?;
-                buf.drain(..end);
+                line_no = g(text, line_no)?;
+                buf.copy_within(end..filled, 0);
+                filled -= end;
                 if eof {
                     return Ok(());
                 }
             }
         }
     }
+}
+
+/// [`lines`] for [`for_each_numeric_row`]: the same numbering and skipping.
+fn numeric_lines<const N: usize, F>(
+    text: &str,
+    first: usize,
+    name: &str,
+    expected: &'static str,
+    f: &mut F,
+) -> Result<usize, ReadError>
+where
+    F: FnMut(usize, &[f64; N]) -> Result<(), RowError>,
+{
+    let mut no = first;
+    let body = text.strip_suffix('\n').unwrap_or(text);
+    if text.is_empty() {
+        return Ok(no);
+    }
+    for line in body.split('\n') {
+        no += 1;
+        let b = line.as_bytes();
+        // Fast skip of blank and comment lines.
+        let Some(first) = b.iter().position(|&c| !is_sep(c)) else {
+            continue;
+        };
+        if b[first] == b'#' {
+            continue;
+        }
+        let row = match fast_row::<N>(b) {
+            Some(v) => Ok(v),
+            None => slow_row::<N>(line, expected),
+        };
+        row.and_then(|v| f(no, &v)).map_err(|kind| ReadError::Row {
+            file: name.to_string(),
+            line: no,
+            kind,
+        })?;
+    }
+    Ok(no)
+}
+
+/// The two-pass path of [`for_each_numeric_row`]: split, count, parse.
+#[cold]
+fn slow_row<const N: usize>(line: &str, expected: &'static str) -> Result<[f64; N], RowError> {
+    let mut toks = [""; MAX_COLS];
+    let n = split_fields(line, &mut toks);
+    if n != N || N > MAX_COLS {
+        return Err(RowError::ColumnCount { expected, found: n });
+    }
+    let mut v = [0.0f64; N];
+    for (i, slot) in v.iter_mut().enumerate() {
+        *slot = parse_f64(toks[i], i + 1)?;
+    }
+    Ok(v)
+}
+
+/// Exact powers of ten as `f64` (10^22 is the largest that is exact).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// A plain decimal (`[+-]digits[.digits]`, no exponent) starting at `b[*i]`,
+/// by Clinger's fast path: when the digits form an integer `m ≤ 2^53` and there
+/// are `k ≤ 22` of them after the point, `m` and `10^k` are exact doubles and
+/// one IEEE division rounds `m / 10^k` correctly — the same bits as
+/// `str::parse`. Anything else (more digits, an exponent, no digit at all)
+/// returns `None` with `*i` untouched. On success `*i` is past the number.
+#[inline(always)]
+fn plain_decimal(b: &[u8], i: &mut usize) -> Option<f64> {
+    let mut j = *i;
+    // Branch-free sign: signs of coordinates are as good as random, and a
+    // mispredicted branch per number costs more than the rest of its parse.
+    let first = b.get(j).copied().unwrap_or(0);
+    let neg = first == b'-';
+    j += usize::from(neg | (first == b'+'));
+    // Digits accumulate with wrapping arithmetic and are counted afterwards:
+    // more than 19 of them (where u64 could wrap) is refused as a whole.
+    let int_start = j;
+    let m = digit_run(b, &mut j, 0);
+    let mut digits = j - int_start;
+    let mut frac = 0usize;
+    let m = if j < b.len() && b[j] == b'.' {
+        j += 1;
+        let frac_start = j;
+        let m = digit_run(b, &mut j, m);
+        frac = j - frac_start;
+        digits += frac;
+        m
+    } else {
+        m
+    };
+    if digits == 0 || digits > 19 || m > (1u64 << 53) || frac > 22 {
+        return None;
+    }
+    let v = m as f64 / POW10[frac];
+    *i = j;
+    Some(f64::from_bits(v.to_bits() | (u64::from(neg) << 63)))
+}
+
+/// Accumulate the run of ASCII digits at `b[*j..]` onto `m` (wrapping; the
+/// caller bounds the count), eight at a time while eight digits follow (SWAR),
+/// then one at a time. (Ending a shorter run in one SWAR step too — its digits
+/// shifted to the top — measured slower on fixed-decimal files: the short
+/// loop's exit is well predicted.)
+#[inline(always)]
+fn digit_run(b: &[u8], j: &mut usize, mut m: u64) -> u64 {
+    while let Some(chunk) = b.get(*j..*j + 8) {
+        let x = u64::from_le_bytes(chunk.try_into().expect("8 bytes"));
+        if leading_digits(x) != 8 {
+            break;
+        }
+        m = m.wrapping_mul(100_000_000).wrapping_add(eight_digits(x));
+        *j += 8;
+    }
+    while let Some(&c) = b.get(*j) {
+        let d = c.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        *j += 1;
+    }
+    m
+}
+
+/// How many of the eight bytes of `x` (little endian: the first byte is the
+/// lowest) are ASCII digits before the first byte that is not. A byte below
+/// `'0'` sets its top bit in `x - 0x30…`, one above `'9'` in `x + 0x46…`; digit
+/// bytes below the first non-digit carry and borrow nothing, so the lowest
+/// flagged byte is exact (flags above it may be garbage and are not used).
+#[inline(always)]
+fn leading_digits(x: u64) -> usize {
+    let flags = (x.wrapping_add(0x4646_4646_4646_4646) | x.wrapping_sub(0x3030_3030_3030_3030))
+        & 0x8080_8080_8080_8080;
+    (flags.trailing_zeros() / 8) as usize
+}
+
+/// The value of eight ASCII digits (little endian, first digit in the low byte).
+#[inline(always)]
+fn eight_digits(x: u64) -> u64 {
+    const MASK: u64 = 0x0000_00FF_0000_00FF;
+    const MUL1: u64 = 100 + (1_000_000 << 32);
+    const MUL2: u64 = 1 + (10_000 << 32);
+    let x = x.wrapping_sub(0x3030_3030_3030_3030);
+    let x = x.wrapping_mul(10).wrapping_add(x >> 8);
+    ((x & MASK)
+        .wrapping_mul(MUL1)
+        .wrapping_add(((x >> 16) & MASK).wrapping_mul(MUL2)))
+        >> 32
+}
+
+/// One pass over a line of exactly `N` finite numbers: split and parse
+/// together ([`plain_decimal`], then `fast-float2` on a token it does not
+/// take). `None` for anything else (other column counts, a token that is not a
+/// finite number): the caller then takes the two-pass path, which words the error.
+#[inline]
+pub(crate) fn fast_row<const N: usize>(b: &[u8]) -> Option<[f64; N]> {
+    let mut out = [0.0f64; N];
+    let len = b.len();
+    let mut i = 0;
+    let mut k = 0;
+    loop {
+        while i < len && is_sep(b[i]) {
+            i += 1;
+        }
+        if i == len {
+            break;
+        }
+        if k == N {
+            return None;
+        }
+        let start = i;
+        match plain_decimal(b, &mut i) {
+            Some(v) if i == len || is_sep(b[i]) => out[k] = v,
+            _ => {
+                let mut j = start;
+                while j < len && !is_sep(b[j]) {
+                    j += 1;
+                }
+                let v = fast_float2::parse::<f64, _>(&b[start..j]).ok()?;
+                if !v.is_finite() {
+                    return None;
+                }
+                out[k] = v;
+                i = j;
+            }
+        }
+        k += 1;
+    }
+    (k == N).then_some(out)
 }
 
 /// Process the lines of `text` (numbered from `first + 1`); returns the number
@@ -711,6 +941,33 @@ mod tests {
         );
     }
 
+    /// A line longer than two chunks (a 9 MB comment) between rows read in
+    /// chunks: the buffer grows, every row is read, line numbers stay right.
+    #[test]
+    fn a_line_longer_than_the_buffer_streams() {
+        let t = crate::track::Track::synthetic(60_000, 100.0, 1.3e9, 5);
+        let rows = tum::to_string_fixed(&t, 6, 6);
+        let (a, b) = rows.split_at(rows[..rows.len() / 2].rfind('\n').unwrap() + 1);
+        let comment = format!("# {}\n", "x".repeat(9 << 20));
+        let text = format!("{a}{comment}{b}1400000000.0 1 2 3 0 0 0\n");
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("long.txt");
+        std::fs::write(&p, &text).expect("write");
+        let e = read(&p, Some(Format::Tum))
+            .expect_err("bad last row")
+            .to_string();
+        assert!(
+            e.ends_with(":60002: found 7 columns, expected 8 (timestamp tx ty tz qx qy qz qw)"),
+            "{e}"
+        );
+        std::fs::write(&p, format!("{a}{comment}{b}")).expect("write");
+        let streamed = read(&p, Some(Format::Tum)).expect("streams");
+        assert_eq!(
+            streamed.track,
+            parse(&rows, "m", Format::Tum).expect("parses").track
+        );
+    }
+
     /// `parse_f64` must give exactly what `str::parse` gives: the same bits
     /// for every number, the same refusal for everything else.
     fn assert_same_as_std(tok: &str) {
@@ -720,6 +977,140 @@ mod tests {
             (Ok(a), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits(), "{tok:?}: {a:e} vs {b:e}"),
             (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{tok:?}"),
             _ => panic!("{tok:?}: fast parse {ours:?}, str::parse {std:?}"),
+        }
+        // The one-pass row scanner on the token as a one-column row: the same
+        // bits when it takes it, and it takes every finite number std accepts.
+        if !tok.bytes().any(is_sep) {
+            match (fast_row::<1>(tok.as_bytes()), &std) {
+                (Some([a]), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits(), "row {tok:?}"),
+                (None, Err(_)) => {}
+                (Some([a]), Err(_)) if tok.is_empty() => panic!("empty token gave {a}"),
+                (None, Ok(_)) if tok.is_empty() => {}
+                (fast, _) => panic!("row {tok:?}: one-pass {fast:?}, str::parse {std:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn eight_digit_swar_equals_the_digits() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        for _ in 0..100_000 {
+            let n: u64 = rng.random_range(0..100_000_000);
+            let text = format!("{n:08}");
+            let x = u64::from_le_bytes(text.as_bytes().try_into().unwrap());
+            assert_eq!(leading_digits(x), 8, "{text}");
+            assert_eq!(eight_digits(x), n, "{text}");
+            // One byte that is not a digit anywhere: refused.
+            let mut bytes = text.into_bytes();
+            let at = rng.random_range(0..8);
+            bytes[at] = loop {
+                let c: u8 = rng.random();
+                if !c.is_ascii_digit() {
+                    break c;
+                }
+            };
+            let x = u64::from_le_bytes(bytes.try_into().unwrap());
+            assert_eq!(leading_digits(x), at);
+        }
+    }
+
+    /// `digit_run` equals the digit-by-digit loop for runs of every length
+    /// followed by any byte, and stops at the first non-digit.
+    #[test]
+    fn digit_run_equals_one_digit_at_a_time() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..200_000 {
+            let run = rng.random_range(0..20);
+            let mut bytes: Vec<u8> = (0..run).map(|_| b'0' + rng.random_range(0..10u8)).collect();
+            let tail = rng.random_range(0..10);
+            for _ in 0..tail {
+                bytes.push(rng.random());
+            }
+            let x = bytes
+                .get(..8)
+                .map(|c| u64::from_le_bytes(c.try_into().unwrap()));
+            let naive_len = bytes.iter().take_while(|c| c.is_ascii_digit()).count();
+            if let Some(x) = x {
+                assert_eq!(leading_digits(x), naive_len.min(8), "{bytes:?}");
+            }
+            let naive = bytes[..naive_len].iter().fold(0u64, |m, &c| {
+                m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'))
+            });
+            let mut j = 0;
+            assert_eq!(digit_run(&bytes, &mut j, 0), naive, "{bytes:?}");
+            assert_eq!(j, naive_len, "{bytes:?}");
+        }
+    }
+
+    /// The one-pass scanner and the two-pass path agree on whole rows: the same
+    /// bits, or the scanner declines and the two-pass path words an error.
+    #[test]
+    fn fast_row_equals_split_and_parse() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let seps = [" ", "  ", ",", ", ", "\t", " \t", "\r"];
+        let toks = [
+            "0",
+            "-0",
+            "1.",
+            ".5",
+            "-.5",
+            "1e5",
+            "1.25E-3",
+            "x",
+            "nan",
+            "inf",
+            "1,5",
+            "--1",
+            "1305031102.175304",
+            "9007199254740993",
+            "9007199254740992",
+            "0.1",
+            "00000000000000000000001.5",
+            "1.0000000000000000000001",
+            "4.9e-324",
+            "1e400",
+        ];
+        for _ in 0..100_000 {
+            let n = if rng.random_bool(0.9) {
+                8
+            } else {
+                rng.random_range(0..12)
+            };
+            let mut line = String::new();
+            if rng.random_bool(0.2) {
+                line.push_str(seps[rng.random_range(0..seps.len())]);
+            }
+            for k in 0..n {
+                if k > 0 {
+                    line.push_str(seps[rng.random_range(0..seps.len())]);
+                }
+                if rng.random_bool(0.7) {
+                    let v: f64 = rng.random_range(-1e4..1e4);
+                    match rng.random_range(0..3) {
+                        0 => line.push_str(&format!("{v}")),
+                        1 => line.push_str(&format!("{v:.6}")),
+                        _ => line.push_str(&format!("{v:.17}")),
+                    }
+                } else {
+                    line.push_str(toks[rng.random_range(0..toks.len())]);
+                }
+            }
+            if rng.random_bool(0.2) {
+                line.push_str(seps[rng.random_range(0..seps.len())]);
+            }
+            let slow = slow_row::<8>(&line, "8");
+            match (fast_row::<8>(line.as_bytes()), &slow) {
+                (Some(a), Ok(b)) => {
+                    for (x, y) in a.iter().zip(b) {
+                        assert_eq!(x.to_bits(), y.to_bits(), "{line:?}");
+                    }
+                }
+                (None, Err(_)) => {}
+                (fast, _) => panic!("{line:?}: one-pass {fast:?}, two-pass {slow:?}"),
+            }
         }
     }
 

@@ -9,7 +9,7 @@ use std::path::Path;
 
 use nalgebra::{Quaternion, Vector3};
 
-use super::{for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder};
+use super::{for_each_numeric_row, Format, Input, Loaded, ReadError, TrackBuilder};
 use crate::track::Track;
 
 /// Read a TUM file.
@@ -24,25 +24,20 @@ pub fn parse(text: &str, name: &str) -> Result<Loaded, ReadError> {
 
 fn parse_input(input: Input<'_>, name: &str) -> Result<Loaded, ReadError> {
     let mut b = TrackBuilder::with_capacity(input.estimate_rows(40));
-    for_each_row(input, name, |line, f, n| {
-        if n != 8 {
-            return Err(RowError::ColumnCount {
-                expected: "8 (timestamp tx ty tz qx qy qz qw)",
-                found: n,
-            });
-        }
-        let mut v = [0.0f64; 8];
-        for (i, slot) in v.iter_mut().enumerate() {
-            *slot = parse_f64(f[i], i + 1)?;
-        }
-        b.push(
-            line,
-            v[0],
-            Vector3::new(v[1], v[2], v[3]),
-            // nalgebra's Quaternion::new takes (w, i, j, k).
-            Quaternion::new(v[7], v[4], v[5], v[6]),
-        )
-    })?;
+    for_each_numeric_row::<8, _>(
+        input,
+        name,
+        "8 (timestamp tx ty tz qx qy qz qw)",
+        |line, v| {
+            b.push(
+                line,
+                v[0],
+                Vector3::new(v[1], v[2], v[3]),
+                // nalgebra's Quaternion::new takes (w, i, j, k).
+                Quaternion::new(v[7], v[4], v[5], v[6]),
+            )
+        },
+    )?;
     Ok(b.finish(Format::Tum))
 }
 
