@@ -569,11 +569,29 @@ fn numeric_lines<const N: usize, F>(
 where
     F: FnMut(usize, &[f64; N]) -> Result<(), RowError>,
 {
+    data_lines(text, first, name, |no, line| {
+        let row = match fast_row::<N>(line.as_bytes()) {
+            Some(v) => Ok(v),
+            None => slow_row::<N>(line, expected),
+        };
+        row.and_then(|v| f(no, &v))
+    })
+}
+
+/// Call `g(line_number, line)` for every data line of `text` (numbered from
+/// `first + 1`; blank and `#` lines are skipped but counted); returns the
+/// number of the last line. A trailing newline does not start a new line. The
+/// first error aborts, with the file name and line attached.
+#[inline]
+fn data_lines<'a, G>(text: &'a str, first: usize, name: &str, mut g: G) -> Result<usize, ReadError>
+where
+    G: FnMut(usize, &'a str) -> Result<(), RowError>,
+{
     let mut no = first;
-    let body = text.strip_suffix('\n').unwrap_or(text);
     if text.is_empty() {
         return Ok(no);
     }
+    let body = text.strip_suffix('\n').unwrap_or(text);
     for line in body.split('\n') {
         no += 1;
         let b = line.as_bytes();
@@ -584,11 +602,7 @@ where
         if b[first] == b'#' {
             continue;
         }
-        let row = match fast_row::<N>(b) {
-            Some(v) => Ok(v),
-            None => slow_row::<N>(line, expected),
-        };
-        row.and_then(|v| f(no, &v)).map_err(|kind| ReadError::Row {
+        g(no, line).map_err(|kind| ReadError::Row {
             file: name.to_string(),
             line: no,
             kind,
@@ -756,29 +770,10 @@ where
     F: FnMut(usize, &str, &[&str; MAX_COLS], usize) -> Result<(), RowError>,
 {
     let mut toks = [""; MAX_COLS];
-    let mut no = first;
-    let body = text.strip_suffix('\n').unwrap_or(text);
-    if body.is_empty() && text.is_empty() {
-        return Ok(no);
-    }
-    for line in body.split('\n') {
-        no += 1;
-        let b = line.as_bytes();
-        // Fast skip of blank and comment lines.
-        let Some(first) = b.iter().position(|&c| !is_sep(c)) else {
-            continue;
-        };
-        if b[first] == b'#' {
-            continue;
-        }
+    data_lines(text, first, name, |no, line| {
         let n = split_fields(line, &mut toks);
-        f(no, line, &toks, n).map_err(|kind| ReadError::Row {
-            file: name.to_string(),
-            line: no,
-            kind,
-        })?;
-    }
-    Ok(no)
+        f(no, line, &toks, n)
+    })
 }
 
 /// Builds a [`Track`] row by row, enforcing the shared rules (time order,
