@@ -35,34 +35,22 @@ pub fn intrinsics_from_calib(path: &Path) -> Result<(f64, f64, f64, f64), AdaptE
 
 /// Convert KITTI 3×4 poses + times to TUM rows.
 pub fn poses_to_tum(poses: &Path, times: &[String]) -> Result<Vec<GtRow>, AdaptError> {
-    let rows = read_rows(poses)?;
-    if rows.len() != times.len() {
-        return Err(AdaptError::Format {
-            file: poses.to_path_buf(),
-            line: 0,
-            message: format!(
-                "{} poses but times.txt has {} frames",
-                rows.len(),
-                times.len()
-            ),
-        });
-    }
-    let mut out = Vec::with_capacity(rows.len());
-    for ((line, cols), t) in rows.iter().zip(times) {
-        if cols.len() != 12 {
-            return Err(AdaptError::Format {
-                file: poses.to_path_buf(),
-                line: *line,
-                message: format!("expected 12 numbers (3x4 row-major), found {}", cols.len()),
-            });
-        }
-        let mut m = [0.0; 12];
-        for (k, v) in m.iter_mut().enumerate() {
-            *v = parse_f64(poses, *line, &cols[k], "pose entry")?;
-        }
-        let q = quat_from_rot([[m[0], m[1], m[2]], [m[4], m[5], m[6]], [m[8], m[9], m[10]]]);
-        out.push((t.clone(), [m[3], m[7], m[11], q[0], q[1], q[2], q[3]]));
-    }
+    let mut out = Vec::with_capacity(times.len());
+    for_each_pose_row::<12>(
+        poses,
+        times.len(),
+        &format!("times.txt has {} frames", times.len()),
+        "(3x4 row-major)",
+        "pose entry",
+        |_, i, m| {
+            let q = quat_from_rot([[m[0], m[1], m[2]], [m[4], m[5], m[6]], [m[8], m[9], m[10]]]);
+            out.push((
+                times[i].clone(),
+                [m[3], m[7], m[11], q[0], q[1], q[2], q[3]],
+            ));
+            Ok(())
+        },
+    )?;
     Ok(out)
 }
 

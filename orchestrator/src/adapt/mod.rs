@@ -562,6 +562,44 @@ pub(crate) fn parse_f64(file: &Path, line: usize, s: &str, what: &str) -> Result
         })
 }
 
+/// A pose file of one line per frame, `N` numbers per line (KITTI 3x4,
+/// Replica 4x4, TartanAir `tx … qw`): checks that it has `frames` rows
+/// (`"{rows} poses but {frames_desc}"`), then calls `f(line, frame index,
+/// numbers)` row by row, each row checked to hold exactly `N` numbers
+/// (`"expected N numbers {layout}, found k"`) that parse as finite (`what`).
+pub(crate) fn for_each_pose_row<const N: usize>(
+    path: &Path,
+    frames: usize,
+    frames_desc: &str,
+    layout: &str,
+    what: &str,
+    mut f: impl FnMut(usize, usize, &[f64; N]) -> Result<(), AdaptError>,
+) -> Result<(), AdaptError> {
+    let rows = read_rows(path)?;
+    if rows.len() != frames {
+        return Err(AdaptError::Format {
+            file: path.to_path_buf(),
+            line: 0,
+            message: format!("{} poses but {frames_desc}", rows.len()),
+        });
+    }
+    for (i, (line, cols)) in rows.iter().enumerate() {
+        if cols.len() != N {
+            return Err(AdaptError::Format {
+                file: path.to_path_buf(),
+                line: *line,
+                message: format!("expected {N} numbers {layout}, found {}", cols.len()),
+            });
+        }
+        let mut v = [0.0; N];
+        for (k, slot) in v.iter_mut().enumerate() {
+            *slot = parse_f64(path, *line, &cols[k], what)?;
+        }
+        f(*line, i, &v)?;
+    }
+    Ok(())
+}
+
 /// A frame list entry: time in seconds (kept as text when it came as text) and relative path.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Frame {

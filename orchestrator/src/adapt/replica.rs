@@ -148,33 +148,21 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
             "every frame has a depth image",
         ));
     }
-    let rows = read_rows(&traj)?;
-    if rows.len() != rgb.len() {
-        return Err(AdaptError::Format {
-            file: traj.clone(),
-            line: 0,
-            message: format!(
-                "{} poses but results/ has {} frames (one 4x4 matrix per line, line i = frame i)",
-                rows.len(),
-                rgb.len()
-            ),
-        });
-    }
-    let mut gt = Vec::with_capacity(rows.len());
-    for ((line, cols), f) in rows.iter().zip(&rgb) {
-        if cols.len() != 16 {
-            return Err(AdaptError::Format {
-                file: traj.clone(),
-                line: *line,
-                message: format!("expected 16 numbers (4x4 row-major), found {}", cols.len()),
-            });
-        }
-        let mut m = [0.0; 16];
-        for (k, v) in m.iter_mut().enumerate() {
-            *v = parse_f64(&traj, *line, &cols[k], "matrix entry")?;
-        }
-        gt.push((f.t_text.clone(), matrix_to_tum(&traj, &m)?));
-    }
+    let mut gt = Vec::with_capacity(rgb.len());
+    for_each_pose_row::<16>(
+        &traj,
+        rgb.len(),
+        &format!(
+            "results/ has {} frames (one 4x4 matrix per line, line i = frame i)",
+            rgb.len()
+        ),
+        "(4x4 row-major)",
+        "matrix entry",
+        |_, i, m| {
+            gt.push((rgb[i].t_text.clone(), matrix_to_tum(&traj, m)?));
+            Ok(())
+        },
+    )?;
     write_frame_list(&out.join("rgb.txt"), &mut rgb)?;
     if has_depth {
         write_frame_list(&out.join("depth.txt"), &mut depth)?;

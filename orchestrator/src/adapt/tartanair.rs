@@ -228,44 +228,26 @@ pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
             "every image has a depth map",
         ));
     }
-    let rows = read_rows(&poses)?;
-    if rows.len() != rgb.len() {
-        return Err(AdaptError::Format {
-            file: poses.clone(),
-            line: 0,
-            message: format!(
-                "{} poses but image_left/ has {} frames (line i = frame i)",
-                rows.len(),
-                rgb.len()
-            ),
-        });
-    }
-    let mut gt = Vec::with_capacity(rows.len());
-    for ((line, cols), f) in rows.iter().zip(&rgb) {
-        if cols.len() != 7 {
-            return Err(AdaptError::Format {
-                file: poses.clone(),
-                line: *line,
-                message: format!(
-                    "expected 7 numbers `tx ty tz qx qy qz qw`, found {}",
-                    cols.len()
-                ),
-            });
-        }
-        let mut p = [0.0; 7];
-        for (k, v) in p.iter_mut().enumerate() {
-            *v = parse_f64(&poses, *line, &cols[k], "pose value")?;
-        }
-        let norm = (p[3] * p[3] + p[4] * p[4] + p[5] * p[5] + p[6] * p[6]).sqrt();
-        if (norm - 1.0).abs() > 1e-3 {
-            return Err(AdaptError::Format {
-                file: poses.clone(),
-                line: *line,
-                message: format!("quaternion norm {norm} is not 1"),
-            });
-        }
-        gt.push((f.t_text.clone(), ned_to_camera(p)));
-    }
+    let mut gt = Vec::with_capacity(rgb.len());
+    for_each_pose_row::<7>(
+        &poses,
+        rgb.len(),
+        &format!("image_left/ has {} frames (line i = frame i)", rgb.len()),
+        "`tx ty tz qx qy qz qw`",
+        "pose value",
+        |line, i, p| {
+            let norm = (p[3] * p[3] + p[4] * p[4] + p[5] * p[5] + p[6] * p[6]).sqrt();
+            if (norm - 1.0).abs() > 1e-3 {
+                return Err(AdaptError::Format {
+                    file: poses.clone(),
+                    line,
+                    message: format!("quaternion norm {norm} is not 1"),
+                });
+            }
+            gt.push((rgb[i].t_text.clone(), ned_to_camera(*p)));
+            Ok(())
+        },
+    )?;
     write_frame_list(&out.join("rgb.txt"), &mut rgb)?;
     if has_depth {
         write_frame_list(&out.join("depth.txt"), &mut depth)?;
