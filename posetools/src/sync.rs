@@ -208,16 +208,19 @@ pub fn associate(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Associat
     })
 }
 
-/// [`associate`] consuming both tracks: the ground truth is freed as soon as
-/// its matched poses are copied and the estimate is compacted in place, so a
-/// million-pose evaluation holds two tracks, not four.
+/// [`associate`] consuming both tracks: each is compacted in place to its
+/// matched poses (the ground truth is copied only where several estimate poses
+/// share one of its poses), so a million-pose evaluation holds two tracks, not
+/// four.
 pub fn associate_owned(
     gt: Track,
     est: Track,
     opts: &SyncOptions,
 ) -> Result<Association, SyncError> {
-    let (reference, ri, ei) = parts(&gt, &est, opts)?;
-    drop(gt);
+    let (reference, ri, ei) = match pairs(&gt, &est, opts)? {
+        Pairs::Indices(ri, ei) => (gt.into_selected(&ri), ri, ei),
+        Pairs::Interpolated(reference, ri, ei) => (reference, ri, ei),
+    };
     Ok(Association {
         reference,
         estimate: est.into_selected(&ei),
@@ -233,6 +236,20 @@ fn parts(
     est: &Track,
     opts: &SyncOptions,
 ) -> Result<(Track, Vec<usize>, Vec<usize>), SyncError> {
+    Ok(match pairs(gt, est, opts)? {
+        Pairs::Indices(ri, ei) => (gt.select(&ri), ri, ei),
+        Pairs::Interpolated(reference, ri, ei) => (reference, ri, ei),
+    })
+}
+
+/// What an association matched: index pairs (reference, estimate), or, when
+/// interpolating, the reference poses made at the estimate's stamps too.
+enum Pairs {
+    Indices(Vec<usize>, Vec<usize>),
+    Interpolated(Track, Vec<usize>, Vec<usize>),
+}
+
+fn pairs(gt: &Track, est: &Track, opts: &SyncOptions) -> Result<Pairs, SyncError> {
     if gt.is_empty() {
         return Err(SyncError::EmptyTrack {
             which: "ground-truth",
@@ -246,12 +263,15 @@ fn parts(
         SyncMethod::OneToOne => {
             one_to_one_pairs(&gt.stamps, &est.stamps, opts.max_diff, opts.offset)
         }
-        SyncMethod::Interpolate => return interpolate(gt, est, opts),
+        SyncMethod::Interpolate => {
+            let (reference, ri, ei) = interpolate(gt, est, opts)?;
+            return Ok(Pairs::Interpolated(reference, ri, ei));
+        }
     };
     if ei.is_empty() {
         return Err(no_matches(gt, est, opts));
     }
-    Ok((gt.select(&ri), ri, ei))
+    Ok(Pairs::Indices(ri, ei))
 }
 
 fn no_matches(gt: &Track, est: &Track, opts: &SyncOptions) -> SyncError {
@@ -323,31 +343,54 @@ pub fn diagnose_units(g0: f64, g1: f64, e0: f64, e1: f64) -> String {
 /// lb ≤ ub` (ties go to the earlier stamp; among equal stamps, the last one).
 /// Returns (short indices, long indices).
 fn evo_matching(short: &[f64], long: &[f64], max_diff: f64, off: f64) -> (Vec<usize>, Vec<usize>) {
-    let shifted: Vec<f64> = long.iter().map(|t| t + off).collect();
+    // evo shifts the longer track's stamps by the offset; `long[k] + off` is
+    // that same float operation, done where it is needed (no shifted copy).
+    let at = |k: usize| long[k] + off;
     let mut si = Vec::with_capacity(short.len());
     let mut li = Vec::with_capacity(short.len());
-    let n = shifted.len();
+    let n = long.len();
     if n == 0 {
         return (si, li);
     }
+    let (first, last) = (at(0), at(n - 1));
+    // `idx` = the first k with `long[k] + off > s` (evo's searchsorted,
+    // side="right"). It only grows while `s` does, so for sorted stamps one
+    // forward walk over `long` finds every `idx` (O(n + m) instead of a binary
+    // search per pose); a stamp that goes back searches afresh.
+    let mut idx = 0usize;
+    let mut prev = f64::NEG_INFINITY;
     for (i, &s) in short.iter().enumerate() {
-        if s < shifted[0] - max_diff || s > shifted[n - 1] + max_diff {
+        if s < first - max_diff || s > last + max_diff {
             continue;
         }
-        let mut idx = shifted.partition_point(|&t| t <= s);
-        if idx >= n {
-            idx = n - 1;
+        if s >= prev {
+            while idx < n && at(idx) <= s {
+                idx += 1;
+            }
+        } else {
+            let (mut lo, mut hi) = (0usize, n);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if at(mid) <= s {
+                    lo = mid + 1;
+                } else {
+                    hi = mid;
+                }
+            }
+            idx = lo;
         }
-        let ub = shifted[idx] - s;
-        let lb = if idx > 0 {
-            s - shifted[idx - 1]
+        prev = s;
+        let hi = idx.min(n - 1);
+        let ub = at(hi) - s;
+        let lb = if hi > 0 {
+            s - at(hi - 1)
         } else {
             f64::INFINITY
         };
         let best = if ub <= max_diff && ub < lb {
-            idx
+            hi
         } else if lb <= max_diff && lb <= ub {
-            idx - 1
+            hi - 1
         } else {
             continue;
         };
@@ -507,6 +550,74 @@ mod tests {
             );
         }
         t
+    }
+
+    /// The matching as it was: a binary search per pose on a shifted copy
+    /// (evo's `searchsorted`).
+    fn evo_matching_by_search(
+        short: &[f64],
+        long: &[f64],
+        max_diff: f64,
+        off: f64,
+    ) -> (Vec<usize>, Vec<usize>) {
+        let shifted: Vec<f64> = long.iter().map(|t| t + off).collect();
+        let (mut si, mut li) = (Vec::new(), Vec::new());
+        let n = shifted.len();
+        if n == 0 {
+            return (si, li);
+        }
+        for (i, &s) in short.iter().enumerate() {
+            if s < shifted[0] - max_diff || s > shifted[n - 1] + max_diff {
+                continue;
+            }
+            let idx = shifted.partition_point(|&t| t <= s).min(n - 1);
+            let ub = shifted[idx] - s;
+            let lb = if idx > 0 {
+                s - shifted[idx - 1]
+            } else {
+                f64::INFINITY
+            };
+            let best = if ub <= max_diff && ub < lb {
+                idx
+            } else if lb <= max_diff && lb <= ub {
+                idx - 1
+            } else {
+                continue;
+            };
+            si.push(i);
+            li.push(best);
+        }
+        (si, li)
+    }
+
+    #[test]
+    fn forward_walk_matching_equals_a_binary_search_per_pose() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(20261217);
+        // Stamps on a coarse grid make exact ties (equal distances, stamps
+        // equal to a shifted stamp, duplicates) common.
+        let stamps = |rng: &mut rand_chacha::ChaCha8Rng, n: usize, sorted: bool| {
+            let mut v: Vec<f64> = (0..n)
+                .map(|_| f64::from(rng.random_range(0..400u32)) * 0.005)
+                .collect();
+            if sorted {
+                v.sort_by(f64::total_cmp);
+            }
+            v
+        };
+        for case in 0..4000 {
+            let (nl, ns) = (rng.random_range(0..60), rng.random_range(0..60));
+            let long = stamps(&mut rng, nl, true);
+            // One case in eight: an estimate whose stamps go back somewhere.
+            let short = stamps(&mut rng, ns, case % 8 != 0);
+            let max_diff = [0.0, 0.0025, 0.005, 0.01, 0.3][rng.random_range(0..5)];
+            let off = [0.0, 0.005, -0.0125, 0.1, -0.3][rng.random_range(0..5)];
+            assert_eq!(
+                evo_matching(&short, &long, max_diff, off),
+                evo_matching_by_search(&short, &long, max_diff, off),
+                "case {case}: short {short:?} long {long:?} max_diff {max_diff} off {off}"
+            );
+        }
     }
 
     #[test]

@@ -53,11 +53,15 @@ impl Track {
 
     /// An empty track with room for `n` poses.
     pub fn with_capacity(n: usize) -> Self {
-        Track {
+        let t = Track {
             stamps: Vec::with_capacity(n),
             positions: Vec::with_capacity(n),
             orientations: Vec::with_capacity(n),
-        }
+        };
+        advise_huge_pages(&t.stamps);
+        advise_huge_pages(&t.positions);
+        advise_huge_pages(&t.orientations);
+        t
     }
 
     /// Append one pose.
@@ -102,6 +106,10 @@ impl Track {
             && indices.last().is_none_or(|&l| l < self.len());
         if !increasing {
             return self.select(indices);
+        }
+        if indices.len() == self.len() {
+            // Strictly increasing, in range and as many as the poses: 0, 1, … n−1.
+            return self;
         }
         for (k, &i) in indices.iter().enumerate() {
             self.stamps[k] = self.stamps[i];
@@ -273,6 +281,38 @@ pub fn interpolate_pose(track: &Track, i: usize, frac: f64) -> (Vector3<f64>, Un
     )
 }
 
+/// Below this many bytes a vector's pages are left to the kernel's default.
+const HUGE_PAGE_MIN_BYTES: usize = 8 << 20;
+
+/// A hint to Linux to back a large fresh vector with transparent huge pages
+/// (`madvise(MADV_HUGEPAGE)`; machines default to THP "madvise" only). A
+/// million-pose track is ~64 MB: with 4 KB pages filling it costs 16 000 page
+/// faults, which on a virtual machine were a fifth of a 1M-pose `ape`'s CPU
+/// time. Only a hint: contents and behaviour are unchanged, a refusal is
+/// ignored, and untouched capacity still costs no memory beyond one 2 MB page.
+#[cfg(target_os = "linux")]
+fn advise_huge_pages<T>(v: &Vec<T>) {
+    let bytes = v.capacity().saturating_mul(std::mem::size_of::<T>());
+    if bytes < HUGE_PAGE_MIN_BYTES {
+        return;
+    }
+    const PAGE: usize = 4096;
+    let base = v.as_ptr() as usize;
+    let start = base.next_multiple_of(PAGE);
+    let end = (base + bytes) & !(PAGE - 1);
+    if end > start {
+        // SAFETY: [start, end) lies inside the vector's own allocation, and
+        // MADV_HUGEPAGE changes neither its contents nor its mapping's
+        // validity — only how future faults are served.
+        unsafe {
+            libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
+        }
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn advise_huge_pages<T>(_v: &Vec<T>) {}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -329,7 +369,16 @@ mod tests {
     #[test]
     fn into_selected_equals_select() {
         let t = Track::synthetic(50, 10.0, 0.0, 9);
-        for idx in [vec![0, 3, 7, 49], vec![5, 5, 2], vec![]] {
+        let all: Vec<usize> = (0..50).collect();
+        let but_last: Vec<usize> = (0..49).collect();
+        for idx in [
+            vec![0, 3, 7, 49],
+            vec![5, 5, 2],
+            vec![],
+            all,
+            but_last,
+            vec![1, 0],
+        ] {
             assert_eq!(t.clone().into_selected(&idx), t.select(&idx));
         }
     }

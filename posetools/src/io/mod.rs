@@ -24,8 +24,8 @@
 //! Files are streamed in 4 MB chunks through one reused buffer (constant
 //! memory), validated as UTF-8 per chunk and split into lines by hand (no
 //! regex, no per-line allocation). TUM and KITTI rows are scanned once
-//! (`fast_row`: split and parse in the same pass, plain decimals by
-//! Clinger's exact fast path); other tokens are parsed by `fast-float2`
+//! (`fast_row_at`: split and parse in the same pass, the line's end found by
+//! the same scan, plain decimals by Clinger's exact fast path); other tokens are parsed by `fast-float2`
 //! (`parse_f64`); both are bit-for-bit what `str::parse::<f64>` gives, and
 //! anything they do not take goes through `str::parse` itself, so refusals
 //! are unchanged. See the README for measured figures.
@@ -471,7 +471,7 @@ where
 
 /// Rows of exactly `N` numbers (TUM: 8, KITTI: 12): calls `f(line_number,
 /// values)`. Each line is scanned once, splitting and parsing in the same pass
-/// ([`fast_row`]); a line the scan does not take whole (a wrong column count, a
+/// ([`fast_row_at`], which also finds the line's end); a line the scan does not take whole (a wrong column count, a
 /// token that is not a plain finite number) goes through [`split_fields`] and
 /// [`parse_f64`], so every value and every refusal is exactly what the
 /// two-pass path gives (`ColumnCount` with `expected`, `NotANumber`, …).
@@ -558,7 +558,10 @@ where
     }
 }
 
-/// [`lines`] for [`for_each_numeric_row`]: the same numbering and skipping.
+/// [`lines`] for [`for_each_numeric_row`]: the same numbering, skipping and
+/// errors as [`data_lines`] (which the lines [`fast_row_at`] does not take —
+/// blank, comment, malformed — go through), but a well-formed data line is
+/// scanned once, its newline found by the number scan itself.
 fn numeric_lines<const N: usize, F>(
     text: &str,
     first: usize,
@@ -569,13 +572,37 @@ fn numeric_lines<const N: usize, F>(
 where
     F: FnMut(usize, &[f64; N]) -> Result<(), RowError>,
 {
-    data_lines(text, first, name, |no, line| {
-        let row = match fast_row::<N>(line.as_bytes()) {
-            Some(v) => Ok(v),
-            None => slow_row::<N>(line, expected),
-        };
-        row.and_then(|v| f(no, &v))
-    })
+    let b = text.as_bytes();
+    let mut no = first;
+    let mut pos = 0;
+    while pos < b.len() {
+        if let Some((v, end)) = fast_row_at::<N>(b, pos) {
+            no += 1;
+            f(no, &v).map_err(|kind| ReadError::Row {
+                file: name.to_string(),
+                line: no,
+                kind,
+            })?;
+            pos = end + 1;
+            continue;
+        }
+        // Not a well-formed row: this one line through the general path.
+        let end = b[pos..]
+            .iter()
+            .position(|&c| c == b'\n')
+            .map_or(b.len(), |e| pos + e);
+        // `pos` and `end` are at line starts/ends (ASCII `\n`), so char boundaries.
+        let line = &text[pos..end];
+        no = data_lines(line, no, name, |no, line| {
+            slow_row::<N>(line, expected).and_then(|v| f(no, &v))
+        })?;
+        if line.is_empty() {
+            // An empty line: `data_lines` saw no line in "", count it here.
+            no += 1;
+        }
+        pos = end + 1;
+    }
+    Ok(no)
 }
 
 /// Call `g(line_number, line)` for every data line of `text` (numbered from
@@ -726,17 +753,30 @@ fn eight_digits(x: u64) -> u64 {
 /// together ([`plain_decimal`], then `fast-float2` on a token it does not
 /// take). `None` for anything else (other column counts, a token that is not a
 /// finite number): the caller then takes the two-pass path, which words the error.
+#[cfg(test)]
+fn fast_row<const N: usize>(b: &[u8]) -> Option<[f64; N]> {
+    match fast_row_at::<N>(b, 0) {
+        Some((v, end)) if end == b.len() => Some(v),
+        _ => None,
+    }
+}
+
+/// The one-pass row scan on the line that starts at `b[start]` and ends at the next
+/// `\n` (or the end of `b`): the values and the index of that `\n` (or
+/// `b.len()`). The line's end is found by the scan itself, so a data line is
+/// read once — no separate search for the newline.
 #[inline]
-pub(crate) fn fast_row<const N: usize>(b: &[u8]) -> Option<[f64; N]> {
+fn fast_row_at<const N: usize>(b: &[u8], start: usize) -> Option<([f64; N], usize)> {
     let mut out = [0.0f64; N];
     let len = b.len();
-    let mut i = 0;
+    let ends = |i: usize| i == len || b[i] == b'\n';
+    let mut i = start;
     let mut k = 0;
     loop {
         while i < len && is_sep(b[i]) {
             i += 1;
         }
-        if i == len {
+        if ends(i) {
             break;
         }
         if k == N {
@@ -744,10 +784,10 @@ pub(crate) fn fast_row<const N: usize>(b: &[u8]) -> Option<[f64; N]> {
         }
         let start = i;
         match plain_decimal(b, &mut i) {
-            Some(v) if i == len || is_sep(b[i]) => out[k] = v,
+            Some(v) if ends(i) || is_sep(b[i]) => out[k] = v,
             _ => {
                 let mut j = start;
-                while j < len && !is_sep(b[j]) {
+                while j < len && !is_sep(b[j]) && b[j] != b'\n' {
                     j += 1;
                 }
                 let v = fast_float2::parse::<f64, _>(&b[start..j]).ok()?;
@@ -760,7 +800,7 @@ pub(crate) fn fast_row<const N: usize>(b: &[u8]) -> Option<[f64; N]> {
         }
         k += 1;
     }
-    (k == N).then_some(out)
+    (k == N).then_some((out, i))
 }
 
 /// Process the lines of `text` (numbered from `first + 1`); returns the number
@@ -1106,6 +1146,70 @@ mod tests {
                 (None, Err(_)) => {}
                 (fast, _) => panic!("{line:?}: one-pass {fast:?}, two-pass {slow:?}"),
             }
+        }
+    }
+
+    /// Whole texts: the fused line loop ([`numeric_lines`]) sees the same rows
+    /// with the same line numbers, and stops at the same error, as the line
+    /// split followed by the two-pass row parse. Lines: rows, blank and
+    /// whitespace-only lines, comments, CRLF ends, bad rows; with and without
+    /// a final newline, with empty lines at the start and the end.
+    #[test]
+    fn fused_line_loop_equals_split_lines_then_parse() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1217);
+        let kinds = [
+            "1 2 3 4 5 6 7 8",
+            "1.5,2,3,4,5,6,7,0.25",
+            "1 2 3 4 5 6 7 8\r",
+            "  1\t2 3 4 5 6 7 8  ",
+            "",
+            "   ",
+            "\r",
+            "# comment 1 2 3 4 5 6 7 8",
+            "  # indented comment",
+            "1 2 3 4 5 6 7",
+            "1 2 3 4 5 6 7 8 9",
+            "1 2 3 x 5 6 7 8",
+            "1 2 3 4 5 6 7 1e5",
+            "1 2 3 4 5 6 7 inf",
+            "#",
+        ];
+        type Seen = (Vec<(usize, [u64; 8])>, Result<usize, String>);
+        let run = |text: &str, fused: bool| -> Seen {
+            let mut rows = Vec::new();
+            let mut f = |no: usize, v: &[f64; 8]| -> Result<(), RowError> {
+                rows.push((no, v.map(f64::to_bits)));
+                Ok(())
+            };
+            let r = if fused {
+                numeric_lines::<8, _>(text, 3, "t", "8", &mut f)
+            } else {
+                data_lines(text, 3, "t", |no, line| {
+                    slow_row::<8>(line, "8").and_then(|v| f(no, &v))
+                })
+            };
+            (rows, r.map_err(|e| e.to_string()))
+        };
+        for case in 0..20_000 {
+            let n = rng.random_range(0..12);
+            let mut text = String::new();
+            for k in 0..n {
+                if k > 0 {
+                    text.push('\n');
+                }
+                // Mostly good rows, so that errors come late as often as early.
+                let kind = if rng.random_bool(0.6) {
+                    rng.random_range(0..4)
+                } else {
+                    rng.random_range(0..kinds.len())
+                };
+                text.push_str(kinds[kind]);
+            }
+            if rng.random_bool(0.5) {
+                text.push('\n');
+            }
+            assert_eq!(run(&text, true), run(&text, false), "case {case}: {text:?}");
         }
     }
 
