@@ -720,6 +720,49 @@ mod tests {
         assert!(e.contains("at byte"), "{e}");
     }
 
+    /// Found by the `recording` fuzz target: an uncompressed chunk whose last
+    /// record claims more bytes than the chunk has left. The mcap crate
+    /// (0.26) then subtracts past zero (`linear_reader.rs:745`): a panic where
+    /// overflow checks are on (debug and test builds), a wrapped count and a
+    /// "truncated" error where they are off. Cargo.toml turns them off for that
+    /// crate in every profile, so every build gives the error, never the panic.
+    #[test]
+    fn a_record_overrunning_its_uncompressed_chunk_is_an_error_not_a_panic() {
+        fn rec(op: u8, body: &[u8]) -> Vec<u8> {
+            let mut v = vec![op];
+            v.extend_from_slice(&(body.len() as u64).to_le_bytes());
+            v.extend_from_slice(body);
+            v
+        }
+        let m = mcap_file();
+        // The first record after the header (the schema) goes into a chunk.
+        let header_end = 8 + 9 + u64::from_le_bytes(m[9..17].try_into().expect("8")) as usize;
+        let inner_len =
+            9 + u64::from_le_bytes(m[header_end + 1..header_end + 9].try_into().expect("8"))
+                as usize;
+        let inner = &m[header_end..header_end + inner_len];
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("x.mcap");
+        for keep in 1..inner_len {
+            let mut body = Vec::new();
+            body.extend_from_slice(&0u64.to_le_bytes()); // message start time
+            body.extend_from_slice(&0u64.to_le_bytes()); // message end time
+            body.extend_from_slice(&(keep as u64).to_le_bytes()); // uncompressed size
+            body.extend_from_slice(&0u32.to_le_bytes()); // uncompressed crc (none)
+            body.extend_from_slice(&0u32.to_le_bytes()); // compression "" (none)
+            body.extend_from_slice(&(keep as u64).to_le_bytes()); // records length
+            body.extend_from_slice(&inner[..keep]); // the record, cut inside the chunk
+            let mut file = m[..header_end].to_vec();
+            file.extend(rec(6, &body));
+            file.extend_from_slice(&m[header_end + inner_len..]);
+            std::fs::write(&p, &file).expect("write");
+            match read(&p, Format::Mcap, &gt()) {
+                Err(ReadError::Corrupt { .. }) => {}
+                other => panic!("record cut to {keep} of {inner_len} bytes: {other:?}"),
+            }
+        }
+    }
+
     fn sp(sec: i64, parent: &str, child: &str, t: [f64; 3], q: [f64; 4]) -> StampedPose {
         StampedPose {
             sec,
