@@ -368,16 +368,7 @@ fn evo_matching(short: &[f64], long: &[f64], max_diff: f64, off: f64) -> (Vec<us
                 idx += 1;
             }
         } else {
-            let (mut lo, mut hi) = (0usize, n);
-            while lo < hi {
-                let mid = lo + (hi - lo) / 2;
-                if at(mid) <= s {
-                    lo = mid + 1;
-                } else {
-                    hi = mid;
-                }
-            }
-            idx = lo;
+            idx = long.partition_point(|&t| t + off <= s);
         }
         prev = s;
         let hi = idx.min(n - 1);

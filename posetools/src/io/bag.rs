@@ -642,17 +642,19 @@ mod tests {
         );
     }
 
+    /// An MCAP record: opcode, little-endian u64 length, body.
+    fn rec(op: u8, body: &[u8]) -> Vec<u8> {
+        let mut v = vec![op];
+        v.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        v.extend_from_slice(body);
+        v
+    }
+
     /// An unchunked MCAP of three /gt PoseStamped (CDR).
     fn mcap_file() -> Vec<u8> {
         fn s(x: &str) -> Vec<u8> {
             let mut v = (x.len() as u32).to_le_bytes().to_vec();
             v.extend_from_slice(x.as_bytes());
-            v
-        }
-        fn rec(op: u8, body: &[u8]) -> Vec<u8> {
-            let mut v = vec![op];
-            v.extend_from_slice(&(body.len() as u64).to_le_bytes());
-            v.extend_from_slice(body);
             v
         }
         let mut out = ::mcap::MAGIC.to_vec();
@@ -728,12 +730,6 @@ mod tests {
     /// crate in every profile, so every build gives the error, never the panic.
     #[test]
     fn a_record_overrunning_its_uncompressed_chunk_is_an_error_not_a_panic() {
-        fn rec(op: u8, body: &[u8]) -> Vec<u8> {
-            let mut v = vec![op];
-            v.extend_from_slice(&(body.len() as u64).to_le_bytes());
-            v.extend_from_slice(body);
-            v
-        }
         let m = mcap_file();
         // The first record after the header (the schema) goes into a chunk.
         let header_end = 8 + 9 + u64::from_le_bytes(m[9..17].try_into().expect("8")) as usize;

@@ -558,10 +558,11 @@ where
     }
 }
 
-/// [`lines`] for [`for_each_numeric_row`]: the same numbering, skipping and
-/// errors as [`data_lines`] (which the lines [`fast_row_at`] does not take —
-/// blank, comment, malformed — go through), but a well-formed data line is
-/// scanned once, its newline found by the number scan itself.
+/// [`lines`] for [`for_each_numeric_row`]: the same numbering, skipping
+/// ([`is_data_line`]) and errors as [`data_lines`], but a well-formed data
+/// line is scanned once, its newline found by the number scan itself; a line
+/// [`fast_row_at`] does not take (blank, comment, malformed) goes through
+/// [`slow_row`].
 fn numeric_lines<const N: usize, F>(
     text: &str,
     first: usize,
@@ -593,16 +594,25 @@ where
             .map_or(b.len(), |e| pos + e);
         // `pos` and `end` are at line starts/ends (ASCII `\n`), so char boundaries.
         let line = &text[pos..end];
-        no = data_lines(line, no, name, |no, line| {
-            slow_row::<N>(line, expected).and_then(|v| f(no, &v))
-        })?;
-        if line.is_empty() {
-            // An empty line: `data_lines` saw no line in "", count it here.
-            no += 1;
+        no += 1;
+        if is_data_line(line.as_bytes()) {
+            slow_row::<N>(line, expected)
+                .and_then(|v| f(no, &v))
+                .map_err(|kind| ReadError::Row {
+                    file: name.to_string(),
+                    line: no,
+                    kind,
+                })?;
         }
         pos = end + 1;
     }
     Ok(no)
+}
+
+/// Neither blank (separators only) nor a `#` comment.
+#[inline]
+fn is_data_line(b: &[u8]) -> bool {
+    b.iter().find(|&&c| !is_sep(c)).is_some_and(|&c| c != b'#')
 }
 
 /// Call `g(line_number, line)` for every data line of `text` (numbered from
@@ -621,12 +631,7 @@ where
     let body = text.strip_suffix('\n').unwrap_or(text);
     for line in body.split('\n') {
         no += 1;
-        let b = line.as_bytes();
-        // Fast skip of blank and comment lines.
-        let Some(first) = b.iter().position(|&c| !is_sep(c)) else {
-            continue;
-        };
-        if b[first] == b'#' {
+        if !is_data_line(line.as_bytes()) {
             continue;
         }
         g(no, line).map_err(|kind| ReadError::Row {
