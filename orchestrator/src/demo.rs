@@ -28,7 +28,7 @@ use std::time::Instant;
 
 use std::collections::BTreeMap;
 
-use anyhow::bail;
+use anyhow::{bail, Context};
 
 use crate::batch::{RunArgs, SlurmArgs};
 use crate::exec::ExecutorKind;
@@ -48,6 +48,8 @@ pub struct DemoOptions {
     pub sequence: String,
     pub algorithms: Vec<String>,
     pub trials: u32,
+    /// Runs at a time on the local executor ([`default_jobs`]).
+    pub jobs: usize,
     /// Report folder name under `<results>/reports/`.
     pub report_name: String,
     /// The dataset manifest (default `<repo>/datasets.yaml`; its
@@ -67,10 +69,20 @@ impl DemoOptions {
             sequence: "room_s1_300f_30hz".into(),
             algorithms: vec!["orb_slam3_mono".into(), "orb_slam3_rgbd".into()],
             trials: 3,
+            jobs: default_jobs(),
             report_name: "demo".into(),
             datasets_manifest: None,
         }
     }
+}
+
+/// The demo's runs at a time: two where the machine has two cores or more.
+/// A run's figures do not depend on it — the runner feeds frame k at its
+/// sequence time or, when the tracker lags, as soon as the previous one is
+/// done, never dropping one, and every metric is computed from the
+/// sequence's timestamps — but the demo takes half as long on two cores.
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
 }
 
 /// The repository folder: the working directory when it holds the
@@ -236,7 +248,7 @@ pub fn prerequisites_error(missing: &[Missing]) -> String {
 }
 
 /// Run the demo pipeline. `say` receives one line per stage.
-pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
+pub fn run(o: &DemoOptions, say: &(dyn Fn(&str) + Sync)) -> anyhow::Result<DemoOutcome> {
     let start = Instant::now();
     let datasets_yaml = o
         .datasets_manifest
@@ -265,7 +277,28 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
             bail!("{}", prerequisites_error(&missing));
         }
     }
-    say(&format!("[1/4] dataset {}/{}", o.dataset, o.sequence));
+    // The algorithms' Python environments (venv + pip: mostly waiting on the
+    // index and unpacking wheels) are made while the sequence is prepared
+    // (rendering: CPU); stage 2 then finds them installed.
+    let mut envs: Vec<(String, crate::algos::PythonEnv)> = Vec::new();
+    for name in &o.algorithms {
+        let algo = am.get(name).map_err(anyhow::Error::msg)?;
+        if let Some(env) = crate::algos::env_for_algorithm(algo, &o.repo) {
+            if !env.is_installed() && !envs.iter().any(|(_, e)| e.dir == env.dir) {
+                envs.push((name.clone(), env));
+            }
+        }
+    }
+    say(&format!(
+        "[1/4] dataset {}/{}{}",
+        o.dataset,
+        o.sequence,
+        if envs.is_empty() {
+            ""
+        } else {
+            " (the Python environment is installed meanwhile)"
+        }
+    ));
     let selection = SequenceSelection {
         globs: vec![o.sequence.clone()],
         ..Default::default()
@@ -274,7 +307,22 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
         data_root: o.data_root.clone(),
         ..FetchOptions::default()
     };
-    let seqs = ensure_sequences(&dm, &o.dataset, &selection, &opts)?;
+    let (seqs, installed) = std::thread::scope(|scope| {
+        let installer = scope.spawn(|| -> anyhow::Result<()> {
+            for (name, env) in &envs {
+                crate::algos::ensure_env(env, &|m| say(&format!("      {m}")))
+                    .with_context(|| format!("installing algorithm {name}"))?;
+            }
+            Ok(())
+        });
+        let seqs = ensure_sequences(&dm, &o.dataset, &selection, &opts);
+        let installed = installer
+            .join()
+            .unwrap_or_else(|_| Err(anyhow::anyhow!("the environment installer panicked")));
+        (seqs, installed)
+    });
+    let seqs = seqs?;
+    installed?;
     let Some(seq) = seqs.into_iter().next() else {
         bail!("dataset {} has no sequence {}", o.dataset, o.sequence);
     };
@@ -300,7 +348,7 @@ pub fn run(o: &DemoOptions, say: &dyn Fn(&str)) -> anyhow::Result<DemoOutcome> {
         exclude: Vec::new(),
         tags: Vec::new(),
         trials: o.trials,
-        jobs: 1,
+        jobs: o.jobs.max(1),
         executor: ExecutorKind::Local,
         results: o.results.clone(),
         data_root: o.data_root.clone(),

@@ -92,6 +92,9 @@ pub struct DemoArgs {
     /// Trials per algorithm (default 3).
     #[arg(long)]
     pub trials: Option<u32>,
+    /// Runs at a time (default: 2 on a machine with two cores or more, else 1).
+    #[arg(long)]
+    pub jobs: Option<usize>,
     /// Results root (default: <repo>/results).
     #[arg(long)]
     pub results: Option<PathBuf>,
@@ -328,6 +331,9 @@ impl Command {
                 }
                 if let Some(t) = a.trials {
                     o.trials = t;
+                }
+                if let Some(j) = a.jobs {
+                    o.jobs = j;
                 }
                 if let Some(r) = a.results {
                     o.results = r;

@@ -1,15 +1,24 @@
 //! Image commands: `evalctl images build | list | bootstrap` (see [`crate::images`]).
 
+#[cfg(feature = "docker")]
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+#[cfg(feature = "docker")]
+use std::path::Path;
+use std::path::PathBuf;
 use std::process::ExitCode;
+#[cfg(feature = "docker")]
 use std::time::Duration;
 
+#[cfg(feature = "docker")]
 use anyhow::Context;
 use clap::Subcommand;
 
+use crate::images;
+#[cfg(feature = "docker")]
 use crate::images::bootstrap::{self, BootstrapOptions};
-use crate::images::{self, BuildOutcome, Images};
+#[cfg(feature = "docker")]
+use crate::images::{BuildOutcome, Images};
+#[cfg(feature = "docker")]
 use crate::manifest::algorithms::{AlgorithmsManifest, Source};
 
 /// Top-level `images` command.
@@ -88,6 +97,7 @@ pub enum ImagesCommand {
     },
 }
 
+#[cfg(feature = "docker")]
 fn repo_of(manifest: &Path) -> PathBuf {
     match manifest.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -95,6 +105,7 @@ fn repo_of(manifest: &Path) -> PathBuf {
     }
 }
 
+#[cfg(feature = "docker")]
 /// An image to build.
 struct Target {
     /// Build context name.
@@ -106,6 +117,7 @@ struct Target {
     sources: Vec<Source>,
 }
 
+#[cfg(feature = "docker")]
 /// The [`Target`] of each requested algorithm.
 fn targets(manifest: &Path, algos: &[String]) -> anyhow::Result<Vec<Target>> {
     let repo = repo_of(manifest);
@@ -172,6 +184,7 @@ fn targets(manifest: &Path, algos: &[String]) -> anyhow::Result<Vec<Target>> {
     Ok(out)
 }
 
+#[cfg(feature = "docker")]
 fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
     Ok(tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
@@ -179,6 +192,7 @@ fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
         .build()?)
 }
 
+#[cfg(feature = "docker")]
 impl Command {
     pub fn run(self) -> anyhow::Result<ExitCode> {
         let Command::Images { command } = self;
@@ -250,6 +264,7 @@ impl Command {
     }
 }
 
+#[cfg(feature = "docker")]
 fn build(
     manifest: &Path,
     algos: &[String],
@@ -294,6 +309,7 @@ fn build(
     })
 }
 
+#[cfg(feature = "docker")]
 fn list(manifest: &Path, json: bool) -> anyhow::Result<ExitCode> {
     let repo = repo_of(manifest);
     let sources: BTreeMap<String, Vec<Source>> = if manifest.is_file() {
@@ -355,4 +371,15 @@ fn list(manifest: &Path, json: bool) -> anyhow::Result<ExitCode> {
         }
         Ok(ExitCode::SUCCESS)
     })
+}
+
+#[cfg(not(feature = "docker"))]
+impl Command {
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        anyhow::bail!(
+            "`evalctl images` needs the Docker engine client, and this evalctl was built \
+             without the `docker` feature (the demo's `--no-default-features` build): rebuild \
+             with `cargo build --release -p evalctl`"
+        )
+    }
 }

@@ -33,6 +33,7 @@
 //! error. Exit codes, signals and OOM are outcomes, never errors.
 
 pub mod contain;
+#[cfg(feature = "docker")]
 pub mod docker;
 pub mod local;
 pub mod progress;
@@ -100,7 +101,14 @@ impl ExecutorKind {
 pub fn engine(engine: Engine) -> anyhow::Result<Box<dyn Executor>> {
     match engine {
         Engine::Local => Ok(Box::new(local::LocalExecutor::new())),
+        #[cfg(feature = "docker")]
         Engine::Docker => docker::executor(),
+        #[cfg(not(feature = "docker"))]
+        Engine::Docker => Err(anyhow::anyhow!(
+            "the docker executor needs the Docker engine client, and this evalctl was built \
+             without the `docker` feature (the demo's `--no-default-features` build): rebuild \
+             with `cargo build --release -p evalctl`, or run with `--executor local`"
+        )),
     }
 }
 

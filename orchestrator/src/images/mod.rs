@@ -23,20 +23,29 @@
 //! from a debootstrap root filesystem (`docker import`); the images evalctl
 //! builds here start `FROM evalctl/base:bookworm`.
 
+#[cfg(feature = "docker")]
 pub mod bootstrap;
 pub mod context;
 pub mod sources;
 pub mod wheels;
 
+#[cfg(feature = "docker")]
 use std::collections::{BTreeMap, HashMap};
+#[cfg(feature = "docker")]
 use std::io::Write;
-use std::path::{Path, PathBuf};
+#[cfg(feature = "docker")]
+use std::path::Path;
+use std::path::PathBuf;
 
+#[cfg(feature = "docker")]
 use bollard::query_parameters::{BuildImageOptionsBuilder, ListImagesOptionsBuilder};
+#[cfg(feature = "docker")]
 use bollard::Docker;
+#[cfg(feature = "docker")]
 use futures_util::StreamExt;
 use thiserror::Error;
 
+#[cfg(feature = "docker")]
 use crate::manifest::algorithms::Source;
 pub use context::{BuildContext, ContextError, SourcePin};
 
@@ -54,6 +63,7 @@ pub enum ImageError {
     Context(#[from] ContextError),
     #[error("cannot reach the Docker engine ({0}); start dockerd (see .ci/setup.d/20-docker.sh) or set DOCKER_HOST")]
     Connect(String),
+    #[cfg(feature = "docker")]
     #[error("Docker engine: {0}")]
     Engine(#[from] bollard::errors::Error),
     #[error("building {tag} failed: {message}\n  full build output: {log}")]
@@ -79,6 +89,7 @@ pub enum ImageError {
 /// Connect to the engine named by `DOCKER_HOST` (default: the local socket)
 /// and negotiate the API version (bollard 0.21 asks for 1.53 by default, which
 /// engine 20.10 refuses).
+#[cfg(feature = "docker")]
 pub async fn connect() -> Result<Docker, ImageError> {
     let d = Docker::connect_with_defaults().map_err(|e| ImageError::Connect(e.to_string()))?;
     d.negotiate_version()
@@ -132,6 +143,7 @@ pub struct ImageRow {
 }
 
 /// The images stage of one repository.
+#[cfg(feature = "docker")]
 pub struct Images {
     pub docker: Docker,
     /// Repository root (holds `dockerfiles/` and `runners/`).
@@ -146,6 +158,7 @@ pub struct Images {
     pub fetch: crate::fetch::asset::FetchSettings,
 }
 
+#[cfg(feature = "docker")]
 impl Images {
     /// Connect to the engine; logs under `log_dir`, wheels in the default cache.
     pub async fn open(repo: &Path, log_dir: &Path) -> Result<Images, ImageError> {

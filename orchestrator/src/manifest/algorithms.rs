@@ -586,13 +586,8 @@ pub struct SequenceFilter {
 }
 
 /// Compile glob patterns (shell-like: `*`, `?`, `[…]`, `{a,b}`).
-pub fn glob_set(patterns: &[String]) -> Result<globset::GlobSet, String> {
-    let mut b = globset::GlobSetBuilder::new();
-    for p in patterns {
-        let g = globset::Glob::new(p).map_err(|e| format!("bad glob {p:?}: {e}"))?;
-        b.add(g);
-    }
-    b.build().map_err(|e| e.to_string())
+pub fn glob_set(patterns: &[String]) -> Result<super::glob::GlobSet, String> {
+    super::glob::GlobSet::new(patterns)
 }
 
 impl SequenceFilter {
@@ -600,7 +595,7 @@ impl SequenceFilter {
         let full = format!("{dataset}/{sequence}");
         let inc = glob_set(&self.include)?;
         let exc = glob_set(&self.exclude)?;
-        let hit = |g: &globset::GlobSet| g.is_match(sequence) || g.is_match(&full);
+        let hit = |g: &super::glob::GlobSet| g.is_match(sequence) || g.is_match(&full);
         Ok((self.include.is_empty() || hit(&inc)) && !hit(&exc))
     }
 }

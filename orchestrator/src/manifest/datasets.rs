@@ -562,15 +562,18 @@ impl SequenceSelection {
     /// The sequences of `dataset` this selection picks, in manifest order.
     /// A glob that is not valid, or a selection that picks nothing, is an error.
     pub fn select<'a>(&self, dataset: &'a Dataset) -> Result<Vec<&'a Sequence>, String> {
-        let build = |pats: &[String]| -> Result<Option<globset::GlobSet>, String> {
+        let build = |pats: &[String]| -> Result<Option<super::glob::GlobSet>, String> {
             if pats.is_empty() {
                 return Ok(None);
             }
-            let mut b = globset::GlobSetBuilder::new();
+            let mut globs = Vec::new();
             for p in pats {
-                b.add(globset::Glob::new(p).map_err(|e| format!("bad sequence glob `{p}`: {e}"))?);
+                globs.push(
+                    super::glob::Glob::new(p)
+                        .map_err(|e| format!("bad sequence glob `{p}`: {e}"))?,
+                );
             }
-            b.build().map(Some).map_err(|e| e.to_string())
+            Ok(Some(super::glob::GlobSet::from_globs(globs)))
         };
         let inc = build(&self.globs)?;
         let exc = build(&self.excludes)?;

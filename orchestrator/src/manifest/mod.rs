@@ -7,6 +7,7 @@
 
 pub mod algorithms;
 pub mod datasets;
+pub mod glob;
 
 use std::path::Path;
 

@@ -69,6 +69,9 @@ pub(crate) struct RawMessage<'a> {
 /// The callback a container reader calls for each message of a wanted topic.
 pub(crate) type OnMessage<'a> = dyn FnMut(&TopicInfo, RawMessage<'_>) -> Result<(), String> + 'a;
 
+/// The first bytes of an MCAP file (the MCAP specification's magic).
+const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
 /// Is `path` a recording, and which kind: by layout (a folder with
 /// `metadata.yaml`, or `.db3`/`.mcap` files) and by magic bytes.
 pub fn detect(path: &Path) -> Option<Format> {
@@ -101,7 +104,7 @@ pub fn detect(path: &Path) -> Option<Format> {
     let m = &magic[..n];
     if m.starts_with(b"#ROSBAG V") {
         Some(Format::Bag)
-    } else if m.starts_with(::mcap::MAGIC) {
+    } else if m.starts_with(MCAP_MAGIC) {
         Some(Format::Mcap)
     } else if m.starts_with(b"SQLite format 3\0") {
         Some(Format::Bag2)
@@ -122,9 +125,24 @@ fn scan(
     on: &mut OnMessage<'_>,
 ) -> Result<Vec<TopicInfo>, ReadError> {
     match format {
+        #[cfg(feature = "recordings")]
         Format::Bag => super::rosbag::scan(path, wanted, on),
+        #[cfg(feature = "recordings")]
         Format::Bag2 => super::ros2::scan(path, wanted, on),
+        #[cfg(feature = "recordings")]
         Format::Mcap => super::mcap::scan(path, wanted, on),
+        #[cfg(not(feature = "recordings"))]
+        Format::Bag | Format::Bag2 | Format::Mcap => {
+            let _ = (wanted, on);
+            Err(ReadError::Format {
+                file: path.display().to_string(),
+                reason: format!(
+                    "a {format} recording, and this evalctl was built without the `recordings` \
+                     feature (the demo's `--no-default-features` build): rebuild with \
+                     `cargo build --release -p evalctl` to read bags and MCAP"
+                ),
+            })
+        }
         f => Err(ReadError::Format {
             file: path.display().to_string(),
             reason: format!("{f} is a text format, not a recording"),
@@ -512,7 +530,7 @@ fn tf_chain(
     Ok(out)
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "recordings"))]
 mod tests {
     use super::*;
     use crate::io::rosmsg::tests::Writer;
@@ -596,6 +614,11 @@ mod tests {
             topic: Some("/gt".into()),
             ..Selection::default()
         }
+    }
+
+    #[test]
+    fn detection_uses_the_mcap_crates_magic() {
+        assert_eq!(MCAP_MAGIC, ::mcap::MAGIC);
     }
 
     #[test]

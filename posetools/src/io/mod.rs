@@ -33,8 +33,11 @@
 pub mod bag;
 pub mod euroc;
 pub mod kitti;
+#[cfg(feature = "recordings")]
 pub mod mcap;
+#[cfg(feature = "recordings")]
 pub mod ros2;
+#[cfg(feature = "recordings")]
 pub mod rosbag;
 pub mod rosmsg;
 pub mod tum;
