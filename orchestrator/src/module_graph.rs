@@ -341,9 +341,13 @@ fn finds_a_cycle_and_ignores_comments_strings_and_own_submodules() {
 #[test]
 fn no_cycle_between_top_level_modules() {
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for src in [here.join("src"), here.join("../posetools/src")] {
+    for (src, modules) in [
+        (here.join("src"), 5),
+        (here.join("../posetools/src"), 5),
+        (here.join("../synthscene/src"), 3),
+    ] {
         let g = graph(&src);
-        assert!(g.len() > 5, "{}: {g:?}", src.display());
+        assert!(g.len() > modules, "{}: {g:?}", src.display());
         let c = cycles(&g);
         let detail: Vec<String> = c
             .iter()
