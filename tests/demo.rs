@@ -251,6 +251,40 @@ fn trained_vocabulary_loads_back_with_declared_k_l_and_nodes() {
     assert!(stdout.contains(&format!("nodes={nodes}")), "{stdout}");
 }
 
+/// (started, ended) of every run under `<results>/<dataset>`, from run.json.
+fn run_spans(dataset_dir: &Path) -> Vec<(f64, f64)> {
+    let stamp = |v: &serde_json::Value| {
+        let s = v.as_str().expect("an RFC 3339 time");
+        let t = chrono::DateTime::parse_from_rfc3339(s).expect("RFC 3339");
+        t.timestamp() as f64 + f64::from(t.timestamp_subsec_nanos()) * 1e-9
+    };
+    let mut out = Vec::new();
+    for seq in std::fs::read_dir(dataset_dir)
+        .expect("dataset dir")
+        .flatten()
+    {
+        for algo in std::fs::read_dir(seq.path())
+            .expect("sequence dir")
+            .flatten()
+        {
+            for run in std::fs::read_dir(algo.path())
+                .expect("algorithm dir")
+                .flatten()
+            {
+                let Ok(text) = std::fs::read_to_string(run.path().join("run.json")) else {
+                    continue;
+                };
+                let j: serde_json::Value = serde_json::from_str(&text).expect("run.json");
+                out.push((
+                    stamp(&j["timings"]["started_at"]),
+                    stamp(&j["timings"]["ended_at"]),
+                ));
+            }
+        }
+    }
+    out
+}
+
 fn metrics_of(results: &Path, dataset: &str, algorithm: &str) -> Vec<serde_json::Value> {
     let mut out = Vec::new();
     let base = results.join(dataset);
@@ -368,6 +402,16 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
     let summary = std::fs::read_to_string(results.join("reports/demo/summary.md")).expect("md");
     assert_eq!(summary.matches(" | 3/3 | ").count(), 2, "{summary}");
     demo_report_has_pages_confidence_and_ties(&results);
+    // Two runs at a time where there are two cores (the demo's default --jobs).
+    if evalctl::demo::default_jobs() >= 2 {
+        let spans = run_spans(&results.join("synthetic"));
+        assert_eq!(spans.len(), 6, "{spans:?}");
+        let overlap = spans
+            .iter()
+            .enumerate()
+            .any(|(i, a)| spans[i + 1..].iter().any(|b| a.0 < b.1 && b.0 < a.1));
+        assert!(overlap, "no two runs ran at the same time: {spans:?}");
+    }
 
     // A run of an earlier configuration (another build identity: e.g. another
     // vocabulary) left in the tree must not be mixed into the demo's figures.
@@ -438,6 +482,10 @@ fn kitti07_first160_tracks_in_at_least_9_of_10_trials() {
                 "orb_slam3_mono",
                 "--trials",
                 "10",
+                // One run at a time: starved of CPU, ORB-SLAM3's local mapping
+                // falls behind and can lose the map at the first sharp turn (README).
+                "--jobs",
+                "1",
                 "--report",
                 "kitti",
             ])
