@@ -782,6 +782,124 @@ mod tests {
         }
     }
 
+    /// A chunk record holding `records` compressed with `compression`.
+    fn chunk(compression: &str, records: &[u8], crc: u32) -> Vec<u8> {
+        let data = match compression {
+            "zstd" => zstd::bulk::compress(records, 3).expect("zstd"),
+            "lz4" => {
+                use std::io::Write;
+                let mut e = lz4_flex::frame::FrameEncoder::new(Vec::new());
+                e.write_all(records).expect("lz4");
+                e.finish().expect("lz4 end")
+            }
+            _ => records.to_vec(), // none, or a name the reader must refuse
+        };
+        let mut body = Vec::new();
+        body.extend_from_slice(&0u64.to_le_bytes()); // message start time
+        body.extend_from_slice(&0u64.to_le_bytes()); // message end time
+        body.extend_from_slice(&(records.len() as u64).to_le_bytes()); // uncompressed size
+        body.extend_from_slice(&crc.to_le_bytes()); // uncompressed crc (0: none)
+        body.extend_from_slice(&(compression.len() as u32).to_le_bytes());
+        body.extend_from_slice(compression.as_bytes());
+        body.extend_from_slice(&(data.len() as u64).to_le_bytes()); // records length
+        body.extend_from_slice(&data);
+        rec(6, &body)
+    }
+
+    /// The header of `mcap_file()` and its records after it (schema, channel,
+    /// three messages), and the rest (data end, footer, magic).
+    fn mcap_parts() -> (Vec<u8>, Vec<u8>, Vec<u8>) {
+        let m = mcap_file();
+        let header_end = 8 + 9 + u64::from_le_bytes(m[9..17].try_into().expect("8")) as usize;
+        let mut j = header_end;
+        for _ in 0..5 {
+            j += 9 + u64::from_le_bytes(m[j + 1..j + 9].try_into().expect("8")) as usize;
+        }
+        (
+            m[..header_end].to_vec(),
+            m[header_end..j].to_vec(),
+            m[j..].to_vec(),
+        )
+    }
+
+    #[test]
+    fn chunked_mcap_reads_in_every_compression_with_and_without_crc() {
+        let (head, records, tail) = mcap_parts();
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("x.mcap");
+        for c in ["", "zstd", "lz4"] {
+            for crc in [0, crc32fast::hash(&records)] {
+                std::fs::write(
+                    &p,
+                    [head.clone(), chunk(c, &records, crc), tail.clone()].concat(),
+                )
+                .expect("write");
+                let l = read(&p, Format::Mcap, &gt()).unwrap_or_else(|e| panic!("{c:?}: {e}"));
+                assert_eq!(l.track.stamps, vec![10.0, 11.0, 12.0], "{c:?}");
+                assert_eq!(l.track.positions[2], Vector3::new(2.0, 0.5, 0.25));
+            }
+        }
+    }
+
+    /// Every cut of the records inside a compressed or uncompressed chunk (the
+    /// chunk's sizes consistent with the cut, so only the inner framing can
+    /// notice), a lying uncompressed size, a wrong CRC and an unknown
+    /// compression: each an error with the chunk's offset, never a panic.
+    #[test]
+    fn records_overrunning_a_compressed_chunk_and_damaged_chunks_are_errors() {
+        let (head, records, tail) = mcap_parts();
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("x.mcap");
+        let read_err = |file: Vec<u8>| {
+            std::fs::write(&p, &file).expect("write");
+            match read(&p, Format::Mcap, &gt()) {
+                Err(ReadError::Corrupt { offset, reason, .. }) => {
+                    assert!(offset <= file.len() as u64);
+                    reason
+                }
+                other => panic!("{other:?}"),
+            }
+        };
+        for c in ["", "zstd", "lz4"] {
+            for keep in 1..records.len() {
+                // The cut must fall inside a record to be an error.
+                let mut j = 0;
+                while j < keep {
+                    j += 9 + u64::from_le_bytes(records[j + 1..j + 9].try_into().expect("8"))
+                        as usize;
+                }
+                if j == keep {
+                    continue;
+                }
+                let reason =
+                    read_err([head.clone(), chunk(c, &records[..keep], 0), tail.clone()].concat());
+                assert!(
+                    reason.contains("chunk offset") || reason.contains("record header"),
+                    "{c:?} cut at {keep}: {reason}"
+                );
+            }
+        }
+        // The uncompressed size lies (larger than the data): refused, not allocated.
+        let mut big = chunk("zstd", &records, 0);
+        big[9 + 16..9 + 24].copy_from_slice(&(1u64 << 40).to_le_bytes());
+        let reason = read_err([head.clone(), big, tail.clone()].concat());
+        assert!(reason.contains("more than the limit"), "{reason}");
+        let mut off_by_one = chunk("lz4", &records, 0);
+        let n = records.len() as u64 + 1;
+        off_by_one[9 + 16..9 + 24].copy_from_slice(&n.to_le_bytes());
+        let reason = read_err([head.clone(), off_by_one, tail.clone()].concat());
+        assert!(reason.contains("holds"), "{reason}");
+        let crc = crc32fast::hash(&records) ^ 1;
+        let reason = read_err([head.clone(), chunk("zstd", &records, crc), tail.clone()].concat());
+        assert!(reason.contains("CRC"), "{reason}");
+        let reason = read_err([head.clone(), chunk("bz2", &records, 0), tail.clone()].concat());
+        assert!(reason.contains("cannot read"), "{reason}");
+        // A chunk inside a chunk.
+        let nested = chunk("", &chunk("", &records, 0), 0);
+        let reason = read_err([head, nested, tail].concat());
+        assert!(reason.contains("a chunk inside a chunk"), "{reason}");
+    }
+
     fn sp(sec: i64, parent: &str, child: &str, t: [f64; 3], q: [f64; 4]) -> StampedPose {
         StampedPose {
             sec,
