@@ -822,6 +822,39 @@ mod tests {
         )
     }
 
+    /// Records a track does not need are skipped unparsed: an attachment whose
+    /// body is shorter than its own header made mcap 0.26's parser slice out
+    /// of range (a panic; found by the `recording` fuzz target), and so would
+    /// other damaged records evalctl has no use for.
+    #[test]
+    fn records_a_track_does_not_need_are_skipped_even_when_damaged() {
+        let (head, records, tail) = mcap_parts();
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("x.mcap");
+        // op 0x09 attachment: log time, create time, name "", media type "",
+        // data length — and no data or CRC after it.
+        let short_attachment = rec(9, &[0u8; 32]);
+        // op 0x0c metadata and 0x07 message index with lying counts.
+        let metadata = rec(0x0c, &[0xff; 12]);
+        let index = rec(0x07, &[0xff; 10]);
+        for junk in [&short_attachment, &metadata, &index] {
+            let file = [head.clone(), junk.clone(), records.clone(), tail.clone()].concat();
+            std::fs::write(&p, &file).expect("write");
+            let l = read(&p, Format::Mcap, &gt()).expect("the track is read");
+            assert_eq!(l.track.stamps, vec![10.0, 11.0, 12.0]);
+            // Inside a chunk too.
+            let chunked = [
+                head.clone(),
+                chunk("zstd", &[junk.clone(), records.clone()].concat(), 0),
+                tail.clone(),
+            ]
+            .concat();
+            std::fs::write(&p, &chunked).expect("write");
+            let l = read(&p, Format::Mcap, &gt()).expect("the track is read from the chunk");
+            assert_eq!(l.track.stamps, vec![10.0, 11.0, 12.0]);
+        }
+    }
+
     #[test]
     fn chunked_mcap_reads_in_every_compression_with_and_without_crc() {
         let (head, records, tail) = mcap_parts();

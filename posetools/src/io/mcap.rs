@@ -136,6 +136,14 @@ impl Scan<'_> {
         at: &str,
         on: &mut OnMessage<'_>,
     ) -> Result<(), String> {
+        // Only the records a track needs are parsed: mcap 0.26's parsers of the
+        // others are not all bounds-checked (an attachment shorter than its
+        // header slices out of range, `read.rs:176`; found by the `recording`
+        // fuzz target), and skipping them costs nothing.
+        use ::mcap::records::op;
+        if !matches!(opcode, op::SCHEMA | op::CHANNEL | op::MESSAGE) {
+            return Ok(());
+        }
         let rec = ::mcap::parse_record(opcode, data)
             .map_err(|e| format!("damaged record (opcode {opcode:#04x}){at}: {e}"))?;
         match rec {
