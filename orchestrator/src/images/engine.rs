@@ -1,0 +1,338 @@
+//! The engine half of [`super`] (feature `docker`): connecting to dockerd,
+//! building images through the Engine API (bollard) and listing them.
+
+use std::collections::{BTreeMap, HashMap};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use bollard::query_parameters::{BuildImageOptionsBuilder, ListImagesOptionsBuilder};
+use bollard::Docker;
+use futures_util::StreamExt;
+
+use super::{
+    sources, wheels, BuildContext, BuildOutcome, ImageError, ImageRow, LABEL_HASH, LABEL_IMAGE,
+};
+use crate::manifest::algorithms::Source;
+
+/// Connect to the engine named by `DOCKER_HOST` (default: the local socket)
+/// and negotiate the API version (bollard 0.21 asks for 1.53 by default, which
+/// engine 20.10 refuses).
+pub async fn connect() -> Result<Docker, ImageError> {
+    let d = Docker::connect_with_defaults().map_err(|e| ImageError::Connect(e.to_string()))?;
+    d.negotiate_version()
+        .await
+        .map_err(|e| ImageError::Connect(e.to_string()))
+}
+
+/// The images stage of one repository.
+pub struct Images {
+    pub docker: Docker,
+    /// Repository root (holds `dockerfiles/` and `runners/`).
+    pub repo: PathBuf,
+    /// Where build logs go.
+    pub log_dir: PathBuf,
+    /// Where pinned wheels are cached.
+    pub wheel_cache: PathBuf,
+    /// Where upstream source archives are cached ([`sources::cache_dir`]).
+    pub source_cache: PathBuf,
+    /// How sources are fetched; its lock is `algorithms.lock` beside the manifest.
+    pub fetch: crate::fetch::asset::FetchSettings,
+}
+
+impl Images {
+    /// Connect to the engine; logs under `log_dir`, wheels in the default cache.
+    pub async fn open(repo: &Path, log_dir: &Path) -> Result<Images, ImageError> {
+        Ok(Images::with(connect().await?, repo, log_dir))
+    }
+
+    /// The images stage of the repository at `repo` (the manifest's folder)
+    /// on engine `docker`: wheels and sources in the default caches, sources
+    /// locked in `<repo>/algorithms.lock`.
+    pub fn with(docker: Docker, repo: &Path, log_dir: &Path) -> Images {
+        Images {
+            docker,
+            repo: repo.to_path_buf(),
+            log_dir: log_dir.to_path_buf(),
+            wheel_cache: wheels::cache_dir(),
+            source_cache: sources::cache_dir(),
+            fetch: crate::fetch::asset::FetchSettings::new(
+                crate::manifest::algorithms::lock_path_for(repo),
+            ),
+        }
+    }
+
+    /// The tag image `name` would have now (no engine call, no download);
+    /// `None` when a source's digest is not known yet (before its first
+    /// download, trust on first use).
+    pub fn tag_of(
+        &self,
+        name: &str,
+        build_args: &BTreeMap<String, String>,
+        sources: &[Source],
+    ) -> Result<Option<String>, ImageError> {
+        let lock = crate::fetch::LockFile::load(&self.fetch.lock_path)
+            .map_err(|e| ImageError::Source(format!("{e:#}")))?;
+        let Some(pins) = sources
+            .iter()
+            .map(|s| sources::pin(s, &lock))
+            .collect::<Option<Vec<_>>>()
+        else {
+            return Ok(None);
+        };
+        Ok(Some(
+            BuildContext::assemble_with(&self.repo, name, build_args, &pins)?.tag(),
+        ))
+    }
+
+    /// Fetch `source` of image `image` (see [`sources::fetch`]).
+    fn fetch_source(
+        &self,
+        image: &str,
+        source: &Source,
+        progress: Option<&indicatif::ProgressBar>,
+    ) -> Result<sources::SourceTree, ImageError> {
+        if let Some(p) = progress {
+            p.set_message(format!("{image}: fetching source {}", source.file_name()));
+        }
+        std::fs::create_dir_all(&self.source_cache).map_err(|e| ImageError::Io {
+            path: self.source_cache.clone(),
+            source: e,
+        })?;
+        let (cache, settings) = (self.source_cache.clone(), self.fetch.clone());
+        let (image, source) = (image.to_string(), source.clone());
+        // The downloader blocks on its own runtime: off this one's workers.
+        let r = std::thread::scope(|s| {
+            s.spawn(|| sources::fetch(&image, &source, &cache, &settings))
+                .join()
+                .unwrap_or_else(|_| Err(anyhow::anyhow!("the source fetch thread panicked")))
+        });
+        r.map_err(|e| match e.downcast::<crate::signals::Interrupted>() {
+            Ok(i) => ImageError::Source(i.0),
+            Err(e) => ImageError::Source(format!("{e:#}")),
+        })
+    }
+
+    /// The image ID of `reference`, or `None` when the engine has no such image.
+    pub async fn image_id(&self, reference: &str) -> Result<Option<String>, ImageError> {
+        match self.docker.inspect_image(reference).await {
+            Ok(i) => Ok(Some(i.id.unwrap_or_default())),
+            Err(bollard::errors::Error::DockerResponseServerError {
+                status_code: 404, ..
+            }) => Ok(None),
+            Err(e) => Err(e.into()),
+        }
+    }
+
+    /// Build image `name` with its upstream `sources` unless its content tag
+    /// exists already. A source whose digest is not known yet is fetched
+    /// first (its digest enters the tag); the others only when a build runs.
+    pub async fn ensure(
+        &self,
+        name: &str,
+        build_args: &BTreeMap<String, String>,
+        sources: &[Source],
+        progress: Option<&indicatif::ProgressBar>,
+    ) -> Result<BuildOutcome, ImageError> {
+        let lock = crate::fetch::LockFile::load(&self.fetch.lock_path)
+            .map_err(|e| ImageError::Source(format!("{e:#}")))?;
+        let mut trees: BTreeMap<String, sources::SourceTree> = BTreeMap::new();
+        let mut pins = Vec::new();
+        for s in sources {
+            match sources::pin(s, &lock) {
+                Some(p) => pins.push(p),
+                None => {
+                    let t = self.fetch_source(name, s, progress)?;
+                    pins.push(t.pin.clone());
+                    trees.insert(s.name.clone(), t);
+                }
+            }
+        }
+        let ctx = BuildContext::assemble_with(&self.repo, name, build_args, &pins)?;
+        let tag = ctx.tag();
+        if let Some(id) = self.image_id(&tag).await? {
+            return Ok(BuildOutcome::Cached { tag, id });
+        }
+        for s in sources {
+            if !trees.contains_key(&s.name) {
+                let t = self.fetch_source(name, s, progress)?;
+                trees.insert(s.name.clone(), t);
+            }
+        }
+        let roots: BTreeMap<String, PathBuf> = trees
+            .iter()
+            .map(|(k, t)| (k.clone(), t.root.clone()))
+            .collect();
+        self.build_with(&ctx, &roots, progress).await
+    }
+
+    /// Build `ctx` (always invokes the engine's build; no upstream sources).
+    pub async fn build(
+        &self,
+        ctx: &BuildContext,
+        progress: Option<&indicatif::ProgressBar>,
+    ) -> Result<BuildOutcome, ImageError> {
+        self.build_with(ctx, &BTreeMap::new(), progress).await
+    }
+
+    /// Build `ctx` with the sources' extracted trees (source name → folder).
+    pub async fn build_with(
+        &self,
+        ctx: &BuildContext,
+        trees: &BTreeMap<String, PathBuf>,
+        progress: Option<&indicatif::ProgressBar>,
+    ) -> Result<BuildOutcome, ImageError> {
+        let tag = ctx.tag();
+        if !ctx.spec.wheels.is_empty() {
+            if let Some(p) = progress {
+                p.set_message(format!(
+                    "{}: fetching {} pinned wheel(s)",
+                    ctx.name,
+                    ctx.spec.wheels.len()
+                ));
+            }
+            wheels::fetch(&ctx.spec.wheels, &self.wheel_cache)?;
+        }
+        let tar = ctx.tar_with(Some(&self.wheel_cache), trees)?;
+        std::fs::create_dir_all(&self.log_dir).map_err(|source| ImageError::Io {
+            path: self.log_dir.clone(),
+            source,
+        })?;
+        let log = self
+            .log_dir
+            .join(format!("{}-{}.log", ctx.name, &ctx.hash[..16]));
+        let mut tmp = tempfile::Builder::new()
+            .prefix(".evalctl-tmp-")
+            .tempfile_in(&self.log_dir)
+            .map_err(|source| ImageError::Io {
+                path: self.log_dir.clone(),
+                source,
+            })?;
+        let labels = HashMap::from([
+            (LABEL_IMAGE.to_string(), ctx.name.clone()),
+            (LABEL_HASH.to_string(), ctx.hash.clone()),
+        ]);
+        let args: HashMap<String, String> = ctx.build_args.clone().into_iter().collect();
+        let opts = BuildImageOptionsBuilder::default()
+            .dockerfile("Dockerfile")
+            .t(&tag)
+            .rm(true)
+            .forcerm(true)
+            .buildargs(&args)
+            .labels(&labels)
+            .build();
+        let mut stream = self
+            .docker
+            .build_image(opts, None, Some(bollard::body_full(tar.into())));
+        let mut id = None;
+        let mut failure = None;
+        let mut last_lines: Vec<String> = Vec::new();
+        while let Some(item) = stream.next().await {
+            match item {
+                Ok(info) => {
+                    if let Some(s) = info.stream.as_deref() {
+                        let _ = tmp.write_all(s.as_bytes());
+                        for line in s.lines().filter(|l| !l.trim().is_empty()) {
+                            if line.starts_with("Step ") {
+                                if let Some(p) = progress {
+                                    let short: String = line.chars().take(100).collect();
+                                    p.set_message(format!("{}: {short}", ctx.name));
+                                }
+                            }
+                            last_lines.push(line.to_string());
+                            if last_lines.len() > 8 {
+                                last_lines.remove(0);
+                            }
+                        }
+                    }
+                    if let Some(st) = info.status.as_deref() {
+                        let _ = writeln!(tmp, "{st}");
+                    }
+                    if let Some(aux) = info.aux.and_then(|a| a.id) {
+                        id = Some(aux);
+                    }
+                }
+                Err(e) => {
+                    let _ = writeln!(tmp, "ERROR: {e}");
+                    failure = Some(e.to_string());
+                    break;
+                }
+            }
+        }
+        let _ = tmp.as_file().sync_all();
+        tmp.persist(&log).map_err(|e| ImageError::Io {
+            path: log.clone(),
+            source: e.error,
+        })?;
+        if let Some(message) = failure {
+            let tail = last_lines.join("\n    ");
+            return Err(ImageError::Build {
+                tag,
+                message: format!("{message}\n  last output:\n    {tail}"),
+                log,
+            });
+        }
+        let id = match id {
+            Some(i) => i,
+            None => self
+                .image_id(&tag)
+                .await?
+                .ok_or_else(|| ImageError::Build {
+                    tag: tag.clone(),
+                    message: "the engine reported success but the tag does not exist".into(),
+                    log: log.clone(),
+                })?,
+        };
+        Ok(BuildOutcome::Built { tag, id, log })
+    }
+
+    /// Every image evalctl built (label `evalctl.image`), newest first, with
+    /// whether it matches the repository's context now (`sources`: each
+    /// image's upstream sources, from the manifest's `images:`).
+    pub async fn list(
+        &self,
+        sources: &BTreeMap<String, Vec<Source>>,
+    ) -> Result<Vec<ImageRow>, ImageError> {
+        let filters = HashMap::from([("label", vec![LABEL_IMAGE])]);
+        let opts = ListImagesOptionsBuilder::default()
+            .filters(&filters)
+            .build();
+        let mut rows = Vec::new();
+        let mut current_tags: HashMap<String, Option<String>> = HashMap::new();
+        for img in self.docker.list_images(Some(opts)).await? {
+            let Some(name) = img.labels.get(LABEL_IMAGE).cloned() else {
+                continue;
+            };
+            // The current tag needs the context with its build args; list
+            // compares against the no-argument context, the usual case.
+            let cur = current_tags
+                .entry(name.clone())
+                .or_insert_with(|| {
+                    self.tag_of(
+                        &name,
+                        &BTreeMap::new(),
+                        sources.get(&name).map(Vec::as_slice).unwrap_or(&[]),
+                    )
+                    .ok()
+                    .flatten()
+                })
+                .clone();
+            let tags = if img.repo_tags.is_empty() {
+                vec!["<none>".to_string()]
+            } else {
+                img.repo_tags.clone()
+            };
+            for t in tags {
+                rows.push(ImageRow {
+                    name: name.clone(),
+                    current: cur.as_deref() == Some(t.as_str()),
+                    tag: t,
+                    id: img.id.clone(),
+                    size: img.size,
+                    created: img.created,
+                });
+            }
+        }
+        rows.sort_by(|a, b| b.created.cmp(&a.created).then(a.tag.cmp(&b.tag)));
+        Ok(rows)
+    }
+}
