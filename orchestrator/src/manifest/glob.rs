@@ -11,11 +11,13 @@
 //! | `*` | any run of characters, `/` included (`tum_rgbd/*` and `*xyz` both match `tum_rgbd/fr1_xyz`) |
 //! | `?` | one character |
 //! | `[abc]`, `[a-z]`, `[!a-z]` / `[^a-z]` | one character of (or not of) the set; a `]` first in the set is literal, a `-` first or last too |
-//! | `{a,b,c}` | one of the alternatives, each a pattern itself (no nesting) |
+//! | `{a,b,c}` | one of the alternatives, each a pattern itself (groups nest; an empty alternative is dropped) |
+//! | `**/`, `/**`, `/**/` | path prefix (none, `/`, or anything ending in `/`), suffix (`/` and anything), middle (`/`, or `/` anything `/`); `**` elsewhere is `*` |
 //! | `\x` | the character `x` |
 //!
-//! A pattern matches the whole name. Unclosed `[`/`{`, a `}` without `{`, a
-//! nested `{`, a reversed range and a trailing `\` are errors.
+//! A pattern matches the whole name. Unclosed `[`/`{`, a `}` without `{`,
+//! more than 32 nested groups or 4 096 alternatives, a reversed range and a
+//! trailing `\` are errors.
 //! Matching is the classic wildcard walk with one backtrack point per `*`
 //! (no regex, no recursion): O(pattern × name) at worst.
 
