@@ -9,8 +9,11 @@ BIN=target/x86_64-unknown-linux-gnu/release
 python3 seeds.py > /dev/null
 for t in archive trajectory_tum trajectory_kitti trajectory_euroc datasets_manifest \
          algorithms_manifest vocabulary calibration recording; do
+  # Archives and recordings need room; manifests and the text readers are fuzzed at
+  # 8 KiB (the seeds include one small manifest per top-level entry; libFuzzer cuts
+  # longer seeds to the limit). At 64 KiB the manifest targets ran 2.1x slower.
   case $t in
-    archive|*_manifest|recording) len=65536 ;;
+    archive|recording) len=65536 ;;
     *) len=8192 ;;
   esac
   mkdir -p "artifacts/$t" logs
