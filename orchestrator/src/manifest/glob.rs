@@ -18,8 +18,9 @@
 //! A pattern matches the whole name. Unclosed `[`/`{`, a `}` without `{`,
 //! more than 32 nested groups or 4 096 alternatives, a reversed range and a
 //! trailing `\` are errors.
-//! Matching is the classic wildcard walk with one backtrack point per `*`
-//! (no regex, no recursion): O(pattern × name) at worst.
+//! Groups are expanded into flat alternatives when the pattern is parsed;
+//! each is matched by the classic wildcard walk with one backtrack point per
+//! `*` (no regex, no recursion): O(alternatives × pattern × name) at worst.
 
 /// One step of a pattern without alternations.
 #[derive(Debug, Clone, PartialEq)]
