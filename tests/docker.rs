@@ -92,7 +92,7 @@ case "$mode" in
   crash) kill -SEGV $$ ;;
   hang_after_output) poses; trap '' INT; while :; do sleep 1; done ;;
   slow) while :; do sleep 1; done ;;
-  ignore_term) trap '' INT TERM; while :; do sleep 1; done ;;
+  ignore_term) sleep 2; trap '' INT TERM; : > "$out/trapped"; while :; do sleep 1; done ;;
   oom) exec python3 -c 'b = bytearray(1 << 30); print(len(b))' ;;
   hang_first)
     if [ -e "$out/attempted" ]; then poses; exit 0; fi
@@ -792,7 +792,14 @@ fn interrupting_evalctl_stops_and_removes_its_containers() {
             .filter(|r| r["state"] == "running")
             .filter_map(|r| r["details"]["container_id"].as_str().map(str::to_string))
             .collect();
-        if running.len() == 2 {
+        // The stubborn runner must have installed its trap (it says so with
+        // `trapped` in its output folder): a SIGINT that arrives before the
+        // shell reached `trap` ends it at the first rung.
+        let trapped = recs.get("stubborn").is_some_and(|v| {
+            v.iter()
+                .any(|r| run_dir_of(&results, r).join("trapped").exists())
+        });
+        if running.len() == 2 && trapped {
             break running;
         }
         assert!(

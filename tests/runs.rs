@@ -669,7 +669,12 @@ fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_e
     write_sequence(&fx.data, "toy", "s1", 10, 2, &[]);
     write_sequence(&fx.data, "toy", "s2", 10, 3, &[]);
     fx.runner("sleeper", "sleep 600");
-    fx.runner("stubborn", "trap '' INT TERM\nwhile :; do sleep 0.05; done");
+    // `trapped` in the output folder says the trap is installed: a SIGINT
+    // that arrives before the shell reached `trap` ends it at the first rung.
+    fx.runner(
+        "stubborn",
+        "trap '' INT TERM\n: > \"$3/trapped\"\nwhile :; do sleep 0.05; done",
+    );
     let quick = "timeout: { factor: 0, constant: 60 }";
     fx.manifest(&[
         ("sleeper", "sleeper", quick),
@@ -684,17 +689,28 @@ fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_e
         "4",
     ];
     let mut child = fx.spawn(&args);
-    wait_until("4 running runs", Duration::from_secs(30), || {
-        store::scan::scan(&fx.results)
-            .iter()
-            .filter(|r| {
-                r.record
-                    .as_ref()
-                    .is_ok_and(|r| r.state == RunState::Running)
-            })
-            .count()
-            == 4
-    });
+    wait_until(
+        "4 running runs, the stubborn ones trapped",
+        Duration::from_secs(30),
+        || {
+            let runs = store::scan::scan(&fx.results);
+            let running: Vec<_> = runs
+                .iter()
+                .filter(|r| {
+                    r.record
+                        .as_ref()
+                        .is_ok_and(|r| r.state == RunState::Running)
+                })
+                .collect();
+            running.len() == 4
+                && running.iter().all(|r| {
+                    r.record
+                        .as_ref()
+                        .is_ok_and(|rec| rec.spec.algorithm != "stubborn")
+                        || r.dir.join("trapped").exists()
+                })
+        },
+    );
     // A second evalctl on the same results root is refused.
     let second = fx.run(&args);
     assert_eq!(second.status.code(), Some(2));
