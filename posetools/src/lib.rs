@@ -25,6 +25,7 @@
 //! - [`stats`]: summary statistics of an error series.
 //! - [`significance`]: bootstrap CIs, Mann–Whitney U, Wilcoxon, Holm (rankings with confidence).
 //! - [`plot`]: PNG/SVG plots of tracks and error series.
+//! - [`par`]: fork–join of the elementwise steps of large tracks (bit-identical to sequential).
 //!
 //! ## An evaluation in five lines (what `evalctl ape` does)
 //! ```no_run
@@ -52,6 +53,7 @@
 pub mod io;
 pub mod metrics;
 pub mod offset;
+pub mod par;
 pub mod plot;
 pub mod register;
 pub mod significance;

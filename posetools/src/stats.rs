@@ -18,6 +18,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::par;
+
 /// Summary statistics of one error series (see the module docs for definitions).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Statistics {
@@ -41,24 +43,33 @@ impl Statistics {
             return None;
         }
         let nf = n as f64;
-        let mut sum = 0.0;
-        let mut sse = 0.0;
-        let mut min = f64::INFINITY;
-        let mut max = f64::NEG_INFINITY;
-        for &e in errors {
-            sum += e;
-            sse += e * e;
-            min = min.min(e);
-            max = max.max(e);
-        }
-        let mean = sum / nf;
-        // Two-pass variance, as numpy: stable for small spreads around a large mean.
-        let var = errors.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / nf;
+        // The median (a copy and a selection) beside the sums, which stay one
+        // sequential loop each (their order decides the rounding).
+        let (median, (sum, sse, min, max, var)) = par::join(
+            n >= par::PAR_MIN,
+            || median(errors),
+            || {
+                let mut sum = 0.0;
+                let mut sse = 0.0;
+                let mut min = f64::INFINITY;
+                let mut max = f64::NEG_INFINITY;
+                for &e in errors {
+                    sum += e;
+                    sse += e * e;
+                    min = min.min(e);
+                    max = max.max(e);
+                }
+                let mean = sum / nf;
+                // Two-pass variance, as numpy: stable for small spreads around a large mean.
+                let var = errors.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / nf;
+                (sum, sse, min, max, var)
+            },
+        );
         Some(Statistics {
             n,
             rmse: (sse / nf).sqrt(),
-            mean,
-            median: median(errors),
+            mean: sum / nf,
+            median,
             std: var.sqrt(),
             min,
             max,

@@ -39,6 +39,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::par;
 use crate::track::Track;
 // Pose interpolation lives with the track model; re-exported for existing callers.
 pub use crate::track::{interpolate_pose, slerp};
@@ -343,23 +344,69 @@ pub fn diagnose_units(g0: f64, g1: f64, e0: f64, e1: f64) -> String {
 /// lb ≤ ub` (ties go to the earlier stamp; among equal stamps, the last one).
 /// Returns (short indices, long indices).
 fn evo_matching(short: &[f64], long: &[f64], max_diff: f64, off: f64) -> (Vec<usize>, Vec<usize>) {
+    // Each stamp is matched on its own, so contiguous ranges of `short` are
+    // matched on separate threads (par::for_each_range), each writing its
+    // pairs at the start of its own part of the output; the parts are then
+    // closed up in order — the same pairs as one pass, and no second copy
+    // when every stamp matched.
+    let n = short.len();
+    let mut si = vec![0usize; n];
+    let mut li = vec![0usize; n];
+    let parts = par::for_each_range(&mut si, &mut li, |r, s_out, l_out| {
+        let start = r.start;
+        (
+            start,
+            evo_matching_range(short, r, long, max_diff, off, s_out, l_out),
+        )
+    });
+    let mut w = 0;
+    for (start, count) in parts {
+        if start != w {
+            si.copy_within(start..start + count, w);
+            li.copy_within(start..start + count, w);
+        }
+        w += count;
+    }
+    si.truncate(w);
+    li.truncate(w);
+    (si, li)
+}
+
+/// [`evo_matching`] of the stamps `short[range]`: the pairs (indices into
+/// `short` and `long`) are written to the start of `si` and `li` (as long as
+/// the range); returns how many.
+fn evo_matching_range(
+    short: &[f64],
+    range: std::ops::Range<usize>,
+    long: &[f64],
+    max_diff: f64,
+    off: f64,
+    si: &mut [usize],
+    li: &mut [usize],
+) -> usize {
     // evo shifts the longer track's stamps by the offset; `long[k] + off` is
     // that same float operation, done where it is needed (no shifted copy).
     let at = |k: usize| long[k] + off;
-    let mut si = Vec::with_capacity(short.len());
-    let mut li = Vec::with_capacity(short.len());
+    let mut count = 0;
     let n = long.len();
-    if n == 0 {
-        return (si, li);
+    if n == 0 || range.is_empty() {
+        return count;
     }
     let (first, last) = (at(0), at(n - 1));
     // `idx` = the first k with `long[k] + off > s` (evo's searchsorted,
     // side="right"). It only grows while `s` does, so for sorted stamps one
     // forward walk over `long` finds every `idx` (O(n + m) instead of a binary
-    // search per pose); a stamp that goes back searches afresh.
-    let mut idx = 0usize;
-    let mut prev = f64::NEG_INFINITY;
-    for (i, &s) in short.iter().enumerate() {
+    // search per pose); a stamp that goes back searches afresh. A range that
+    // does not start at 0 starts with a search for its first stamp (every
+    // `long[k] + off` before `idx` is then ≤ that stamp, as the walk needs).
+    let (mut idx, mut prev) = if range.start == 0 {
+        (0usize, f64::NEG_INFINITY)
+    } else {
+        let s0 = short[range.start];
+        (long.partition_point(|&t| t + off <= s0), s0)
+    };
+    for i in range {
+        let s = short[i];
         if s < first - max_diff || s > last + max_diff {
             continue;
         }
@@ -385,10 +432,11 @@ fn evo_matching(short: &[f64], long: &[f64], max_diff: f64, off: f64) -> (Vec<us
         } else {
             continue;
         };
-        si.push(i);
-        li.push(best);
+        si[count] = i;
+        li[count] = best;
+        count += 1;
     }
-    (si, li)
+    count
 }
 
 /// evo's nearest association; returns (gt indices, est indices) in the order of
@@ -579,6 +627,41 @@ mod tests {
             li.push(best);
         }
         (si, li)
+    }
+
+    #[test]
+    fn matching_in_parallel_ranges_equals_a_binary_search_per_pose() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(20261218);
+        // Large enough to be cut into ranges (par::PAR_MIN); coarse stamps make
+        // ties and duplicates common, and range boundaries fall among them.
+        let n = 3 * par::PAR_MIN + 17;
+        let mut long: Vec<f64> = (0..n)
+            .map(|_| f64::from(rng.random_range(0..200_000u32)) * 0.005)
+            .collect();
+        long.sort_by(f64::total_cmp);
+        for case in 0..6 {
+            let mut short: Vec<f64> = (0..n + case * 1000)
+                .map(|_| f64::from(rng.random_range(0..210_000u32)) * 0.005 - 20.0)
+                .collect();
+            if case % 3 != 2 {
+                short.sort_by(f64::total_cmp);
+            } else {
+                // Goes back here and there, across range boundaries too.
+                for k in (0..short.len()).step_by(5_000) {
+                    short[k] = f64::from(rng.random_range(0..200_000u32)) * 0.005;
+                }
+            }
+            let max_diff = [0.0025, 0.01, 0.3][case % 3];
+            let off = [0.0, 0.005, -0.0125][case % 3];
+            let got = evo_matching(&short, &long, max_diff, off);
+            assert!(got.0.len() > n / 2, "case {case}: {} pairs", got.0.len());
+            assert_eq!(
+                got,
+                evo_matching_by_search(&short, &long, max_diff, off),
+                "case {case}"
+            );
+        }
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! [`Track`]. Kept apart from the track model so that `track` does not depend
 //! on `register` (which depends on `track`): no import cycle.
 
+use crate::par;
 use crate::register::Sim3;
 use crate::track::Track;
 
@@ -9,12 +10,9 @@ impl Track {
     /// Apply a similarity transform to every pose (in place):
     /// `p ← s·R·p + t`, `q ← R·q` (the orientation is not scaled).
     pub fn transform(&mut self, tf: &Sim3) {
-        for p in &mut self.positions {
-            *p = tf.apply_point(p);
-        }
-        for q in &mut self.orientations {
-            *q = tf.rotation * *q;
-        }
+        // Elementwise (par: the same bits on any number of threads).
+        par::for_each_mut(&mut self.positions, |_, p| *p = tf.apply_point(p));
+        par::for_each_mut(&mut self.orientations, |_, q| *q = tf.rotation * *q);
     }
 
     /// A transformed copy of this track (see [`Track::transform`]).

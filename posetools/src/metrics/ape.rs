@@ -13,6 +13,7 @@
 //! The series is summarised by [`crate::stats::Statistics`].
 
 use super::{ErrorSeries, MetricError, PoseRelation};
+use crate::par;
 use crate::sync::Association;
 
 /// APE errors of an association (estimate already aligned).
@@ -20,27 +21,28 @@ pub fn ape_errors(assoc: &Association, relation: PoseRelation) -> Vec<f64> {
     let r = &assoc.reference;
     let e = &assoc.estimate;
     let n = r.len().min(e.len());
+    // Every element on its own (par::fill: the same bits on any number of threads).
+    let mut out = vec![0.0; n];
     match relation {
-        PoseRelation::Trans | PoseRelation::PointDistance => (0..n)
-            .map(|k| (e.positions[k] - r.positions[k]).norm())
-            .collect(),
+        PoseRelation::Trans | PoseRelation::PointDistance => {
+            par::fill(&mut out, |k| (e.positions[k] - r.positions[k]).norm())
+        }
         PoseRelation::X | PoseRelation::Y | PoseRelation::Z => {
             let axis = match relation {
                 PoseRelation::X => 0,
                 PoseRelation::Y => 1,
                 _ => 2,
             };
-            (0..n)
-                .map(|k| (e.positions[k][axis] - r.positions[k][axis]).abs())
-                .collect()
-        }
-        _ => (0..n)
-            .map(|k| {
-                let err = e.pose(k).isometry().inverse() * r.pose(k).isometry();
-                relation.of_error_pose(&err)
+            par::fill(&mut out, |k| {
+                (e.positions[k][axis] - r.positions[k][axis]).abs()
             })
-            .collect(),
+        }
+        _ => par::fill(&mut out, |k| {
+            let err = e.pose(k).isometry().inverse() * r.pose(k).isometry();
+            relation.of_error_pose(&err)
+        }),
     }
+    out
 }
 
 /// APE errors and their statistics.

@@ -28,12 +28,15 @@ pub mod rpe;
 pub mod thesis;
 
 #[cfg(test)]
+mod par_tests;
+#[cfg(test)]
 mod reference_tests;
 
 use nalgebra::{Isometry3, Matrix3, Matrix4, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::par;
 use crate::register::align::{alignment, AlignMode, AlignWindow};
 use crate::register::presets::Preset;
 use crate::register::scale::Fit;
@@ -236,38 +239,49 @@ fn crop(gt: &Track, opts: &PrepareOptions) -> Result<Track, MetricError> {
 }
 
 fn finish(mut association: Association, opts: &PrepareOptions) -> Result<Prepared, MetricError> {
-    let geometry = matches!(
-        opts.align,
-        AlignMode::Se3 | AlignMode::Sim3 | AlignMode::Scale
-    )
-    .then(|| {
-        let n = opts.align_window.count(&association.estimate);
-        shape(&association.estimate.positions[..n])
-    });
-    let tf = match (opts.robust, opts.align) {
-        (Some(preset), AlignMode::Se3 | AlignMode::Sim3) => {
-            let n = opts.align_window.count(&association.estimate);
-            let fit = if opts.align == AlignMode::Sim3 {
-                Fit::SIM3
-            } else {
-                Fit::SE3
-            };
-            preset
-                .register(
-                    &association.estimate.positions[..n],
-                    &association.reference.positions[..n],
-                    &fit,
-                    opts.seed,
-                )?
-                .transform
-        }
-        _ => alignment(
-            &association.reference,
-            &association.estimate,
-            opts.align,
-            opts.align_window,
-        )?,
-    };
+    // The shape and the registration read the same positions: side by side
+    // on a large track (par::join; each computed as it is alone).
+    let assoc = &association;
+    let (geometry, tf) = par::join(
+        assoc.estimate.len() >= par::PAR_MIN,
+        || {
+            matches!(
+                opts.align,
+                AlignMode::Se3 | AlignMode::Sim3 | AlignMode::Scale
+            )
+            .then(|| {
+                let n = opts.align_window.count(&assoc.estimate);
+                shape(&assoc.estimate.positions[..n])
+            })
+        },
+        || -> Result<Sim3, MetricError> {
+            Ok(match (opts.robust, opts.align) {
+                (Some(preset), AlignMode::Se3 | AlignMode::Sim3) => {
+                    let n = opts.align_window.count(&assoc.estimate);
+                    let fit = if opts.align == AlignMode::Sim3 {
+                        Fit::SIM3
+                    } else {
+                        Fit::SE3
+                    };
+                    preset
+                        .register(
+                            &assoc.estimate.positions[..n],
+                            &assoc.reference.positions[..n],
+                            &fit,
+                            opts.seed,
+                        )?
+                        .transform
+                }
+                _ => alignment(
+                    &assoc.reference,
+                    &assoc.estimate,
+                    opts.align,
+                    opts.align_window,
+                )?,
+            })
+        },
+    );
+    let tf = tf?;
     if opts.align != AlignMode::None {
         association.estimate.transform(&tf);
     }
