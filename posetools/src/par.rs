@@ -1,15 +1,16 @@
 //! Fork–join for the elementwise steps of a large evaluation.
 //!
-//! A million-pose `ape` spends a fifth of its time after the parse: the
-//! association, the shape and the registration sums, the transform, the error
-//! series and its statistics. Each of these is either two independent
-//! computations ([`join`]) or the same computation on every element
-//! ([`fill`], [`for_each_mut`]), so they can share the cores without changing
-//! a single bit of the result: every element is computed by exactly the code
-//! and in exactly the floating-point order of the sequential loop, and no sum
-//! is split. Below [`PAR_MIN`] elements everything runs on the calling thread
-//! (a scoped thread costs tens of microseconds; the offset search and the
-//! registration study call these steps thousands of times on small tracks).
+//! A million-pose `ape` spent a quarter of its time after the parse, on one
+//! core: the association, the shape and the registration sums, the transform,
+//! the error series and its statistics. Each of these is either two
+//! independent computations ([`join`]) or the same computation on every
+//! element or range of elements ([`fill`], [`for_each_mut`],
+//! [`for_each_range`]), so they can share the cores without changing a single
+//! bit of the result: every element is computed by exactly the code and in
+//! exactly the floating-point order of the sequential loop, and no sum is
+//! split. Below [`PAR_MIN`] elements everything runs on the calling thread (a
+//! scoped thread costs tens of microseconds, and the same functions run
+//! thousands of times on small tracks: the registration study, the reports).
 //!
 //! Scoped threads of `std` only: no pool outlives the call, and a thread that
 //! cannot be started (a process limit) is not an error — its share runs on the
