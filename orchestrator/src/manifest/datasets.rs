@@ -566,14 +566,8 @@ impl SequenceSelection {
             if pats.is_empty() {
                 return Ok(None);
             }
-            let mut globs = Vec::new();
-            for p in pats {
-                globs.push(
-                    super::glob::Glob::new(p)
-                        .map_err(|e| format!("bad sequence glob `{p}`: {e}"))?,
-                );
-            }
-            Ok(Some(super::glob::GlobSet::from_globs(globs)))
+            super::glob::GlobSet::with_error(pats, |p, e| format!("bad sequence glob `{p}`: {e}"))
+                .map(Some)
         };
         let inc = build(&self.globs)?;
         let exc = build(&self.excludes)?;
@@ -655,6 +649,23 @@ datasets:
             ..Default::default()
         };
         assert!(sel.select(d).is_err());
+        // A bad pattern is named in the selection's own words, include or exclude.
+        for sel in [
+            SequenceSelection {
+                globs: vec!["*desk*".into(), "fr[1".into()],
+                ..Default::default()
+            },
+            SequenceSelection {
+                excludes: vec!["fr[1".into()],
+                ..Default::default()
+            },
+        ] {
+            let e = sel.select(d).expect_err("bad glob");
+            assert!(
+                e.starts_with("bad sequence glob `fr[1`: unclosed character class"),
+                "{e}"
+            );
+        }
         assert_eq!(
             d.sequences[0].own_download().expect("urls").cache_name(),
             "a.tgz"

@@ -343,16 +343,20 @@ pub struct GlobSet {
 impl GlobSet {
     /// Compile every pattern; the first bad one is the error, named.
     pub fn new(patterns: &[String]) -> Result<GlobSet, String> {
-        let globs = patterns
-            .iter()
-            .map(|p| Glob::new(p).map_err(|e| format!("bad glob {p:?}: {e}")))
-            .collect::<Result<_, _>>()?;
-        Ok(GlobSet { globs })
+        GlobSet::with_error(patterns, |p, e| format!("bad glob {p:?}: {e}"))
     }
 
-    /// A set of patterns compiled already.
-    pub fn from_globs(globs: Vec<Glob>) -> GlobSet {
-        GlobSet { globs }
+    /// [`GlobSet::new`] whose error for a bad pattern `p` (failing with `e`)
+    /// is `error(p, e)`: for callers that word it for their users.
+    pub fn with_error(
+        patterns: &[String],
+        error: impl Fn(&str, &str) -> String,
+    ) -> Result<GlobSet, String> {
+        let globs = patterns
+            .iter()
+            .map(|p| Glob::new(p).map_err(|e| error(p, &e)))
+            .collect::<Result<_, _>>()?;
+        Ok(GlobSet { globs })
     }
 
     pub fn is_empty(&self) -> bool {
