@@ -92,7 +92,7 @@ case "$mode" in
   crash) kill -SEGV $$ ;;
   hang_after_output) poses; trap '' INT; while :; do sleep 1; done ;;
   slow) while :; do sleep 1; done ;;
-  ignore_term) sleep 2; trap '' INT TERM; : > "$out/trapped"; while :; do sleep 1; done ;;
+  ignore_term) trap '' INT TERM; : > "$out/trapped"; while :; do sleep 1; done ;;
   oom) exec python3 -c 'b = bytearray(1 << 30); print(len(b))' ;;
   hang_first)
     if [ -e "$out/attempted" ]; then poses; exit 0; fi
