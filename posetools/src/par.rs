@@ -32,7 +32,8 @@ fn parts(n: usize) -> usize {
         return 1;
     }
     let cores = std::thread::available_parallelism().map_or(1, NonZeroUsize::get);
-    cores.clamp(1, MAX_THREADS).min(n / (PAR_MIN / 2)).max(1)
+    // n ≥ PAR_MIN, so every part has at least PAR_MIN / 2 elements.
+    cores.min(MAX_THREADS).min(n / (PAR_MIN / 2))
 }
 
 /// Run `f` on a scoped thread, or here if no thread can be started; the
@@ -122,33 +123,11 @@ where
     T: Send,
     F: Fn(usize, &mut T) + Sync,
 {
-    let p = parts(items.len());
-    if p < 2 {
-        items.iter_mut().enumerate().for_each(|(k, x)| f(k, x));
-        return;
-    }
-    let size = items.len().div_ceil(p);
-    let f = &f;
-    std::thread::scope(|s| {
-        let mut chunks = items.chunks_mut(size).enumerate();
-        // The first part runs here, the others on their own threads.
-        let first = chunks.next();
-        let handles: Vec<_> = chunks
-            .map(|(c, chunk)| {
-                spawn(s, move || {
-                    let base = c * size;
-                    chunk
-                        .iter_mut()
-                        .enumerate()
-                        .for_each(|(k, x)| f(base + k, x));
-                })
-            })
-            .collect();
-        if let Some((_, chunk)) = first {
-            chunk.iter_mut().enumerate().for_each(|(k, x)| f(k, x));
-        }
-        for h in handles {
-            h.join();
+    // for_each_range with a second slice of zero-sized elements (no memory).
+    let mut none = vec![(); items.len()];
+    for_each_range(items, &mut none, |r, part, _| {
+        for (k, x) in part.iter_mut().enumerate() {
+            f(r.start + k, x);
         }
     });
 }

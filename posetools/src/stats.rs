@@ -45,7 +45,7 @@ impl Statistics {
         let nf = n as f64;
         // The median (a copy and a selection) beside the sums, which stay one
         // sequential loop each (their order decides the rounding).
-        let (median, (sum, sse, min, max, var)) = par::join(
+        let (median, (mean, sse, min, max, var)) = par::join(
             n >= par::PAR_MIN,
             || median(errors),
             || {
@@ -62,13 +62,13 @@ impl Statistics {
                 let mean = sum / nf;
                 // Two-pass variance, as numpy: stable for small spreads around a large mean.
                 let var = errors.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / nf;
-                (sum, sse, min, max, var)
+                (mean, sse, min, max, var)
             },
         );
         Some(Statistics {
             n,
             rmse: (sse / nf).sqrt(),
-            mean: sum / nf,
+            mean,
             median,
             std: var.sqrt(),
             min,
