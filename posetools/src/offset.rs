@@ -583,7 +583,9 @@ mod data_tests {
         // 0.005 than at 0): less than a sixth of its 33 ms frame interval. The
         // data do not pin its offset down to 2 ms (README, "Automatic time
         // offset": the minimiser is smooth and unique, but the halves of the
-        // track give +0.5 and +13.1 ms and the rotation alone −15.8 ms), so 0 is
+        // track give +0.5 and +13.1 ms and the rotation alone −15.8 ms; its poses
+        // are stamped with the depth image's time, the colour image of each pair
+        // is ~13 ms later: `the_real_estimate_is_stamped_with_depth_times_…`), so 0 is
         // checked on a track whose offset is known to be 0
         // (`recovers_zero_and_known_shifts_of_a_tum_estimate_with_zero_offset`).
         let base = estimate(&gt, &est, 1.0, true).expect("offset").value;
@@ -593,6 +595,74 @@ mod data_tests {
             assert!((e.value - (base - d)).abs() < 0.002, "shift {d}: {e:?}");
             assert!(e.correlation > 0.9, "{e:?}");
         }
+    }
+
+    /// Why the real estimate's offset is not known to be 0: RGBD-SLAM stamps
+    /// each pose with the *depth* image's time, while the colour image of the
+    /// same pair (whose features the pose is computed from) was taken about
+    /// 13 ms later. Checked on the frames both fixtures share (the first 5 s
+    /// of fr1/xyz, `tum_fr1_xyz_first150`, with the dataset's own rgb.txt and
+    /// depth.txt): every estimate stamp there is a depth stamp, none a colour
+    /// stamp, and the nearest colour frame is 8–17 ms later for 137 of the
+    /// 144 poses (median 13.0 ms) and 15–23 ms earlier for the other 7.
+    #[test]
+    fn the_real_estimate_is_stamped_with_depth_times_not_colour_times() {
+        let dir =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/tum_fr1_xyz_first150");
+        let stamps = |name: &str| -> Vec<String> {
+            let p = dir.join(name);
+            std::fs::read_to_string(&p)
+                .unwrap_or_else(|e| panic!("fixture {}: {e}", p.display()))
+                .lines()
+                .filter(|l| !l.starts_with('#'))
+                .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
+                .collect()
+        };
+        let (rgb, depth) = (stamps("rgb.txt"), stamps("depth.txt"));
+        let value = |s: &String| s.parse::<f64>().expect("stamp");
+        let last_depth = value(depth.last().expect("depth frames"));
+        let est = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../shared/data/tum_fr1_xyz/rgbdslam.txt"),
+        )
+        .expect("fixture rgbdslam.txt");
+        let est: Vec<String> = est
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
+            .filter(|s| s.parse::<f64>().is_ok_and(|t| t <= last_depth))
+            .collect();
+        assert_eq!(est.len(), 144);
+        assert!(
+            est.iter().all(|s| depth.contains(s)),
+            "every stamp is a depth stamp"
+        );
+        assert!(
+            !est.iter().any(|s| rgb.contains(s)),
+            "no stamp is a colour stamp"
+        );
+        let rgb: Vec<f64> = rgb.iter().map(value).collect();
+        let mut later = Vec::new();
+        let mut earlier = 0;
+        for t in est.iter().map(value) {
+            let nearest = rgb
+                .iter()
+                .copied()
+                .min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs()))
+                .expect("colour frames");
+            let d = (nearest - t) * 1e3;
+            if d > 0.0 {
+                assert!((7.9..17.3).contains(&d), "{d} ms");
+                later.push(d);
+            } else {
+                assert!((-22.8..-15.1).contains(&d), "{d} ms");
+                earlier += 1;
+            }
+        }
+        assert_eq!((later.len(), earlier), (137, 7));
+        later.sort_by(f64::total_cmp);
+        let median = later[later.len() / 2];
+        assert!((median - 13.0).abs() < 0.05, "median {median} ms");
     }
 
     /// The fine stage's pose set is fixed over its whole bracket: at every
