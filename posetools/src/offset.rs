@@ -607,10 +607,10 @@ mod data_tests {
     /// 144 poses (median 13.0 ms) and 15–23 ms earlier for the other 7.
     #[test]
     fn the_real_estimate_is_stamped_with_depth_times_not_colour_times() {
-        let dir =
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/tum_fr1_xyz_first150");
-        let stamps = |name: &str| -> Vec<String> {
-            let p = dir.join(name);
+        let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+        // The first column of every non-comment line, as written.
+        let stamps = |rel: &str| -> Vec<String> {
+            let p = shared.join(rel);
             std::fs::read_to_string(&p)
                 .unwrap_or_else(|e| panic!("fixture {}: {e}", p.display()))
                 .lines()
@@ -618,19 +618,13 @@ mod data_tests {
                 .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
                 .collect()
         };
-        let (rgb, depth) = (stamps("rgb.txt"), stamps("depth.txt"));
+        let rgb = stamps("tum_fr1_xyz_first150/rgb.txt");
+        let depth = stamps("tum_fr1_xyz_first150/depth.txt");
         let value = |s: &String| s.parse::<f64>().expect("stamp");
         let last_depth = value(depth.last().expect("depth frames"));
-        let est = std::fs::read_to_string(
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("../../shared/data/tum_fr1_xyz/rgbdslam.txt"),
-        )
-        .expect("fixture rgbdslam.txt");
-        let est: Vec<String> = est
-            .lines()
-            .filter(|l| !l.starts_with('#'))
-            .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
-            .filter(|s| s.parse::<f64>().is_ok_and(|t| t <= last_depth))
+        let est: Vec<String> = stamps("tum_fr1_xyz/rgbdslam.txt")
+            .into_iter()
+            .filter(|s| value(s) <= last_depth)
             .collect();
         assert_eq!(est.len(), 144);
         assert!(
