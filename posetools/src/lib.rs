@@ -25,6 +25,7 @@
 //! - [`stats`]: summary statistics of an error series.
 //! - [`significance`]: bootstrap CIs, Mann–Whitney U, Wilcoxon, Holm (rankings with confidence).
 //! - [`plot`]: PNG/SVG plots of tracks and error series.
+//! - `mem`: huge-page hints for the large vectors of million-pose tracks.
 //! - [`par`]: fork–join of the elementwise steps of large tracks (bit-identical to sequential).
 //!
 //! ## An evaluation in five lines (what `evalctl ape` does)
@@ -51,6 +52,7 @@
 //! (a seconds delta, which evo lacks).
 
 pub mod io;
+mod mem;
 pub mod metrics;
 pub mod offset;
 pub mod par;

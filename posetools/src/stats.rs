@@ -85,7 +85,9 @@ pub fn median(values: &[f64]) -> f64 {
     if n == 0 {
         return f64::NAN;
     }
-    let mut v = values.to_vec();
+    let mut v = Vec::with_capacity(n);
+    crate::mem::advise_huge_pages(&v);
+    v.extend_from_slice(values);
     let mid = n / 2;
     let (lower, m, _) = v.select_nth_unstable_by(mid, f64::total_cmp);
     let upper = *m;

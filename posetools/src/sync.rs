@@ -352,6 +352,8 @@ fn evo_matching(short: &[f64], long: &[f64], max_diff: f64, off: f64) -> (Vec<us
     let n = short.len();
     let mut si = vec![0usize; n];
     let mut li = vec![0usize; n];
+    crate::mem::advise_huge_pages(&si);
+    crate::mem::advise_huge_pages(&li);
     let parts = par::for_each_range(&mut si, &mut li, |r, s_out, l_out| {
         let start = r.start;
         (

@@ -11,6 +11,8 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+use crate::mem;
+
 /// One pose of a track: where the camera is (`position`, world frame) and how it
 /// is oriented (`orientation`, camera-to-world).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,9 +60,9 @@ impl Track {
             positions: Vec::with_capacity(n),
             orientations: Vec::with_capacity(n),
         };
-        advise_huge_pages(&t.stamps);
-        advise_huge_pages(&t.positions);
-        advise_huge_pages(&t.orientations);
+        mem::advise_huge_pages(&t.stamps);
+        mem::advise_huge_pages(&t.positions);
+        mem::advise_huge_pages(&t.orientations);
         t
     }
 
@@ -280,38 +282,6 @@ pub fn interpolate_pose(track: &Track, i: usize, frac: f64) -> (Vector3<f64>, Un
         slerp(&track.orientations[i], &track.orientations[i + 1], frac),
     )
 }
-
-/// Below this many bytes a vector's pages are left to the kernel's default.
-const HUGE_PAGE_MIN_BYTES: usize = 8 << 20;
-
-/// A hint to Linux to back a large fresh vector with transparent huge pages
-/// (`madvise(MADV_HUGEPAGE)`; machines default to THP "madvise" only). A
-/// million-pose track is ~64 MB: with 4 KB pages filling it costs 16 000 page
-/// faults, which on a virtual machine were a fifth of a 1M-pose `ape`'s CPU
-/// time. Only a hint: contents and behaviour are unchanged, a refusal is
-/// ignored, and untouched capacity still costs no memory beyond one 2 MB page.
-#[cfg(target_os = "linux")]
-fn advise_huge_pages<T>(v: &Vec<T>) {
-    let bytes = v.capacity().saturating_mul(std::mem::size_of::<T>());
-    if bytes < HUGE_PAGE_MIN_BYTES {
-        return;
-    }
-    const PAGE: usize = 4096;
-    let base = v.as_ptr() as usize;
-    let start = base.next_multiple_of(PAGE);
-    let end = (base + bytes) & !(PAGE - 1);
-    if end > start {
-        // SAFETY: [start, end) lies inside the vector's own allocation, and
-        // MADV_HUGEPAGE changes neither its contents nor its mapping's
-        // validity — only how future faults are served.
-        unsafe {
-            libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
-        }
-    }
-}
-
-#[cfg(not(target_os = "linux"))]
-fn advise_huge_pages<T>(_v: &Vec<T>) {}
 
 #[cfg(test)]
 mod tests {

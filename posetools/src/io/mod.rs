@@ -511,6 +511,7 @@ where
             // One buffer, zeroed once (by the allocator, lazily): `filled`
             // bytes are valid; the tail of an incomplete line moves to the front.
             let mut buf: Vec<u8> = vec![0; 2 * CHUNK];
+            crate::mem::advise_huge_pages(&buf);
             let mut filled = 0usize;
             let mut line_no = 0usize;
             loop {

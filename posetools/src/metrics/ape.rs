@@ -23,6 +23,7 @@ pub fn ape_errors(assoc: &Association, relation: PoseRelation) -> Vec<f64> {
     let n = r.len().min(e.len());
     // Every element on its own (par::fill: the same bits on any number of threads).
     let mut out = vec![0.0; n];
+    crate::mem::advise_huge_pages(&out);
     match relation {
         PoseRelation::Trans | PoseRelation::PointDistance => {
             par::fill(&mut out, |k| (e.positions[k] - r.positions[k]).norm())
