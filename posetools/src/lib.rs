@@ -25,7 +25,8 @@
 //! - [`stats`]: summary statistics of an error series.
 //! - [`significance`]: bootstrap CIs, Mann–Whitney U, Wilcoxon, Holm (rankings with confidence).
 //! - [`plot`]: PNG/SVG plots of tracks and error series.
-//! - `mem`: huge-page hints for the large vectors of million-pose tracks.
+//! - `mem`: huge-page hints for the large vectors of million-pose tracks,
+//!   where a once-per-process probe finds huge pages cheap.
 //! - [`par`]: fork–join of the elementwise steps of large tracks (bit-identical to sequential).
 //!
 //! ## An evaluation in five lines (what `evalctl ape` does)

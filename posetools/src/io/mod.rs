@@ -436,12 +436,14 @@ pub(crate) enum Input<'a> {
 }
 
 impl Input<'_> {
-    /// A generous row count to pre-size vectors (untouched capacity costs no memory).
+    /// A generous row count to pre-size vectors (untouched capacity costs no
+    /// memory); a large input also settles whether its vectors get huge pages.
     pub fn estimate_rows(&self, bytes_per_row: usize) -> usize {
         let len = match self {
             Input::Text(t) => t.len() as u64,
             Input::File(p) => std::fs::metadata(p).map(|m| m.len()).unwrap_or(0),
         };
+        crate::mem::expect_input(len);
         (len / bytes_per_row.max(1) as u64) as usize + 1
     }
 }
@@ -511,7 +513,11 @@ where
             // One buffer, zeroed once (by the allocator, lazily): `filled`
             // bytes are valid; the tail of an incomplete line moves to the front.
             let mut buf: Vec<u8> = vec![0; 2 * CHUNK];
-            crate::mem::advise_huge_pages(&buf);
+            // Huge pages only where the buffer will be filled: a small file
+            // touches a few of its pages, and costs no huge-page probe.
+            if file.metadata().is_ok_and(|m| m.len() >= CHUNK as u64) {
+                crate::mem::advise_huge_pages(&buf);
+            }
             let mut filled = 0usize;
             let mut line_no = 0usize;
             loop {
