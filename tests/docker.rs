@@ -695,12 +695,18 @@ fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
         "--manifest",
         m,
     ];
+    // Three trials, judged by their median as evalctl ranks them: monocular
+    // ORB-SLAM3 is not deterministic (its threads, RANSAC in the initialiser),
+    // and on a loaded machine a trial now and then initialises badly (seen in
+    // CI with the other container tests beside it: one trial at 0.51 m).
     let mut a = vec![
         "run",
         "--executor",
         "docker",
         "--algo",
         "orb_slam3_mono_docker",
+        "--trials",
+        "3",
     ];
     a.extend(common);
     let o = run(&a);
@@ -711,9 +717,11 @@ fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let results = p.join("results");
     let recs = records(&results);
-    let dock = &recs["orb_slam3_mono_docker"][0];
+    let docks = &recs["orb_slam3_mono_docker"];
+    assert_eq!(docks.len(), 3, "three docker trials");
+    let dock = &docks[0];
     let local = &recs["orb_slam3_mono"][0];
-    for r in [dock, local] {
+    for r in docks.iter().chain([local]) {
         assert_eq!(r["state"], "analysed", "{r}");
     }
     assert_eq!(dock["executor"], "docker");
@@ -736,11 +744,18 @@ fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
     assert_eq!(keys(&md), keys(&ml), "metrics.json fields differ");
     assert_eq!(md["algorithm"], "orb_slam3_mono_docker");
     assert_eq!(md["alignment"], "sim3");
-    // It really tracked: most frames, small error on the 80-frame room.
-    let n = md["n_estimate"].as_u64().unwrap_or(0);
-    assert!(n >= 40, "docker run tracked only {n} frames: {md}");
-    let ate = md["ate"]["rmse"].as_f64().expect("ate rmse");
-    assert!(ate < 0.1, "ATE {ate} m: {md}");
+    // It really tracked: most frames in every trial, and a small median error
+    // over the trials on the 80-frame room.
+    let mut ates = Vec::new();
+    for r in docks {
+        let m = metrics(r);
+        assert_eq!(m["algorithm"], "orb_slam3_mono_docker");
+        let n = m["n_estimate"].as_u64().unwrap_or(0);
+        assert!(n >= 40, "docker trial tracked only {n} frames: {m}");
+        ates.push(m["ate"]["rmse"].as_f64().expect("ate rmse"));
+    }
+    ates.sort_by(f64::total_cmp);
+    assert!(ates[1] < 0.1, "median ATE {} m of {ates:?}: {md}", ates[1]);
 }
 
 /// Ctrl-C (SIGINT) of evalctl while containers run: each is stopped through its
