@@ -15,12 +15,13 @@
 //! memory (virtio-balloon free page reporting, as on this project's machines),
 //! a few seconds after the memory was freed a fresh huge page costs ~7 ms to
 //! fill (the host faults its memory back in) where 512 small pages cost ~1 ms;
-//! straight after another process freed its huge pages, ~0.1 ms. Measured here, 160 MB touched after
-//! 15 s idle: 0.42 s with huge pages, 0.08 s without; right after another such
-//! run: 0.008 s with, 0.08 s without. A 1M-pose `ape --align sim3` run alone
-//! after 15 s idle took 0.33–0.50 s with huge pages always (sys 0.32–0.60 s)
-//! and takes 0.22–0.30 s with the probe, which picks small pages then; run
-//! straight after a huge-page run it takes 0.12–0.20 s either way.
+//! straight after another process freed its huge pages, ~0.1 ms. Measured
+//! here, 160 MB touched after 15 s idle: 0.42 s with huge pages, 0.08 s
+//! without; right after another such run: 0.008 s with, 0.08 s without. A
+//! 1M-pose `ape --align sim3` run alone after 15 s idle took 0.29–0.50 s with
+//! huge pages always (sys 0.32–0.60 s) and takes 0.16–0.30 s with the probe,
+//! which picks small pages then; run straight after a huge-page run it takes
+//! 0.12–0.20 s either way.
 //! `EVALCTL_HUGE_PAGES=always|never` skips the probe (to reproduce a
 //! measurement).
 
@@ -33,34 +34,30 @@ const HUGE_PAGE_MIN_BYTES: usize = 4 << 20;
 /// A hint to Linux to back a large fresh vector with transparent huge pages
 /// (`madvise(MADV_HUGEPAGE)`; machines default to THP "madvise" only), given
 /// when huge pages are known to pay on this machine ([`huge_pages_pay`]). A
-/// million-pose track is ~64 MB: with 4 KB pages filling it costs 16 000 page faults, which
-/// on a virtual machine were a fifth of a 1M-pose `ape`'s CPU time; its error
-/// series, 8 MB, another 2 000. Only a hint: contents and behaviour are
+/// million-pose track is ~64 MB: with 4 KB pages filling it costs 16 000 page
+/// faults, which on a virtual machine were a fifth of a 1M-pose `ape`'s CPU
+/// time; its error series, 8 MB, another 2 000. Only a hint: contents and behaviour are
 /// unchanged, a refusal is ignored, and untouched capacity still costs no
 /// memory beyond one 2 MB page. Give it a vector whose pages are not touched
 /// yet (`Vec::with_capacity`, or `vec![0; n]`, which the allocator zeroes
 /// lazily): pages already in place stay as they are.
 pub(crate) fn advise_huge_pages<T>(v: &Vec<T>) {
-    let bytes = v.capacity().saturating_mul(std::mem::size_of::<T>());
-    if bytes >= HUGE_PAGE_MIN_BYTES && huge_pages_known_to_pay() {
-        advise(v);
-    }
+    advise_huge_pages_if(v, huge_pages_known_to_pay());
 }
 
 /// [`advise_huge_pages`] with the machine's answer given.
-#[cfg(test)]
 fn advise_huge_pages_if<T>(v: &Vec<T>, pay: bool) {
     let bytes = v.capacity().saturating_mul(std::mem::size_of::<T>());
     if bytes >= HUGE_PAGE_MIN_BYTES && pay {
-        advise(v);
+        advise(v.as_ptr() as usize, bytes);
     }
 }
 
 #[cfg(target_os = "linux")]
-fn advise<T>(v: &Vec<T>) {
-    let bytes = v.capacity().saturating_mul(std::mem::size_of::<T>());
+/// `madvise(MADV_HUGEPAGE)` on the whole pages of `[base, base + bytes)`, a
+/// vector's allocation.
+fn advise(base: usize, bytes: usize) {
     const PAGE: usize = 4096;
-    let base = v.as_ptr() as usize;
     let start = base.next_multiple_of(PAGE);
     let end = (base + bytes) & !(PAGE - 1);
     if end > start {
@@ -74,7 +71,7 @@ fn advise<T>(v: &Vec<T>) {
 }
 
 #[cfg(not(target_os = "linux"))]
-fn advise<T>(_v: &Vec<T>) {}
+fn advise(_base: usize, _bytes: usize) {}
 
 /// Inputs of at least this many bytes (a TUM file of ~400 000 poses) make
 /// the process find out whether huge pages pay ([`expect_input`]): below, the
@@ -269,29 +266,29 @@ mod tests {
 
     #[test]
     fn huge_pages_pay_when_one_costs_no_more_than_the_small_pages_it_replaces() {
-        let ms = Duration::from_micros;
+        let us = Duration::from_micros;
         // Straight after another process freed its huge pages (measured here:
         // ~0.1 ms for the huge page, ~1 ms for 512 small ones) …
         assert!(Probe {
-            huge: ms(100),
-            small: ms(1000)
+            huge: us(100),
+            small: us(1000)
         }
         .huge_pays());
-        // … and after the hypervisor took the free memory back (~5 ms).
+        // … and after the hypervisor took the free memory back (~7 ms).
         assert!(!Probe {
-            huge: ms(5000),
-            small: ms(1000)
+            huge: us(5000),
+            small: us(1000)
         }
         .huge_pays());
         assert!(Probe {
-            huge: ms(1000),
-            small: ms(1000)
+            huge: us(1000),
+            small: us(1000)
         }
         .huge_pays());
         // The probe maps, fills and unmaps real memory: both fills take time,
         // and running it again works (the first mapping was given back).
         for _ in 0..3 {
-            let p = probe().expect("a 6 MB anonymous mapping");
+            let p = probe().expect("a 36 MB anonymous mapping");
             assert!(p.small > Duration::ZERO && p.huge > Duration::ZERO, "{p:?}");
         }
     }

@@ -513,11 +513,7 @@ where
             // One buffer, zeroed once (by the allocator, lazily): `filled`
             // bytes are valid; the tail of an incomplete line moves to the front.
             let mut buf: Vec<u8> = vec![0; 2 * CHUNK];
-            // Huge pages only where the buffer will be filled: a small file
-            // touches a few of its pages, and costs no huge-page probe.
-            if file.metadata().is_ok_and(|m| m.len() >= CHUNK as u64) {
-                crate::mem::advise_huge_pages(&buf);
-            }
+            crate::mem::advise_huge_pages(&buf);
             let mut filled = 0usize;
             let mut line_no = 0usize;
             loop {
