@@ -552,6 +552,49 @@ fn offset_auto_recovers_a_shift_and_its_ate_equals_the_fixed_offset() {
     );
 }
 
+/// evo itself places the aligned ATE of the real RGBD-SLAM estimate lower a few
+/// milliseconds *after* offset 0 — the reason `--offset auto` finds +5.6 ms on
+/// the unshifted file (README, "Why the real fr1/xyz estimate gives +5.6 ms").
+/// Expected values: evo 1.38.1 from PyPI, `evo_ape tum groundtruth.txt
+/// rgbdslam.txt -a --t_max_diff 0.02 --t_offset o` (the same numbers through
+/// `evo.core.sync.associate_trajectories(max_diff=0.02, offset_2=o)`, SE3
+/// `align`, APE translation rmse), measured 2026-12-24; 786 pairs at every o.
+#[test]
+fn the_real_estimates_ate_is_lower_after_zero_offset_as_evo_measures_it() {
+    let evo = [
+        (-0.001, 0.013564446125340707),
+        (0.0, 0.01347346776990678),
+        (0.001, 0.013487453759194133),
+        (0.002, 0.013384890117025726),
+        (0.006, 0.01338523543347166),
+        (0.010, 0.013465998875679812),
+        (0.011, 0.013553514637373712),
+    ];
+    let mut rmse = Vec::new();
+    for (o, want) in evo {
+        let v = json(&[
+            "ape",
+            "groundtruth.txt",
+            "rgbdslam.txt",
+            "--align",
+            "se3",
+            "--max-diff",
+            "0.02",
+            "--offset",
+            &o.to_string(),
+            "--json",
+        ]);
+        assert_eq!(v["n"], 786, "offset {o}");
+        close(&v, "rmse", want);
+        rmse.push(v["rmse"].as_f64().expect("rmse"));
+    }
+    // 0 is not the minimum: +2…+10 ms are all lower, −1 ms and +1 ms higher.
+    let at0 = rmse[1];
+    assert!(rmse[0] > at0 && rmse[2] > at0, "{rmse:?}");
+    assert!(rmse[3..6].iter().all(|&r| r < at0), "{rmse:?}");
+    assert!(rmse[6] > at0, "{rmse:?}");
+}
+
 #[test]
 fn offset_auto_refuses_a_track_without_rotation() {
     let tmp = tempfile::tempdir().expect("tmp");
