@@ -740,15 +740,14 @@ fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
             .expect("metrics.json");
         serde_json::from_str(&t).expect("json")
     };
-    let (md, ml) = (metrics(dock), metrics(local));
-    assert_eq!(keys(&md), keys(&ml), "metrics.json fields differ");
-    assert_eq!(md["algorithm"], "orb_slam3_mono_docker");
+    let mds: Vec<Value> = docks.iter().map(metrics).collect();
+    let (md, ml) = (&mds[0], metrics(local));
+    assert_eq!(keys(md), keys(&ml), "metrics.json fields differ");
     assert_eq!(md["alignment"], "sim3");
     // It really tracked: most frames in every trial, and a small median error
     // over the trials on the 80-frame room.
     let mut ates = Vec::new();
-    for r in docks {
-        let m = metrics(r);
+    for m in &mds {
         assert_eq!(m["algorithm"], "orb_slam3_mono_docker");
         let n = m["n_estimate"].as_u64().unwrap_or(0);
         assert!(n >= 40, "docker trial tracked only {n} frames: {m}");
