@@ -13,6 +13,8 @@
 
 #[path = "support/http_server.rs"]
 mod http_server;
+#[path = "support/tum_fixture.rs"]
+mod tum_fixture;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -762,4 +764,280 @@ fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
         sums,
         format!("{voc_sha}  ORBvoc.txt.tar.gz\n{blob_sha}  blob.bin\n")
     );
+}
+
+/// An image whose `patches/` holds only a `.keep` (no patch) builds: the
+/// build context always carries a `patches/` folder for the apply-patches
+/// fragment's `COPY patches/` (before, the dot file was left out, the folder
+/// with it, and the build failed at once: "stat patches/: file does not exist").
+#[test]
+fn an_image_without_patches_builds_with_the_apply_patches_fragment() {
+    if !docker_ready() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    std::fs::create_dir_all(p.join("dockerfiles/nopatch/patches")).unwrap();
+    std::fs::create_dir_all(p.join("dockerfiles/nopatch/src/up")).unwrap();
+    std::fs::create_dir_all(p.join("dockerfiles/fragments")).unwrap();
+    std::fs::write(p.join("dockerfiles/nopatch/patches/.keep"), "").unwrap();
+    std::fs::copy(
+        repo_root().join("dockerfiles/fragments/apply-patches.dockerfile"),
+        p.join("dockerfiles/fragments/apply-patches.dockerfile"),
+    )
+    .unwrap();
+    // A source tree in the context (what `images:` sources put under src/), no patch for it.
+    std::fs::write(p.join("dockerfiles/nopatch/src/up/README"), "upstream\n").unwrap();
+    std::fs::write(
+        p.join("dockerfiles/nopatch/Dockerfile"),
+        format!(
+            "FROM {}\n# evalctl-include: apply-patches.dockerfile\n\
+             RUN test -f /build/src/up/README && test -d /build/patches \\\n \
+             && [ -z \"$(ls -A /build/patches)\" ]\n",
+            base_image()
+        ),
+    )
+    .unwrap();
+    remove_images("nopatch");
+    let cache = p.join("cache");
+    let o = evalctl(p, &cache, &["images", "build", "--algo", "nopatch"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("built"),
+        "{}",
+        text(&o)
+    );
+    // Off a terminal every Dockerfile step is one line on stderr.
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.lines()
+            .any(|l| l.contains("nopatch: Step 2/") && l.contains("COPY src/")),
+        "{}",
+        text(&o)
+    );
+    remove_images("nopatch");
+}
+
+/// Every run.json below `results` with its run folder.
+fn run_records(results: &Path) -> Vec<(PathBuf, Value)> {
+    let mut found = Vec::new();
+    let mut stack = vec![results.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let p = e.path();
+            let ft = e.file_type().unwrap();
+            if ft.is_dir() {
+                stack.push(p);
+            } else if p.file_name().is_some_and(|n| n == "run.json") {
+                let rec: Value =
+                    serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+                found.push((p.parent().unwrap().to_path_buf(), rec));
+            }
+        }
+    }
+    found.sort_by(|a, b| a.0.cmp(&b.0));
+    found
+}
+
+/// Symlinks anywhere below `dir` (a results tree must copy with `cp -r`).
+fn symlinks_below(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let ft = e.file_type().unwrap();
+            if ft.is_symlink() {
+                out.push(e.path());
+            } else if ft.is_dir() {
+                stack.push(e.path());
+            }
+        }
+    }
+    out
+}
+
+/// The seed's source images, built for real from the pinned upstream archives
+/// (`../shared/sources`, used as the mirror folder, with a copy of the
+/// manifest in a temporary folder so no digest of those repacks reaches the
+/// repository's algorithms.lock), then run by the docker executor on the real
+/// first 150 frames of TUM fr1/xyz (packed as the dataset's `.tgz` and fetched
+/// from the same mirror folder), 3 trials each, analysed.
+///
+/// Bounds, from runs on these 150 frames (README "Docker images"): ORB-SLAM2
+/// RGB-D ≥ 90 % tracked and ATE ≤ 2 cm (measured 96 %, 10.1–10.2 mm); LSD-SLAM
+/// ≥ 95 % and ≤ 3 cm (100 %, 12.6–13.7 mm); SVO ≥ 50 % and ≤ 4 cm (70 %,
+/// 17.9 mm). Monocular ORB-SLAM2 does not initialise within 150 frames: each
+/// trial ends `analysed` with nothing tracked and the runner's reason "not
+/// initialised" in run.json — a result, not a crash.
+#[test]
+fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
+    if !docker_ready() {
+        return;
+    }
+    let repo = repo_root().canonicalize().unwrap();
+    let sources = tum_fixture::shared_sources(&repo);
+    let fixture = tum_fixture::first150(&repo);
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    for f in ["algorithms.yaml", "datasets.yaml"] {
+        std::fs::copy(repo.join(f), p.join(f)).unwrap();
+    }
+    for dir in ["dockerfiles", "runners"] {
+        std::os::unix::fs::symlink(repo.join(dir), p.join(dir)).unwrap();
+    }
+    let mirror = p.join("mirror");
+    std::fs::create_dir_all(&mirror).unwrap();
+    let mut archives = 0;
+    for e in std::fs::read_dir(&sources)
+        .unwrap_or_else(|e| panic!("{}: {e} (the pinned sources)", sources.display()))
+    {
+        let e = e.unwrap();
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.ends_with(".tar.gz") {
+            std::fs::copy(e.path(), mirror.join(&name)).unwrap();
+            archives += 1;
+        }
+    }
+    assert!(
+        archives >= 7,
+        "{archives} archives in {}",
+        sources.display()
+    );
+    let (tgz, _) = tum_fixture::pack_tum_tgz(&fixture, "rgbd_dataset_freiburg1_xyz");
+    std::fs::write(mirror.join("rgbd_dataset_freiburg1_xyz.tgz"), tgz).unwrap();
+    let m = mirror.to_str().unwrap();
+    let manifest = p.join("algorithms.yaml");
+    let manifest = manifest.to_str().unwrap();
+    let seed = ["orb_slam2", "lsd_slam", "svo"];
+
+    // The default cache (like tests/realdata.rs): the ORB vocabulary and the
+    // Python environment it may be trained in are shared with the other real-data tests.
+    let run = |args: &[&str]| {
+        let t0 = Instant::now();
+        let o = Command::new(BIN)
+            .args(args)
+            .current_dir(p)
+            .env_remove("EVALCTL_MIRROR")
+            .stdin(Stdio::null())
+            .output()
+            .expect("run evalctl");
+        eprintln!(
+            "evalctl {} — {:.0} s\n{}",
+            args.join(" "),
+            t0.elapsed().as_secs_f64(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        o
+    };
+    let mut build = vec!["--mirror", m, "images", "build", "--manifest", manifest];
+    for a in seed {
+        build.extend(["--algo", a]);
+    }
+    let o = run(&build);
+    assert!(o.status.success(), "{}", text(&o));
+    // The repository's lock holds no digest of the repacks (the copy's lock does).
+    let repo_lock = std::fs::read_to_string(repo.join("algorithms.lock")).unwrap_or_default();
+    for e in std::fs::read_dir(&sources).unwrap() {
+        let e = e.unwrap();
+        if e.file_name().to_string_lossy().ends_with(".tar.gz") {
+            let digest = sha256_hex(&std::fs::read(e.path()).unwrap());
+            assert!(
+                !repo_lock.contains(&digest),
+                "the committed algorithms.lock holds the repack digest of {:?}",
+                e.file_name()
+            );
+        }
+    }
+
+    let results = p.join("results");
+    let o = run(&[
+        "--mirror",
+        m,
+        "run",
+        "--algo",
+        &seed.join(","),
+        "--dataset",
+        "tum",
+        "--sequence",
+        "rgbd_dataset_freiburg1_xyz",
+        "--trials",
+        "3",
+        "--manifest",
+        manifest,
+        "--data-root",
+        p.join("data").to_str().unwrap(),
+        "--results",
+        results.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    // Off a terminal: one line when each run starts and one when it ends.
+    let err = String::from_utf8_lossy(&o.stderr);
+    let started = err
+        .lines()
+        .filter(|l| l.starts_with("run ") && l.contains(" started: "))
+        .count();
+    let ended = err
+        .lines()
+        .filter(|l| l.starts_with("run ") && l.contains(" ended: "))
+        .count();
+    assert_eq!((started, ended), (12, 12), "{}", text(&o));
+
+    let recs = run_records(&results);
+    assert_eq!(recs.len(), 12, "4 algorithms × 3 trials");
+    let mut seen = std::collections::BTreeMap::<String, usize>::new();
+    for (dir, rec) in &recs {
+        let algo = rec["spec"]["algorithm"].as_str().unwrap().to_string();
+        assert_eq!(rec["state"], "analysed", "{algo}: {rec}");
+        let m: Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("analysis/metrics.json")).unwrap(),
+        )
+        .unwrap();
+        let m1 = m["m1"].as_f64().unwrap();
+        let ate = m["ate"]["rmse"].as_f64();
+        eprintln!(
+            "{algo} trial {}: tracked {:.1} %, ATE rmse {}, tracking {}",
+            rec["spec"]["trial"],
+            100.0 * m1,
+            ate.map_or("none".into(), |a| format!("{:.1} mm", 1000.0 * a)),
+            rec["tracking"]
+        );
+        let (min_tracked, max_ate) = match algo.as_str() {
+            "orb_slam2_mono" => {
+                assert_eq!(m1, 0.0, "{algo}: {m}");
+                assert!(ate.is_none(), "{algo}: {m}");
+                assert_eq!(rec["tracking"]["reason"], "not initialised", "{rec}");
+                assert_eq!(rec["tracking"]["initialised"], false, "{rec}");
+                assert_eq!(rec["tracking"]["frames"], 150, "{rec}");
+                assert_eq!(rec["exit"]["code"], 0, "{rec}");
+                *seen.entry(algo).or_default() += 1;
+                continue;
+            }
+            "orb_slam2_rgbd" => (0.90, 0.02),
+            "lsd_slam" => (0.95, 0.03),
+            "svo" => (0.50, 0.04),
+            other => panic!("unexpected algorithm {other}"),
+        };
+        let ate = ate.unwrap_or_else(|| panic!("{algo}: no ATE: {m}"));
+        assert!(
+            m1 >= min_tracked,
+            "{algo}: tracked {m1}, want ≥ {min_tracked}"
+        );
+        assert!(
+            ate <= max_ate,
+            "{algo}: ATE rmse {ate} m, want ≤ {max_ate} m"
+        );
+        assert!(
+            rec["tracking"]["frames"].as_u64().is_some(),
+            "{algo}: {rec}"
+        );
+        *seen.entry(algo).or_default() += 1;
+    }
+    assert_eq!(
+        seen.values().copied().collect::<Vec<_>>(),
+        vec![3, 3, 3, 3],
+        "{seen:?}"
+    );
+    // Nothing in the results points into a container (no dangling links).
+    let links = symlinks_below(&results);
+    assert!(links.is_empty(), "{links:?}");
 }

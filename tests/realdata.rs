@@ -23,6 +23,9 @@ use std::time::Instant;
 #[path = "support/http_server.rs"]
 mod http_server;
 use http_server::{Resource, Server};
+#[path = "support/tum_fixture.rs"]
+mod tum_fixture;
+use tum_fixture::{data_lines, pack_tum_tgz};
 
 const SEQUENCE: &str = "rgbd_dataset_freiburg1_xyz";
 
@@ -31,48 +34,6 @@ fn repo() -> PathBuf {
         .join("..")
         .canonicalize()
         .expect("repository root")
-}
-
-/// The native files of the fixture, packed under `top/` as the TUM server's
-/// `.tgz` holds them (the fixture's own README.md and SHA256SUMS left out).
-fn pack_tum_tgz(fixture: &Path, top: &str) -> (Vec<u8>, usize) {
-    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-    let mut t = tar::Builder::new(gz);
-    t.follow_symlinks(false);
-    let mut files = 0;
-    for name in [
-        "rgb.txt",
-        "depth.txt",
-        "groundtruth.txt",
-        "accelerometer.txt",
-    ] {
-        t.append_path_with_name(fixture.join(name), format!("{top}/{name}"))
-            .unwrap_or_else(|e| panic!("pack {name}: {e}"));
-        files += 1;
-    }
-    for dir in ["rgb", "depth"] {
-        let mut names: Vec<_> = std::fs::read_dir(fixture.join(dir))
-            .unwrap_or_else(|e| panic!("{dir}/: {e}"))
-            .map(|e| e.expect("entry").file_name())
-            .collect();
-        names.sort();
-        for n in names {
-            let n = n.to_string_lossy();
-            t.append_path_with_name(fixture.join(dir).join(&*n), format!("{top}/{dir}/{n}"))
-                .unwrap_or_else(|e| panic!("pack {dir}/{n}: {e}"));
-            files += 1;
-        }
-    }
-    (t.into_inner().expect("tar").finish().expect("gzip"), files)
-}
-
-/// Lines of a TUM list file that are not comments.
-fn data_lines(path: &Path) -> usize {
-    std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-        .lines()
-        .filter(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-        .count()
 }
 
 fn metrics(results: &Path, dataset: &str, algorithm: &str) -> Vec<serde_json::Value> {
@@ -89,15 +50,7 @@ fn metrics(results: &Path, dataset: &str, algorithm: &str) -> Vec<serde_json::Va
 
 #[test]
 fn real_tum_frames_are_fetched_adapted_run_and_analysed_with_both_orb_slam3_variants() {
-    // ../shared/data beside the repository; EVALCTL_SHARED_DATA names it elsewhere (a git
-    // worktree whose parent folder is not the one holding shared/).
-    let shared = std::env::var_os("EVALCTL_SHARED_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("../shared/data"));
-    let fixture = shared
-        .join("tum_fr1_xyz_first150")
-        .canonicalize()
-        .expect("the tum_fr1_xyz_first150 fixture in ../shared/data (or $EVALCTL_SHARED_DATA)");
+    let fixture = tum_fixture::first150(&repo());
     let frames = data_lines(&fixture.join("rgb.txt"));
     assert_eq!(frames, 150, "the fixture's rgb.txt");
 

@@ -4,7 +4,8 @@
 # in file-name order, with `patch -p1 --forward --fuzz=0`: a patch that does not apply exactly
 # fails the build and names itself. Each patch file starts with a header (plain text before the
 # first `---`/`diff` line, which patch ignores) saying what it fixes and why.
-# Every image using this fragment has a patches/ folder (a .keep file when it has no patch).
+# The build context always holds a patches/ folder (evalctl adds it, empty when the image has no
+# patch), so this COPY works for an image without patches too.
 COPY src/ /build/src/
 COPY patches/ /build/patches/
 RUN set -eu; cd /build; \

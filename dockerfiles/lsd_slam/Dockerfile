@@ -54,13 +54,19 @@ RUN set -eu; \
     if grep -rnI --include=CMakeLists.txt --include='*.cmake' -E 'HAVE_FABMAP|FABMAP_LIB[[:space:]]+openFABMAP|add_subdirectory\([^)]*[Ff]ab[Mm]ap' .; then \
       echo "evalctl: FabMap left in the build (above)" >&2; exit 1; fi
 
-# Edit 3 — cmake/LsdSlamDependencies.cmake (line 40) links G2O_SIMULATOR / G2O_SIMULATOR_DEBUG,
-# a library g2o builds only with its apps (G2O_BUILD_APPS=ON) and LSD-SLAM never uses:
-# configure fails with NOTFOUND. Drop that line.
-RUN set -eu; f=cmake/LsdSlamDependencies.cmake; \
+# Edit 3 — G2O_SIMULATOR(_DEBUG) and G2O_CLI_LIBRARY(_DEBUG) name libraries g2o builds only with
+# its apps (G2O_BUILD_APPS=ON), which LSD-SLAM never uses; FindG2O leaves them NOTFOUND. They are
+# linked in cmake/LsdSlamDependencies.cmake (line 40, every target) and in apps/slam/CMakeLists.txt
+# (G2O_LIBS of sample_app, lines 7-8 and 12-13). CMake checks every target's libraries when it
+# generates, built or not, so sample_app alone fails the configure ("set to NOTFOUND … linked by
+# target sample_app"). Drop those lines in both files.
+RUN set -eu; f=cmake/LsdSlamDependencies.cmake; a=apps/slam/CMakeLists.txt; \
     grep -q 'G2O_SIMULATOR' "$f" || { echo "evalctl: $f: no G2O_SIMULATOR: upstream changed" >&2; exit 1; }; \
-    sed -i '/G2O_SIMULATOR/d' "$f"; if grep -n 'G2O_SIMULATOR' "$f"; then exit 1; fi; \
-    grep -q 'G2O_CORE_LIBRARY' "$f"
+    [ "$(grep -cE '\$\{G2O_(SIMULATOR|CLI_LIBRARY)(_DEBUG)?\}' "$a")" -eq 4 ] \
+      || { echo "evalctl: $a: expected four G2O_SIMULATOR/G2O_CLI_LIBRARY lines: upstream changed" >&2; exit 1; }; \
+    sed -i '/G2O_SIMULATOR/d' "$f"; sed -i -E '/\$\{G2O_(SIMULATOR|CLI_LIBRARY)(_DEBUG)?\}/d' "$a"; \
+    if grep -nE 'G2O_SIMULATOR|G2O_CLI_LIBRARY' "$f" "$a"; then echo "evalctl: G2O_SIMULATOR/G2O_CLI_LIBRARY left (above)" >&2; exit 1; fi; \
+    grep -q 'G2O_CORE_LIBRARY' "$f"; grep -q 'G2O_CORE_LIBRARY' "$a"
 
 # Edit 4 — the two OpenCVImageStreamThread files (OpenCV C API capture) go: the library's
 # source glob would compile them. (The sample_app target that uses them is never built: only

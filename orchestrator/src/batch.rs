@@ -389,6 +389,20 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
         if engine == crate::manifest::algorithms::Engine::Local && !a.dry_run {
             crate::algos::prepare(name, algo, &manifest_dir, &|m| eprintln!("{m}"))?;
         }
+        // An image built from a context that copies a host file evalctl makes
+        // (the ORB vocabulary) gets it first, as `evalctl images build` does.
+        if engine == crate::manifest::algorithms::Engine::Docker && !a.dry_run {
+            if let Some(d) = algo.docker.as_ref() {
+                if crate::images::is_context_name(&d.image) {
+                    crate::algos::ensure_image_host_files(
+                        &manifest,
+                        &manifest_dir,
+                        &d.image,
+                        &|m| eprintln!("{m}"),
+                    )?;
+                }
+            }
+        }
         let p = ex
             .prepare(name, algo, &manifest_dir)
             .with_context(|| format!("preparing algorithm {name:?}"))?;

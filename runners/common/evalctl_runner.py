@@ -228,6 +228,58 @@ def write_atomic(path: str, text: str):
         raise
 
 
+def tracking_report(stamps, tracked, reason=None, stage=None) -> dict:
+    """How far an algorithm tracked, for <output_dir>/extra/tracking.json (evalctl copies it
+    into run.json `tracking`; docs/runner-api.md). `stamps`: every frame's stamp in order;
+    `tracked`: the stamps that got a pose. `reason` and `stage` (the algorithm's own state
+    name) override what the stamps say: "not initialised" when no frame has a pose, "tracking
+    lost" when a frame after the first tracked one has none, else no reason."""
+    have = set(tracked)
+    idx = [i for i, t in enumerate(stamps) if t in have]
+    rep = {"frames": len(stamps), "tracked_frames": len(idx), "initialised": bool(idx)}
+    if idx:
+        rep["first_tracked_frame"] = idx[0]
+        lost = next((i for i in range(idx[0] + 1, len(stamps)) if stamps[i] not in have), None)
+        if lost is not None:
+            rep["first_lost_frame"] = lost
+            rep["first_lost_stamp"] = stamps[lost]
+            rep["reason"] = "tracking lost"
+    else:
+        rep["reason"] = "not initialised"
+    if reason is not None:
+        rep["reason"] = reason
+    if stage is not None:
+        rep["stage"] = stage
+    return rep
+
+
+def tracking_from_poses(poses: str, stamps, reason=None, stage=None) -> dict:
+    """tracking_report of the poses.txt text a runner wrote (its 9-decimal stamps snap back to
+    the frames' own)."""
+    rows, _ = parse_tum_trajectory(poses, stamps, tol=1e-6)
+    return tracking_report(stamps, [r[0] for r in rows], reason=reason, stage=stage)
+
+
+def write_tracking(out: str, report: dict):
+    """Write extra/tracking.json (atomic) into the run's output folder."""
+    import json
+
+    write_atomic(os.path.join(out, "extra", "tracking.json"), json.dumps(report, sort_keys=True) + "\n")
+
+
+def remove_links(folder: str) -> int:
+    """Remove every symlink under `folder` (links into the container's /data are dangling on
+    the host: copying a results tree would fail on them). Returns how many went."""
+    n = 0
+    for root, dirs, files in os.walk(folder):
+        for name in dirs + files:
+            p = os.path.join(root, name)
+            if os.path.islink(p):
+                os.unlink(p)
+                n += 1
+    return n
+
+
 def run_forwarding_signals(argv, cwd=None, env=None) -> int:
     """Run argv (no shell) as a child; SIGINT/SIGTERM to the runner are passed
     on, so the ladder reaches the algorithm and the runner can still convert

@@ -37,7 +37,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 from evalctl_runner import (  # noqa: E402
-    RunnerError, associate, format_tum, parse_tum_trajectory, read_frame_list,
+    RunnerError, associate, format_tum, parse_tum_trajectory, read_frame_list, tracking_report,
 )
 
 INSTALL = os.environ.get("ORB_SLAM_ROOT", "/opt/orb_slam")
@@ -124,7 +124,8 @@ def parse_trajectory(text: str, stamps: list[float]):
 
 
 def convert(work: str, stamps: list[float]) -> dict:
-    """{"poses": text, "keyframes": text or None, "skipped": n, "source": name}."""
+    """{"poses": text, "keyframes": text or None, "skipped": n, "source": name, "tracked": the
+    frame stamps poses.txt holds}."""
     def read(name):
         p = os.path.join(work, name)
         if not os.path.isfile(p):
@@ -133,12 +134,26 @@ def convert(work: str, stamps: list[float]) -> dict:
             return f.read()
 
     cam, kf = read("CameraTrajectory.txt"), read("KeyFrameTrajectory.txt")
-    out = {"poses": "", "keyframes": None, "skipped": 0, "source": None}
+    out = {"poses": "", "keyframes": None, "skipped": 0, "source": None, "tracked": []}
     if kf is not None:
         rows, sk = parse_trajectory(kf, stamps)
         out["keyframes"] = format_tum(rows)
         out["poses"], out["skipped"], out["source"] = out["keyframes"], sk, "KeyFrameTrajectory.txt"
+        out["tracked"] = [r[0] for r in rows]
     if cam is not None:
         rows, sk = parse_trajectory(cam, stamps)
         out["poses"], out["skipped"], out["source"] = format_tum(rows), sk, "CameraTrajectory.txt"
+        out["tracked"] = [r[0] for r in rows]
     return out
+
+
+def tracking(res: dict, stamps: list[float]) -> dict:
+    """extra/tracking.json of a converted run: "not initialised" when ORB-SLAM saved no pose
+    (monocular ORB-SLAM2 that never initialised writes no CameraTrajectory.txt and an empty
+    KeyFrameTrajectory.txt). With keyframes only, gaps between them are not losses."""
+    rep = tracking_report(stamps, res["tracked"])
+    if res["source"] == "KeyFrameTrajectory.txt" and res["tracked"]:
+        for k in ("first_lost_frame", "first_lost_stamp"):
+            rep.pop(k, None)
+        rep["reason"] = "only the keyframe trajectory was saved"
+    return rep

@@ -14,7 +14,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
 
 import convert  # noqa: E402
-from evalctl_runner import RunnerError, read_calibration  # noqa: E402
+from evalctl_runner import RunnerError, read_calibration, remove_links  # noqa: E402
 
 CAL = """# evalctl canonical calibration (schema 1)
 schema: 1
@@ -158,6 +158,42 @@ def test_output(stamps, work):
     os.makedirs(empty)
     res = convert.convert(empty, stamps)
     check(res["poses"] == "" and res["keyframes"] is None, res)
+    rep = convert.tracking(res, stamps)
+    check(rep == {"frames": 5, "tracked_frames": 0, "initialised": False, "reason": "not initialised"}, rep)
+    # An empty KeyFrameTrajectory.txt and no CameraTrajectory.txt (patch 0004: the map is empty).
+    with open(os.path.join(empty, "KeyFrameTrajectory.txt"), "w") as f:
+        f.write("")
+    res = convert.convert(empty, stamps)
+    check(res["poses"] == "" and convert.tracking(res, stamps)["reason"] == "not initialised", res)
+    # Tracked from frame 1, lost at frame 3: the first lost frame and its stamp.
+    lost = os.path.join(os.path.dirname(work), "lost")
+    os.makedirs(lost)
+    with open(os.path.join(lost, "CameraTrajectory.txt"), "w") as f:
+        for i in (1, 2, 4):
+            f.write(f"{stamps[i]:.6f} {i * 0.1:.7f} 0 0 0 0 0 1\n")
+    res = convert.convert(lost, stamps)
+    rep = convert.tracking(res, stamps)
+    check(rep["tracked_frames"] == 3 and rep["first_tracked_frame"] == 1 and rep["first_lost_frame"] == 3, rep)
+    check(rep["first_lost_stamp"] == stamps[3] and rep["reason"] == "tracking lost" and rep["initialised"], rep)
+    # Keyframes only (a run stopped before the all-frame file): gaps are no losses.
+    os.remove(os.path.join(lost, "CameraTrajectory.txt"))
+    with open(os.path.join(lost, "KeyFrameTrajectory.txt"), "w") as f:
+        f.write(f"{stamps[0]:.6f} 0 0 0 0 0 0 1\n{stamps[3]:.6f} 1 0 0 0 0 0 1\n")
+    rep = convert.tracking(convert.convert(lost, stamps), stamps)
+    check("first_lost_frame" not in rep and rep["tracked_frames"] == 2, rep)
+
+
+def test_links_removed(root):
+    # The work folder's links into the container's /data dangle on the host: remove_links takes
+    # every symlink (dangling or not) and leaves files and folders.
+    os.makedirs(os.path.join(root, "w", "sub"))
+    os.symlink("/data/sequence/rgb", os.path.join(root, "w", "rgb"))
+    os.symlink("/nonexistent", os.path.join(root, "w", "sub", "x"))
+    with open(os.path.join(root, "w", "settings.yaml"), "w") as f:
+        f.write("x")
+    check(remove_links(os.path.join(root, "w")) == 2, "two links removed")
+    left = sorted(os.path.relpath(os.path.join(r, n), root) for r, ds, fs in os.walk(root) for n in ds + fs)
+    check(left == ["w", "w/settings.yaml", "w/sub"], left)
 
 
 if __name__ == "__main__":
@@ -166,4 +202,5 @@ if __name__ == "__main__":
         test_output(stamps, work)
         test_rgbd_and_orb_slam3(os.path.join(d, "b"))
         test_kitti_width()
-    print("orb_slam2 conversion: 4 tests passed")
+        test_links_removed(os.path.join(d, "links"))
+    print("orb_slam2 conversion: 5 tests passed")

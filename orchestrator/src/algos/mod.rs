@@ -255,6 +255,70 @@ pub fn ensure_env(env: &PythonEnv, say: &dyn Fn(&str)) -> anyhow::Result<bool> {
     Ok(true)
 }
 
+/// Make the host files an image's build context copies from the cache
+/// (`host_files` of `dockerfiles/IMAGE/context.yaml`) when evalctl can make
+/// them: today the ORB vocabulary ([`vocab::default_path`]), made as
+/// `evalctl vocab ensure` makes it — the official file through the first
+/// algorithm of the manifest that declares an `orb_vocabulary` asset, else
+/// (source `auto`, GitHub unreachable) one trained in that algorithm's
+/// environment. `evalctl images build` and the docker executor call this
+/// before they assemble the context, so building an image never asks for a
+/// manual step first. Other missing host files are left to the context's own
+/// error, which carries the file's hint.
+pub fn ensure_image_host_files(
+    manifest: &crate::manifest::algorithms::AlgorithmsManifest,
+    manifest_dir: &Path,
+    context: &str,
+    say: &dyn Fn(&str),
+) -> anyhow::Result<()> {
+    let spec_path = manifest_dir
+        .join("dockerfiles")
+        .join(context)
+        .join("context.yaml");
+    if !spec_path.is_file() {
+        return Ok(());
+    }
+    let spec: crate::images::context::ContextSpec = crate::manifest::load_yaml(&spec_path)?;
+    let vocabulary = vocab::default_path();
+    for hf in &spec.host_files {
+        let path = crate::cache::cache_root().join(&hf.cache);
+        if path != vocabulary || vocab::cached(&path).is_some() {
+            continue;
+        }
+        let (name, algo) = manifest
+            .algorithms
+            .iter()
+            .find(|(_, a)| a.vocabulary_asset().is_some())
+            .with_context(|| {
+                format!(
+                    "image {context} needs the ORB vocabulary {} and no algorithm of the manifest                      declares an `orb_vocabulary` asset to make it from",
+                    path.display()
+                )
+            })?;
+        say(&format!(
+            "image {context} needs the ORB vocabulary: making it as `evalctl vocab ensure --algo {name}` does"
+        ));
+        let source = vocab::source()?;
+        let env = env_for_algorithm(algo, manifest_dir);
+        if source != vocab::VocabSource::Official {
+            if let Some(env) = &env {
+                ensure_env(env, say)?;
+            }
+        }
+        vocab::ensure_vocabulary(
+            env.as_ref(),
+            algo.vocabulary_asset(),
+            &path,
+            source,
+            &vocab::FetchSettings::new(crate::manifest::algorithms::lock_path_for(manifest_dir)),
+            &vocab::TrainOptions::default(),
+            say,
+        )
+        .with_context(|| format!("making the ORB vocabulary image {context} needs"))?;
+    }
+    Ok(())
+}
+
 /// Does the algorithm read an ORB vocabulary? Those that declare an
 /// `orb_vocabulary` asset, and those run by the ORB-SLAM3 runner
 /// (`runners/orb_slam3/`, managed environment `orb_slam3`).

@@ -273,6 +273,16 @@ fn build(
 ) -> anyhow::Result<ExitCode> {
     let repo = repo_of(manifest);
     let list = targets(manifest, algos)?;
+    // Host files evalctl makes itself (the ORB vocabulary) before any context is assembled.
+    if manifest.is_file() {
+        let m = AlgorithmsManifest::load(manifest)?;
+        let repo_abs = std::path::absolute(&repo).unwrap_or_else(|_| repo.clone());
+        for t in &list {
+            crate::algos::ensure_image_host_files(&m, &repo_abs, &t.context, &|s| {
+                eprintln!("{s}")
+            })?;
+        }
+    }
     let log_dir = log_dir.unwrap_or_else(|| crate::algos::cache_root().join("build-logs"));
     let rt = runtime()?;
     rt.block_on(async {

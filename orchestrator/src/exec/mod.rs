@@ -662,6 +662,16 @@ pub fn execute_run(
             record.timings.duration_s = Some(outcome.duration_s);
             record.timings.stop_requested_at = outcome.stop_requested_at;
             record.details.extend(outcome.details);
+            // The runner's account of the tracking (untrusted; never changes the state).
+            match store::tracking::read(run_dir) {
+                Ok(t) => record.tracking = t,
+                Err(e) => {
+                    record.tracking = None;
+                    record
+                        .details
+                        .insert("tracking_error".into(), serde_json::Value::String(e));
+                }
+            }
         }
         Err(e) => {
             record.state = RunState::Failed;
@@ -742,6 +752,13 @@ pub fn run_pool(batch: &Batch, cancel: &CancelToken) -> anyhow::Result<BatchEnd>
                 let Some((id, run)) = next else { break };
                 let mut record = run.record.clone();
                 progress.started(id, &run.dir, &record, run.analyse_only);
+                let total = batch.runs.len();
+                if progress.is_hidden() {
+                    eprintln!(
+                        "{}",
+                        progress::start_line(id as usize + 1, total, &record, run.analyse_only)
+                    );
+                }
                 let result = if run.analyse_only {
                     crate::evaluate::analyse_and_record(&run.dir, &mut record).map(|_| record.state)
                 } else {
@@ -752,7 +769,12 @@ pub fn run_pool(batch: &Batch, cancel: &CancelToken) -> anyhow::Result<BatchEnd>
                 };
                 match result {
                     Ok(state) => {
-                        if !state.is_success() && state != RunState::Interrupted {
+                        if progress.is_hidden() {
+                            eprintln!(
+                                "{}",
+                                progress::end_line(id as usize + 1, total, &record, &run.dir)
+                            );
+                        } else if !state.is_success() && state != RunState::Interrupted {
                             progress.println(format!(
                                 "{} {}/{} trial {}: {} — {}",
                                 record.spec.algorithm,

@@ -258,14 +258,90 @@ impl Progress {
         message(&s, Instant::now(), self.jobs)
     }
 
-    /// Print a line above the bar.
+    /// Print a line above the bar; off a terminal (where the bar is hidden
+    /// and indicatif drops its lines) on stderr.
     pub fn println(&self, line: impl AsRef<str>) {
-        self.bar.println(line.as_ref());
+        if self.bar.is_hidden() {
+            eprintln!("{}", line.as_ref());
+        } else {
+            self.bar.println(line.as_ref());
+        }
+    }
+
+    /// Whether the bar is drawn (stderr is a terminal). Off a terminal the
+    /// pool prints one line when each run starts and one when it ends
+    /// ([`start_line`], [`end_line`]) instead.
+    pub fn is_hidden(&self) -> bool {
+        self.bar.is_hidden()
     }
 
     pub fn finish(&self) {
         self.bar.finish_and_clear();
     }
+}
+
+/// `run 3/12 started: orb_slam2_rgbd tum/rgbd_dataset_freiburg1_xyz trial 1 (key 1a2b3c4d)`.
+pub fn start_line(n: usize, total: usize, record: &RunRecord, analyse_only: bool) -> String {
+    format!(
+        "run {n}/{total} {}: {} {}/{} trial {} (key {})",
+        if analyse_only { "analysing" } else { "started" },
+        record.spec.algorithm,
+        record.spec.dataset,
+        record.spec.sequence,
+        record.spec.trial,
+        short_key(&record.run_key)
+    )
+}
+
+/// `run 3/12 ended: orb_slam2_rgbd tum/… trial 1: analysed in 32.8 s, ATE rmse 0.0101 m,
+/// tracked 96 %` — the ATE and tracked share from the run's analysis/metrics.json when
+/// it has one; the runner's tracking reason when it gave one.
+pub fn end_line(n: usize, total: usize, record: &RunRecord, dir: &Path) -> String {
+    let mut s = format!(
+        "run {n}/{total} ended: {} {}/{} trial {}: {}",
+        record.spec.algorithm,
+        record.spec.dataset,
+        record.spec.sequence,
+        record.spec.trial,
+        record.state
+    );
+    if let Some(d) = record.timings.duration_s {
+        s.push_str(&format!(" in {d:.1} s"));
+    }
+    let metrics = std::fs::read(
+        dir.join(crate::store::ANALYSIS_DIR)
+            .join(crate::store::METRICS_JSON),
+    )
+    .ok()
+    .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok());
+    if let Some(m) = metrics {
+        match m["ate"]["rmse"].as_f64() {
+            Some(a) => s.push_str(&format!(", ATE rmse {a:.4} m")),
+            None => s.push_str(", no ATE (no pose)"),
+        }
+        if let Some(t) = m["m1"].as_f64() {
+            s.push_str(&format!(", tracked {:.0} %", 100.0 * t));
+        }
+    }
+    if let Some(t) = &record.tracking {
+        if t.reason.is_some() {
+            s.push_str(&format!(" ({})", t.summary()));
+        }
+    }
+    if !record.state.is_success() {
+        if let Some(m) = record
+            .message
+            .as_deref()
+            .or(record.analysis_error.as_deref())
+        {
+            s.push_str(&format!(" — {m}"));
+        }
+    }
+    s
+}
+
+fn short_key(key: &str) -> &str {
+    key.get(..12).unwrap_or(key)
 }
 
 /// The pace factor: wall time over expected time of the finished runs (their

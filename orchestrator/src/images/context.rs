@@ -39,6 +39,14 @@
 //!
 //! The tar is deterministic too (sorted entries, mtime 0, uid/gid 0, mode 0644
 //! or 0755), so the engine's layer cache sees identical `COPY` sources.
+//!
+//! **`patches/` is always there.** Names starting with `.` never enter a
+//! context, so an image folder whose `patches/` holds only a `.keep` would have
+//! no `patches/` in its tar, and the apply-patches fragment's
+//! `COPY patches/ /build/patches/` would fail ("file not found in build
+//! context"). The tar therefore always holds a `patches/` folder, empty when
+//! the image has no patch; an image with no patch needs no `patches/` folder
+//! in the repository at all.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -46,6 +54,10 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
 use thiserror::Error;
+
+/// The folder of an image's patches, present in every context tar (see the
+/// module docs).
+pub const PATCHES_DIR: &str = "patches/";
 
 /// Name of the folder under `dockerfiles/` holding shared fragments.
 pub const FRAGMENTS_DIR: &str = "fragments";
@@ -346,6 +358,8 @@ impl BuildContext {
     ) -> Result<Vec<u8>, ContextError> {
         let mut b = tar::Builder::new(Vec::new());
         let mut dirs = std::collections::BTreeSet::new();
+        // `patches/` first, even when empty: the apply-patches fragment copies it.
+        append_dir(&mut b, &mut dirs, PATCHES_DIR)?;
         let mut entries: Vec<(String, bool, Vec<u8>)> = self
             .files
             .iter()
@@ -419,17 +433,27 @@ fn append_parents(
     for part in &parts[..parts.len() - 1] {
         acc.push_str(part);
         acc.push('/');
-        if dirs.insert(acc.clone()) {
-            let mut h = tar::Header::new_gnu();
-            h.set_entry_type(tar::EntryType::Directory);
-            h.set_mode(0o755);
-            h.set_size(0);
-            h.set_mtime(0);
-            h.set_uid(0);
-            h.set_gid(0);
-            b.append_data(&mut h, &acc, std::io::empty())
-                .map_err(io_err(Path::new(&acc)))?;
-        }
+        append_dir(b, dirs, &acc)?;
+    }
+    Ok(())
+}
+
+/// One folder entry (`dir` ends in `/`), unless it is already in the tar.
+fn append_dir(
+    b: &mut tar::Builder<Vec<u8>>,
+    dirs: &mut std::collections::BTreeSet<String>,
+    dir: &str,
+) -> Result<(), ContextError> {
+    if dirs.insert(dir.to_string()) {
+        let mut h = tar::Header::new_gnu();
+        h.set_entry_type(tar::EntryType::Directory);
+        h.set_mode(0o755);
+        h.set_size(0);
+        h.set_mtime(0);
+        h.set_uid(0);
+        h.set_gid(0);
+        b.append_data(&mut h, dir, std::io::empty())
+            .map_err(io_err(Path::new(dir)))?;
     }
     Ok(())
 }
@@ -746,6 +770,53 @@ mod tests {
         );
         assert!(seen.contains(&("Dockerfile".into(), 0o644, 0)), "{seen:?}");
         assert!(seen.iter().any(|s| s.0 == "runners/"), "{seen:?}");
+    }
+
+    /// The entries of a context tar: (path, is a folder).
+    fn tar_entries(tar: &[u8]) -> Vec<(String, bool)> {
+        let mut ar = tar::Archive::new(tar);
+        ar.entries()
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                (
+                    e.path().unwrap().display().to_string(),
+                    e.header().entry_type().is_dir(),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn patches_folder_is_in_the_tar_when_it_holds_only_a_dot_file_or_is_absent() {
+        let d = repo();
+        let p = d.path();
+        // Only `.keep` in patches/: dot files never enter, the folder must.
+        std::fs::create_dir_all(p.join("dockerfiles/toy/patches")).unwrap();
+        std::fs::write(p.join("dockerfiles/toy/patches/.keep"), "").unwrap();
+        let c = BuildContext::assemble(p, "toy", &BTreeMap::new()).unwrap();
+        let seen = tar_entries(&c.tar(None).unwrap());
+        assert!(seen.contains(&("patches/".into(), true)), "{seen:?}");
+        assert!(!seen.iter().any(|s| s.0.contains(".keep")), "{seen:?}");
+        // No patches/ folder at all: the same.
+        std::fs::remove_dir_all(p.join("dockerfiles/toy/patches")).unwrap();
+        let c = BuildContext::assemble(p, "toy", &BTreeMap::new()).unwrap();
+        let seen = tar_entries(&c.tar(None).unwrap());
+        assert!(seen.contains(&("patches/".into(), true)), "{seen:?}");
+        // With a patch: the folder once, then its file.
+        std::fs::create_dir_all(p.join("dockerfiles/toy/patches/s")).unwrap();
+        std::fs::write(p.join("dockerfiles/toy/patches/s/0001-x.patch"), "x").unwrap();
+        let c = BuildContext::assemble(p, "toy", &BTreeMap::new()).unwrap();
+        let seen = tar_entries(&c.tar(None).unwrap());
+        assert_eq!(
+            seen.iter().filter(|s| s.0 == "patches/").count(),
+            1,
+            "{seen:?}"
+        );
+        assert!(
+            seen.contains(&("patches/s/0001-x.patch".into(), false)),
+            "{seen:?}"
+        );
     }
 
     #[test]

@@ -226,18 +226,14 @@ impl Images {
         let mut id = None;
         let mut failure = None;
         let mut last_lines: Vec<String> = Vec::new();
+        let mut shown = StepProgress::new(&ctx.name, progress);
         while let Some(item) = stream.next().await {
             match item {
                 Ok(info) => {
                     if let Some(s) = info.stream.as_deref() {
                         let _ = tmp.write_all(s.as_bytes());
                         for line in s.lines().filter(|l| !l.trim().is_empty()) {
-                            if line.starts_with("Step ") {
-                                if let Some(p) = progress {
-                                    let short: String = line.chars().take(100).collect();
-                                    p.set_message(format!("{}: {short}", ctx.name));
-                                }
-                            }
+                            shown.line(line);
                             last_lines.push(line.to_string());
                             if last_lines.len() > 8 {
                                 last_lines.remove(0);
@@ -334,5 +330,68 @@ impl Images {
         }
         rows.sort_by(|a, b| b.created.cmp(&a.created).then(a.tag.cmp(&b.tag)));
         Ok(rows)
+    }
+}
+
+/// What a build shows while it runs. On a terminal the spinner holds the
+/// current Dockerfile step (`Step 12/29 : RUN …`) and under it the build's
+/// latest output line; off a terminal (CI logs, cron) every step is one line
+/// on stderr with the seconds since the build began, so a long build never
+/// sits silent and a log shows where the time went.
+struct StepProgress<'a> {
+    name: &'a str,
+    bar: Option<&'a indicatif::ProgressBar>,
+    step: String,
+    started: std::time::Instant,
+}
+
+impl<'a> StepProgress<'a> {
+    fn new(name: &'a str, bar: Option<&'a indicatif::ProgressBar>) -> Self {
+        StepProgress {
+            name,
+            bar,
+            step: String::new(),
+            started: std::time::Instant::now(),
+        }
+    }
+
+    fn line(&mut self, line: &str) {
+        let short = |s: &str, n: usize| -> String {
+            let s = s.trim();
+            if s.chars().count() > n {
+                let mut t: String = s.chars().take(n - 1).collect();
+                t.push('…');
+                t
+            } else {
+                s.to_string()
+            }
+        };
+        // Control characters of the build's output never reach the terminal.
+        let clean: String = line.chars().filter(|c| !c.is_control()).collect();
+        let terminal = self.bar.is_some_and(|b| !b.is_hidden());
+        if clean.starts_with("Step ") {
+            self.step = short(&clean, 100);
+            if terminal {
+                if let Some(b) = self.bar {
+                    b.set_message(format!("{}: {}", self.name, self.step));
+                }
+            } else {
+                eprintln!(
+                    "[{:>5} s] {}: {}",
+                    self.started.elapsed().as_secs(),
+                    self.name,
+                    short(&clean, 160)
+                );
+            }
+        } else if terminal && !self.step.is_empty() {
+            if let Some(b) = self.bar {
+                b.set_message(format!(
+                    "{}: {}\n  {}",
+                    self.name,
+                    self.step,
+                    short(&clean, 100)
+                ));
+            }
+        }
     }
 }

@@ -22,6 +22,7 @@
 
 pub mod lock;
 pub mod scan;
+pub mod tracking;
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -355,6 +356,10 @@ pub struct RunRecord {
     /// Engine-specific facts (container id, Slurm job/array id, node, …).
     #[serde(default)]
     pub details: BTreeMap<String, serde_json::Value>,
+    /// How far the algorithm tracked, as its runner reported it
+    /// (`extra/tracking.json`, [`tracking`]); absent when it wrote none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracking: Option<tracking::TrackingReport>,
 }
 
 impl RunRecord {
@@ -383,6 +388,7 @@ impl RunRecord {
             message: None,
             analysis_error: None,
             details: BTreeMap::new(),
+            tracking: None,
         }
     }
 
@@ -406,6 +412,7 @@ impl RunRecord {
         self.message = None;
         self.analysis_error = None;
         self.details.clear();
+        self.tracking = None;
     }
 
     /// The run's execution state (the state before analysis).

@@ -187,6 +187,9 @@ fn record_table(o: &mut String, rec: &RunRecord) {
     if let Some(m) = &rec.analysis_error {
         row(o, "analysis error", m);
     }
+    if let Some(t) = &rec.tracking {
+        row(o, "tracking", &t.summary());
+    }
     row(o, "alignment", rec.spec.alignment.as_str());
     row(o, "build identity", &rec.spec.build_identity);
     row(
