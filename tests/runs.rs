@@ -260,8 +260,19 @@ fn misbehaving_runners_end_in_the_right_state() {
         "malformed",
         "echo 'this is not a pose' > \"$3/poses.txt\"\nexit 0",
     );
+    // A runner's tracking report that lies (more tracked frames than frames): refused, noted.
+    fx.runner(
+        "bad_tracking",
+        "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"\nmkdir -p \"$3/extra\"\n\
+         printf '{\"frames\": 20, \"tracked_frames\": 99}' > \"$3/extra/tracking.json\"",
+    );
     fx.runner("no_poses", "exit 0");
-    fx.runner("never_initialised", ": > \"$3/poses.txt\"");
+    fx.runner(
+        "never_initialised",
+        ": > \"$3/poses.txt\"\nmkdir -p \"$3/extra\"\n\
+         printf '{\"frames\": 20, \"tracked_frames\": 0, \"initialised\": false, \"reason\": \"not initialised\"}' \
+         > \"$3/extra/tracking.json\"",
+    );
     let quick = "timeout: { factor: 0, constant: 20 }";
     fx.manifest(&[
         ("behave", "behave", quick),
@@ -295,14 +306,56 @@ fn misbehaving_runners_end_in_the_right_state() {
         ("malformed", "malformed", quick),
         ("no_poses", "no_poses", quick),
         ("never_initialised", "never_initialised", quick),
+        ("bad_tracking", "bad_tracking", quick),
     ]);
-    let algos = "behave,ignore_signals,hang_watchdog,hang_timeout,crash,exit_nonzero,memory_hog,silent,malformed,no_poses,never_initialised";
-    let out = fx.run(&["--algo", algos, "--dataset", "toy", "--jobs", "11"]);
+    let algos = "behave,ignore_signals,hang_watchdog,hang_timeout,crash,exit_nonzero,memory_hog,silent,malformed,no_poses,never_initialised,bad_tracking";
+    let out = fx.run(&["--algo", algos, "--dataset", "toy", "--jobs", "12"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
         out.status.code(),
         Some(1),
         "some runs failed → exit 1: {stderr}"
+    );
+    // Off a terminal (the test's pipe) one line when each run starts and one when it ends.
+    for algo in algos.split(',') {
+        let start = format!(" started: {algo} toy/seq_a trial 0 (key ");
+        assert_eq!(
+            stderr
+                .lines()
+                .filter(|l| l.starts_with("run ") && l.contains(&start))
+                .count(),
+            1,
+            "{algo}: {stderr}"
+        );
+        let end = format!(" ended: {algo} toy/seq_a trial 0: ");
+        assert_eq!(
+            stderr
+                .lines()
+                .filter(|l| l.starts_with("run ") && l.contains(&end))
+                .count(),
+            1,
+            "{algo}: {stderr}"
+        );
+    }
+    assert!(
+        stderr.lines().any(
+            |l| l.contains("ended: behave toy/seq_a trial 0: analysed in ")
+                && l.contains(", ATE rmse 0.0000 m, tracked 100 %")
+        ),
+        "{stderr}"
+    );
+    assert!(
+        stderr.lines().any(|l| l
+            .contains("ended: never_initialised toy/seq_a trial 0: analysed in ")
+            && l.contains("no ATE (no pose), tracked 0 % (not initialised (0 of 20 frames))")),
+        "{stderr}"
+    );
+    assert!(
+        stderr.lines().any(
+            |l| l.contains("ended: crash toy/seq_a trial 0: crashed in ")
+                && l.contains("the runner was killed by SIGSEGV")
+        ),
+        "{stderr}"
     );
 
     // behave: exits 0, analysed, perfect estimate.
@@ -430,6 +483,27 @@ fn misbehaving_runners_end_in_the_right_state() {
     assert_eq!((m.n_estimate, m.m1, m.m3), (0, Some(0.0), Some(0.0)));
     assert_eq!(m.m6, Some(None), "never converged");
     assert!(m.ate.is_none());
+    // The runner's tracking report is in run.json.
+    let t = r.tracking.as_ref().expect("tracking");
+    assert_eq!(
+        (
+            t.frames,
+            t.tracked_frames,
+            t.initialised,
+            t.reason.as_deref()
+        ),
+        (Some(20), Some(0), Some(false), Some("not initialised"))
+    );
+    assert!(!r.details.contains_key("tracking_error"), "{r:?}");
+
+    // A report that contradicts itself is refused and named; the run is unaffected.
+    let (_, r) = fx.record("bad_tracking");
+    assert_eq!(r.state, RunState::Analysed, "{r:?}");
+    assert!(r.tracking.is_none(), "{r:?}");
+    let e = r.details["tracking_error"]
+        .as_str()
+        .expect("tracking_error");
+    assert!(e.contains("tracking.json") && e.contains("exceeds"), "{e}");
 
     // Every run was invoked exactly once.
     for (dir, r) in fx.records() {
@@ -461,7 +535,7 @@ fn misbehaving_runners_end_in_the_right_state() {
     ] {
         assert!(text.contains(s), "status lacks {s}:\n{text}");
     }
-    assert!(text.contains("11 run(s)"), "{text}");
+    assert!(text.contains("12 run(s)"), "{text}");
 }
 
 #[test]
