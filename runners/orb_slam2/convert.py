@@ -82,7 +82,8 @@ def settings_yaml(cal: dict, params: dict, sensor: str, variant: str = "orb_slam
 
 
 def prepare(seq: str, cal: dict, params: dict, work: str) -> dict:
-    """Write the work folder; return {"argv": [...], "cwd": work, "stamps": [...]}."""
+    """Write the work folder; return {"argv": [...], "cwd": work, "stamps": every frame's stamp,
+    "fed": the stamps of the frames the example reads (RGB-D: those paired with a depth image)}."""
     sensor = params.get("sensor", "mono")
     variant = params.get("variant", "orb_slam2")
     if sensor not in ("mono", "rgbd"):
@@ -115,7 +116,10 @@ def prepare(seq: str, cal: dict, params: dict, work: str) -> dict:
         with open(assoc, "w", encoding="utf-8") as f:
             f.writelines(f"{tr:.6f} {pr} {td:.6f} {pd}\n" for (tr, pr), (td, pd) in pairs)
         argv = [os.path.join(examples, "RGB-D", "rgbd_tum"), VOCABULARY, settings, work, assoc]
-    return {"argv": argv, "cwd": work, "stamps": [t for t, _ in rgb]}
+        # rgbd_tum sees only the colour frames with a depth image within 20 ms.
+        return {"argv": argv, "cwd": work, "stamps": [t for t, _ in rgb],
+                "fed": [tr for (tr, _), _ in pairs]}
+    return {"argv": argv, "cwd": work, "stamps": [t for t, _ in rgb], "fed": [t for t, _ in rgb]}
 
 
 def parse_trajectory(text: str, stamps: list[float]):

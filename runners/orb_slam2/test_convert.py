@@ -6,6 +6,7 @@ right; given ORB-SLAM2's native trajectory files, poses.txt is right.
 """
 
 import os
+import shutil
 import sys
 import tempfile
 
@@ -108,6 +109,20 @@ def test_rgbd_and_orb_slam3(root):
     check(d["Camera.type"] == '"PinHole"' and d["Camera.width"] == "640" and d["Camera.height"] == "480", d)
     check(d["DepthMapFactor"] == "5000.0" and d["Camera.bf"] == "40.0" and d["ThDepth"] == "40.0", d)
     check(d["ORBextractor.nFeatures"] == "1500", d)
+    check(job["fed"] == job["stamps"], "every colour frame has its depth image")
+    # A colour frame without a depth image within 20 ms is not fed to rgbd_tum: it is not a
+    # frame that tracking lost (tracking.json counts the fed frames).
+    seq2 = os.path.join(root, "seq2")
+    shutil.copytree(seq, seq2)
+    with open(os.path.join(seq2, "depth.txt")) as f:
+        kept = [l for i, l in enumerate(f.read().splitlines(True)) if i != 3]
+    with open(os.path.join(seq2, "depth.txt"), "w") as f:
+        f.writelines(kept)
+    job2 = convert.prepare(seq2, cal, {"sensor": "rgbd"}, os.path.join(root, "w5"))
+    check(len(job2["stamps"]) == 5 and job2["fed"] == [t for i, t in enumerate(job2["stamps"]) if i != 3], job2)
+    res = {"tracked": job2["fed"], "source": "CameraTrajectory.txt"}
+    rep = convert.tracking(res, job2["fed"])
+    check(rep["frames"] == 4 and rep["tracked_frames"] == 4 and "first_lost_frame" not in rep, rep)
     # Bad input is a RunnerError, not a traceback.
     try:
         convert.prepare(seq, cal, {"sensor": "stereo"}, os.path.join(root, "w4"))
