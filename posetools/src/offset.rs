@@ -19,8 +19,10 @@
 //!    `ρ(j) = corr_k(ω_est(t_k), ω_gt(t_{k+j}))` over the samples both define;
 //!    the best lag is refined by a parabola through `ρ(j−1), ρ(j), ρ(j+1)`:
 //!    `o_coarse = h·(j + (ρ₋ − ρ₊) / (2(ρ₋ − 2ρ₀ + ρ₊)))`.
-//! 2. **Fine — aligned ATE.** `f(o)` = rmse of the translation APE after
-//!    Umeyama alignment (Sim3, or SE3 when the evaluation aligns SE3), the
+//! 2. **Fine — aligned ATE.** `f(o)` = rmse of the translation APE with each
+//!    window of the estimate (~[`FINE_WINDOW`] = 10 s, at least
+//!    [`MIN_WINDOW_POSES`] poses, [`fine_windows`]) aligned on its own by
+//!    Umeyama (Sim3, or SE3 when the evaluation aligns SE3), the
 //!    ground truth *interpolated* at `t + o` ([`SyncMethod::Interpolate`]:
 //!    re-associated at every `o`, so `f` is continuous in `o`, which nearest
 //!    matching is not). The estimate poses used are fixed for the whole search
@@ -37,6 +39,10 @@
 //! deviation of either track's angular speed is below [`MIN_OMEGA_STD`]
 //! (0.5 °/s), or when the best correlation is below [`MIN_CORRELATION`]
 //! (0.5), or when the best lag lies on the search bound (widen `auto:MAX_S`).
+//! The fine stage refuses only when the aligned ATE is undefined over its
+//! whole bracket (fewer than 3 poses stay matched there, or a window's poses
+//! cannot be aligned: no spatial extent, collinear); its message names the
+//! bracket and the reason.
 
 use std::fmt;
 use std::str::FromStr;
@@ -358,47 +364,108 @@ pub fn coarse(gt: &Track, est: &Track, max: f64) -> Result<(f64, f64, f64), Offs
 /// Window length of the fine stage's piecewise alignment (seconds).
 pub const FINE_WINDOW: f64 = 10.0;
 
-/// The fine stage's objective: the rmse of the ATE with each [`FINE_WINDOW`]
-/// of the estimate aligned on its own (Umeyama), the ground truth
-/// interpolated at `t + o`, on the fixed estimate subset `est`.
-fn aligned_rmse(gt: &Track, est: &Track, o: f64, with_scale: bool) -> f64 {
+/// Fewest poses a window of the fine stage's piecewise alignment holds: a
+/// shorter window (a ground-truth gap can leave a window nearly or wholly
+/// empty) is merged into its neighbour (see [`fine_windows`]).
+pub const MIN_WINDOW_POSES: usize = 10;
+
+/// The windows of the fine stage's piecewise alignment, as index ranges of the
+/// fixed estimate subset `est` (its poses are matched at every offset of the
+/// search, so one partition serves every offset): `est`'s span cut into
+/// `max(1, ⌊span / FINE_WINDOW⌋)` equal lengths of time, each consecutive run
+/// of them closed into a window once it holds at least [`MIN_WINDOW_POSES`]
+/// poses whose positions are not degenerate (not all coincident or
+/// collinear, so Umeyama has a unique answer); a remainder that never gets
+/// there joins the last window. Without the merge, a window inside a long
+/// ground-truth gap (TUM fr2/desk has one of 12 s) held no pose, its
+/// alignment failed and the ATE was undefined at every offset.
+fn fine_windows(est: &Track, with_scale: bool) -> Vec<std::ops::Range<usize>> {
+    let n = est.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let t0 = est.stamps[0];
+    let span = est.stamps[n - 1] - t0;
+    let pieces = ((span / FINE_WINDOW).floor() as usize).max(1);
+    let usable = |r: &std::ops::Range<usize>| {
+        r.len() >= MIN_WINDOW_POSES
+            && umeyama(
+                &est.positions[r.clone()],
+                &est.positions[r.clone()],
+                with_scale,
+            )
+            .is_ok()
+    };
+    let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+    let mut start = 0;
+    for w in 0..pieces {
+        let end = if w + 1 == pieces {
+            n
+        } else {
+            let limit = t0 + (w + 1) as f64 * span / pieces as f64;
+            est.stamps.partition_point(|&t| t < limit)
+        };
+        if usable(&(start..end)) {
+            out.push(start..end);
+            start = end;
+        }
+    }
+    if start < n {
+        match out.last_mut() {
+            Some(last) => last.end = n,
+            None => out.push(0..n),
+        }
+    }
+    out
+}
+
+/// The fine stage's objective: the rmse of the ATE with each window of
+/// [`fine_windows`] aligned on its own (Umeyama), the ground truth
+/// interpolated at `t + o`, on the fixed estimate subset `est`. `Err`: why it
+/// is undefined at `o`.
+fn aligned_rmse(
+    gt: &Track,
+    est: &Track,
+    windows: &[std::ops::Range<usize>],
+    o: f64,
+    with_scale: bool,
+) -> Result<f64, String> {
     let opts = SyncOptions {
         method: SyncMethod::Interpolate,
         max_diff: 1e6,
         offset: o,
         max_gap: None,
     };
-    let Ok(a) = associate(gt, est, &opts) else {
-        return f64::INFINITY;
-    };
-    let n = a.len();
-    let t0 = a.estimate.stamps[0];
-    let span = a.estimate.stamps[n - 1] - t0;
-    let windows = ((span / FINE_WINDOW).floor() as usize).max(1);
+    let a = associate(gt, est, &opts).map_err(|e| e.to_string())?;
+    if a.len() != est.len() {
+        // Not reached for the subset of `fine_subset` (every pose matches).
+        return Err(format!(
+            "{} of the {} estimate poses match the ground truth",
+            a.len(),
+            est.len()
+        ));
+    }
     let mut sse = 0.0;
-    let mut start = 0;
-    for w in 0..windows {
-        let end = if w + 1 == windows {
-            n
-        } else {
-            let limit = t0 + (w + 1) as f64 * span / windows as f64;
-            a.estimate.stamps.partition_point(|&t| t < limit)
-        };
+    for r in windows {
         let (src, dst) = (
-            &a.estimate.positions[start..end],
-            &a.reference.positions[start..end],
+            &a.estimate.positions[r.clone()],
+            &a.reference.positions[r.clone()],
         );
-        let Ok(tf) = umeyama(src, dst, with_scale) else {
-            return f64::INFINITY;
-        };
+        let tf = umeyama(src, dst, with_scale).map_err(|e| {
+            format!(
+                "the alignment of the {} poses from {:.3} to {:.3} s fails: {e}",
+                r.len(),
+                est.stamps[r.start],
+                est.stamps[r.end - 1]
+            )
+        })?;
         sse += src
             .iter()
             .zip(dst)
             .map(|(p, q)| (tf.apply_point(p) - q).norm_squared())
             .sum::<f64>();
-        start = end;
     }
-    (sse / n as f64).sqrt()
+    Ok((sse / est.len() as f64).sqrt())
 }
 
 /// The estimate poses the fine stage uses for every offset of `[lo, hi]`: those
@@ -439,26 +506,36 @@ pub fn estimate(
     }
     let (c, correlation, h) = coarse(gt, est, max)?;
     let w = (4.0 * h).max(0.05);
-    let keep = fine_subset(gt, est, c - w, c + w);
+    let (lo, hi) = (c - w, c + w);
+    let keep = fine_subset(gt, est, lo, hi);
     if keep.len() < 3 {
-        return Err(OffsetError::Other(
-            "fewer than 3 estimate poses overlap the ground truth".into(),
-        ));
+        return Err(OffsetError::Other(format!(
+            "the aligned ATE is undefined over the offsets {lo:+.4} … {hi:+.4} s (around the \
+             coarse offset {c:+.4} s): only {} estimate poses stay inside the ground truth's \
+             span and out of its gaps (> 4 median intervals) at every offset of that range, 3 \
+             needed",
+            keep.len()
+        )));
     }
     let sub = est.select(&keep);
-    let f = |o: f64| aligned_rmse(gt, &sub, o, with_scale);
+    let windows = fine_windows(&sub, with_scale);
+    let f = |o: f64| aligned_rmse(gt, &sub, &windows, o, with_scale).unwrap_or(f64::INFINITY);
     const SCAN: usize = 21;
     let xs: Vec<f64> = (0..SCAN)
-        .map(|i| c - w + 2.0 * w * i as f64 / (SCAN - 1) as f64)
+        .map(|i| lo + 2.0 * w * i as f64 / (SCAN - 1) as f64)
         .collect();
     let fs: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
     let best = (0..SCAN)
         .min_by(|&a, &b| fs[a].total_cmp(&fs[b]))
         .unwrap_or(SCAN / 2);
     if !fs[best].is_finite() {
-        return Err(OffsetError::Other(
-            "the aligned ATE is undefined around the coarse offset".into(),
-        ));
+        let why = aligned_rmse(gt, &sub, &windows, c, with_scale)
+            .err()
+            .unwrap_or_else(|| "the alignment fails".into());
+        return Err(OffsetError::Other(format!(
+            "the aligned ATE is undefined over the offsets {lo:+.4} … {hi:+.4} s (around the \
+             coarse offset {c:+.4} s): {why}"
+        )));
     }
     let (mut a, mut b) = (xs[best.saturating_sub(1)], xs[(best + 1).min(SCAN - 1)]);
     // Golden-section search on [a, b].
@@ -735,5 +812,221 @@ mod data_tests {
             let e = estimate(&gt, &shifted(&est, d), 1.0, true).expect("offset");
             assert!((e.value + d).abs() < 0.002, "shift {d}: {e:?}");
         }
+    }
+}
+
+#[cfg(test)]
+mod desk_tests {
+    //! A track shaped like TUM fr2/desk with ORB-SLAM2 RGB-D (evo's test data
+    //! `fr2_desk_groundtruth.txt` / `fr2_desk_ORB.txt`), generated from a fixed
+    //! seed: 99 s of slow desk motion, mostly translational; the ground truth
+    //! at 100 Hz with ~200 short gaps, a few long ones and one of 12 s (which
+    //! left a whole window of the fine stage's piecewise alignment empty, so
+    //! the aligned ATE was undefined at every offset), one duplicate stamp; the
+    //! estimate at 30 Hz with jitter and dropped frames, its last stamp after
+    //! the ground truth's end, and a true offset of 0.
+    use super::*;
+    use nalgebra::Vector3;
+    use rand::{Rng, SeedableRng};
+
+    const T0: f64 = 1_311_868_163.87;
+    const SPAN: f64 = 99.4;
+
+    /// The true pose at `t` (seconds after T0): sums of slow sinusoids,
+    /// ~0.1 m/s and a few °/s.
+    fn truth(t: f64) -> (Vector3<f64>, UnitQuaternion<f64>) {
+        let s = |a: f64, period: f64, phase: f64| {
+            a * (std::f64::consts::TAU * t / period + phase).sin()
+        };
+        let p = Vector3::new(
+            s(0.6, 41.0, 0.0) + s(0.08, 6.3, 1.0) + s(0.02, 2.1, 0.3),
+            s(0.4, 29.0, 1.2) + s(0.06, 4.7, 2.0) + s(0.015, 1.7, 0.9),
+            1.4 + s(0.1, 17.0, 0.4) + s(0.02, 3.1, 2.5),
+        );
+        let yaw = s(0.35, 37.0, 0.5) + s(0.04, 5.3, 1.1) + s(0.01, 1.9, 0.2);
+        let pitch = s(0.06, 13.0, 2.2) + s(0.015, 3.7, 0.7);
+        let roll = s(0.03, 9.0, 1.9) + s(0.01, 2.9, 0.1);
+        (p, UnitQuaternion::from_euler_angles(roll, pitch, yaw))
+    }
+
+    fn desk() -> (Track, Track) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2026);
+        // Ground truth: 100 Hz, ±0.3 ms jitter; gaps (dropped runs).
+        let n = (SPAN / 0.01) as usize;
+        let mut drop = vec![false; n + 1];
+        for _ in 0..240 {
+            let a = rng.random_range(0..n);
+            let len = rng.random_range(3..7);
+            drop[a..(a + len).min(n)].iter_mut().for_each(|d| *d = true);
+        }
+        for (start, secs) in [
+            (8.0, 0.31),
+            (21.0, 0.76),
+            (33.5, 1.42),
+            (47.0, 2.22),
+            (55.0, 12.0),
+        ] {
+            let a = (start / 0.01) as usize;
+            drop[a..a + (secs / 0.01) as usize]
+                .iter_mut()
+                .for_each(|d| *d = true);
+        }
+        let mut gt = Track::new();
+        for (k, &dropped) in drop.iter().enumerate() {
+            if dropped && k > 0 && k < n {
+                continue;
+            }
+            let t = k as f64 * 0.01 + rng.random_range(-0.0003..0.0003);
+            let (p, q) = truth(t);
+            gt.push(T0 + t, p, q);
+            if k == n / 2 + 37 {
+                gt.push(T0 + t, p, q); // one duplicate stamp
+            }
+        }
+        // Estimate: 30 Hz from 0.5 s in, ±3 ms jitter, 4 % dropped frames, the
+        // last stamp 25 ms after the ground truth's end; an SE3 away, with a
+        // smooth drift (~1 cm) and per-pose noise (±3 mm, ±0.2°).
+        let tf = crate::Sim3::new(
+            UnitQuaternion::from_euler_angles(0.3, -0.2, 1.7),
+            Vector3::new(0.4, -1.2, 0.8),
+            1.0,
+        );
+        let (mut drift, mut rate) = (Vector3::zeros(), Vector3::zeros());
+        let mut est = Track::new();
+        let frames = ((SPAN - 0.5) * 30.0) as usize;
+        for k in 0..=frames {
+            let last = k == frames;
+            if !last && k > 0 && rng.random_range(0.0..1.0) < 0.04 {
+                continue;
+            }
+            let t = if last {
+                gt.stamps[gt.len() - 1] - T0 + 0.025
+            } else {
+                0.5 + k as f64 / 30.0 + rng.random_range(-0.003..0.003)
+            };
+            let (p, q) = truth(t);
+            let mut n3 = |a: f64| {
+                Vector3::new(
+                    rng.random_range(-a..a),
+                    rng.random_range(-a..a),
+                    rng.random_range(-a..a),
+                )
+            };
+            rate += n3(2e-7);
+            drift += rate;
+            let p = tf.apply_point(&p) + drift + n3(0.003);
+            let e = n3(0.0035);
+            let q = tf.rotation * q * UnitQuaternion::from_euler_angles(e.x, e.y, e.z);
+            est.push(T0 + t, p, q);
+        }
+        (gt, est)
+    }
+
+    fn shifted(t: &Track, delta: f64) -> Track {
+        let mut s = t.clone();
+        s.shift_time(delta);
+        s
+    }
+
+    #[test]
+    fn the_generated_track_has_the_real_ones_shape() {
+        let (gt, est) = desk();
+        assert!((gt.stamps[gt.len() - 1] - gt.stamps[0] - SPAN).abs() < 0.01);
+        assert_eq!(gt.stamps.windows(2).filter(|w| w[1] == w[0]).count(), 1);
+        let gaps: Vec<f64> = gt
+            .stamps
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|d| *d > 0.04)
+            .collect();
+        assert!(gaps.len() > 150, "{} gaps", gaps.len());
+        assert!(gaps.iter().any(|d| *d > 11.9), "a 12 s gap");
+        assert!((2700..2900).contains(&est.len()), "{}", est.len());
+        let outside = est
+            .stamps
+            .iter()
+            .filter(|&&t| t < gt.stamps[0] || t > gt.stamps[gt.len() - 1])
+            .count();
+        assert_eq!(outside, 1);
+    }
+
+    #[test]
+    fn recovers_known_shifts_of_a_desk_track() {
+        let (gt, est) = desk();
+        for scale in [false, true] {
+            for d in [-0.5, -0.3, -0.1, -0.02, 0.0, 0.02, 0.1, 0.3, 0.5] {
+                let e = estimate(&gt, &shifted(&est, d), 1.0, scale)
+                    .unwrap_or_else(|e| panic!("shift {d}, sim3 {scale}: {e}"));
+                assert!(
+                    (e.value + d).abs() < 0.002,
+                    "shift {d}, sim3 {scale}: {e:?}"
+                );
+            }
+        }
+    }
+
+    /// Unshifted, the value found is (to 1 %) the minimum of the estimator's
+    /// own criterion — the aligned ATE of its fixed pose set and windows —
+    /// over a 1 ms grid spanning the fine stage's bracket.
+    #[test]
+    fn the_unshifted_desk_offset_minimises_the_aligned_ate_on_a_1_ms_grid() {
+        let (gt, est) = desk();
+        for scale in [false, true] {
+            let e = estimate(&gt, &est, 1.0, scale).expect("offset");
+            assert!(e.value.abs() < 0.002, "{e:?}");
+            let (_, _, h) = coarse(&gt, &est, 1.0).expect("coarse");
+            let w = (4.0 * h).max(0.05);
+            let (lo, hi) = (e.coarse - w, e.coarse + w);
+            let sub = est.select(&fine_subset(&gt, &est, lo, hi));
+            let windows = fine_windows(&sub, scale);
+            let f = |o: f64| aligned_rmse(&gt, &sub, &windows, o, scale).expect("defined");
+            let steps = ((hi - lo) / 0.001).floor() as usize;
+            let min = (0..=steps)
+                .map(|k| f(lo + k as f64 * 0.001))
+                .fold(f64::INFINITY, f64::min);
+            assert!(e.fine_rmse <= 1.01 * min, "{e:?}, grid minimum {min}");
+            assert!((f(e.value) - e.fine_rmse).abs() < 1e-12);
+        }
+    }
+
+    /// A refusal of the fine stage names the offsets it tried and why: an
+    /// estimate that turns in place (the coarse stage has its rotation) but
+    /// has no spatial extent cannot be aligned at any offset.
+    #[test]
+    fn a_fine_stage_refusal_names_the_range_and_the_reason() {
+        let (gt, est) = desk();
+        let mut still = est.clone();
+        still
+            .positions
+            .iter_mut()
+            .for_each(|p| *p = Vector3::zeros());
+        let e = estimate(&gt, &still, 1.0, true).expect_err("refuses");
+        let msg = e.to_string();
+        assert!(
+            msg.contains("over the offsets -0.0") && msg.contains(" … +0.0"),
+            "{msg}"
+        );
+        assert!(msg.contains("coarse offset"), "{msg}");
+        assert!(msg.contains("no spatial extent"), "{msg}");
+    }
+
+    /// Every window of the fine stage holds enough poses to be aligned, also
+    /// where the 12 s gap of the ground truth leaves one of the equal time
+    /// pieces empty.
+    #[test]
+    fn no_fine_window_is_empty_across_a_long_ground_truth_gap() {
+        let (gt, est) = desk();
+        let sub = est.select(&fine_subset(&gt, &est, -0.05, 0.05));
+        let windows = fine_windows(&sub, false);
+        assert!(windows.len() >= 6, "{windows:?}");
+        assert_eq!(windows[0].start, 0);
+        assert_eq!(windows[windows.len() - 1].end, sub.len());
+        for w in windows.windows(2) {
+            assert_eq!(w[0].end, w[1].start);
+        }
+        assert!(
+            windows.iter().all(|r| r.len() >= MIN_WINDOW_POSES),
+            "{windows:?}"
+        );
     }
 }
