@@ -369,8 +369,8 @@ pub fn run(o: &DemoOptions, say: &(dyn Fn(&str) + Sync)) -> anyhow::Result<DemoO
     let md = format!(
         "# evalctl demo: {} / {}\n\nMedian [min–max] over trials, ranked by median M3 \
          (u1 = 1 cm, u2 = 10 cm).\n\n{}",
-        o.dataset,
-        o.sequence,
+        crate::report::format::markdown::esc(&o.dataset),
+        crate::report::format::markdown::esc(&o.sequence),
         markdown_table(&rows)
     );
     let summary = report_dir.join("summary.md");
@@ -635,7 +635,14 @@ fn cells(rows: &[Row]) -> Vec<Vec<String>> {
 pub fn markdown_table(rows: &[Row]) -> String {
     let c = cells(rows);
     let mut out = String::new();
+    use crate::report::format::markdown::esc;
     for (n, line) in c.iter().enumerate() {
+        // Column 1 is the algorithm's name; the others are evalctl's own text.
+        let line: Vec<String> = line
+            .iter()
+            .enumerate()
+            .map(|(i, s)| if i == 1 { esc(s) } else { s.clone() })
+            .collect();
         out.push_str(&format!("| {} |\n", line.join(" | ")));
         if n == 0 {
             out.push_str(&format!("|{}\n", "---|".repeat(line.len())));
@@ -643,7 +650,11 @@ pub fn markdown_table(rows: &[Row]) -> String {
     }
     for r in rows {
         let states: Vec<String> = r.states.iter().map(|(s, n)| format!("{s} ×{n}")).collect();
-        out.push_str(&format!("\n{}: {}", r.algorithm, states.join(", ")));
+        out.push_str(&format!(
+            "\n{}: {}",
+            esc(&r.algorithm),
+            esc(&states.join(", "))
+        ));
     }
     out.push('\n');
     out

@@ -115,6 +115,7 @@ pub fn trend_text(t: &[TrendPoint]) -> String {
 
 /// The nightly section of `report.md`.
 pub fn render_markdown(c: &Comparison) -> String {
+    use super::format::markdown::esc;
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -132,10 +133,14 @@ pub fn render_markdown(c: &Comparison) -> String {
         100.0 * c.thresholds.m1_drop
     );
     for e in &c.step_errors {
-        let _ = writeln!(o, "- step problem: {e}");
+        let _ = writeln!(o, "- step problem: {}", esc(e));
     }
     if !c.missing.is_empty() {
-        let _ = writeln!(o, "- cells gone since last night: {}", c.missing.join(", "));
+        let _ = writeln!(
+            o,
+            "- cells gone since last night: {}",
+            esc(&c.missing.join(", "))
+        );
     }
     let _ = writeln!(
         o,
@@ -146,9 +151,9 @@ pub fn render_markdown(c: &Comparison) -> String {
         let _ = writeln!(
             o,
             "| {}/{}/{} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            x.dataset,
-            x.sequence,
-            x.algorithm,
+            esc(&x.dataset),
+            esc(&x.sequence),
+            esc(&x.algorithm),
             opt(x.now.m3, 3),
             signed(x.delta_m3, 3),
             opt(x.now.ate_rmse, 4),

@@ -3,12 +3,22 @@
 
 use crate::report::{MetricId, Report};
 
-/// Quote a field when it holds a comma, a quote or a line break (RFC 4180).
-fn field(s: &str) -> String {
+/// A text field (a name, a path, a state, a message; never a number: those
+/// are written by [`num`] as they are, `-0.5` included): quoted when it holds
+/// a comma, a quote or a line break (RFC 4180), and prefixed with `'` when it
+/// starts with `=`, `+`, `-`, `@`, a tab or a carriage return, which a
+/// spreadsheet would read as the start of a formula (CSV injection, OWASP's
+/// rule). The prefixed value shows in a spreadsheet as the text it was.
+pub fn field(s: &str) -> String {
+    let s = if s.starts_with(['=', '+', '-', '@', '\t', '\r']) {
+        format!("'{s}")
+    } else {
+        s.to_string()
+    };
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
-        s.to_string()
+        s
     }
 }
 

@@ -28,7 +28,13 @@ const PREAMBLE: &str = r"\makeatletter
 \makeatother
 ";
 
-/// Escape LaTeX's special characters.
+/// Text (a name, a message) as LaTeX that typesets it literally: the ten
+/// specials by their commands (`\textbackslash{}`, `\textasciitilde{}`,
+/// `\textasciicircum{}`, `\&` `\%` `\$` `\#` `\_` `\{` `\}`), `<` `>` `|` by
+/// `\textless{}` `\textgreater{}` `\textbar{}` (in the default OT1 encoding
+/// they would print as ¡ ¿ —), and line breaks as spaces (a blank line would
+/// end the paragraph inside a tabular, and a newline would end the `%` comment
+/// the report's name is written in, turning the rest into LaTeX).
 pub fn esc(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
@@ -39,6 +45,10 @@ pub fn esc(s: &str) -> String {
                 o.push(c);
             }
             '~' => o.push_str("\\textasciitilde{}"),
+            '<' => o.push_str("\\textless{}"),
+            '>' => o.push_str("\\textgreater{}"),
+            '|' => o.push_str("\\textbar{}"),
+            '\n' | '\r' => o.push(' '),
             '^' => o.push_str("\\textasciicircum{}"),
             '–' => o.push_str("--"),
             '—' => o.push_str("---"),

@@ -5,9 +5,43 @@ use std::fmt::Write;
 use super::{cell_text, rank_text, run_value_text};
 use crate::report::{MetricId, Report};
 
-/// Escape the characters that break a Markdown table cell.
-fn esc(s: &str) -> String {
-    s.replace('|', "\\|").replace('\n', " ")
+/// Text (a name, a path, a message) as Markdown that shows it literally, also
+/// in a table cell: HTML's specials become entities (`<img …>` and
+/// `</script>` show as text in a viewer that renders HTML), the characters of
+/// Markdown's inline syntax and the cell separator `|` are backslash-escaped
+/// (so a name cannot open a link, emphasis, strike-through or a code span,
+/// nor split a cell), and line breaks become spaces (a table row is one
+/// line). `_` stays: GFM does not emphasise inside a word, and names like
+/// `fr1_xyz` stay readable in the file.
+pub fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '\\' | '|' | '`' | '*' | '[' | ']' | '~' => {
+                o.push('\\');
+                o.push(c);
+            }
+            '\r' | '\n' => o.push(' '),
+            _ => o.push(c),
+        }
+    }
+    o
+}
+
+/// A run key as a code span when it is plain (what evalctl writes), else as
+/// escaped text (a code span would show escapes literally).
+fn key_text(k: &str) -> String {
+    if !k.is_empty()
+        && k.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | ':' | '/'))
+    {
+        format!("`{k}`")
+    } else {
+        esc(k)
+    }
 }
 
 /// One table of cells; dataset-wide tables add the coverage column.
@@ -42,12 +76,12 @@ pub fn render(r: &Report) -> String {
     let _ = writeln!(o, "# Report {}\n", esc(&r.name));
     let _ = writeln!(
         o,
-        "Generated {} from `{}`{}. Cells: median [min–max] over trials; rows ranked by median M3.\n",
+        "Generated {} from {}{}. Cells: median [min–max] over trials; rows ranked by median M3.\n",
         r.generated_at,
-        r.results.display(),
+        key_text(&r.results.display().to_string()),
         r.dataset_filter
             .as_ref()
-            .map(|d| format!(", dataset {d}"))
+            .map(|d| format!(", dataset {}", esc(d)))
             .unwrap_or_default()
     );
     if let Some(n) = &r.nightly {
@@ -90,7 +124,7 @@ pub fn render(r: &Report) -> String {
             esc(&run.sequence),
             esc(&run.algorithm),
             run.trial.to_string(),
-            format!("`{}`", esc(&run.run_key)),
+            key_text(&run.run_key),
             esc(&run.state),
         ];
         row.extend(
