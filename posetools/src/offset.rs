@@ -318,8 +318,9 @@ pub fn coarse(gt: &Track, est: &Track, max: f64) -> Result<(f64, f64, f64), Offs
     let (sg, se) = (std_of(&wg), std_of(&we));
     if sg < MIN_OMEGA_STD || se < MIN_OMEGA_STD {
         return Err(OffsetError::TooLittleRotation(format!(
-            "the motion has too little rotation to decide (angular-speed standard deviation: \
-             ground truth {:.2} °/s, estimate {:.2} °/s; at least {:.1} °/s needed)",
+            "the motion has too little rotation to decide any offset within ±{max} s \
+             (angular-speed standard deviation: ground truth {:.2} °/s, estimate {:.2} °/s; at \
+             least {:.1} °/s needed)",
             sg.to_degrees(),
             se.to_degrees(),
             MIN_OMEGA_STD.to_degrees()
@@ -340,8 +341,10 @@ pub fn coarse(gt: &Track, est: &Track, max: f64) -> Result<(f64, f64, f64), Offs
         })?;
     if r0 < MIN_CORRELATION {
         return Err(OffsetError::TooLittleRotation(format!(
-            "the angular-speed profiles of the two tracks do not match (best correlation {r0:.2} \
-             < {MIN_CORRELATION}): too little or too different rotation to decide"
+            "the angular-speed profiles of the two tracks do not match at any offset within \
+             ±{max} s (best correlation {r0:.2} < {MIN_CORRELATION}, at {:+.4} s): too little or \
+             too different rotation to decide",
+            (best as f64 - jmax as f64) * h
         )));
     }
     if best == 0 || best + 1 == rho.len() {
@@ -597,6 +600,10 @@ mod tests {
         let e = estimate(&gt, &est, 1.0, true).expect_err("refuses");
         assert!(matches!(e, OffsetError::TooLittleRotation(_)), "{e}");
         assert!(e.to_string().contains("too little rotation"), "{e}");
+        assert!(
+            e.to_string().contains("within ±1 s"),
+            "names the range: {e}"
+        );
     }
 }
 
