@@ -996,6 +996,80 @@ mod desk_tests {
         }
     }
 
+    /// The keyframes of a monocular run (as `fr2_desk_ORB_kf_mono.txt`: ~150
+    /// poses, median 0.37 s apart, gaps up to 3 s, a scale away): Sim3 finds
+    /// the shift from a few poses per window.
+    #[test]
+    fn recovers_known_shifts_of_desk_keyframes_with_sim3() {
+        let (gt, est) = desk();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(157);
+        let (mut keep, mut next) = (Vec::new(), est.stamps[0] + 6.0);
+        for (i, &t) in est.stamps.iter().enumerate() {
+            if t >= next {
+                keep.push(i);
+                let gap = if rng.random_range(0.0..1.0) < 0.08 {
+                    rng.random_range(1.5..3.2)
+                } else {
+                    rng.random_range(0.03..0.6)
+                };
+                next = t + gap;
+            }
+        }
+        let mut kf = est.select(&keep);
+        kf.positions.iter_mut().for_each(|p| *p *= 0.45);
+        assert!((120..220).contains(&kf.len()), "{}", kf.len());
+        for d in [-0.5, -0.1, 0.0, 0.1, 0.5] {
+            let e = estimate(&gt, &shifted(&kf, d), 1.0, true)
+                .unwrap_or_else(|e| panic!("shift {d}: {e}"));
+            assert!((e.value + d).abs() < 0.002, "shift {d}: {e:?}");
+        }
+    }
+
+    /// evo's own fr2/desk files, when a directory holding them is given
+    /// (`EVALCTL_EVO_DATA` = evo's source distribution's `test/data`; not
+    /// downloaded by the test): both estimates get an offset whose aligned
+    /// ATE is the minimum of the 1 ms grid over the bracket to 1 %.
+    #[test]
+    fn evos_fr2_desk_files_when_present() {
+        let Some(dir) = std::env::var_os("EVALCTL_EVO_DATA") else {
+            eprintln!("skipped: EVALCTL_EVO_DATA (evo's test/data directory) is not set");
+            return;
+        };
+        let dir = std::path::PathBuf::from(dir);
+        let read = |f: &str| {
+            crate::io::tum::read(&dir.join(f))
+                .unwrap_or_else(|e| panic!("{f}: {e}"))
+                .track
+        };
+        let gt = read("fr2_desk_groundtruth.txt");
+        for (f, scale) in [
+            ("fr2_desk_ORB.txt", false),
+            ("fr2_desk_ORB_kf_mono.txt", true),
+        ] {
+            let est = read(f);
+            for max in [0.05, 0.2, 0.5, 1.0, 2.0] {
+                let e = estimate(&gt, &est, max, scale).unwrap_or_else(|e| panic!("{f}: {e}"));
+                assert!(e.value.abs() < 0.01, "{f}: {e:?}");
+            }
+            let e = estimate(&gt, &est, 1.0, scale).expect("offset");
+            let (_, _, h) = coarse(&gt, &est, 1.0).expect("coarse");
+            let w = (4.0 * h).max(0.05);
+            let (lo, hi) = (e.coarse - w, e.coarse + w);
+            let sub = est.select(&fine_subset(&gt, &est, lo, hi));
+            let windows = fine_windows(&sub, scale);
+            let f_at = |o: f64| aligned_rmse(&gt, &sub, &windows, o, scale).expect("defined");
+            let min = (0..=((hi - lo) / 0.001).floor() as usize)
+                .map(|k| f_at(lo + k as f64 * 0.001))
+                .fold(f64::INFINITY, f64::min);
+            eprintln!(
+                "{f}: {:+.3} ms, {:.7} m (1 ms grid minimum {min:.7} m)",
+                e.value * 1e3,
+                e.fine_rmse
+            );
+            assert!(e.fine_rmse <= 1.01 * min, "{f}: {e:?}, grid minimum {min}");
+        }
+    }
+
     /// A refusal of the fine stage names the offsets it tried and why: an
     /// estimate that turns in place (the coarse stage has its rotation) but
     /// has no spatial extent cannot be aligned at any offset.
