@@ -742,3 +742,35 @@ mod tests {
         assert!(Spread::of(&[f64::NAN]).is_none());
     }
 }
+
+#[cfg(test)]
+mod hostile_names {
+    use super::*;
+
+    /// An algorithm's name is text in summary.md: no HTML, no extra cell.
+    #[test]
+    fn the_summary_escapes_algorithm_names() {
+        let names = ["<img src=x onerror=alert(1)>", "a|b", "x\ny"];
+        let rows: Vec<Row> = names
+            .iter()
+            .map(|n| Row {
+                algorithm: n.to_string(),
+                rank: Some(1),
+                runs: 1,
+                analysed: 1,
+                states: BTreeMap::from([("analysed".to_string(), 1)]),
+                metrics: BTreeMap::new(),
+            })
+            .collect();
+        let md = markdown_table(&rows);
+        assert!(!md.contains("<img") && !md.contains("a|b"), "{md}");
+        assert!(md.contains("&lt;img src=x onerror=alert(1)&gt;") && md.contains("a\\|b"));
+        assert!(md.contains("x y") && !md.contains("x\ny"), "{md}");
+        let cells: Vec<usize> = md
+            .lines()
+            .filter(|l| l.starts_with('|'))
+            .map(|l| l.replace("\\|", "").matches('|').count())
+            .collect();
+        assert!(cells.windows(2).all(|w| w[0] == w[1]), "{md}");
+    }
+}
