@@ -274,3 +274,53 @@ pub fn render_html(c: &Comparison) -> String {
     o.push_str("</tbody></table>\n");
     o
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Names in the nightly section are text: no HTML, no extra cell.
+    #[test]
+    fn the_nightly_markdown_escapes_names() {
+        let h = "<img src=x onerror=alert(1)>|x";
+        let snap = CellSnapshot {
+            dataset: h.into(),
+            sequence: h.into(),
+            algorithm: h.into(),
+            runs: 1,
+            analysed: 1,
+            states: BTreeMap::new(),
+            m3: Some(3.0),
+            ate_rmse: Some(0.1),
+            m1: Some(0.5),
+        };
+        let c = Comparison {
+            night: "n2".into(),
+            previous_night: Some("n1".into()),
+            thresholds: Thresholds::default(),
+            cells: vec![CellChange {
+                dataset: h.into(),
+                sequence: h.into(),
+                algorithm: h.into(),
+                now: snap,
+                previous: None,
+                delta_m3: None,
+                delta_ate_rmse: None,
+                delta_m1: None,
+                regressions: vec![],
+                trend: vec![],
+            }],
+            missing: vec![h.into()],
+            regressions: 0,
+            step_errors: vec![format!("run {h} failed")],
+        };
+        let md = render_markdown(&c);
+        assert!(!md.contains("<img"), "{md}");
+        assert!(
+            md.contains("&lt;img src=x onerror=alert(1)&gt;\\|x"),
+            "{md}"
+        );
+        let row = md.lines().find(|l| l.contains("| 3.000 |")).expect("row");
+        assert_eq!(row.replace("\\|", "").matches('|').count(), 10, "{row}");
+    }
+}
