@@ -369,8 +369,8 @@ pub fn run(o: &DemoOptions, say: &(dyn Fn(&str) + Sync)) -> anyhow::Result<DemoO
     let md = format!(
         "# evalctl demo: {} / {}\n\nMedian [min–max] over trials, ranked by median M3 \
          (u1 = 1 cm, u2 = 10 cm).\n\n{}",
-        o.dataset,
-        o.sequence,
+        crate::report::format::markdown::esc(&o.dataset),
+        crate::report::format::markdown::esc(&o.sequence),
         markdown_table(&rows)
     );
     let summary = report_dir.join("summary.md");
@@ -635,7 +635,14 @@ fn cells(rows: &[Row]) -> Vec<Vec<String>> {
 pub fn markdown_table(rows: &[Row]) -> String {
     let c = cells(rows);
     let mut out = String::new();
+    use crate::report::format::markdown::esc;
     for (n, line) in c.iter().enumerate() {
+        // Column 1 is the algorithm's name; the others are evalctl's own text.
+        let line: Vec<String> = line
+            .iter()
+            .enumerate()
+            .map(|(i, s)| if i == 1 { esc(s) } else { s.clone() })
+            .collect();
         out.push_str(&format!("| {} |\n", line.join(" | ")));
         if n == 0 {
             out.push_str(&format!("|{}\n", "---|".repeat(line.len())));
@@ -643,7 +650,11 @@ pub fn markdown_table(rows: &[Row]) -> String {
     }
     for r in rows {
         let states: Vec<String> = r.states.iter().map(|(s, n)| format!("{s} ×{n}")).collect();
-        out.push_str(&format!("\n{}: {}", r.algorithm, states.join(", ")));
+        out.push_str(&format!(
+            "\n{}: {}",
+            esc(&r.algorithm),
+            esc(&states.join(", "))
+        ));
     }
     out.push('\n');
     out
@@ -729,5 +740,37 @@ mod tests {
         let s = Spread::of(&[4.0, f64::NAN, 1.0, 2.0, 3.0]).expect("some");
         assert_eq!((s.n, s.median), (4, 2.5));
         assert!(Spread::of(&[f64::NAN]).is_none());
+    }
+}
+
+#[cfg(test)]
+mod hostile_names {
+    use super::*;
+
+    /// An algorithm's name is text in summary.md: no HTML, no extra cell.
+    #[test]
+    fn the_summary_escapes_algorithm_names() {
+        let names = ["<img src=x onerror=alert(1)>", "a|b", "x\ny"];
+        let rows: Vec<Row> = names
+            .iter()
+            .map(|n| Row {
+                algorithm: n.to_string(),
+                rank: Some(1),
+                runs: 1,
+                analysed: 1,
+                states: BTreeMap::from([("analysed".to_string(), 1)]),
+                metrics: BTreeMap::new(),
+            })
+            .collect();
+        let md = markdown_table(&rows);
+        assert!(!md.contains("<img") && !md.contains("a|b"), "{md}");
+        assert!(md.contains("&lt;img src=x onerror=alert(1)&gt;") && md.contains("a\\|b"));
+        assert!(md.contains("x y") && !md.contains("x\ny"), "{md}");
+        let cells: Vec<usize> = md
+            .lines()
+            .filter(|l| l.starts_with('|'))
+            .map(|l| l.replace("\\|", "").matches('|').count())
+            .collect();
+        assert!(cells.windows(2).all(|w| w[0] == w[1]), "{md}");
     }
 }
