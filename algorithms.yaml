@@ -139,6 +139,18 @@ algorithms:
   # removed in issue 14: ORB-SLAM3 is the pyorbslam3 entries above, and its upstream build on
   # Debian 12 (Pangolin woven through System/Tracking/MapDrawer, Boost.Serialization, OpenSSL,
   # C++14) has no facts checked on a real tree yet; README "Docker images" says what it takes.
+  dso:
+    description: DSO (JakobEngel/dso, plain CMake, no Pangolin), monocular, no photometric calibration (mode 1), every frame tracked blocking, evalctl's headless main
+    sensor: mono
+    executors: [docker]
+    docker: {image: dso}
+    # DSO's own defaults (runners/dso takes mode, immature_density, point_density, min_frames,
+    # max_frames, min_opt_iterations, max_opt_iterations); mode 1: no photometric calibration.
+    parameters: {mode: 1}
+    timeout: {factor: 5, constant: 120}
+    ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
+    watchdog: {idle: 120}
+    limits: {memory: 4G, cpus: 2, pids: 512}
   lsd_slam:
     description: LSD-SLAM (lsd_slam_noros + g2o 2017, plain CMake, no ROS/viewer), monocular, every frame tracked blocking, evalctl's headless main
     sensor: mono
@@ -215,6 +227,14 @@ images:
         commit: f2e6f51cdc8d067655d90a78c06261378e07e8f3
         strip: ORB_SLAM2-f2e6f51cdc8d067655d90a78c06261378e07e8f3
         into: src/ORB_SLAM2
+  dso:
+    sources:
+      - name: dso
+        urls:
+          - https://github.com/JakobEngel/dso/archive/7b0c99f01d238f801c625beaff90240bcb007198.tar.gz
+        commit: 7b0c99f01d238f801c625beaff90240bcb007198
+        strip: dso-7b0c99f01d238f801c625beaff90240bcb007198
+        into: src/dso
   lsd_slam:
     sources:
       - name: lsd_slam_noros

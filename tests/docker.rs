@@ -627,7 +627,7 @@ fn sigkill_of_evalctl_leaves_orphans_that_the_next_start_removes_and_resumes() {
 fn runner_conversions_are_right_without_the_algorithms() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let mut ran = 0;
-    for algo in ["orb_slam2", "lsd_slam", "svo"] {
+    for algo in ["orb_slam2", "lsd_slam", "svo", "dso"] {
         let script = repo.join("runners").join(algo).join("test_convert.py");
         if !script.is_file() {
             continue;

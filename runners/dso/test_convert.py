@@ -1,0 +1,149 @@
+#!/usr/bin/env python3
+"""Conversion tests of the DSO runner, without DSO (run by tests/docker.rs)."""
+
+import os
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+
+import convert  # noqa: E402
+from evalctl_runner import RunnerError  # noqa: E402
+
+# TUM fr1's published calibration (datasets.yaml).
+CAL = {"width": 640, "height": 480, "fx": 517.306408, "fy": 516.469215, "cx": 318.643040, "cy": 255.313989,
+       "k1": 0.262383, "k2": -0.953104, "p1": -0.005358, "p2": 0.002628, "k3": 1.163314, "fps": 30.0}
+
+
+def check(cond, msg):
+    if not cond:
+        print("FAIL:", msg)
+        sys.exit(1)
+
+
+def refused(f, what):
+    try:
+        f()
+    except RunnerError:
+        return
+    check(False, f"{what} accepted")
+
+
+def test_camera_file():
+    # RadTan (DSO's name for k1 k2 p1 p2), the input size, crop, the output size; k3 apart.
+    text, k3 = convert.camera_file(CAL)
+    lines = text.splitlines()
+    check(lines == ["RadTan 517.306408 516.469215 318.64304 255.313989 0.262383 -0.953104 -0.005358 0.002628",
+                    "640 480", "crop", "640 480"], lines)
+    check(k3 == 1.163314, k3)
+    # No k3: DSO's own RadTan alone; a size off the multiples of 16 is cropped down.
+    text, k3 = convert.camera_file(dict(CAL, k3=0.0, width=650, height=490))
+    check(text.splitlines()[1:] == ["650 490", "crop", "640 480"] and k3 == 0.0, text)
+    # No distortion at all: Pinhole, no resampling when the size stays.
+    flat = dict(CAL, k1=0.0, k2=0.0, p1=0.0, p2=0.0, k3=0.0)
+    text, k3 = convert.camera_file(flat)
+    check(text == "Pinhole 517.306408 516.469215 318.64304 255.313989 0\n640 480\nnone\n640 480\n", text)
+    text, _ = convert.camera_file(dict(flat, width=752 + 8))
+    check(text.splitlines()[2:] == ["crop", "752 480"], text)
+    # Every number is read back by sscanf("%lf") as the same value.
+    text, _ = convert.camera_file(dict(CAL, fx=1.0 / 3.0 * 1500))
+    check(float(text.split()[1]) == 500.0, text)
+    refused(lambda: convert.camera_file(dict(CAL, width=48)), "a 48-pixel-wide camera")
+    refused(lambda: convert.camera_file(dict(CAL, cx=0.5, cy=0.5)), "a calibration DSO would read as relative")
+    refused(lambda: convert.camera_file(dict(CAL, fx=-1.0)), "a negative focal length")
+    refused(lambda: convert.camera_file(dict(CAL, k1=float("nan"))), "a NaN coefficient")
+    refused(lambda: convert.camera_file(dict(CAL, width=640.5)), "a fractional width")
+
+
+def test_inputs(d):
+    seq = os.path.join(d, "seq")
+    os.makedirs(seq)
+    with open(os.path.join(seq, "rgb.txt"), "w") as f:
+        f.write("# color images\n1305031102.211214 rgb/b.png\n1305031102.175304 rgb/a.png\n"
+                "1305031102.243211 rgb/c.png\n1305031102.275326 rgb/d.png\n")  # unsorted on purpose
+    work, calib = os.path.join(d, "work"), os.path.join(d, "calibration.yaml")
+    job = convert.prepare(seq, calib, CAL, {}, work)
+    camera = os.path.join(work, "camera.txt")
+    # DSO's defaults: only the camera file and k3 (fr1 has one).
+    check(job["argv"] == [convert.DRIVER, seq, camera, work, "--k3=1.163314"], job["argv"])
+    check(job["stamps"] == [1305031102.175304, 1305031102.211214, 1305031102.243211, 1305031102.275326],
+          job["stamps"])
+    with open(camera) as f:
+        check(f.read() == convert.camera_file(CAL)[0], "camera.txt written as camera_file says")
+    check(job["trajectory"] == os.path.join(work, "trajectory.txt"), job)
+    check(job["keyframes"] == os.path.join(work, "result.txt"), job)
+    check(job["status"] == os.path.join(work, "status.txt"), job)
+    job2 = convert.prepare(seq, calib, dict(CAL, k3=0.0),
+                           {"mode": 2, "immature_density": 600, "point_density": 800.0, "min_frames": 4,
+                            "max_frames": 6, "max_opt_iterations": 4, "min_opt_iterations": 1}, work)
+    check(job2["argv"][4:] == ["--mode=2", "--immature_density=600.0", "--point_density=800.0", "--min_frames=4",
+                               "--max_frames=6", "--min_opt_iterations=1", "--max_opt_iterations=4"], job2["argv"])
+    refused(lambda: convert.prepare(seq, calib, CAL, {"pacing": "realtime"}, work), "an unknown parameter")
+    refused(lambda: convert.prepare(seq, calib, CAL, {"mode": 0}, work), "mode 0 (needs a photometric calibration)")
+    refused(lambda: convert.prepare(seq, calib, CAL, {"mode": True}, work), "a boolean mode")
+    refused(lambda: convert.prepare(seq, calib, CAL, {"point_density": "many"}, work), "a non-numeric density")
+    refused(lambda: convert.prepare(seq, calib, CAL, {"immature_density": 0}, work), "a zero density")
+    refused(lambda: convert.prepare(seq, calib, CAL, {"max_frames": 6.5}, work), "a fractional max_frames")
+    refused(lambda: convert.prepare(seq, calib, CAL, {"min_frames": 1}, work), "min_frames 1")
+    refused(lambda: convert.prepare(seq, calib, CAL, {"min_frames": 8}, work), "min_frames above max_frames' 7")
+    empty = os.path.join(d, "empty")
+    os.makedirs(empty)
+    open(os.path.join(empty, "rgb.txt"), "w").close()
+    refused(lambda: convert.prepare(empty, calib, CAL, {}, work), "a sequence without frames")
+    refused(lambda: convert.prepare(os.path.join(d, "none"), calib, CAL, {}, work), "a missing rgb.txt")
+    return job["stamps"]
+
+
+def test_output(stamps):
+    # dso_run's trajectory: TUM, 9 decimals, sorted; DSO's result.txt: 15 significant digits.
+    t0, t1, t2, _ = (f"{t:.9f}" for t in stamps)
+    traj = "\n".join([
+        f"{t0} 0 0 0 0 0 0 1",
+        f"{t1} 0.01 -0.002 0.003 0 0 0.0998334 0.9950042",
+        f"{t1} 0.5 0 0 0 0 0 1",                  # a second pose for one frame: the first wins
+        f"{t2} 0.02 0.01",                        # cut short by a kill
+        f"{float(t2) + 0.01:.9f} 0 0 0 0 0 0 1",  # 10 ms off any frame
+        f"{t2} inf 0 0 0 0 0 1",                  # not finite
+        f"{t2} 0 0 0 0 0 0 0",                    # zero quaternion
+    ])
+    poses, skipped = convert.convert(traj, stamps)
+    lines = poses.splitlines()
+    check(skipped == 5 and len(lines) == 2, (skipped, lines))
+    check(lines[0] == f"{stamps[0]:.9f} 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 1.000000000",
+          lines[0])
+    check(lines[1].split()[1:4] == ["0.010000000", "-0.002000000", "0.003000000"], lines[1])
+    check(abs(float(lines[1].split()[7]) - 0.9950042) < 1e-6, lines[1])
+    kf, skipped = convert.convert("1305031102.17530 0 0 0 0 0 0 1\n1305031102.24321 1 2 3 0 0 0 1\n", stamps)
+    check(skipped == 0 and [float(l.split()[0]) for l in kf.splitlines()] == [stamps[0], stamps[2]], kf)
+    check(convert.convert("", stamps) == ("", 0), "empty trajectory")
+    return poses
+
+
+def test_tracking(stamps, poses):
+    status = convert.read_status("frames 4\nfed 4\ninitialised 1\nlost 0\nfirst_lost_frame -1\nresets 0\ntracked 2\n")
+    check(status["initialised"] == 1 and status["first_lost_frame"] == -1, status)
+    # Initialised and never lost: no tracking.json.
+    check(convert.tracking_report(status, stamps, poses) is None, "a good run reports nothing")
+    # dso_run killed before it wrote its status: nothing to report.
+    check(convert.tracking_report(convert.read_status(""), stamps, "") is None, "no status")
+    check(convert.tracking_report(convert.read_status("frames x\ngarbage\n"), stamps, "") is None, "bad status")
+    rep = convert.tracking_report(dict(status, initialised=0), stamps, "")
+    check(rep == {"frames": 4, "tracked_frames": 0, "initialised": False, "reason": "not initialised",
+                  "stage": "CoarseInitializer"}, rep)
+    rep = convert.tracking_report(dict(status, lost=1, first_lost_frame=2), stamps, poses)
+    check(rep == {"frames": 4, "tracked_frames": 2, "initialised": True, "first_tracked_frame": 0,
+                  "reason": "tracking lost", "stage": "isLost", "first_lost_frame": 2,
+                  "first_lost_stamp": stamps[2]}, rep)
+    # A lost frame index out of range is left out rather than reported wrong.
+    rep = convert.tracking_report(dict(status, lost=1, first_lost_frame=9), stamps, poses)
+    check("first_lost_frame" not in rep and rep["reason"] == "tracking lost", rep)
+
+
+if __name__ == "__main__":
+    test_camera_file()
+    with tempfile.TemporaryDirectory() as d:
+        s = test_inputs(d)
+        test_tracking(s, test_output(s))
+    print("dso conversion: 4 tests passed")
