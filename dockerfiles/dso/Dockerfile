@@ -5,7 +5,7 @@
 # zip). Built as upstream's README does (no CMAKE_BUILD_TYPE: upstream's flags -O3 -g, asserts
 # kept), with -march=native replaced by the image's ${EVALCTL_MARCH}.
 # Fixes for gcc 12 / OpenCV 4.6 / Boost 1.74: patches/dso/*.patch (each header says what and why:
-# portable flags and C++14, Boost's bind placeholders, OpenCV 4's imread flags).
+# the flags passed kept and -march=native gone, Boost's bind placeholders, OpenCV 4's imread flags).
 # Without Pangolin upstream builds no program: headless/dso_run.cpp (evalctl's; see its header)
 # is built beside libdso in DSO's CMake project. It reads rgb.txt as DSO's dataset reader reads a
 # frame, undistorts with DSO's own undistorter from the camera.txt the runner writes (RadTan, plus
@@ -26,7 +26,7 @@ ARG EVALCTL_CMAKE="-DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON -DCMAKE_EXPORT_NO
 # guard against a patch that applied but edits nothing that matters).
 RUN set -eu; \
     if grep -rnI --include=CMakeLists.txt --include='*.cmake' -- '-march=native' .; then echo "evalctl: -march=native left (above)" >&2; exit 1; fi; \
-    grep -q -- '-std=c++14' CMakeLists.txt; \
+    grep -q '"${CMAKE_CXX_FLAGS} ${SSE_FLAGS} -O3 -g -std=c++0x"' CMakeLists.txt; \
     grep -q 'using namespace boost::placeholders;' src/util/IndexThreadReduce.h; \
     if grep -rn 'CV_LOAD_IMAGE_' src; then echo "evalctl: OpenCV 2 imread flags left (above)" >&2; exit 1; fi
 
