@@ -147,7 +147,8 @@ algorithms:
     # DSO's own defaults (runners/dso takes mode, immature_density, point_density, min_frames,
     # max_frames, min_opt_iterations, max_opt_iterations); mode 1: no photometric calibration.
     parameters: {mode: 1}
-    timeout: {factor: 5, constant: 120}
+    # Unpaced, blocking: 150 TUM fr1 frames (5.0 s) took 21 s in a 2-CPU container here (4.2x).
+    timeout: {factor: 8, constant: 120}
     ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
     watchdog: {idle: 120}
     limits: {memory: 4G, cpus: 2, pids: 512}
