@@ -67,6 +67,9 @@ def _num(x: float) -> str:
 
 def camera_file(cal: dict) -> tuple[str, float]:
     """calibration.yaml (canonical, pinhole k1 k2 p1 p2 k3) → (camera.txt text, k3 for dso_run)."""
+    if cal.get("distortion_model", "radtan") != "radtan":
+        raise RunnerError(f"distortion_model {cal.get('distortion_model')!r}: this runner writes DSO's RadTan "
+                          "(OpenCV k1 k2 p1 p2 k3) only")
     w, h = cal["width"], cal["height"]
     for key in ("width", "height"):
         if isinstance(cal[key], bool) or not isinstance(cal[key], int) or cal[key] < 1:

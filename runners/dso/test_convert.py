@@ -55,6 +55,8 @@ def test_camera_file():
     refused(lambda: convert.camera_file(dict(CAL, fx=-1.0)), "a negative focal length")
     refused(lambda: convert.camera_file(dict(CAL, k1=float("nan"))), "a NaN coefficient")
     refused(lambda: convert.camera_file(dict(CAL, width=640.5)), "a fractional width")
+    refused(lambda: convert.camera_file(dict(CAL, distortion_model="equidistant")), "an equidistant model")
+    check(convert.camera_file(dict(CAL, distortion_model="radtan")) == convert.camera_file(CAL), "radtan named")
 
 
 def test_inputs(d):
