@@ -34,8 +34,8 @@ says otherwise: immature_density (setting_desiredImmatureDensity, 1500), point_d
 Outputs of dso_run in work/: trajectory.txt (every tracked frame's camera-to-world pose as DSO
 published it after tracking the frame, TUM, the frame's own timestamp) → poses.txt; result.txt
 (DSO's printResult: the keyframes' final optimised poses) → keyframes.txt; status.txt ("key
-value": frames, fed, initialised, lost, first_lost_frame, resets, tracked) → tracking.json when
-DSO never initialised or lost tracking.
+value": frames, fed, initialised, lost, first_lost_frame, resets, tracked) → tracking.json (the
+reason when DSO never initialised or lost tracking).
 """
 
 from __future__ import annotations
@@ -161,9 +161,9 @@ def read_status(text: str) -> dict:
 
 
 def tracking_report(status: dict, stamps: list[float], poses: str):
-    """What goes into extra/tracking.json, or None when DSO initialised and never got lost (or
-    when dso_run wrote no status: it was killed, there is nothing it said). `poses`: the
-    poses.txt text (tracked frames are counted from it)."""
+    """What goes into extra/tracking.json (a run that initialised and never got lost: the counts
+    without a reason), or None when dso_run wrote no status (it was killed: there is nothing it
+    said). `poses`: the poses.txt text (tracked frames are counted from it)."""
     if "initialised" not in status or "lost" not in status:
         return None
     have = {float(l.split()[0]) for l in poses.splitlines() if l.strip()}
@@ -183,5 +183,4 @@ def tracking_report(status: dict, stamps: list[float], poses: str):
     if not status["initialised"]:
         rep["reason"] = "not initialised"
         rep["stage"] = "CoarseInitializer"
-        return rep
-    return None
+    return rep

@@ -126,8 +126,9 @@ def test_output(stamps):
 def test_tracking(stamps, poses):
     status = convert.read_status("frames 4\nfed 4\ninitialised 1\nlost 0\nfirst_lost_frame -1\nresets 0\ntracked 2\n")
     check(status["initialised"] == 1 and status["first_lost_frame"] == -1, status)
-    # Initialised and never lost: no tracking.json.
-    check(convert.tracking_report(status, stamps, poses) is None, "a good run reports nothing")
+    # Initialised and never lost: the counts, no reason.
+    rep = convert.tracking_report(status, stamps, poses)
+    check(rep is not None and rep["initialised"] and "reason" not in rep and rep["frames"] == len(stamps), rep)
     # dso_run killed before it wrote its status: nothing to report.
     check(convert.tracking_report(convert.read_status(""), stamps, "") is None, "no status")
     check(convert.tracking_report(convert.read_status("frames x\ngarbage\n"), stamps, "") is None, "bad status")
