@@ -856,7 +856,7 @@ fn symlinks_below(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// The seed's source images, built for real from the pinned upstream archives
+/// The seed's source images and DSO, built for real from the pinned upstream archives
 /// (`../shared/sources`, used as the mirror folder, with a copy of the
 /// manifest in a temporary folder so no digest of those repacks reaches the
 /// repository's algorithms.lock), then run by the docker executor on the real
@@ -866,7 +866,8 @@ fn symlinks_below(dir: &Path) -> Vec<PathBuf> {
 /// Bounds, from runs on these 150 frames (README "Docker images"): ORB-SLAM2
 /// RGB-D ≥ 90 % tracked and ATE ≤ 2 cm (measured 96 %, 10.1–10.2 mm); LSD-SLAM
 /// ≥ 95 % and ≤ 3 cm (100 %, 12.6–13.7 mm); SVO ≥ 50 % and ≤ 4 cm (70 %,
-/// 17.9 mm). Monocular ORB-SLAM2 does not initialise within 150 frames: each
+/// 17.9 mm); DSO ≥ 90 % and ≤ 2 cm (96 %, 8.9–10.1 mm; frames 1–6 feed its
+/// initialiser). Monocular ORB-SLAM2 does not initialise within 150 frames: each
 /// trial ends `analysed` with nothing tracked and the runner's reason "not
 /// initialised" in run.json — a result, not a crash.
 #[test]
@@ -908,7 +909,7 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
     let m = mirror.to_str().unwrap();
     let manifest = p.join("algorithms.yaml");
     let manifest = manifest.to_str().unwrap();
-    let seed = ["orb_slam2", "lsd_slam", "svo"];
+    let seed = ["orb_slam2", "lsd_slam", "svo", "dso"];
 
     // The default cache (like tests/realdata.rs): the ORB vocabulary and the
     // Python environment it may be trained in are shared with the other real-data tests.
@@ -980,10 +981,10 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
         .lines()
         .filter(|l| l.starts_with("run ") && l.contains(" ended: "))
         .count();
-    assert_eq!((started, ended), (12, 12), "{}", text(&o));
+    assert_eq!((started, ended), (15, 15), "{}", text(&o));
 
     let recs = run_records(&results);
-    assert_eq!(recs.len(), 12, "4 algorithms × 3 trials");
+    assert_eq!(recs.len(), 15, "5 algorithms × 3 trials");
     let mut seen = std::collections::BTreeMap::<String, usize>::new();
     for (dir, rec) in &recs {
         let algo = rec["spec"]["algorithm"].as_str().unwrap().to_string();
@@ -1015,6 +1016,7 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
             "orb_slam2_rgbd" => (0.90, 0.02),
             "lsd_slam" => (0.95, 0.03),
             "svo" => (0.50, 0.04),
+            "dso" => (0.90, 0.02),
             other => panic!("unexpected algorithm {other}"),
         };
         let ate = ate.unwrap_or_else(|| panic!("{algo}: no ATE: {m}"));
@@ -1034,7 +1036,7 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
     }
     assert_eq!(
         seen.values().copied().collect::<Vec<_>>(),
-        vec![3, 3, 3, 3],
+        vec![3, 3, 3, 3, 3],
         "{seen:?}"
     );
     // Nothing in the results points into a container (no dangling links).
