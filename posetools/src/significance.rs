@@ -38,6 +38,35 @@
 //! (Wilcoxon 1945; Hollander, Wolfe & Chicken, *Nonparametric Statistical
 //! Methods*, 3rd ed., 2014, ch. 3–4.)
 //!
+//! ## What a rank test can reach ([`mann_whitney_min_p`], [`wilcoxon_min_p`])
+//! The exact tests have a floor: the most extreme arrangement has probability
+//! `1/C(n₁+n₂, n₁)` (U) or `2⁻ⁿ` (signed ranks), so the two-sided p is never
+//! below `2/C(n₁+n₂, n₁)` or `2¹⁻ⁿ`. 3 trials against 3 give at best 0.1 and
+//! 5 sequences at best 0.0625: such a test *cannot* reject at α = 0.05, and a
+//! pair it does not separate is undecidable, not tied. Holm's adjusted p is
+//! non-decreasing in every raw p, so the smallest adjusted p a pair can reach
+//! is [`holm`] of the floors ([`mann_whitney_trials_needed`] and
+//! [`wilcoxon_sequences_needed`] give the sizes that get below a level).
+//!
+//! ## Welch's t on log values ([`welch_log_ratio`], two-sided)
+//! `a = ln x`, `b = ln y`, `d = ā − b̄`, `s² = v_a/n₁ + v_b/n₂` (sample
+//! variances, ddof 1), `t = d/s`, Welch–Satterthwaite
+//! `ν = s⁴ / ((v_a/n₁)²/(n₁−1) + (v_b/n₂)²/(n₂−1))`, `p = 2·P(T_ν ≥ |t|)`;
+//! the effect is the ratio of geometric means `e^d` with the CI
+//! `e^{d ± t_{ν,(1+level)/2}·s}` — scipy's `ttest_ind(ln x, ln y,
+//! equal_var=False)` and its `confidence_interval`. Errors of repeated trials
+//! are positive and spread multiplicatively, so the log scale is the natural
+//! one, and unlike a rank or permutation test the p has no floor: 3 trials
+//! against 3 separate two algorithms whose spreads are small beside their gap.
+//! It needs n ≥ 2 on each side and some spread: one group without spread
+//! (a deterministic algorithm) is fine (ν = n − 1 of the other), two are not
+//! ([`NotApplicable::NoSpread`]). [`paired_log_ratio`] is the paired form
+//! (scipy's `ttest_rel(ln x, ln y)`: `t = d̄/(s_d/√n)`, ν = n − 1) for
+//! per-sequence medians. Student's t distribution: `P(T_ν ≥ t) =
+//! ½·I_{ν/(ν+t²)}(ν/2, ½)`, the regularised incomplete beta by its continued
+//! fraction (Lentz; Press et al., *Numerical Recipes*, 3rd ed., §6.4),
+//! quantiles by bisection.
+//!
 //! ## Holm ([`holm`])
 //! For `m` p-values sorted ascending `p₍₁₎ ≤ … ≤ p₍ₘ₎`, the adjusted values
 //! `p̃₍ᵢ₎ = max_{j ≤ i} min(1, (m − j + 1) p₍ⱼ₎)`; reject where `p̃ < α`.
@@ -335,6 +364,256 @@ pub fn wilcoxon_with(x: &[f64], y: &[f64], method: Option<PMethod>) -> Option<Te
     })
 }
 
+/// C(n, k) as a float (exact up to 2⁵³).
+fn binomial(n: usize, k: usize) -> f64 {
+    let k = k.min(n - k);
+    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+}
+
+/// The smallest two-sided p the exact Mann–Whitney U test can give for
+/// samples of `n1` and `n2`: `2/C(n1+n2, n1)` (1 when a sample is empty).
+pub fn mann_whitney_min_p(n1: usize, n2: usize) -> f64 {
+    if n1 == 0 || n2 == 0 {
+        return 1.0;
+    }
+    (2.0 / binomial(n1 + n2, n1)).min(1.0)
+}
+
+/// The smallest two-sided p the exact Wilcoxon signed-rank test can give for
+/// `n` pairs: `2¹⁻ⁿ` (1 when `n` ≤ 1).
+pub fn wilcoxon_min_p(n: usize) -> f64 {
+    if n == 0 {
+        return 1.0;
+    }
+    2f64.powi(1 - n as i32).min(1.0)
+}
+
+/// The fewest trials `n` (the same for both samples) for which the exact U
+/// test can reach p < `level`.
+pub fn mann_whitney_trials_needed(level: f64) -> usize {
+    (1..64)
+        .find(|&n| mann_whitney_min_p(n, n) < level)
+        .unwrap_or(64)
+}
+
+/// The fewest pairs for which the exact signed-rank test can reach p < `level`.
+pub fn wilcoxon_sequences_needed(level: f64) -> usize {
+    (1..1100)
+        .find(|&n| wilcoxon_min_p(n) < level)
+        .unwrap_or(1100)
+}
+
+/// Why a t-test on log values does not apply.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NotApplicable {
+    /// Fewer than 2 values on a side (no variance).
+    TooFew,
+    /// No spread at all (every value the same in both samples, or every
+    /// paired difference the same): the t statistic is undefined.
+    NoSpread,
+    /// A value ≤ 0 or not finite (no logarithm).
+    NotPositive,
+}
+
+impl NotApplicable {
+    /// For people.
+    pub fn text(self) -> &'static str {
+        match self {
+            NotApplicable::TooFew => "fewer than 2 values",
+            NotApplicable::NoSpread => "no spread (every value identical)",
+            NotApplicable::NotPositive => "a value ≤ 0",
+        }
+    }
+}
+
+/// A t-test on log values: `x` against `y` as the ratio of their geometric
+/// means.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LogRatio {
+    /// t statistic of `ln x − ln y`.
+    pub statistic: f64,
+    /// Degrees of freedom (Welch–Satterthwaite, or n − 1 paired).
+    pub df: f64,
+    /// Two-sided p.
+    pub p: f64,
+    /// Geometric mean of `x` over that of `y` (`e^(mean ln x − mean ln y)`).
+    pub ratio: f64,
+    /// CI of `ratio` at the level asked for.
+    pub ci: Interval,
+}
+
+fn logs(v: &[f64]) -> Result<Vec<f64>, NotApplicable> {
+    if v.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+        return Err(NotApplicable::NotPositive);
+    }
+    Ok(v.iter().map(|x| x.ln()).collect())
+}
+
+/// Mean and sample variance (ddof 1); 0 when the values agree to rounding
+/// (identical trials, or the logs of equal ratios: a rounded mean or log would
+/// leave a spurious ~1e-33 variance and an infinite t).
+fn mean_var(v: &[f64]) -> (f64, f64) {
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        });
+    if hi - lo <= 1e-12 * hi.abs().max(lo.abs()).max(1.0) {
+        return (v.iter().sum::<f64>() / v.len() as f64, 0.0);
+    }
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0);
+    (m, var)
+}
+
+fn log_ratio(d: f64, se: f64, df: f64, level: f64) -> LogRatio {
+    let t = d / se;
+    let q = student_t_quantile((1.0 + level) / 2.0, df);
+    LogRatio {
+        statistic: t,
+        df,
+        p: (2.0 * student_t_sf(t.abs(), df)).min(1.0),
+        ratio: d.exp(),
+        ci: Interval {
+            lo: (d - q * se).exp(),
+            hi: (d + q * se).exp(),
+        },
+    }
+}
+
+/// Welch's t-test of `ln x` against `ln y` (see the module docs).
+pub fn welch_log_ratio(x: &[f64], y: &[f64], level: f64) -> Result<LogRatio, NotApplicable> {
+    if x.len() < 2 || y.len() < 2 {
+        return Err(NotApplicable::TooFew);
+    }
+    let (a, b) = (logs(x)?, logs(y)?);
+    let ((ma, va), (mb, vb)) = (mean_var(&a), mean_var(&b));
+    let (na, nb) = (a.len() as f64, b.len() as f64);
+    let (ea, eb) = (va / na, vb / nb);
+    let s2 = ea + eb;
+    if s2 <= 0.0 {
+        return Err(NotApplicable::NoSpread);
+    }
+    let df = s2 * s2 / (ea * ea / (na - 1.0) + eb * eb / (nb - 1.0));
+    Ok(log_ratio(ma - mb, s2.sqrt(), df, level))
+}
+
+/// The paired t-test of `ln x[i] − ln y[i]` (see the module docs).
+pub fn paired_log_ratio(x: &[f64], y: &[f64], level: f64) -> Result<LogRatio, NotApplicable> {
+    if x.len() != y.len() || x.len() < 2 {
+        return Err(NotApplicable::TooFew);
+    }
+    let (a, b) = (logs(x)?, logs(y)?);
+    let d: Vec<f64> = a.iter().zip(&b).map(|(p, q)| p - q).collect();
+    let (m, v) = mean_var(&d);
+    if v <= 0.0 {
+        return Err(NotApplicable::NoSpread);
+    }
+    let n = d.len() as f64;
+    Ok(log_ratio(m, (v / n).sqrt(), n - 1.0, level))
+}
+
+/// The regularised incomplete beta function `I_x(a, b)`.
+fn inc_beta(x: f64, a: f64, b: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let ln_front =
+        libm::lgamma(a + b) - libm::lgamma(a) - libm::lgamma(b) + a * x.ln() + b * (1.0 - x).ln();
+    if x < (a + 1.0) / (a + b + 2.0) {
+        ln_front.exp() * beta_cf(x, a, b) / a
+    } else {
+        1.0 - ln_front.exp() * beta_cf(1.0 - x, b, a) / b
+    }
+}
+
+/// The continued fraction of `I_x(a, b)` (modified Lentz).
+fn beta_cf(x: f64, a: f64, b: f64) -> f64 {
+    const TINY: f64 = 1e-300;
+    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
+    let mut c = 1.0;
+    let mut d = 1.0 - qab * x / qap;
+    if d.abs() < TINY {
+        d = TINY;
+    }
+    d = 1.0 / d;
+    let mut h = d;
+    for m in 1..10_000 {
+        let m = m as f64;
+        let m2 = 2.0 * m;
+        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        h *= d * c;
+        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        let del = d * c;
+        h *= del;
+        if (del - 1.0).abs() < 1e-16 {
+            break;
+        }
+    }
+    h
+}
+
+/// Student's t survival function `P(T_df ≥ t)`.
+pub fn student_t_sf(t: f64, df: f64) -> f64 {
+    let tail = 0.5 * inc_beta(df / (df + t * t), df / 2.0, 0.5);
+    if t >= 0.0 {
+        tail
+    } else {
+        1.0 - tail
+    }
+}
+
+/// Student's t quantile: the `t` with `P(T_df ≤ t) = q`, `q` ∈ (0, 1).
+pub fn student_t_quantile(q: f64, df: f64) -> f64 {
+    if q == 0.5 {
+        return 0.0;
+    }
+    if q < 0.5 {
+        return -student_t_quantile(1.0 - q, df);
+    }
+    let tail = 1.0 - q;
+    let mut hi = 1.0;
+    while student_t_sf(hi, df) > tail && hi < 1e300 {
+        hi *= 2.0;
+    }
+    let mut lo = 0.0;
+    for _ in 0..2000 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if student_t_sf(mid, df) > tail {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// Holm-adjusted p-values, in the input order (see the module docs).
 pub fn holm(p: &[f64]) -> Vec<f64> {
     let m = p.len();
@@ -432,6 +711,128 @@ mod tests {
         let ta = wilcoxon_with(&P, &Q, Some(PMethod::Asymptotic)).expect("test");
         near(ta.p, 0.6774830361422965, "asymptotic p ties");
         assert!(wilcoxon(&[1.0], &[1.0]).is_none());
+    }
+
+    /// Reference values: scipy 1.17.1 (numpy 2.4.6), `r = scipy.stats.ttest_ind(
+    /// np.log(x), np.log(y), equal_var=False)`: `r.statistic`, `r.pvalue`,
+    /// `r.df`, `np.exp(mean(log x) − mean(log y))` and `np.exp` of
+    /// `r.confidence_interval(0.95)`, printed with `repr(float(…))`. The inputs
+    /// are the fr1_xyz trials of the report (ORB-SLAM2 RGB-D, LSD-SLAM, SVO).
+    const RGBD: [f64; 3] = [0.0093, 0.0095, 0.0097];
+    const LSD: [f64; 3] = [0.0301, 0.0307, 0.0313];
+    const SVO: [f64; 3] = [0.0252; 3];
+
+    fn check_log_ratio(r: &LogRatio, want: [f64; 6], what: &str) {
+        near(r.statistic, want[0], &format!("{what} t"));
+        near(r.p, want[1], &format!("{what} p"));
+        // p relative too: tiny p-values are printed.
+        assert!(
+            ((r.p - want[1]) / want[1]).abs() < 1e-7,
+            "{what}: {} vs {}",
+            r.p,
+            want[1]
+        );
+        near(r.df, want[2], &format!("{what} df"));
+        near(r.ratio, want[3], &format!("{what} ratio"));
+        near(r.ci.lo, want[4], &format!("{what} ci lo"));
+        near(r.ci.hi, want[5], &format!("{what} ci hi"));
+    }
+
+    #[test]
+    fn welch_on_logs_equals_scipy() {
+        let r = welch_log_ratio(&RGBD, &LSD, 0.95).expect("welch");
+        #[rustfmt::skip]
+        check_log_ratio(&r, [-70.71530703423728, 2.569098141753766e-07, 3.9780717897082867,
+            0.3094399340410735, 0.2954824309997697, 0.3240567381802087], "rgbd/lsd");
+        // One side without spread (deterministic SVO): ν = n − 1 of the other.
+        let r = welch_log_ratio(&SVO, &LSD, 0.95).expect("welch");
+        #[rustfmt::skip]
+        check_log_ratio(&r, [-17.482095942104856, 0.003256025909620166, 2.0,
+            0.8209514442795439, 0.7820409360363308, 0.8617979479188788], "svo/lsd");
+        // Unequal sizes (the Mann–Whitney inputs above).
+        let r = welch_log_ratio(&X, &Y, 0.95).expect("welch");
+        #[rustfmt::skip]
+        check_log_ratio(&r, [-4.403061853023859, 0.0017683068323447054, 8.881886617731269,
+            0.8287318740185898, 0.7523372658156663, 0.9128838224831987], "x/y");
+        // Both without spread: scipy gives nan; here it is said.
+        assert_eq!(
+            welch_log_ratio(&SVO, &SVO, 0.95),
+            Err(NotApplicable::NoSpread)
+        );
+        assert_eq!(
+            welch_log_ratio(&[0.01], &LSD, 0.95),
+            Err(NotApplicable::TooFew)
+        );
+        assert_eq!(
+            welch_log_ratio(&[0.0, 0.1], &LSD, 0.95),
+            Err(NotApplicable::NotPositive)
+        );
+    }
+
+    #[test]
+    fn paired_on_logs_equals_scipy() {
+        // scipy 1.17.1: r = ttest_rel(np.log(U), np.log(V)); as above.
+        let r = paired_log_ratio(&U, &V, 0.95).expect("paired");
+        #[rustfmt::skip]
+        check_log_ratio(&r, [-2.432326881457533, 0.05100082717132582, 6.0,
+            0.8563515979595117, 0.7326564656092366, 1.0009303046524072], "u/v");
+        let same = [0.5, 0.25, 0.125];
+        let half: Vec<f64> = same.iter().map(|v| v / 2.0).collect();
+        assert_eq!(
+            paired_log_ratio(&same, &half, 0.95),
+            Err(NotApplicable::NoSpread)
+        );
+        assert_eq!(
+            paired_log_ratio(&[1.0], &[2.0], 0.95),
+            Err(NotApplicable::TooFew)
+        );
+    }
+
+    #[test]
+    fn student_t_equals_scipy() {
+        // scipy 1.17.1: scipy.stats.t.sf(t, df) and scipy.stats.t.ppf(q, df).
+        for (t, df, want) in [
+            (2.5, 3.7, 0.03591101145591339),
+            (0.3, 1.0, 0.4072264209222577),
+            (12.0, 2.2, 0.0023917069377587456),
+            (40.0, 4.0, 1.1670081613006339e-06),
+        ] {
+            let got = student_t_sf(t, df);
+            near(got, want, &format!("sf({t}, {df})"));
+            assert!(((got - want) / want).abs() < 1e-9, "sf({t}, {df}) {got}");
+        }
+        for (q, df, want) in [
+            (0.975, 2.0, 4.302652729749462),
+            (0.975, 3.7, 2.8675207071911895),
+            (0.975, 1.0, 12.706204736174694),
+            (0.995, 25.3, 2.784741797862595),
+        ] {
+            near(student_t_quantile(q, df), want, &format!("ppf({q}, {df})"));
+        }
+    }
+
+    #[test]
+    fn rank_test_floors() {
+        // The floor is what the exact test gives on fully separated samples.
+        for (n1, n2) in [(3, 3), (5, 5), (4, 6), (2, 8)] {
+            let x: Vec<f64> = (0..n1).map(|i| i as f64).collect();
+            let y: Vec<f64> = (0..n2).map(|i| 100.0 + i as f64).collect();
+            let p = mann_whitney_u(&x, &y).expect("test").p;
+            assert!((mann_whitney_min_p(n1, n2) - p).abs() < 1e-15, "{n1} {n2}");
+        }
+        assert!((mann_whitney_min_p(3, 3) - 0.1).abs() < 1e-15);
+        for n in 1..=9 {
+            let x: Vec<f64> = (1..=n).map(|i| i as f64).collect();
+            let y = vec![0.0; n];
+            let p = wilcoxon(&x, &y).expect("test").p;
+            assert!((wilcoxon_min_p(n) - p).abs() < 1e-15, "{n}");
+        }
+        // α = 0.05: 4 trials each (2/70), 6 sequences (1/32); with Holm over
+        // 6 pairs (α/6): 5 trials each (2/252), 8 sequences (1/128).
+        assert_eq!(mann_whitney_trials_needed(0.05), 4);
+        assert_eq!(wilcoxon_sequences_needed(0.05), 6);
+        assert_eq!(mann_whitney_trials_needed(0.05 / 6.0), 5);
+        assert_eq!(wilcoxon_sequences_needed(0.05 / 6.0), 8);
     }
 
     #[test]
