@@ -366,12 +366,12 @@ pub fn run(o: &DemoOptions, say: &(dyn Fn(&str) + Sync)) -> anyhow::Result<DemoO
     say("[4/4] summary");
     let rows = summarise(&planned, &o.algorithms);
     let report_dir = o.results.join("reports").join(&o.report_name);
-    let md = format!(
-        "# evalctl demo: {} / {}\n\nMedian [min–max] over trials, ranked by median M3 \
-         (u1 = 1 cm, u2 = 10 cm).\n\n{}",
-        o.dataset,
-        o.sequence,
-        markdown_table(&rows)
+    let md = summary_markdown(
+        &o.dataset,
+        &o.sequence,
+        o.algorithms.len(),
+        o.trials as usize,
+        &rows,
     );
     let summary = report_dir.join("summary.md");
     crate::fsutil::write_atomic(&summary, md.as_bytes())?;
@@ -632,6 +632,27 @@ fn cells(rows: &[Row]) -> Vec<Vec<String>> {
 }
 
 /// The summary as a Markdown table.
+/// `summary.md`: the table, and what the trials let the report's tests decide.
+pub fn summary_markdown(
+    dataset: &str,
+    sequence: &str,
+    algorithms: usize,
+    trials: usize,
+    rows: &[Row],
+) -> String {
+    let mut md = format!(
+        "# evalctl demo: {dataset} / {sequence}\n\nMedian [min–max] over trials, ranked by \
+         median M3 (u1 = 1 cm, u2 = 10 cm).\n\n{}",
+        markdown_table(rows)
+    );
+    if let Some(d) = crate::report::confidence::decidability(algorithms, trials) {
+        md.push_str(&format!(
+            "\n{d} The report's \"Ranking with confidence\" says which test decided.\n"
+        ));
+    }
+    md
+}
+
 pub fn markdown_table(rows: &[Row]) -> String {
     let c = cells(rows);
     let mut out = String::new();
@@ -720,6 +741,19 @@ mod tests {
         assert_eq!(missing[0].package, "python3-venv", "{missing:?}");
         assert!(!missing.iter().any(|m| m.package == "libgl1"));
         assert_eq!(missing.len(), 7);
+    }
+
+    #[test]
+    fn summary_says_what_the_demo_trials_can_decide() {
+        // The demo's default: two ORB-SLAM3 variants × 3 trials.
+        let d = DemoOptions::default_in(std::path::Path::new("/repo"));
+        let md = summary_markdown("synthetic", "s", d.algorithms.len(), d.trials as usize, &[]);
+        let want = crate::report::confidence::decidability(d.algorithms.len(), d.trials as usize)
+            .expect("two algorithms");
+        assert!(md.contains(&want), "{md}");
+        assert!(md.contains("U test cannot"), "{md}");
+        let one = summary_markdown("synthetic", "s", 1, 3, &[]);
+        assert!(!one.contains("Welch"), "{one}");
     }
 
     #[test]

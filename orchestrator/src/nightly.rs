@@ -312,7 +312,30 @@ pub fn compare(
         missing,
         regressions,
         step_errors: Vec::new(),
+        notes: Vec::new(),
     }
+}
+
+/// What each matrix entry's trials let the report's tests decide between its
+/// algorithms (entries of one algorithm compare nothing and say nothing).
+pub fn decidability_notes(cfg: &NightlyConfig) -> Vec<String> {
+    cfg.matrix
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| {
+            crate::report::confidence::decidability(
+                e.algorithms.len(),
+                e.trials.unwrap_or(1) as usize,
+            )
+            .map(|t| {
+                format!(
+                    "matrix[{i}] ({} on {}): {t}",
+                    e.algorithms.join(", "),
+                    e.dataset
+                )
+            })
+        })
+        .collect()
 }
 
 /// `<results>/nightly/history.jsonl`.
@@ -684,6 +707,7 @@ pub fn run_nightly(
         .sum();
     let mut comparison = compare(&night, &cells, &history, &cfg.thresholds, cfg.trend_nights);
     comparison.step_errors = step_errors.clone();
+    comparison.notes = decidability_notes(cfg);
     let out = report::generate_with(&opts, Some(comparison.clone()))?;
     let mixed_configurations = if whole_tree {
         report::collect::mixed_configurations(&out.report.runs)
@@ -859,6 +883,19 @@ mod tests {
                 "{want} missing from {args:?}"
             );
         }
+        // Two algorithms × 3 trials: Welch's t decides, the U test cannot.
+        let notes = decidability_notes(&cfg);
+        assert_eq!(notes.len(), 1);
+        assert!(
+            notes[0].starts_with("matrix[0] (a, b on tum): 2 algorithms × 3 trials")
+                && notes[0].contains("U test cannot"),
+            "{notes:?}"
+        );
+        let md = render_markdown(&Comparison {
+            notes,
+            ..compare("n", &[], &[], &cfg.thresholds, 7)
+        });
+        assert!(md.contains("- matrix[0] (a, b on tum)"), "{md}");
         assert_eq!(
             verify_args(&cfg, "tum")[..4],
             ["datasets", "verify", "--dataset", "tum"]

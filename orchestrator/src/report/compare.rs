@@ -95,6 +95,9 @@ pub struct Comparison {
     pub missing: Vec<String>,
     pub regressions: usize,
     pub step_errors: Vec<String>,
+    /// What each matrix entry's trials let the report's tests decide.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 fn opt(v: Option<f64>, digits: usize) -> String {
@@ -133,6 +136,9 @@ pub fn render_markdown(c: &Comparison) -> String {
     );
     for e in &c.step_errors {
         let _ = writeln!(o, "- step problem: {e}");
+    }
+    for n in &c.notes {
+        let _ = writeln!(o, "- {n}");
     }
     if !c.missing.is_empty() {
         let _ = writeln!(o, "- cells gone since last night: {}", c.missing.join(", "));
@@ -215,6 +221,9 @@ pub fn render_html(c: &Comparison) -> String {
     );
     for e in &c.step_errors {
         let _ = writeln!(o, "<p class=\"note\">step problem: {}</p>", esc(e));
+    }
+    for n in &c.notes {
+        let _ = writeln!(o, "<p class=\"note decidability\">{}</p>", esc(n));
     }
     if !c.missing.is_empty() {
         let _ = writeln!(

@@ -410,6 +410,38 @@ pub fn for_table(table: &Table, runs: &[RunRow]) -> TableConfidence {
     }
 }
 
+/// What the report's tests can decide for `algorithms` compared on one
+/// sequence with `trials` each (for plans: the demo, the nightly matrix);
+/// `None` with fewer than two algorithms.
+pub fn decidability(algorithms: usize, trials: usize) -> Option<String> {
+    if algorithms < 2 {
+        return None;
+    }
+    let m = algorithms * (algorithms - 1) / 2;
+    let needs = mann_whitney_trials_needed(ALPHA / m as f64);
+    let floor = mann_whitney_min_p(trials, trials);
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
+    let head = format!("{algorithms} algorithms × {trials} trial{}", plural(trials));
+    Some(if trials < 2 {
+        format!(
+            "{head}: no test can separate them — Welch's t on log ATE needs ≥ 2 trials each,              the Mann–Whitney U test ≥ {needs} (Holm over {m} pair{}); the tested ranking              calls them undecidable.",
+            plural(m)
+        )
+    } else if floor * m as f64 >= ALPHA {
+        format!(
+            "{head}: Welch's t on log ATE can separate them (when the trials spread); the              Mann–Whitney U test cannot (best p = {}; ≥ {needs} trials each with Holm over {m}              pair{}) and is reported as undecidable.",
+            fmt_p(floor),
+            plural(m)
+        )
+    } else {
+        format!(
+            "{head}: Welch's t on log ATE and the Mann–Whitney U test (best p = {}, Holm over              {m} pair{}) can both decide.",
+            fmt_p(floor),
+            plural(m)
+        )
+    })
+}
+
 /// The confidence sections of every table of the report.
 pub fn compute(report: &Report) -> Vec<TableConfidence> {
     report
@@ -932,6 +964,24 @@ mod tests {
             "{:?}",
             d.notes
         );
+    }
+
+    #[test]
+    fn plans_say_what_their_trials_can_decide() {
+        assert!(decidability(1, 3).is_none());
+        // The demo: 2 algorithms × 3 trials (one pair, U floor 0.1, needs 4).
+        let d = decidability(2, 3).expect("text");
+        assert!(
+            d.contains("U test cannot (best p = 0.1; ≥ 4 trials each"),
+            "{d}"
+        );
+        let d = decidability(4, 1).expect("text");
+        assert!(
+            d.contains("no test can separate them") && d.contains("≥ 5"),
+            "{d}"
+        );
+        let d = decidability(4, 5).expect("text");
+        assert!(d.contains("can both decide"), "{d}");
     }
 
     #[test]
