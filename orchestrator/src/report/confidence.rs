@@ -819,6 +819,11 @@ mod tests {
             .find(|p| p.a == "a" && p.b == "c" || p.a == "c" && p.b == "a")
             .expect("pair");
         assert!((p.p - 0.03125).abs() < 1e-12, "{p:?}");
+        // Through Holm over 3 pairs (α/3) the floor 1/32 is not enough: the
+        // Wilcoxon test cannot decide with 6 sequences (7 would do); the
+        // paired t on log medians does.
+        assert!(!p.rank_decidable && d.rank_test_needs == 7, "{p:?}");
+        assert!(p.different && p.decided_by == "paired-t-log", "{p:?}");
         // The markdown shows the section with the tie mark.
         let md = crate::report::format::markdown::render(&r);
         assert!(
@@ -964,6 +969,48 @@ mod tests {
             "{:?}",
             d.notes
         );
+    }
+
+    #[test]
+    fn across_few_sequences_the_wilcoxon_test_is_undecidable_the_paired_t_decides() {
+        // Two algorithms on 3 sequences, 3 trials each; q is ~2× worse on each.
+        let mut runs = Vec::new();
+        for (k, seq) in ["s1", "s2", "s3"].iter().enumerate() {
+            for t in 0..3u32 {
+                let base = 0.01 * (k + 1) as f64 + 0.0004 * t as f64;
+                let wobble = [1.9, 2.1, 2.0][k];
+                runs.push(run_tracked("p", seq, t, base, 4.0, 0.99));
+                runs.push(run_tracked("q", seq, t, base * wobble, 3.0, 0.99));
+            }
+        }
+        let r = Report::build("t", std::path::Path::new("."), None, runs);
+        let all = r.tables.iter().find(|t| t.sequence.is_none()).expect("t");
+        let c = r.confidence_of(all).expect("confidence");
+        assert_eq!(
+            (c.test.as_str(), c.small_n_test.as_str()),
+            ("wilcoxon", "paired-t-log")
+        );
+        let p = pair(c, "p", "q");
+        // 3 sequences: the signed-rank test cannot go below 2^(1−3) = 0.25.
+        assert_eq!(p.n_a, 3);
+        assert!(
+            !p.rank_decidable && (p.p_floor - 0.25).abs() < 1e-15,
+            "{p:?}"
+        );
+        assert!((p.p - 0.25).abs() < 1e-12, "{p:?}");
+        assert_eq!(c.rank_test_needs, 6);
+        assert!(p.different && p.decided_by == "paired-t-log", "{p:?}");
+        assert!(p.log_ratio.expect("t").ratio < 1.0);
+        assert_eq!((row(c, "p").rank, row(c, "q").rank), (Some(1), Some(2)));
+        let md = markdown(c, |s| s.to_string());
+        assert!(
+            md.contains(
+                "Wilcoxon signed-rank p = 0.25: undecidable with 3 sequences (needs ≥ 6 sequences)"
+            ),
+            "{md}"
+        );
+        assert!(md.contains("cannot go below p = 0.25"), "{md}");
+        assert!(!md.contains("(tied)"), "{md}");
     }
 
     #[test]
