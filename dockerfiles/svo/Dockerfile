@@ -3,11 +3,14 @@
 # at the commits pinned in algorithms.yaml `images: svo` (fetched by evalctl into src/), on
 # evalctl's Debian 12 base. Plain CMake (USE_ROS FALSE), g2o off, built with -DSVO_TRACE as
 # upstream sets it. Without ROS SVO has no program that reads a dataset: headless/svo_run.cpp
-# (evalctl's, ~100 lines, like svo_ros's benchmark node) is built inside SVO's CMake project.
-# Fixes for gcc 12 / OpenCV 4.6 / Boost 1.74: scripted edits below, each followed by a grep that
-# fails the build if it did not happen, and headless/svo_compat.h (force-included; see its
-# header). No patch files: the pinned trees' exact text could not be read where this was
-# written (patches/ holds only .keep).
+# (evalctl's, ~230 lines, the loop of svo_ros's benchmark node plus a per-frame stages.txt of
+# SVO's stage, quality and feature counts) is built inside SVO's CMake project. SVO keeps the
+# parameter defaults of this build (config.cpp's non-ROS branch: grid_size 25, max_n_kfs 0)
+# unless the runner passes one. Fixes for gcc 12 / OpenCV 4.6 / Boost 1.74: scripted edits
+# below, each followed by a grep that fails the build if it did not happen, and
+# headless/svo_compat.h (force-included; see its header); SVO's and vikit's C++ files are not
+# edited. The edits stay scripted, not patch files: patches/ holds only .keep (evalctl always
+# puts a patches/ folder into the build context).
 
 FROM evalctl/base:bookworm AS build
 # evalctl-include: cv-dev.dockerfile

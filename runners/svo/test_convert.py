@@ -33,11 +33,19 @@ def test_inputs(d):
     with open(os.path.join(seq, "rgb.txt"), "w") as f:
         f.write("1403636579.763555527 rgb/a.png\n1403636579.813555527 rgb/b.png\n1403636579.863555527 rgb/c.png\n")
     work, calib = os.path.join(d, "work"), os.path.join(d, "calibration.yaml")
-    job = convert.prepare(seq, calib, {"max_n_kfs": 5}, work)
-    check(job["argv"] == [convert.DRIVER, seq, calib, work, "--max_n_kfs=5", "--grid_size=30"], job["argv"])
+    # no parameters: SVO's own compiled-in defaults, nothing passed
+    job = convert.prepare(seq, calib, {}, work)
+    check(job["argv"] == [convert.DRIVER, seq, calib, work], job["argv"])
     check(job["trajectory"] == os.path.join(work, "trajectory.txt"), job)
+    check(job["stages"] == os.path.join(work, "stages.txt"), job)
     check(os.path.isdir(work), "work folder (SVO's trace directory) made")
+    job = convert.prepare(seq, calib, {"max_n_kfs": 5}, work)
+    check(job["argv"] == [convert.DRIVER, seq, calib, work, "--max_n_kfs=5"], job["argv"])
+    job = convert.prepare(seq, calib, {"grid_size": 30, "max_n_kfs": 0}, work)
+    check(job["argv"][4:] == ["--max_n_kfs=0", "--grid_size=30"], job["argv"])
     refused(lambda: convert.prepare(seq, calib, {"grid_size": 0}, work), "grid_size 0")
+    refused(lambda: convert.prepare(seq, calib, {"max_n_kfs": -1}, work), "a negative max_n_kfs")
+    refused(lambda: convert.prepare(seq, calib, {"grid_size": True}, work), "a boolean grid_size")
     refused(lambda: convert.prepare(seq, calib, {"max_n_kfs": 2.5}, work), "a fractional max_n_kfs")
     refused(lambda: convert.prepare(seq, calib, {"pacing": "fast"}, work), "an unknown parameter")
     return job["stamps"]
@@ -61,7 +69,98 @@ def test_output(stamps):
     check(abs(float(lines[1].split()[7]) - 0.9950042) < 1e-6, lines[1])
 
 
+STAGES_HEAD = """# index stamp stage quality n_matches n_inliers n_obs_prev
+# grid_size 25
+# max_n_kfs 0
+# max_fts 120
+# quality_min_fts 50
+# quality_max_drop_fts 40
+# min_pose_inliers 20
+"""
+
+
+def stages_text(stamps, rows):
+    return STAGES_HEAD + "".join(f"{i} {stamps[i]:.9f} {' '.join(str(x) for x in r)}\n" for i, r in enumerate(rows))
+
+
+def poses_of(stamps, idx):
+    return "".join(f"{stamps[i]:.9f} 0 0 0 0 0 0 1\n" for i in idx)
+
+
+def test_tracking():
+    stamps = [1305031102.175304 + 0.033 * i for i in range(8)]
+    first = ["STAGE_FIRST_FRAME", "TRACKING_INSUFFICIENT", -1, 0, 0]
+    second = ["STAGE_SECOND_FRAME", "TRACKING_INSUFFICIENT", -1, 0, 0]
+    good = ["STAGE_DEFAULT_FRAME", "TRACKING_GOOD", 118, 110, 118]
+    reloc = ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", -1, 0, 0]
+
+    # initialised at 2, lost at 5 by the reprojection (31 matches), never back
+    lost = ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", 31, 29, 97]
+    rows = [first, second, good, good, good, lost, reloc, reloc]
+    rep = convert.tracking(poses_of(stamps, [2, 3, 4]), stages_text(stamps, rows), stamps)
+    check(rep["frames"] == 8 and rep["tracked_frames"] == 3 and rep["initialised"], rep)
+    check(rep["first_tracked_frame"] == 2 and rep["first_lost_frame"] == 5, rep)
+    check(rep["first_lost_stamp"] == stamps[5], rep)
+    check(rep["stage"] == "STAGE_RELOCALIZING", rep)
+    check(rep["reason"].startswith("not enough matched features: 31 map points matched, SVO needs 50"), rep)
+    check("never relocalised (STAGE_RELOCALIZING at the last frame, 7)" in rep["reason"], rep)
+    check(rep["reason"].endswith("(TRACKING_INSUFFICIENT)"), rep)
+
+    # lost at 4 by the feature drop (118 before, 70 kept: 48 > 40), relocalised at 6
+    drop = ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", 95, 70, 118]
+    rows = [first, second, good, good, drop, reloc, good, good]
+    rep = convert.tracking(poses_of(stamps, [2, 3, 6, 7]), stages_text(stamps, rows), stamps)
+    check(rep["first_lost_frame"] == 4 and rep["stage"] == "STAGE_RELOCALIZING", rep)
+    check(rep["reason"].startswith("lost 48 features: 70 kept by pose optimisation against 118"), rep)
+    check("relocalised at frame 6" in rep["reason"], rep)
+
+    # the pose optimisation's own bound (20) and SVO's quality bound (50)
+    for n, words in ((12, "pose optimisation kept 12 of 60 matched features, SVO needs 20"),
+                     (45, "tracking less than 50 features: 45 of 60 kept by pose optimisation")):
+        rows = [first, second, good, ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", 60, n, 60]] + [reloc] * 4
+        rep = convert.tracking(poses_of(stamps, [2]), stages_text(stamps, rows), stamps)
+        check(rep["first_lost_frame"] == 3 and rep["reason"].startswith(words), (n, rep))
+
+    # thresholds from the header win over the built-in ones
+    rows = [first, second, good, ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", 60, 55, 60]] + [reloc] * 4
+    text = stages_text(stamps, rows).replace("# quality_min_fts 50", "# quality_min_fts 70")
+    rep = convert.tracking(poses_of(stamps, [2]), text, stamps)
+    check(rep["reason"].startswith("not enough matched features: 60 map points matched, SVO needs 70"), rep)
+
+    # never initialised: SVO's stage at the last frame
+    rep = convert.tracking("", stages_text(stamps, [first] + [second] * 7), stamps)
+    check(not rep["initialised"] and rep["stage"] == "STAGE_SECOND_FRAME", rep)
+    check(rep["reason"].startswith("not initialised: no second frame"), rep)
+    rep = convert.tracking("", stages_text(stamps, [first, second] + [["STAGE_PAUSED", "TRACKING_INSUFFICIENT", -1, 0, 0]] * 6), stamps)
+    check(rep["stage"] == "STAGE_PAUSED" and rep["reason"].startswith("not initialised: initialisation failed"), rep)
+
+    # tracked to the end: no reason, no stage
+    rows = [first, second] + [good] * 6
+    rep = convert.tracking(poses_of(stamps, range(2, 8)), stages_text(stamps, rows), stamps)
+    check("reason" not in rep and "stage" not in rep and "first_lost_frame" not in rep, rep)
+
+    # no stages.txt (SVO crashed before writing it), or one without the lost frame's line,
+    # or with bad lines only: the report of the poses alone
+    for text in (None, "", stages_text(stamps, [first, second, good, good]),
+                 "5 x STAGE_RELOCALIZING TRACKING_INSUFFICIENT 1 1 1\n"
+                 f"5 {stamps[5]:.9f} STAGE_LOST TRACKING_INSUFFICIENT 1 1 1\n"
+                 f"5 {stamps[4]:.9f} STAGE_RELOCALIZING TRACKING_INSUFFICIENT 1 1 1\n"
+                 f"9 {stamps[5]:.9f} STAGE_RELOCALIZING TRACKING_INSUFFICIENT 1 1 1\n"
+                 f"5 {stamps[5]:.9f} STAGE_RELOCALIZING TRACKING_INSUFF"):
+        rep = convert.tracking(poses_of(stamps, [2, 3, 4]), text, stamps)
+        check(rep["first_lost_frame"] == 5 and rep["reason"] == "tracking lost" and "stage" not in rep, (text, rep))
+
+    # texts are clipped to 200 characters without control characters
+    check(convert.clip("a\tb\x1bc") == "a b c", convert.clip("a\tb\x1bc"))
+    long = convert.clip("x" * 300)
+    check(len(long) == 200 and long.endswith("…"), len(long))
+    rows = [first, second, good, ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", 10 ** 250, 5, 60]] + [reloc] * 4
+    rep = convert.tracking(poses_of(stamps, [2]), stages_text(stamps, rows), stamps)
+    check(len(rep["reason"]) == 200 and rep["reason"].startswith("pose optimisation kept 5 of 1000"), rep)
+
+
 if __name__ == "__main__":
     with tempfile.TemporaryDirectory() as d:
         test_output(test_inputs(d))
-    print("svo conversion: 2 tests passed")
+    test_tracking()
+    print("svo conversion: 3 tests passed")

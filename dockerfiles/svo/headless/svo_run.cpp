@@ -1,19 +1,35 @@
 // svo_run: evalctl's headless driver of SVO 1.0 (rpg_svo), the benchmark loop of svo_ros
-// without ROS. Written for evalctl (dockerfiles/svo); built inside SVO's own CMake project, so
-// it gets SVO's definitions (-DSVO_TRACE) and flags.
+// (svo_ros/src/benchmark_node.cpp runBenchmark) without ROS. Written for evalctl
+// (dockerfiles/svo); built inside SVO's own CMake project, so it gets SVO's definitions
+// (-DSVO_TRACE) and flags.
 //
 //   svo_run <sequence_dir> <calibration.yaml> <output_dir> [--max_n_kfs=N] [--grid_size=N]
 //
+// Without options SVO keeps its own compiled-in defaults (svo/src/config.cpp, the non-ROS
+// branch: grid_size 25, max_n_kfs 0 = keyframes never removed); an option overrides one.
 // sequence_dir/rgb.txt   "timestamp relative/path.png" per frame (canonical layout, '#' comments)
 // calibration.yaml       flat "key: value" (canonical schema 1): width height fx fy cx cy and
-//                        k1 k2 p1 p2 k3 (OpenCV order) -> vk::PinholeCamera(d0..d4)
+//                        k1 k2 p1 p2 k3 (OpenCV order) -> vk::PinholeCamera(d0..d4), whose
+//                        distortion is OpenCV's (d0 d1 = k1 k2, d2 d3 = p1 p2, d4 = k3)
 // output_dir/trajectory.txt  one TUM line "t tx ty tz qx qy qz qw" (camera-to-world,
 //                        T_f_w_.inverse()) for every frame after which SVO is in
 //                        STAGE_DEFAULT_FRAME (tracking), with the frame's own timestamp;
 //                        flushed per line, so a run stopped by the signal ladder keeps it.
+// output_dir/stages.txt  per frame fed: "index stamp stage quality n_matches n_inliers
+//                        n_obs_prev" after addImage: SVO's stage and tracking quality (enum
+//                        names); n_matches = map points the reprojection matched in this frame
+//                        (-1: it did not run, e.g. relocalisation's image alignment to the
+//                        closest keyframe failed); n_inliers = the frame's features that kept
+//                        their point after pose optimisation; n_obs_prev = SVO's feature count
+//                        of the frame before (what "Lost N features" compares with). Header
+//                        lines "# key value" give the thresholds SVO applied. Flushed per line.
 // output_dir/            SVO's trace files (Config::traceDir(), default /tmp upstream).
+// Frames are fed in order and never skipped; after a loss SVO relocalises by itself (each frame
+// aligned to the keyframe closest to the last tracked pose) and the driver never resets it, as
+// the benchmark node. Stage changes are printed to standard output.
 // SIGINT/SIGTERM end the loop between frames. Exit 0 ok, 2 bad input.
 #include <svo/config.h>
+#include <svo/feature.h>
 #include <svo/frame.h>
 #include <svo/frame_handler_mono.h>
 #include <vikit/pinhole_camera.h>
@@ -21,6 +37,7 @@
 #include <opencv2/opencv.hpp>
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -75,6 +92,42 @@ bool read_calibration(const std::string& path, std::map<std::string, double>& ou
   return true;
 }
 
+const char* stage_name(svo::FrameHandlerBase::Stage s) {
+  switch (s) {
+    case svo::FrameHandlerBase::STAGE_PAUSED: return "STAGE_PAUSED";
+    case svo::FrameHandlerBase::STAGE_FIRST_FRAME: return "STAGE_FIRST_FRAME";
+    case svo::FrameHandlerBase::STAGE_SECOND_FRAME: return "STAGE_SECOND_FRAME";
+    case svo::FrameHandlerBase::STAGE_DEFAULT_FRAME: return "STAGE_DEFAULT_FRAME";
+    case svo::FrameHandlerBase::STAGE_RELOCALIZING: return "STAGE_RELOCALIZING";
+  }
+  return "STAGE_UNKNOWN";
+}
+
+const char* quality_name(svo::FrameHandlerBase::TrackingQuality q) {
+  switch (q) {
+    case svo::FrameHandlerBase::TRACKING_INSUFFICIENT: return "TRACKING_INSUFFICIENT";
+    case svo::FrameHandlerBase::TRACKING_BAD: return "TRACKING_BAD";
+    case svo::FrameHandlerBase::TRACKING_GOOD: return "TRACKING_GOOD";
+  }
+  return "TRACKING_UNKNOWN";
+}
+
+// FrameHandlerMono with read access to its reprojector's match count (a protected member).
+class Handler : public svo::FrameHandlerMono {
+ public:
+  explicit Handler(vk::AbstractCamera* cam) : svo::FrameHandlerMono(cam) {}
+  size_t& reprojectionMatches() { return reprojector_.n_matches_; }
+};
+
+bool parse_count(const std::string& arg, size_t prefix, size_t& out) {
+  const char* s = arg.c_str() + prefix;
+  char* end = nullptr;
+  unsigned long v = std::strtoul(s, &end, 10);
+  if (*s < '0' || *s > '9' || !end || *end != '\0') return false;
+  out = v;
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,11 +136,14 @@ int main(int argc, char** argv) {
   const std::string seq = argv[1], calib = argv[2], out = argv[3];
   for (int i = 4; i < argc; ++i) {
     std::string a(argv[i]);
-    if (a.rfind("--max_n_kfs=", 0) == 0)
-      svo::Config::maxNKfs() = std::strtoul(a.c_str() + 12, nullptr, 10);
-    else if (a.rfind("--grid_size=", 0) == 0)
-      svo::Config::gridSize() = std::strtoul(a.c_str() + 12, nullptr, 10);
-    else
+    size_t v = 0;
+    if (a.rfind("--max_n_kfs=", 0) == 0) {
+      if (!parse_count(a, 12, v)) return fail("bad option " + a);
+      svo::Config::maxNKfs() = v;
+    } else if (a.rfind("--grid_size=", 0) == 0) {
+      if (!parse_count(a, 12, v) || v < 1) return fail("bad option " + a);
+      svo::Config::gridSize() = v;
+    } else
       return fail("unknown option " + a);
   }
   std::map<std::string, double> c;
@@ -114,22 +170,59 @@ int main(int argc, char** argv) {
   svo::Config::traceDir() = out;
   vk::PinholeCamera cam(c["width"], c["height"], c["fx"], c["fy"], c["cx"], c["cy"],
                         c["k1"], c["k2"], c["p1"], c["p2"], c["k3"]);
-  svo::FrameHandlerMono vo(&cam);
+  Handler vo(&cam);
   vo.start();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::cout << "svo_run: grid_size " << svo::Config::gridSize() << ", max_n_kfs "
+            << svo::Config::maxNKfs() << ", max_fts " << svo::Config::maxFts()
+            << ", quality_min_fts " << svo::Config::qualityMinFts() << ", quality_max_drop_fts "
+            << svo::Config::qualityMaxFtsDrop() << ", " << frames.size() << " frames" << std::endl;
 
   std::ofstream traj((out + "/trajectory.txt").c_str());
   if (!traj) return fail("cannot write " + out + "/trajectory.txt");
   traj << std::fixed;
+  std::ofstream stages((out + "/stages.txt").c_str());
+  if (!stages) return fail("cannot write " + out + "/stages.txt");
+  stages << std::fixed << "# index stamp stage quality n_matches n_inliers n_obs_prev\n"
+         << "# grid_size " << svo::Config::gridSize() << "\n"
+         << "# max_n_kfs " << svo::Config::maxNKfs() << "\n"
+         << "# max_fts " << svo::Config::maxFts() << "\n"
+         << "# quality_min_fts " << svo::Config::qualityMinFts() << "\n"
+         << "# quality_max_drop_fts " << svo::Config::qualityMaxFtsDrop() << "\n"
+         << "# min_pose_inliers 20" << std::endl;  // processFrame's fixed sfba_n_edges_final bound
   size_t tracked = 0;
+  svo::FrameHandlerBase::Stage before = vo.stage();
   for (size_t i = 0; i < frames.size() && !g_stop; ++i) {
     const std::string path = seq + "/" + frames[i].second;
     cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
     if (img.empty()) return fail("cannot read image " + path);
+    const size_t obs_prev = vo.lastNumObservations();
+    vo.reprojectionMatches() = SIZE_MAX;  // reprojectMap sets it when it runs
     vo.addImage(img, frames[i].first);
-    if (vo.stage() != svo::FrameHandlerMono::STAGE_DEFAULT_FRAME || vo.lastFrame() == NULL) continue;
-    const Sophus::SE3 T_w_f = vo.lastFrame()->T_f_w_.inverse();
+    const svo::FrameHandlerBase::Stage stage = vo.stage();
+    const size_t matches = vo.reprojectionMatches();
+    const svo::FramePtr last = vo.lastFrame();
+    long inliers = -1;
+    if (last != NULL) {
+      inliers = 0;
+      for (const svo::Feature* f : last->fts_)
+        if (f->point != NULL) ++inliers;
+    }
+    stages << i << " " << std::setprecision(9) << frames[i].first << " " << stage_name(stage) << " "
+           << quality_name(vo.trackingQuality()) << " "
+           << (matches == SIZE_MAX ? -1L : static_cast<long>(matches)) << " " << inliers << " "
+           << obs_prev << std::endl;
+    if (stage != before) {
+      std::cout << "svo_run: frame " << i << " (" << std::setprecision(6) << frames[i].first
+                << "): " << stage_name(before) << " -> " << stage_name(stage) << ", "
+                << quality_name(vo.trackingQuality()) << ", matched "
+                << (matches == SIZE_MAX ? std::string("-") : std::to_string(matches)) << ", inliers "
+                << inliers << std::endl;
+      before = stage;
+    }
+    if (stage != svo::FrameHandlerMono::STAGE_DEFAULT_FRAME || last == NULL) continue;
+    const Sophus::SE3 T_w_f = last->T_f_w_.inverse();
     const Eigen::Quaterniond q(T_w_f.rotation_matrix());
     const Eigen::Vector3d p = T_w_f.translation();
     traj << std::setprecision(9) << frames[i].first << " " << p[0] << " " << p[1]
