@@ -13,8 +13,8 @@ its timestamp, and after each frame in which SVO is tracking
 Frames before initialisation, while relocalising or lost get no pose: SVO 1.0
 tracks only part of some sequences (TUM fr1), a result the report shows, not an
 error. Per frame it also writes `work/stages.txt` ("index stamp stage quality
-n_matches n_inliers n_obs_prev", header lines "# key value" with SVO's
-thresholds), read by `tracking()`. SVO's trace files (built with -DSVO_TRACE) go
+n_matches n_inliers n_obs_prev n_keyframes", header lines "# key value" with
+SVO's thresholds), read by `tracking()`. SVO's trace files (built with -DSVO_TRACE) go
 to `work` too (Config::traceDir).
 
 Parameters: max_n_kfs, grid_size — only when given are they passed; otherwise
@@ -77,7 +77,8 @@ def convert(text: str, stamps: list[float]):
 
 def parse_stages(text: str, stamps: list[float]):
     """svo_run's stages.txt → ({frame index: record}, {threshold: value}). A record: stage,
-    quality, n_matches (None: the reprojection did not run), n_inliers, n_obs_prev. Lines
+    quality, n_matches (None: the reprojection did not run), n_inliers, n_obs_prev,
+    n_keyframes (None in a 7-column line). Lines
     that do not parse, name an unknown stage or a frame index or stamp that does not match
     rgb.txt are skipped (a run stopped by a signal may end in half a line)."""
     records, consts = {}, dict(THRESHOLDS)
@@ -93,17 +94,18 @@ def parse_stages(text: str, stamps: list[float]):
                     pass
             continue
         try:
-            if len(f) != 7 or f[2] not in STAGES or f[3] not in QUALITIES:
+            if len(f) not in (7, 8) or f[2] not in STAGES or f[3] not in QUALITIES:
                 raise ValueError
             i, t = int(f[0]), float(f[1])
             n_matches, n_inliers, n_prev = int(f[4]), int(f[5]), int(f[6])
+            n_kfs = int(f[7]) if len(f) == 8 else None
         except ValueError:
             continue
         if not 0 <= i < len(stamps) or snap_to_frames(t, [stamps[i]], 1e-6) is None or i in records:
             continue
         records[i] = {
             "stage": f[2], "quality": f[3], "n_matches": n_matches if n_matches >= 0 else None,
-            "n_inliers": n_inliers, "n_obs_prev": n_prev,
+            "n_inliers": n_inliers, "n_obs_prev": n_prev, "n_keyframes": n_kfs,
         }
     return records, consts
 

@@ -69,7 +69,7 @@ def test_output(stamps):
     check(abs(float(lines[1].split()[7]) - 0.9950042) < 1e-6, lines[1])
 
 
-STAGES_HEAD = """# index stamp stage quality n_matches n_inliers n_obs_prev
+STAGES_HEAD = """# index stamp stage quality n_matches n_inliers n_obs_prev n_keyframes
 # grid_size 25
 # max_n_kfs 0
 # max_fts 120
@@ -80,7 +80,7 @@ STAGES_HEAD = """# index stamp stage quality n_matches n_inliers n_obs_prev
 
 
 def stages_text(stamps, rows):
-    return STAGES_HEAD + "".join(f"{i} {stamps[i]:.9f} {' '.join(str(x) for x in r)}\n" for i, r in enumerate(rows))
+    return STAGES_HEAD + "".join(f"{i} {stamps[i]:.9f} {' '.join(str(x) for x in r)} 3\n" for i, r in enumerate(rows))
 
 
 def poses_of(stamps, idx):
@@ -105,6 +105,13 @@ def test_tracking():
     check(rep["reason"].startswith("not enough matched features: 31 map points matched, SVO needs 50"), rep)
     check("never relocalised (STAGE_RELOCALIZING at the last frame, 7)" in rep["reason"], rep)
     check(rep["reason"].endswith("(TRACKING_INSUFFICIENT)"), rep)
+    records, consts = convert.parse_stages(stages_text(stamps, rows), stamps)
+    check(records[5] == {"stage": "STAGE_RELOCALIZING", "quality": "TRACKING_INSUFFICIENT", "n_matches": 31,
+                         "n_inliers": 29, "n_obs_prev": 97, "n_keyframes": 3}, records[5])
+    check(records[0]["n_matches"] is None and consts["quality_max_drop_fts"] == 40, (records[0], consts))
+    # a 7-column line (no keyframe count) still reads
+    records, _ = convert.parse_stages(f"5 {stamps[5]:.9f} STAGE_RELOCALIZING TRACKING_BAD 31 29 97\n", stamps)
+    check(records[5]["n_keyframes"] is None and records[5]["quality"] == "TRACKING_BAD", records)
 
     # lost at 4 by the feature drop (118 before, 70 kept: 48 > 40), relocalised at 6
     drop = ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", 95, 70, 118]

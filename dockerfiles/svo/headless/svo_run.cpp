@@ -16,12 +16,13 @@
 //                        STAGE_DEFAULT_FRAME (tracking), with the frame's own timestamp;
 //                        flushed per line, so a run stopped by the signal ladder keeps it.
 // output_dir/stages.txt  per frame fed: "index stamp stage quality n_matches n_inliers
-//                        n_obs_prev" after addImage: SVO's stage and tracking quality (enum
+//                        n_obs_prev n_keyframes" after addImage: SVO's stage and tracking quality (enum
 //                        names); n_matches = map points the reprojection matched in this frame
 //                        (-1: it did not run, e.g. relocalisation's image alignment to the
 //                        closest keyframe failed); n_inliers = the frame's features that kept
 //                        their point after pose optimisation; n_obs_prev = SVO's feature count
-//                        of the frame before (what "Lost N features" compares with). Header
+//                        of the frame before (what "Lost N features" compares with);
+//                        n_keyframes = keyframes in SVO's map (max_n_kfs bounds it). Header
 //                        lines "# key value" give the thresholds SVO applied. Flushed per line.
 // output_dir/            SVO's trace files (Config::traceDir(), default /tmp upstream).
 // Frames are fed in order and never skipped; after a loss SVO relocalises by itself (each frame
@@ -184,7 +185,7 @@ int main(int argc, char** argv) {
   traj << std::fixed;
   std::ofstream stages((out + "/stages.txt").c_str());
   if (!stages) return fail("cannot write " + out + "/stages.txt");
-  stages << std::fixed << "# index stamp stage quality n_matches n_inliers n_obs_prev\n"
+  stages << std::fixed << "# index stamp stage quality n_matches n_inliers n_obs_prev n_keyframes\n"
          << "# grid_size " << svo::Config::gridSize() << "\n"
          << "# max_n_kfs " << svo::Config::maxNKfs() << "\n"
          << "# max_fts " << svo::Config::maxFts() << "\n"
@@ -212,13 +213,13 @@ int main(int argc, char** argv) {
     stages << i << " " << std::setprecision(9) << frames[i].first << " " << stage_name(stage) << " "
            << quality_name(vo.trackingQuality()) << " "
            << (matches == SIZE_MAX ? -1L : static_cast<long>(matches)) << " " << inliers << " "
-           << obs_prev << std::endl;
+           << obs_prev << " " << vo.map().size() << std::endl;
     if (stage != before) {
-      std::cout << "svo_run: frame " << i << " (" << std::setprecision(6) << frames[i].first
+      std::cout << "svo_run: frame " << i << " (" << std::fixed << std::setprecision(6) << frames[i].first
                 << "): " << stage_name(before) << " -> " << stage_name(stage) << ", "
                 << quality_name(vo.trackingQuality()) << ", matched "
                 << (matches == SIZE_MAX ? std::string("-") : std::to_string(matches)) << ", inliers "
-                << inliers << std::endl;
+                << inliers << ", " << vo.map().size() << " keyframes" << std::endl;
       before = stage;
     }
     if (stage != svo::FrameHandlerMono::STAGE_DEFAULT_FRAME || last == NULL) continue;
