@@ -193,7 +193,7 @@ algorithms:
     sensor: mono
     executors: [docker]
     docker: {image: svo}
-    parameters: {max_n_kfs: 10, grid_size: 30}
+    parameters: {}  # SVO's own non-ROS defaults (grid_size 25, max_n_kfs 0): svo_ros vo_fast's 30/10 tracked fewer frames
     timeout: {factor: 5, constant: 120}
     ladder: [{signal: SIGINT, grace: 5}, {signal: SIGTERM, grace: 5}, {signal: SIGKILL, grace: 2}]
     watchdog: {idle: 120}

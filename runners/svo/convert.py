@@ -20,8 +20,11 @@ to `work` too (Config::traceDir).
 Parameters: max_n_kfs, grid_size — only when given are they passed; otherwise
 SVO keeps the defaults it was compiled with (svo/src/config.cpp, non-ROS: grid_size
 25, max_n_kfs 0 = keyframes are never removed; SVO applies a limit only above 2).
-svo_ros's vo_fast.yaml (grid_size 30, max_n_kfs 10) cut TUM fr1_xyz's tracking short
-(dropping keyframes loses the map points that relocalisation needs).
+svo_ros's vo_fast.yaml values (grid_size 30, max_n_kfs 10), which the runner used to pass,
+tracked less of TUM fr1_xyz: on its first 150 frames grid_size 30 alone tracked 105 frames
+against 125 with 25 (both lose features near frame 58; with 30 SVO relocalised at frame 94,
+with 25 at 69); max_n_kfs 10 never bit there (5 keyframes), but once a limit does, the
+keyframes it removes are what relocalisation aligns to (a limit of 3 tracked 119).
 """
 
 from __future__ import annotations
@@ -146,13 +149,20 @@ def tracking(poses: str, stages_text: str | None, stamps: list[float]) -> dict:
         if rec is None:
             return rep
         reason = loss_reason(rec, consts) if rec["stage"] == "STAGE_RELOCALIZING" else "tracking lost"
+        reason += f" ({rec['quality']})"
         back = next((i for i in sorted(records) if i > lost and records[i]["stage"] == "STAGE_DEFAULT_FRAME"), None)
         if back is not None:
             reason += f"; relocalised at frame {back}"
+            # lost again later and never back: where tracking ended for good
+            tracked = [i for i in sorted(records) if records[i]["stage"] == "STAGE_DEFAULT_FRAME"]
+            end = tracked[-1] + 1
+            if end < len(stamps) and end in records and end > back:
+                why = loss_reason(records[end], consts) if records[end]["stage"] == "STAGE_RELOCALIZING" else "lost"
+                reason += f"; ended at frame {end}: {why.split(':')[0]}"
         else:
             last = max(records)
             reason += f"; never relocalised ({records[last]['stage']} at the last frame, {last})"
-        rep["reason"] = clip(f"{reason} ({rec['quality']})")
+        rep["reason"] = clip(reason)
         rep["stage"] = rec["stage"]
     elif not rep["initialised"]:
         last = max(records)
