@@ -123,10 +123,10 @@ def loss_reason(rec: dict, consts: dict) -> str:
         return f"pose optimisation kept {n} of {m} matched features, SVO needs {least}"
     if m is not None and 0 <= n < need:
         return f"tracking less than {need} features: {n} of {m} kept by pose optimisation"
-    drop = min(prev, consts["max_fts"]) - n
+    base = min(prev, consts["max_fts"])  # setTrackingQuality's reference count
+    drop = base - n
     if m is not None and n >= 0 and drop > consts["quality_max_drop_fts"]:
-        return (f"lost {drop} features: {n} kept by pose optimisation against {prev} in the frame before, "
-                f"at most {consts['quality_max_drop_fts']} may go")
+        return f"lost {drop} features: {n} of {base} kept by pose optimisation, at most {consts['quality_max_drop_fts']} may go"
     return "tracking lost"
 
 
@@ -149,19 +149,21 @@ def tracking(poses: str, stages_text: str | None, stamps: list[float]) -> dict:
         if rec is None:
             return rep
         reason = loss_reason(rec, consts) if rec["stage"] == "STAGE_RELOCALIZING" else "tracking lost"
-        reason += f" ({rec['quality']})"
+        notes = [rec["quality"]]
         back = next((i for i in sorted(records) if i > lost and records[i]["stage"] == "STAGE_DEFAULT_FRAME"), None)
         if back is not None:
-            reason += f"; relocalised at frame {back}"
+            notes.append(f"relocalised at frame {back}")
             # lost again later and never back: where tracking ended for good
             tracked = [i for i in sorted(records) if records[i]["stage"] == "STAGE_DEFAULT_FRAME"]
             end = tracked[-1] + 1
             if end < len(stamps) and end in records and end > back:
                 why = loss_reason(records[end], consts) if records[end]["stage"] == "STAGE_RELOCALIZING" else "lost"
-                reason += f"; ended at frame {end}: {why.split(':')[0]}"
+                notes.append(f"ended at frame {end}: {why.split(':')[0].split(',')[0]}")
         else:
             last = max(records)
-            reason += f"; never relocalised ({records[last]['stage']} at the last frame, {last})"
+            notes.append(f"never relocalised: {records[last]['stage']} at the last frame, {last}")
+        # evalctl's summary line appends " at frame N [STAGE]": the notes stay in parentheses
+        reason += f" ({'; '.join(notes)})"
         rep["reason"] = clip(reason)
         rep["stage"] = rec["stage"]
     elif not rep["initialised"]:

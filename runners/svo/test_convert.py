@@ -102,8 +102,8 @@ def test_tracking():
     check(rep["first_tracked_frame"] == 2 and rep["first_lost_frame"] == 5, rep)
     check(rep["first_lost_stamp"] == stamps[5], rep)
     check(rep["stage"] == "STAGE_RELOCALIZING", rep)
-    check(rep["reason"] == "not enough matched features: 31 map points matched, SVO needs 50 (TRACKING_INSUFFICIENT); "
-          "never relocalised (STAGE_RELOCALIZING at the last frame, 7)", rep)
+    check(rep["reason"] == "not enough matched features: 31 map points matched, SVO needs 50 (TRACKING_INSUFFICIENT; "
+          "never relocalised: STAGE_RELOCALIZING at the last frame, 7)", rep)
     records, consts = convert.parse_stages(stages_text(stamps, rows), stamps)
     check(records[5] == {"stage": "STAGE_RELOCALIZING", "quality": "TRACKING_INSUFFICIENT", "n_matches": 31,
                          "n_inliers": 29, "n_obs_prev": 97, "n_keyframes": 3}, records[5])
@@ -117,14 +117,19 @@ def test_tracking():
     rows = [first, second, good, good, drop, reloc, good, good]
     rep = convert.tracking(poses_of(stamps, [2, 3, 6, 7]), stages_text(stamps, rows), stamps)
     check(rep["first_lost_frame"] == 4 and rep["stage"] == "STAGE_RELOCALIZING", rep)
-    check(rep["reason"].startswith("lost 48 features: 70 kept by pose optimisation against 118"), rep)
-    check("relocalised at frame 6" in rep["reason"] and "ended" not in rep["reason"], rep)
+    check(rep["reason"].startswith("lost 48 features: 70 of 118 kept by pose optimisation, at most 40 may go"), rep)
+    check(rep["reason"].endswith("(TRACKING_INSUFFICIENT; relocalised at frame 6)"), rep)
+    # more features than max_fts (120) in the frame before: SVO compares with 120
+    rows[4] = ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", 121, 71, 121]
+    rep = convert.tracking(poses_of(stamps, [2, 3, 6, 7]), stages_text(stamps, rows), stamps)
+    check(rep["reason"].startswith("lost 49 features: 71 of 120 kept by pose optimisation"), rep)
 
     # lost at 3, back at 4, lost for good at 6 (12 inliers)
     rows = [first, second, good, drop, good, good, ["STAGE_RELOCALIZING", "TRACKING_INSUFFICIENT", 60, 12, 118], reloc]
     rep = convert.tracking(poses_of(stamps, [2, 4, 5]), stages_text(stamps, rows), stamps)
     check(rep["first_lost_frame"] == 3 and rep["reason"].startswith("lost 48 features"), rep)
-    check("; relocalised at frame 4; ended at frame 6: pose optimisation kept 12 of 60" in rep["reason"], rep)
+    check(rep["reason"].endswith("(TRACKING_INSUFFICIENT; relocalised at frame 4; ended at frame 6: "
+                                 "pose optimisation kept 12 of 60 matched features)"), rep)
 
     # the pose optimisation's own bound (20) and SVO's quality bound (50)
     for n, words in ((12, "pose optimisation kept 12 of 60 matched features, SVO needs 20"),
