@@ -322,6 +322,7 @@ mod tests {
             missing: vec![h.into()],
             regressions: 0,
             step_errors: vec![format!("run {h} failed")],
+            notes: vec![],
         };
         let md = render_markdown(&c);
         assert!(!md.contains("<img"), "{md}");
