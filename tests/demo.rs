@@ -44,6 +44,34 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// Every path under `dir` with its size (sorted), `None` when it does not exist:
+/// the checkout's `results/` and `data/` before and after a command.
+fn listing(dir: &Path) -> Option<Vec<(PathBuf, u64)>> {
+    fn go(root: &Path, dir: &Path, out: &mut Vec<(PathBuf, u64)>) {
+        for e in std::fs::read_dir(dir).expect("read_dir").flatten() {
+            let m = e.metadata().expect("metadata");
+            out.push((e.path().strip_prefix(root).unwrap().to_path_buf(), m.len()));
+            if m.is_dir() {
+                go(root, &e.path(), out);
+            }
+        }
+    }
+    dir.exists().then(|| {
+        let mut v = Vec::new();
+        go(dir, dir, &mut v);
+        v.sort();
+        v
+    })
+}
+
+/// The checkout's results and data folders, as [`listing`]s.
+fn checkout_state() -> [Option<Vec<(PathBuf, u64)>>; 2] {
+    [
+        listing(&repo().join("results")),
+        listing(&repo().join("data")),
+    ]
+}
+
 fn run_ok(c: &mut Command) -> String {
     let out = c.output().expect("start evalctl");
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
@@ -367,21 +395,35 @@ fn demo_report_has_pages_confidence_and_ties(results: &Path) {
 #[test]
 fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
     let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
+    // From an empty folder, as after `cargo install`: the manifests and
+    // runners built into evalctl, results and data in the working directory,
+    // nothing read from or written to the checkout.
     let tmp = tempfile::tempdir().expect("tempdir");
     let (results, data) = (tmp.path().join("results"), tmp.path().join("data"));
-    let stdout = run_ok(
-        evalctl()
-            .arg("demo")
-            .arg("--results")
-            .arg(&results)
-            .arg("--data-root")
-            .arg(&data),
+    let before = checkout_state();
+    let out = evalctl()
+        .arg("demo")
+        .current_dir(tmp.path())
+        .output()
+        .expect("start evalctl");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "stdout:\n{stdout}\nstderr:\n{stderr}");
+    assert!(
+        stderr.contains("manifests: built into evalctl "),
+        "{stderr}"
     );
+    assert_eq!(checkout_state(), before, "the demo wrote into the checkout");
     assert!(
         stdout.contains("orb_slam3_mono") && stdout.contains("orb_slam3_rgbd"),
         "{stdout}"
     );
-    assert!(stdout.contains("report: "), "{stdout}");
+    let report = results.join("reports/demo/report.html");
+    assert!(
+        stdout.contains(&format!("report: {}", report.display())),
+        "{stdout}"
+    );
+    assert!(data.join("synthetic/room_s1_300f_30hz").is_dir());
     assert!(results.join("reports/demo/summary.md").is_file());
     assert!(results.join("reports/demo/report.html").is_file());
     for (algo, alignment) in [("orb_slam3_mono", "sim3"), ("orb_slam3_rgbd", "se3")] {
@@ -423,14 +465,7 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
         .expect("entry")
         .path();
     results_fixture::plant_stale_run(&algo_dir, &first);
-    let again = run_ok(
-        evalctl()
-            .arg("demo")
-            .arg("--results")
-            .arg(&results)
-            .arg("--data-root")
-            .arg(&data),
-    );
+    let again = run_ok(evalctl().arg("demo").current_dir(tmp.path()));
     let summary = std::fs::read_to_string(results.join("reports/demo/summary.md")).expect("md");
     assert_eq!(
         summary.matches(" | 3/3 | ").count(),
@@ -1193,15 +1228,16 @@ fn demo_checks_its_prerequisites_first_and_names_the_missing_packages() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let empty = tmp.path().join("empty");
     std::fs::create_dir_all(&empty).expect("empty dir");
-    let (results, data) = (tmp.path().join("results"), tmp.path().join("data"));
-    // A PATH without python3, and (through the library-folder seam) none of
-    // the wheel's GL/X libraries.
-    let out = evalctl()
+    let cache = tmp.path().join("cache");
+    let (results, data) = (empty.join("results"), empty.join("data"));
+    let before = checkout_state();
+    // From a folder without manifests (the built-in ones, extracted into
+    // EVALCTL_CACHE), a PATH without python3, and (through the library-folder
+    // seam) none of the wheel's GL/X libraries.
+    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
         .arg("demo")
-        .arg("--results")
-        .arg(&results)
-        .arg("--data-root")
-        .arg(&data)
+        .current_dir(&empty)
+        .env("EVALCTL_CACHE", &cache)
         .env("PATH", &empty)
         .env_remove("EVALCTL_PYTHON")
         .env("EVALCTL_LIBRARY_DIRS", &empty)
@@ -1222,8 +1258,28 @@ fn demo_checks_its_prerequisites_first_and_names_the_missing_packages() {
         "{err}"
     );
     assert!(err.contains("bash scripts/setup-demo"), "{err}");
-    // Checked before anything else: no sequence rendered, no run planned.
+    let builtin = cache.join("builtin");
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("manifests: "))
+        .unwrap_or_else(|| panic!("no manifests line: {err}"));
+    assert!(
+        line.starts_with("manifests: built into evalctl ")
+            && line.contains(&format!("(extracted to {}/", builtin.display())),
+        "{line}"
+    );
+    let extracted: Vec<_> = std::fs::read_dir(&builtin)
+        .expect("extracted tree")
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert_eq!(extracted.len(), 1, "{extracted:?}");
+    assert!(extracted[0].join("runners/orb_slam3/run").is_file());
+    // Checked before anything else: no sequence rendered, no run planned —
+    // neither in the working directory nor in the checkout.
     assert!(!data.exists() && !results.exists());
+    assert_eq!(checkout_state(), before);
+    let (results, data) = (tmp.path().join("results"), tmp.path().join("data"));
     // With this machine's python3 (and its venv) only the libraries are missing.
     let out = evalctl()
         .arg("demo")
@@ -1237,6 +1293,15 @@ fn demo_checks_its_prerequisites_first_and_names_the_missing_packages() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "{err}");
     assert!(!err.contains("Debian package python3"), "{err}");
+    // In the checkout, its own manifests.
+    let cwd = std::fs::canonicalize(repo()).expect("checkout");
+    assert!(
+        err.contains(&format!(
+            "manifests: the working directory {}\n",
+            cwd.display()
+        )),
+        "{err}"
+    );
     assert!(
         err.contains("sudo apt-get install -y libgl1 libegl1"),
         "{err}"

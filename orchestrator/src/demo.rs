@@ -59,12 +59,15 @@ pub struct DemoOptions {
 
 impl DemoOptions {
     /// The no-argument demo: both ORB-SLAM3 variants × 3 trials on the
-    /// synthetic room, data in `<repo>/data`, results in `<repo>/results`.
-    pub fn default_in(repo: &Path) -> DemoOptions {
+    /// synthetic room, with the manifests and runners of `repo` (a checkout or
+    /// evalctl's built-in tree, [`crate::builtin::resolve`]) and data and
+    /// results in `workdir` (`<workdir>/data`, `<workdir>/results`) — never
+    /// in `repo`, which may be evalctl's cache.
+    pub fn default_in(repo: &Path, workdir: &Path) -> DemoOptions {
         DemoOptions {
             repo: repo.to_path_buf(),
-            data_root: repo.join("data"),
-            results: repo.join("results"),
+            data_root: workdir.join("data"),
+            results: workdir.join("results"),
             dataset: "synthetic".into(),
             sequence: "room_s1_300f_30hz".into(),
             algorithms: vec!["orb_slam3_mono".into(), "orb_slam3_rgbd".into()],
@@ -83,17 +86,6 @@ impl DemoOptions {
 /// sequence's timestamps — but the demo takes half as long on two cores.
 pub fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
-}
-
-/// The repository folder: the working directory when it holds the
-/// manifests, else the source tree evalctl was built from.
-pub fn find_repo() -> PathBuf {
-    let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-    if cwd.join("algorithms.yaml").is_file() && cwd.join("datasets.yaml").is_file() {
-        return cwd;
-    }
-    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    std::path::absolute(&built).unwrap_or(built)
 }
 
 /// What the demo produced.

@@ -14,6 +14,7 @@ pub mod adapt;
 pub mod algos;
 pub mod archive;
 pub mod batch;
+pub mod builtin;
 pub mod cache;
 pub mod cli;
 pub mod demo;

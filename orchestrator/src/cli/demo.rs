@@ -95,16 +95,16 @@ pub struct DemoArgs {
     /// Runs at a time (default: 2 on a machine with two cores or more, else 1).
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Results root (default: <repo>/results).
+    /// Results root (default: ./results, in the working directory).
     #[arg(long)]
     pub results: Option<PathBuf>,
-    /// Data root (default: <repo>/data).
+    /// Data root (default: ./data, in the working directory).
     #[arg(long)]
     pub data_root: Option<PathBuf>,
     /// Report name under <results>/reports/ (default: demo).
     #[arg(long)]
     pub report: Option<String>,
-    /// The dataset manifest (default: <repo>/datasets.yaml; the
+    /// The dataset manifest (default: ./datasets.yaml, else evalctl's built-in one; the
     /// datasets.local.yaml of `evalctl datasets add` beside it is read too).
     #[arg(long)]
     pub manifest: Option<PathBuf>,
@@ -318,8 +318,8 @@ impl Command {
                 if let Some(v) = a.vocab {
                     vocab::set_source(v);
                 }
-                let repo = crate::demo::find_repo();
-                let mut o = crate::demo::DemoOptions::default_in(&repo);
+                let (repo, cwd) = crate::builtin::resolve_here()?;
+                let mut o = crate::demo::DemoOptions::default_in(repo.root(), &cwd);
                 if let Some(d) = a.dataset {
                     o.dataset = d;
                 }
@@ -346,6 +346,7 @@ impl Command {
                 }
                 o.datasets_manifest = a.manifest;
                 let bar = spinner();
+                say(&bar)(&format!("manifests: {}", repo.describe()));
                 let out = crate::demo::run(&o, &say(&bar))?;
                 bar.finish_and_clear();
                 println!(
