@@ -10,7 +10,7 @@
 //! project.
 //!
 //! - The extraction is atomic: the tree is written into a temporary sibling
-//!   (`.<hash>.<random>`) and renamed into place, so a second evalctl running
+//!   (`.<hash>.<random>`), synced (syncfs) and renamed into place, so a second evalctl running
 //!   at the same time sees either no folder or a complete one, and a folder
 //!   left half-written by a killed evalctl is never taken for the tree. An
 //!   existing folder of that hash is reused as it is.
@@ -147,6 +147,10 @@ pub fn extract(cache: &Path) -> anyhow::Result<PathBuf> {
             tmp.path().display()
         )
     })?;
+    // Durable before it is renamed into place: a crash must not leave the
+    // final name on empty files.
+    crate::fsutil::sync_filesystem(tmp.path())
+        .with_context(|| format!("syncing {}", tmp.path().display()))?;
     match std::fs::rename(tmp.path(), &dest) {
         // Renamed: nothing left for the guard to remove.
         Ok(()) => drop(tmp.keep()),
