@@ -1307,3 +1307,33 @@ fn demo_checks_its_prerequisites_first_and_names_the_missing_packages() {
         "{err}"
     );
 }
+
+#[test]
+fn algorithms_list_outside_a_checkout_reads_the_builtin_manifest() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let (work, cache) = (tmp.path().join("work"), tmp.path().join("cache"));
+    std::fs::create_dir_all(&work).expect("work dir");
+    let before = checkout_state();
+    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+        .args(["algorithms", "list"])
+        .current_dir(&work)
+        .env("EVALCTL_CACHE", &cache)
+        .output()
+        .expect("start evalctl");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(stdout.contains("orb_slam3_mono"), "{stdout}");
+    assert!(
+        stderr.contains(&format!(
+            "manifests: built into evalctl {} (extracted to {}/",
+            env!("CARGO_PKG_VERSION"),
+            cache.join("builtin").display()
+        )),
+        "{stderr}"
+    );
+    assert_eq!(checkout_state(), before);
+    assert_eq!(std::fs::read_dir(&work).expect("work").count(), 0);
+}

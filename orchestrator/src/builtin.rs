@@ -255,6 +255,29 @@ pub fn resolve_here() -> anyhow::Result<(Repo, PathBuf)> {
     Ok((resolve(&cwd, &crate::cache::cache_root())?, cwd))
 }
 
+/// The algorithm manifest a command reads: `manifest` as given, except the
+/// default (`algorithms.yaml`, the bare name) where the working directory has
+/// none — then the built-in one, said on stderr. `cwd` and `cache` as in
+/// [`resolve`].
+pub fn algorithms_manifest_in(
+    manifest: &Path,
+    cwd: &Path,
+    cache: &Path,
+) -> anyhow::Result<PathBuf> {
+    if manifest != Path::new("algorithms.yaml") || cwd.join(manifest).is_file() {
+        return Ok(manifest.to_path_buf());
+    }
+    let repo = Repo::Builtin(extract(cache)?);
+    eprintln!("manifests: {}", repo.describe());
+    Ok(repo.root().join("algorithms.yaml"))
+}
+
+/// [`algorithms_manifest_in`] for this process.
+pub fn algorithms_manifest(manifest: &Path) -> anyhow::Result<PathBuf> {
+    let cwd = std::env::current_dir().context("the working directory")?;
+    algorithms_manifest_in(manifest, &cwd, &crate::cache::cache_root())
+}
+
 #[cfg(test)]
 mod tests {
     use std::os::unix::fs::PermissionsExt;
@@ -452,6 +475,28 @@ mod tests {
             .map(|e| e.file_name())
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from(tree_hash())]);
+    }
+
+    #[test]
+    fn the_default_algorithm_manifest_falls_back_to_the_builtin_one() {
+        let work = tempfile::tempdir().expect("tempdir");
+        let cache = tempfile::tempdir().expect("tempdir");
+        let default = Path::new("algorithms.yaml");
+        let m = algorithms_manifest_in(default, work.path(), cache.path()).expect("builtin");
+        assert_eq!(m, extracted_dir(cache.path()).join("algorithms.yaml"));
+        assert!(m.is_file());
+        // A manifest named by the user is never replaced.
+        let other = work.path().join("mine.yaml");
+        assert_eq!(
+            algorithms_manifest_in(&other, work.path(), cache.path()).unwrap(),
+            other
+        );
+        // The working directory's own wins.
+        std::fs::write(work.path().join("algorithms.yaml"), "algorithms: {}\n").unwrap();
+        assert_eq!(
+            algorithms_manifest_in(default, work.path(), cache.path()).unwrap(),
+            default
+        );
     }
 
     #[test]

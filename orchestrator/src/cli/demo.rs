@@ -378,6 +378,7 @@ impl Command {
                 manifest,
                 vocab: source,
             }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 if let Some(v) = source {
                     vocab::set_source(v);
                 }
@@ -405,6 +406,7 @@ impl Command {
                 Ok(ExitCode::SUCCESS)
             }
             Command::Algorithms(AlgorithmsCommand::List { manifest }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let m = crate::manifest::algorithms::AlgorithmsManifest::load(&manifest)?;
                 let dir = manifest_dir(&manifest);
                 for (name, algo) in &m.algorithms {
@@ -443,6 +445,7 @@ impl Command {
                 official,
                 manifest,
             }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let out = out.unwrap_or_else(vocab::default_path);
                 let rec = if let Some(src) = official {
                     crate::algos::vocab::install(
@@ -483,6 +486,7 @@ impl Command {
                 manifest,
                 update_lock,
             }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let out = out.unwrap_or_else(vocab::default_path);
                 let (_, asset) = orb_parts(&manifest, &algo)?;
                 let asset = asset.ok_or_else(|| {
@@ -507,6 +511,7 @@ impl Command {
                 k,
                 levels,
             }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let out = out.unwrap_or_else(vocab::default_path);
                 let source = match source {
                     Some(s) => s,

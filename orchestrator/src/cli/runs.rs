@@ -70,7 +70,10 @@ pub struct StatusArgs {
 impl Command {
     pub fn run(self) -> anyhow::Result<ExitCode> {
         match self {
-            Command::Run(a) => run_batch(*a).map(|(code, _)| code),
+            Command::Run(mut a) => {
+                a.manifest = crate::builtin::algorithms_manifest(&a.manifest)?;
+                run_batch(*a).map(|(code, _)| code)
+            }
             Command::Status(a) => status(a),
             Command::ExecRun { run_dir } => exec_run(&run_dir),
             Command::BenchRuns {
