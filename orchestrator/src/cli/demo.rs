@@ -95,16 +95,16 @@ pub struct DemoArgs {
     /// Runs at a time (default: 2 on a machine with two cores or more, else 1).
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Results root (default: <repo>/results).
+    /// Results root (default: ./results, in the working directory).
     #[arg(long)]
     pub results: Option<PathBuf>,
-    /// Data root (default: <repo>/data).
+    /// Data root (default: ./data, in the working directory).
     #[arg(long)]
     pub data_root: Option<PathBuf>,
     /// Report name under <results>/reports/ (default: demo).
     #[arg(long)]
     pub report: Option<String>,
-    /// The dataset manifest (default: <repo>/datasets.yaml; the
+    /// The dataset manifest (default: ./datasets.yaml, else evalctl's built-in one; the
     /// datasets.local.yaml of `evalctl datasets add` beside it is read too).
     #[arg(long)]
     pub manifest: Option<PathBuf>,
@@ -318,8 +318,8 @@ impl Command {
                 if let Some(v) = a.vocab {
                     vocab::set_source(v);
                 }
-                let repo = crate::demo::find_repo();
-                let mut o = crate::demo::DemoOptions::default_in(&repo);
+                let (repo, cwd) = crate::builtin::resolve_here()?;
+                let mut o = crate::demo::DemoOptions::default_in(repo.root(), &cwd);
                 if let Some(d) = a.dataset {
                     o.dataset = d;
                 }
@@ -346,6 +346,7 @@ impl Command {
                 }
                 o.datasets_manifest = a.manifest;
                 let bar = spinner();
+                say(&bar)(&format!("manifests: {}", repo.describe()));
                 let out = crate::demo::run(&o, &say(&bar))?;
                 bar.finish_and_clear();
                 println!(
@@ -377,6 +378,7 @@ impl Command {
                 manifest,
                 vocab: source,
             }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 if let Some(v) = source {
                     vocab::set_source(v);
                 }
@@ -404,6 +406,7 @@ impl Command {
                 Ok(ExitCode::SUCCESS)
             }
             Command::Algorithms(AlgorithmsCommand::List { manifest }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let m = crate::manifest::algorithms::AlgorithmsManifest::load(&manifest)?;
                 let dir = manifest_dir(&manifest);
                 for (name, algo) in &m.algorithms {
@@ -442,6 +445,7 @@ impl Command {
                 official,
                 manifest,
             }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let out = out.unwrap_or_else(vocab::default_path);
                 let rec = if let Some(src) = official {
                     crate::algos::vocab::install(
@@ -482,6 +486,7 @@ impl Command {
                 manifest,
                 update_lock,
             }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let out = out.unwrap_or_else(vocab::default_path);
                 let (_, asset) = orb_parts(&manifest, &algo)?;
                 let asset = asset.ok_or_else(|| {
@@ -506,6 +511,7 @@ impl Command {
                 k,
                 levels,
             }) => {
+                let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let out = out.unwrap_or_else(vocab::default_path);
                 let source = match source {
                     Some(s) => s,
