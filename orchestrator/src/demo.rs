@@ -751,7 +751,8 @@ mod tests {
     #[test]
     fn summary_says_what_the_demo_trials_can_decide() {
         // The demo's default: two ORB-SLAM3 variants × 3 trials.
-        let d = DemoOptions::default_in(std::path::Path::new("/repo"));
+        let d =
+            DemoOptions::default_in(std::path::Path::new("/repo"), std::path::Path::new("/work"));
         let md = summary_markdown("synthetic", "s", d.algorithms.len(), d.trials as usize, &[]);
         let want = crate::report::confidence::decidability(d.algorithms.len(), d.trials as usize)
             .expect("two algorithms");

@@ -144,9 +144,43 @@ def test_tracking(stamps, poses):
     check("first_lost_frame" not in rep and rep["reason"] == "tracking lost", rep)
 
 
+def test_run_with_a_stand_in_driver(d, stamps):
+    # The runner itself (run), with a stand-in for dso_run that writes what the real one writes:
+    # a good run (tracked, no reason) and a lost one; exit 0 both times, tracking.json both times.
+    import json
+    import subprocess
+
+    seq = os.path.join(d, "seq")
+    calib = os.path.join(d, "calibration.yaml")
+    with open(calib, "w") as f:
+        f.write("".join(f"{k}: {v}\n" for k, v in dict(CAL, camera_model="pinhole", distortion_model="radtan").items()))
+    for lost in (0, 1):
+        fake = os.path.join(d, f"fake_dso_run_{lost}")
+        traj = "".join(f"{t:.6f} {i} 0 0 0 0 0 1\\n" for i, t in enumerate(stamps[: 3 - lost]))
+        with open(fake, "w") as f:
+            f.write("#!/bin/sh\n# dso_run SEQ CAMERA WORK [opts]\n"
+                    f"printf '{traj}' > \"$3/trajectory.txt\"\n"
+                    f"printf 'frames 4\\nfed 4\\ninitialised 1\\nlost {lost}\\nfirst_lost_frame {2 if lost else -1}\\n"
+                    f"resets 0\\ntracked {3 - lost}\\n' > \"$3/status.txt\"\n")
+        os.chmod(fake, 0o755)
+        out = os.path.join(d, f"out{lost}")
+        os.makedirs(out)
+        env = dict(os.environ, DSO_RUN=fake)
+        r = subprocess.run([sys.executable, os.path.join(HERE, "run"), seq, calib, out],
+                           env=env, capture_output=True, text=True)
+        check(r.returncode == 0, f"run exited {r.returncode}: {r.stdout} {r.stderr}")
+        with open(os.path.join(out, "poses.txt")) as f:
+            check(len(f.read().splitlines()) == 3 - lost, "poses.txt")
+        with open(os.path.join(out, "extra", "tracking.json")) as f:
+            rep = json.load(f)
+        check(rep["frames"] == 4 and rep["tracked_frames"] == 3 - lost, rep)
+        check(("reason" in rep) == bool(lost), rep)
+
+
 if __name__ == "__main__":
     test_camera_file()
     with tempfile.TemporaryDirectory() as d:
         s = test_inputs(d)
         test_tracking(s, test_output(s))
-    print("dso conversion: 4 tests passed")
+        test_run_with_a_stand_in_driver(d, s)
+    print("dso conversion: 5 tests passed")
