@@ -270,7 +270,9 @@ pub fn thesis_metrics(
     }
     let mf = m as f64;
     let nf = n as f64;
-    let sum_f: f64 = errors.iter().map(|&d| quality(d, u1, u2)).sum();
+    // `+ 0.0`: the float sum of no term is −0.0 (std's Sum starts there), which
+    // reports print as "-0.000"; nothing tracked scores M3 = +0.
+    let sum_f: f64 = errors.iter().map(|&d| quality(d, u1, u2)).sum::<f64>() + 0.0;
     let within = |u: f64| errors.iter().filter(|&&d| d <= u).count() as f64;
     let (m2_u1, m2_u2, m3_star, m4) = if n == 0 {
         (0.0, 0.0, 0.0, None)
@@ -637,6 +639,10 @@ mod tests {
         // An empty estimate: nothing tracked, no error.
         let s = score_tracks(&gt, &Track::new(), &opts).expect("score");
         assert_eq!((s.metrics.m1, s.metrics.m6), (0.0, None));
+        // +0, not −0 (the empty float sum): reports print "0.000", not "-0.000".
+        for v in [s.metrics.m1, s.metrics.m3, s.metrics.m3_star] {
+            assert!(v == 0.0 && v.is_sign_positive(), "{:?}", s.metrics);
+        }
     }
 
     /// Frames at 10 Hz over 10 s, a ground truth at 100 Hz, and an estimate at
