@@ -929,12 +929,13 @@ mod tests {
             !md.contains("(tied)") && !md.contains("(undecidable)"),
             "{md}"
         );
-        let want = format!(
+        // Markdown escapes the brackets (they render as brackets).
+        let want = crate::report::format::markdown::esc(&format!(
             "orb_slam2_rgbd: {:.2}× lower ATE than lsd_slam [95 % CI {:.2}–{:.2}]",
             1.0 / l.ratio,
             1.0 / l.ci.hi,
             1.0 / l.ci.lo
-        );
+        ));
         assert!(md.contains(&want), "{want} in {md}");
         assert!(
             md.contains("undecidable with 3 against 3 trials (needs ≥ 5 trials each)"),
