@@ -375,13 +375,21 @@ fn demo_report_has_pages_confidence_and_ties(results: &Path) {
             });
         assert!(lo <= ci.lo && ci.lo <= median && median <= ci.hi && ci.hi <= hi);
         let ci_text = confidence::value_ci_text(MetricId::AteRmse, Some(median), Some(ci));
-        // The sequence table's confidence row: rank "1 (tied)", the CI of the median ATE.
-        let row = format!(
-            "<tr data-algorithm=\"{algo}\" data-tied=\"true\"><td>1 (tied)</td><td>{algo}</td>"
-        );
+        // The sequence table's confidence row: a rank (Welch's t on log ATE decides with 3
+        // trials each; rows it cannot separate share rank 1), the CI of the median ATE.
+        let row = format!("<tr data-algorithm=\"{algo}\" data-tied=");
         let at = html
             .find(&row)
-            .unwrap_or_else(|| panic!("no tied confidence row of {algo} in report.html"));
+            .unwrap_or_else(|| panic!("no confidence row of {algo} in report.html"));
+        let head = &html[at..at + html[at..].find("</td>").expect("rank cell")];
+        let rank_ok = if head.contains("data-tied=\"true\"") {
+            head.ends_with("<td>1 (tied)")
+        } else if head.contains("data-undecidable=\"true\"") {
+            head.ends_with("<td>1 (undecidable)")
+        } else {
+            head.ends_with("<td>1") || head.ends_with("<td>2")
+        };
+        assert!(rank_ok, "{algo}: {head}");
         let end = at + html[at..].find("</tr>").expect("row end");
         assert!(
             html[at..end].contains(&ci_text),
