@@ -389,23 +389,25 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
         if engine == crate::manifest::algorithms::Engine::Local && !a.dry_run {
             crate::algos::prepare(name, algo, &manifest_dir, &|m| eprintln!("{m}"))?;
         }
-        // An image built from a context that copies a host file evalctl makes
-        // (the ORB vocabulary) gets it first, as `evalctl images build` does.
-        if engine == crate::manifest::algorithms::Engine::Docker && !a.dry_run {
-            if let Some(d) = algo.docker.as_ref() {
-                if crate::images::is_context_name(&d.image) {
-                    crate::algos::ensure_image_host_files(
-                        &manifest,
-                        &manifest_dir,
-                        &d.image,
-                        &|m| eprintln!("{m}"),
-                    )?;
-                }
+        // An image whose context copies a host file evalctl makes (the ORB
+        // vocabulary) gets it when the context cannot be assembled without it —
+        // after the image's sources were fetched, so an offline run still fails
+        // at once naming the source — as `evalctl images build` does.
+        let mut p = ex.prepare(name, algo, &manifest_dir);
+        if let (Err(e), Some(d)) = (&p, algo.docker.as_ref()) {
+            let vocabulary = crate::algos::vocab::default_path();
+            if engine == crate::manifest::algorithms::Engine::Docker
+                && !a.dry_run
+                && crate::images::is_context_name(&d.image)
+                && e.to_string().contains(&vocabulary.display().to_string())
+            {
+                crate::algos::ensure_image_host_files(&manifest, &manifest_dir, &d.image, &|m| {
+                    eprintln!("{m}")
+                })?;
+                p = ex.prepare(name, algo, &manifest_dir);
             }
         }
-        let p = ex
-            .prepare(name, algo, &manifest_dir)
-            .with_context(|| format!("preparing algorithm {name:?}"))?;
+        let p = p.with_context(|| format!("preparing algorithm {name:?}"))?;
         prepared.insert(name.clone(), p);
     }
     let Sequences {

@@ -273,16 +273,17 @@ fn build(
 ) -> anyhow::Result<ExitCode> {
     let repo = repo_of(manifest);
     let list = targets(manifest, algos)?;
-    // Host files evalctl makes itself (the ORB vocabulary) before any context is assembled.
-    if manifest.is_file() {
-        let m = AlgorithmsManifest::load(manifest)?;
-        let repo_abs = std::path::absolute(&repo).unwrap_or_else(|_| repo.clone());
-        for t in &list {
-            crate::algos::ensure_image_host_files(&m, &repo_abs, &t.context, &|s| {
-                eprintln!("{s}")
-            })?;
-        }
-    }
+    // Host files evalctl makes itself (the ORB vocabulary) are made when a context cannot be
+    // assembled without them — after its sources were fetched, so an offline build still fails
+    // at once naming the source.
+    let made = if manifest.is_file() {
+        Some((
+            AlgorithmsManifest::load(manifest)?,
+            std::path::absolute(&repo).unwrap_or_else(|_| repo.clone()),
+        ))
+    } else {
+        None
+    };
     let log_dir = log_dir.unwrap_or_else(|| crate::algos::cache_root().join("build-logs"));
     let rt = runtime()?;
     rt.block_on(async {
@@ -294,9 +295,15 @@ fn build(
             let bar = indicatif::ProgressBar::new_spinner();
             bar.enable_steady_tick(Duration::from_millis(200));
             bar.set_message(format!("{ctx}: checking"));
-            let r = imgs
+            let mut r = imgs
                 .ensure(ctx, &t.build_args, &t.sources, Some(&bar))
                 .await;
+            if let (Err(images::ImageError::Context(_)), Some((m, root))) = (&r, &made) {
+                crate::algos::ensure_image_host_files(m, root, ctx, &|s| bar.println(s))?;
+                r = imgs
+                    .ensure(ctx, &t.build_args, &t.sources, Some(&bar))
+                    .await;
+            }
             bar.finish_and_clear();
             match r {
                 Ok(BuildOutcome::Cached { tag, .. }) => {
