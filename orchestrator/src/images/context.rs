@@ -395,31 +395,35 @@ impl BuildContext {
         }
         for (path, exec, bytes) in &entries {
             append_parents(&mut b, &mut dirs, path)?;
-            let mut h = tar::Header::new_gnu();
-            h.set_entry_type(tar::EntryType::Regular);
-            h.set_mode(if *exec { 0o755 } else { 0o644 });
-            h.set_size(bytes.len() as u64);
-            h.set_mtime(0);
-            h.set_uid(0);
-            h.set_gid(0);
+            let mut h = header(
+                tar::EntryType::Regular,
+                if *exec { 0o755 } else { 0o644 },
+                bytes.len() as u64,
+            );
             b.append_data(&mut h, path, bytes.as_slice())
                 .map_err(io_err(Path::new(path)))?;
         }
         links.sort();
         for (path, target) in &links {
             append_parents(&mut b, &mut dirs, path)?;
-            let mut h = tar::Header::new_gnu();
-            h.set_entry_type(tar::EntryType::Symlink);
-            h.set_mode(0o777);
-            h.set_size(0);
-            h.set_mtime(0);
-            h.set_uid(0);
-            h.set_gid(0);
+            let mut h = header(tar::EntryType::Symlink, 0o777, 0);
             b.append_link(&mut h, path, target)
                 .map_err(io_err(Path::new(path)))?;
         }
         b.into_inner().map_err(io_err(Path::new("<tar>")))
     }
+}
+
+/// A deterministic tar header: mtime 0, uid/gid 0 (see the module docs).
+fn header(kind: tar::EntryType, mode: u32, size: u64) -> tar::Header {
+    let mut h = tar::Header::new_gnu();
+    h.set_entry_type(kind);
+    h.set_mode(mode);
+    h.set_size(size);
+    h.set_mtime(0);
+    h.set_uid(0);
+    h.set_gid(0);
+    h
 }
 
 /// Parent folders of `path` first, once each, so extraction order is fixed.
@@ -445,13 +449,7 @@ fn append_dir(
     dir: &str,
 ) -> Result<(), ContextError> {
     if dirs.insert(dir.to_string()) {
-        let mut h = tar::Header::new_gnu();
-        h.set_entry_type(tar::EntryType::Directory);
-        h.set_mode(0o755);
-        h.set_size(0);
-        h.set_mtime(0);
-        h.set_uid(0);
-        h.set_gid(0);
+        let mut h = header(tar::EntryType::Directory, 0o755, 0);
         b.append_data(&mut h, dir, std::io::empty())
             .map_err(io_err(Path::new(dir)))?;
     }
