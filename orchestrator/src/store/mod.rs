@@ -21,6 +21,7 @@
 //! what a Slurm array task calls).
 
 pub mod lock;
+pub mod resources;
 pub mod scan;
 pub mod tracking;
 
@@ -360,6 +361,13 @@ pub struct RunRecord {
     /// (`extra/tracking.json`, [`tracking`]); absent when it wrote none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tracking: Option<tracking::TrackingReport>,
+    /// What the run cost: CPU, memory, latency, real-time factor
+    /// ([`resources::Resources`]); absent in records written before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resources: Option<resources::Resources>,
+    /// Where and with what the run was made ([`resources::Provenance`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<resources::Provenance>,
 }
 
 impl RunRecord {
@@ -389,6 +397,8 @@ impl RunRecord {
             analysis_error: None,
             details: BTreeMap::new(),
             tracking: None,
+            resources: None,
+            provenance: None,
         }
     }
 
@@ -413,6 +423,8 @@ impl RunRecord {
         self.analysis_error = None;
         self.details.clear();
         self.tracking = None;
+        self.resources = None;
+        self.provenance = None;
     }
 
     /// The run's execution state (the state before analysis).
