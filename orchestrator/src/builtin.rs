@@ -264,18 +264,41 @@ pub fn algorithms_manifest_in(
     cwd: &Path,
     cache: &Path,
 ) -> anyhow::Result<PathBuf> {
-    if manifest != Path::new("algorithms.yaml") || cwd.join(manifest).is_file() {
+    manifest_in(manifest, "algorithms.yaml", cwd, cache)
+}
+
+/// [`algorithms_manifest_in`] for any of the two manifests (`default` is its
+/// bare file name).
+pub fn manifest_in(
+    manifest: &Path,
+    default: &str,
+    cwd: &Path,
+    cache: &Path,
+) -> anyhow::Result<PathBuf> {
+    if manifest != Path::new(default) || cwd.join(manifest).is_file() {
         return Ok(manifest.to_path_buf());
     }
     let repo = Repo::Builtin(extract(cache)?);
     eprintln!("manifests: {}", repo.describe());
-    Ok(repo.root().join("algorithms.yaml"))
+    Ok(repo.root().join(default))
 }
 
 /// [`algorithms_manifest_in`] for this process.
 pub fn algorithms_manifest(manifest: &Path) -> anyhow::Result<PathBuf> {
     let cwd = std::env::current_dir().context("the working directory")?;
     algorithms_manifest_in(manifest, &cwd, &crate::cache::cache_root())
+}
+
+/// The dataset manifest a command reads: as [`algorithms_manifest`], for
+/// `datasets.yaml`.
+pub fn datasets_manifest(manifest: &Path) -> anyhow::Result<PathBuf> {
+    let cwd = std::env::current_dir().context("the working directory")?;
+    manifest_in(manifest, "datasets.yaml", &cwd, &crate::cache::cache_root())
+}
+
+/// The extracted tree under this process's cache root ([`extract`]).
+pub fn extract_here() -> anyhow::Result<PathBuf> {
+    extract(&crate::cache::cache_root())
 }
 
 #[cfg(test)]
@@ -358,21 +381,6 @@ mod tests {
                 .any(|(p, _)| skipped(p) || p.to_string_lossy().contains("__pycache__")),
             "{all:?}"
         );
-        // The extracted manifests load, and their runners resolve inside the tree.
-        let am =
-            crate::manifest::algorithms::AlgorithmsManifest::load(&root.join("algorithms.yaml"))
-                .expect("algorithms.yaml");
-        let algo = am.get("orb_slam3_mono").expect("orb_slam3_mono");
-        let env = crate::algos::env_for_algorithm(algo, root).expect("managed env");
-        assert!(env.requirements.starts_with(root), "{:?}", env.requirements);
-        crate::manifest::datasets::DatasetsManifest::load(&root.join("datasets.yaml"))
-            .expect("datasets.yaml");
-
-        // The demo's results and data: the working directory, never the tree.
-        let o = crate::demo::DemoOptions::default_in(repo.root(), work.path());
-        assert_eq!(o.repo, *root);
-        assert_eq!(o.results, work.path().join("results"));
-        assert_eq!(o.data_root, work.path().join("data"));
 
         // Nothing written into the checkout.
         let after = (

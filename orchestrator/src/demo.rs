@@ -702,6 +702,34 @@ pub fn summary_table(rows: &[Row]) -> String {
 mod tests {
     use super::*;
 
+    /// The extracted built-in tree is a usable repository: its manifests load,
+    /// its runners resolve inside it, and the demo's results and data stay in
+    /// the working directory.
+    #[test]
+    fn the_builtin_tree_loads_and_keeps_results_in_the_working_directory() {
+        let work = tempfile::tempdir().expect("tempdir");
+        let cache = tempfile::tempdir().expect("tempdir");
+        let repo = crate::builtin::resolve(work.path(), cache.path()).expect("resolve");
+        let root = repo.root().to_path_buf();
+        let am =
+            crate::manifest::algorithms::AlgorithmsManifest::load(&root.join("algorithms.yaml"))
+                .expect("algorithms.yaml");
+        let algo = am.get("orb_slam3_mono").expect("orb_slam3_mono");
+        let env = crate::algos::env_for_algorithm(algo, &root).expect("managed env");
+        assert!(
+            env.requirements.starts_with(&root),
+            "{:?}",
+            env.requirements
+        );
+        crate::manifest::datasets::DatasetsManifest::load(&root.join("datasets.yaml"))
+            .expect("datasets.yaml");
+        let o = DemoOptions::default_in(&root, work.path());
+        assert_eq!(o.repo, root);
+        assert_eq!(o.results, work.path().join("results"));
+        assert_eq!(o.data_root, work.path().join("data"));
+        assert_eq!(std::fs::read_dir(work.path()).unwrap().count(), 0);
+    }
+
     #[test]
     fn prerequisites_name_the_missing_package_and_the_command() {
         let tmp = tempfile::tempdir().expect("tempdir");

@@ -2,12 +2,15 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
-
 fn main() -> ExitCode {
     evalctl::cli::exit_quietly_on_broken_pipe();
-    let cli = evalctl::cli::Cli::parse();
-    match cli.run() {
+    // A shell asking for completions (`COMPLETE=bash evalctl -- …`) is
+    // answered here, before anything else is printed.
+    clap_complete::CompleteEnv::with_factory(evalctl::cli::command)
+        .var(evalctl::cli::complete::VAR)
+        .complete();
+    let result = evalctl::cli::parse().and_then(|cli| cli.run());
+    match result {
         Ok(code) => code,
         Err(err) if err.downcast_ref::<evalctl::exec::Interrupted>().is_some() => {
             eprintln!("evalctl: {}", evalctl::cli::error_text(&err));

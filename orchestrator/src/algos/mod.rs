@@ -271,9 +271,7 @@ pub fn ensure_image_host_files(
     context: &str,
     say: &dyn Fn(&str),
 ) -> anyhow::Result<()> {
-    let spec_path = manifest_dir
-        .join("dockerfiles")
-        .join(context)
+    let spec_path = crate::manifest::find(manifest_dir, &Path::new("dockerfiles").join(context))
         .join("context.yaml");
     if !spec_path.is_file() {
         return Ok(());

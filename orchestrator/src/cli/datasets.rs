@@ -90,6 +90,9 @@ pub enum DatasetsCommand {
     List {
         #[command(flatten)]
         common: Common,
+        /// Print JSON (one object per dataset: name, kind, sequences, fetched, origin, …).
+        #[arg(long)]
+        json: bool,
     },
     /// Show a dataset's sequences, tags, sources and whether each is on disk.
     Show {
@@ -97,6 +100,9 @@ pub enum DatasetsCommand {
         common: Common,
         /// Dataset name.
         name: String,
+        /// Print JSON (the dataset with each sequence's `fetched` and `source`).
+        #[arg(long)]
+        json: bool,
     },
     /// Add your own sequence (a folder on disk) as a dataset: check the folder
     /// with the adapter of its layout, write the entry into the user manifest
@@ -201,17 +207,18 @@ fn parse_camera(text: &str, fps: Option<f64>) -> anyhow::Result<Camera> {
 fn run_add(a: AddArgs) -> anyhow::Result<ExitCode> {
     let shipped = &a.common.manifest;
     let user_path = user_manifest_path(shipped);
-    let all = load(&a.common)?;
+    // The working directory's own manifest (never the built-in tree in the
+    // cache: the user manifest is written beside it).
+    let all = DatasetsManifest::load(shipped)?;
     if all.knows(&a.name) {
-        let owner = if DatasetsManifest::load_one(shipped)?.knows(&a.name) {
-            shipped
-        } else {
-            &user_path
+        let owner = match all.origin(&all.canonical_name(&a.name)) {
+            crate::manifest::Origin::Builtin => "evalctl's built-in datasets.yaml".to_string(),
+            crate::manifest::Origin::Local => user_path.display().to_string(),
+            _ => shipped.display().to_string(),
         };
         bail!(
-            "dataset `{}` already exists in {}: choose another name (names may not collide)",
+            "dataset `{}` already exists in {owner}: choose another name (names may not collide)",
             a.name,
-            owner.display()
         );
     }
     let folder =
@@ -259,8 +266,10 @@ fn run_add(a: AddArgs) -> anyhow::Result<ExitCode> {
         DatasetsManifest::load_one(&user_path)?
     } else {
         DatasetsManifest {
+            extends: None,
             datasets: Default::default(),
             source_path: Some(user_path.clone()),
+            origins: Default::default(),
         }
     };
     user.datasets.insert(a.name.clone(), dataset);
@@ -313,8 +322,50 @@ fn run_add(a: AddArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The dataset manifest of a command: `--manifest`, else `datasets.yaml` of
+/// the working directory, else evalctl's built-in one.
 fn load(common: &Common) -> anyhow::Result<DatasetsManifest> {
-    Ok(DatasetsManifest::load(&common.manifest)?)
+    let path = crate::builtin::datasets_manifest(&common.manifest)?;
+    Ok(DatasetsManifest::load(&path)?)
+}
+
+/// Where a sequence's data comes from, for people.
+fn source_text(s: &Sequence) -> String {
+    if !s.urls.is_empty() {
+        s.urls.join(" | ")
+    } else if !s.from.is_empty() {
+        s.from
+            .iter()
+            .map(|r| format!("{}{:?}", r.archive, r.members))
+            .collect::<Vec<_>>()
+            .join(" + ")
+    } else if let Some(p) = &s.path {
+        p.display().to_string()
+    } else {
+        "synthetic".into()
+    }
+}
+
+/// One dataset of `datasets list --json`.
+#[derive(serde::Serialize)]
+struct ListRow<'a> {
+    name: &'a str,
+    kind: &'a str,
+    sequences: usize,
+    fetched: usize,
+    origin: crate::manifest::Origin,
+    aliases: &'a [String],
+    description: Option<&'a str>,
+}
+
+/// One sequence of `datasets show --json`.
+#[derive(serde::Serialize)]
+struct ShowSequence<'a> {
+    name: &'a str,
+    fetched: bool,
+    tags: &'a [String],
+    source: String,
+    path: PathBuf,
 }
 
 impl Command {
@@ -322,8 +373,9 @@ impl Command {
         match self {
             Command::Fetch(a) => run_fetch(a),
             Command::Datasets { command } => match command {
-                DatasetsCommand::List { common } => {
+                DatasetsCommand::List { common, json } => {
                     let m = load(&common)?;
+                    let mut rows = Vec::new();
                     for (name, d) in &m.datasets {
                         let present = d
                             .sequences
@@ -335,20 +387,70 @@ impl Command {
                                 )
                             })
                             .count();
+                        rows.push(ListRow {
+                            name,
+                            kind: d.kind.as_str(),
+                            sequences: d.sequences.len(),
+                            fetched: present,
+                            origin: m.origin(name),
+                            aliases: &d.aliases,
+                            description: d.description.as_deref(),
+                        });
+                    }
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&rows)?);
+                        return Ok(ExitCode::SUCCESS);
+                    }
+                    for r in &rows {
                         println!(
-                            "{name:14} {:10} {:3} sequences ({present} fetched)  {}",
-                            d.kind.as_str(),
-                            d.sequences.len(),
-                            d.description.as_deref().unwrap_or("")
+                            "{:14} {:10} {:3} sequences ({} fetched)  [{}]  {}",
+                            r.name,
+                            r.kind,
+                            r.sequences,
+                            r.fetched,
+                            r.origin.label(),
+                            r.description.unwrap_or("")
                         );
                     }
                     Ok(ExitCode::SUCCESS)
                 }
-                DatasetsCommand::Show { common, name } => {
+                DatasetsCommand::Show { common, name, json } => {
                     let m = load(&common)?;
                     let name = m.canonical_name(&name);
                     let d = m.dataset(&name)?;
-                    println!("{name}: kind {}", d.kind.as_str());
+                    let seqs: Vec<ShowSequence> = d
+                        .sequences
+                        .iter()
+                        .map(|s| {
+                            let dir = common.data_root.join(&name).join(&s.name);
+                            ShowSequence {
+                                name: &s.name,
+                                fetched: fetch::is_present(&dir, d.kind),
+                                tags: &s.tags,
+                                source: source_text(s),
+                                path: dir,
+                            }
+                        })
+                        .collect();
+                    if json {
+                        let v = serde_json::json!({
+                            "name": name,
+                            "kind": d.kind.as_str(),
+                            "origin": m.origin(&name),
+                            "aliases": d.aliases,
+                            "description": d.description,
+                            "licence": d.licence,
+                            "homepage": d.homepage,
+                            "sequences": seqs,
+                        });
+                        println!("{}", serde_json::to_string_pretty(&v)?);
+                        return Ok(ExitCode::SUCCESS);
+                    }
+                    println!(
+                        "{name}: kind {} [{}]",
+                        d.kind.as_str(),
+                        m.origin(&name).label()
+                    );
                     for (k, v) in [
                         ("description", &d.description),
                         ("licence", &d.licence),
@@ -358,27 +460,15 @@ impl Command {
                             println!("  {k}: {v}");
                         }
                     }
-                    for s in &d.sequences {
-                        let dir = common.data_root.join(&name).join(&s.name);
-                        let state = if fetch::is_present(&dir, d.kind) {
-                            "fetched"
-                        } else {
-                            "-"
-                        };
-                        let src = if !s.urls.is_empty() {
-                            s.urls.join(" | ")
-                        } else if !s.from.is_empty() {
-                            s.from
-                                .iter()
-                                .map(|r| format!("{}{:?}", r.archive, r.members))
-                                .collect::<Vec<_>>()
-                                .join(" + ")
-                        } else if let Some(p) = &s.path {
-                            p.display().to_string()
-                        } else {
-                            "synthetic".into()
-                        };
-                        println!("  {:48} {:8} [{}] {src}", s.name, state, s.tags.join(","));
+                    for s in &seqs {
+                        let state = if s.fetched { "fetched" } else { "-" };
+                        println!(
+                            "  {:48} {:8} [{}] {}",
+                            s.name,
+                            state,
+                            s.tags.join(","),
+                            s.source
+                        );
                     }
                     Ok(ExitCode::SUCCESS)
                 }

@@ -417,8 +417,9 @@ impl Command {
                         None => "no managed environment".into(),
                     };
                     println!(
-                        "{name:<20} {:<6} {state}",
-                        format!("{:?}", algo.sensor).to_lowercase()
+                        "{name:<20} {:<6} {:<10} {state}",
+                        format!("{:?}", algo.sensor).to_lowercase(),
+                        format!("[{}]", m.origin(name).label())
                     );
                 }
                 if m.algorithms

@@ -202,8 +202,15 @@ impl Command {
                 manifest,
                 log_dir,
                 update_lock,
-            } => build(&manifest, &algo, log_dir, update_lock),
-            ImagesCommand::List { manifest, json } => list(&manifest, json),
+            } => build(
+                &crate::builtin::algorithms_manifest(&manifest)?,
+                &algo,
+                log_dir,
+                update_lock,
+            ),
+            ImagesCommand::List { manifest, json } => {
+                list(&crate::builtin::algorithms_manifest(&manifest)?, json)
+            }
             ImagesCommand::Bench {
                 seconds,
                 runs,
@@ -362,13 +369,18 @@ fn list(manifest: &Path, json: bool) -> anyhow::Result<ExitCode> {
             );
         }
         // Contexts in the repository that have no current image.
-        if let Ok(rd) = std::fs::read_dir(repo.join("dockerfiles")) {
-            let mut names: Vec<String> = rd
-                .flatten()
-                .filter(|e| e.path().join("Dockerfile").is_file())
-                .filter_map(|e| e.file_name().to_str().map(str::to_string))
-                .collect();
-            names.sort();
+        // (a workspace's own contexts and, when it extends, the built-in ones)
+        let mut names = std::collections::BTreeSet::new();
+        for layer in crate::manifest::search_path(&repo) {
+            if let Ok(rd) = std::fs::read_dir(layer.join("dockerfiles")) {
+                names.extend(
+                    rd.flatten()
+                        .filter(|e| e.path().join("Dockerfile").is_file())
+                        .filter_map(|e| e.file_name().to_str().map(str::to_string)),
+                );
+            }
+        }
+        {
             for n in names {
                 let srcs = sources.get(&n).map(Vec::as_slice).unwrap_or(&[]);
                 match imgs.tag_of(&n, &BTreeMap::new(), srcs) {

@@ -31,6 +31,9 @@ pub enum Command {
         /// \linewidth). The other formats show every column.
         #[arg(long, value_name = "COL,…")]
         columns: Option<String>,
+        /// Print the report's folder, files and run counts as JSON on stdout.
+        #[arg(long)]
+        json: bool,
     },
     /// Verify, re-run the configured matrix (--force), report and compare with the
     /// previous nightly. Exit code 3 when a cell regressed.
@@ -50,6 +53,7 @@ impl Command {
                 dataset,
                 name,
                 columns,
+                json,
             } => {
                 let tex_columns = columns
                     .as_deref()
@@ -74,6 +78,27 @@ impl Command {
                     .iter()
                     .filter(|r| r.metrics.is_some())
                     .count();
+                if json {
+                    let mut files: Vec<String> = std::fs::read_dir(&out.dir)
+                        .map(|rd| {
+                            rd.flatten()
+                                .filter(|e| e.path().is_file())
+                                .filter_map(|e| e.file_name().to_str().map(str::to_string))
+                                .collect()
+                        })
+                        .unwrap_or_default();
+                    files.sort();
+                    let v = serde_json::json!({
+                        "dir": std::path::absolute(&out.dir).unwrap_or(out.dir.clone()),
+                        "html": std::path::absolute(out.dir.join("report.html"))
+                            .unwrap_or(out.dir.join("report.html")),
+                        "files": files,
+                        "runs": runs,
+                        "analysed": analysed,
+                    });
+                    println!("{}", serde_json::to_string_pretty(&v)?);
+                    return Ok(ExitCode::SUCCESS);
+                }
                 println!(
                     "report of {runs} runs ({analysed} analysed) → {}",
                     out.dir.join("report.html").display()

@@ -209,7 +209,10 @@ impl BuildContext {
                 path: repo.join("dockerfiles").join(name),
             });
         }
-        let dir = repo.join("dockerfiles").join(name);
+        // A workspace's own context first, then the built-in one
+        // (`extends: builtin`, crate::manifest::search_path).
+        let layers = crate::manifest::search_path(repo);
+        let dir = crate::manifest::find(repo, &Path::new("dockerfiles").join(name));
         let dockerfile = dir.join("Dockerfile");
         if !dockerfile.is_file() {
             return Err(ContextError::Missing { path: dir });
@@ -248,7 +251,8 @@ impl BuildContext {
         }
 
         let mut files = Vec::new();
-        let expanded = expand_dockerfile(&repo.join("dockerfiles"), &dockerfile)?;
+        let dockerfiles: Vec<PathBuf> = layers.iter().map(|l| l.join("dockerfiles")).collect();
+        let expanded = expand_dockerfile(&dockerfiles, &dockerfile)?;
         files.push(ContextFile {
             path: "Dockerfile".into(),
             executable: false,
@@ -260,11 +264,11 @@ impl BuildContext {
             &mut files,
             &["Dockerfile", "context.yaml", "wheels"],
         )?;
-        let runner_dir = repo.join("runners").join(&runner);
+        let runner_dir = crate::manifest::find(repo, &Path::new("runners").join(&runner));
         if runner_dir.is_dir() {
             collect(&runner_dir, &format!("runners/{runner}/"), &mut files, &[])?;
         }
-        let common = repo.join("runners").join("common");
+        let common = crate::manifest::find(repo, Path::new("runners/common"));
         if common.is_dir() {
             collect(&common, "runners/common/", &mut files, &[])?;
         }
@@ -613,13 +617,18 @@ fn collect_inner(
 
 /// Expand `# evalctl-include: <fragment>` lines of `dockerfile` with files
 /// from `dockerfiles/fragments/`.
-pub fn expand_dockerfile(dockerfiles: &Path, dockerfile: &Path) -> Result<String, ContextError> {
+/// `dockerfiles` are the folders fragments are looked up in, in order (a
+/// workspace's `dockerfiles/`, then the built-in one).
+pub fn expand_dockerfile(
+    dockerfiles: &[PathBuf],
+    dockerfile: &Path,
+) -> Result<String, ContextError> {
     let mut stack = Vec::new();
     expand_inner(dockerfiles, dockerfile, &mut stack)
 }
 
 fn expand_inner(
-    dockerfiles: &Path,
+    dockerfiles: &[PathBuf],
     file: &Path,
     stack: &mut Vec<PathBuf>,
 ) -> Result<String, ContextError> {
@@ -640,7 +649,12 @@ fn expand_inner(
                     "include {frag:?}: name a file in dockerfiles/{FRAGMENTS_DIR}/"
                 )));
             }
-            let p = dockerfiles.join(FRAGMENTS_DIR).join(frag);
+            let candidates = dockerfiles.iter().map(|d| d.join(FRAGMENTS_DIR).join(frag));
+            let p = candidates
+                .clone()
+                .find(|p| p.is_file())
+                .or_else(|| candidates.clone().next())
+                .unwrap_or_else(|| PathBuf::from(FRAGMENTS_DIR).join(frag));
             if !p.is_file() {
                 return Err(bad(format!("no fragment {}", p.display())));
             }

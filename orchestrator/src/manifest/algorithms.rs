@@ -59,6 +59,10 @@ use crate::signals::ladder::SignalLadder;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AlgorithmsManifest {
+    /// `extends: builtin`: a workspace's manifest, holding only its own
+    /// entries; loading adds the built-in ones (see [`crate::manifest`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extends: Option<super::Extends>,
     /// Algorithms by name (sorted, so plans are deterministic).
     pub algorithms: BTreeMap<String, Algorithm>,
     /// Names that stand for several algorithms: `--algo orb_slam2` runs
@@ -69,6 +73,10 @@ pub struct AlgorithmsManifest {
     /// host and puts into the context (see [`ImageSpec`]).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub images: BTreeMap<String, ImageSpec>,
+    /// Where each algorithm came from when the manifest extends the built-in
+    /// one (not part of the YAML; an absent name is [`super::Origin::Own`]).
+    #[serde(skip)]
+    pub origins: BTreeMap<String, super::Origin>,
 }
 
 /// `images.<name>:` — what the build context `dockerfiles/<name>/` needs
@@ -601,12 +609,78 @@ impl SequenceFilter {
 }
 
 impl AlgorithmsManifest {
-    /// Load and validate `algorithms.yaml`.
+    /// Load and validate `algorithms.yaml`; one that says `extends: builtin`
+    /// gets the built-in algorithms, groups and images it does not name itself
+    /// ([`Self::merge_builtin`]).
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
+        let label = path.display().to_string();
         let mut m: AlgorithmsManifest = super::load_yaml(path)?;
-        m.validate(&path.display().to_string())?;
+        if m.extends == Some(super::Extends::Builtin) {
+            // The workspace's own entries are checked alone first, so that an
+            // error names them and their file.
+            m.validate(&label)?;
+            let root = super::builtin_root(&label)?;
+            let base_path = root.join("algorithms.yaml");
+            let base: AlgorithmsManifest = super::load_yaml(&base_path)?;
+            let own_dir = path
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            m.merge_builtin(base, &root, own_dir);
+        }
+        m.validate(&label)?;
         m.bind_sources();
         Ok(m)
+    }
+
+    /// Add the built-in manifest `base` (extracted at `base_dir`) under this
+    /// one (in `own_dir`): an algorithm, group or image named here replaces
+    /// the built-in one; a built-in group that names one of this manifest's
+    /// algorithms is left out (the name is taken). A built-in algorithm's
+    /// relative runner (`runners/…`) is the workspace's file when it has one,
+    /// else the built-in tree's (made absolute).
+    pub fn merge_builtin(&mut self, base: AlgorithmsManifest, base_dir: &Path, own_dir: &Path) {
+        use super::Origin;
+        for name in self.algorithms.keys() {
+            let o = if base.algorithms.contains_key(name) {
+                Origin::Replaces
+            } else {
+                Origin::Own
+            };
+            self.origins.insert(name.clone(), o);
+        }
+        for (name, mut algo) in base.algorithms {
+            if self.algorithms.contains_key(&name) || self.groups.contains_key(&name) {
+                continue;
+            }
+            if let Some(local) = algo.local.as_mut() {
+                if let Some(first) = local.command.first_mut() {
+                    let rel = Path::new(first.as_str());
+                    if first.contains('/') && !rel.is_absolute() && !own_dir.join(rel).exists() {
+                        *first = base_dir.join(rel).display().to_string();
+                    }
+                }
+            }
+            self.origins.insert(name.clone(), Origin::Builtin);
+            self.algorithms.insert(name, algo);
+        }
+        for (name, members) in base.groups {
+            let taken = self.groups.contains_key(&name) || self.algorithms.contains_key(&name);
+            if !taken && members.iter().all(|m| self.algorithms.contains_key(m)) {
+                self.groups.insert(name, members);
+            }
+        }
+        for (name, spec) in base.images {
+            self.images.entry(name).or_insert(spec);
+        }
+    }
+
+    /// Where algorithm `name` came from (see [`Self::origins`]).
+    pub fn origin(&self, name: &str) -> super::Origin {
+        self.origins
+            .get(name)
+            .copied()
+            .unwrap_or(super::Origin::Own)
     }
 
     /// Parse and validate manifest text (`label` names it in errors).
@@ -1241,5 +1315,69 @@ images:
         );
         let c = resolve_command(&["python3".into()], Path::new("/repo"));
         assert_eq!(c, vec!["python3".to_string()]);
+    }
+
+    #[test]
+    fn a_workspace_manifest_extends_the_builtin_one_entry_by_entry() {
+        use crate::manifest::Origin;
+        let base = AlgorithmsManifest::from_str_labeled(
+            "algorithms:\n\
+             \x20 a: {sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
+             \x20 b: {sensor: mono, executors: [local], local: {command: [runners/b/run, x/y]}}\n\
+             \x20 c: {sensor: rgbd, executors: [local], local: {command: [python3]}}\n\
+             groups: {ab: [a, b], mine: [c]}\n",
+            "base",
+        )
+        .unwrap();
+        let mut own = AlgorithmsManifest::from_str_labeled(
+            "extends: builtin\nalgorithms:\n\
+             \x20 a: {sensor: rgbd, executors: [local], local: {command: [runners/mine/run]}}\n\
+             \x20 mine: {sensor: mono, executors: [local], local: {command: [runners/mine/run]}}\n",
+            "own",
+        )
+        .unwrap();
+        assert_eq!(own.extends, Some(crate::manifest::Extends::Builtin));
+        let tmp = tempfile::tempdir().unwrap();
+        // The workspace has its own copy of b's runner, not of a's.
+        std::fs::create_dir_all(tmp.path().join("runners/b")).unwrap();
+        std::fs::write(tmp.path().join("runners/b/run"), "#!/bin/sh\n").unwrap();
+        own.merge_builtin(base, Path::new("/builtin"), tmp.path());
+        own.validate("merged").unwrap();
+        let names: Vec<&str> = own.algorithms.keys().map(String::as_str).collect();
+        assert_eq!(names, ["a", "b", "c", "mine"]);
+        assert_eq!(own.origin("a"), Origin::Replaces);
+        assert_eq!(own.origin("mine"), Origin::Own);
+        assert_eq!(own.origin("b"), Origin::Builtin);
+        assert_eq!(own.origin("c"), Origin::Builtin);
+        // The built-in group `mine` is left out: the workspace's algorithm has the name.
+        assert_eq!(own.groups.keys().collect::<Vec<_>>(), ["ab"]);
+        // The own replacement is kept as written.
+        assert_eq!(own.algorithms["a"].sensor, Sensor::Rgbd);
+        let cmd = |n: &str| own.algorithms[n].local.as_ref().unwrap().command.clone();
+        assert_eq!(cmd("a"), ["runners/mine/run"]);
+        // A built-in runner the workspace has stays relative (resolved in the
+        // workspace), the others point into the built-in tree; bare names stay.
+        assert_eq!(cmd("b"), ["runners/b/run", "x/y"]);
+        assert_eq!(cmd("c"), ["python3"]);
+        let mut own2 = AlgorithmsManifest::from_str_labeled(
+            "extends: builtin\nalgorithms:\n\
+             \x20 mine: {sensor: mono, executors: [local], local: {command: [runners/mine/run]}}\n",
+            "own2",
+        )
+        .unwrap();
+        let base = AlgorithmsManifest::from_str_labeled(
+            "algorithms:\n\
+             \x20 a: {sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
+             \x20 mine: {sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
+             groups: {aa: [a], mine_too: [mine]}\n",
+            "base",
+        )
+        .unwrap();
+        own2.merge_builtin(base, Path::new("/builtin"), tmp.path());
+        let cmd = |n: &str| own2.algorithms[n].local.as_ref().unwrap().command.clone();
+        assert_eq!(cmd("a"), ["/builtin/runners/a/run"]);
+        assert_eq!(cmd("mine"), ["runners/mine/run"]);
+        assert_eq!(own2.groups.keys().collect::<Vec<_>>(), ["aa", "mine_too"]);
+        own2.validate("merged").unwrap();
     }
 }

@@ -47,6 +47,10 @@ use super::ManifestError;
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DatasetsManifest {
+    /// `extends: builtin`: a workspace's manifest, holding only its own
+    /// datasets; loading adds the built-in ones (see [`crate::manifest`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extends: Option<super::Extends>,
     /// Datasets by name (the name is the folder under `<data_root>`).
     pub datasets: BTreeMap<String, Dataset>,
     /// Where the manifest was read from (not part of the YAML); relative
@@ -54,6 +58,10 @@ pub struct DatasetsManifest {
     /// against its directory.
     #[serde(skip)]
     pub source_path: Option<PathBuf>,
+    /// Where each dataset came from (not part of the YAML; an absent name is
+    /// [`super::Origin::Own`]).
+    #[serde(skip)]
+    pub origins: BTreeMap<String, super::Origin>,
 }
 
 /// The adapter that turns a dataset's native layout into the canonical one.
@@ -292,14 +300,63 @@ impl DatasetsManifest {
     /// Load and validate `datasets.yaml` together with the user manifest
     /// beside it ([`user_manifest_path`], written by `evalctl datasets add`),
     /// when that exists. A name (or alias) in both is an error naming both files.
+    ///
+    /// One that says `extends: builtin` gets the built-in datasets it does not
+    /// name itself first ([`Self::merge_builtin`]).
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
         let mut m = Self::load_one(path)?;
+        if m.extends == Some(super::Extends::Builtin) {
+            let root = super::builtin_root(&path.display().to_string())?;
+            let base = Self::load_one(&root.join("datasets.yaml"))?;
+            m.merge_builtin(base, &root);
+        }
         let user_path = user_manifest_path(path);
         if user_path.is_file() {
             let user = Self::load_one(&user_path)?;
             m.merge_user(user, &user_path)?;
         }
         Ok(m)
+    }
+
+    /// Add the built-in manifest `base` (extracted at `base_dir`) under this
+    /// one: a dataset named here replaces the built-in one, and a built-in
+    /// dataset whose name or alias this manifest uses is left out. A built-in
+    /// sequence's relative `path` is made absolute in the built-in tree.
+    pub fn merge_builtin(&mut self, base: DatasetsManifest, base_dir: &Path) {
+        use super::Origin;
+        for name in self.datasets.keys() {
+            let o = if base.datasets.contains_key(name) {
+                Origin::Replaces
+            } else {
+                Origin::Own
+            };
+            self.origins.insert(name.clone(), o);
+        }
+        for (name, mut d) in base.datasets {
+            if std::iter::once(&name)
+                .chain(&d.aliases)
+                .any(|n| self.knows(n))
+            {
+                continue;
+            }
+            for s in &mut d.sequences {
+                if let Some(p) = s.path.as_mut() {
+                    if p.is_relative() {
+                        *p = base_dir.join(&*p);
+                    }
+                }
+            }
+            self.origins.insert(name.clone(), Origin::Builtin);
+            self.datasets.insert(name, d);
+        }
+    }
+
+    /// Where dataset `name` came from (see [`Self::origins`]).
+    pub fn origin(&self, name: &str) -> super::Origin {
+        self.origins
+            .get(name)
+            .copied()
+            .unwrap_or(super::Origin::Own)
     }
 
     /// Load and validate one manifest file, without its user manifest.
@@ -339,6 +396,7 @@ impl DatasetsManifest {
                     });
                 }
             }
+            self.origins.insert(name.clone(), super::Origin::Local);
             self.datasets.insert(name, d);
         }
         Ok(())
@@ -753,5 +811,41 @@ datasets:
         assert!(err.contains("`X` is already an alias of `a`"), "{err}");
         let err = load(&base.replace("[Y]", "[a]")).unwrap_err();
         assert!(err.contains("`a` is a dataset's own name"), "{err}");
+    }
+
+    #[test]
+    fn a_workspace_manifest_extends_the_builtin_one_entry_by_entry() {
+        use crate::manifest::Origin;
+        let base = DatasetsManifest::from_str_labelled(
+            "datasets:\n\
+             \x20 tum: {kind: tum, aliases: [t], sequences: []}\n\
+             \x20 lab: {kind: local, sequences: [{name: s, path: rel/s}]}\n\
+             \x20 room: {kind: synthetic, sequences: [{name: r, params: {seed: 1}}]}\n\
+             \x20 old: {kind: synthetic, aliases: [mine_alias], sequences: []}\n",
+            "base",
+        )
+        .unwrap();
+        let mut own = DatasetsManifest::from_str_labelled(
+            "extends: builtin\ndatasets:\n\
+             \x20 room: {kind: synthetic, sequences: [{name: mine, params: {seed: 9}}]}\n\
+             \x20 new: {kind: synthetic, aliases: [mine_alias], sequences: []}\n",
+            "own",
+        )
+        .unwrap();
+        own.merge_builtin(base, Path::new("/builtin"));
+        own.validate("merged").unwrap();
+        let names: Vec<&str> = own.datasets.keys().map(String::as_str).collect();
+        // `old` is left out: the workspace's `new` took its alias.
+        assert_eq!(names, ["lab", "new", "room", "tum"]);
+        assert_eq!(own.origin("room"), Origin::Replaces);
+        assert_eq!(own.origin("new"), Origin::Own);
+        assert_eq!(own.origin("tum"), Origin::Builtin);
+        assert_eq!(own.datasets["room"].sequences[0].name, "mine");
+        assert_eq!(own.canonical_name("t"), "tum");
+        // A built-in relative path points into the built-in tree.
+        assert_eq!(
+            own.datasets["lab"].sequences[0].path.as_deref(),
+            Some(Path::new("/builtin/rel/s"))
+        );
     }
 }
