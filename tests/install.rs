@@ -228,7 +228,8 @@ fn a_workspace_made_by_init_runs_its_own_algorithm_on_its_own_dataset() {
     let status = ev.json(&ws, &["status", "--json"]);
     let runs = status.as_array().expect("status is a list");
     assert_eq!(runs.len(), 1, "{status}");
-    assert_eq!(runs[0]["state"], "succeeded", "{status}");
+    assert_eq!(runs[0]["state"], "analysed", "{status}");
+    assert_eq!(runs[0]["execution_state"], "succeeded", "{status}");
     let metrics: Vec<PathBuf> = listing(&ws.join("results"))
         .into_iter()
         .filter(|p| p.ends_with("analysis/metrics.json"))
@@ -417,7 +418,7 @@ fn version_names_the_commit_and_the_features() {
         .args(["rev-parse", "--short=12", "HEAD"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output();
-    if let Ok(g) = git.filter(|g| g.status.success()) {
+    if let Some(g) = git.ok().filter(|g| g.status.success()) {
         let head = String::from_utf8_lossy(&g.stdout).trim().to_string();
         if std::env::var_os("EVALCTL_COMMIT").is_none() {
             assert!(
@@ -443,10 +444,13 @@ fn bash_complete(ev: &Installed, script: &Path, dir: &Path, words: &[&str]) -> V
         .unwrap_or_else(|| panic!("no `complete -F` in\n{body}"));
     let quoted: Vec<String> = words.iter().map(|w| format!("'{w}'")).collect();
     let prog = format!(
-        "source '{}'\nCOMP_WORDS=({})\nCOMP_CWORD={}\nCOMP_LINE=\"${{COMP_WORDS[*]}}\"\nCOMP_POINT=${{#COMP_LINE}}\nCOMP_TYPE=9\n{func}\nfor c in \"${{COMPREPLY[@]}}\"; do printf '%s\\n' \"$c\"; done\n",
+        "source '{}'\nCOMP_WORDS=({})\nCOMP_CWORD={}\nCOMP_LINE=\"${{COMP_WORDS[*]}}\"\nCOMP_POINT=${{#COMP_LINE}}\nCOMP_TYPE=9\n{func} '{}' '{}' '{}'\nfor c in \"${{COMPREPLY[@]}}\"; do printf '%s\\n' \"$c\"; done\n",
         script.display(),
         quoted.join(" "),
-        words.len() - 1
+        words.len() - 1,
+        words[0],
+        words[words.len() - 1],
+        words[words.len().saturating_sub(2)],
     );
     let mut c = Command::new("bash");
     c.arg("--norc").arg("-c").arg(&prog).current_dir(dir);
@@ -517,7 +521,7 @@ fn completions_complete_commands_and_manifest_names_in_a_real_bash() {
         ws.join("algorithms.yaml"),
         algos.replace(
             "algorithms: {}\n",
-            "algorithms:\n  orb_slam3_rx:\n    sensor: mono\n    executors: [local]\n    \
+            "algorithms:\n  orb_slam3_rx:\n    description: mine\n    sensor: mono\n    executors: [local]\n    \
              local: {command: [runners/mine/run]}\n",
         ),
     )

@@ -1322,17 +1322,17 @@ images:
         use crate::manifest::Origin;
         let base = AlgorithmsManifest::from_str_labeled(
             "algorithms:\n\
-             \x20 a: {sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
-             \x20 b: {sensor: mono, executors: [local], local: {command: [runners/b/run, x/y]}}\n\
-             \x20 c: {sensor: rgbd, executors: [local], local: {command: [python3]}}\n\
+             \x20 a: {description: d, sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
+             \x20 b: {description: d, sensor: mono, executors: [local], local: {command: [runners/b/run, x/y]}}\n\
+             \x20 c: {description: d, sensor: rgbd, executors: [local], local: {command: [python3]}}\n\
              groups: {ab: [a, b], mine: [c]}\n",
             "base",
         )
         .unwrap();
         let mut own = AlgorithmsManifest::from_str_labeled(
             "extends: builtin\nalgorithms:\n\
-             \x20 a: {sensor: rgbd, executors: [local], local: {command: [runners/mine/run]}}\n\
-             \x20 mine: {sensor: mono, executors: [local], local: {command: [runners/mine/run]}}\n",
+             \x20 a: {description: d, sensor: rgbd, executors: [local], local: {command: [runners/mine/run]}}\n\
+             \x20 mine: {description: d, sensor: mono, executors: [local], local: {command: [runners/mine/run]}}\n",
             "own",
         )
         .unwrap();
@@ -1361,14 +1361,14 @@ images:
         assert_eq!(cmd("c"), ["python3"]);
         let mut own2 = AlgorithmsManifest::from_str_labeled(
             "extends: builtin\nalgorithms:\n\
-             \x20 mine: {sensor: mono, executors: [local], local: {command: [runners/mine/run]}}\n",
+             \x20 mine: {description: d, sensor: mono, executors: [local], local: {command: [runners/mine/run]}}\n",
             "own2",
         )
         .unwrap();
         let base = AlgorithmsManifest::from_str_labeled(
             "algorithms:\n\
-             \x20 a: {sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
-             \x20 mine: {sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
+             \x20 a: {description: d, sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
+             \x20 mine: {description: d, sensor: mono, executors: [local], local: {command: [runners/a/run]}}\n\
              groups: {aa: [a], mine_too: [mine]}\n",
             "base",
         )
