@@ -223,50 +223,32 @@ impl Images {
         let mut stream = self
             .docker
             .build_image(opts, None, Some(bollard::body_full(tar.into())));
-        let mut id = None;
-        let mut failure = None;
-        let mut last_lines: Vec<String> = Vec::new();
         let mut shown = StepProgress::new(&ctx.name, progress);
-        while let Some(item) = stream.next().await {
-            match item {
-                Ok(info) => {
-                    if let Some(s) = info.stream.as_deref() {
-                        let _ = tmp.write_all(s.as_bytes());
-                        for line in s.lines().filter(|l| !l.trim().is_empty()) {
-                            shown.line(line);
-                            last_lines.push(line.to_string());
-                            if last_lines.len() > 8 {
-                                last_lines.remove(0);
-                            }
-                        }
-                    }
-                    if let Some(st) = info.status.as_deref() {
-                        let _ = writeln!(tmp, "{st}");
-                    }
-                    if let Some(aux) = info.aux.and_then(|a| a.id) {
-                        id = Some(aux);
-                    }
-                }
-                Err(e) => {
-                    let _ = writeln!(tmp, "ERROR: {e}");
-                    failure = Some(e.to_string());
-                    break;
-                }
-            }
+        let consumed = consume_build_stream(&mut stream, tmp.as_file_mut(), &mut shown).await;
+        // A transport error after the engine said it tagged the image (seen on
+        // a fresh engine: "bytes remaining on stream", the connection ending
+        // inside the last JSON line) leaves a finished image: the tag is
+        // looked up, not the stream trusted either way.
+        let now = match &consumed.end {
+            StreamEnd::Transport(_) if consumed.tagged(&tag) => self.image_id(&tag).await?,
+            _ => None,
+        };
+        if let (StreamEnd::Transport(e), Some(_)) = (&consumed.end, &now) {
+            let _ = writeln!(
+                tmp,
+                "evalctl: the engine's output stream ended with an error after the image was \
+                 tagged ({e}); {tag} exists, so the build is taken as done"
+            );
         }
         let _ = tmp.as_file().sync_all();
         tmp.persist(&log).map_err(|e| ImageError::Io {
             path: log.clone(),
             source: e.error,
         })?;
-        if let Some(message) = failure {
-            let tail = last_lines.join("\n    ");
-            return Err(ImageError::Build {
-                tag,
-                message: format!("{message}\n  last output:\n    {tail}"),
-                log,
-            });
-        }
+        let id = match consumed.verdict(&tag, now) {
+            Ok(id) => id,
+            Err(message) => return Err(ImageError::Build { tag, message, log }),
+        };
         let id = match id {
             Some(i) => i,
             None => self
@@ -333,6 +315,110 @@ impl Images {
     }
 }
 
+/// How a build's output stream ended.
+#[derive(Debug, Clone, PartialEq)]
+enum StreamEnd {
+    /// The engine closed the stream after its last message.
+    Complete,
+    /// The engine reported the build failed (a step's error, a bad Dockerfile).
+    Daemon(String),
+    /// The stream itself broke (connection, framing, JSON): the build may
+    /// have finished or not.
+    Transport(String),
+}
+
+/// What a build's output stream said.
+#[derive(Debug)]
+struct Consumed {
+    end: StreamEnd,
+    /// The image id from the engine's `aux` message.
+    id: Option<String>,
+    /// Every `Successfully tagged X` the stream printed.
+    tagged: Vec<String>,
+    /// The last output lines, for the error message.
+    last_lines: Vec<String>,
+}
+
+impl Consumed {
+    fn tagged(&self, tag: &str) -> bool {
+        self.tagged.iter().any(|t| t == tag)
+    }
+
+    /// The build's result: `Ok(id)` (the id may still be unknown) or the
+    /// failure's message. `now` is the tag's image id looked up after a
+    /// transport error; a daemon error is a failure whatever exists.
+    fn verdict(&self, tag: &str, now: Option<String>) -> Result<Option<String>, String> {
+        let tail = self.last_lines.join("\n    ");
+        match &self.end {
+            StreamEnd::Complete => Ok(self.id.clone()),
+            StreamEnd::Daemon(e) => Err(format!("{e}\n  last output:\n    {tail}")),
+            StreamEnd::Transport(e) => match now {
+                Some(id) if self.tagged(tag) => Ok(Some(id)),
+                _ => Err(format!(
+                    "the engine's output stream broke before the build finished: {e}\n  \
+                     last output:\n    {tail}"
+                )),
+            },
+        }
+    }
+}
+
+/// Read a build's output stream to its end: the log gets every line, the
+/// progress its steps.
+async fn consume_build_stream<S>(
+    stream: &mut S,
+    log: &mut impl Write,
+    shown: &mut StepProgress<'_>,
+) -> Consumed
+where
+    S: futures_util::Stream<Item = Result<bollard::models::BuildInfo, bollard::errors::Error>>
+        + Unpin,
+{
+    let mut out = Consumed {
+        end: StreamEnd::Complete,
+        id: None,
+        tagged: Vec::new(),
+        last_lines: Vec::new(),
+    };
+    while let Some(item) = stream.next().await {
+        match item {
+            Ok(info) => {
+                if let Some(s) = info.stream.as_deref() {
+                    let _ = log.write_all(s.as_bytes());
+                    for line in s.lines().filter(|l| !l.trim().is_empty()) {
+                        shown.line(line);
+                        if let Some(t) = line.trim().strip_prefix("Successfully tagged ") {
+                            out.tagged.push(t.trim().to_string());
+                        }
+                        out.last_lines.push(line.to_string());
+                        if out.last_lines.len() > 8 {
+                            out.last_lines.remove(0);
+                        }
+                    }
+                }
+                if let Some(st) = info.status.as_deref() {
+                    let _ = writeln!(log, "{st}");
+                }
+                if let Some(aux) = info.aux.and_then(|a| a.id) {
+                    out.id = Some(aux);
+                }
+            }
+            Err(e) => {
+                let _ = writeln!(log, "ERROR: {e}");
+                out.end = match e {
+                    bollard::errors::Error::DockerStreamError { .. }
+                    | bollard::errors::Error::DockerResponseServerError { .. } => {
+                        StreamEnd::Daemon(e.to_string())
+                    }
+                    other => StreamEnd::Transport(other.to_string()),
+                };
+                break;
+            }
+        }
+    }
+    out
+}
+
 /// What a build shows while it runs. On a terminal the spinner holds the
 /// current Dockerfile step (`Step 12/29 : RUN …`) and under it the build's
 /// latest output line; off a terminal (CI logs, cron) every step is one line
@@ -393,5 +479,89 @@ impl<'a> StepProgress<'a> {
                 ));
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bollard::models::BuildInfo;
+
+    fn line(text: &str) -> Result<BuildInfo, bollard::errors::Error> {
+        Ok(BuildInfo {
+            stream: Some(format!("{text}\n")),
+            ..BuildInfo::default()
+        })
+    }
+
+    /// bollard's JSON-line decoder ends a stream with this when a chunk
+    /// boundary falls between the last message and its `\r\n`.
+    fn bytes_remaining() -> Result<BuildInfo, bollard::errors::Error> {
+        Err(bollard::errors::Error::IOError {
+            err: std::io::Error::other("bytes remaining on stream"),
+        })
+    }
+
+    fn consume(items: Vec<Result<BuildInfo, bollard::errors::Error>>) -> (Consumed, String) {
+        let mut stream = futures_util::stream::iter(items);
+        let mut log = Vec::new();
+        let mut shown = StepProgress::new("t", None);
+        let rt = tokio::runtime::Builder::new_current_thread()
+            .build()
+            .expect("runtime");
+        let c = rt.block_on(consume_build_stream(&mut stream, &mut log, &mut shown));
+        (c, String::from_utf8(log).expect("utf-8 log"))
+    }
+
+    #[test]
+    fn a_stream_that_breaks_after_the_tag_line_is_a_built_image_when_the_tag_exists() {
+        let (c, log) = consume(vec![
+            line("Step 1/1 : FROM base"),
+            line("Successfully built 5209b8629e95"),
+            line("Successfully tagged evalctl/toy:fd21"),
+            bytes_remaining(),
+        ]);
+        assert!(matches!(c.end, StreamEnd::Transport(ref e) if e.contains("bytes remaining")));
+        assert!(log.contains("ERROR: bytes remaining on stream"), "{log}");
+        assert_eq!(
+            c.verdict("evalctl/toy:fd21", Some("sha256:abc".into())),
+            Ok(Some("sha256:abc".into()))
+        );
+        // The tag must exist: a stream that broke after tagging an image
+        // that is gone is still a failure.
+        let e = c.verdict("evalctl/toy:fd21", None).unwrap_err();
+        assert!(
+            e.contains("stream broke") && e.contains("bytes remaining"),
+            "{e}"
+        );
+        // Another tag's line proves nothing about this one.
+        assert!(c
+            .verdict("evalctl/toy:other", Some("sha256:abc".into()))
+            .is_err());
+    }
+
+    #[test]
+    fn a_stream_that_breaks_before_the_tag_line_fails_even_when_an_image_exists() {
+        let (c, _) = consume(vec![line("Step 1/2 : FROM base"), bytes_remaining()]);
+        let e = c
+            .verdict("evalctl/toy:fd21", Some("sha256:old".into()))
+            .unwrap_err();
+        assert!(e.contains("Step 1/2"), "{e}");
+    }
+
+    #[test]
+    fn an_engine_error_fails_the_build_whatever_exists() {
+        let (c, _) = consume(vec![
+            line("Successfully tagged evalctl/toy:fd21"),
+            Err(bollard::errors::Error::DockerStreamError {
+                error: "The command '/bin/sh -c false' returned a non-zero code: 1".into(),
+            }),
+        ]);
+        let e = c
+            .verdict("evalctl/toy:fd21", Some("sha256:abc".into()))
+            .unwrap_err();
+        assert!(e.contains("non-zero code: 1"), "{e}");
+        let (ok, _) = consume(vec![line("Successfully tagged evalctl/toy:fd21")]);
+        assert_eq!(ok.verdict("evalctl/toy:fd21", None), Ok(None));
     }
 }
