@@ -1,0 +1,23 @@
+//! evalctl's integration tests: one crate, a module per area, each driving
+//! the real `evalctl` binary (`CARGO_BIN_EXE_evalctl`) or the library's public
+//! API. `cargo test -p evalctl --test tests AREA::` runs one area.
+//! Shared helpers live in `support/` (included by the areas that use them).
+
+mod adapters;
+mod analysis;
+mod archive;
+#[cfg(feature = "recordings")]
+mod bags;
+mod contain;
+mod datasets;
+mod demo;
+#[cfg(feature = "docker")]
+mod docker;
+#[cfg(feature = "docker")]
+mod images;
+mod pages;
+mod realdata;
+mod report;
+mod runs;
+mod scoring;
+mod slurm;
