@@ -342,13 +342,27 @@ def test_arrays_and_evo_trajectories_give_the_numbers_of_the_files(fr1):
         assert np.array_equal(r.np_arrays["error_array"], from_files.np_arrays["error_array"])
 
 
-def test_the_readme_example_runs(fr1):
-    r = posetools.ape(str(fr1 / "groundtruth.txt"), str(fr1 / "rgbdslam_drift.txt"), align="se3")
+def test_the_readme_example_runs(fr1, tmp_path, monkeypatch, capsys):
+    # The README's Python block, run as written, on fr1/xyz (the drifting estimate).
+    from conftest import REPO
+
+    text = (REPO / "README.md").read_text()
+    section = text[text.index("## posetools for Python"):]
+    code = section[section.index("```python\n") + 10: section.index("```\n", section.index("```python"))]
+    assert len(code.strip().splitlines()) == 5, code
+    (tmp_path / "groundtruth.txt").write_bytes((fr1 / "groundtruth.txt").read_bytes())
+    (tmp_path / "estimate.txt").write_bytes((fr1 / "rgbdslam_drift.txt").read_bytes())
+    monkeypatch.chdir(tmp_path)
+    scope = {}
+    exec(compile(code, "README.md", "exec"), scope)
+    r, rpe = scope["r"], scope["rpe"]
     # REFERENCE: evo_ape tum groundtruth.txt rgbdslam_drift.txt -a → 785 pairs, rmse 0.013470119.
     assert abs(r.stats["rmse"] - 0.013470119) < 1e-9
     assert r.np_arrays["error_array"].shape == (785,)
     assert "with SE(3) Umeyama alignment" in r.info["title"]
-    assert "rmse" in r.pretty_str()
+    out = capsys.readouterr().out
+    assert out.startswith(f"{r.stats['rmse']} (785,)\n")
+    assert "      rmse\t0.013470" in out and f"{rpe.stats['median']}" in out
 
 
 def test_an_evo_call_runs_with_only_the_module_changed(fr1):
