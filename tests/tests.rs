@@ -16,6 +16,7 @@ mod docker;
 #[cfg(feature = "docker")]
 mod images;
 mod pages;
+mod python;
 mod realdata;
 mod report;
 mod runs;
