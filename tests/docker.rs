@@ -78,9 +78,30 @@ fn text(o: &Output) -> String {
 
 /// The misbehaving runner. POSIX sh (dash in the base image); the mode is the
 /// `mode:` line of params.yaml (the fourth argument).
-const RUNNER: &str = r#"#!/bin/sh
+const RUNNER: &str = r##"#!/bin/sh
 # Misbehaving runner for the docker executor's tests.
 seq="$1"; out="$3"; params="$4"
+# Allocates and touches 300 MiB, burns CPU until the process has used 2
+# CPU-seconds in all, writes poses and unpaced frame times of i ms.
+BURN_PY='
+import sys, time, os, shutil
+seq, out = sys.argv[1], sys.argv[3]
+n = 300 << 20
+b = bytearray(n)
+for i in range(0, n, 4096):
+    b[i] = 1
+x = 0
+while time.process_time() < 2.0:
+    for _ in range(1000):
+        x += 1
+shutil.copy(seq + "/groundtruth.txt", out + "/poses.txt")
+os.makedirs(out + "/extra", exist_ok=True)
+with open(out + "/extra/frame_times.txt", "w") as f:
+    f.write("# paced: no\n")
+    for i, l in enumerate(l for l in open(seq + "/rgb.txt") if not l.startswith("#")):
+        f.write("%s 0.%03d\n" % (l.split()[0], i + 1))
+print(len(b), x > 0)
+'
 mode=$(sed -n 's/^mode: *//p' "$params" | tr -d "\"'")
 echo "runner: mode=$mode uid=$(id -u) gid=$(id -g)"
 echo "runner: this goes to stderr" >&2
@@ -94,6 +115,11 @@ case "$mode" in
   slow) while :; do sleep 1; done ;;
   ignore_term) trap '' INT TERM; : > "$out/trapped"; while :; do sleep 1; done ;;
   oom) exec python3 -c 'b = bytearray(1 << 30); print(len(b))' ;;
+  burn) exec python3 -S -c "$BURN_PY" "$@" ;;
+  paced)
+    poses; mkdir -p "$out/extra"
+    { echo "# paced: yes"; i=0; grep -v '^#' "$seq/rgb.txt" | while read t f; do i=$((i+1)); sleep 0.1; printf '%s 0.%03d\n' "$t" "$i"; done; } > "$out/extra/frame_times.txt"
+    exit 0 ;;
   hang_first)
     if [ -e "$out/attempted" ]; then poses; exit 0; fi
     : > "$out/attempted"
@@ -118,7 +144,7 @@ case "$mode" in
     poses; exit 0 ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
-"#;
+"##;
 
 /// Algorithm entries: name → (mode, extra YAML lines).
 fn algorithms_yaml(entries: &[(&str, &str, &str)]) -> String {
@@ -338,6 +364,20 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
             text(&o)
         );
         assert_eq!(r["executor"], "docker", "{algo}");
+        // Every run carries its cost and provenance.
+        assert!(r["resources"]["wall_s"].as_f64().is_some(), "{algo}: {r}");
+        assert!(
+            r["resources"]["peak_memory_bytes"].as_u64().is_some(),
+            "{algo}: {r}"
+        );
+        assert!(
+            r["provenance"]["image"]["id"].as_str().is_some(),
+            "{algo}: {r}"
+        );
+        assert!(
+            r["provenance"]["host"]["kernel"].as_str().is_some(),
+            "{algo}: {r}"
+        );
         // Every container is removed afterwards.
         let id = r["details"]["container_id"]
             .as_str()
@@ -512,6 +552,121 @@ fn unchanged_images_are_not_rebuilt_and_touched_runners_are() {
         assert_eq!(old["current"], false);
     }
     let _ = Command::new("docker").args(["rmi", &tag3]).output();
+}
+
+/// CPU, memory, latency, RTF and provenance of docker runs: a container that
+/// touches 300 MiB and burns 2 CPU-seconds (peak and CPU within 10 %), and a
+/// paced one; the image's pinned inputs (two host files, one of them an
+/// `ORBvoc.txt`) come back from its labels.
+#[test]
+fn resources_and_provenance_inside_containers() {
+    if !docker_ready() {
+        return;
+    }
+    let repo = fixture(&[("burn", "burn", ""), ("paced", "paced", "")], &["seq1"]);
+    let p = repo.path();
+    // Host files make the image's pinned inputs (their bytes enter the tag).
+    let vocab = b"evalctl docker test: not a real vocabulary\n";
+    let pin = b"a pinned input\n";
+    let dir = test_cache().join("resources-test");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("ORBvoc.txt"), vocab).unwrap();
+    std::fs::write(dir.join("pin.txt"), pin).unwrap();
+    std::fs::write(
+        p.join("dockerfiles/misbehave/context.yaml"),
+        "host_files:\n  - { cache: resources-test/ORBvoc.txt, dest: vocab/ORBvoc.txt }\n  - { cache: resources-test/pin.txt, dest: pin.txt }\n",
+    )
+    .unwrap();
+    let o = evalctl(
+        p,
+        &[
+            "run",
+            "--jobs",
+            "2",
+            "--algo",
+            "burn,paced",
+            "--dataset",
+            "ds",
+            "--data-root",
+            "data",
+            "--results",
+            "results",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let recs = records(&p.join("results"));
+    let sha = |b: &[u8]| {
+        use sha2::Digest;
+        hex::encode(sha2::Sha256::digest(b))
+    };
+    let mib300 = (300u64 << 20) as f64;
+    let burn = &recs["burn"][0];
+    assert_eq!(burn["state"], "analysed", "{burn}");
+    let res = &burn["resources"];
+    let peak = res["peak_memory_bytes"].as_f64().expect("peak");
+    assert!(
+        (peak / mib300 - 1.0).abs() <= 0.10,
+        "peak {peak} vs 300 MiB: {res}"
+    );
+    let cpu = res["cpu_s"].as_f64().expect("cpu_s");
+    assert!((cpu / 2.0 - 1.0).abs() <= 0.10, "cpu {cpu} s vs 2 s: {res}");
+    assert!(
+        res["source"]
+            .as_str()
+            .unwrap_or("")
+            .starts_with("docker cgroup"),
+        "{res}"
+    );
+    assert_eq!(res["latency"]["frames"], 20, "{res}");
+    assert_eq!(res["latency"]["p95_s"], 0.019, "{res}");
+    assert_eq!(res["paced"], false);
+    let csv =
+        std::fs::read_to_string(run_dir_of(&p.join("results"), burn).join("extra/resources.csv"))
+            .expect("resources.csv");
+    assert!(csv.starts_with("elapsed_s,cpu_s,memory_bytes\n"), "{csv}");
+    assert_eq!(
+        csv.lines().count() as u64 - 1,
+        res["samples"]["count"].as_u64().expect("count")
+    );
+    let max_mem = csv
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.rsplit(',').next()?.parse::<f64>().ok())
+        .fold(0.0, f64::max);
+    assert!(max_mem >= 0.9 * mib300, "{csv}");
+    // Provenance: the image by tag and id, its pinned inputs, the vocabulary.
+    let prov = &burn["provenance"];
+    let tag = burn["spec"]["invocation"]["image"].as_str().expect("tag");
+    assert_eq!(prov["image"]["tag"], tag);
+    assert_eq!(prov["image"]["id"].as_str(), Some(image_id(tag).as_str()));
+    let sources = prov["image"]["sources"].as_array().expect("sources");
+    let pinned = |name: &str| {
+        sources
+            .iter()
+            .find(|s| s["name"] == name)
+            .and_then(|s| s["sha256"].as_str())
+            .map(str::to_string)
+    };
+    assert_eq!(pinned("vocab/ORBvoc.txt"), Some(sha(vocab)), "{prov}");
+    assert_eq!(pinned("pin.txt"), Some(sha(pin)), "{prov}");
+    assert_eq!(
+        prov["vocabulary_sha256"].as_str(),
+        Some(sha(vocab).as_str())
+    );
+    assert_eq!(prov["parameters"], serde_json::json!({"mode": "burn"}));
+    assert_eq!(prov["evalctl_version"], env!("CARGO_PKG_VERSION"));
+    assert!(prov["host"]["memory_bytes"].as_u64().is_some_and(|m| m > 0));
+    // Paced: the file's latency; RTF = 1.9 s / wall, below 1 after 2 s of sleeps.
+    let paced = &recs["paced"][0];
+    assert_eq!(paced["state"], "analysed", "{paced}");
+    let res = &paced["resources"];
+    assert_eq!(res["paced"], true, "{res}");
+    assert_eq!(res["latency"]["max_s"], 0.020, "{res}");
+    let d = res["sequence_duration_s"].as_f64().expect("duration");
+    assert!((d - 1.9).abs() < 1e-9, "{res}");
+    let wall = res["wall_s"].as_f64().expect("wall");
+    assert!(wall >= 2.0, "{res}");
+    assert_eq!(res["real_time_factor"].as_f64(), Some(d / wall));
 }
 
 fn image_id(tag: &str) -> String {

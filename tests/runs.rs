@@ -505,11 +505,21 @@ fn misbehaving_runners_end_in_the_right_state() {
         .expect("tracking_error");
     assert!(e.contains("tracking.json") && e.contains("exceeds"), "{e}");
 
-    // Every run was invoked exactly once.
+    // Every run was invoked exactly once, and every one carries its cost and provenance.
     for (dir, r) in fx.records() {
         assert_eq!(count(&dir), 1, "{}", r.spec.algorithm);
         assert_eq!(r.attempt, 1);
         assert!(r.owner.is_none(), "owner cleared at the end");
+        let res = r.resources.as_ref().expect("resources");
+        assert_eq!(
+            Some(res.wall_s),
+            r.timings.duration_s,
+            "{}",
+            r.spec.algorithm
+        );
+        assert_eq!(res.peak_memory_bytes, r.peak_memory_bytes);
+        assert!(res.cpu_s.is_some(), "{}: {res:?}", r.spec.algorithm);
+        assert!(r.provenance.is_some(), "{}", r.spec.algorithm);
     }
 
     // status shows the matrix.
@@ -1635,4 +1645,242 @@ fn unreachable_sequences_become_unavailable_runs_and_the_rest_runs() {
         [RunState::Unavailable, RunState::Unavailable]
     );
     assert_eq!(records.len(), 14);
+}
+
+/// The burn runner: allocates and touches 300 MiB, then burns CPU until the
+/// process has used 2 CPU-seconds in all (startup included), writes poses
+/// and per-frame times without pacing.
+const BURN: &str = r##"exec python3 -S -c '
+import sys, time
+seq, out = sys.argv[1], sys.argv[3]
+n = 300 << 20
+b = bytearray(n)
+for i in range(0, n, 4096):
+    b[i] = 1
+x = 0
+while time.process_time() < 2.0:
+    for _ in range(1000):
+        x += 1
+import shutil, os
+shutil.copy(seq + "/groundtruth.txt", out + "/poses.txt")
+os.makedirs(out + "/extra", exist_ok=True)
+with open(out + "/extra/frame_times.txt", "w") as f:
+    f.write("# paced: no\n")
+    for i, l in enumerate(l for l in open(seq + "/rgb.txt") if not l.startswith("#")):
+        f.write("%s 0.%03d\n" % (l.split()[0], i + 1))
+print(len(b), x > 0)
+' "$@""##;
+
+/// Frame times of frame i (1-based) are i ms; `$PACE` sleeps per frame.
+fn frame_runner(paced: bool, file: &str) -> String {
+    let (sleep, mark) = if paced {
+        ("sleep 0.1; ", "# paced: yes")
+    } else {
+        ("", "# paced: no")
+    };
+    format!(
+        "mkdir -p \"$3/extra\"\ncp \"$1/groundtruth.txt\" \"$3/poses.txt\"\n\
+         {{ echo '{mark}'; i=0; grep -v '^#' \"$1/rgb.txt\" | while read t f; do i=$((i+1)); {sleep}printf '%s 0.%03d\\n' \"$t\" \"$i\"; done; }} > \"$3/{file}\""
+    )
+}
+
+#[test]
+fn resources_latency_rtf_and_provenance_of_local_runs() {
+    let fx = Fx::new();
+    let sub = Fx::new();
+    for f in [&fx, &sub] {
+        write_sequence(&f.data, "toy", "seq_a", 20, 11, &[]);
+        // The sequence came from a download: its archive is in sequence.json.
+        let meta = serde_json::json!({
+            "dataset": "toy", "sequence": "seq_a", "sha256": format!("{:064x}", 11),
+            "adapter_version": 1, "tags": [],
+            "sources": [{"file": "toy.tgz", "url": "https://example.org/toy.tgz", "urls": [],
+                         "sha256": "ab".repeat(32), "size": 10}],
+        });
+        std::fs::write(f.data.join("toy/seq_a/sequence.json"), meta.to_string()).expect("meta");
+        f.runner("burn", BURN);
+    }
+    fx.runner("paced", &frame_runner(true, "extra/frame_times.txt"));
+    fx.runner("unpaced", &frame_runner(false, "extra/frame_times.txt"));
+    fx.runner(
+        "timing_only",
+        &frame_runner(false, "timing.txt").replace("echo '# paced: no'; ", ""),
+    );
+    fx.runner(
+        "bad_times",
+        "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"\nmkdir -p \"$3/extra\"\n\
+         printf '# paced: yes\\n100.0 0.01\\n100.1 -0.5\\n' > \"$3/extra/frame_times.txt\"",
+    );
+    let q = "timeout: { factor: 0, constant: 60 }\nparameters: { knob: 3, name: x }";
+    fx.manifest(&[
+        ("burn", "burn", q),
+        ("paced", "paced", q),
+        ("unpaced", "unpaced", q),
+        ("timing_only", "timing_only", q),
+        ("bad_times", "bad_times", q),
+    ]);
+    sub.manifest(&[("burn", "burn", q)]);
+    // The same burn without a cgroup, at the same time.
+    let subreaper = {
+        let mut c = sub.evalctl(&["run", "--algo", "burn", "--dataset", "toy"]);
+        c.env("EVALCTL_CONTAINMENT", "subreaper")
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped());
+        c.spawn().expect("spawn evalctl")
+    };
+    let out = fx.run(&[
+        "--algo",
+        "burn,paced,unpaced,timing_only,bad_times",
+        "--dataset",
+        "toy",
+        "--jobs",
+        "5",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let sub_out = subreaper.wait_with_output().expect("subreaper evalctl");
+    assert!(
+        sub_out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&sub_out.stderr)
+    );
+
+    // 300 MiB touched, 2 CPU-seconds burnt: the peak and the CPU time within 10 %.
+    let mib300 = (300u64 << 20) as f64;
+    for (f, what) in [(&fx, "default containment"), (&sub, "subreaper")] {
+        let (dir, r) = f.record("burn");
+        assert_eq!(r.state, RunState::Analysed, "{what}: {r:?}");
+        let res = r.resources.as_ref().expect("resources");
+        let peak = res.peak_memory_bytes.expect("peak") as f64;
+        assert!(
+            (peak / mib300 - 1.0).abs() <= 0.10,
+            "{what}: peak {peak} vs 300 MiB: {res:?}"
+        );
+        let cpu = res.cpu_s.expect("cpu_s");
+        assert!(
+            (cpu / 2.0 - 1.0).abs() <= 0.10,
+            "{what}: cpu {cpu} s vs 2 s: {res:?}"
+        );
+        let (u, s) = (
+            res.cpu_user_s.expect("user"),
+            res.cpu_system_s.expect("system"),
+        );
+        assert!(
+            (u + s - cpu).abs() <= 0.1,
+            "{what}: user {u} + system {s} vs {cpu}"
+        );
+        assert_eq!(res.cpu_mean_cores, Some(cpu / res.wall_s));
+        assert!(
+            res.cpu_peak_cores.is_some_and(|c| c > 0.0),
+            "{what}: {res:?}"
+        );
+        assert!(
+            res.source
+                .as_deref()
+                .is_some_and(|s| s.starts_with(r.containment.expect("containment").as_str())),
+            "{what}: {res:?}"
+        );
+        if what == "subreaper" {
+            assert_eq!(r.containment, Some(store::Containment::Subreaper));
+        }
+        // The series: header, one row per sample, CPU never decreasing, the
+        // 300 MiB seen while the burn ran.
+        let sm = res.samples.as_ref().expect("samples");
+        assert_eq!(
+            (sm.period_s, sm.file.as_str()),
+            (0.25, "extra/resources.csv")
+        );
+        let csv = std::fs::read_to_string(dir.join("extra/resources.csv")).expect("csv");
+        let mut lines = csv.lines();
+        assert_eq!(lines.next(), Some("elapsed_s,cpu_s,memory_bytes"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse::<f64>().expect(l)).collect())
+            .collect();
+        assert_eq!(rows.len() as u64, sm.count);
+        assert!(
+            rows.windows(2)
+                .all(|w| w[1][0] > w[0][0] && w[1][1] >= w[0][1]),
+            "{csv}"
+        );
+        assert!(rows.last().expect("rows")[1] <= cpu + 0.02, "{csv}");
+        let max_mem = rows.iter().map(|r| r[2]).fold(0.0, f64::max);
+        assert!(max_mem >= 0.9 * mib300, "{what}: {csv}");
+        assert!(sm.cost_s.is_some_and(|c| c >= 0.0 && c < res.wall_s));
+        // Unpaced frame times: 1..=20 ms.
+        let l = res.latency.as_ref().expect("latency");
+        assert_eq!((l.frames, l.p95_s, l.max_s), (20, 0.019, 0.020), "{l:?}");
+        assert_eq!(res.paced, Some(false));
+
+        // Provenance: this build, this host, the parameters, the archive.
+        let p = r.provenance.as_ref().expect("provenance");
+        assert_eq!(p.evalctl_version, env!("CARGO_PKG_VERSION"));
+        let head = Command::new("git")
+            .args(["rev-parse", "HEAD"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+        if head.is_some() {
+            assert_eq!(
+                p.evalctl_commit, head,
+                "the commit the binary was built from"
+            );
+        }
+        assert_eq!(p.host.hostname, store::lock::hostname());
+        let kernel = std::fs::read_to_string("/proc/sys/kernel/osrelease").expect("osrelease");
+        assert_eq!(p.host.kernel, kernel.trim());
+        assert!(p.host.cores >= 1 && p.host.memory_bytes > 0, "{p:?}");
+        assert_eq!(p.parameters, serde_json::json!({"knob": 3, "name": "x"}));
+        assert_eq!(p.dataset_archives.len(), 1);
+        assert_eq!(p.dataset_archives[0].name, "toy.tgz");
+        assert_eq!(p.dataset_archives[0].sha256, Some("ab".repeat(32)));
+        assert!(p.image.is_none(), "a local run has no image");
+    }
+
+    // Paced and unpaced: the latency the file implies (1..=20 ms: median
+    // 10.5 ms, nearest-rank p95 the 19th value), RTF = sequence duration
+    // (last − first rgb.txt stamp, 1.9 s) / wall time. A paced run slept
+    // 20 × 0.1 s, so its wall time exceeds the sequence's duration.
+    for (algo, paced, file) in [
+        ("paced", Some(true), "extra/frame_times.txt"),
+        ("unpaced", Some(false), "extra/frame_times.txt"),
+        ("timing_only", None, "timing.txt"),
+    ] {
+        let (_, r) = fx.record(algo);
+        assert_eq!(r.state, RunState::Analysed, "{algo}: {r:?}");
+        let res = r.resources.as_ref().expect("resources");
+        let l = res.latency.as_ref().expect("latency");
+        assert_eq!(l.frames, 20, "{algo}");
+        assert!((l.median_s - 0.0105).abs() < 1e-12, "{algo}: {l:?}");
+        assert_eq!(
+            (l.p95_s, l.max_s, l.file.as_str()),
+            (0.019, 0.020, file),
+            "{algo}"
+        );
+        assert_eq!(res.paced, paced, "{algo}");
+        let d = res.sequence_duration_s.expect("duration");
+        assert!((d - 1.9).abs() < 1e-9, "{algo}: {d}");
+        assert_eq!(res.real_time_factor, Some(d / res.wall_s), "{algo}");
+        if paced == Some(true) {
+            assert!(res.wall_s >= 2.0, "{algo}: slept 2 s in all: {res:?}");
+            assert!(res.real_time_factor.expect("rtf") < 1.0);
+        }
+        assert!(!r.details.contains_key("frame_times_error"), "{algo}");
+    }
+    // A bad line: named in details, no latency, the run unaffected.
+    let (_, r) = fx.record("bad_times");
+    assert_eq!(r.state, RunState::Analysed, "{r:?}");
+    let res = r.resources.as_ref().expect("resources");
+    assert!(res.latency.is_none() && res.paced.is_none(), "{res:?}");
+    let e = r.details["frame_times_error"]
+        .as_str()
+        .expect("frame_times_error");
+    assert!(
+        e.contains("extra/frame_times.txt: line 3: the seconds field is negative"),
+        "{e}"
+    );
 }

@@ -129,7 +129,7 @@ fn plain_array_job_states_exit_codes_and_cancel() {
 /// wobble of amplitude `amp` (params.yaml), so every metric is a fixed
 /// number. Sequences named `*fail*` exit 3, `*slow*` and `*hang*` sleep —
 /// unless `EVALCTL_TEST_HEALED` is set (the resume of the failure test).
-const RUNNER: &str = r#"#!/bin/sh
+const RUNNER: &str = r##"#!/bin/sh
 set -eu
 seq="$1"; out="$3"; params="$4"
 amp="$(sed -n 's/^amp: *//p' "$params")"
@@ -143,7 +143,9 @@ awk -v amp="$amp" '!/^#/ && NF == 8 {
     i++; printf "%s %.9f %.9f %.9f %s %s %s %s\n", $1, $2 + amp * sin(7 * i), $3 + amp * cos(5 * i), $4 + 0.5 * amp * sin(3 * i), $5, $6, $7, $8
 }' "$seq/groundtruth.txt" > "$out/poses.txt.tmp"
 mv "$out/poses.txt.tmp" "$out/poses.txt"
-"#;
+mkdir -p "$out/extra"
+awk 'BEGIN { print "# paced: no" } !/^#/ && NF == 2 { i++; printf "%s 0.%03d\n", $1, i }' "$seq/rgb.txt" > "$out/extra/frame_times.txt"
+"##;
 
 /// A canonical sequence: 60 frames at 10 Hz on a helix (fixed, no randomness
 /// needed), `rgb.txt`, `groundtruth.txt`, `calibration.yaml`.
@@ -338,6 +340,37 @@ fn matrix_through_slurm_matches_local_executor() {
         assert_eq!(l["execution_state"], s["execution_state"]);
         assert_eq!(l["exit"], s["exit"]);
         assert_eq!(s["executor"], "slurm");
+        // The node filled the same cost and provenance fields as the local
+        // executor: frame times of 1..=60 ms (median 30.5, nearest-rank p95
+        // the 57th), RTF = 5.9 s / wall, the node's host.
+        for (r, d) in [(l, ld), (s, sd)] {
+            let res = &r["resources"];
+            let lat = &res["latency"];
+            assert_eq!(lat["frames"], 60, "{}: {res}", d.display());
+            assert_eq!(
+                (lat["p95_s"].as_f64(), lat["max_s"].as_f64()),
+                (Some(0.057), Some(0.060))
+            );
+            assert!((lat["median_s"].as_f64().expect("median") - 0.0305).abs() < 1e-12);
+            assert_eq!(res["paced"], false);
+            let wall = res["wall_s"].as_f64().expect("wall");
+            let dur = res["sequence_duration_s"].as_f64().expect("duration");
+            assert!((dur - 5.9).abs() < 1e-9, "{res}");
+            assert_eq!(res["real_time_factor"].as_f64(), Some(dur / wall));
+            assert!(
+                res["cpu_s"].as_f64().is_some() && res["peak_memory_bytes"].as_u64().is_some(),
+                "{res}"
+            );
+            assert!(d.join("extra/resources.csv").is_file(), "{}", d.display());
+            let prov = &r["provenance"];
+            assert_eq!(
+                prov["host"]["hostname"],
+                evalctl::store::lock::hostname().as_str(),
+                "{prov}"
+            );
+            assert_eq!(prov["evalctl_version"], env!("CARGO_PKG_VERSION"));
+            assert_eq!(prov["parameters"], r["spec"]["parameters"]);
+        }
         let lm: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(ld.join("analysis/metrics.json")).expect("local metrics"),
         )

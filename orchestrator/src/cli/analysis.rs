@@ -154,6 +154,9 @@ pub struct RpeArgs {
 pub enum BenchCommand {
     /// Time ape/rpe on generated 10k/100k/1M-pose TUM pairs beside evo 1.38.1.
     Analysis(super::bench::BenchArgs),
+    /// The cost of the resource sampler (run.json `resources`, resources.csv)
+    /// to a CPU-bound local runner: runs with and without it, alternating.
+    Sampling(super::bench::SamplingArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -229,6 +232,7 @@ impl Command {
             Command::Ape(a) => run_ape(a),
             Command::Rpe(a) => run_rpe(a),
             Command::Bench(BenchCommand::Analysis(b)) => super::bench::run_bench(b),
+            Command::Bench(BenchCommand::Sampling(b)) => super::bench::run_sampling(b),
             Command::Convert(a) => super::convert::run(a),
         }
     }

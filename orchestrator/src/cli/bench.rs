@@ -1,6 +1,9 @@
 //! `evalctl bench analysis`: time `ape`/`rpe` of this evalctl (whole
 //! processes) on generated 10k/100k/1M-pose TUM pairs beside evo 1.38.1, with
 //! the peak RSS from `/usr/bin/time -v`. Meant for a release build.
+//!
+//! `evalctl bench sampling`: what the resource sampler costs a CPU-bound
+//! runner ([`crate::exec::sample::benchmark`]).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -30,6 +33,45 @@ pub struct BenchArgs {
     /// Skip evo runs on tracks larger than this (they take minutes).
     #[arg(long, default_value_t = 1_000_000)]
     pub evo_max_size: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct SamplingArgs {
+    /// Runs with the sampler and as many without (alternating).
+    #[arg(long, default_value_t = 5)]
+    pub runs: usize,
+    /// Iterations of each busy loop (one per core); 3 000 000 is ~4 s here.
+    #[arg(long, default_value_t = 3_000_000)]
+    pub iterations: u64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `evalctl bench sampling`.
+pub fn run_sampling(a: SamplingArgs) -> anyhow::Result<ExitCode> {
+    crate::exec::install_interrupt_handler();
+    let scratch = tempfile::tempdir()?;
+    let r = crate::exec::sample::benchmark(scratch.path(), a.iterations, a.runs.max(1))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        println!(
+            "sampling bench: {} busy loop(s) of {} iterations, {} runs each way ({})\n  \
+             without the sampler  median {:.3} s\n  with the sampler     median {:.3} s ({:.0} samples)\n  \
+             wall-time overhead   {:+.2} %\n  sampler's own time   {:.3} % of the run (median)",
+            r.workers,
+            r.iterations,
+            r.runs,
+            r.containment,
+            r.median_without(),
+            r.median_with(),
+            r.samples.iter().sum::<usize>() as f64 / r.samples.len().max(1) as f64,
+            100.0 * r.overhead(),
+            100.0 * r.cost_share()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// One timed process run.

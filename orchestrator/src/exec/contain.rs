@@ -103,6 +103,9 @@ pub struct ProcInfo {
     pub start: u64,
     pub zombie: bool,
     pub rss_pages: u64,
+    /// utime + stime + cutime + cstime, clock ticks: the process and the
+    /// children it waited for.
+    pub cpu_ticks: u64,
 }
 
 /// Parse `/proc/<pid>/stat` (the command may contain spaces and parentheses:
@@ -120,6 +123,10 @@ pub fn parse_stat(pid: u32, stat: &str) -> Option<ProcInfo> {
         start: f[19].parse().ok()?,
         zombie: f[0] == "Z" || f[0] == "X",
         rss_pages: f[21].parse().unwrap_or(0),
+        cpu_ticks: f[11..15]
+            .iter()
+            .map(|v| v.parse::<u64>().unwrap_or(0))
+            .sum(),
     })
 }
 
@@ -309,7 +316,7 @@ pub struct CgroupLimits {
 #[derive(Debug)]
 pub struct Cgroup {
     pub version: Containment,
-    /// v2: [dir]; v1: [memory, pids, freezer].
+    /// v2: [dir]; v1: [memory, pids, freezer] and cpuacct where mounted.
     dirs: Vec<PathBuf>,
     removed: bool,
 }
@@ -443,6 +450,14 @@ impl Cgroup {
                 .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
             cg.dirs.push(dir);
         }
+        // CPU accounting where the hierarchy is there; the run goes without
+        // a CPU total (not without containment) where it is not.
+        if let Some(parent) = mounts.v1.get("cpuacct") {
+            let dir = parent.join(name);
+            if std::fs::create_dir(&dir).is_ok() {
+                cg.dirs.push(dir);
+            }
+        }
         if let Some(m) = limits.memory_bytes {
             write_file(&cg.dirs[0].join("memory.limit_in_bytes"), &m.to_string())?;
             // memory+swap = memory: no escape into swap (absent without swap accounting).
@@ -498,6 +513,15 @@ impl Cgroup {
             _ => "memory.usage_in_bytes",
         };
         read_u64(&self.main_dir().join(file))
+    }
+
+    /// CPU times of the run so far (v2 `cpu.stat`; v1 the cpuacct cgroup,
+    /// `None` where that hierarchy is not mounted).
+    pub fn cpu_times(&self) -> Option<super::sample::CpuTimes> {
+        match self.version {
+            Containment::CgroupV2 => super::sample::cpu_v2(&self.dirs[0]),
+            _ => self.dirs.get(3).and_then(|d| super::sample::cpu_v1(d)),
+        }
     }
 
     /// The kernel's peak of the charge (v2 before Linux 5.19: none).
@@ -641,14 +665,17 @@ fn sweep_dead(mounts: &CgroupMounts) {
         .into_iter()
         .chain(std::iter::once((
             Containment::CgroupV1,
-            ["memory", "pids", "freezer"]
+            ["memory", "pids", "freezer", "cpuacct"]
                 .iter()
                 .filter_map(|c| mounts.v1.get(*c).cloned())
                 .collect(),
         )))
         .collect();
         for (version, dirs) in parents {
-            if dirs.is_empty() || (version == Containment::CgroupV1 && dirs.len() < 3) {
+            let v1_complete = ["memory", "pids", "freezer"]
+                .iter()
+                .all(|c| mounts.v1.contains_key(*c));
+            if dirs.is_empty() || (version == Containment::CgroupV1 && !v1_complete) {
                 continue;
             }
             let Ok(rd) = std::fs::read_dir(&dirs[0]) else {
@@ -752,6 +779,8 @@ pub struct RunTree {
     known: HashMap<u32, u64>,
     /// Children of evalctl whose environment was read and is not this run's.
     not_ours: HashSet<(u32, u64)>,
+    /// rusage of the orphans reaped by [`RunTree::reap_adopted`].
+    adopted_cpu: super::sample::CpuTimes,
 }
 
 /// The live members of a run at one moment.
@@ -763,6 +792,10 @@ pub struct Members {
     /// Sum of the live members' resident set sizes (subreaper), or the
     /// cgroup's charge.
     pub memory_bytes: u64,
+    /// Cumulative CPU seconds of the run so far: the cgroup's, or (subreaper)
+    /// the live members' own and waited-for children's plus the orphans
+    /// evalctl reaped.
+    pub cpu_s: Option<f64>,
 }
 
 /// How old a `/proc` scan may be for the supervision loop.
@@ -780,6 +813,11 @@ impl RunTree {
             cgroup,
             known: HashMap::new(),
             not_ours: HashSet::new(),
+            adopted_cpu: super::sample::CpuTimes {
+                total_s: 0.0,
+                user_s: Some(0.0),
+                system_s: Some(0.0),
+            },
         }
     }
 
@@ -821,6 +859,7 @@ impl RunTree {
                 }
             }
             m.memory_bytes = cg.memory_current().unwrap_or(0);
+            m.cpu_s = cg.cpu_times().map(|c| c.total_s);
             return m;
         }
         let table = processes(if fresh { Duration::ZERO } else { SCAN_AGE });
@@ -869,9 +908,11 @@ impl RunTree {
         }
         let mut m = Members::default();
         let mut rss = 0u64;
+        let mut ticks = 0u64;
         for pid in members {
             let Some(p) = table.get(&pid) else { continue };
             self.known.insert(pid, p.start);
+            ticks += p.cpu_ticks;
             if p.zombie {
                 continue;
             }
@@ -885,7 +926,13 @@ impl RunTree {
         self.not_ours
             .retain(|(pid, start)| table.get(pid).is_some_and(|p| p.start == *start));
         m.memory_bytes = rss * page_size();
+        m.cpu_s = Some(ticks as f64 / super::sample::clock_ticks() + self.adopted_cpu.total_s);
         m
+    }
+
+    /// CPU times of the orphans evalctl reaped for this run (their rusage).
+    pub fn adopted_cpu(&self) -> super::sample::CpuTimes {
+        self.adopted_cpu
     }
 
     /// Reap the known members that are evalctl's own zombie children (orphans
@@ -901,9 +948,13 @@ impl RunTree {
             match read_proc(pid) {
                 Some(p) if p.start == start && p.zombie && p.ppid == me => {
                     let mut status = 0;
+                    // SAFETY: zeroed rusage is a valid out-parameter.
+                    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
                     // SAFETY: pid is our zombie child (checked by ppid and start time).
-                    let r = unsafe { libc::waitpid(pid as i32, &mut status, libc::WNOHANG) };
+                    let r =
+                        unsafe { libc::wait4(pid as i32, &mut status, libc::WNOHANG, &mut usage) };
                     if r == pid as i32 {
+                        self.adopted_cpu = self.adopted_cpu + super::sample::rusage_times(&usage);
                         gone.push(pid);
                     }
                 }

@@ -394,6 +394,12 @@ struct Running<'a> {
     exit: Option<Result<i64, String>>,
     cgroup_peak: Vec<PathBuf>,
     peak: Option<u64>,
+    /// The container's cgroup (from its init process), while it exists.
+    cgroup: Option<super::sample::ProcessCgroup>,
+    /// The last CPU reading of the container's cgroup: the engine removes
+    /// the cgroup when the container ends, so this is the total.
+    cpu: Option<super::sample::CpuTimes>,
+    cpu_read: Instant,
 }
 
 impl Running<'_> {
@@ -412,7 +418,25 @@ impl Running<'_> {
         self.exit.is_some()
     }
 
+    /// Read the container's CPU times (cheap: one small file), at most every
+    /// few milliseconds.
+    fn read_cpu(&mut self) {
+        if self.cpu.is_some() && self.cpu_read.elapsed() < CPU_READ {
+            return;
+        }
+        self.cpu_read = Instant::now();
+        if let Some(c) = self.cgroup.as_ref().and_then(|c| c.cpu_times()) {
+            if self.cpu.is_none_or(|old| c.total_s >= old.total_s) {
+                self.cpu = Some(c);
+            }
+        }
+    }
+
     fn sample_peak(&mut self) -> Option<u64> {
+        if let Some(v) = self.cgroup.as_ref().and_then(|c| c.memory_peak()) {
+            self.peak = Some(self.peak.map_or(v, |q| q.max(v)));
+            return self.peak;
+        }
         for p in &self.cgroup_peak {
             if let Some(v) = std::fs::read_to_string(p)
                 .ok()
@@ -454,8 +478,13 @@ impl LadderTarget for Running<'_> {
     }
 }
 
+/// How often the container's CPU counter is read at most (the total is the
+/// last reading before the container ends).
+const CPU_READ: Duration = Duration::from_millis(5);
+
 impl Supervised for Running<'_> {
     fn poll_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        self.read_cpu();
         if self.ended(timeout) {
             match &self.exit {
                 Some(Ok(code)) => Some(exit_from_code(*code)),
@@ -468,6 +497,15 @@ impl Supervised for Running<'_> {
 
     fn memory_bytes(&mut self) -> Option<u64> {
         self.sample_peak()
+    }
+
+    fn usage(&mut self) -> super::sample::Usage {
+        self.read_cpu();
+        let current = self.cgroup.as_ref().and_then(|c| c.memory_current());
+        super::sample::Usage {
+            cpu_s: self.cpu.map(|c| c.total_s),
+            memory_bytes: current.or_else(|| self.sample_peak()),
+        }
     }
 }
 
@@ -651,6 +689,19 @@ impl DockerExecutor {
             let _ = tx.send(r);
         });
 
+        // The container's init process names its cgroup (CPU and memory
+        // accounting), and the container names the image it runs.
+        let inspected = self
+            .rt
+            .block_on(self.docker.inspect_container(id, None))
+            .ok();
+        let pid = inspected
+            .as_ref()
+            .and_then(|i| i.state.as_ref())
+            .and_then(|s| s.pid)
+            .filter(|p| *p > 0);
+        let cgroup = pid.map(|p| super::sample::ProcessCgroup::of_pid(p as u32));
+        let image_id = inspected.as_ref().and_then(|i| i.image.clone());
         let full_id = id.to_string();
         (job.on_start)(StartInfo {
             runner_pid: None,
@@ -680,7 +731,11 @@ impl DockerExecutor {
                 PathBuf::from(format!("/sys/fs/cgroup/docker/{id}/memory.peak")),
             ],
             peak: None,
+            cgroup,
+            cpu: None,
+            cpu_read: Instant::now(),
         };
+        running.read_cpu();
         let mut watch = OutputWatch::new(job.run_dir);
         // The cgroup enforces the memory limit; supervise must not second-guess it.
         let mut policy = job.policy.clone();
@@ -722,6 +777,33 @@ impl DockerExecutor {
             }
         }
         let peak = running.sample_peak().or(sup.peak_memory_bytes);
+        let image_tag = match &job.spec.invocation {
+            Invocation::Docker { image, .. } => image.clone(),
+            _ => String::new(),
+        };
+        let labels = self
+            .rt
+            .block_on(
+                self.docker
+                    .inspect_image(image_id.as_deref().unwrap_or(&image_tag)),
+            )
+            .ok()
+            .and_then(|i| i.config)
+            .and_then(|c| c.labels)
+            .unwrap_or_default();
+        let image = super::provenance::EngineImage::from_labels(&image_tag, image_id, &labels);
+        let version = match running.cgroup.as_ref().and_then(|c| c.cpu.as_ref()) {
+            Some((true, _)) => "v2",
+            _ => "v1",
+        };
+        let source = if running.cpu.is_some() {
+            format!(
+                "docker cgroup {version}: CPU from {} (last reading while the container ran), memory from its peak",
+                if version == "v2" { "cpu.stat" } else { "cpuacct" }
+            )
+        } else {
+            "docker cgroup: memory from its peak; CPU not measured (the container's cgroup was gone before it could be read)".to_string()
+        };
         Ok(RunOutcome {
             exit,
             stop_reason: sup.stop_reason,
@@ -734,6 +816,12 @@ impl DockerExecutor {
             oom_killed,
             poses_idle_at_stop_s: sup.poses_idle_at_stop_s,
             containment: None,
+            measured: super::sample::Measured {
+                cpu: running.cpu,
+                source: Some(source),
+                series: sup.series,
+            },
+            image: Some(image),
             details,
         })
     }

@@ -219,13 +219,35 @@ impl Executor for LocalExecutor {
         let sup = supervise(&mut group, &job.policy, &mut watch, job.cancel);
         // Leader ended (or the ladder gave up): nothing of the run survives.
         let stragglers = group.kill_stragglers(Duration::from_secs(2));
-        let maxrss = group.reap();
+        let (maxrss, leader_cpu) = group.reap().unzip();
         let ended_at = Utc::now();
         let exit = sup.exit.clone().or_else(|| group.exit.clone());
         let mut details = BTreeMap::new();
         let mut stop_reason = sup.stop_reason;
         let mut oom_killed = stop_reason == Some(store::StopReason::MemoryLimit);
+        // The reaped tree's rusage: the leader's (with the descendants waited
+        // for inside the run) plus the orphans evalctl reaped.
+        let reaped_cpu = leader_cpu.map(|c| c + group.tree.adopted_cpu());
+        let mut cpu = reaped_cpu;
+        let mut source = format!(
+            "{containment}: CPU from the rusage of the reaped tree, memory from the sampled RSS of the tree"
+        );
         let peak = if let Some(cg) = group.tree.cgroup_mut() {
+            // Every member has ended: the cgroup's totals are final.
+            if let Some(c) = cg.cpu_times() {
+                cpu = Some(c);
+                source = match cg.version {
+                    store::Containment::CgroupV2 => {
+                        "cgroup-v2: CPU from cpu.stat, memory from memory.peak".to_string()
+                    }
+                    _ => "cgroup-v1: CPU from cpuacct, memory from memory.max_usage_in_bytes"
+                        .to_string(),
+                };
+            } else {
+                source = format!(
+                    "{containment}: CPU from the rusage of the reaped tree (no cpuacct cgroup), memory from the cgroup's peak"
+                );
+            }
             let oom_kills = cg.oom_kills();
             if oom_kills > 0 {
                 // The kernel enforced the limit: the run ended by it, whoever
@@ -264,6 +286,12 @@ impl Executor for LocalExecutor {
             peak_memory_bytes: peak,
             poses_idle_at_stop_s: sup.poses_idle_at_stop_s,
             containment: Some(containment),
+            measured: super::sample::Measured {
+                cpu,
+                source: Some(source),
+                series: sup.series,
+            },
+            image: None,
             details,
         })
     }
@@ -408,8 +436,9 @@ impl RunProcesses {
         left.len()
     }
 
-    /// Reap the leader; returns its `ru_maxrss` in bytes.
-    fn reap(&mut self) -> Option<u64> {
+    /// Reap the leader; returns its `ru_maxrss` in bytes and its CPU times
+    /// (with those of the descendants it waited for).
+    fn reap(&mut self) -> Option<(u64, super::sample::CpuTimes)> {
         if self.reaped {
             return None;
         }
@@ -443,7 +472,10 @@ impl RunProcesses {
                 };
             }
             // Linux reports ru_maxrss in kilobytes.
-            Some((usage.ru_maxrss.max(0) as u64) * 1024)
+            Some((
+                (usage.ru_maxrss.max(0) as u64) * 1024,
+                super::sample::rusage_times(&usage),
+            ))
         } else {
             None
         }
@@ -517,6 +549,16 @@ impl Supervised for RunProcesses {
 
     fn memory_limit_hit(&mut self) -> bool {
         self.tree.cgroup().is_some_and(|c| c.oom_kills() > 0)
+    }
+
+    fn usage(&mut self) -> super::sample::Usage {
+        self.last_scan = Instant::now();
+        self.tree.reap_adopted();
+        let m = self.tree.members(false);
+        super::sample::Usage {
+            cpu_s: m.cpu_s,
+            memory_bytes: Some(m.memory_bytes),
+        }
     }
 }
 

@@ -37,6 +37,8 @@ pub mod contain;
 pub mod docker;
 pub mod local;
 pub mod progress;
+pub mod provenance;
+pub mod sample;
 pub mod slurm;
 
 use std::collections::{BTreeMap, VecDeque};
@@ -183,6 +185,9 @@ pub struct StopPolicy {
     /// Bytes of memory (local: by the run's cgroup, else by [`supervise`] from
     /// RSS samples; docker: by the container's cgroup).
     pub memory_limit: Option<u64>,
+    /// The period of the CPU/memory time series (`None`: no series; the
+    /// final totals are measured either way).
+    pub sample_period: Option<Duration>,
 }
 
 impl StopPolicy {
@@ -192,6 +197,7 @@ impl StopPolicy {
             idle: spec.idle_s.map(|s| Duration::from_secs_f64(s.max(0.0))),
             ladder: spec.ladder.clone(),
             memory_limit: spec.limits.memory.map(|m| m.0),
+            sample_period: Some(sample::PERIOD),
         }
     }
 }
@@ -236,6 +242,10 @@ pub struct RunOutcome {
     pub poses_idle_at_stop_s: Option<f64>,
     /// How the run's processes were contained (local engine; `None` elsewhere).
     pub containment: Option<store::Containment>,
+    /// CPU times and the time series of the whole run.
+    pub measured: sample::Measured,
+    /// The image the run executed in (docker), as the engine reports it.
+    pub image: Option<provenance::EngineImage>,
     pub details: BTreeMap<String, serde_json::Value>,
 }
 
@@ -273,6 +283,14 @@ pub trait Supervised: LadderTarget {
     /// OOM killer in the run's cgroup): the run is then stopped at once.
     fn memory_limit_hit(&mut self) -> bool {
         false
+    }
+    /// Cumulative CPU seconds and current memory of the whole run, for the
+    /// time series ([`sample::Series`]).
+    fn usage(&mut self) -> sample::Usage {
+        sample::Usage {
+            cpu_s: None,
+            memory_bytes: self.memory_bytes(),
+        }
     }
 }
 
@@ -347,6 +365,8 @@ pub struct Supervision {
     /// Highest memory sample.
     pub peak_memory_bytes: Option<u64>,
     pub poses_idle_at_stop_s: Option<f64>,
+    /// The CPU/memory time series (when `policy.sample_period` asks for one).
+    pub series: Option<sample::Series>,
 }
 
 /// Memory is sampled this often (a /proc scan costs ~1 ms).
@@ -372,6 +392,7 @@ pub fn supervise(
     let mut next_mem = start;
     let mut next_watch = start + WATCH_SAMPLE;
     let mut peak: Option<u64> = None;
+    let mut series = policy.sample_period.map(|p| sample::Series::new(start, p));
     let sample = |target: &mut dyn Supervised, peak: &mut Option<u64>| {
         if let Some(m) = target.memory_bytes() {
             *peak = Some(peak.map_or(m, |p| p.max(m)));
@@ -381,6 +402,14 @@ pub fn supervise(
         }
     };
     loop {
+        if let Some(s) = series.as_mut() {
+            if s.due(Instant::now()) {
+                s.take(|| target.usage());
+                if let Some(m) = s.rows().last().and_then(|r| r.memory_bytes) {
+                    peak = Some(peak.map_or(m, |p| p.max(m)));
+                }
+            }
+        }
         if let Some(exit) = target.poll_exit(tick) {
             return Supervision {
                 exit: Some(exit),
@@ -389,6 +418,7 @@ pub fn supervise(
                 stop_requested_at: None,
                 peak_memory_bytes: peak,
                 poses_idle_at_stop_s: None,
+                series,
             };
         }
         tick = (tick * 2).min(MAX_TICK);
@@ -441,6 +471,7 @@ pub fn supervise(
             stop_requested_at,
             peak_memory_bytes: peak,
             poses_idle_at_stop_s: poses_idle,
+            series,
         };
     }
 }
@@ -646,6 +677,9 @@ pub fn execute_run(
     match result {
         Ok(outcome) => {
             let (state, message) = classify(&outcome, run_dir);
+            // What it cost (frame times: untrusted, never change the state).
+            let (resources, cost_errors) = sample::resources(&outcome, &spec, run_dir);
+            let image = outcome.image.clone();
             record.state = state;
             record.execution_state = Some(state);
             record.message = Some(message);
@@ -672,12 +706,18 @@ pub fn execute_run(
                         .insert("tracking_error".into(), serde_json::Value::String(e));
                 }
             }
+            record.resources = Some(resources);
+            for (k, v) in cost_errors {
+                record.details.insert(k, serde_json::Value::String(v));
+            }
+            record.provenance = Some(provenance::collect(&spec, image));
         }
         Err(e) => {
             record.state = RunState::Failed;
             record.execution_state = Some(RunState::Failed);
             record.message = Some(e.to_string());
             record.timings.ended_at = Some(Utc::now());
+            record.provenance = Some(provenance::collect(&spec, None));
         }
     }
     record.owner = None;
@@ -834,6 +874,8 @@ mod tests {
             oom_killed: false,
             poses_idle_at_stop_s: poses_idle,
             containment: None,
+            measured: sample::Measured::default(),
+            image: None,
             details: BTreeMap::new(),
         }
     }

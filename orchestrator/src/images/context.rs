@@ -181,6 +181,52 @@ pub fn repository(name: &str) -> String {
 }
 
 impl BuildContext {
+    /// The pinned inputs of the image, for its `evalctl.sources` label:
+    /// upstream sources (name, commit, archive sha256), wheels (file name,
+    /// sha256) and host files (path in the context, sha256 of the bytes).
+    pub fn pins(&self) -> Vec<crate::store::resources::Pinned> {
+        use crate::store::resources::Pinned;
+        let mut out: Vec<Pinned> = self
+            .sources
+            .iter()
+            .map(|s| Pinned {
+                name: s.name.clone(),
+                commit: Some(s.commit.clone()),
+                url: None,
+                sha256: Some(s.sha256.clone()),
+            })
+            .collect();
+        out.extend(self.spec.wheels.iter().map(|w| Pinned {
+            name: w.file.clone(),
+            commit: None,
+            url: None,
+            sha256: Some(w.sha256.clone()),
+        }));
+        for hf in &self.spec.host_files {
+            if let Some(f) = self.files.iter().find(|f| f.path == hf.dest) {
+                out.push(Pinned {
+                    name: hf.dest.clone(),
+                    commit: None,
+                    url: None,
+                    sha256: Some(hex::encode(Sha256::digest(&f.bytes))),
+                });
+            }
+        }
+        out
+    }
+
+    /// The sha256 of the ORB vocabulary the context carries (a host file
+    /// named `ORBvoc.txt`), when any.
+    pub fn vocabulary_sha256(&self) -> Option<String> {
+        let hf = self
+            .spec
+            .host_files
+            .iter()
+            .find(|h| h.dest.rsplit('/').next() == Some("ORBvoc.txt"))?;
+        let f = self.files.iter().find(|f| f.path == hf.dest)?;
+        Some(hex::encode(Sha256::digest(&f.bytes)))
+    }
+
     /// Assemble the context of image `name` from the repository at `repo`
     /// (an image without upstream sources).
     pub fn assemble(

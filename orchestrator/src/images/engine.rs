@@ -207,10 +207,17 @@ impl Images {
                 path: self.log_dir.clone(),
                 source,
             })?;
-        let labels = HashMap::from([
+        let mut labels = HashMap::from([
             (LABEL_IMAGE.to_string(), ctx.name.clone()),
             (LABEL_HASH.to_string(), ctx.hash.clone()),
+            (
+                super::LABEL_SOURCES.to_string(),
+                serde_json::to_string(&ctx.pins()).unwrap_or_else(|_| "[]".into()),
+            ),
         ]);
+        if let Some(v) = ctx.vocabulary_sha256() {
+            labels.insert(super::LABEL_VOCABULARY.to_string(), v);
+        }
         let args: HashMap<String, String> = ctx.build_args.clone().into_iter().collect();
         let opts = BuildImageOptionsBuilder::default()
             .dockerfile("Dockerfile")

@@ -46,6 +46,12 @@ pub const BASE_IMAGE: &str = "evalctl/base:bookworm";
 pub const LABEL_IMAGE: &str = "evalctl.image";
 /// Label on every image evalctl builds: the full context hash.
 pub const LABEL_HASH: &str = "evalctl.context_hash";
+/// Label on every image evalctl builds: its pinned inputs — upstream
+/// sources, wheels, host files — as a JSON list of
+/// [`crate::store::resources::Pinned`] (run.json `provenance.image.sources`).
+pub const LABEL_SOURCES: &str = "evalctl.sources";
+/// Label on an image that holds an ORB vocabulary: its sha256.
+pub const LABEL_VOCABULARY: &str = "evalctl.vocabulary_sha256";
 
 /// Errors of the images stage.
 #[derive(Debug, Error)]
