@@ -844,6 +844,13 @@ impl RunTree {
 
     /// Look at the run now (`fresh`: a new `/proc` scan, not a shared one).
     pub fn members(&mut self, fresh: bool) -> Members {
+        self.members_aged(if fresh { Duration::ZERO } else { SCAN_AGE })
+    }
+
+    /// Look at the run through a `/proc` scan no older than `max_age` (the
+    /// resource sampler takes the supervision's latest scan instead of a
+    /// scan of its own).
+    pub fn members_aged(&mut self, max_age: Duration) -> Members {
         if let Some(cg) = &self.cgroup {
             let mut m = Members::default();
             for pid in cg.procs() {
@@ -862,7 +869,7 @@ impl RunTree {
             m.cpu_s = cg.cpu_times().map(|c| c.total_s);
             return m;
         }
-        let table = processes(if fresh { Duration::ZERO } else { SCAN_AGE });
+        let table = processes(max_age);
         let me = std::process::id();
         let same = |p: &ProcInfo, start: u64| p.start == start;
         // Seeds: the leader, the known members still alive, its group,

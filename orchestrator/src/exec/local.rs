@@ -552,9 +552,11 @@ impl Supervised for RunProcesses {
     }
 
     fn usage(&mut self) -> super::sample::Usage {
-        self.last_scan = Instant::now();
-        self.tree.reap_adopted();
-        let m = self.tree.members(false);
+        // The tree is scanned every TREE_SCAN anyway: a sample reuses that
+        // scan (at most one period old) instead of paying for one.
+        let m = self
+            .tree
+            .members_aged(TREE_SCAN + Duration::from_millis(10));
         super::sample::Usage {
             cpu_s: m.cpu_s,
             memory_bytes: Some(m.memory_bytes),
