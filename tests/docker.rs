@@ -366,10 +366,14 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
         assert_eq!(r["executor"], "docker", "{algo}");
         // Every run carries its cost and provenance.
         assert!(r["resources"]["wall_s"].as_f64().is_some(), "{algo}: {r}");
-        assert!(
-            r["resources"]["peak_memory_bytes"].as_u64().is_some(),
-            "{algo}: {r}"
-        );
+        // The container's cgroup is read while it exists: a runner that ends
+        // at once may be gone before the first reading; one stopped by the
+        // ladder is there for seconds.
+        if ["hang_after_output", "slow", "ignore_term"].contains(&algo) {
+            let res = &r["resources"];
+            assert!(res["peak_memory_bytes"].as_u64().is_some(), "{algo}: {r}");
+            assert!(res["cpu_s"].as_f64().is_some(), "{algo}: {r}");
+        }
         assert!(
             r["provenance"]["image"]["id"].as_str().is_some(),
             "{algo}: {r}"
