@@ -908,6 +908,28 @@ mod tests {
     }
 
     #[test]
+    fn pins_name_every_pinned_input_for_the_image_label() {
+        let d = repo();
+        let p = d.path();
+        let ctx = BuildContext::assemble_with(p, "toy", &BTreeMap::new(), &[pin()]).unwrap();
+        let pins = ctx.pins();
+        assert_eq!(pins.len(), 1, "{pins:?}");
+        assert_eq!(
+            (
+                pins[0].name.as_str(),
+                pins[0].commit.as_deref(),
+                pins[0].sha256.clone()
+            ),
+            (
+                "Up",
+                Some("0123456789abcdef0123456789abcdef01234567"),
+                Some("ab".repeat(32))
+            )
+        );
+        assert_eq!(ctx.vocabulary_sha256(), None, "no ORBvoc.txt host file");
+    }
+
+    #[test]
     fn each_source_field_but_urls_enters_the_hash_and_trees_enter_the_tar() {
         let d = repo();
         let p = d.path();
