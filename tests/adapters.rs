@@ -6,8 +6,7 @@
 //! `evalctl fetch` and checks the canonical sequence number by number; and each
 //! has one deliberately wrong layout that must fail naming the expected file.
 
-#[path = "support/http_server.rs"]
-mod http_server;
+use crate::support::http_server;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

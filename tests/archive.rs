@@ -9,8 +9,7 @@
 //! `T/canary`. A refused case must leave `canary/` as it was, no target, no
 //! staging folder and nothing else in `T`.
 
-#[path = "support/http_server.rs"]
-mod http_server;
+use crate::support::http_server;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

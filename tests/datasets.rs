@@ -3,8 +3,7 @@
 //! manifests written to a temporary folder, and the archive extractor against
 //! hostile archives built on the fly.
 
-#[path = "support/http_server.rs"]
-mod http_server;
+use crate::support::http_server;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};

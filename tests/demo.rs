@@ -26,11 +26,9 @@ use std::sync::Mutex;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use sha2::{Digest, Sha256};
 
-#[path = "support/http_server.rs"]
-mod http_server;
+use crate::support::http_server;
 use http_server::{Resource, Server};
-#[path = "support/results.rs"]
-mod results_fixture;
+use crate::support::results as results_fixture;
 
 static HEAVY: Mutex<()> = Mutex::new(());
 

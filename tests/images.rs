@@ -11,10 +11,8 @@
 //! 127.0.0.1 by tests/support/http_server.rs with connection cuts. Under CI
 //! (`CI=true`) a missing engine fails the tests; elsewhere they are skipped.
 
-#[path = "support/http_server.rs"]
-mod http_server;
-#[path = "support/tum_fixture.rs"]
-mod tum_fixture;
+use crate::support::http_server;
+use crate::support::tum_fixture;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};

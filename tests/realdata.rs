@@ -20,11 +20,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-#[path = "support/http_server.rs"]
-mod http_server;
+use crate::support::http_server;
 use http_server::{Resource, Server};
-#[path = "support/tum_fixture.rs"]
-mod tum_fixture;
+use crate::support::tum_fixture;
 use tum_fixture::{data_lines, pack_tum_tgz};
 
 const SEQUENCE: &str = "rgbd_dataset_freiburg1_xyz";

@@ -17,8 +17,7 @@ use evalctl::store::{ErrorStats, Invocation, Metrics, RunRecord, RunSpec, RunSta
 use rand::{Rng, SeedableRng};
 use serde_json::Value;
 
-#[path = "support/results.rs"]
-mod results_fixture;
+use crate::support::results as results_fixture;
 
 fn evalctl(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_evalctl"))

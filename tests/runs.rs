@@ -14,8 +14,7 @@ use evalctl::store::{self, Metrics, RunRecord, RunState, StopReason};
 use http_server::{Resource, Server};
 use rand::{Rng, SeedableRng};
 
-#[path = "support/http_server.rs"]
-mod http_server;
+use crate::support::http_server;
 
 fn bin() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_evalctl"))

@@ -22,3 +22,4 @@ mod report;
 mod runs;
 mod scoring;
 mod slurm;
+mod support;
