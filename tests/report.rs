@@ -1030,8 +1030,8 @@ fn report_tex_compiles_on_portrait_a4_without_overfull_boxes() {
     let root = tmp.path().join("results");
     write_batch(&root, 7, false);
     write_uneven_tree(&root);
-    // The compact default, every column (14: rank, algorithm, coverage, runs,
-    // ten metrics, states), and a chosen set.
+    // The compact default, every column (20 in a sequence table: rank,
+    // algorithm, runs, eleven metrics, five costs, states), and a chosen set.
     for (name, columns) in [
         ("compact", None),
         ("every", Some("all")),
@@ -1064,7 +1064,7 @@ fn report_tex_compiles_on_portrait_a4_without_overfull_boxes() {
                 header_of_first,
                 "\\# & algorithm & runs & M1 [\\%] & M3 & ATE rmse [m] \\\\"
             ),
-            Some("all") => assert_eq!(header_of_first.matches(" & ").count(), 14),
+            Some("all") => assert_eq!(header_of_first.matches(" & ").count(), 19),
             _ => assert!(header_of_first.contains("M3* & ATE rmse [m] & RPE rmse [m] & states")),
         }
         // Failures stay visible without the states column.
@@ -1093,4 +1093,383 @@ fn report_tex_compiles_on_portrait_a4_without_overfull_boxes() {
         err.contains("unknown column \"speed\"") && err.contains("m3_star"),
         "{err}"
     );
+}
+
+/// Three significant digits, as the report prints costs (the test's own copy:
+/// the expected texts are computed here, not taken from evalctl).
+fn sig3(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let d = (2 - v.abs().log10().floor() as i32).clamp(0, 3) as usize;
+    format!("{v:.d$}")
+}
+
+/// `median [min–max]` of values in display units, the value alone when all are equal.
+fn range_text(v: &[f64], show: impl Fn(f64) -> String) -> String {
+    let (med, lo, hi) = median_min_max(v.to_vec()).expect("values");
+    if lo == hi {
+        show(med)
+    } else {
+        format!("{} [{}–{}]", show(med), show(lo), show(hi))
+    }
+}
+
+/// One trial's cost, as the executor records it.
+struct Cost {
+    cpu_s: f64,
+    peak: u64,
+    latency_s: f64,
+    p95_s: f64,
+    rtf: f64,
+    paced: bool,
+}
+
+/// The cost fixture on one sequence (fr1_xyz): per algorithm (name, ATE
+/// scale, median latency scale [s], paced; None: no resources recorded).
+/// `fast` and `accurate` trade speed for accuracy (both on the Pareto
+/// front), `dominated` is slower and less accurate than `accurate`,
+/// `unmeasured` has no resources (listed under the chart).
+/// (latency scale [s], paced) of an algorithm with resources.
+type Speed = Option<(f64, bool)>;
+
+const COST_ALGOS: [(&str, f64, Speed); 4] = [
+    ("fast", 0.05, Some((0.010, false))),
+    ("accurate", 0.01, Some((0.040, true))),
+    ("dominated", 0.06, Some((0.050, false))),
+    ("unmeasured", 0.02, None),
+];
+
+/// A resources.csv of `rows` samples every 0.5 s from `rng`: (text,
+/// elapsed, cumulative CPU, memory).
+fn resource_series(rng: &mut impl Rng, rows: usize) -> (String, Vec<(f64, f64, f64)>) {
+    let mut text = String::from("elapsed_s,cpu_s,memory_bytes\n");
+    let (mut cpu, mut mem) = (0.0f64, 200e6f64);
+    let mut v = Vec::new();
+    for i in 0..rows {
+        let t = 0.5 * i as f64;
+        if i > 0 {
+            cpu += 0.5 * rng.random_range(0.2..1.9);
+            mem += rng.random_range(-5e6..15e6);
+        }
+        let m = mem.round();
+        text.push_str(&format!("{t},{cpu},{m}\n"));
+        v.push((t, cpu, m));
+    }
+    (text, v)
+}
+
+#[test]
+fn cost_columns_pareto_front_and_resource_series() {
+    use evalctl::store::resources::{Latency, Resources, Sampling};
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let root = tmp.path().join("results");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+    // Per algorithm, the costs of the trials that ran to their end.
+    let mut costs: BTreeMap<&str, Vec<Cost>> = BTreeMap::new();
+    let mut series_run = None;
+    let mut hostile_run = None;
+    for (algo, ate, lat) in COST_ALGOS {
+        for trial in 0..3 {
+            let dir = write_run(
+                &root,
+                "fr1_xyz",
+                algo,
+                trial,
+                Outcome::Analysed { ate },
+                &mut rng,
+            );
+            let Some((lat, paced)) = lat else { continue };
+            let c = Cost {
+                cpu_s: rng.random_range(5.0..60.0),
+                peak: rng.random_range(100_000_000..900_000_000),
+                latency_s: lat * rng.random_range(0.9..1.1),
+                p95_s: lat * rng.random_range(1.3..1.8),
+                rtf: if paced {
+                    rng.random_range(0.97..1.0)
+                } else {
+                    rng.random_range(0.5..3.0)
+                },
+                paced,
+            };
+            let mut rec = RunRecord::load(&dir).expect("run.json");
+            rec.resources = Some(Resources {
+                wall_s: 30.0,
+                cpu_s: Some(c.cpu_s),
+                cpu_user_s: Some(0.8 * c.cpu_s),
+                cpu_system_s: Some(0.2 * c.cpu_s),
+                peak_memory_bytes: Some(c.peak),
+                latency: Some(Latency {
+                    frames: 798,
+                    median_s: c.latency_s,
+                    p95_s: c.p95_s,
+                    max_s: 2.0 * c.p95_s,
+                }),
+                real_time_factor: Some(c.rtf),
+                paced: Some(paced),
+                samples: Some(Sampling {
+                    period_s: 0.5,
+                    count: 40,
+                    file: "extra/resources.csv".into(),
+                }),
+                ..Default::default()
+            });
+            rec.save(&dir).expect("save");
+            costs.entry(algo).or_default().push(c);
+            if algo == "fast" && trial == 0 {
+                series_run = Some((dir.clone(), rec.run_key.clone()));
+            }
+            if algo == "fast" && trial == 1 {
+                hostile_run = Some((dir, rec.run_key));
+            }
+        }
+    }
+    // A crashed trial of `fast`, cheap because cut short: not in the cost cells.
+    let crashed = write_run(
+        &root,
+        "fr1_xyz",
+        "fast",
+        3,
+        Outcome::Failed(RunState::Crashed),
+        &mut rng,
+    );
+    let mut rec = RunRecord::load(&crashed).expect("run.json");
+    rec.resources = Some(Resources {
+        wall_s: 1.0,
+        cpu_s: Some(0.01),
+        peak_memory_bytes: Some(1000),
+        ..Default::default()
+    });
+    rec.save(&crashed).expect("save");
+    let (series_dir, series_key) = series_run.expect("series run");
+    let (text, samples) = resource_series(&mut rng, 40);
+    std::fs::create_dir_all(series_dir.join("extra")).expect("mkdir");
+    std::fs::write(series_dir.join("extra/resources.csv"), text).expect("write");
+    let (hostile_dir, hostile_key) = hostile_run.expect("hostile run");
+    std::fs::create_dir_all(hostile_dir.join("extra")).expect("mkdir");
+    std::fs::write(
+        hostile_dir.join("extra/resources.csv"),
+        "elapsed_s,cpu_s,memory_bytes\n0,0,1\n0.5,0.1,2\n1.0,0.2,3\n0.7,0.3,4\n",
+    )
+    .expect("write");
+
+    let dir = generate(&root);
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).expect("read"))
+            .expect("report json");
+    let tables = json["tables"].as_array().expect("tables");
+    assert_eq!(tables.len(), 2, "fr1_xyz and the dataset-wide table");
+
+    // report.json: each cost summary recomputed from the fixture.
+    type Pick = fn(&Cost) -> f64;
+    let picks: [(&str, Pick); 5] = [
+        ("cpu_s", |c| c.cpu_s),
+        ("peak_memory_bytes", |c| c.peak as f64),
+        ("latency_median_s", |c| c.latency_s),
+        ("latency_p95_s", |c| c.p95_s),
+        ("real_time_factor", |c| c.rtf),
+    ];
+    for t in tables {
+        for c in t["cells"].as_array().expect("cells") {
+            let algo = c["algorithm"].as_str().expect("algo");
+            match costs.get(algo) {
+                None => {
+                    assert!(
+                        c["cost"].as_object().is_none_or(|o| o.is_empty()),
+                        "{algo}: not measured is absent, not 0: {}",
+                        c["cost"]
+                    );
+                }
+                Some(cs) => {
+                    for (key, pick) in picks {
+                        let want = median_min_max(cs.iter().map(pick).collect()).expect("some");
+                        let s = &c["cost"][key];
+                        let got = (
+                            s["median"].as_f64().expect("median"),
+                            s["min"].as_f64().expect("min"),
+                            s["max"].as_f64().expect("max"),
+                        );
+                        assert_eq!(got, want, "{algo} {key}");
+                        assert_eq!(s["n"], 3, "{algo} {key}: the crashed trial is left out");
+                    }
+                    let paced = cs.iter().filter(|c| c.paced).count();
+                    assert_eq!(c["paced"].as_u64(), Some(paced as u64), "{algo}");
+                }
+            }
+        }
+    }
+    // The Pareto front: fast and accurate trade off; dominated is beaten by
+    // accurate on both; unmeasured is listed apart.
+    let pareto = &json["pareto"][0];
+    assert_eq!(pareto["dataset"], "synth");
+    let front: BTreeMap<&str, bool> = pareto["points"]
+        .as_array()
+        .expect("points")
+        .iter()
+        .map(|p| {
+            (
+                p["algorithm"].as_str().expect("algo"),
+                p["on_front"].as_bool().expect("bool"),
+            )
+        })
+        .collect();
+    assert_eq!(
+        front,
+        BTreeMap::from([("accurate", true), ("dominated", false), ("fast", true)])
+    );
+    assert_eq!(pareto["no_latency"], serde_json::json!(["unmeasured"]));
+
+    // report.md: the cost columns of the fr1_xyz table in display units.
+    let md = std::fs::read_to_string(dir.join("report.md")).expect("md");
+    let table: Vec<&str> = md
+        .split("## synth / fr1_xyz")
+        .nth(1)
+        .expect("fr1_xyz table")
+        .lines()
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    let cells = |l: &str| -> Vec<String> {
+        l.trim_matches('|')
+            .split(" | ")
+            .map(|c| c.trim().to_string())
+            .collect()
+    };
+    let header = cells(table[0]);
+    let col = |h: &str| header.iter().position(|x| x == h).expect(h);
+    let mut seen = 0;
+    for line in &table[2..] {
+        let row = cells(line);
+        let algo = row[col("algorithm")].as_str();
+        let Some(cs) = costs.get(algo) else {
+            assert_eq!(algo, "unmeasured");
+            for h in [
+                "CPU [s]",
+                "peak [MB]",
+                "latency median [ms]",
+                "latency p95 [ms]",
+                "RTF",
+            ] {
+                assert_eq!(row[col(h)], "—", "{algo} {h}");
+            }
+            continue;
+        };
+        seen += 1;
+        let v = |f: Pick| cs.iter().map(f).collect::<Vec<f64>>();
+        assert_eq!(row[col("CPU [s]")], range_text(&v(|c| c.cpu_s), sig3));
+        assert_eq!(
+            row[col("peak [MB]")],
+            range_text(&v(|c| c.peak as f64), |b| sig3(b / 1e6))
+        );
+        assert_eq!(
+            row[col("latency median [ms]")],
+            range_text(&v(|c| c.latency_s), |s| sig3(s * 1e3))
+        );
+        assert_eq!(
+            row[col("latency p95 [ms]")],
+            range_text(&v(|c| c.p95_s), |s| sig3(s * 1e3))
+        );
+        let rtf = range_text(&v(|c| c.rtf), |x| format!("{}×", sig3(x)));
+        let want = if cs[0].paced {
+            format!("{rtf} (paced)")
+        } else {
+            rtf
+        };
+        assert_eq!(row[col("RTF")], want, "{algo}");
+    }
+    assert_eq!(seen, 3);
+    assert!(md.contains("no latency measured: unmeasured"), "{md}");
+
+    // report.csv: full precision, and the dataset-wide rows' front membership.
+    let csv = std::fs::read_to_string(dir.join("report.csv")).expect("csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let algo = f[col("algorithm")];
+        let want = costs.get(algo).map(|cs| {
+            median_min_max(cs.iter().map(|c| c.latency_s).collect())
+                .expect("some")
+                .0
+        });
+        assert_eq!(
+            f[col("latency_median_s_median")].parse::<f64>().ok(),
+            want,
+            "{line}"
+        );
+        let front = match (f[col("sequence")], algo) {
+            ("*", "fast" | "accurate") => "true",
+            ("*", "dominated") => "false",
+            _ => "",
+        };
+        assert_eq!(f[col("pareto_front")], front, "{line}");
+    }
+
+    // The chart: every point labelled, the front's points filled in its colour.
+    let svg = std::fs::read_to_string(dir.join("charts/synth-pareto.svg")).expect("svg");
+    // Labels in their point's colour: the front's red, the others' blue.
+    for (name, colour) in [
+        ("fast", "#D62728"),
+        ("accurate", "#D62728"),
+        ("dominated", "#1F77B4"),
+    ] {
+        assert!(
+            svg.contains(&format!("fill=\"{colour}\">\n{name}\n</text>")),
+            "{name} labelled in {colour}"
+        );
+    }
+    assert!(
+        svg.contains("Pareto front (filled, step line; no other variant is both more accurate and faster): fast, accurate"),
+        "front note"
+    );
+    assert!(svg.contains("no latency measured: unmeasured"));
+    assert!(svg.contains("(log scale)"));
+    let filled_front = svg
+        .split("<circle")
+        .skip(1)
+        .filter(|c| {
+            c.split("/>")
+                .next()
+                .unwrap_or("")
+                .contains("fill=\"#D62728\"")
+        })
+        .count();
+    assert_eq!(filled_front, 2, "two front points filled");
+    let html = std::fs::read_to_string(dir.join("report.html")).expect("html");
+    assert!(html.contains("data-chart=\"pareto\""));
+    assert!(html.contains("no latency measured: unmeasured"));
+
+    // The run page: the series summarised and both charts; the hostile file named.
+    let page = std::fs::read_to_string(dir.join(format!("runs/{series_key}.html"))).expect("page");
+    let field = |k: &str| -> f64 {
+        let tr = page
+            .split(&format!("data-series-field=\"{k}\""))
+            .nth(1)
+            .unwrap_or_else(|| panic!("{k} in the summary"));
+        attr(tr, "data-v").expect("data-v").parse().expect("number")
+    };
+    let n = samples.len();
+    assert_eq!(field("samples"), n as f64);
+    let peak = samples.iter().map(|s| s.2).fold(f64::MIN, f64::max);
+    assert_eq!(field("peak_memory_bytes"), peak);
+    let mean = (samples[n - 1].1 - samples[0].1) / (samples[n - 1].0 - samples[0].0);
+    assert_eq!(field("mean_cores"), mean);
+    let top = samples
+        .windows(2)
+        .map(|w| (w[1].1 - w[0].1) / (w[1].0 - w[0].0))
+        .fold(f64::MIN, f64::max);
+    assert_eq!(field("peak_cores"), top);
+    assert!(page.contains("data-series=\"memory\"") && page.contains("data-series=\"cpu\""));
+    assert!(page.contains("frame latency") && page.contains("over 798 frames"));
+    let hostile =
+        std::fs::read_to_string(dir.join(format!("runs/{hostile_key}.html"))).expect("page");
+    assert!(
+        hostile.contains("data-series-error"),
+        "hostile series refused"
+    );
+    assert!(
+        hostile.contains("extra/resources.csv, line 5: elapsed_s 0.7 does not come after"),
+        "names file and line"
+    );
+    assert!(!hostile.contains("data-series=\"memory\""));
 }

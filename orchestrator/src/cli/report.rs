@@ -26,7 +26,8 @@ pub enum Command {
         #[arg(long, default_value = "latest")]
         name: String,
         /// The columns of report.tex, comma separated: runs, m1, m2_u1, m2_u2, m3,
-        /// m3_star, m4, m5, m6, ate, rpe, states, or all (default: runs,m1,m3,ate —
+        /// m3_star, m4, m5, m6, ate, kf_ate, rpe, cpu, peak_mb, latency, latency_p95,
+        /// rtf, states, or all (default: runs,m1,m3,ate —
         /// what a portrait A4 page has room for; wider tables are scaled to
         /// \linewidth). The other formats show every column.
         #[arg(long, value_name = "COL,…")]

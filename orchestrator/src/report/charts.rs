@@ -1,12 +1,16 @@
-//! The report's charts, one pair per dataset: a box plot of ATE rmse (one box per
-//! algorithm and sequence, over its trials) and a bar chart of the median M3 with
-//! its min–max range. Drawn by `posetools::plot::charts`; written as PNG + SVG
-//! into `<report>/charts/`.
+//! The report's charts, per dataset: a box plot of ATE rmse (one box per
+//! algorithm and sequence, over its trials), a bar chart of the median M3 with
+//! its min–max range, and — when a variant has a frame latency — the scatter
+//! of ATE rmse against median frame latency on log axes with the Pareto front
+//! ([`super::cost`]) as a step line, front points filled. Drawn by
+//! `posetools::plot::{charts, scatter}`; written as PNG + SVG into
+//! `<report>/charts/`.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use posetools::plot::charts::CategoryChart;
+use posetools::plot::scatter::{ScatterFigure, ScatterPoint};
 use posetools::plot::Figure;
 
 use super::{slug, ChartFile, MetricId, Report, ReportError};
@@ -79,12 +83,48 @@ pub fn write_charts(
         let mut bars = CategoryChart::bars(&title, "M3 (0–5)", groups, series, &m3)?;
         bars.y_range = Some((0.0, 5.0));
         out.push(save(&bars, &chart_dir, &dataset, "m3_bar", &title, files)?);
+        if let Some(p) = report.pareto_of(&dataset).filter(|p| !p.points.is_empty()) {
+            let title = format!("{dataset}: ATE rmse vs median frame latency");
+            // A zero median (a perfect synthetic run, a runner that timed
+            // nothing) cannot sit on a log axis: named under the chart instead.
+            let (drawn, zero): (Vec<_>, Vec<_>) = p
+                .points
+                .iter()
+                .partition(|q| q.latency_median_s > 0.0 && q.ate_rmse > 0.0);
+            let mut notes = p.notes();
+            if !zero.is_empty() {
+                let names: Vec<&str> = zero.iter().map(|q| q.algorithm.as_str()).collect();
+                notes.push(format!(
+                    "not drawn (a median of 0 has no place on a log axis): {}",
+                    names.join(", ")
+                ));
+            }
+            let points: Vec<ScatterPoint> = drawn
+                .iter()
+                .map(|q| ScatterPoint {
+                    x: q.latency_median_s * 1e3,
+                    y: q.ate_rmse,
+                    label: q.algorithm.clone(),
+                    on_front: q.on_front,
+                })
+                .collect();
+            if !points.is_empty() {
+                let fig = ScatterFigure::new(
+                    &title,
+                    ("median frame latency [ms]", true),
+                    ("ATE rmse [m]", true),
+                    points,
+                    notes,
+                )?;
+                out.push(save(&fig, &chart_dir, &dataset, "pareto", &title, files)?);
+            }
+        }
     }
     Ok(out)
 }
 
 fn save(
-    fig: &CategoryChart,
+    fig: &impl Figure,
     chart_dir: &Path,
     dataset: &str,
     kind: &str,

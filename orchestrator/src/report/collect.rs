@@ -11,6 +11,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::store::resources::Resources;
 use crate::store::{scan, Metrics, RunRecord, RunState};
 
 /// One run as the report sees it.
@@ -36,6 +37,13 @@ pub struct RunRow {
     /// hash. Empty for an unreadable record.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub configuration: String,
+    /// run.json `resources`: what the run cost (absent: not measured).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resources: Option<Resources>,
+    /// run.json `peak_memory_bytes` (records from before `resources` carry
+    /// only this).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_memory_bytes: Option<u64>,
 }
 
 /// Algorithms with runs of more than one configuration in `runs`, per dataset:
@@ -86,6 +94,8 @@ fn from_record(dir: &Path, rel: &Path, rec: RunRecord) -> RunRow {
             "{}+params:{}",
             rec.spec.build_identity, rec.spec.params_hash
         ),
+        resources: rec.resources.clone(),
+        peak_memory_bytes: rec.peak_memory_bytes,
     };
     if rec.state == RunState::Analysed {
         match Metrics::load(dir) {
@@ -119,6 +129,8 @@ fn unreadable(rel: &Path, error: String) -> RunRow {
         dir: rel.display().to_string(),
         metrics: None,
         configuration: String::new(),
+        resources: None,
+        peak_memory_bytes: None,
     }
 }
 
@@ -139,6 +151,8 @@ mod tests {
             dir: "d".into(),
             metrics: None,
             configuration: configuration.into(),
+            resources: None,
+            peak_memory_bytes: None,
         }
     }
 

@@ -14,6 +14,12 @@
 //! definition, numpy's `median`). M6 is summarised over the trials that converged;
 //! trials that never did are counted (`m6_never`).
 //!
+//! Beside the accuracy, every cell shows what its trials cost ([`cost`]): CPU
+//! seconds, peak memory, median and 95th-percentile frame latency and the
+//! real-time factor (marked "(paced)" when the runner fed frames at the
+//! sequence's rate), median [min–max] over the trials that ran to their end;
+//! `—` when not measured, never 0.
+//!
 //! Rows are **ranked by the median M3** (higher is better, the thesis's single
 //! score), ties broken by the lower median ATE rmse. Failures are never dropped:
 //! every row lists its trials' states (`analysed ×2, timed_out ×1`), a row with no
@@ -26,7 +32,9 @@
 //! (booktabs tables), `report.html` (one self-contained file: images embedded as
 //! `data:` URIs, sortable tables by inline JavaScript, no network fetch), and the
 //! charts as PNG + SVG under `charts/`: box plots of ATE rmse per algorithm and
-//! sequence, and bar charts of the median M3 with the min–max range.
+//! sequence, bar charts of the median M3 with the min–max range, and a scatter
+//! of ATE rmse against the median frame latency (log axes) with the Pareto
+//! front drawn and labelled.
 //! `report.html` links every run to its page `runs/<run key>.html` and every
 //! sequence table to `sequences/<dataset>--<sequence>.html` ([`pages`], the 3D
 //! view in [`view3d`]).
@@ -35,8 +43,10 @@ pub mod charts;
 pub mod collect;
 pub mod compare;
 pub mod confidence;
+pub mod cost;
 pub mod format;
 pub mod pages;
+pub mod series;
 pub mod view3d;
 
 use std::collections::BTreeMap;
@@ -46,6 +56,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::store::Metrics;
 pub use collect::{collect_runs, RunRow};
+pub use cost::CostId;
 
 /// One column of the tables: a scalar drawn from a run's `metrics.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -157,6 +168,8 @@ pub enum Column {
     /// analysed / runs.
     Runs,
     Metric(MetricId),
+    /// What the trials cost (CPU, memory, latency, real-time factor).
+    Cost(CostId),
     /// The runs' states (`analysed ×2, crashed ×1`).
     States,
 }
@@ -166,6 +179,7 @@ impl Column {
     pub fn all() -> Vec<Column> {
         let mut v = vec![Column::Runs];
         v.extend(MetricId::ALL.iter().map(|&m| Column::Metric(m)));
+        v.extend(CostId::ALL.iter().map(|&c| Column::Cost(c)));
         v.push(Column::States);
         v
     }
@@ -175,7 +189,7 @@ impl Column {
 
     /// Names accepted by `--columns`.
     pub const NAMES: &'static str =
-        "runs, m1, m2_u1, m2_u2, m3, m3_star, m4, m5, m6, ate (ate_rmse), kf_ate (kf_ate_rmse), rpe (rpe_rmse), states, all";
+        "runs, m1, m2_u1, m2_u2, m3, m3_star, m4, m5, m6, ate (ate_rmse), kf_ate (kf_ate_rmse), rpe (rpe_rmse), cpu (cpu_s), peak_mb (peak_memory_bytes), latency (latency_median_s), latency_p95 (latency_p95_s), rtf (real_time_factor), states, all";
 
     /// Parse `m1,m3,ate,…` (the metric keys of metrics.json, `ate`/`rpe` for their
     /// rmse, `runs`, `states`, `all`).
@@ -192,14 +206,22 @@ impl Column {
                 "ate" => Column::Metric(MetricId::AteRmse),
                 "kf_ate" => Column::Metric(MetricId::KfAteRmse),
                 "rpe" => Column::Metric(MetricId::RpeRmse),
+                "cpu" => Column::Cost(CostId::CpuS),
+                "peak_mb" => Column::Cost(CostId::PeakMemoryBytes),
+                "latency" => Column::Cost(CostId::LatencyMedianS),
+                "latency_p95" => Column::Cost(CostId::LatencyP95S),
+                "rtf" => Column::Cost(CostId::RealTimeFactor),
                 n => match MetricId::ALL.iter().find(|m| m.key() == n) {
                     Some(&m) => Column::Metric(m),
-                    None => {
-                        return Err(format!(
-                            "unknown column {name:?}: use {} (comma separated)",
-                            Column::NAMES
-                        ))
-                    }
+                    None => match CostId::ALL.iter().find(|c| c.key() == n) {
+                        Some(&c) => Column::Cost(c),
+                        None => {
+                            return Err(format!(
+                                "unknown column {name:?}: use {} (comma separated)",
+                                Column::NAMES
+                            ))
+                        }
+                    },
                 },
             };
             if !out.contains(&col) {
@@ -217,6 +239,7 @@ impl Column {
         match self {
             Column::Runs => "runs",
             Column::Metric(m) => m.header(),
+            Column::Cost(c) => c.header(),
             Column::States => "states",
         }
     }
@@ -288,6 +311,14 @@ pub struct Cell {
     pub m6_never: usize,
     /// The run keys of the cell, in trial order.
     pub run_keys: Vec<String>,
+    /// Median / min / max per cost key ([`CostId::key`], SI units) over the
+    /// trials that ran to their end (absent: none measured it).
+    #[serde(default)]
+    pub cost: BTreeMap<String, Summary>,
+    /// Of the trials counted in `real_time_factor`, those whose runner paced
+    /// the frames (their RTF says nothing about speed).
+    #[serde(default)]
+    pub paced: usize,
 }
 
 impl Cell {
@@ -320,6 +351,7 @@ impl Cell {
         }
         let mut sorted: Vec<&&RunRow> = runs.iter().collect();
         sorted.sort_by_key(|r| (r.sequence.clone(), r.trial));
+        let (cost, paced) = cost::summarise(runs);
         Cell {
             algorithm: algorithm.to_string(),
             rank: None,
@@ -329,7 +361,14 @@ impl Cell {
             metrics,
             m6_never: with.iter().filter(|m| never_converged(m)).count(),
             run_keys: sorted.iter().map(|r| r.run_key.clone()).collect(),
+            cost,
+            paced,
         }
+    }
+
+    /// The summary of one cost.
+    pub fn cost_of(&self, c: CostId) -> Option<&Summary> {
+        self.cost.get(c.key())
     }
 }
 
@@ -491,7 +530,7 @@ pub fn slug(s: &str) -> String {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChartFile {
     pub dataset: String,
-    /// "ate_box" or "m3_bar".
+    /// "ate_box", "m3_bar" or "pareto".
     pub kind: String,
     pub title: String,
     /// Paths relative to the report directory.
@@ -520,6 +559,10 @@ pub struct Report {
     /// Rankings with confidence, one per table ([`confidence`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub confidence: Vec<confidence::TableConfidence>,
+    /// Per dataset, ATE rmse against median frame latency and its Pareto
+    /// front ([`cost`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pareto: Vec<cost::Pareto>,
 }
 
 impl Report {
@@ -588,9 +631,16 @@ impl Report {
             charts: Vec::new(),
             nightly: None,
             confidence: Vec::new(),
+            pareto: Vec::new(),
         };
         report.confidence = confidence::compute(&report);
+        report.pareto = report.tables.iter().filter_map(cost::pareto).collect();
         report
+    }
+
+    /// The accuracy–latency comparison of a dataset, if any.
+    pub fn pareto_of(&self, dataset: &str) -> Option<&cost::Pareto> {
+        self.pareto.iter().find(|p| p.dataset == dataset)
     }
 
     /// The confidence section of a table, if computed.
@@ -814,6 +864,8 @@ mod tests {
             metrics,
             m6_never: 0,
             run_keys: vec![],
+            cost: BTreeMap::new(),
+            paced: 0,
         }
     }
 

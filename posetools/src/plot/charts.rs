@@ -427,6 +427,9 @@ mod tests {
         let v = vec![vec![Some((3.0, None))], vec![Some((4.0, None))]];
         let s = CategoryChart::bars("M3", "M3", groups.clone(), short, &v).expect("short");
         let l = CategoryChart::bars("M3", "M3", groups, long, &v).expect("long");
+        // Measured directly: the embedded font must be registered first
+        // (whichever test of the process runs first).
+        crate::plot::ensure_fonts();
         let font = ("sans-serif", LEGEND_FONT).into_font();
         let (text_w, _) = font
             .box_size("orb_slam3_rgbd_docker_with_a_very_long_variant_name")

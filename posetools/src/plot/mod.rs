@@ -25,6 +25,8 @@
 //!   an orientation arrow every K poses.
 //! - [`charts`]: charts across runs — box plots and bar charts over categories
 //!   (used by evalctl's batch report: ATE per algorithm and sequence, M3).
+//! - [`scatter`]: a labelled scatter chart on linear or log axes with a front
+//!   drawn as a step line (the report's ATE vs frame latency, Pareto front).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -35,6 +37,7 @@ use plotters::prelude::*;
 
 pub mod charts;
 pub mod run;
+pub mod scatter;
 pub mod tracks;
 
 pub use run::{write_run_plots, RunPlotInput};

@@ -173,14 +173,18 @@ impl Figure for SeriesFigure {
                 }
             }
         }
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 15))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(de(name))?;
+        // One series needs no legend (the y label names it), and a legend
+        // box would hide the line where it ends high.
+        if self.series.len() > 1 {
+            chart
+                .configure_series_labels()
+                .label_font(("sans-serif", 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(de(name))?;
+        }
         Ok(())
     }
 }

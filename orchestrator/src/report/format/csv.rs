@@ -1,7 +1,7 @@
 //! `report.csv` (one line per table cell) and `runs.csv` (one line per run), full
 //! precision, RFC 4180 quoting. The dataset-wide table has `sequence` = `*`.
 
-use crate::report::{MetricId, Report};
+use crate::report::{cost, CostId, MetricId, Report};
 
 /// A text field (a name, a path, a state, a message; never a number: those
 /// are written by [`num`] as they are, `-0.5` included): quoted when it holds
@@ -27,7 +27,10 @@ fn num(v: Option<f64>) -> String {
 }
 
 /// One line per cell: dataset, sequence, rank, algorithm, runs, analysed, then
-/// `<metric>_median,_min,_max` for every metric, `m6_never`, `states`.
+/// `<metric>_median,_min,_max` for every metric, `<cost>_median,_min,_max`
+/// for every cost (seconds, bytes, the factor), `paced` (trials of the RTF
+/// that were paced), in dataset-wide rows `pareto_front` (`true`/`false`;
+/// empty where the variant has no point), `m6_never`, `states`.
 pub fn render_cells(r: &Report) -> String {
     let mut header: Vec<String> = [
         "dataset",
@@ -45,6 +48,13 @@ pub fn render_cells(r: &Report) -> String {
             header.push(format!("{}_{part}", m.key()));
         }
     }
+    for c in CostId::ALL {
+        for part in ["median", "min", "max"] {
+            header.push(format!("{}_{part}", c.key()));
+        }
+    }
+    header.push("paced".into());
+    header.push("pareto_front".into());
     header.push("m6_never".into());
     header.push("states".into());
     let mut o = header.join(",");
@@ -65,6 +75,21 @@ pub fn render_cells(r: &Report) -> String {
                 row.push(num(s.map(|s| s.min)));
                 row.push(num(s.map(|s| s.max)));
             }
+            for k in CostId::ALL {
+                let s = c.cost_of(k);
+                row.push(num(s.map(|s| s.median)));
+                row.push(num(s.map(|s| s.min)));
+                row.push(num(s.map(|s| s.max)));
+            }
+            row.push(c.paced.to_string());
+            let on_front = t
+                .sequence
+                .is_none()
+                .then(|| r.pareto_of(&t.dataset))
+                .flatten()
+                .and_then(|p| p.points.iter().find(|p| p.algorithm == c.algorithm))
+                .map(|p| p.on_front.to_string());
+            row.push(on_front.unwrap_or_default());
             row.push(c.m6_never.to_string());
             row.push(field(&c.states_text()));
             o.push_str(&row.join(","));
@@ -88,6 +113,8 @@ pub fn render_runs(r: &Report) -> String {
     .map(|s| s.to_string())
     .collect();
     header.extend(MetricId::ALL.iter().map(|m| m.key().to_string()));
+    header.extend(CostId::ALL.iter().map(|c| c.key().to_string()));
+    header.push("paced".into());
     header.push("message".into());
     let mut o = header.join(",");
     o.push('\n');
@@ -103,6 +130,10 @@ pub fn render_runs(r: &Report) -> String {
         for m in MetricId::ALL {
             row.push(num(run.metrics.as_ref().and_then(|x| m.value(x))));
         }
+        for k in CostId::ALL {
+            row.push(num(k.value(run)));
+        }
+        row.push(cost::paced(run).map(|p| p.to_string()).unwrap_or_default());
         row.push(field(run.message.as_deref().unwrap_or("")));
         o.push_str(&row.join(","));
         o.push('\n');

@@ -8,6 +8,9 @@
 //! key) and, when it has a value, `data-v` (the median, full precision — also the
 //! sort key), `data-min`, `data-max`, `data-n`; every row of a ranked table has
 //! `data-dataset`, `data-sequence` (`*` for the dataset-wide table) and
+//! its cost cells `data-cost` (the cost key) with the same `data-v`,
+//! `data-min`, `data-max`, `data-n` in SI units (and `data-paced` on the
+//! real-time factor); every row of a ranked table has
 //! `data-algorithm`; every row of the "all runs" table has `data-run-key` and
 //! `data-state`, and its metric cells carry the run's own value in `data-v`.
 //! Links to the drill-down pages ([`crate::report::pages`]): the run key of
@@ -20,7 +23,7 @@ use std::path::Path;
 use base64::Engine as _;
 
 use super::{cell_text, rank_text, run_value_text};
-use crate::report::{MetricId, Report, ReportError};
+use crate::report::{cost, CostId, MetricId, Report, ReportError};
 
 /// Escape text and attribute values.
 pub fn esc(s: &str) -> String {
@@ -96,7 +99,8 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
          <title>evalctl report {name}</title>\n<style>{STYLE}</style></head>\n<body>\n\
          <h1>evalctl report {name}</h1>\n\
          <p class=\"note\">Generated {gen} from <code>{res}</code>{filter}. \
-         Cells: median [min–max] over trials; rows ranked by median M3 (higher is better); \
+         Cells: median [min–max] over trials (costs over the trials that ran to their end; \
+         — not measured); rows ranked by median M3 (higher is better); \
          click a header to sort.</p>\n",
         name = esc(&r.name),
         gen = esc(&r.generated_at),
@@ -130,6 +134,12 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
                 kind = esc(&chart.kind),
                 t = esc(&chart.title)
             );
+            if chart.kind == "pareto" {
+                pareto_notes(&mut o, r.pareto_of(&dataset));
+            }
+        }
+        if let Some(p) = r.pareto_of(&dataset).filter(|p| p.points.is_empty()) {
+            pareto_notes(&mut o, Some(p));
         }
         for t in r.tables.iter().filter(|t| t.dataset == dataset) {
             match &t.sequence {
@@ -171,6 +181,9 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
     for m in MetricId::ALL {
         let _ = write!(o, "<th>{}</th>", esc(m.header()));
     }
+    for c in CostId::ALL {
+        let _ = write!(o, "<th>{}</th>", esc(c.header()));
+    }
     o.push_str(
         "<th class=\"name\">run key</th><th class=\"name\">message</th></tr></thead>\n<tbody>\n",
     );
@@ -196,6 +209,18 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
                 "<td data-metric=\"{}\"{attr}>{}</td>",
                 m.key(),
                 esc(&run_value_text(run.metrics.as_ref(), m))
+            );
+        }
+        for c in CostId::ALL {
+            let attr = c
+                .value(run)
+                .map(|v| format!(" data-v=\"{v}\""))
+                .unwrap_or_default();
+            let _ = write!(
+                o,
+                "<td data-cost=\"{}\"{attr}>{}</td>",
+                c.key(),
+                esc(&cost::run_text(run, c))
             );
         }
         let _ = writeln!(
@@ -238,6 +263,9 @@ fn ranked_table(
     );
     for m in MetricId::ALL {
         let _ = write!(o, "<th>{}</th>", esc(m.header()));
+    }
+    for c in CostId::ALL {
+        let _ = write!(o, "<th>{}</th>", esc(c.header()));
     }
     o.push_str("<th class=\"name\">states</th></tr></thead>\n<tbody>\n");
     for c in cells {
@@ -286,9 +314,40 @@ fn ranked_table(
                 esc(&cell_text(c, m))
             );
         }
+        for k in CostId::ALL {
+            let mut attrs = match c.cost_of(k) {
+                Some(s) => format!(
+                    " data-v=\"{}\" data-min=\"{}\" data-max=\"{}\" data-n=\"{}\"",
+                    s.median, s.min, s.max, s.n
+                ),
+                None => String::new(),
+            };
+            if k == CostId::RealTimeFactor && c.paced > 0 {
+                attrs.push_str(&format!(" data-paced=\"{}\"", c.paced));
+            }
+            let _ = write!(
+                o,
+                "<td data-cost=\"{}\"{attrs}>{}</td>",
+                k.key(),
+                esc(&cost::cell_text(c, k))
+            );
+        }
         let _ = writeln!(o, "<td class=\"state\">{}</td></tr>", esc(&c.states_text()));
     }
     o.push_str("</tbody></table>\n");
+}
+
+/// The sentences under a dataset's Pareto chart (the front, what is not drawn).
+fn pareto_notes(o: &mut String, p: Option<&cost::Pareto>) {
+    let Some(p) = p else { return };
+    for note in p.notes() {
+        let _ = writeln!(
+            o,
+            "<p class=\"note pareto\" data-pareto=\"{}\">{}</p>",
+            esc(&p.dataset),
+            esc(&note)
+        );
+    }
 }
 
 #[cfg(test)]

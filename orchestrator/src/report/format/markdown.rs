@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use super::{cell_text, rank_text, run_value_text};
-use crate::report::{MetricId, Report};
+use crate::report::{cost, CostId, MetricId, Report};
 
 /// Text (a name, a path, a message) as Markdown that shows it literally, also
 /// in a table cell: HTML's specials become entities (`<img …>` and
@@ -51,6 +51,7 @@ fn table(o: &mut String, t: &crate::report::Table, cells: &[crate::report::Cell]
         header.push("sequences".into());
     }
     header.extend(MetricId::ALL.iter().map(|m| m.header().to_string()));
+    header.extend(CostId::ALL.iter().map(|c| c.header().to_string()));
     header.push("states".into());
     let _ = writeln!(o, "| {} |", header.join(" | "));
     let _ = writeln!(o, "|{}", "---|".repeat(header.len()));
@@ -64,6 +65,7 @@ fn table(o: &mut String, t: &crate::report::Table, cells: &[crate::report::Cell]
             row.push(cov);
         }
         row.extend(MetricId::ALL.iter().map(|&m| cell_text(c, m)));
+        row.extend(CostId::ALL.iter().map(|&k| cost::cell_text(c, k)));
         row.push(esc(&c.states_text()));
         let _ = writeln!(o, "| {} |", row.join(" | "));
     }
@@ -76,7 +78,7 @@ pub fn render(r: &Report) -> String {
     let _ = writeln!(o, "# Report {}\n", esc(&r.name));
     let _ = writeln!(
         o,
-        "Generated {} from {}{}. Cells: median [min–max] over trials; rows ranked by median M3.\n",
+        "Generated {} from {}{}. Cells: median [min–max] over trials (costs over the trials that ran to their end; — not measured); rows ranked by median M3.\n",
         r.generated_at,
         key_text(&r.results.display().to_string()),
         r.dataset_filter
@@ -105,6 +107,19 @@ pub fn render(r: &Report) -> String {
     }
     for c in &r.charts {
         let _ = writeln!(o, "![{}]({})\n", esc(&c.title), c.png);
+        if c.kind == "pareto" {
+            if let Some(p) = r.pareto_of(&c.dataset) {
+                for note in p.notes() {
+                    let _ = writeln!(o, "{}\n", esc(&note));
+                }
+            }
+        }
+    }
+    // Datasets where no variant has a latency have no chart, only the note.
+    for p in r.pareto.iter().filter(|p| p.points.is_empty()) {
+        for note in p.notes() {
+            let _ = writeln!(o, "{}: ATE vs latency: {}\n", esc(&p.dataset), esc(&note));
+        }
     }
     let _ = writeln!(o, "## All runs\n");
     let mut header = vec![
@@ -116,6 +131,7 @@ pub fn render(r: &Report) -> String {
         "state",
     ];
     header.extend(MetricId::ALL.iter().map(|m| m.header()));
+    header.extend(CostId::ALL.iter().map(|c| c.header()));
     let _ = writeln!(o, "| {} |", header.join(" | "));
     let _ = writeln!(o, "|{}", "---|".repeat(header.len()));
     for run in &r.runs {
@@ -132,6 +148,7 @@ pub fn render(r: &Report) -> String {
                 .iter()
                 .map(|&m| run_value_text(run.metrics.as_ref(), m)),
         );
+        row.extend(CostId::ALL.iter().map(|&k| cost::run_text(run, k)));
         let _ = writeln!(o, "| {} |", row.join(" | "));
     }
     o

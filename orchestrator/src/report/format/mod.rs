@@ -101,6 +101,7 @@ pub fn column_text(cell: &Cell, col: Column) -> String {
     match col {
         Column::Runs => format!("{}/{}", cell.analysed, cell.runs),
         Column::Metric(m) => cell_text(cell, m),
+        Column::Cost(c) => crate::report::cost::cell_text(cell, c),
         Column::States => cell.states_text(),
     }
 }
@@ -160,6 +161,8 @@ mod hostile_names {
                 dir: format!("ds/{i}"),
                 metrics: Some(metrics(i)),
                 configuration: String::new(),
+                resources: None,
+                peak_memory_bytes: None,
             })
             .collect();
         Report::build("hostile", Path::new("/results"), None, runs)

@@ -287,6 +287,8 @@ mod tests {
             dir: "x".into(),
             metrics,
             configuration: String::new(),
+            resources: None,
+            peak_memory_bytes: None,
         }
     }
 
