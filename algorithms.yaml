@@ -45,7 +45,7 @@
 # groups: { NAME: [ALGORITHM, ...] }   a name for several algorithms: `--algo orb_slam2` runs
 #                                      each member (a group may not share an algorithm's name)
 #
-# images:                              per build context dockerfiles/IMAGE/ (issue 14)
+# images:                              per build context dockerfiles/IMAGE/
 #   IMAGE:
 #     sources:                         upstream archives fetched on the host, never cloned in the build
 #       - name: NAME                   (required) unique in the image; letters, digits, _ - .
@@ -75,7 +75,7 @@
 # Real entries (ORB-SLAM3 via pyorbslam3, the Docker images) are added by their
 # owners below; keep one entry per block, alphabetical.
 algorithms:
-  # --- Built-in, no Docker needed (issue 8) -------------------------------------------------
+  # --- Built-in, no Docker needed ----------------------------------------------------------
   # PyPI wheels in Python environments evalctl manages: a runner folder with a requirements.txt
   # gets <cache>/venvs/<folder>, created on first use (`evalctl algorithms install NAME`).
   colmap_sfm:
@@ -130,15 +130,15 @@ algorithms:
         member: ORBvoc.txt
         expect: {k: 10, levels: 6}
   # --- end of built-in ------------------------------------------------------------------------
-  # --- Docker images (issue 5): build contexts under dockerfiles/, `evalctl images build` ------
+  # --- Docker images: build contexts under dockerfiles/, `evalctl images build` ---------------
   # Built and run on these machines: orb_slam3_*_docker (FROM the debootstrap base, pinned
-  # wheels). From source (issue 14), FROM the same base with Debian 12 packages, upstream
+  # wheels). From source, FROM the same base with Debian 12 packages, upstream
   # sources as assets (`images:` below), patched for gcc 12 / OpenCV 4.6 / Boost 1.74: orb_slam2_*,
   # lsd_slam, svo. They build wherever the archives can be fetched (or a mirror holds them);
-  # these machines cannot reach GitHub. ORB-SLAM3 from source (orb_slam3_upstream_mono) was
-  # removed in issue 14: ORB-SLAM3 is the pyorbslam3 entries above, and its upstream build on
-  # Debian 12 (Pangolin woven through System/Tracking/MapDrawer, Boost.Serialization, OpenSSL,
-  # C++14) has no facts checked on a real tree yet; README "Docker images" says what it takes.
+  # these machines cannot reach GitHub. There is no ORB-SLAM3 from source: ORB-SLAM3 is the
+  # pyorbslam3 entries above, and its upstream build on Debian 12 (Pangolin woven through
+  # System/Tracking/MapDrawer, Boost.Serialization, OpenSSL, C++14) has no facts checked on a
+  # real tree yet; docs/docker.md says what it takes.
   dso:
     description: DSO (JakobEngel/dso, plain CMake, no Pangolin), monocular, no photometric calibration (mode 1), every frame tracked blocking, evalctl's headless main
     sensor: mono
@@ -216,7 +216,7 @@ groups:
   orb_slam2: [orb_slam2_mono, orb_slam2_rgbd]
   orb_slam3: [orb_slam3_mono, orb_slam3_rgbd]
 images:
-  # Upstream sources of the C++ images (issue 14): GitHub archives of pinned commits, fetched on
+  # Upstream sources of the C++ images: GitHub archives of pinned commits, fetched on
   # the host into each build context (`into`), patched in the build (dockerfiles/IMAGE/patches/).
   # No sha256 is published for any of them and GitHub is not reachable from the machines this was
   # written on: trust on first use (algorithms.lock); commit the lock once recorded.

@@ -666,8 +666,9 @@ datasets:
       - name: "21"
         tags: [test_split]
         from: [{archive: gray, members: [dataset/sequences/21/]}]
-  # --- Issue 17: six more datasets. None of these URLs could be fetched from the machine they were
-  # --- written on (no route to the hosts); README "Datasets" says where each was taken from.
+  # --- TUM-VI, ETH3D, Bonn, 7-Scenes, Replica, TartanAir. None of these URLs could be fetched from
+  # --- the machine they were written on (no route to the hosts); docs/datasets.md says where each
+  # --- was taken from.
   tum_vi:
     kind: tum_vi
     aliases: [tumvi]
@@ -1485,7 +1486,7 @@ datasets:
       - {name: westerndesert_Hard_P005, camera: tartanair, tags: [westerndesert, hard], from: [{archive: westerndesert_Hard_image_left, members: [westerndesert/Hard/P005/]}, {archive: westerndesert_Hard_depth_left, members: [westerndesert/Hard/P005/]}]}
       - {name: westerndesert_Hard_P006, camera: tartanair, tags: [westerndesert, hard], from: [{archive: westerndesert_Hard_image_left, members: [westerndesert/Hard/P006/]}, {archive: westerndesert_Hard_depth_left, members: [westerndesert/Hard/P006/]}]}
       - {name: westerndesert_Hard_P007, camera: tartanair, tags: [westerndesert, hard], from: [{archive: westerndesert_Hard_image_left, members: [westerndesert/Hard/P007/]}, {archive: westerndesert_Hard_depth_left, members: [westerndesert/Hard/P007/]}]}
-  # Built-in (issue 8): rendered by `evalctl synth`'s renderer (orchestrator/src/synth/), nothing
+  # Built-in: rendered by `evalctl synth`'s renderer (orchestrator/src/adapt/synth/), nothing
   # downloaded. `params` are SynthConfig keys (seed, frames, fps, width, height, speed, noise,
   # motion_blur, blur_samples); the output is a pure function of them.
   synthetic:

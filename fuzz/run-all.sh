@@ -1,5 +1,5 @@
 #!/bin/sh
-# Run every fuzz target one after another (used for the figures in README.md, section Fuzzing).
+# Run every fuzz target one after another (the runs of docs/benchmarks.md, "Fuzzing runs").
 # Usage: fuzz/run-all.sh [runs] [seconds per target]; needs `cargo +nightly fuzz build -s none` first.
 set -u
 cd "$(dirname "$0")"

@@ -1,4 +1,4 @@
-//! End-to-end tests of the adapters added in issue 17 (TUM-VI, ETH3D SLAM,
+//! End-to-end tests of the adapters of TUM-VI, ETH3D SLAM,
 //! Bonn RGB-D Dynamic, 7-Scenes, Replica/NICE-SLAM, TartanAir). Each builds a
 //! small archive in the dataset's native layout (file names, headers, units,
 //! quaternion order and frames as the real dataset has them), serves it from a

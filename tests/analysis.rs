@@ -1,6 +1,6 @@
 //! End-to-end tests: analysis (drive the real `evalctl` binary).
 //!
-//! A few rows of `../shared/data/tum_fr1_xyz/REFERENCE.md` (evo 1.38.1 and the
+//! A few rows of the fr1/xyz fixture's reference table (evo 1.38.1 and the
 //! TUM scripts) through `evalctl ape|rpe --json`; the full table is covered by
 //! posetools' unit tests (`metrics::reference_tests`).
 
@@ -554,11 +554,11 @@ fn offset_auto_recovers_a_shift_and_its_ate_equals_the_fixed_offset() {
 
 /// evo itself places the aligned ATE of the real RGBD-SLAM estimate lower a few
 /// milliseconds *after* offset 0 — the reason `--offset auto` finds +5.6 ms on
-/// the unshifted file (README, "Why the real fr1/xyz estimate gives +5.6 ms").
+/// the unshifted file (docs/analysis.md, "Why the real fr1/xyz estimate gives +5.6 ms").
 /// Expected values: evo 1.38.1 from PyPI, `evo_ape tum groundtruth.txt
 /// rgbdslam.txt -a --t_max_diff 0.02 --t_offset o` (the same numbers through
 /// `evo.core.sync.associate_trajectories(max_diff=0.02, offset_2=o)`, SE3
-/// `align`, APE translation rmse), measured 2026-12-24; 786 pairs at every o.
+/// `align`, APE translation rmse); 786 pairs at every o.
 #[test]
 fn the_real_estimates_ate_is_lower_after_zero_offset_as_evo_measures_it() {
     let evo = [

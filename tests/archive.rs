@@ -1,4 +1,4 @@
-//! Hostile archives against the extractor (issue 13, part 1): links that
+//! Hostile archives against the extractor: links that
 //! escape only once earlier members' links are followed, folders replaced by
 //! links, members written through links, hard links through links — each in a
 //! tar, a tar.gz, a zip and a zip inside a zip, and once end to end through
@@ -256,8 +256,8 @@ fn up_link() -> Vec<M> {
     vec![dir("c1/c2/c3/c4/"), sym("c1/c2/c3/c4/up", "../../../..")]
 }
 
-/// Issue 13, first archive: a folder `x` replaced by a link through `up`, then `x/PWNED`.
-/// Before the fix this wrote `T/canary/PWNED`.
+/// A folder `x` replaced by a link through `up`, then `x/PWNED`: an extractor that
+/// remembers folders between members writes `T/canary/PWNED`.
 fn write_through_replaced_folder(d: usize) -> Vec<M> {
     let mut m = up_link();
     m.extend([
@@ -280,7 +280,7 @@ fn a_folder_replaced_by_an_escaping_link_is_refused_and_nothing_written_through_
 
 #[test]
 fn a_link_resolving_outside_after_an_earlier_link_is_refused() {
-    // Issue 13, second archive: `rgb/PWNED -> ../c1/c2/c3/c4/up/../../../canary` passes a
+    // `rgb/PWNED -> ../c1/c2/c3/c4/up/../../../canary` passes a
     // textual check (it never climbs above `rgb/..`) but the kernel follows `up` first.
     refused_everywhere(
         "rgb/PWNED through up",
@@ -531,7 +531,7 @@ fn evalctl_fetch_refuses_a_hostile_tgz_and_installs_nothing() {
     std::fs::write(canary.join("f"), b"secret").expect("canary/f");
     let data = t.path().join("data");
     // The staging root during `fetch` is data/<dataset>/.staging-*/raw/.extract-*: five
-    // steps below T. Both archives from the issue, the first one also in a nested case.
+    // steps below T. Both archives above, the first one also in a nested case.
     let archives = [
         ("write-through", targz_of(&write_through_replaced_folder(5))),
         ("rgb-link", {

@@ -1,4 +1,4 @@
-//! Containment of local runs (issue 13, part 4): runners whose helpers leave
+//! Containment of local runs: runners whose helpers leave
 //! the process group — `setsid`, a double fork into a new session, with or
 //! without the environment — are stopped as a whole by the ladder and the
 //! straggler kill, and their memory is counted and limited. Each case runs

@@ -434,7 +434,7 @@ fn a_mirror_serving_corrupted_bytes_is_discarded_and_the_next_mirror_used() {
     assert_eq!(sha256_of(&w.download("blob", "blob.bin")), want);
     let paths: Vec<_> = server.log().iter().map(|s| s.path.clone()).collect();
     assert_eq!(paths, ["/bad/f", "/good/f"]);
-    // The corrupted mirror is named, once, with both digests (issue 13, part 3).
+    // The corrupted mirror is named, once, with both digests.
     let mut corrupted = vec![0u8; SIZE as usize];
     http_server::fill(21, 0, &mut corrupted);
     corrupted[1_234_567] ^= 0xFF;
@@ -733,11 +733,11 @@ fn served(server: &Server, path: &str) -> u64 {
         .sum()
 }
 
-/// Issue 13, part 2: a mirror that ignores Range and cuts every response at
+/// A mirror that ignores Range and cuts every response at
 /// 3 MB restarts from 0 each time; a restart that cuts at the same point is no
 /// progress, so the mirror is given up after the retries — named as not
-/// honouring Range — and the next mirror finishes the file. (Before: every
-/// restart counted as progress and the fetch never ended.)
+/// honouring Range — and the next mirror finishes the file. (Were every
+/// restart counted as progress, the fetch would never end.)
 #[test]
 fn a_range_ignoring_mirror_that_cuts_every_response_is_left_for_the_next() {
     const SIZE: u64 = 12_000_000;
@@ -778,10 +778,10 @@ fn a_range_ignoring_mirror_that_cuts_every_response_is_left_for_the_next() {
     eprintln!("took {took:?}, {bad_bytes} bytes from the Range-ignoring mirror");
 }
 
-/// Issue 13, part 2: when each restart gets a little further (so every
+/// When each restart gets a little further (so every
 /// attempt is progress), the transfer bound ends it: at most 3× the file's
-/// size from the mirror, then a clear error naming the mirror. (Before: the
-/// 20 MB file finished after ~209 MB.)
+/// size from the mirror, then a clear error naming the mirror (without the
+/// bound, the 20 MB file finishes after ~209 MB).
 #[test]
 fn a_range_ignoring_mirror_is_bounded_by_the_transfer_factor() {
     const SIZE: u64 = 20_000_000;
@@ -841,7 +841,7 @@ fn a_range_ignoring_mirror_is_bounded_by_the_transfer_factor() {
     );
 }
 
-/// Issue 13, part 2: a small file on a Range-ignoring server still completes
+/// A small file on a Range-ignoring server still completes
 /// by restarting, as long as the restarts get further.
 #[test]
 fn a_small_file_on_a_range_ignoring_server_completes_by_restarting() {
@@ -909,11 +909,11 @@ impl Drop for Tmpfs {
     }
 }
 
-/// Issue 13, "Also": on a 100 MiB tmpfs, the free-space check counts the
+/// On a 100 MiB tmpfs, the free-space check counts the
 /// extraction too — the manifest's `extracted_size`, else at least the
 /// archive's size — states the margin and the total, and refuses before
 /// anything is stored; a zip is checked against its central directory
-/// before it is extracted (before: it downloaded, then extraction hit ENOSPC).
+/// before it is extracted (rather than downloading and then hitting ENOSPC).
 #[test]
 fn free_space_counts_the_extraction_on_a_small_tmpfs() {
     let server = Server::start();

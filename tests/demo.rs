@@ -5,7 +5,7 @@
 //! - the vocabulary trainer: a trained file loads back with its declared k, L
 //!   and node count (parsed here independently of evalctl's own parser);
 //! - `evalctl demo`: ORB-SLAM3 mono and RGB-D on the synthetic room, through
-//!   the run pipeline, meet the issue's accuracy bounds;
+//!   the run pipeline, meet the demo's accuracy bounds;
 //! - the same pipeline on the real KITTI frames of `../shared/data`;
 //! - the official vocabulary asset against a real HTTP server on 127.0.0.1
 //!   (tests/support/http_server.rs): fetched through a failing mirror,
@@ -219,7 +219,7 @@ fn synthetic_sequences_are_deterministic_for_a_seed() {
     }
 }
 
-/// An independent reading of the DBoW2 text format (ENVIRONMENT.md).
+/// An independent reading of the DBoW2 text format (the one algos/vocab.rs parses).
 fn parse_vocabulary(path: &Path) -> (usize, usize, usize, usize, usize) {
     let text = std::fs::read_to_string(path).expect("vocabulary");
     let mut lines = text.split('\n');
@@ -331,7 +331,7 @@ fn metrics_of(results: &Path, dataset: &str, algorithm: &str) -> Vec<serde_json:
     out
 }
 
-/// The demo's `report.html` (issues 15 and 16): a run page per run and the
+/// The demo's `report.html`: a run page per run and the
 /// sequence page, each linked from it; the 95 % bootstrap CI of each
 /// algorithm's median ATE rmse — recomputed here from the runs' metrics.json —
 /// and the tie of the two algorithms, which three trials each cannot separate
@@ -492,7 +492,7 @@ fn kitti07_first160_tracks_in_at_least_9_of_10_trials() {
     let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = tempfile::tempdir().expect("tempdir");
     let (results, data) = (tmp.path().join("results"), tmp.path().join("data"));
-    // README's pair: `datasets add` the shared fixture (outside the
+    // docs/demo.md's pair: `datasets add` the shared fixture (outside the
     // repository, so not in the shipped manifest), then `demo` it. The
     // manifest is a copy of the shipped one so the repository stays untouched.
     let manifest = tmp.path().join("datasets.yaml");
@@ -526,7 +526,7 @@ fn kitti07_first160_tracks_in_at_least_9_of_10_trials() {
                 "--trials",
                 "10",
                 // One run at a time: starved of CPU, ORB-SLAM3's local mapping
-                // falls behind and can lose the map at the first sharp turn (README).
+                // falls behind and can lose the map at the first sharp turn (docs/demo.md).
                 "--jobs",
                 "1",
                 "--report",

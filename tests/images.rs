@@ -1,4 +1,4 @@
-//! End-to-end tests: image sources as assets (issue 14) — fetched on the host
+//! End-to-end tests: image sources as assets — fetched on the host
 //! with the datasets' downloader (resumable, locked, mirrored), patched in the
 //! build, built on the local base with the shared build-dependency fragment,
 //! run by the docker executor and analysed; the mirror's export and use; and
@@ -768,8 +768,8 @@ fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
 
 /// An image whose `patches/` holds only a `.keep` (no patch) builds: the
 /// build context always carries a `patches/` folder for the apply-patches
-/// fragment's `COPY patches/` (before, the dot file was left out, the folder
-/// with it, and the build failed at once: "stat patches/: file does not exist").
+/// fragment's `COPY patches/` (without the dot file the folder would be left
+/// out, and the build fail at once: "stat patches/: file does not exist").
 #[test]
 fn an_image_without_patches_builds_with_the_apply_patches_fragment() {
     if !docker_ready() {
@@ -863,8 +863,9 @@ fn symlinks_below(dir: &Path) -> Vec<PathBuf> {
 /// first 150 frames of TUM fr1/xyz (packed as the dataset's `.tgz` and fetched
 /// from the same mirror folder), 3 trials each, analysed.
 ///
-/// Bounds, from runs on these 150 frames (README "Docker images"): ORB-SLAM2
-/// RGB-D ≥ 90 % tracked and ATE ≤ 2 cm (measured 96 %, 10.1–10.2 mm); LSD-SLAM
+/// Bounds, from runs on these 150 frames (docs/benchmarks.md, "Docker images: builds and
+/// results on fr1/xyz"; the figures in parentheses): ORB-SLAM2
+/// RGB-D ≥ 90 % tracked and ATE ≤ 2 cm (96 %, 10.1–10.2 mm); LSD-SLAM
 /// ≥ 95 % and ≤ 3 cm (100 %, 12.6–13.7 mm); SVO ≥ 50 % and ≤ 4 cm (70 %,
 /// 17.9 mm); DSO ≥ 90 % and ≤ 2 cm (96 %, 8.9–10.1 mm; frames 1–6 feed its
 /// initialiser). Monocular ORB-SLAM2 does not initialise within 150 frames: each

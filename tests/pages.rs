@@ -736,7 +736,7 @@ fn hex(s: &str) -> [u8; 3] {
 /// The 3D view in headless Chromium: it draws (the trajectories' own colours
 /// where the tracks are), the fragment moves the camera, and hiding an
 /// algorithm removes its colour. With `EVALCTL_PAGE_SHOTS=<dir>` the run-page and
-/// sequence-page screenshots are kept there (README's docs/img/).
+/// sequence-page screenshots are kept there (docs/img/ holds the ones docs/results.md shows).
 #[test]
 fn the_3d_view_draws_follows_the_fragment_and_toggles_in_headless_chromium() {
     let Some(bin) = chromium() else {
@@ -840,7 +840,7 @@ fn the_3d_view_draws_follows_the_fragment_and_toggles_in_headless_chromium() {
     assert!(by_ate.count(steady, 8) < ns / 10 && by_ate.count(wobbly, 8) < nw / 10);
     assert!(by_ate.count(gt, 8) > 150);
 
-    // The pages as people see them (README's screenshots when asked for).
+    // The pages as people see them (docs/results.md's screenshots when asked for).
     let keep = std::env::var_os("EVALCTL_PAGE_SHOTS").map(PathBuf::from);
     let seq_shot = keep.as_ref().map(|d| d.join("sequence-page.png"));
     let run_shot = keep.as_ref().map(|d| d.join("run-page.png"));

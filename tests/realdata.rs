@@ -1,4 +1,4 @@
-//! The real-data end-to-end test (issue 14 part 4): real TUM frames, through
+//! The real-data end-to-end test: real TUM frames, through
 //! every stage a user's `evalctl run` goes through, with nothing stubbed.
 //!
 //! `../shared/data/tum_fr1_xyz_first150` (the first 150 frames of the official
@@ -10,7 +10,7 @@
 //! extracted, adapted to the canonical layout, both ORB-SLAM3 variants of the
 //! repository's algorithms.yaml (the local pyorbslam3 entries) run on it and
 //! are analysed. Bounds: ATE rmse ≤ 3 cm and ≥ 90 % of the frames tracked for
-//! each (measured: mono Sim3 12–15 mm, RGB-D SE3 ~10 mm; README of the fixture).
+//! each (the fixture's runs give mono Sim3 12–15 mm, RGB-D SE3 ~10 mm).
 //!
 //! The ORB-SLAM3 environment and the ORB vocabulary come from evalctl's default
 //! cache, as for tests/demo.rs (installed on first use: the pinned wheels from

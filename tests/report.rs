@@ -869,7 +869,7 @@ fn a_degraded_algorithm_is_flagged_by_the_second_nightly() {
     assert_eq!(newest(&results)["runs"].as_array().expect("runs").len(), 13);
 }
 
-/// The tree: `easy_only` ran fr1_xyz only (easy); the long-named
+/// A tree where `easy_only` ran fr1_xyz only (easy); the long-named
 /// algorithm ran fr1_xyz (better than easy_only there) and fr1_rpy (hard).
 const LONG: &str = "orb_slam3_rgbd_docker_tried_on_both_sequences";
 

@@ -1012,7 +1012,7 @@ fn dry_run_fetches_copies_and_writes_nothing() {
     assert!(text.contains("2 runs planned: 2 to run"), "{text}");
     // An alias plans the same runs under the dataset's own name.
     assert_eq!(dry("internet"), text);
-    // The vocabulary part of the build identity (README: runs / vocabulary).
+    // The vocabulary part of the build identity (docs/demo.md, "The ORB vocabulary").
     let identity = text
         .lines()
         .find(|l| l.starts_with("build identity of good: local:"))
@@ -1397,7 +1397,7 @@ fn dry_run_key_from_a_known_checksum_is_the_key_after_the_fetch() {
     assert_eq!(server.bytes_served(), size as u64);
 }
 
-/// Issue 13, part 5: sequences that cannot be fetched do not sink the batch.
+/// Sequences that cannot be fetched do not sink the batch.
 /// A data root holds one sequence; the manifest's others point at hosts
 /// whose names do not resolve (`.invalid`) and at a closed port on
 /// 127.0.0.1. `evalctl run` runs and analyses the present one, records the

@@ -409,7 +409,7 @@ fn metrics_on_tum_fr1_xyz_match_evo_and_are_consistent() {
     let gt = data("tum_fr1_xyz/groundtruth.txt");
     let est = data("tum_fr1_xyz/rgbdslam_drift.txt");
     let v = ok_json(&["metrics", s(&gt), s(&est), "--json"]);
-    // REFERENCE.md ape_fr1drift_sim3: evo_ape -as → 785 pairs, rmse 0.0133894162.
+    // The fixture's evo reference row ape_fr1drift_sim3: evo_ape -as → 785 pairs, rmse 0.0133894162.
     assert_eq!(v["n_matched"], 785);
     let rmse = f(&v["ate"], "rmse");
     assert!((rmse / 0.0133894162 - 1.0).abs() < 1e-6, "{rmse}");

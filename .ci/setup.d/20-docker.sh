@@ -1,4 +1,4 @@
-# Docker engine for the docker executor's tests (issue 5).
+# Docker engine for the docker executor's tests.
 # Sourced by .ci/setup after 00-apt.sh: installs the engine, starts dockerd with
 # nohup (no systemd here), waits until `docker info` answers, and creates the
 # local base image `evalctl/base:bookworm` from a debootstrap root filesystem

@@ -1,4 +1,4 @@
-# A real single-node Slurm cluster for the slurm executor's tests (issue 7):
+# A real single-node Slurm cluster for the slurm executor's tests:
 # munge (authentication), slurmctld (controller) and slurmd (the one compute
 # node), all on this machine, configured under one folder.
 #
@@ -6,7 +6,7 @@
 # controller already answers with our configuration, nothing is restarted.
 # Exports SLURM_CONF (read by sbatch/squeue/scontrol/scancel and by the tests).
 #
-# Deliberate settings beyond the ones ENVIRONMENT.md lists:
+# Deliberate settings beyond a minimal single-node slurm.conf:
 # - MinJobAge=600: a finished job stays visible in `scontrol show job` for
 #   10 minutes (default 300 s), longer than any test follows a job, so the
 #   follower always sees the final Slurm state; evalctl still copes with jobs

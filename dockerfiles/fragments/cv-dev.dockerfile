@@ -1,4 +1,4 @@
-# Fragment: the build-dependency layer every upstream C++ image shares (issue 14), Debian 12
+# Fragment: the build-dependency layer every upstream C++ image shares, Debian 12
 # packages only, on the local base evalctl/base:bookworm (its apt lists are empty: update first).
 # Identical text at the start of every build stage, so the engine's layer cache builds it once
 # and the ORB-SLAM2, LSD-SLAM and SVO images share it.

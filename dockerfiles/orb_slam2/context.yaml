@@ -1,4 +1,4 @@
-# ORB-SLAM2 from source (issue 14): the upstream archive is an asset of algorithms.yaml
+# ORB-SLAM2 from source: the upstream archive is an asset of algorithms.yaml
 # `images: orb_slam2` (fetched into src/ORB_SLAM2); the runner is runners/orb_slam2.
 runner: orb_slam2
 # The ORB vocabulary evalctl caches on the host, the same `orb_vocabulary` asset the ORB-SLAM3

@@ -468,7 +468,7 @@ pub fn run_batch(mut a: RunArgs) -> anyhow::Result<(ExitCode, Vec<PathBuf>)> {
     if !a.dry_run && results.join(".slurm").is_dir() {
         // Runs of earlier Slurm jobs whose task ended without a final run.json
         // (cancelled while pending, time limit, node lost) are marked first, so
-        // the decisions below see them as the failures they are (issue 7).
+        // the decisions below see them as the failures they are.
         match exec::slurm::reconcile_root(&exec::slurm::SlurmClient::default(), &results) {
             Ok(report) => report
                 .warnings

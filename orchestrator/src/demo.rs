@@ -104,7 +104,7 @@ pub struct DemoOutcome {
 }
 
 /// The GL/X runtime libraries the pyorbslam3 wheel links but does not ship
-/// (ENVIRONMENT.md), with the Debian package of each.
+/// (scripts/setup-demo installs them), with the Debian package of each.
 pub const WHEEL_LIBRARIES: [(&str, &str); 7] = [
     ("libGL.so.1", "libgl1"),
     ("libEGL.so.1", "libegl1"),

@@ -24,7 +24,7 @@ use crate::store::{
 };
 use posetools::offset::{OffsetReport, OffsetSpec};
 
-/// Thesis thresholds u1 = 1 cm, u2 = 10 cm (DESIGN.md "The thesis metrics").
+/// Thesis thresholds u1 = 1 cm, u2 = 10 cm (docs/design.md "The thesis metrics M1–M6").
 pub const U1: f64 = 0.01;
 pub const U2: f64 = 0.10;
 
@@ -120,7 +120,7 @@ fn score(
     let thresholds = Thresholds { u1: U1, u2: U2 };
     let gt0 = gt.stamps[0];
     if est.is_empty() {
-        // Never initialised: a valid result (DESIGN.md runner API), scored
+        // Never initialised: a valid result (docs/runner-api.md), scored
         // n = 0 — M1 = M3 = 0, no error statistics, M6 never reached.
         let thesis = thesis_metrics_on(&reference, gt0, &[], &[], tolerance, &thresholds)
             .map_err(|e| format!("thesis metrics: {e}"))?;
@@ -269,7 +269,7 @@ fn registration(tf: &posetools::Sim3) -> Registration {
     }
 }
 
-/// metrics.json `keyframes`: keyframes.txt (DESIGN.md runner API, optional)
+/// metrics.json `keyframes`: keyframes.txt (docs/runner-api.md, optional)
 /// through the same association, offset and alignment mode as poses.txt,
 /// aligned on its own (as the ORB-SLAM papers' keyframe ATE). `None` without
 /// the file; a file that cannot be evaluated is recorded with its `error`
@@ -428,7 +428,7 @@ mod tests {
     use posetools::Track;
 
     /// The ground truth at 100 Hz over 1.93 s (194 poses, a helix) and the
-    /// sequence's 20 frames at 10 Hz — the toy sequence.
+    /// sequence's 20 frames at 10 Hz — a toy sequence.
     fn sequence() -> (Track, Vec<f64>) {
         let mut gt = Track::new();
         for k in 0..194 {
@@ -578,7 +578,7 @@ mod keyframe_and_offset_tests {
         let m = analyse(tmp.path(), &record(AnalysisOptions::default())).expect("analysis");
         let k = m.keyframes.expect("keyframes");
         assert_eq!((k.n, k.n_matched), (32, 32));
-        // REFERENCE.md ape_fr1orbkf_sim3 (evo_ape -as): rmse 0.0097545819 over 32.
+        // The fixture's evo reference row ape_fr1orbkf_sim3 (evo_ape -as): rmse 0.0097545819 over 32.
         let ate = k.ate.expect("ate");
         assert!((ate.rmse - 0.0097545819).abs() < 1e-9, "{ate:?}");
         assert!(k.registration.is_some() && k.error.is_none());

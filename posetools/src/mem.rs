@@ -6,22 +6,18 @@
 //! are backed by transparent huge pages when the kernel agrees and when huge
 //! pages are cheap on this machine — 2 MB per page fault instead of 4 KB.
 //! Nothing else changes: contents, results and errors are the same either way.
-//! For a 1M-pose `ape --align sim3` huge pages take the page faults from
-//! ~42 000 to ~5 000.
+//! A 1M-pose `ape --align sim3` then takes about a tenth of the page faults.
 //!
 //! *Cheap* is measured, once per process, when a reader meets an input of
 //! 32 MiB or more ([`expect_input`]; smaller runs keep the kernel's default
 //! pages). On a virtual machine whose hypervisor takes back the guest's free
 //! memory (virtio-balloon free page reporting, as on this project's machines),
-//! a few seconds after the memory was freed a fresh huge page costs ~7 ms to
-//! fill (the host faults its memory back in) where 512 small pages cost ~1 ms;
-//! straight after another process freed its huge pages, ~0.1 ms. Measured
-//! here, 160 MB touched after 15 s idle: 0.42 s with huge pages, 0.08 s
-//! without; right after another such run: 0.008 s with, 0.08 s without. A
-//! 1M-pose `ape --align sim3` run alone after 15 s idle took 0.29–0.50 s with
-//! huge pages always (sys 0.32–0.60 s) and takes 0.16–0.30 s with the probe,
-//! which picks small pages then; run straight after a huge-page run it takes
-//! 0.12–0.20 s either way.
+//! a few seconds after the memory was freed a fresh huge page costs several
+//! times as much to fill as the 512 small pages it replaces (the host faults
+//! its memory back in); straight after another process freed its huge pages it
+//! costs a tenth of them. So whether huge pages pay depends on the moment, and
+//! the probe asks the machine instead of guessing (the figures:
+//! docs/benchmarks.md, "Analysis speed against evo").
 //! `EVALCTL_HUGE_PAGES=always|never` skips the probe (to reproduce a
 //! measurement).
 
@@ -147,7 +143,7 @@ const PROBE_HUGE_PAGES: usize = 16;
 /// mapping, 2 MB-aligned blocks advised `MADV_NOHUGEPAGE` and
 /// `MADV_HUGEPAGE`, one write per 4 KB, unmapped before returning. ~2 ms
 /// where huge pages pay, ≤ ~8 ms where they do not. `None` when the mapping
-/// is refused (then the hint is given, as before: the kernel may still refuse
+/// is refused (then the hint is given anyway: the kernel may still refuse
 /// it).
 #[cfg(target_os = "linux")]
 fn probe() -> Option<Probe> {
@@ -267,7 +263,7 @@ mod tests {
     #[test]
     fn huge_pages_pay_when_one_costs_no_more_than_the_small_pages_it_replaces() {
         let us = Duration::from_micros;
-        // Straight after another process freed its huge pages (measured here:
+        // Straight after another process freed its huge pages (typically
         // ~0.1 ms for the huge page, ~1 ms for 512 small ones) …
         assert!(Probe {
             huge: us(100),

@@ -663,9 +663,9 @@ mod data_tests {
         let gt = data("tum_fr1_xyz/groundtruth.txt");
         let est = data("tum_fr1_xyz/rgbdslam.txt");
         // Unshifted, this real estimate's ATE is smallest at +5.6 ms (measured;
-        // evo agrees in direction: REFERENCE.md has a lower ATE at --t_offset
+        // evo agrees in direction: the fixture's reference table has a lower ATE at --t_offset
         // 0.005 than at 0): less than a sixth of its 33 ms frame interval. The
-        // data do not pin its offset down to 2 ms (README, "Automatic time
+        // data do not pin its offset down to 2 ms (docs/analysis.md, "Automatic time
         // offset": the minimiser is smooth and unique, but the halves of the
         // track give +0.5 and +13.1 ms and the rotation alone −15.8 ms; its poses
         // are stamped with the depth image's time, the colour image of each pair

@@ -4,7 +4,7 @@ Standard library only: the images install no PyYAML for these runners, so the
 canonical calibration.yaml (flat `key: value`, schema 1, see
 orchestrator/src/adapt/mod.rs) and params.yaml (flat) are read by
 `read_flat_yaml`. TUM trajectories are "t tx ty tz qx qy qz qw",
-camera-to-world (DESIGN.md). Outputs are written atomically (temporary name in
+camera-to-world (docs/design.md). Outputs are written atomically (temporary name in
 the same folder, then rename), so a runner stopped by the ladder never leaves
 half a poses.txt.
 """

@@ -13,9 +13,9 @@ radial-tangential model), the input size, "crop" (DSO picks the pinhole K of the
 with only valid pixels), the output size (the input's rounded down to multiples of 16, so DSO's
 pyramid has its levels: 640x480 and 752x480 stay). DSO's RadTan has no k3; a non-zero k3 (TUM fr1,
 fr2: 1.16, 0.92 — 20 px at the left edge of fr1, ~100 px in its corners) goes to dso_run as --k3,
-which reads the same file with DSO's RadTan plus the k3·r⁶ term (measured on the first 150 frames
-of fr1/xyz: without k3, DSO's crop chose fx 371, the initialiser reset twice, 117 frames got a pose
-and the Sim(3) ATE rmse was 60 mm; with it 144 frames, 9 mm). Without distortion: "Pinhole fx
+which reads the same file with DSO's RadTan plus the k3·r⁶ term (without k3, DSO's crop of fr1
+picks a far narrower pinhole, its initialiser resets and fewer frames get a pose: figures in
+docs/benchmarks.md, "Docker images"). Without distortion: "Pinhole fx
 fy cx cy 0" and "none" (no resampling) when the size is kept. DSO would take cx, cy < 1 for its
 relative format: refused.
 

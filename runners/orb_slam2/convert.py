@@ -26,7 +26,7 @@ KeyFrameTrajectory.
 
 Vocabulary: $ORB_SLAM_VOCABULARY, which the image sets to the ORB vocabulary
 evalctl caches on the host (the official ORBvoc.txt, else a trained one). Timestamps are snapped back to the frame
-stamps of rgb.txt (DESIGN.md: poses carry the frame's timestamp); malformed
+stamps of rgb.txt (docs/runner-api.md: poses carry the frame's timestamp); malformed
 lines are skipped and counted.
 """
 

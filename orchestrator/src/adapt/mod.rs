@@ -1,5 +1,5 @@
 //! Adapters: one per dataset kind, each turning a native layout into the
-//! canonical sequence layout of DESIGN.md, so runners never see a dataset quirk.
+//! canonical sequence layout (docs/design.md), so runners never see a dataset quirk.
 //!
 //! ```text
 //! <data_root>/<dataset>/<sequence>/
@@ -25,7 +25,7 @@
 //! over several), `sources` (each file with url, sha256, size), `frames,
 //! duration, has_depth, has_groundtruth, groundtruth_frame` (`camera` or `body`),
 //! `extrinsics` (e.g. EuRoC's T_BS), `conventions` (units, quaternion order,
-//! frames and the conversions done; stated by the adapters added in issue 17), `notes`.
+//! frames and the conversions done), `notes`.
 //!
 //! The registry is [`adapt_sequence`]'s one `match` on [`DatasetKind`]
 //! (KISS-ICP's `dataset_factory`, as an enum). To add a kind: a variant in
@@ -87,7 +87,7 @@ pub struct Adapted {
     pub duration: f64,
     pub has_depth: bool,
     pub has_groundtruth: bool,
-    /// `camera` (camera-to-world, DESIGN.md) or `body` (EuRoC: the IMU frame).
+    /// `camera` (camera-to-world, docs/design.md) or `body` (EuRoC: the IMU frame).
     pub groundtruth_frame: String,
     pub extrinsics: Option<serde_json::Value>,
     /// Units, quaternion order, frames and the conversions the adapter did

@@ -18,7 +18,7 @@
 //!   0.05, on synthetic frames of this crate's renderer plus any images the
 //!   user points it at. On the real KITTI frames a vocabulary trained on
 //!   synthetic indoor frames only tracks as well as KITTI-trained ones
-//!   (ENVIRONMENT.md);
+//!   (docs/benchmarks.md, the demo on KITTI);
 //! - **auto** (default) — a cached vocabulary of either origin; else the
 //!   official one; if that cannot be fetched, one line says why and one is
 //!   trained.

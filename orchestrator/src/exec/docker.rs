@@ -11,7 +11,7 @@
 //!   build identity that enters the run key.
 //! - **Command.** `entrypoint = [runner]`, `cmd = [/data/sequence,
 //!   /data/sequence/calibration.yaml, /data/output, /data/output/params.yaml]`
-//!   (DESIGN.md runner API). No shell.
+//!   (docs/runner-api.md). No shell.
 //! - **Mounts.** The sequence folder read-only at `/data/sequence`, the run
 //!   folder read-write at `/data/output` (bind mounts by `Mount` objects, so a
 //!   `:` in a path cannot change their meaning).
@@ -89,7 +89,7 @@ pub const LABEL_INSTANCE: &str = "evalctl.instance";
 /// Label: the host path of the run folder.
 pub const LABEL_RUN_DIR: &str = "evalctl.run_dir";
 
-/// Mount points inside the container (DESIGN.md runner API).
+/// Mount points inside the container (docs/runner-api.md).
 pub const SEQUENCE_MOUNT: &str = "/data/sequence";
 pub const OUTPUT_MOUNT: &str = "/data/output";
 

@@ -1,4 +1,4 @@
-//! Executors: the engines that run a runner (DESIGN.md, "Executors").
+//! Executors: the engines that run a runner (docs/design.md, "Executors").
 //!
 //! ## The contract
 //!

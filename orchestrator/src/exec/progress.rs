@@ -6,7 +6,7 @@
 //! line at `0/3 runs … ETA 0s` for the whole first run. Instead:
 //!
 //! - **frames**: a running run's frames done are read from the growth of its
-//!   output (DESIGN.md "Runner API"): the lines of `timing.txt` (one per
+//!   output (docs/runner-api.md): the lines of `timing.txt` (one per
 //!   processed frame) or of `poses.txt` (one per tracked frame), whichever is
 //!   further, counted incrementally (only the bytes appended since the last
 //!   look). Frames of the run: the lines of the sequence's `rgb.txt`.

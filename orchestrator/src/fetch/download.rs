@@ -43,13 +43,13 @@
 //! ever appears at the final path unverified — and the next mirror is tried;
 //! the final error names the expected and the actual digest.
 //!
-//! **The pipeline** (measured: README, "Benchmark"). Receiving (hyper, on the
+//! **The pipeline** (figures: docs/benchmarks.md). Receiving (hyper, on the
 //! download's own thread), hashing and writing cost similar CPU per byte, so
 //! they run on three threads: the receive loop hands each buffer (`Bytes`,
 //! reference-counted: no copy) to a hashing thread and to a writing thread
-//! through bounded channels. (Hashing in the receive loop, hoping for
-//! cache-hot data, measured slower: 575–630 against 687–769 MB/s; the hash ran
-//! at the cache-cold rate there too.) The writer never waits for more data: it
+//! through bounded channels. (Hashing in the receive loop does not find the data
+//! cache-hot: the hash runs at the cache-cold rate there too, and that thread
+//! becomes the bottleneck.) The writer never waits for more data: it
 //! writes whatever is queued — one buffer when the network is the bottleneck, a
 //! `writev` of up to [`MAX_WRITE`] when the disk is — so every byte the
 //! process received is in the `.part` within one buffer's time. That is what
@@ -746,10 +746,9 @@ impl Sink {
 /// complete, its writeback is started, and the window before it — by then
 /// written back — is dropped from the page cache. A download then occupies
 /// two windows of page cache instead of its whole size, and it writes into
-/// pages it has just released. On the VM we measured, writing 1 GB into
-/// never-used page cache costs 0.24–2.6 CPU s (the high end when the
-/// hypervisor must back guest pages that were handed back to it); written
-/// behind, ~0.5 CPU s at ~1.1 GB/s, bounded by the disk. The same pattern as
+/// pages it has just released, which a hypervisor that takes back freed guest
+/// memory does not have to back again (docs/benchmarks.md, "Dataset download
+/// throughput"). The same pattern as
 /// `dd oflag=nocache`; the calls are advisory, so their errors are ignored.
 /// The cost: whoever reads the file next (extraction) reads it from disk.
 struct WriteBehind {

@@ -3,9 +3,9 @@
 //! SHA-256 is a Merkle–Damgård chain: one stream cannot be hashed in parallel,
 //! so the hash rate of one core bounds a verified download's rate. We use
 //! `ring`'s implementation (BoringSSL's assembly: SHA-NI where the CPU has it,
-//! else AVX/SSSE3 code paths; `ring` is already linked through rustls). On the
-//! SHA-NI machine we measured, ring, the `sha2` crate and `openssl speed`
-//! all hash cache-hot data at 1.67 GB/s; without SHA-NI, `sha2` (no `asm`
+//! else AVX/SSSE3 code paths; `ring` is already linked through rustls). With
+//! SHA-NI, ring, the `sha2` crate and `openssl speed` all hash cache-hot data
+//! at the same rate (docs/benchmarks.md); without SHA-NI, `sha2` (no `asm`
 //! feature) falls back to portable code while ring keeps vectorised assembly.
 //! The benchmark measures both side by side.
 

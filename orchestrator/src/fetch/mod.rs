@@ -661,8 +661,9 @@ pub fn http_client(opts: &FetchOptions) -> reqwest::Result<reqwest::Client> {
 /// tokio runtime and its own client: hyper's connection task (which copies the
 /// bytes out of the socket) and the receive loop share that thread, with no
 /// hand-over between runtime workers, while hashing and writing run on two
-/// blocking threads beside it ([`download::fetch_file_for`]). Measured against
-/// the shared multi-thread runtime: 687–769 MB/s against 558–716 on loopback.
+/// blocking threads beside it ([`download::fetch_file_for`]): faster than the
+/// shared multi-thread runtime, whose hand-overs cost CPU the 2-core budget
+/// does not have (docs/benchmarks.md, "Dataset download throughput").
 /// Dropping the returned future (Ctrl-C) makes every worker drop its download
 /// at the next await, leaving resumable `.part` files.
 async fn download_all(

@@ -1,7 +1,7 @@
 //! Planning: which runs a command means, their keys, and what resume does.
 //!
 //! A **run** is one algorithm on one sequence for one trial. Its **run key** is
-//! a hash of exactly what determines its output (DESIGN.md): the algorithm's
+//! a hash of exactly what determines its output (docs/design.md): the algorithm's
 //! name and build identity (image digest / runner bytes), the hash of its
 //! parameters, the dataset and sequence with the sequence's checksum, and the
 //! trial index (for a local runner that reads an ORB vocabulary, the build

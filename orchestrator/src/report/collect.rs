@@ -40,7 +40,7 @@ pub struct RunRow {
 
 /// Algorithms with runs of more than one configuration in `runs`, per dataset:
 /// (dataset, algorithm, number of configurations). Their report cells merge
-/// those runs, which is rarely what one wants (see README, reports).
+/// those runs, which is rarely what one wants (see docs/results.md).
 pub fn mixed_configurations(runs: &[RunRow]) -> Vec<(String, String, usize)> {
     let mut seen: std::collections::BTreeMap<(&str, &str), std::collections::BTreeSet<&str>> =
         Default::default();

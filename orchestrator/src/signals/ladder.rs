@@ -1,4 +1,4 @@
-//! The signal ladder: how every executor stops work (DESIGN.md, "Stopping a process").
+//! The signal ladder: how every executor stops work (docs/design.md, "The signal ladder").
 //!
 //! A ladder is a list of rungs, each a signal and a grace period: send the
 //! signal, wait up to the grace period for the run to end, climb to the next

@@ -1,12 +1,12 @@
 //! The results store: run directories, `run.json`, `analysis/metrics.json`.
 //!
-//! Layout (DESIGN.md, "Results layout"):
+//! Layout (docs/design.md, "Results layout"):
 //!
 //! ```text
 //! <results>/<dataset>/<sequence>/<algorithm>/<run-key>/
 //!   run.json            RunRecord: spec, state, timings, exit, signals, peak memory, owner
 //!   params.yaml         the algorithm's parameters, given to the runner
-//!   poses.txt, keyframes.txt, timing.txt, extra/   written by the runner (DESIGN.md runner API)
+//!   poses.txt, keyframes.txt, timing.txt, extra/   written by the runner (docs/runner-api.md)
 //!   stdout.log, stderr.log                         captured by the executor
 //!   analysis/metrics.json, analysis/metrics.txt    written by the analysis hand-off
 //! <results>/.evalctl.lock                          the results-root lock (see [`lock`])
@@ -68,7 +68,7 @@ pub fn run_dir(
         .join(key)
 }
 
-/// The states of a run (DESIGN.md, "Run states").
+/// The states of a run (docs/design.md, "Run states").
 ///
 /// ```text
 /// planned → running → succeeded | succeeded_forced_stop | failed | timed_out |
@@ -509,7 +509,7 @@ pub struct Registration {
     pub scale: f64,
 }
 
-/// `analysis/metrics.json`: flat, snake_case (HELPERS.md "Shared contracts").
+/// `analysis/metrics.json`: flat, snake_case (every field: docs/design.md "metrics.json").
 ///
 /// Metrics the analysis could not compute yet are left out of the file
 /// (`None`). `m6` is special: absent = not computed, `null` = computed but the

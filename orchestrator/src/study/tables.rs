@@ -161,7 +161,7 @@ fn value(r: &StudyResult, p: Preset, s: f64, f: f64, q: Quantity) -> Option<f64>
 ///    least 90 % of their trials fail. The mechanism: the threshold is the 25th
 ///    percentile of the LS residuals, which lies among the inliers' residuals
 ///    only while at least ~25 % of the points are inliers.
-/// 4. (In [`gnc_goal`], not checked here.) Not the thesis's but issue 16's goal for our GNC-TLS (`gnc-tls`): at
+/// 4. (In [`gnc_goal`], not checked here.) Not the thesis's but our goal for GNC-TLS (`gnc-tls`): at
 ///    σ = 0.5 dm it fails in ≤ 2 % of the trials at 80 % outliers and ≤ 25 % at
 ///    95 %, and below 50 % outliers its mean point error is nowhere above
 ///    gRANSAC²\*(25%)'s. Checked only when `gnc-tls` is in the study.
@@ -254,7 +254,7 @@ pub fn findings(r: &StudyResult) -> Vec<Finding> {
     out
 }
 
-/// Issue 16's goal for GNC-TLS (finding 4 of the list above; not one of the
+/// Our goal for GNC-TLS (finding 4 of the list above; not one of the
 /// thesis's findings, so `--check` does not test it). `None` without `gnc-tls`.
 pub fn gnc_goal(r: &StudyResult) -> Option<Finding> {
     let s2 = CASE_B2_NOISE;

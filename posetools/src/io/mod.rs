@@ -28,7 +28,7 @@
 //! the same scan, plain decimals by Clinger's exact fast path); other tokens are parsed by `fast-float2`
 //! (`parse_f64`); both are bit-for-bit what `str::parse::<f64>` gives, and
 //! anything they do not take goes through `str::parse` itself, so refusals
-//! are unchanged. See the README for measured figures.
+//! are unchanged. Figures: docs/benchmarks.md, "Analysis speed against evo".
 
 pub mod bag;
 pub mod euroc;
@@ -710,9 +710,9 @@ fn plain_decimal(b: &[u8], i: &mut usize) -> Option<f64> {
 
 /// Accumulate the run of ASCII digits at `b[*j..]` onto `m` (wrapping; the
 /// caller bounds the count), eight at a time while eight digits follow (SWAR),
-/// then one at a time. (Ending a shorter run in one SWAR step too — its digits
-/// shifted to the top — measured slower on fixed-decimal files: the short
-/// loop's exit is well predicted.)
+/// then one at a time. (A shorter run is not ended in one SWAR step too — its
+/// digits shifted to the top: on fixed-decimal files the short loop's exit is
+/// well predicted, and the shifted step is slower.)
 #[inline(always)]
 fn digit_run(b: &[u8], j: &mut usize, mut m: u64) -> u64 {
     while let Some(chunk) = b.get(*j..*j + 8) {

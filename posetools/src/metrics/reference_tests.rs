@@ -1,4 +1,4 @@
-//! Table-driven tests: every row of `../shared/data/tum_fr1_xyz/REFERENCE.md`
+//! Table-driven tests: every row of the fr1/xyz fixture's reference table
 //! (evo 1.38.1 and the TUM benchmark scripts on real TUM fr1/xyz runs) that our
 //! options can express is recomputed and compared to 1e-6 relative, including
 //! the rotation, translation and scale of the alignment. The command lines are
@@ -67,7 +67,7 @@ struct Row {
     stats: Vec<f64>,
 }
 
-/// Parse the table sections of REFERENCE.md: (evo/TUM rows, alignment rows, rpg rows).
+/// Parse the reference table's sections: (evo/TUM rows, alignment rows, rpg rows).
 type Tables = (Vec<Row>, HashMap<String, Vec<String>>, Vec<Vec<String>>);
 
 fn reference() -> Tables {
@@ -413,7 +413,7 @@ fn reference_rows_are_reproduced() {
     assert!(checked >= 69, "only {checked} rows checked");
 }
 
-/// `--project_to_plane xz|yz` with rotation errors: not in REFERENCE.md;
+/// `--project_to_plane xz|yz` with rotation errors: not in the reference table;
 /// measured here with evo 1.38.1 (`main_ape.ape(..., align=True,
 /// project_to_plane=Plane("xz"))` on the same files), full precision.
 #[test]

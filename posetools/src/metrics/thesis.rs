@@ -1,4 +1,4 @@
-//! The thesis's scoring metrics M1–M6 and M3* (DESIGN.md, "The thesis metrics").
+//! The thesis's scoring metrics M1–M6 and M3* (docs/design.md, "The thesis metrics M1–M6").
 //!
 //! Inputs: the ground truth's `m` samples, and the `n` estimate poses that were
 //! associated with a ground-truth pose, each with `d_i`, its position error after
@@ -19,7 +19,7 @@
 //!                                  − t(first ground truth); none when never reached
 //! ```
 //!
-//! Choices where DESIGN.md leaves room (documented, tested):
+//! Choices where the thesis's definitions leave room (documented, tested):
 //! - `m` counts the **samples the algorithm could have tracked** ([`Reference`]):
 //!   the camera frames (rgb.txt stamps) inside the ground truth's time span
 //!   (± the association tolerance), or the ground-truth samples when no frame

@@ -6,7 +6,7 @@
 //! closed room of textured planes with a few boxes ([`scene`]), seen by a
 //! pinhole camera ([`render::Pinhole`]) moving along a smooth trajectory with
 //! translation ([`trajectory`]), and write the canonical sequence layout
-//! (DESIGN.md) that every runner reads:
+//! (docs/design.md) that every runner reads:
 //!
 //! ```text
 //! rgb/000000.png …   8-bit RGB        rgb.txt      "timestamp rgb/000000.png"
@@ -313,7 +313,7 @@ fn thread_cpu_s() -> f64 {
 }
 
 /// Render `frames` frames of `config` on a one-thread pool and time render
-/// and PNG encoding separately (the issue's target: ≤ 30 ms per 640×480 frame).
+/// and PNG encoding separately (the target: ≤ 30 ms per 640×480 frame).
 pub fn bench(config: &SynthConfig, frames: usize) -> anyhow::Result<Bench> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     pool.install(|| {
