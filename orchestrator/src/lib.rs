@@ -1,7 +1,7 @@
 //! # evalctl — an integral framework for evaluating visual SLAM algorithms
 //!
 //! The library behind the `evalctl` binary. It drives the evaluation pipeline of
-//! DESIGN.md — datasets ──► execution ──► analysis — over two manifests,
+//! docs/design.md — datasets ──► execution ──► analysis — over two manifests,
 //! `datasets.yaml` and `algorithms.yaml`. The analysis itself is the `posetools`
 //! crate; this crate owns everything that touches the outside world: files in
 //! the canonical layout, the network, processes, containers, clusters, reports.
@@ -18,6 +18,8 @@ pub mod builtin;
 pub mod cache;
 pub mod cli;
 pub mod demo;
+#[cfg(test)]
+mod doc_links;
 pub mod evaluate;
 pub mod exec;
 pub mod fetch;
