@@ -1203,6 +1203,7 @@ fn cost_columns_pareto_front_and_resource_series() {
                     median_s: c.latency_s,
                     p95_s: c.p95_s,
                     max_s: 2.0 * c.p95_s,
+                    file: "extra/frame_times.txt".into(),
                 }),
                 real_time_factor: Some(c.rtf),
                 paced: Some(paced),
@@ -1210,6 +1211,7 @@ fn cost_columns_pareto_front_and_resource_series() {
                     period_s: 0.5,
                     count: 40,
                     file: "extra/resources.csv".into(),
+                    cost_s: Some(0.01),
                 }),
                 ..Default::default()
             });

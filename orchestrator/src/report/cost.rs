@@ -355,6 +355,7 @@ mod tests {
                 median_s: lat,
                 p95_s: 2.0 * lat,
                 max_s: 3.0 * lat,
+                file: "extra/frame_times.txt".into(),
             }),
             real_time_factor: Some(rtf),
             paced,
