@@ -622,16 +622,20 @@ fn sigkill_of_evalctl_leaves_orphans_that_the_next_start_removes_and_resumes() {
     assert!(left.is_empty(), "{left:?}");
 }
 
-/// The runners' conversion logic, without the algorithms (pytest-free scripts).
+/// The runners' conversion logic, without the algorithms (pytest-free scripts), and the
+/// helpers they share (runners/common).
 #[test]
 fn runner_conversions_are_right_without_the_algorithms() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let mut ran = 0;
-    for algo in ["orb_slam2", "lsd_slam", "svo", "dso"] {
-        let script = repo.join("runners").join(algo).join("test_convert.py");
-        if !script.is_file() {
-            continue;
-        }
+    for (algo, file) in [
+        ("common", "test_evalctl_runner.py"),
+        ("orb_slam2", "test_convert.py"),
+        ("lsd_slam", "test_convert.py"),
+        ("svo", "test_convert.py"),
+        ("dso", "test_convert.py"),
+    ] {
+        let script = repo.join("runners").join(algo).join(file);
+        assert!(script.is_file(), "{} is missing", script.display());
         let o = Command::new("python3")
             .arg(&script)
             .output()
@@ -642,9 +646,7 @@ fn runner_conversions_are_right_without_the_algorithms() {
             "{algo}: {}",
             text(&o)
         );
-        ran += 1;
     }
-    assert!(ran >= 1, "no runner conversion test found");
 }
 
 /// The built-in ORB-SLAM3 image (pinned wheels on the local base) runs a
@@ -740,6 +742,38 @@ fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
             .expect("metrics.json");
         serde_json::from_str(&t).expect("json")
     };
+    // Each frame's track call, timed by the runner around the wheel's call: one line per frame
+    // of the 80 fed, in feed order (the stamps of rgb.txt), fed at the sequence's rate.
+    let stamps: Vec<f64> = std::fs::read_to_string(p.join("data/synth/room/rgb.txt"))
+        .expect("rgb.txt")
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map(|l| l.split_whitespace().next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(stamps.len(), 80);
+    for r in docks.iter().chain([local]) {
+        let path = run_dir_of(&results, r).join("extra/frame_times.txt");
+        let t =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let paced: Vec<&str> = t.lines().filter(|l| l.starts_with("# paced:")).collect();
+        assert_eq!(paced, ["# paced: yes"], "{t}");
+        let rows: Vec<(f64, f64)> = t
+            .lines()
+            .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+            .map(|l| {
+                let f: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                assert_eq!(f.len(), 2, "{l}");
+                (f[0], f[1])
+            })
+            .collect();
+        assert_eq!(
+            rows.iter().map(|r| r.0).collect::<Vec<_>>(),
+            stamps,
+            "{}",
+            path.display()
+        );
+        assert!(rows.iter().all(|r| r.1.is_finite() && r.1 > 0.0), "{t}");
+    }
     let mds: Vec<Value> = docks.iter().map(metrics).collect();
     let (md, ml) = (&mds[0], metrics(local));
     assert_eq!(keys(md), keys(&ml), "metrics.json fields differ");

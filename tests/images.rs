@@ -856,6 +856,63 @@ fn symlinks_below(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
+/// A run's `extra/frame_times.txt` (docs/runner-api.md): the seconds of every frame line and
+/// whether the `# paced:` line (exactly one) says yes. Every stamp is one of `rgb`'s, in
+/// increasing order (frames are fed in rgb.txt order), every time finite and ≥ 0.
+fn frame_times(path: &Path, rgb: &Path) -> (Vec<f64>, bool) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let stamps: Vec<f64> = std::fs::read_to_string(rgb)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map(|l| l.split_whitespace().next().unwrap().parse().unwrap())
+        .collect();
+    let paced: Vec<&str> = text.lines().filter(|l| l.starts_with("# paced:")).collect();
+    assert!(
+        paced == ["# paced: yes"] || paced == ["# paced: no"],
+        "{}: {paced:?}",
+        path.display()
+    );
+    let mut last = f64::NEG_INFINITY;
+    let mut secs = Vec::new();
+    for l in text
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+    {
+        let f: Vec<f64> = l
+            .split_whitespace()
+            .map(|x| {
+                x.parse()
+                    .unwrap_or_else(|e| panic!("{}: {l:?}: {e}", path.display()))
+            })
+            .collect();
+        assert_eq!(f.len(), 2, "{}: {l:?}", path.display());
+        assert!(
+            stamps.contains(&f[0]) && f[0] > last,
+            "{}: {l:?}",
+            path.display()
+        );
+        assert!(f[1].is_finite() && f[1] >= 0.0, "{}: {l:?}", path.display());
+        last = f[0];
+        secs.push(f[1]);
+    }
+    (secs, paced[0] == "# paced: yes")
+}
+
+/// (median, p95, max) of frame times; p95 by nearest rank (the ⌈0.95 n⌉-th smallest).
+fn latency(times: &[f64]) -> (f64, f64, f64) {
+    let mut s = times.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    let median = if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        (s[n / 2 - 1] + s[n / 2]) / 2.0
+    };
+    let p95 = s[(0.95 * n as f64).ceil() as usize - 1];
+    (median, p95, s[n - 1])
+}
+
 /// The seed's source images and DSO, built for real from the pinned upstream archives
 /// (`../shared/sources`, used as the mirror folder, with a copy of the
 /// manifest in a temporary folder so no digest of those repacks reaches the
@@ -869,7 +926,8 @@ fn symlinks_below(dir: &Path) -> Vec<PathBuf> {
 /// 17.9 mm); DSO ≥ 90 % and ≤ 2 cm (96 %, 8.9–10.1 mm; frames 1–6 feed its
 /// initialiser). Monocular ORB-SLAM2 does not initialise within 150 frames: each
 /// trial ends `analysed` with nothing tracked and the runner's reason "not
-/// initialised" in run.json — a result, not a crash.
+/// initialised" in run.json — a result, not a crash. Every run leaves the algorithm's own
+/// per-frame times (`extra/frame_times.txt`); their median and p95 per algorithm are printed.
 #[test]
 fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
     if !docker_ready() {
@@ -986,9 +1044,49 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
     let recs = run_records(&results);
     assert_eq!(recs.len(), 15, "5 algorithms × 3 trials");
     let mut seen = std::collections::BTreeMap::<String, usize>::new();
+    let mut latencies = std::collections::BTreeMap::<String, (Vec<f64>, bool)>::new();
     for (dir, rec) in &recs {
         let algo = rec["spec"]["algorithm"].as_str().unwrap().to_string();
         assert_eq!(rec["state"], "analysed", "{algo}: {rec}");
+        // Per-frame latency from the algorithm's own timing: one line per frame it processed,
+        // at least every tracked one (monocular ORB-SLAM2 processed all 150 without
+        // initialising), stamps of rgb.txt in feed order, plausible seconds.
+        let rgb = Path::new(rec["spec"]["sequence_dir"].as_str().unwrap()).join("rgb.txt");
+        let (times, paced) = frame_times(&dir.join("extra/frame_times.txt"), &rgb);
+        let tracked = rec["tracking"]["tracked_frames"]
+            .as_u64()
+            .unwrap_or_else(|| panic!("{algo}: {rec}"));
+        if algo == "orb_slam2_mono" {
+            assert_eq!(
+                times.len(),
+                150,
+                "{algo}: every frame is processed and timed"
+            );
+        }
+        assert!(
+            times.len() as u64 >= tracked && !times.is_empty(),
+            "{algo}: {} frame times, {tracked} frames tracked",
+            times.len()
+        );
+        let pace_expected = algo.starts_with("orb_slam2");
+        assert_eq!(
+            paced, pace_expected,
+            "{algo}: the examples pace, the others do not"
+        );
+        let (median, p95, max) = latency(&times);
+        eprintln!(
+            "{algo} trial {}: {} frame times, median {:.1} ms, p95 {:.1} ms, max {:.1} ms",
+            rec["spec"]["trial"],
+            times.len(),
+            1000.0 * median,
+            1000.0 * p95,
+            1000.0 * max
+        );
+        assert!(median > 0.0 && median < 1.0, "{algo}: median {median} s");
+        let e = latencies
+            .entry(algo.clone())
+            .or_insert_with(|| (Vec::new(), paced));
+        e.0.extend(&times);
         let m: Value = serde_json::from_str(
             &std::fs::read_to_string(dir.join("analysis/metrics.json")).unwrap(),
         )
@@ -1039,6 +1137,17 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
         vec![3, 3, 3, 3, 3],
         "{seen:?}"
     );
+    for (algo, (times, paced)) in &latencies {
+        let (median, p95, max) = latency(times);
+        eprintln!(
+            "latency {algo} (3 trials, {} frames, paced {}): median {:.1} ms, p95 {:.1} ms, max {:.1} ms",
+            times.len(),
+            if *paced { "yes" } else { "no" },
+            1000.0 * median,
+            1000.0 * p95,
+            1000.0 * max
+        );
+    }
     // Nothing in the results points into a container (no dangling links).
     let links = symlinks_below(&results);
     assert!(links.is_empty(), "{links:?}");

@@ -12,12 +12,11 @@
 # k3 when the calibration has one), and runs with no photometric calibration (DSO's mode 1: TUM
 # RGB-D and EuRoC publish no response / vignette), unpaced and blocking (linearizeOperation,
 # dso_dataset's default), DSO's default settings; it writes every tracked frame's camera-to-world
-# pose with the frame's real timestamp.
+# pose with the frame's real timestamp, and the time DSO took for every frame fed.
 
 FROM evalctl/base:bookworm AS build
 # evalctl-include: cv-dev.dockerfile
 # evalctl-include: apply-patches.dockerfile
-COPY headless/ /build/headless/
 WORKDIR /build/src/dso
 # CMake must not read or write ~/.cmake/packages. No build type: upstream sets its own flags.
 ARG EVALCTL_CMAKE="-DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON -DCMAKE_EXPORT_NO_PACKAGE_REGISTRY=ON -DCMAKE_SHARED_LINKER_FLAGS=-Wl,--as-needed -DCMAKE_EXE_LINKER_FLAGS=-Wl,--as-needed"
@@ -30,16 +29,22 @@ RUN set -eu; \
     grep -q 'using namespace boost::placeholders;' src/util/IndexThreadReduce.h; \
     if grep -rn 'CV_LOAD_IMAGE_' src; then echo "evalctl: OpenCV 2 imread flags left (above)" >&2; exit 1; fi
 
+# libdso first, in its own layer: headless/ (the main) is copied only after it, so editing the
+# main rebuilds the main alone.
+RUN cmake -S . -B build ${EVALCTL_CMAKE} -DCMAKE_CXX_FLAGS="${EVALCTL_MARCH}" \
+ && grep -q -- "${EVALCTL_MARCH}" build/CMakeCache.txt \
+ && make -C build -j"$(nproc)" dso
+
 # evalctl's headless main as a target of DSO's project (include paths of libdso set already),
-# linked as upstream links dso_dataset, minus Pangolin.
+# linked as upstream links dso_dataset, minus Pangolin. CMake configures again (the cache keeps
+# the flags above; libdso's build rules do not change, so nothing of it is compiled again).
+COPY headless/ /build/headless/
 RUN set -eu; f=CMakeLists.txt; \
     grep -q 'add_library(dso ' "$f" || { echo "evalctl: $f: no add_library(dso ...): upstream changed" >&2; exit 1; }; \
     printf '\n# evalctl: the headless driver (dockerfiles/dso/headless/dso_run.cpp)\nadd_executable(dso_run /build/headless/dso_run.cpp)\ntarget_link_libraries(dso_run dso boost_system cxsparse ${BOOST_THREAD_LIBRARY} ${LIBZIP_LIBRARY} ${OpenCV_LIBS})\n' >> "$f"; \
-    grep -q 'add_executable(dso_run /build/headless/dso_run.cpp)' "$f"
-
-RUN cmake -S . -B build ${EVALCTL_CMAKE} -DCMAKE_CXX_FLAGS="${EVALCTL_MARCH}" \
- && grep -q -- "${EVALCTL_MARCH}" build/CMakeCache.txt \
- && make -C build -j"$(nproc)" dso_run
+    grep -q 'add_executable(dso_run /build/headless/dso_run.cpp)' "$f"; \
+    cmake -S . -B build; \
+    make -C build -j"$(nproc)" dso_run
 
 # Install: the driver (libdso is static), licences beside it (DSO: GPL-3.0; its bundled Sophus
 # 0.9a, header-only, compiled in: MIT, the notice in its headers).

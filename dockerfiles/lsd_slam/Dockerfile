@@ -16,7 +16,10 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends libboost-atomic-dev \
  && rm -rf /var/lib/apt/lists/*
 # evalctl-include: apply-patches.dockerfile
-COPY headless/ /build/headless/
+# The compatibility headers only: the main (headless/lsd_run.cc) is copied after the library is
+# built, so editing it rebuilds neither g2o nor LSD-SLAM.
+COPY headless/lsd_compat.h /build/headless/
+COPY headless/opencv/ /build/headless/opencv/
 WORKDIR /build/src
 # CMake must not read or write ~/.cmake/packages.
 ARG EVALCTL_CMAKE="-DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON -DCMAKE_EXPORT_NO_PACKAGE_REGISTRY=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_SHARED_LINKER_FLAGS=-Wl,--as-needed -DCMAKE_EXE_LINKER_FLAGS=-Wl,--as-needed"
@@ -90,19 +93,21 @@ RUN set -eu; f=lsd_slam/util/settings.cc; \
     if grep -nE 'cv::waitKey|cvWaitKey' "$d"; then echo "evalctl: waitKey left in $d (above)" >&2; exit 1; fi; \
     grep -qE 'return[[:space:]]+-1;' "$d"
 
-# Edit 6 — evalctl's main in place of main_on_images (its target has LSD-SLAM's include paths
-# and libraries already).
-RUN set -eu; m=$(find . -name 'main_on_images.c*'); [ "$(echo "$m" | wc -w)" -eq 1 ] || { echo "evalctl: main_on_images: found '$m'" >&2; exit 1; }; \
-    cp /build/headless/lsd_run.cc "$m"; grep -q 'evalctl lsd_run' "$m"
-
-# Build: Release (the build type selects the optimised flags), the image's -march and the
-# compatibility header through CMAKE_CXX_FLAGS_RELEASE (LSD-SLAM resets CMAKE_CXX_FLAGS);
+# Build the library: Release (the build type selects the optimised flags), the image's -march
+# and the compatibility header through CMAKE_CXX_FLAGS_RELEASE (LSD-SLAM resets CMAKE_CXX_FLAGS);
 # g2o from /opt/g2o (FindG2O only hints /usr/local; the libraries are linked by bare name
 # through link_directories(${G2O_ROOT}/lib)).
 RUN G2O_ROOT=/opt/g2o cmake -S . -B build ${EVALCTL_CMAKE} \
       -DCMAKE_CXX_FLAGS_RELEASE="-O3 -DNDEBUG ${EVALCTL_MARCH} -I/build/headless -include /build/headless/lsd_compat.h" \
       -DCMAKE_PREFIX_PATH=/opt/g2o -DG2O_ROOT=/opt/g2o \
- && make -C build -j"$(nproc)" main_on_images
+ && make -C build -j"$(nproc)" lsd_slam
+
+# Edit 6 — evalctl's main in place of main_on_images (its target has LSD-SLAM's include paths
+# and libraries already), then that target alone: the library above is up to date.
+COPY headless/lsd_run.cc /build/headless/
+RUN set -eu; m=$(find . -path ./build -prune -o -name 'main_on_images.c*' -print); [ "$(echo "$m" | wc -w)" -eq 1 ] || { echo "evalctl: main_on_images: found '$m'" >&2; exit 1; }; \
+    cp /build/headless/lsd_run.cc "$m"; grep -q 'evalctl lsd_run' "$m"; \
+    make -C build -j"$(nproc)" main_on_images
 
 ENV EVALCTL_INSTALL=/opt/lsd_slam
 RUN set -eu; mkdir -p /opt/lsd_slam/bin /opt/lsd_slam/lib /opt/lsd_slam/licences; \

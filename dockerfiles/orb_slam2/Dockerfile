@@ -5,6 +5,8 @@
 # Programs: Examples/Monocular/mono_tum and Examples/RGB-D/rgbd_tum (runners/orb_slam2).
 # Fixes for gcc 12 / OpenCV 4.6: patches/ORB_SLAM2/*.patch (one fix each, header says why) and
 # the scripted edits below, each followed by a grep that fails the build if it did not happen.
+# example-patches/ORB_SLAM2/*.patch change only the examples (each frame's tracking time written
+# to FrameTimes.txt) and apply after the library build.
 
 FROM evalctl/base:bookworm AS build
 # evalctl-include: cv-dev.dockerfile
@@ -68,6 +70,20 @@ RUN set -eu; \
     make -C Thirdparty/g2o/build -j"$(nproc)"; \
     cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="${EVALCTL_CXXFLAGS}" \
       -DCMAKE_SHARED_LINKER_FLAGS=-Wl,--as-needed -DCMAKE_EXE_LINKER_FLAGS=-Wl,--as-needed; \
+    make -C build -j"$(nproc)" mono_tum rgbd_tum
+
+# Patches that touch only the examples: example-patches/ORB_SLAM2/*.patch (each header says what
+# and why; the same rules as patches/), applied after the library is built, so editing one
+# rebuilds the two examples alone.
+COPY example-patches/ /build/example-patches/
+RUN set -eu; \
+    for p in /build/example-patches/ORB_SLAM2/*.patch; do \
+      [ -e "$p" ] || continue; \
+      echo "evalctl: applying $p to src/ORB_SLAM2"; \
+      patch -p1 --forward --fuzz=0 --batch --no-backup-if-mismatch < "$p" \
+        || { echo "evalctl: patch $p does not apply to src/ORB_SLAM2: fix or remove it" >&2; exit 1; }; \
+    done; \
+    grep -q 'FrameTimes.txt' Examples/Monocular/mono_tum.cc; grep -q 'FrameTimes.txt' Examples/RGB-D/rgbd_tum.cc; \
     make -C build -j"$(nproc)" mono_tum rgbd_tum
 ENV EVALCTL_INSTALL=/opt/orb_slam
 RUN set -eu; \

@@ -267,6 +267,69 @@ def write_tracking(out: str, report: dict):
     write_atomic(os.path.join(out, "extra", "tracking.json"), json.dumps(report, sort_keys=True) + "\n")
 
 
+FRAME_TIMES = os.path.join("extra", "frame_times.txt")
+
+
+def parse_frame_times(text: str, stamps, tol: float = 1e-3):
+    """Rows (stamp, seconds) of an algorithm's per-frame timing file ("t seconds" per line, as the
+    images' mains write it), each t snapped to the frame stamp it belongs to (within tol), in the
+    file's order (the order the frames were fed); and the number of lines skipped: malformed, not
+    finite, negative, no such frame, a frame seen before, and a last line without its newline
+    (the algorithm was stopped while writing it). Blank and '#' lines are ignored."""
+    lines = text.split("\n")
+    # The text after the last newline is a line still being written (or nothing).
+    complete, partial = lines[:-1], lines[-1]
+    rows, seen = [], set()
+    skipped = 1 if partial.strip() else 0
+    for line in complete:
+        s = line.strip()
+        if not s or s.startswith("#"):
+            continue
+        f = s.split()
+        try:
+            if len(f) != 2:
+                raise ValueError
+            t, sec = float(f[0]), float(f[1])
+            if not (math.isfinite(t) and math.isfinite(sec)) or sec < 0:
+                raise ValueError
+        except ValueError:
+            skipped += 1
+            continue
+        frame = snap_to_frames(t, stamps, tol)
+        if frame is None or frame in seen:
+            skipped += 1
+            continue
+        seen.add(frame)
+        rows.append((frame, sec))
+    return rows, skipped
+
+
+def format_frame_times(stamps_and_seconds, paced: bool) -> str:
+    """The text of extra/frame_times.txt (docs/runner-api.md): '#' comment lines, exactly one
+    `# paced: yes|no` line, then "<frame stamp> <seconds the algorithm spent on it>" per frame
+    processed, in feed order. A non-finite stamp or a non-finite or negative time is refused
+    (ValueError): the file holds only measurements."""
+    out = [
+        "# evalctl frame times: <frame timestamp from rgb.txt> <seconds the algorithm spent on the frame>,\n",
+        "# one line per frame the algorithm processed, in the order it was fed\n",
+        f"# paced: {'yes' if paced else 'no'}\n",
+    ]
+    for t, sec in stamps_and_seconds:
+        t, sec = float(t), float(sec)
+        if not math.isfinite(t) or not math.isfinite(sec) or sec < 0:
+            raise ValueError(f"frame time {t!r} {sec!r}: need a finite stamp and finite seconds ≥ 0")
+        # repr: the shortest text that reads back as the same double, as rgb.txt gave it.
+        out.append(f"{t!r} {sec:.9f}\n")
+    return "".join(out)
+
+
+def write_frame_times(path: str, stamps_and_seconds, paced: bool):
+    """Write extra/frame_times.txt (atomic: a runner stopped by the ladder leaves the old file or
+    the whole new one) from (stamp, seconds) pairs in feed order; `paced`: whether the frames were
+    fed at the sequence's rate."""
+    write_atomic(path, format_frame_times(stamps_and_seconds, paced))
+
+
 def remove_links(folder: str) -> int:
     """Remove every symlink under `folder` (links into the container's /data are dangling on
     the host: copying a results tree would fail on them). Returns how many went."""
@@ -284,17 +347,25 @@ def run_forwarding_signals(argv, cwd=None, env=None) -> int:
     """Run argv (no shell) as a child; SIGINT/SIGTERM to the runner are passed
     on, so the ladder reaches the algorithm and the runner can still convert
     what it saved. Returns the child's status (128 + n for signal n)."""
-    child = subprocess.Popen(argv, cwd=cwd, env=env)
+    # The handlers are in place before the child starts: a signal in between is held and passed
+    # on once it runs, so it never ends the runner before it converted anything.
+    child, held = [], []
 
     def forward(sig, _frame):
+        if not child:
+            held.append(sig)
+            return
         try:
-            child.send_signal(sig)
+            child[0].send_signal(sig)
         except ProcessLookupError:
             pass
 
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        rc = child.wait()
+        child.append(subprocess.Popen(argv, cwd=cwd, env=env))
+        for sig in held:
+            child[0].send_signal(sig)
+        rc = child[0].wait()
     finally:
         for s, h in old.items():
             signal.signal(s, h)

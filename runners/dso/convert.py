@@ -35,7 +35,9 @@ Outputs of dso_run in work/: trajectory.txt (every tracked frame's camera-to-wor
 published it after tracking the frame, TUM, the frame's own timestamp) → poses.txt; result.txt
 (DSO's printResult: the keyframes' final optimised poses) → keyframes.txt; status.txt ("key
 value": frames, fed, initialised, lost, first_lost_frame, resets, tracked) → tracking.json (the
-reason when DSO never initialised or lost tracking).
+reason when DSO never initialised or lost tracking); frame_times.txt ("stamp seconds" per frame
+fed: the time DSO's addActiveFrame took for it, flushed per line; unpaced: `# paced: no`) →
+extra/frame_times.txt.
 """
 
 from __future__ import annotations
@@ -45,7 +47,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-from evalctl_runner import RunnerError, format_tum, parse_tum_trajectory, read_frame_list  # noqa: E402
+from evalctl_runner import (  # noqa: E402
+    RunnerError, format_tum, parse_frame_times, parse_tum_trajectory, read_frame_list,
+)
 
 DRIVER = os.environ.get("DSO_RUN", "/opt/dso/bin/dso_run")
 # parameter → (dso_run option, kind); absent = DSO's default (mode: 1, no photometric calibration).
@@ -60,6 +64,8 @@ OPTIONS = {
 }
 # Frame stamps in dso_run's trajectory have 9 decimals; DSO's printResult writes 15 digits.
 STAMP_TOL = 1e-4
+# dso_run feeds every frame as soon as the previous one is tracked and mapped (linearizeOperation).
+PACED = False
 
 
 def _num(x: float) -> str:
@@ -115,7 +121,7 @@ def _option(key: str, kind: str, v) -> str:
 
 def prepare(seq: str, calib: str, cal: dict, params: dict, work: str) -> dict:
     """Writes work/camera.txt; returns {"argv", "stamps", "camera", "trajectory", "keyframes",
-    "status"}."""
+    "status", "frame_times"}."""
     frames = read_frame_list(os.path.join(seq, "rgb.txt"))
     if not frames:
         raise RunnerError(f"{seq}/rgb.txt lists no frames")
@@ -138,13 +144,18 @@ def prepare(seq: str, calib: str, cal: dict, params: dict, work: str) -> dict:
         f.write(text)
     return {"argv": [DRIVER, seq, camera, work] + opts, "stamps": [t for t, _ in frames], "camera": camera,
             "trajectory": os.path.join(work, "trajectory.txt"), "keyframes": os.path.join(work, "result.txt"),
-            "status": os.path.join(work, "status.txt")}
+            "status": os.path.join(work, "status.txt"), "frame_times": os.path.join(work, "frame_times.txt")}
 
 
 def convert(text: str, stamps: list[float]):
     """A TUM file of dso_run (trajectory.txt or result.txt) → (poses text, lines skipped)."""
     rows, skipped = parse_tum_trajectory(text, stamps, tol=STAMP_TOL)
     return format_tum(rows), skipped
+
+
+def frame_times(text: str, stamps: list[float]):
+    """dso_run's frame_times.txt → (rows (stamp, seconds) in feed order, lines skipped)."""
+    return parse_frame_times(text, stamps, tol=STAMP_TOL)
 
 
 def read_status(text: str) -> dict:

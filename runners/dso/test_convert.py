@@ -11,6 +11,7 @@ sys.path.insert(0, os.path.join(HERE, "..", "common"))
 
 import convert  # noqa: E402
 from evalctl_runner import RunnerError  # noqa: E402
+from stand_in import run_and_stop, write_stand_in  # noqa: E402
 
 # TUM fr1's published calibration (datasets.yaml).
 CAL = {"width": 640, "height": 480, "fx": 517.306408, "fy": 516.469215, "cx": 318.643040, "cy": 255.313989,
@@ -157,10 +158,13 @@ def test_run_with_a_stand_in_driver(d, stamps):
     for lost in (0, 1):
         fake = os.path.join(d, f"fake_dso_run_{lost}")
         traj = "".join(f"{t:.6f} {i} 0 0 0 0 0 1\\n" for i, t in enumerate(stamps[: 3 - lost]))
+        # A lost run stops feeding at the lost frame: 3 frames timed, else all 4.
+        times = "".join(f"{t:.9f} {0.02 * (i + 1):.9f}\\n" for i, t in enumerate(stamps[: 4 - lost]))
         with open(fake, "w") as f:
             f.write("#!/bin/sh\n# dso_run SEQ CAMERA WORK [opts]\n"
                     f"printf '{traj}' > \"$3/trajectory.txt\"\n"
-                    f"printf 'frames 4\\nfed 4\\ninitialised 1\\nlost {lost}\\nfirst_lost_frame {2 if lost else -1}\\n"
+                    f"printf '{times}' > \"$3/frame_times.txt\"\n"
+                    f"printf 'frames 4\\nfed {4 - lost}\\ninitialised 1\\nlost {lost}\\nfirst_lost_frame {2 if lost else -1}\\n"
                     f"resets 0\\ntracked {3 - lost}\\n' > \"$3/status.txt\"\n")
         os.chmod(fake, 0o755)
         out = os.path.join(d, f"out{lost}")
@@ -175,6 +179,38 @@ def test_run_with_a_stand_in_driver(d, stamps):
             rep = json.load(f)
         check(rep["frames"] == 4 and rep["tracked_frames"] == 3 - lost, rep)
         check(("reason" in rep) == bool(lost), rep)
+        paced, lines = frame_time_lines(os.path.join(out, "extra", "frame_times.txt"))
+        check(paced == ["# paced: no"], paced)
+        check([(float(a), float(b)) for a, b in lines] == [(t, 0.02 * (i + 1)) for i, t in enumerate(stamps[: 4 - lost])],
+              lines)
+    # Stopped by the ladder's SIGTERM after two frames (dso_run writes each frame's time as it
+    # goes): the runner passes the signal on, and extra/frame_times.txt holds those two.
+    ready = os.path.join(d, "dso_ready")
+    two = "".join(f"{t:.9f} 0.125\\n" for t in stamps[:2])
+    stopped = write_stand_in(os.path.join(d, "dso_run_stopped"), f"printf '{two}' > \"$3/frame_times.txt\"", ready)
+    out = os.path.join(d, "out_stopped")
+    rc, log = run_and_stop([sys.executable, os.path.join(HERE, "run"), seq, calib, out], ready,
+                           env=dict(os.environ, DSO_RUN=stopped))
+    check(rc == 128 + 15, f"status {rc}: {log}")
+    paced, lines = frame_time_lines(os.path.join(out, "extra", "frame_times.txt"))
+    check(paced == ["# paced: no"] and lines == [[f"{t!r}", "0.125000000"] for t in stamps[:2]], (lines, log))
+
+
+def frame_time_lines(path):
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    return ([l for l in text.splitlines() if l.startswith("# paced:")],
+            [l.split() for l in text.splitlines() if l.strip() and not l.startswith("#")])
+
+
+def test_frame_times(stamps):
+    # dso_run's frame_times.txt: 9-decimal stamps in feed order; a line cut off by a kill and
+    # lines of no frame are skipped.
+    text = (f"{stamps[0]:.9f} 0.3\n{stamps[2]:.9f} 0.01\n{stamps[1]:.9f} 0.02\n"
+            "123.000000000 0.1\n" f"{stamps[3]:.9f} 0.0")
+    rows, skipped = convert.frame_times(text, stamps)
+    check(rows == [(stamps[0], 0.3), (stamps[2], 0.01), (stamps[1], 0.02)] and skipped == 2, (rows, skipped))
+    check(convert.PACED is False, "dso_run feeds frames unpaced")
 
 
 if __name__ == "__main__":
@@ -182,5 +218,6 @@ if __name__ == "__main__":
     with tempfile.TemporaryDirectory() as d:
         s = test_inputs(d)
         test_tracking(s, test_output(s))
+        test_frame_times(s)
         test_run_with_a_stand_in_driver(d, s)
-    print("dso conversion: 5 tests passed")
+    print("dso conversion: 6 tests passed")

@@ -24,6 +24,11 @@ CameraTrajectory when present, else the keyframes (an ORB-SLAM3 v1.0 build, or
 a run stopped before the all-frame file was written); keyframes.txt =
 KeyFrameTrajectory.
 
+Frame times: both examples time each TrackMonocular / TrackRGBD call (their vTimesTrack) and, with
+the image's example patch (dockerfiles/orb_slam2/example-patches), write it per frame to
+`FrameTimes.txt` ("timestamp seconds", 6-decimal stamps, flushed per line) → extra/frame_times.txt.
+They pace the frames at the sequence's rate (usleep to the next frame's timestamp): `# paced: yes`.
+
 Vocabulary: $ORB_SLAM_VOCABULARY, which the image sets to the ORB vocabulary
 evalctl caches on the host (the official ORBvoc.txt, else a trained one). Timestamps are snapped back to the frame
 stamps of rgb.txt (DESIGN.md: poses carry the frame's timestamp); malformed
@@ -37,11 +42,14 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 from evalctl_runner import (  # noqa: E402
-    RunnerError, associate, format_tum, parse_tum_trajectory, read_frame_list, tracking_report,
+    RunnerError, associate, format_tum, parse_frame_times, parse_tum_trajectory, read_frame_list,
+    tracking_report,
 )
 
 INSTALL = os.environ.get("ORB_SLAM_ROOT", "/opt/orb_slam")
 VOCABULARY = os.environ.get("ORB_SLAM_VOCABULARY", os.path.join(INSTALL, "Vocabulary", "ORBvoc.txt"))
+# The examples sleep until the next frame's timestamp (mono_tum.cc, rgbd_tum.cc).
+PACED = True
 
 
 def settings_yaml(cal: dict, params: dict, sensor: str, variant: str = "orb_slam2") -> str:
@@ -161,3 +169,14 @@ def tracking(res: dict, stamps: list[float]) -> dict:
             rep.pop(k, None)
         rep["reason"] = "only the keyframe trajectory was saved"
     return rep
+
+
+def frame_times(work: str, fed: list[float]):
+    """(rows, skipped) of the examples' FrameTimes.txt: (frame stamp, seconds in TrackMonocular /
+    TrackRGBD) per frame fed, in feed order; None when the example wrote no such file (an image
+    without the example patch, or it died before its first frame)."""
+    p = os.path.join(work, "FrameTimes.txt")
+    if not os.path.isfile(p):
+        return None
+    with open(p, encoding="utf-8", errors="replace") as f:
+        return parse_frame_times(f.read(), fed)

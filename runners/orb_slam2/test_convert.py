@@ -7,6 +7,7 @@ right; given ORB-SLAM2's native trajectory files, poses.txt is right.
 
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 
@@ -16,6 +17,7 @@ sys.path.insert(0, os.path.join(HERE, "..", "common"))
 
 import convert  # noqa: E402
 from evalctl_runner import RunnerError, read_calibration, remove_links  # noqa: E402
+from stand_in import run_and_stop, write_stand_in  # noqa: E402
 
 CAL = """# evalctl canonical calibration (schema 1)
 schema: 1
@@ -211,6 +213,62 @@ def test_links_removed(root):
     check(left == ["w", "w/settings.yaml", "w/sub"], left)
 
 
+def frame_time_rows(out):
+    with open(os.path.join(out, "extra", "frame_times.txt"), encoding="utf-8") as f:
+        text = f.read()
+    paced = [l for l in text.splitlines() if l.startswith("# paced:")]
+    return paced, [tuple(float(x) for x in l.split()) for l in text.splitlines() if l.strip() and not l.startswith("#")]
+
+
+def test_frame_times(root):
+    seq = sequence(root)
+    stamps = [t for t, _ in convert.read_frame_list(os.path.join(seq, "rgb.txt"))]
+    # FrameTimes.txt as the patched examples write it: 6-decimal stamps, 9-decimal seconds.
+    work = os.path.join(root, "w")
+    os.makedirs(work)
+    check(convert.frame_times(work, stamps) is None, "no FrameTimes.txt: no frame times")
+    with open(os.path.join(work, "FrameTimes.txt"), "w") as f:
+        f.write("".join(f"{t:.6f} {0.015 + i / 1000:.9f}\n" for i, t in enumerate(stamps[:4])) + f"{stamps[4]:.6f} 0.0")
+    rows, skipped = convert.frame_times(work, stamps)
+    check(rows == [(t, 0.015 + i / 1000) for i, t in enumerate(stamps[:4])] and skipped == 1, (rows, skipped))
+    check(convert.PACED is True, "the examples pace frames at the sequence's rate")
+
+    # The runner with stand-ins for mono_tum and rgbd_tum (ORB_SLAM_ROOT; argv: VOCABULARY
+    # SETTINGS WORK [ASSOCIATIONS], run in WORK), to their end and stopped by the ladder's SIGTERM.
+    install = os.path.join(root, "install")
+    for sub in ("Monocular", "RGB-D"):
+        os.makedirs(os.path.join(install, "Examples", sub))
+    lines = "".join(f"{t:.6f} {0.02 + i / 100:.9f}\\n" for i, t in enumerate(stamps))
+    write_stand_in(os.path.join(install, "Examples", "Monocular", "mono_tum"),
+                   f"printf '{lines}' > FrameTimes.txt\n: > KeyFrameTrajectory.txt")
+    # rgbd_tum gets the associated frames only: frame 2 has no depth image here.
+    depth = os.path.join(seq, "depth.txt")
+    with open(depth) as f:
+        kept = [l for i, l in enumerate(f.read().splitlines(True)) if i != 2]
+    with open(depth, "w") as f:
+        f.writelines(kept)
+    fed = [t for i, t in enumerate(stamps) if i != 2]
+    ready = os.path.join(root, "rgbd_ready")
+    two = "".join(f"{t:.6f} 0.05\\n" for t in fed[:2])
+    write_stand_in(os.path.join(install, "Examples", "RGB-D", "rgbd_tum"), f"printf '{two}' > FrameTimes.txt", ready)
+    env = dict(os.environ, ORB_SLAM_ROOT=install, ORB_SLAM_VOCABULARY=os.path.join(root, "ORBvoc.txt"))
+    calib = os.path.join(seq, "calibration.yaml")
+    run = [sys.executable, os.path.join(HERE, "run"), seq, calib]
+    out = os.path.join(root, "out_mono")
+    r = subprocess.run(run + [out], env=env, capture_output=True, text=True)
+    check(r.returncode == 0, f"run exited {r.returncode}: {r.stdout} {r.stderr}")
+    paced, rows = frame_time_rows(out)
+    check(paced == ["# paced: yes"] and rows == [(t, 0.02 + i / 100) for i, t in enumerate(stamps)], (paced, rows))
+    params = os.path.join(root, "rgbd.yaml")
+    with open(params, "w") as f:
+        f.write("sensor: rgbd\n")
+    out = os.path.join(root, "out_rgbd")
+    rc, log = run_and_stop(run + [out, params], ready, env=env)
+    check(rc == 128 + 15, f"status {rc}: {log}")
+    paced, rows = frame_time_rows(out)
+    check(paced == ["# paced: yes"] and rows == [(t, 0.05) for t in fed[:2]], (paced, rows, log))
+
+
 if __name__ == "__main__":
     with tempfile.TemporaryDirectory() as d:
         stamps, work = test_mono(d)
@@ -218,4 +276,5 @@ if __name__ == "__main__":
         test_rgbd_and_orb_slam3(os.path.join(d, "b"))
         test_kitti_width()
         test_links_removed(os.path.join(d, "links"))
-    print("orb_slam2 conversion: 5 tests passed")
+        test_frame_times(os.path.join(d, "times"))
+    print("orb_slam2 conversion: 6 tests passed")

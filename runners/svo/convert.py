@@ -17,6 +17,13 @@ n_matches n_inliers n_obs_prev n_keyframes", header lines "# key value" with
 SVO's thresholds), read by `tracking()`. SVO's trace files (built with -DSVO_TRACE) go
 to `work` too (Config::traceDir).
 
+Frame times: SVO's own, from its trace `work/svo.csv` (vikit's PerformanceMonitor: a header of
+column names, then one row per frame SVO processed, written at the end of that frame): the
+`tot_time` timer (seconds, from the start of addImage's processing to its end; image reading
+excluded) and the `timestamp` log (the frame's stamp, 15 decimals) → extra/frame_times.txt. A
+frame SVO skipped while paused (after a failed initialisation, before it restarts) has no row:
+SVO did not process it. svo_run feeds frames as fast as SVO takes them: `# paced: no`.
+
 Parameters: max_n_kfs, grid_size — only when given are they passed; otherwise
 SVO keeps the defaults it was compiled with (svo/src/config.cpp, non-ROS: grid_size
 25, max_n_kfs 0 = keyframes are never removed; SVO applies a limit only above 2).
@@ -29,6 +36,7 @@ keyframes it removes are what relocalisation aligns to (a limit of 3 tracked 119
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 
@@ -45,10 +53,13 @@ THRESHOLDS = {"max_fts": 120, "quality_min_fts": 50, "quality_max_drop_fts": 40,
 STAGES = ("STAGE_PAUSED", "STAGE_FIRST_FRAME", "STAGE_SECOND_FRAME", "STAGE_DEFAULT_FRAME", "STAGE_RELOCALIZING")
 QUALITIES = ("TRACKING_INSUFFICIENT", "TRACKING_BAD", "TRACKING_GOOD")
 MAX_TEXT = 200
+# svo_run feeds every frame as soon as SVO returns from the previous one.
+PACED = False
 
 
 def prepare(seq: str, calib: str, params: dict, work: str) -> dict:
-    """{"argv": [...], "stamps": [...], "trajectory": path, "stages": path}."""
+    """{"argv": [...], "stamps": [...], "trajectory": path, "stages": path, "trace": path (SVO's
+    svo.csv)}."""
     os.makedirs(work, exist_ok=True)
     frames = read_frame_list(os.path.join(seq, "rgb.txt"))
     if not frames:
@@ -69,6 +80,7 @@ def prepare(seq: str, calib: str, params: dict, work: str) -> dict:
         "stamps": [t for t, _ in frames],
         "trajectory": os.path.join(work, "trajectory.txt"),
         "stages": os.path.join(work, "stages.txt"),
+        "trace": os.path.join(work, "svo.csv"),
     }
 
 
@@ -76,6 +88,44 @@ def convert(text: str, stamps: list[float]):
     """svo_run's trajectory → (poses text, lines skipped). Its stamps have 9 decimals."""
     rows, skipped = parse_tum_trajectory(text, stamps, tol=1e-6)
     return format_tum(rows), skipped
+
+
+def trace_frame_times(text: str, stamps: list[float]):
+    """SVO's svo.csv → (rows (frame stamp, tot_time seconds) in the order SVO processed them,
+    rows skipped). The first line names the columns (vikit writes them sorted by name; found by
+    name here). Skipped: a row with another number of fields, a field that is not a number, a
+    non-finite or negative time, a stamp of no frame (within 1e-6 s) or of a frame seen before,
+    and a last row without its newline (SVO stopped while writing it)."""
+    lines = text.split("\n")
+    if len(lines) < 2:
+        return [], 0
+    names = [c.strip() for c in lines[0].split(",")]
+    if "tot_time" not in names or "timestamp" not in names:
+        return [], 0
+    it, ts = names.index("tot_time"), names.index("timestamp")
+    body, partial = lines[1:-1], lines[-1]
+    rows, seen = [], set()
+    skipped = 1 if partial.strip() else 0
+    for line in body:
+        if not line.strip():
+            continue
+        f = line.split(",")
+        try:
+            if len(f) != len(names):
+                raise ValueError
+            sec, t = float(f[it]), float(f[ts])
+            if not (math.isfinite(sec) and math.isfinite(t)) or sec < 0:
+                raise ValueError
+        except ValueError:
+            skipped += 1
+            continue
+        frame = snap_to_frames(t, stamps, 1e-6)
+        if frame is None or frame in seen:
+            skipped += 1
+            continue
+        seen.add(frame)
+        rows.append((frame, sec))
+    return rows, skipped
 
 
 def parse_stages(text: str, stamps: list[float]):

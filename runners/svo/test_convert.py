@@ -2,6 +2,7 @@
 """Conversion tests of the SVO runner, without SVO (run by tests/docker.rs)."""
 
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -11,6 +12,15 @@ sys.path.insert(0, os.path.join(HERE, "..", "common"))
 
 import convert  # noqa: E402
 from evalctl_runner import RunnerError  # noqa: E402
+from stand_in import run_and_stop, write_stand_in  # noqa: E402
+
+# SVO's trace columns (frame_handler_base.cpp addTimer / addLog), in the order vikit's
+# PerformanceMonitor writes them: its std::map sorts timers and logs by name, timers first.
+TIMERS = sorted(["pyramid_creation", "sparse_img_align", "reproject", "reproject_kfs", "reproject_candidates",
+                 "feature_align", "pose_optimizer", "point_optimizer", "local_ba", "tot_time"])
+LOGS = sorted(["timestamp", "img_align_n_tracked", "repr_n_mps", "repr_n_new_references", "sfba_thresh",
+               "sfba_error_init", "sfba_error_final", "sfba_n_edges_final", "loba_n_erredges_init",
+               "loba_n_erredges_fin", "loba_err_init", "loba_err_fin", "n_candidates", "dropout"])
 
 
 def check(cond, msg):
@@ -176,8 +186,72 @@ def test_tracking():
     check(len(rep["reason"]) == 200 and rep["reason"].startswith("pose optimisation kept 5 of 1000"), rep)
 
 
+def svo_csv(frames):
+    """svo.csv as vikit writes it: the header, then per (stamp, tot_time) a row of every timer
+    and log with 15 decimals (a timer that did not run is 0, a log not set -1)."""
+    out = [",".join(TIMERS + LOGS)]
+    for t, tot in frames:
+        vals = [tot if n == "tot_time" else (0.25 * tot if n == "sparse_img_align" else 0.0) for n in TIMERS]
+        vals += [t if n == "timestamp" else (-1.0 if n != "dropout" else 2.0) for n in LOGS]
+        out.append(",".join(f"{v:.15f}" for v in vals))
+    return "\n".join(out) + "\n"
+
+
+def test_frame_times(d, stamps):
+    # Frame 1 has no row (SVO paused after a failed initialisation: not processed).
+    text = svo_csv([(stamps[0], 0.0043), (stamps[2], 0.0152)])
+    rows, skipped = convert.trace_frame_times(text, stamps)
+    check(rows == [(stamps[0], 0.0043), (stamps[2], 0.0152)] and skipped == 0, (rows, skipped))
+    check(convert.PACED is False, "svo_run feeds frames unpaced")
+    # A row cut off by a kill, a row of too few fields, a negative time, a stamp of no frame,
+    # a repeated frame: skipped. Columns are found by name.
+    bad = svo_csv([(stamps[0], 0.004), (stamps[0], 0.5), (stamps[1], -0.1), (99.0, 0.1)])
+    bad += "0.1,0.2\n" + svo_csv([(stamps[2], 0.01)]).splitlines()[1][:40]
+    rows, skipped = convert.trace_frame_times(bad, stamps)
+    check(rows == [(stamps[0], 0.004)] and skipped == 5, (rows, skipped))
+    swapped = svo_csv([(stamps[1], 0.02)]).splitlines()
+    names, vals = swapped[0].split(","), swapped[1].split(",")
+    order = list(reversed(range(len(names))))
+    text = ",".join(names[i] for i in order) + "\n" + ",".join(vals[i] for i in order) + "\n"
+    check(convert.trace_frame_times(text, stamps) == ([(stamps[1], 0.02)], 0), "columns by name")
+    check(convert.trace_frame_times("", stamps) == ([], 0), "no trace")
+    check(convert.trace_frame_times("a,b\n1,2\n", stamps) == ([], 0), "a trace without tot_time")
+
+    # The runner with a stand-in for svo_run (argv: SEQ CALIB WORK): run to its end, and stopped
+    # by the ladder's SIGTERM (SVO's trace holds the rows written so far).
+    seq = os.path.join(d, "seq")
+    calib = os.path.join(d, "calibration.yaml")
+    with open(calib, "w") as f:
+        f.write("width: 752\nheight: 480\nfx: 458.654\nfy: 457.296\ncx: 367.215\ncy: 248.375\n"
+                "k1: -0.28340811\nk2: 0.07395907\np1: 0.00019359\np2: 1.76187114e-05\nk3: 0.0\nfps: 20.0\n")
+    trace = svo_csv([(stamps[0], 0.004), (stamps[2], 0.016)]).replace("\n", "\\n")
+    done = write_stand_in(os.path.join(d, "svo_run_done"), f"printf '{trace}' > \"$3/svo.csv\"")
+    out = os.path.join(d, "out_done")
+    r = subprocess.run([sys.executable, os.path.join(HERE, "run"), seq, calib, out],
+                       env=dict(os.environ, SVO_RUN=done), capture_output=True, text=True)
+    check(r.returncode == 0, f"run exited {r.returncode}: {r.stdout} {r.stderr}")
+    with open(os.path.join(out, "extra", "frame_times.txt"), encoding="utf-8") as f:
+        text = f.read()
+    lines = [l.split() for l in text.splitlines() if l.strip() and not l.startswith("#")]
+    check([l for l in text.splitlines() if l.startswith("# paced:")] == ["# paced: no"], text)
+    check([(float(a), float(b)) for a, b in lines] == [(stamps[0], 0.004), (stamps[2], 0.016)], lines)
+
+    ready = os.path.join(d, "svo_ready")
+    one = svo_csv([(stamps[0], 0.007)]).replace("\n", "\\n")
+    stopped = write_stand_in(os.path.join(d, "svo_run_stopped"), f"printf '{one}' > \"$3/svo.csv\"", ready)
+    out = os.path.join(d, "out_stopped")
+    rc, log = run_and_stop([sys.executable, os.path.join(HERE, "run"), seq, calib, out], ready,
+                           env=dict(os.environ, SVO_RUN=stopped))
+    check(rc == 128 + 15, f"status {rc}: {log}")
+    with open(os.path.join(out, "extra", "frame_times.txt"), encoding="utf-8") as f:
+        lines = [l.split() for l in f.read().splitlines() if l.strip() and not l.startswith("#")]
+    check([(float(a), float(b)) for a, b in lines] == [(stamps[0], 0.007)], (lines, log))
+
+
 if __name__ == "__main__":
     with tempfile.TemporaryDirectory() as d:
-        test_output(test_inputs(d))
+        stamps = test_inputs(d)
+        test_output(stamps)
+        test_frame_times(d, stamps)
     test_tracking()
-    print("svo conversion: 3 tests passed")
+    print("svo conversion: 4 tests passed")

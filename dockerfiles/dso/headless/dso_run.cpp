@@ -34,7 +34,10 @@
 //   appear) as TUM lines with the frame's timestamp from rgb.txt, sorted; the frame at which DSO
 //   declared itself lost gets none. result.txt — FullSystem::printResult (the keyframes' final,
 //   optimised poses; stamps from rgb.txt too). status.txt — "key value" lines: frames, fed,
-//   initialised, lost, first_lost_frame, resets, tracked.
+//   initialised, lost, first_lost_frame, resets, tracked. frame_times.txt — "stamp seconds" per
+//   frame fed: the time addActiveFrame took for it (steady clock; with linearizeOperation that is
+//   the frame's tracking and mapping; reading and undistorting the image excluded), written and
+//   flushed after each frame, so a run stopped by a signal keeps the frames it processed.
 // SIGINT/SIGTERM stop the loop between frames; mapping is finished and everything is written.
 // Exit 0 ok (also when DSO did not initialise or got lost: status.txt says so), 2 bad input.
 
@@ -52,6 +55,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -256,6 +260,9 @@ int main(int argc, char** argv) {
   fs->linearizeOperation = true;
   fs->outputWrapper.push_back(recorder);
 
+  std::ofstream times((work + "/frame_times.txt").c_str());
+  if (!times) return fail("cannot write into " + work);
+  times << std::fixed;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   size_t fed = 0;
@@ -270,7 +277,10 @@ int main(int argc, char** argv) {
     }
     dso::ImageAndExposure* img = undistort->undistort<unsigned char>(raw, 1.0f, frames[i].first);
     delete raw;
+    const auto t0 = std::chrono::steady_clock::now();
     fs->addActiveFrame(img, static_cast<int>(i));
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    times << std::setprecision(9) << frames[i].first << " " << spent << std::endl;
     delete img;
     ++fed;
 

@@ -13,6 +13,11 @@
 //   cv::getOptimalNewCameraMatrix (alpha 0: only valid pixels), which is the K LSD-SLAM gets;
 // - randomInit on frame 0, then trackFrame(image, i, blockUntilMapped = true, t_i) for every
 //   other frame: blocking, so a run is reproducible and independent of the machine's speed;
+//   frames are fed as fast as LSD-SLAM takes them (unpaced);
+// - times each of those calls (steady clock around the call that hands LSD-SLAM the frame, so
+//   with blockUntilMapped the mapping of that frame too; reading and undistorting the image
+//   excluded): output_dir/frame_times.txt, one line "stamp seconds" per frame fed, flushed per
+//   line, so a run stopped by the signal ladder keeps the frames it processed;
 // - finalize() (final constraint search and optimisation), then getAllPoses(): every frame's
 //   camera-to-world pose, sorted by frame id, as TUM lines with the frame's real timestamp in
 //   output_dir/trajectory.txt (rotation from rotationMatrix(), translation as is: the Sim(3)
@@ -46,6 +51,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -182,6 +188,9 @@ int main(int argc, char** argv) {
   lsd_slam::SlamSystem* system = make_system<lsd_slam::SlamSystem>(out_size.width, out_size.height, Kf, 0);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::ofstream times((out + "/frame_times.txt").c_str());
+  if (!times) return fail("cannot write into " + out);
+  times << std::fixed;
   cv::Mat undist(out_size, CV_8UC1);
   size_t fed = 0;
   for (size_t i = 0; i < frames.size() && !g_stop; ++i) {
@@ -191,10 +200,13 @@ int main(int argc, char** argv) {
     if (img.size() != in_size) return fail(path + ": size differs from calibration.yaml");
     cv::remap(img, undist, map1, map2, cv::INTER_LINEAR);
     if (!undist.isContinuous()) undist = undist.clone();
+    const auto t0 = std::chrono::steady_clock::now();
     if (i == 0)
       system->randomInit(undist.data, frames[i].first, 0);
     else
       system->trackFrame(undist.data, static_cast<unsigned int>(i), true, frames[i].first);
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    times << std::setprecision(9) << frames[i].first << " " << spent << std::endl;
     ++fed;
   }
   system->finalize();
