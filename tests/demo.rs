@@ -27,8 +27,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use sha2::{Digest, Sha256};
 
 use crate::support::http_server;
-use http_server::{Resource, Server};
 use crate::support::results as results_fixture;
+use http_server::{Resource, Server};
 
 static HEAVY: Mutex<()> = Mutex::new(());
 

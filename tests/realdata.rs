@@ -21,8 +21,8 @@ use std::process::Command;
 use std::time::Instant;
 
 use crate::support::http_server;
-use http_server::{Resource, Server};
 use crate::support::tum_fixture;
+use http_server::{Resource, Server};
 use tum_fixture::{data_lines, pack_tum_tgz};
 
 const SEQUENCE: &str = "rgbd_dataset_freiburg1_xyz";
