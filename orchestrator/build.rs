@@ -1,13 +1,15 @@
-//! Build-time facts evalctl prints or embeds.
+//! Rebuild evalctl when the files it embeds change (`evalctl::builtin`), and
+//! name the commit it is built from and its features (run.json
+//! `provenance.evalctl_commit`, `evalctl --version`).
 //!
-//! - Rebuild evalctl when the files it embeds change (`evalctl::builtin`):
-//!   `include_dir!` reads the runners and Dockerfiles at compile time, but on
-//!   stable Rust it cannot tell Cargo which files it read; without these lines
-//!   an edited runner would not reach the binary until something else changed.
-//! - `EVALCTL_COMMIT` and `EVALCTL_FEATURES` for `evalctl --version`: the
-//!   commit of the source tree (git, when it is a checkout; else the
-//!   `EVALCTL_COMMIT` of the build's environment, else "unknown") and the
-//!   enabled cargo features.
+//! `include_dir!` reads the runners and Dockerfiles at compile time, but on
+//! stable Rust it cannot tell Cargo which files it read: without these lines
+//! an edited runner would not reach the binary until something else changed.
+//!
+//! The commit is `git rev-parse HEAD` of the checkout, or
+//! `EVALCTL_GIT_COMMIT` (or `EVALCTL_COMMIT`) when set (a packager building
+//! from a tarball); a build without git or outside a checkout has none, and
+//! still builds (`--version` then says `commit unknown`).
 
 use std::path::Path;
 use std::process::Command;
@@ -15,7 +17,7 @@ use std::process::Command;
 fn git(args: &[&str]) -> Option<String> {
     let out = Command::new("git")
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into()))
         .output()
         .ok()?;
     if !out.status.success() {
@@ -34,26 +36,38 @@ fn main() {
     ] {
         println!("cargo:rerun-if-changed={path}");
     }
-
+    println!("cargo:rerun-if-env-changed=EVALCTL_GIT_COMMIT");
     println!("cargo:rerun-if-env-changed=EVALCTL_COMMIT");
-    let commit = std::env::var("EVALCTL_COMMIT")
+    let commit = std::env::var("EVALCTL_GIT_COMMIT")
         .ok()
-        .filter(|c| !c.is_empty())
-        .or_else(|| git(&["rev-parse", "--short=12", "HEAD"]))
-        .unwrap_or_else(|| "unknown".into());
-    println!("cargo:rustc-env=EVALCTL_COMMIT={commit}");
-    // A new commit re-runs this script: HEAD, the branch it names, packed refs.
-    if let Some(git_dir) = git(&["rev-parse", "--absolute-git-dir"]) {
-        let common = git(&["rev-parse", "--path-format=absolute", "--git-common-dir"])
-            .unwrap_or_else(|| git_dir.clone());
-        let mut watch = vec![Path::new(&git_dir).join("HEAD")];
-        if let Some(r) = git(&["symbolic-ref", "-q", "HEAD"]) {
-            watch.push(Path::new(&common).join(r));
+        .or_else(|| std::env::var("EVALCTL_COMMIT").ok())
+        .filter(|c| !c.trim().is_empty())
+        .or_else(|| {
+            let c = git(&["rev-parse", "HEAD"])?;
+            // Rebuild when HEAD moves: HEAD itself, the branch it names, and
+            // packed-refs (where a branch may live instead). Only existing
+            // paths: Cargo reruns every build for a missing one.
+            let mut watch = vec![git(&["rev-parse", "--git-path", "HEAD"])];
+            if let Some(r) = git(&["symbolic-ref", "-q", "HEAD"]) {
+                watch.push(git(&["rev-parse", "--git-path", &r]));
+            }
+            watch.push(git(&["rev-parse", "--git-path", "packed-refs"]));
+            for p in watch.into_iter().flatten() {
+                let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into());
+                let p = Path::new(&dir).join(p);
+                if p.exists() {
+                    println!("cargo:rerun-if-changed={}", p.display());
+                }
+            }
+            c.bytes().all(|b| b.is_ascii_hexdigit()).then_some(c)
+        });
+    match &commit {
+        Some(c) => {
+            println!("cargo:rustc-env=EVALCTL_GIT_COMMIT={}", c.trim());
+            let short: String = c.trim().chars().take(12).collect();
+            println!("cargo:rustc-env=EVALCTL_COMMIT={short}");
         }
-        watch.push(Path::new(&common).join("packed-refs"));
-        for p in watch.iter().filter(|p| p.exists()) {
-            println!("cargo:rerun-if-changed={}", p.display());
-        }
+        None => println!("cargo:rustc-env=EVALCTL_COMMIT=unknown"),
     }
 
     let features: Vec<&str> = [

@@ -1,4 +1,4 @@
-//! End-to-end tests of the adapters added in issue 17 (TUM-VI, ETH3D SLAM,
+//! End-to-end tests of the adapters of TUM-VI, ETH3D SLAM,
 //! Bonn RGB-D Dynamic, 7-Scenes, Replica/NICE-SLAM, TartanAir). Each builds a
 //! small archive in the dataset's native layout (file names, headers, units,
 //! quaternion order and frames as the real dataset has them), serves it from a
@@ -6,8 +6,7 @@
 //! `evalctl fetch` and checks the canonical sequence number by number; and each
 //! has one deliberately wrong layout that must fail naming the expected file.
 
-#[path = "support/http_server.rs"]
-mod http_server;
+use crate::support::http_server;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -13,9 +13,9 @@ radial-tangential model), the input size, "crop" (DSO picks the pinhole K of the
 with only valid pixels), the output size (the input's rounded down to multiples of 16, so DSO's
 pyramid has its levels: 640x480 and 752x480 stay). DSO's RadTan has no k3; a non-zero k3 (TUM fr1,
 fr2: 1.16, 0.92 — 20 px at the left edge of fr1, ~100 px in its corners) goes to dso_run as --k3,
-which reads the same file with DSO's RadTan plus the k3·r⁶ term (measured on the first 150 frames
-of fr1/xyz: without k3, DSO's crop chose fx 371, the initialiser reset twice, 117 frames got a pose
-and the Sim(3) ATE rmse was 60 mm; with it 144 frames, 9 mm). Without distortion: "Pinhole fx
+which reads the same file with DSO's RadTan plus the k3·r⁶ term (without k3, DSO's crop of fr1
+picks a far narrower pinhole, its initialiser resets and fewer frames get a pose: figures in
+docs/benchmarks.md, "Docker images"). Without distortion: "Pinhole fx
 fy cx cy 0" and "none" (no resampling) when the size is kept. DSO would take cx, cy < 1 for its
 relative format: refused.
 
@@ -35,7 +35,9 @@ Outputs of dso_run in work/: trajectory.txt (every tracked frame's camera-to-wor
 published it after tracking the frame, TUM, the frame's own timestamp) → poses.txt; result.txt
 (DSO's printResult: the keyframes' final optimised poses) → keyframes.txt; status.txt ("key
 value": frames, fed, initialised, lost, first_lost_frame, resets, tracked) → tracking.json (the
-reason when DSO never initialised or lost tracking).
+reason when DSO never initialised or lost tracking); frame_times.txt ("stamp seconds" per frame
+fed: the time DSO's addActiveFrame took for it, flushed per line; unpaced: `# paced: no`) →
+extra/frame_times.txt.
 """
 
 from __future__ import annotations
@@ -45,7 +47,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-from evalctl_runner import RunnerError, format_tum, parse_tum_trajectory, read_frame_list  # noqa: E402
+from evalctl_runner import (  # noqa: E402
+    RunnerError, format_tum, parse_frame_times, parse_tum_trajectory, read_frame_list,
+)
 
 DRIVER = os.environ.get("DSO_RUN", "/opt/dso/bin/dso_run")
 # parameter → (dso_run option, kind); absent = DSO's default (mode: 1, no photometric calibration).
@@ -60,6 +64,8 @@ OPTIONS = {
 }
 # Frame stamps in dso_run's trajectory have 9 decimals; DSO's printResult writes 15 digits.
 STAMP_TOL = 1e-4
+# dso_run feeds every frame as soon as the previous one is tracked and mapped (linearizeOperation).
+PACED = False
 
 
 def _num(x: float) -> str:
@@ -115,7 +121,7 @@ def _option(key: str, kind: str, v) -> str:
 
 def prepare(seq: str, calib: str, cal: dict, params: dict, work: str) -> dict:
     """Writes work/camera.txt; returns {"argv", "stamps", "camera", "trajectory", "keyframes",
-    "status"}."""
+    "status", "frame_times"}."""
     frames = read_frame_list(os.path.join(seq, "rgb.txt"))
     if not frames:
         raise RunnerError(f"{seq}/rgb.txt lists no frames")
@@ -138,13 +144,18 @@ def prepare(seq: str, calib: str, cal: dict, params: dict, work: str) -> dict:
         f.write(text)
     return {"argv": [DRIVER, seq, camera, work] + opts, "stamps": [t for t, _ in frames], "camera": camera,
             "trajectory": os.path.join(work, "trajectory.txt"), "keyframes": os.path.join(work, "result.txt"),
-            "status": os.path.join(work, "status.txt")}
+            "status": os.path.join(work, "status.txt"), "frame_times": os.path.join(work, "frame_times.txt")}
 
 
 def convert(text: str, stamps: list[float]):
     """A TUM file of dso_run (trajectory.txt or result.txt) → (poses text, lines skipped)."""
     rows, skipped = parse_tum_trajectory(text, stamps, tol=STAMP_TOL)
     return format_tum(rows), skipped
+
+
+def frame_times(text: str, stamps: list[float]):
+    """dso_run's frame_times.txt → (rows (stamp, seconds) in feed order, lines skipped)."""
+    return parse_frame_times(text, stamps, tol=STAMP_TOL)
 
 
 def read_status(text: str) -> dict:

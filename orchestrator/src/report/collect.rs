@@ -11,6 +11,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::store::resources::Resources;
 use crate::store::{scan, Metrics, RunRecord, RunState};
 
 /// One run as the report sees it.
@@ -36,11 +37,18 @@ pub struct RunRow {
     /// hash. Empty for an unreadable record.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub configuration: String,
+    /// run.json `resources`: what the run cost (absent: not measured).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resources: Option<Resources>,
+    /// run.json `peak_memory_bytes` (records from before `resources` carry
+    /// only this).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_memory_bytes: Option<u64>,
 }
 
 /// Algorithms with runs of more than one configuration in `runs`, per dataset:
 /// (dataset, algorithm, number of configurations). Their report cells merge
-/// those runs, which is rarely what one wants (see README, reports).
+/// those runs, which is rarely what one wants (see docs/results.md).
 pub fn mixed_configurations(runs: &[RunRow]) -> Vec<(String, String, usize)> {
     let mut seen: std::collections::BTreeMap<(&str, &str), std::collections::BTreeSet<&str>> =
         Default::default();
@@ -86,6 +94,8 @@ fn from_record(dir: &Path, rel: &Path, rec: RunRecord) -> RunRow {
             "{}+params:{}",
             rec.spec.build_identity, rec.spec.params_hash
         ),
+        resources: rec.resources.clone(),
+        peak_memory_bytes: rec.peak_memory_bytes,
     };
     if rec.state == RunState::Analysed {
         match Metrics::load(dir) {
@@ -119,6 +129,8 @@ fn unreadable(rel: &Path, error: String) -> RunRow {
         dir: rel.display().to_string(),
         metrics: None,
         configuration: String::new(),
+        resources: None,
+        peak_memory_bytes: None,
     }
 }
 
@@ -139,6 +151,8 @@ mod tests {
             dir: "d".into(),
             metrics: None,
             configuration: configuration.into(),
+            resources: None,
+            peak_memory_bytes: None,
         }
     }
 
