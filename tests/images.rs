@@ -1082,6 +1082,40 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
             1000.0 * max
         );
         assert!(median > 0.0 && median < 1.0, "{algo}: median {median} s");
+        // evalctl read the same file into run.json, beside the run's cost and
+        // the image it ran (docs/runner-api.md "Cost and provenance").
+        let res = &rec["resources"];
+        let lat = &res["latency"];
+        assert_eq!(
+            lat["frames"].as_u64(),
+            Some(times.len() as u64),
+            "{algo}: {res}"
+        );
+        for (k, v) in [("median_s", median), ("p95_s", p95), ("max_s", max)] {
+            let got = lat[k].as_f64().unwrap_or_else(|| panic!("{algo}: {res}"));
+            assert!(
+                (got - v).abs() <= 1e-9 * v.max(1.0),
+                "{algo}: {k} {got} vs {v}"
+            );
+        }
+        assert_eq!(res["paced"].as_bool(), Some(paced), "{algo}: {res}");
+        assert!(
+            res["cpu_s"].as_f64().is_some_and(|c| c > 0.0),
+            "{algo}: {res}"
+        );
+        assert!(
+            res["peak_memory_bytes"]
+                .as_u64()
+                .is_some_and(|b| b > 1 << 20),
+            "{algo}: {res}"
+        );
+        assert!(
+            rec["provenance"]["image"]["id"]
+                .as_str()
+                .is_some_and(|i| i.starts_with("sha256:")),
+            "{algo}: {}",
+            rec["provenance"]
+        );
         let e = latencies
             .entry(algo.clone())
             .or_insert_with(|| (Vec::new(), paced));
