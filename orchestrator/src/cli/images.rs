@@ -98,6 +98,19 @@ pub enum ImagesCommand {
 }
 
 #[cfg(feature = "docker")]
+/// The manifest `images` reads: as every command's, except that a working
+/// directory with a `dockerfiles/` folder of its own is a repository of build
+/// contexts even without an algorithms.yaml (`--algo NAME` builds
+/// `dockerfiles/NAME/`), so the built-in manifest is read only where the
+/// working directory has neither.
+fn images_manifest(manifest: &Path) -> anyhow::Result<PathBuf> {
+    if manifest == Path::new("algorithms.yaml") && Path::new("dockerfiles").is_dir() {
+        return Ok(manifest.to_path_buf());
+    }
+    crate::builtin::algorithms_manifest(manifest)
+}
+
+#[cfg(feature = "docker")]
 fn repo_of(manifest: &Path) -> PathBuf {
     match manifest.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -202,15 +215,8 @@ impl Command {
                 manifest,
                 log_dir,
                 update_lock,
-            } => build(
-                &crate::builtin::algorithms_manifest(&manifest)?,
-                &algo,
-                log_dir,
-                update_lock,
-            ),
-            ImagesCommand::List { manifest, json } => {
-                list(&crate::builtin::algorithms_manifest(&manifest)?, json)
-            }
+            } => build(&images_manifest(&manifest)?, &algo, log_dir, update_lock),
+            ImagesCommand::List { manifest, json } => list(&images_manifest(&manifest)?, json),
             ImagesCommand::Bench {
                 seconds,
                 runs,
