@@ -923,9 +923,10 @@ fn latency(times: &[f64]) -> (f64, f64, f64) {
 /// RGB-D ≥ 90 % tracked and ATE ≤ 2 cm (96 %, 10.1–10.2 mm); LSD-SLAM
 /// ≥ 95 % and ≤ 3 cm (100 %, 12.6–13.7 mm); SVO ≥ 50 % and ≤ 4 cm (70 %,
 /// 17.9 mm); DSO ≥ 90 % and ≤ 2 cm (96 %, 8.9–10.1 mm; frames 1–6 feed its
-/// initialiser). Monocular ORB-SLAM2 does not initialise within 150 frames: each
-/// trial ends `analysed` with nothing tracked and the runner's reason "not
-/// initialised" in run.json — a result, not a crash. Every run leaves the algorithm's own
+/// initialiser). Monocular ORB-SLAM2 does not initialise within 150 frames on an idle
+/// machine: each trial ends `analysed` with nothing tracked and the runner's reason "not
+/// initialised" in run.json — a result, not a crash (with the cores shared it may
+/// initialise late; the run still ends `analysed`). Every run leaves the algorithm's own
 /// per-frame times (`extra/frame_times.txt`); their median and p95 per algorithm are printed.
 #[test]
 fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
@@ -1135,12 +1136,21 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
         );
         let (min_tracked, max_ate) = match algo.as_str() {
             "orb_slam2_mono" => {
-                assert_eq!(m1, 0.0, "{algo}: {m}");
-                assert!(ate.is_none(), "{algo}: {m}");
-                assert_eq!(rec["tracking"]["reason"], "not initialised", "{rec}");
-                assert_eq!(rec["tracking"]["initialised"], false, "{rec}");
+                // On an idle machine it does not initialise within these 150 frames.
+                // With the cores shared (other tests beside this one), its mapping thread
+                // falls behind the paced tracking and it can initialise late (seen: 59 of 150
+                // frames tracked). Either way the run ends analysed with exit 0, never a
+                // crash, and with nothing tracked the runner says why.
                 assert_eq!(rec["tracking"]["frames"], 150, "{rec}");
                 assert_eq!(rec["exit"]["code"], 0, "{rec}");
+                if m1 == 0.0 {
+                    assert!(ate.is_none(), "{algo}: {m}");
+                    assert_eq!(rec["tracking"]["reason"], "not initialised", "{rec}");
+                    assert_eq!(rec["tracking"]["initialised"], false, "{rec}");
+                } else {
+                    assert_eq!(rec["tracking"]["initialised"], true, "{rec}");
+                    assert!(m1 < 0.9, "{algo}: {m}");
+                }
                 *seen.entry(algo).or_default() += 1;
                 continue;
             }
