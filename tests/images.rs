@@ -1136,11 +1136,13 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
         );
         let (min_tracked, max_ate) = match algo.as_str() {
             "orb_slam2_mono" => {
-                // On an idle machine it does not initialise within these 150 frames.
-                // With the cores shared (other tests beside this one), its mapping thread
-                // falls behind the paced tracking and it can initialise late (seen: 59 of 150
-                // frames tracked). Either way the run ends analysed with exit 0, never a
-                // crash, and with nothing tracked the runner says why.
+                // Its first initialisation on these frames always fails (89 map points,
+                // fewer than the 100 it requires) and resets. Whether a later attempt
+                // succeeds differs from run to run with the same input, on an idle machine
+                // too: seen not initialised in 3 of 4 trials, and initialised at frame 91 in
+                // the fourth (59 of 150 frames tracked, 16 mm). Either way the run ends
+                // analysed with exit 0, never a crash, and with nothing tracked the runner
+                // says why.
                 assert_eq!(rec["tracking"]["frames"], 150, "{rec}");
                 assert_eq!(rec["exit"]["code"], 0, "{rec}");
                 if m1 == 0.0 {
@@ -1149,7 +1151,11 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
                     assert_eq!(rec["tracking"]["initialised"], false, "{rec}");
                 } else {
                     assert_eq!(rec["tracking"]["initialised"], true, "{rec}");
+                    let first = rec["tracking"]["first_tracked_frame"].as_u64().unwrap();
+                    assert!(first >= 60, "{algo}: initialised early: {rec}");
                     assert!(m1 < 0.9, "{algo}: {m}");
+                    let ate = ate.unwrap_or_else(|| panic!("{algo}: tracked but no ATE: {m}"));
+                    assert!(ate <= 0.03, "{algo}: ATE rmse {ate} m, want ≤ 0.03 m");
                 }
                 *seen.entry(algo).or_default() += 1;
                 continue;
