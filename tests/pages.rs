@@ -330,7 +330,7 @@ fn every_run_and_sequence_has_its_page_with_the_facts_of_its_files() {
                         }
                         // Shown HTML-escaped (e.g. the apostrophe of counted.description).
                         Value::String(s) => assert!(
-                            row.contains(&evalctl::report::format::html::esc(&s)),
+                            row.contains(&evalctl::report::escape::html(&s)),
                             "{k}: {row}"
                         ),
                         _ => {}

@@ -635,8 +635,8 @@ pub fn summary_markdown(
     let mut md = format!(
         "# evalctl demo: {} / {}\n\nMedian [min–max] over trials, ranked by \
          median M3 (u1 = 1 cm, u2 = 10 cm).\n\n{}",
-        crate::report::format::markdown::esc(dataset),
-        crate::report::format::markdown::esc(sequence),
+        crate::report::escape::markdown(dataset),
+        crate::report::escape::markdown(sequence),
         markdown_table(rows)
     );
     if let Some(d) = crate::report::confidence::decidability(algorithms, trials) {
@@ -650,7 +650,7 @@ pub fn summary_markdown(
 pub fn markdown_table(rows: &[Row]) -> String {
     let c = cells(rows);
     let mut out = String::new();
-    use crate::report::format::markdown::esc;
+    use crate::report::escape::markdown as esc;
     for (n, line) in c.iter().enumerate() {
         // Column 1 is the algorithm's name; the others are evalctl's own text.
         let line: Vec<String> = line

@@ -13,7 +13,10 @@ use posetools::plot::charts::CategoryChart;
 use posetools::plot::scatter::{ScatterFigure, ScatterPoint};
 use posetools::plot::Figure;
 
-use super::{slug, ChartFile, MetricId, Report, ReportError};
+use super::error::ReportError;
+use super::escape::slug;
+use super::metric::MetricId;
+use super::model::{ChartFile, Report};
 
 /// Write the charts of `report` under `dir/charts/`; appends the paths to `files`.
 pub fn write_charts(

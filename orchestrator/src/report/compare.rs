@@ -118,7 +118,7 @@ pub fn trend_text(t: &[TrendPoint]) -> String {
 
 /// The nightly section of `report.md`.
 pub fn render_markdown(c: &Comparison) -> String {
-    use super::format::markdown::esc;
+    use super::escape::markdown as esc;
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -208,7 +208,7 @@ fn sparkline(t: &[TrendPoint]) -> String {
 
 /// The nightly section of `report.html`.
 pub fn render_html(c: &Comparison) -> String {
-    use crate::report::format::html::esc;
+    use super::escape::html as esc;
     let mut o = String::new();
     let _ = writeln!(
         o,

@@ -1,7 +1,7 @@
 //! What the runs cost, in the report: per cell the CPU time, peak memory,
 //! frame latency (median and 95th percentile) and real-time factor, as median
-//! [min–max] over trials; per dataset the Pareto front of ATE rmse against the
-//! median frame latency.
+//! [min–max] over trials (per dataset the Pareto front of ATE rmse against the
+//! median frame latency is [`super::pareto`]).
 //!
 //! The figures come from run.json `resources` (the executor's measurement,
 //! [`crate::store::resources`]); peak memory falls back to the record's
@@ -14,19 +14,11 @@
 //! When the runner fed the frames at the sequence's rate (`paced`) it is about
 //! 1 whatever the algorithm's speed, so the tables mark it "(paced)": then the
 //! frame latency is the measure of speed.
-//!
-//! ## Pareto front
-//! Among the algorithm variants of one dataset — the cells of its
-//! dataset-wide table, i.e. over the sequences every variant ran — each
-//! variant is a point (median frame latency, ATE rmse), both medians over its
-//! trials. A point is on the front when no other point is at most as large
-//! on both axes and smaller on one: the variants nothing beats on accuracy
-//! and speed together. Equal points are all on the front (neither beats the
-//! other). Variants without a latency, or without an ATE, are listed apart.
 
 use serde::{Deserialize, Serialize};
 
-use super::{Cell, MetricId, RunRow, Summary, Table};
+use super::collect::RunRow;
+use super::metric::Summary;
 
 /// One cost column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -143,37 +135,6 @@ pub fn summarise(runs: &[&RunRow]) -> (std::collections::BTreeMap<String, Summar
     (out, paced_n)
 }
 
-/// `median [min–max]` of a summary, the value alone for one trial, `—` for none.
-fn summary_text(id: CostId, s: Option<&Summary>) -> String {
-    match s {
-        None => "—".into(),
-        Some(s) if s.n == 1 || s.min == s.max => id.display(s.median),
-        Some(s) => format!(
-            "{} [{}–{}]",
-            id.display(s.median),
-            id.display(s.min),
-            id.display(s.max)
-        ),
-    }
-}
-
-/// The text of a cost column of a cell; the real-time factor says "(paced)"
-/// when its trials were paced ("(paced 2/3)" when some were).
-pub fn cell_text(cell: &Cell, id: CostId) -> String {
-    let s = cell.cost.get(id.key());
-    let base = summary_text(id, s);
-    match s {
-        Some(s) if id == CostId::RealTimeFactor && cell.paced > 0 => {
-            if cell.paced >= s.n {
-                format!("{base} (paced)")
-            } else {
-                format!("{base} (paced {}/{})", cell.paced, s.n)
-            }
-        }
-        _ => base,
-    }
-}
-
 /// A run's own cost value for people (`—` when not measured).
 pub fn run_text(r: &RunRow, id: CostId) -> String {
     match id.value(r) {
@@ -185,155 +146,11 @@ pub fn run_text(r: &RunRow, id: CostId) -> String {
     }
 }
 
-/// Which of `points` (x, y) are on the Pareto front for minimising both: not
-/// dominated by any other point (at most as large on both, smaller on one).
-/// Points with a non-finite coordinate are never on it, nor do they dominate.
-pub fn front(points: &[(f64, f64)]) -> Vec<bool> {
-    let ok = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
-    points
-        .iter()
-        .map(|p| {
-            ok(p)
-                && !points
-                    .iter()
-                    .any(|q| ok(q) && q.0 <= p.0 && q.1 <= p.1 && (q.0 < p.0 || q.1 < p.1))
-        })
-        .collect()
-}
-
-/// One variant of a dataset on the accuracy–latency plane.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ParetoPoint {
-    pub algorithm: String,
-    /// Median ATE rmse over the trials, metres.
-    pub ate_rmse: f64,
-    /// Median over the trials of the median frame latency, seconds.
-    pub latency_median_s: f64,
-    pub on_front: bool,
-}
-
-/// The accuracy–latency comparison of one dataset (report.json `pareto`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Pareto {
-    pub dataset: String,
-    /// The variants with both medians, by latency.
-    pub points: Vec<ParetoPoint>,
-    /// Variants with an ATE but no latency measured.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub no_latency: Vec<String>,
-    /// Variants with a latency but no ATE (no analysed trial).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub no_ate: Vec<String>,
-}
-
-impl Pareto {
-    /// The variants on the front, by latency.
-    pub fn front_names(&self) -> Vec<&str> {
-        self.points
-            .iter()
-            .filter(|p| p.on_front)
-            .map(|p| p.algorithm.as_str())
-            .collect()
-    }
-
-    /// Sentences for people under the chart: the front, and what is not drawn.
-    pub fn notes(&self) -> Vec<String> {
-        let mut n = Vec::new();
-        if !self.points.is_empty() {
-            n.push(format!(
-                "Pareto front (filled, step line; no other variant is both more accurate and faster): {}",
-                self.front_names().join(", ")
-            ));
-        }
-        if !self.no_latency.is_empty() {
-            n.push(format!(
-                "no latency measured: {}",
-                self.no_latency.join(", ")
-            ));
-        }
-        if !self.no_ate.is_empty() {
-            n.push(format!("no ATE (not analysed): {}", self.no_ate.join(", ")));
-        }
-        n
-    }
-}
-
-/// The Pareto comparison of a dataset from its dataset-wide table (None when
-/// it has no cell).
-pub fn pareto(table: &Table) -> Option<Pareto> {
-    if table.sequence.is_some() || table.cells.is_empty() {
-        return None;
-    }
-    let mut points = Vec::new();
-    let (mut no_latency, mut no_ate) = (Vec::new(), Vec::new());
-    for c in &table.cells {
-        let ate = c.get(MetricId::AteRmse).map(|s| s.median);
-        let lat = c.cost.get(CostId::LatencyMedianS.key()).map(|s| s.median);
-        match (ate, lat) {
-            (Some(a), Some(l)) => points.push(ParetoPoint {
-                algorithm: c.algorithm.clone(),
-                ate_rmse: a,
-                latency_median_s: l,
-                on_front: false,
-            }),
-            (Some(_), None) => no_latency.push(c.algorithm.clone()),
-            (None, Some(_)) => no_ate.push(c.algorithm.clone()),
-            (None, None) => {}
-        }
-    }
-    if points.is_empty() && no_latency.is_empty() && no_ate.is_empty() {
-        return None;
-    }
-    let on = front(
-        &points
-            .iter()
-            .map(|p| (p.latency_median_s, p.ate_rmse))
-            .collect::<Vec<_>>(),
-    );
-    for (p, f) in points.iter_mut().zip(on) {
-        p.on_front = f;
-    }
-    points.sort_by(|a, b| {
-        a.latency_median_s
-            .total_cmp(&b.latency_median_s)
-            .then(a.ate_rmse.total_cmp(&b.ate_rmse))
-            .then(a.algorithm.cmp(&b.algorithm))
-    });
-    Some(Pareto {
-        dataset: table.dataset.clone(),
-        points,
-        no_latency,
-        no_ate,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::format::text::cost_cell_text as cell_text;
     use crate::store::resources::{Latency, Resources};
-
-    #[test]
-    fn the_front_keeps_exactly_the_non_dominated_points() {
-        // a beats c on both; b is faster than a but less accurate; d equals a.
-        let pts = [(10.0, 0.02), (5.0, 0.05), (20.0, 0.03), (10.0, 0.02)];
-        assert_eq!(front(&pts), vec![true, true, false, true], "ties stay");
-        // Same latency, worse accuracy: dominated; same accuracy, slower: too.
-        assert_eq!(
-            front(&[(10.0, 0.02), (10.0, 0.03), (11.0, 0.02)]),
-            vec![true, false, false]
-        );
-        assert_eq!(front(&[(3.0, 7.0)]), vec![true], "a single point");
-        assert_eq!(front(&[]), Vec::<bool>::new());
-        // A strict trade-off: every point on the front.
-        let line: Vec<(f64, f64)> = (1..=6).map(|i| (i as f64, 1.0 / i as f64)).collect();
-        assert!(front(&line).iter().all(|&f| f));
-        // A chain: only the best.
-        let chain: Vec<(f64, f64)> = (1..=6).map(|i| (i as f64, i as f64)).collect();
-        assert_eq!(front(&chain).iter().filter(|&&f| f).count(), 1);
-        assert!(front(&chain)[0]);
-        // NaN neither joins nor dominates.
-        assert_eq!(front(&[(f64::NAN, 0.0), (1.0, 1.0)]), vec![false, true]);
-    }
 
     fn row(state: &str, res: Option<Resources>) -> RunRow {
         let mut r: RunRow = serde_json::from_value(serde_json::json!({
@@ -400,7 +217,7 @@ mod tests {
         assert_eq!(s("real_time_factor"), Some((4, 1.0, 0.9, 1.1)));
         assert_eq!(paced_n, 3);
         // The text: median [min–max] in the display units; RTF marked.
-        let mut cell = crate::report::Cell {
+        let mut cell = crate::report::table::Cell {
             algorithm: "a".into(),
             rank: None,
             runs: 6,

@@ -30,7 +30,7 @@ use std::sync::OnceLock;
 use base64::Engine as _;
 use serde::Serialize;
 
-use super::format::html::esc;
+use super::escape::html as esc;
 
 const THREE_CORE: &str = include_str!("../../assets/three/three.core.min.js");
 const THREE_MODULE: &str = include_str!("../../assets/three/three.module.min.js");

@@ -1,7 +1,9 @@
 //! `report.csv` (one line per table cell) and `runs.csv` (one line per run), full
 //! precision, RFC 4180 quoting. The dataset-wide table has `sequence` = `*`.
 
-use crate::report::{cost, CostId, MetricId, Report};
+use crate::report::cost::{self, CostId};
+use crate::report::metric::MetricId;
+use crate::report::model::Report;
 
 /// A text field (a name, a path, a state, a message; never a number: those
 /// are written by [`num`] as they are, `-0.5` included): quoted when it holds

@@ -22,24 +22,16 @@ use std::path::Path;
 
 use base64::Engine as _;
 
-use super::{cell_text, rank_text, run_value_text};
-use crate::report::{cost, CostId, MetricId, Report, ReportError};
-
-/// Escape text and attribute values.
-pub fn esc(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => o.push_str("&amp;"),
-            '<' => o.push_str("&lt;"),
-            '>' => o.push_str("&gt;"),
-            '"' => o.push_str("&quot;"),
-            '\'' => o.push_str("&#39;"),
-            _ => o.push(c),
-        }
-    }
-    o
-}
+use super::text::{cell_text, cost_cell_text, rank_text, run_value_text};
+use crate::report::cost::{self, CostId};
+use crate::report::error::ReportError;
+use crate::report::escape::{html as esc, slug};
+use crate::report::metric::MetricId;
+use crate::report::model::Report;
+use crate::report::pages::paths::{run_page, sequence_page};
+use crate::report::pareto::Pareto;
+use crate::report::table::{Cell, Table};
+use crate::report::{compare, confidence};
 
 const STYLE: &str = r#"
 body { font-family: sans-serif; margin: 1.5em; color: #222; }
@@ -112,15 +104,10 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
             .unwrap_or_default(),
     );
     if let Some(n) = &r.nightly {
-        o.push_str(&crate::report::compare::render_html(n));
+        o.push_str(&compare::render_html(n));
     }
     for dataset in r.datasets() {
-        let _ = writeln!(
-            o,
-            "<h2 id=\"ds-{}\">{}</h2>",
-            crate::report::slug(&dataset),
-            esc(&dataset)
-        );
+        let _ = writeln!(o, "<h2 id=\"ds-{}\">{}</h2>", slug(&dataset), esc(&dataset));
         for chart in r.charts.iter().filter(|c| c.dataset == dataset) {
             let path = dir.join(&chart.png);
             let bytes = std::fs::read(&path).map_err(|source| ReportError::Write {
@@ -149,7 +136,7 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
                         "<h3 id=\"{}\">{} <a class=\"page\" data-sequence-page href=\"{}\">sequence page →</a></h3>",
                         t.id(),
                         esc(&t.title()),
-                        esc(&crate::report::pages::sequence_page(&t.dataset, seq))
+                        esc(&sequence_page(&t.dataset, seq))
                     );
                 }
                 None => {
@@ -171,7 +158,7 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
                 ranked_table(&mut o, t, &t.apart, true);
             }
             if let Some(c) = r.confidence_of(t) {
-                o.push_str(&crate::report::confidence::html(c, |s: &str| esc(s)));
+                o.push_str(&confidence::html(c, |s: &str| esc(s)));
             }
         }
     }
@@ -226,7 +213,7 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
         let _ = writeln!(
             o,
             "<td class=\"name\"><a data-run-page href=\"{}\"><code>{}</code></a></td><td class=\"name\">{}</td></tr>",
-            esc(&crate::report::pages::run_page(&run.run_key)),
+            esc(&run_page(&run.run_key)),
             esc(&run.run_key),
             esc(run.message.as_deref().unwrap_or(""))
         );
@@ -241,12 +228,7 @@ pub fn render(r: &Report, dir: &Path) -> Result<String, ReportError> {
 /// One table of cells: a ranked table, or (`apart`) the unranked runs of a
 /// dataset-wide table outside its comparison. Dataset-wide tables add the
 /// coverage column (sequences ran / sequences in the table).
-fn ranked_table(
-    o: &mut String,
-    t: &crate::report::Table,
-    cells: &[crate::report::Cell],
-    apart: bool,
-) {
+fn ranked_table(o: &mut String, t: &Table, cells: &[Cell], apart: bool) {
     let wide = t.sequence.is_none();
     let _ = write!(
         o,
@@ -329,7 +311,7 @@ fn ranked_table(
                 o,
                 "<td data-cost=\"{}\"{attrs}>{}</td>",
                 k.key(),
-                esc(&cost::cell_text(c, k))
+                esc(&cost_cell_text(c, k))
             );
         }
         let _ = writeln!(o, "<td class=\"state\">{}</td></tr>", esc(&c.states_text()));
@@ -338,7 +320,7 @@ fn ranked_table(
 }
 
 /// The sentences under a dataset's Pareto chart (the front, what is not drawn).
-fn pareto_notes(o: &mut String, p: Option<&cost::Pareto>) {
+fn pareto_notes(o: &mut String, p: Option<&Pareto>) {
     let Some(p) = p else { return };
     for note in p.notes() {
         let _ = writeln!(
@@ -346,19 +328,6 @@ fn pareto_notes(o: &mut String, p: Option<&cost::Pareto>) {
             "<p class=\"note pareto\" data-pareto=\"{}\">{}</p>",
             esc(&p.dataset),
             esc(&note)
-        );
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn escapes_markup() {
-        assert_eq!(
-            esc("<a href=\"x\">&'"),
-            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
         );
     }
 }

@@ -11,8 +11,11 @@
 
 use std::fmt::Write;
 
-use super::{column_text, rank_text};
-use crate::report::{Cell, Column, Report, Table};
+use super::text::{column_text, rank_text};
+use crate::report::column::Column;
+use crate::report::escape::latex as esc;
+use crate::report::model::Report;
+use crate::report::table::{Cell, Table};
 
 /// Defines `\evalctlfit{…}` once per document (the fragment may be `\input`
 /// more than once).
@@ -27,37 +30,6 @@ const PREAMBLE: &str = r"\makeatletter
 }{}
 \makeatother
 ";
-
-/// Text (a name, a message) as LaTeX that typesets it literally: the ten
-/// specials by their commands (`\textbackslash{}`, `\textasciitilde{}`,
-/// `\textasciicircum{}`, `\&` `\%` `\$` `\#` `\_` `\{` `\}`), `<` `>` `|` by
-/// `\textless{}` `\textgreater{}` `\textbar{}` (in the default OT1 encoding
-/// they would print as ¡ ¿ —), and line breaks as spaces (a blank line would
-/// end the paragraph inside a tabular, and a newline would end the `%` comment
-/// the report's name is written in, turning the rest into LaTeX).
-pub fn esc(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '\\' => o.push_str("\\textbackslash{}"),
-            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
-                o.push('\\');
-                o.push(c);
-            }
-            '~' => o.push_str("\\textasciitilde{}"),
-            '<' => o.push_str("\\textless{}"),
-            '>' => o.push_str("\\textgreater{}"),
-            '|' => o.push_str("\\textbar{}"),
-            '\n' | '\r' => o.push(' '),
-            '^' => o.push_str("\\textasciicircum{}"),
-            '–' => o.push_str("--"),
-            '—' => o.push_str("---"),
-            '×' => o.push_str("$\\times$"),
-            _ => o.push(c),
-        }
-    }
-    o
-}
 
 /// Render every table with `columns` (besides rank, algorithm and, in
 /// dataset-wide tables, the coverage).
@@ -131,16 +103,5 @@ fn tabular(o: &mut String, t: &Table, cells: &[Cell], columns: &[Column]) {
                 failed.join("; ")
             );
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn escapes_specials() {
-        assert_eq!(esc("fr1_xyz 50% & #1"), "fr1\\_xyz 50\\% \\& \\#1");
-        assert_eq!(esc("1–2"), "1--2");
     }
 }

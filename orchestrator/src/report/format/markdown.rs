@@ -2,34 +2,13 @@
 
 use std::fmt::Write;
 
-use super::{cell_text, rank_text, run_value_text};
-use crate::report::{cost, CostId, MetricId, Report};
-
-/// Text (a name, a path, a message) as Markdown that shows it literally, also
-/// in a table cell: HTML's specials become entities (`<img …>` and
-/// `</script>` show as text in a viewer that renders HTML), the characters of
-/// Markdown's inline syntax and the cell separator `|` are backslash-escaped
-/// (so a name cannot open a link, emphasis, strike-through or a code span,
-/// nor split a cell), and line breaks become spaces (a table row is one
-/// line). `_` stays: GFM does not emphasise inside a word, and names like
-/// `fr1_xyz` stay readable in the file.
-pub fn esc(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => o.push_str("&amp;"),
-            '<' => o.push_str("&lt;"),
-            '>' => o.push_str("&gt;"),
-            '\\' | '|' | '`' | '*' | '[' | ']' | '~' => {
-                o.push('\\');
-                o.push(c);
-            }
-            '\r' | '\n' => o.push(' '),
-            _ => o.push(c),
-        }
-    }
-    o
-}
+use super::text::{cell_text, cost_cell_text, rank_text, run_value_text};
+use crate::report::cost::{self, CostId};
+use crate::report::escape::markdown as esc;
+use crate::report::metric::MetricId;
+use crate::report::model::Report;
+use crate::report::table::{Cell, Table};
+use crate::report::{compare, confidence};
 
 /// A run key as a code span when it is plain (what evalctl writes), else as
 /// escaped text (a code span would show escapes literally).
@@ -45,7 +24,7 @@ fn key_text(k: &str) -> String {
 }
 
 /// One table of cells; dataset-wide tables add the coverage column.
-fn table(o: &mut String, t: &crate::report::Table, cells: &[crate::report::Cell]) {
+fn table(o: &mut String, t: &Table, cells: &[Cell]) {
     let mut header = vec!["#".to_string(), "algorithm".into(), "runs".into()];
     if t.sequence.is_none() {
         header.push("sequences".into());
@@ -65,7 +44,7 @@ fn table(o: &mut String, t: &crate::report::Table, cells: &[crate::report::Cell]
             row.push(cov);
         }
         row.extend(MetricId::ALL.iter().map(|&m| cell_text(c, m)));
-        row.extend(CostId::ALL.iter().map(|&k| cost::cell_text(c, k)));
+        row.extend(CostId::ALL.iter().map(|&k| cost_cell_text(c, k)));
         row.push(esc(&c.states_text()));
         let _ = writeln!(o, "| {} |", row.join(" | "));
     }
@@ -87,7 +66,7 @@ pub fn render(r: &Report) -> String {
             .unwrap_or_default()
     );
     if let Some(n) = &r.nightly {
-        o.push_str(&crate::report::compare::render_markdown(n));
+        o.push_str(&compare::render_markdown(n));
     }
     for t in &r.tables {
         let _ = writeln!(o, "## {}\n", esc(&t.title()));
@@ -102,7 +81,7 @@ pub fn render(r: &Report) -> String {
             table(&mut o, t, &t.apart);
         }
         if let Some(c) = r.confidence_of(t) {
-            o.push_str(&crate::report::confidence::markdown(c, esc));
+            o.push_str(&confidence::markdown(c, esc));
         }
     }
     for c in &r.charts {

@@ -2,7 +2,8 @@
 //!
 //! Human formats (Markdown, LaTeX, HTML text) print a cell as `median [min–max]`
 //! (just the median for one trial, `—` when no trial has the metric) with
-//! [`MetricId::display`]'s precision; machine formats (JSON, CSV, and the HTML
+//! [`MetricId::display`](crate::report::metric::MetricId::display)'s
+//! precision; machine formats (JSON, CSV, and the HTML
 //! `data-*` attributes) carry the full `f64` (Rust's shortest round-trip form), so a
 //! reader can check every number against the `metrics.json` it came from.
 
@@ -10,11 +11,14 @@ pub mod csv;
 pub mod html;
 pub mod latex;
 pub mod markdown;
+pub mod text;
 
 use std::path::{Path, PathBuf};
 
-use super::{Cell, Column, MetricId, Report, ReportError, Summary};
 use crate::fsutil::write_atomic;
+use crate::report::column::Column;
+use crate::report::error::ReportError;
+use crate::report::model::Report;
 
 /// Write `report.{md,csv,json,tex,html}` and `runs.csv` into `dir`; report.tex
 /// with `tex_columns`.
@@ -55,68 +59,12 @@ pub fn write_all(
     Ok(files)
 }
 
-/// `median [min–max]`, the median alone for one trial, `—` for none.
-pub fn summary_text(id: MetricId, s: Option<&Summary>) -> String {
-    match s {
-        None => "—".into(),
-        Some(s) if s.n == 1 || s.min == s.max => id.display(s.median),
-        Some(s) => format!(
-            "{} [{}–{}]",
-            id.display(s.median),
-            id.display(s.min),
-            id.display(s.max)
-        ),
-    }
-}
-
-/// The text of one metric cell, with M6's never-converged count.
-pub fn cell_text(cell: &Cell, id: MetricId) -> String {
-    let base = summary_text(id, cell.get(id));
-    if id == MetricId::M6 && cell.m6_never > 0 {
-        let never = format!("never ×{}", cell.m6_never);
-        if cell.get(id).is_some() {
-            format!("{base}; {never}")
-        } else {
-            never
-        }
-    } else {
-        base
-    }
-}
-
-/// A run's own value of a metric for people (`—` when absent, `never` for M6 null).
-pub fn run_value_text(m: Option<&crate::store::Metrics>, id: MetricId) -> String {
-    match m {
-        None => "—".into(),
-        Some(m) => match id.value(m) {
-            Some(v) => id.display(v),
-            None if id == MetricId::M6 && super::never_converged(m) => "never".into(),
-            None => "—".into(),
-        },
-    }
-}
-
-/// The text of a [`Column`] of a cell.
-pub fn column_text(cell: &Cell, col: Column) -> String {
-    match col {
-        Column::Runs => format!("{}/{}", cell.analysed, cell.runs),
-        Column::Metric(m) => cell_text(cell, m),
-        Column::Cost(c) => crate::report::cost::cell_text(cell, c),
-        Column::States => cell.states_text(),
-    }
-}
-
-/// The rank column: `1`, `2`, … or `–` for an unranked (failed) row.
-pub fn rank_text(cell: &Cell) -> String {
-    cell.rank.map_or("–".into(), |r| r.to_string())
-}
-
 #[cfg(test)]
 mod hostile_names {
     //! Names from a results tree (sequence, algorithm, messages) are text to
     //! show, never markup: each format escapes them its own way.
     use super::*;
-    use crate::report::RunRow;
+    use crate::report::collect::RunRow;
 
     /// Sequence and algorithm names a results tree may hold.
     const HOSTILE: &[&str] = &[
@@ -207,7 +155,7 @@ mod hostile_names {
             assert!(!md.contains(raw), "raw {raw:?} in:\n{md}");
         }
         for h in HOSTILE {
-            if markdown::esc(h) != *h {
+            if crate::report::escape::markdown(h) != *h {
                 assert!(!md.contains(h), "raw {h:?}");
             }
             let shown = h.replace('\n', " ");
@@ -245,7 +193,7 @@ mod hostile_names {
     fn latex_typesets_them_as_text() {
         let tex = latex::render(&report(), &Column::all());
         for h in HOSTILE {
-            if latex::esc(h) != *h {
+            if crate::report::escape::latex(h) != *h {
                 assert!(!tex.contains(h), "raw {h:?}");
             }
             let shown = h.replace('\n', " ");

@@ -18,10 +18,13 @@ use std::path::Path;
 use posetools::plot::run::SeriesFigure;
 use posetools::plot::Figure;
 
-use super::{esc_output, head, png_img, sequence_page, tail_lines};
-use crate::report::format::html::esc;
+use super::parts::{esc_output, head, png_img, tail_lines};
+use super::paths::sequence_page;
+use crate::report::collect::RunRow;
+use crate::report::cost;
+use crate::report::escape::html as esc;
+use crate::report::model::Report;
 use crate::report::series::Series;
-use crate::report::{cost, Report, RunRow};
 use crate::store::resources::Resources;
 use crate::store::{self, RunRecord};
 

@@ -22,10 +22,14 @@ use posetools::plot::Figure;
 use posetools::sync::{associate, SyncMethod, SyncOptions};
 use posetools::{Sim3, Track};
 
-use super::{head, png_img, run_page};
-use crate::report::format::html::esc;
+use super::parts::{head, png_img};
+use super::paths::run_page;
+use crate::report::collect::RunRow;
+use crate::report::error::ReportError;
+use crate::report::escape::html as esc;
+use crate::report::model::Report;
+use crate::report::table::Table;
 use crate::report::view3d::{self, Track3d, View3d};
-use crate::report::{Report, ReportError, RunRow, Table};
 use crate::store::{self, Metrics, RunRecord};
 
 /// The transform of a run's registration (identity when absent).
