@@ -72,7 +72,7 @@ impl Command {
         match self {
             Command::Run(mut a) => {
                 a.manifest = crate::builtin::algorithms_manifest(&a.manifest)?;
-                run_batch(*a).map(|(code, _)| code)
+                run_batch(*a).map(|s| s.exit_code())
             }
             Command::Status(a) => status(a),
             Command::ExecRun { run_dir } => exec_run(&run_dir),

@@ -331,7 +331,16 @@ impl Executor for DockerExecutor {
                     .ensure(&inv.image, &inv.build_args, &inv.sources, Some(&bar))
                     .await;
                 bar.finish_and_clear();
-                let out = r.map_err(|e| ExecError::Start(format!("image for {name:?}: {e}")))?;
+                let out = r.map_err(|e| match &e {
+                    images::ImageError::Context(images::context::ContextError::HostFileMissing {
+                        file,
+                        ..
+                    }) => ExecError::MissingHostFile {
+                        file: file.clone(),
+                        message: format!("image for {name:?}: {e}"),
+                    },
+                    _ => ExecError::Start(format!("image for {name:?}: {e}")),
+                })?;
                 Ok::<_, ExecError>((out.tag().to_string(), out.id().to_string()))
             } else {
                 match imgs.image_id(&inv.image).await {

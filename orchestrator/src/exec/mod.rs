@@ -121,6 +121,13 @@ pub enum ExecError {
     Start(String),
     #[error("{0}")]
     Engine(String),
+    /// The image's build context lacks a host file (`file`) evalctl may
+    /// make; `evalctl run` makes the ORB vocabulary and prepares again.
+    #[error("cannot start the runner: {message}")]
+    MissingHostFile {
+        file: std::path::PathBuf,
+        message: String,
+    },
 }
 
 /// What [`Executor::prepare`] resolves for an algorithm.

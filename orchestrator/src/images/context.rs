@@ -83,6 +83,14 @@ pub enum ContextError {
     },
     #[error("{path}: {message}")]
     ContextYaml { path: PathBuf, message: String },
+    /// A host file of `path` (context.yaml) is not there: `file`, which its
+    /// hint (in `message`) or evalctl itself makes.
+    #[error("{path}: {message}")]
+    HostFileMissing {
+        path: PathBuf,
+        file: PathBuf,
+        message: String,
+    },
     #[error("wheel {file}: {message}")]
     Wheel { file: String, message: String },
     #[error("source {name}: {message}")]
@@ -334,8 +342,9 @@ impl BuildContext {
                 });
             }
             let src = crate::cache::cache_root().join(&hf.cache);
-            let bytes = std::fs::read(&src).map_err(|e| ContextError::ContextYaml {
+            let bytes = std::fs::read(&src).map_err(|e| ContextError::HostFileMissing {
                 path: spec_path.clone(),
+                file: src.clone(),
                 message: format!(
                     "needs {} ({e}); {}",
                     src.display(),
@@ -750,6 +759,35 @@ mod tests {
         std::fs::write(p.join("runners/toy/__pycache__/x.pyc"), "junk").unwrap();
         std::fs::write(p.join("runners/common/util.py"), "X = 1\n").unwrap();
         d
+    }
+
+    /// A host file not in the cache yet is its own error, naming the file, so
+    /// a caller that can make it (the ORB vocabulary) tells it from any other.
+    #[test]
+    fn a_missing_host_file_is_named_by_a_typed_error() {
+        let d = repo();
+        let name = d.path().file_name().unwrap().to_string_lossy().to_string();
+        let cache = format!("no-such-dir-{name}/ORBvoc.txt");
+        std::fs::write(
+            d.path().join("dockerfiles/toy/context.yaml"),
+            format!(
+                "host_files:\n  - {{ cache: {cache}, dest: ORBvoc.txt, hint: make it first }}\n"
+            ),
+        )
+        .unwrap();
+        let e = BuildContext::assemble(d.path(), "toy", &BTreeMap::new()).expect_err("missing");
+        let want = crate::cache::cache_root().join(&cache);
+        match &e {
+            ContextError::HostFileMissing { file, .. } => assert_eq!(*file, want),
+            other => panic!("not a missing host file: {other:?}"),
+        }
+        let text = e.to_string();
+        assert!(
+            text.contains("context.yaml: needs ")
+                && text.contains(&want.display().to_string())
+                && text.ends_with("; make it first"),
+            "{text}"
+        );
     }
 
     #[test]
