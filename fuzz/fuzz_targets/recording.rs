@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
 use posetools::io::bag::{self, Selection};
-use posetools::io::rosmsg::{self, Encoding, MsgType};
+use posetools::io::bag::rosmsg::{self, Encoding, MsgType};
 use posetools::io::{self, Format};
 
 fn dir() -> &'static PathBuf {

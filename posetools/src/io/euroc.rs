@@ -19,9 +19,12 @@ use std::path::Path;
 
 use nalgebra::{Quaternion, Vector3};
 
-use super::{
-    for_each_row_with_text, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder,
-};
+use super::builder::TrackBuilder;
+use super::error::{ReadError, RowError};
+use super::format::Format;
+use super::loaded::Loaded;
+use super::number::parse_f64;
+use super::rows::{for_each_row_with_text, Input};
 use crate::track::Track;
 
 /// Read a EuRoC csv file.

@@ -14,10 +14,12 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::{
-    for_each_numeric_row, for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError,
-    TrackBuilder,
-};
+use super::builder::TrackBuilder;
+use super::error::{ReadError, RowError};
+use super::format::Format;
+use super::loaded::Loaded;
+use super::number::parse_f64;
+use super::rows::{for_each_numeric_row, for_each_row, Input};
 use crate::track::Track;
 
 /// Read a KITTI poses file; time is the frame index.

@@ -9,7 +9,11 @@ use std::path::Path;
 
 use nalgebra::{Quaternion, Vector3};
 
-use super::{for_each_numeric_row, Format, Input, Loaded, ReadError, TrackBuilder};
+use super::builder::TrackBuilder;
+use super::error::ReadError;
+use super::format::Format;
+use super::loaded::Loaded;
+use super::rows::{for_each_numeric_row, Input};
 use crate::track::Track;
 
 /// Read a TUM file.

@@ -19,9 +19,9 @@ use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::Path;
 
-use super::bag::{OnMessage, RawMessage, TopicInfo};
+use super::message::{OnMessage, RawMessage, TopicInfo};
 use super::rosmsg::Encoding;
-use super::ReadError;
+use crate::io::error::ReadError;
 
 const MAGIC: &[u8] = b"#ROSBAG V2.0\n";
 const OP_MSG_DATA: u8 = 0x02;

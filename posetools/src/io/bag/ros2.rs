@@ -12,9 +12,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::bag::{OnMessage, RawMessage, TopicInfo};
+use super::message::{OnMessage, RawMessage, TopicInfo};
 use super::rosmsg::Encoding;
-use super::ReadError;
+use crate::io::error::ReadError;
 
 #[derive(Debug, Deserialize)]
 struct Metadata {

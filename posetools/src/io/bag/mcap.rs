@@ -27,9 +27,9 @@ use std::path::Path;
 use ::mcap::records::Record;
 use ::mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
-use super::bag::{OnMessage, RawMessage, TopicInfo};
+use super::message::{OnMessage, RawMessage, TopicInfo};
 use super::rosmsg::Encoding;
-use super::ReadError;
+use crate::io::error::ReadError;
 
 /// The MCAP specification's chunk opcode.
 const OP_CHUNK: u8 = 0x06;

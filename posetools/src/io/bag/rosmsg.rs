@@ -10,7 +10,7 @@
 //! | `geometry_msgs/PoseWithCovarianceStamped` | `pose.pose` |
 //! | `geometry_msgs/TransformStamped` | `transform` (`header.frame_id` → `child_frame_id`) |
 //! | `nav_msgs/Odometry` | `pose.pose` |
-//! | `tf2_msgs/TFMessage` | its `transforms[]` (see [`super::bag`] for the chain) |
+//! | `tf2_msgs/TFMessage` | its `transforms[]` (see [`super`] for the chain) |
 //!
 //! A message must be consumed exactly (ROS 1) or up to the CDR padding: a
 //! message of another definition under the same name is refused, never read
