@@ -51,7 +51,8 @@ use nalgebra::UnitQuaternion;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::metrics::rotation_angle;
+use crate::metrics::{rotation_angle, PrepareOptions};
+use crate::register::align::AlignMode;
 use crate::register::umeyama::umeyama;
 use crate::sync::{associate, slerp, SyncMethod, SyncOptions};
 use crate::track::Track;
@@ -571,6 +572,38 @@ pub fn estimate(
     })
 }
 
+/// The offset of an evaluation with `opts`, set into `opts.sync.offset`, and
+/// what was used: a fixed offset as given; `auto` [`estimate`]d on the ground
+/// truth cropped to `opts.t_start`/`t_end` as the evaluation crops it, its
+/// fine stage aligning SE3 when the evaluation does and Sim3 otherwise (an
+/// offset needs an alignment, whatever the evaluation's). evalctl's `ape`/`rpe`
+/// and the Python `ape`/`rpe`/`align`/`sync` resolve their offset here.
+pub fn resolve(
+    spec: OffsetSpec,
+    gt: &Track,
+    est: &Track,
+    opts: &mut PrepareOptions,
+) -> Result<OffsetReport, OffsetError> {
+    match spec {
+        OffsetSpec::Fixed(v) => {
+            opts.sync.offset = v;
+            Ok(OffsetReport::fixed(v))
+        }
+        OffsetSpec::Auto { max } => {
+            let cropped;
+            let g = if opts.t_start.is_some() || opts.t_end.is_some() {
+                cropped = gt.crop(opts.t_start, opts.t_end);
+                &cropped
+            } else {
+                gt
+            };
+            let e = estimate(g, est, max, opts.align != AlignMode::Se3)?;
+            opts.sync.offset = e.value;
+            Ok(e.report())
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -955,6 +988,40 @@ mod desk_tests {
             .filter(|&&t| t < gt.stamps[0] || t > gt.stamps[gt.len() - 1])
             .count();
         assert_eq!(outside, 1);
+    }
+
+    /// `resolve` sets the offset it reports into the options: a fixed one as
+    /// given; `auto` estimated on the ground truth cropped to the evaluation's
+    /// window, Sim3 in the fine stage unless the evaluation aligns SE3.
+    #[test]
+    fn resolve_crops_the_ground_truth_and_picks_the_fine_alignment() {
+        let (gt, est) = desk();
+        let est = shifted(&est, 0.1);
+        let mut opts = PrepareOptions::default();
+        let r = resolve(OffsetSpec::Fixed(0.25), &gt, &est, &mut opts).expect("fixed");
+        assert_eq!(opts.sync.offset, 0.25);
+        assert_eq!(r.value, 0.25);
+        assert_eq!(r.method, OffsetReport::fixed(0.25).method);
+        let t_start = Some(T0 + 30.0);
+        for (align, with_scale) in [(AlignMode::Se3, false), (AlignMode::Sim3, true)] {
+            let mut opts = PrepareOptions {
+                align,
+                t_start,
+                ..Default::default()
+            };
+            let r = resolve(OffsetSpec::Auto { max: 1.0 }, &gt, &est, &mut opts).expect("auto");
+            let want = estimate(&gt.crop(t_start, None), &est, 1.0, with_scale).expect("offset");
+            assert_eq!(r.value.to_bits(), want.value.to_bits(), "{align:?}");
+            assert_eq!(opts.sync.offset.to_bits(), want.value.to_bits());
+            assert_eq!(r.coarse.map(f64::to_bits), Some(want.coarse.to_bits()));
+            let uncropped = estimate(&gt, &est, 1.0, with_scale).expect("offset");
+            let other = estimate(&gt.crop(t_start, None), &est, 1.0, !with_scale).expect("offset");
+            assert!(
+                uncropped.value != want.value && other.value != want.value,
+                "the crop and the fine alignment each change the value: {uncropped:?} {other:?}"
+            );
+            assert!((r.value + 0.1).abs() < 0.002, "{r:?}");
+        }
     }
 
     #[test]

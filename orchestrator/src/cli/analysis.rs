@@ -475,24 +475,7 @@ pub(crate) fn resolve_offset(
     est: &Track,
     opts: &mut PrepareOptions,
 ) -> anyhow::Result<OffsetReport> {
-    match spec {
-        OffsetSpec::Fixed(v) => {
-            opts.sync.offset = v;
-            Ok(OffsetReport::fixed(v))
-        }
-        OffsetSpec::Auto { max } => {
-            let cropped;
-            let g = if opts.t_start.is_some() || opts.t_end.is_some() {
-                cropped = gt.crop(opts.t_start, opts.t_end);
-                &cropped
-            } else {
-                gt
-            };
-            let e = posetools::offset::estimate(g, est, max, opts.align != AlignMode::Se3)?;
-            opts.sync.offset = e.value;
-            Ok(e.report())
-        }
-    }
+    Ok(posetools::offset::resolve(spec, gt, est, opts)?)
 }
 
 /// Estimate poses that can match at all: all of them, or with `--t-start` /
