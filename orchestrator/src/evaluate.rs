@@ -207,9 +207,9 @@ pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
             "{} · {}/{} · trial {}",
             spec.algorithm, spec.dataset, spec.sequence, spec.trial
         );
-        let _ = posetools::plot::write_run_plots(
+        let _ = posetools::plot::run::write_run_plots(
             &run_dir.join(store::ANALYSIS_DIR).join("plots"),
-            &posetools::plot::RunPlotInput {
+            &posetools::plot::run::RunPlotInput {
                 groundtruth: &gt,
                 estimate: &assoc.estimate,
                 matched_groundtruth: &assoc.reference,

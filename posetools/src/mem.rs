@@ -4,20 +4,20 @@
 //! allocated: the tracks as they are read, the two read buffers, the matched
 //! index pairs, the error series and the median's working copy. On Linux they
 //! are backed by transparent huge pages when the kernel agrees and when huge
-//! pages are cheap on this machine — 2 MB per page fault instead of 4 KB.
+//! pages are cheap on this machine — 2 MB per page fault instead of 4 KB, so
+//! a million-pose evaluation takes a small fraction of the page faults.
 //! Nothing else changes: contents, results and errors are the same either way.
-//! A 1M-pose `ape --align sim3` then takes about a tenth of the page faults.
 //!
 //! *Cheap* is measured, once per process, when a reader meets an input of
 //! 32 MiB or more ([`expect_input`]; smaller runs keep the kernel's default
 //! pages). On a virtual machine whose hypervisor takes back the guest's free
-//! memory (virtio-balloon free page reporting, as on this project's machines),
-//! a few seconds after the memory was freed a fresh huge page costs several
-//! times as much to fill as the 512 small pages it replaces (the host faults
-//! its memory back in); straight after another process freed its huge pages it
-//! costs a tenth of them. So whether huge pages pay depends on the moment, and
-//! the probe asks the machine instead of guessing (the figures:
-//! docs/benchmarks.md, "Analysis speed against evo").
+//! memory (virtio-balloon free page reporting), a fresh huge page costs
+//! several times as much to fill as the 512 small pages it replaces once the
+//! host has taken the memory back (the host faults it back in), and far less
+//! while it has not (straight after another process freed its huge pages). So
+//! whether huge pages pay depends on the moment, and the probe asks the
+//! machine instead of guessing (the figures: docs/benchmarks.md, "Analysis
+//! speed against evo").
 //! `EVALCTL_HUGE_PAGES=always|never` skips the probe (to reproduce a
 //! measurement).
 
@@ -31,8 +31,8 @@ const HUGE_PAGE_MIN_BYTES: usize = 4 << 20;
 /// (`madvise(MADV_HUGEPAGE)`; machines default to THP "madvise" only), given
 /// when huge pages are known to pay on this machine ([`huge_pages_pay`]). A
 /// million-pose track is ~64 MB: with 4 KB pages filling it costs 16 000 page
-/// faults, which on a virtual machine were a fifth of a 1M-pose `ape`'s CPU
-/// time; its error series, 8 MB, another 2 000. Only a hint: contents and behaviour are
+/// faults, each expensive on a virtual machine; its error series, 8 MB,
+/// another 2 000. Only a hint: contents and behaviour are
 /// unchanged, a refusal is ignored, and untouched capacity still costs no
 /// memory beyond one 2 MB page. Give it a vector whose pages are not touched
 /// yet (`Vec::with_capacity`, or `vec![0; n]`, which the allocator zeroes
@@ -71,8 +71,8 @@ fn advise(_base: usize, _bytes: usize) {}
 
 /// Inputs of at least this many bytes (a TUM file of ~400 000 poses) make
 /// the process find out whether huge pages pay ([`expect_input`]): below, the
-/// few thousand faults they save do not repay the probe's 2–8 ms and its
-/// transient 32 MB.
+/// few thousand faults they save do not repay the probe's few milliseconds
+/// and its transient 32 MB.
 const PROBE_MIN_INPUT_BYTES: u64 = 32 << 20;
 
 /// A reader about to size its vectors for an input of `bytes` bytes: from
@@ -94,7 +94,7 @@ static PAY: OnceLock<bool> = OnceLock::new();
 
 /// Whether to use huge pages: `EVALCTL_HUGE_PAGES=always|never` decides;
 /// otherwise (`auto`, unset) the first call of the process runs [`probe`]
-/// (~2–8 ms, once) and huge pages are used when none of the fresh ones it
+/// (a few milliseconds, once) and huge pages are used when none of the fresh ones it
 /// fills costs more than the 512 small pages it replaces.
 fn huge_pages_pay() -> bool {
     env_policy().unwrap_or_else(|| *PAY.get_or_init(|| probe().is_none_or(|p| p.huge_pays())))
@@ -130,19 +130,18 @@ impl Probe {
     }
 }
 
-/// How many huge pages [`probe`] fills at most. After a few seconds of idle
-/// on this project's VMs the first 2–10 fresh huge pages are still cheap
-/// (~0.1 ms: memory the hypervisor has not taken back yet) and every later one
-/// costs ~7 ms, so one page is not enough to tell; a million-pose evaluation
-/// needs ~85.
+/// How many huge pages [`probe`] fills at most. On a virtual machine whose
+/// hypervisor takes back free memory, the first few fresh huge pages can be
+/// cheap (memory it has not taken back yet) while the later ones are dear,
+/// so one page is not enough to tell; a million-pose evaluation needs ~85.
 const PROBE_HUGE_PAGES: usize = 16;
 
 /// Fill 2 MB of fresh memory with small pages, then up to
 /// [`PROBE_HUGE_PAGES`] fresh huge pages one by one, stopping at the first
 /// that costs more than the small pages did; each timed. One anonymous
 /// mapping, 2 MB-aligned blocks advised `MADV_NOHUGEPAGE` and
-/// `MADV_HUGEPAGE`, one write per 4 KB, unmapped before returning. ~2 ms
-/// where huge pages pay, ≤ ~8 ms where they do not. `None` when the mapping
+/// `MADV_HUGEPAGE`, one write per 4 KB, unmapped before returning; it stops
+/// at the first dear huge page, so it is shortest where they pay. `None` when the mapping
 /// is refused (then the hint is given anyway: the kernel may still refuse
 /// it).
 #[cfg(target_os = "linux")]
@@ -237,8 +236,8 @@ mod tests {
             vm_flags(middle).split_whitespace().any(|f| f == "hg")
         };
         // A million f64 (8 000 000 bytes: the error series, the matched index
-        // pairs and the median's copy of a million-pose evaluation), below the
-        // 8 MiB the hint used to start at.
+        // pairs and the median's copy of a million-pose evaluation): less than
+        // 8 MiB, and above `HUGE_PAGE_MIN_BYTES`, so advised.
         let mut v: Vec<f64> = vec![0.0; 1_000_000];
         advise_huge_pages_if(&v, true);
         assert!(hg(&v), "{}", vm_flags(v.as_ptr() as usize + 4_000_000));
@@ -263,14 +262,14 @@ mod tests {
     #[test]
     fn huge_pages_pay_when_one_costs_no_more_than_the_small_pages_it_replaces() {
         let us = Duration::from_micros;
-        // Straight after another process freed its huge pages (typically
-        // ~0.1 ms for the huge page, ~1 ms for 512 small ones) …
+        // Straight after another process freed its huge pages (a huge page
+        // cheaper than its 512 small ones) …
         assert!(Probe {
             huge: us(100),
             small: us(1000)
         }
         .huge_pays());
-        // … and after the hypervisor took the free memory back (~7 ms).
+        // … and after the hypervisor took the free memory back (dearer).
         assert!(!Probe {
             huge: us(5000),
             small: us(1000)

@@ -381,8 +381,8 @@ pub const MIN_WINDOW_POSES: usize = 10;
 /// poses whose positions are not degenerate (not all coincident or
 /// collinear, so Umeyama has a unique answer); a remainder that never gets
 /// there joins the last window. Without the merge, a window inside a long
-/// ground-truth gap (TUM fr2/desk has one of 12 s) held no pose, its
-/// alignment failed and the ATE was undefined at every offset.
+/// ground-truth gap (TUM fr2/desk has one of 12 s) would hold no pose, its
+/// alignment would fail and the ATE would be undefined at every offset.
 fn fine_windows(est: &Track, with_scale: bool) -> Vec<std::ops::Range<usize>> {
     let n = est.len();
     if n == 0 {
@@ -695,8 +695,8 @@ mod data_tests {
     fn recovers_known_shifts_of_the_tum_estimate() {
         let gt = data("tum_fr1_xyz/groundtruth.txt");
         let est = data("tum_fr1_xyz/rgbdslam.txt");
-        // Unshifted, this real estimate's ATE is smallest at +5.6 ms (measured;
-        // evo agrees in direction: the fixture's reference table has a lower ATE at --t_offset
+        // Unshifted, this real estimate's ATE is smallest at +5.6 ms (evo
+        // agrees in direction: the fixture's reference table has a lower ATE at --t_offset
         // 0.005 than at 0): less than a sixth of its 33 ms frame interval. The
         // data do not pin its offset down to 2 ms (docs/analysis.md, "Automatic time
         // offset": the minimiser is smooth and unique, but the halves of the
@@ -860,9 +860,10 @@ mod desk_tests {
     //! A track shaped like TUM fr2/desk with ORB-SLAM2 RGB-D (evo's test data
     //! `fr2_desk_groundtruth.txt` / `fr2_desk_ORB.txt`), generated from a fixed
     //! seed: 99 s of slow desk motion, mostly translational; the ground truth
-    //! at 100 Hz with ~200 short gaps, a few long ones and one of 12 s (which
-    //! left a whole window of the fine stage's piecewise alignment empty, so
-    //! the aligned ATE was undefined at every offset), one duplicate stamp; the
+    //! at 100 Hz with ~200 short gaps, a few long ones and one of 12 s (which,
+    //! without the merge of [`fine_windows`], leaves a whole window of the fine
+    //! stage's piecewise alignment empty and the aligned ATE undefined at
+    //! every offset), one duplicate stamp; the
     //! estimate at 30 Hz with jitter and dropped frames, its last stamp after
     //! the ground truth's end, and a true offset of 0.
     use super::*;

@@ -165,8 +165,8 @@ pub const SPARSE_MATCH_FRACTION: f64 = 0.5;
 /// [`SyncError::NoMatches`] with a diagnosis); it matches a few poses by
 /// accident — a KITTI file without its times has time = frame index (0, 1, 2 …
 /// "seconds"), and the whole seconds that fall near a TUM stamp match — and
-/// then the error statistics silently describe a handful of random pairs
-/// (seen: 21 of 1101 matched, rmse 120 m, exit 0). evo only prints the count.
+/// then the error statistics silently describe a handful of random pairs,
+/// with an rmse of metres and exit status 0. evo only prints the count.
 pub fn sparse_match_warning(
     matched: usize,
     n_estimate: usize,
@@ -593,8 +593,8 @@ mod tests {
         t
     }
 
-    /// The matching as it was: a binary search per pose on a shifted copy
-    /// (evo's `searchsorted`).
+    /// The reference matching: a binary search per pose on a shifted copy,
+    /// as evo's `searchsorted` does it.
     fn evo_matching_by_search(
         short: &[f64],
         long: &[f64],

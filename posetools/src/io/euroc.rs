@@ -129,8 +129,8 @@ mod tests {
         assert!(e.contains("d.csv:1: found 3 columns, expected 8 or 17"));
     }
 
-    /// B2: a TUM file read with `--format euroc` used to give "matched 788 of
-    /// 788" and a wrong rmse (seconds read as ns, `x y z w` as `w x y z`).
+    /// A TUM file read with `--format euroc` would otherwise give "matched 788
+    /// of 788" and a wrong rmse (seconds read as ns, `x y z w` as `w x y z`).
     #[test]
     fn refuses_space_separated_rows_naming_file_line_and_the_fix() {
         let e = parse(

@@ -143,8 +143,9 @@ pub fn times_to_string(track: &Track) -> String {
 mod tests {
     use super::*;
 
-    /// Found by `fuzz/` (trajectory_kitti): a rotation entry of 3.3e59 made the
-    /// projection onto SO(3) loop forever; it is now a row error naming the column.
+    /// A rotation entry of 3.3e59 (a case of the `trajectory_kitti` fuzz
+    /// target) would make the projection onto SO(3) loop forever: it is a row
+    /// error naming the column.
     #[test]
     fn a_huge_rotation_entry_is_an_error_not_a_hang() {
         let text = format!("1 0 0 0 0 1 0 0 0 {} 1 0\n", "3".repeat(60));

@@ -91,7 +91,7 @@ pub fn to_string_fixed(track: &Track, stamp_digits: usize, digits: usize) -> Str
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::Warning;
+    use crate::io::loaded::Warning;
 
     #[test]
     fn parses_separators_and_comments() {

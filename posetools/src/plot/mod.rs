@@ -40,8 +40,6 @@ pub mod run;
 pub mod scatter;
 pub mod tracks;
 
-pub use run::{write_run_plots, RunPlotInput};
-
 /// An error while drawing or writing a plot.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {

@@ -11,7 +11,7 @@
 //! against what the chunk has left. (mcap 0.26's own chunk walk subtracts a
 //! record's length from the chunk's remainder unchecked,
 //! `sans_io/linear_reader.rs:745`: a record overrunning an uncompressed chunk
-//! panicked with overflow checks on and read on with a wrapped count without.)
+//! panics with overflow checks on and reads on with a wrapped count without.)
 //!
 //! The reader never asks for more bytes than the file has left (a record that
 //! claims more ends as "truncated" at the file's size, nothing allocated for
@@ -138,8 +138,8 @@ impl Scan<'_> {
     ) -> Result<(), String> {
         // Only the records a track needs are parsed: mcap 0.26's parsers of the
         // others are not all bounds-checked (an attachment shorter than its
-        // header slices out of range, `read.rs:176`; found by the `recording`
-        // fuzz target), and skipping them costs nothing.
+        // header slices out of range, `read.rs:176`), and skipping them costs
+        // nothing.
         use ::mcap::records::op;
         if !matches!(opcode, op::SCHEMA | op::CHANNEL | op::MESSAGE) {
             return Ok(());

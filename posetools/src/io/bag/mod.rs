@@ -511,9 +511,9 @@ mod tests {
         assert!(e.contains("at byte"), "{e}");
     }
 
-    /// Found by the `recording` fuzz target: an uncompressed chunk whose last
-    /// record claims more bytes than the chunk has left. The mcap crate
-    /// (0.26) then subtracts past zero (`linear_reader.rs:745`): a panic where
+    /// An uncompressed chunk whose last record claims more bytes than the
+    /// chunk has left (a case of the `recording` fuzz target). The mcap crate
+    /// (0.26) subtracts past zero there (`linear_reader.rs:745`): a panic where
     /// overflow checks are on (debug and test builds), a wrapped count and a
     /// "truncated" error where they are off. Cargo.toml turns them off for that
     /// crate in every profile, so every build gives the error, never the panic.
@@ -589,8 +589,8 @@ mod tests {
     }
 
     /// Records a track does not need are skipped unparsed: an attachment whose
-    /// body is shorter than its own header made mcap 0.26's parser slice out
-    /// of range (a panic; found by the `recording` fuzz target), and so would
+    /// body is shorter than its own header makes mcap 0.26's parser slice out
+    /// of range (a panic; a case of the `recording` fuzz target), and so would
     /// other damaged records evalctl has no use for.
     #[test]
     fn records_a_track_does_not_need_are_skipped_even_when_damaged() {
