@@ -21,7 +21,7 @@
 //!    `o_coarse = h·(j + (ρ₋ − ρ₊) / (2(ρ₋ − 2ρ₀ + ρ₊)))`.
 //! 2. **Fine — aligned ATE.** `f(o)` = rmse of the translation APE with each
 //!    window of the estimate (~[`FINE_WINDOW`] = 10 s, at least
-//!    [`MIN_WINDOW_POSES`] poses, [`fine_windows`]) aligned on its own by
+//!    [`MIN_WINDOW_POSES`] poses, `fine_windows`) aligned on its own by
 //!    Umeyama (Sim3, or SE3 when the evaluation aligns SE3), the
 //!    ground truth *interpolated* at `t + o` ([`SyncMethod::Interpolate`]:
 //!    re-associated at every `o`, so `f` is continuous in `o`, which nearest
@@ -370,7 +370,7 @@ pub const FINE_WINDOW: f64 = 10.0;
 
 /// Fewest poses a window of the fine stage's piecewise alignment holds: a
 /// shorter window (a ground-truth gap can leave a window nearly or wholly
-/// empty) is merged into its neighbour (see [`fine_windows`]).
+/// empty) is merged into its neighbour (see `fine_windows`).
 pub const MIN_WINDOW_POSES: usize = 10;
 
 /// The windows of the fine stage's piecewise alignment, as index ranges of the
