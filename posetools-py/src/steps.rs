@@ -22,19 +22,6 @@ pub(crate) fn resolve_offset(
     posetools::offset::resolve(spec, gt, est, opts).map_err(|e| Fail::Other(e.to_string()))
 }
 
-/// Estimate poses that can match at all (inside t_start/t_end ± max_diff).
-pub(crate) fn matchable(est: &Track, opts: &PrepareOptions) -> usize {
-    if opts.t_start.is_none() && opts.t_end.is_none() {
-        return est.len();
-    }
-    let lo = opts.t_start.unwrap_or(f64::NEG_INFINITY) - opts.sync.max_diff;
-    let hi = opts.t_end.unwrap_or(f64::INFINITY) + opts.sync.max_diff;
-    est.stamps
-        .iter()
-        .filter(|&&t| (lo..=hi).contains(&(t + opts.sync.offset)))
-        .count()
-}
-
 pub(crate) fn sparse_warning(
     warnings: &mut Vec<String>,
     matched: usize,
@@ -69,7 +56,7 @@ pub(crate) fn prepare(
     let ((gt, mut warnings), (est, we)) = load_pair(pair.gt, pair.est)?;
     warnings.extend(we);
     let offset = resolve_offset(spec, &gt, &est, &mut opts).map_err(|e| e.context(&label))?;
-    let (n_gt, n_est, n_matchable) = (gt.len(), est.len(), matchable(&est, &opts));
+    let (n_gt, n_est, n_matchable) = (gt.len(), est.len(), opts.matchable(&est));
     let whole = keep.then(|| est.clone());
     let p = prepare_owned(gt, est, &opts).map_err(|e| Fail::from(e).context(&label))?;
     sparse_warning(

@@ -160,6 +160,24 @@ pub struct PrepareOptions {
     pub project: Option<Plane>,
 }
 
+impl PrepareOptions {
+    /// The estimate poses that can match at all: all of them, or with
+    /// `t_start`/`t_end` those whose stamp (+ offset) lies in the window
+    /// (± `max_diff`), so that a deliberate window does not count as a poor
+    /// match ([`crate::sync::sparse_match_warning`]).
+    pub fn matchable(&self, est: &Track) -> usize {
+        if self.t_start.is_none() && self.t_end.is_none() {
+            return est.len();
+        }
+        let lo = self.t_start.unwrap_or(f64::NEG_INFINITY) - self.sync.max_diff;
+        let hi = self.t_end.unwrap_or(f64::INFINITY) + self.sync.max_diff;
+        est.stamps
+            .iter()
+            .filter(|&&t| (lo..=hi).contains(&(t + self.sync.offset)))
+            .count()
+    }
+}
+
 /// Matched, aligned pairs ready for a metric.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prepared {
@@ -308,5 +326,33 @@ impl ErrorSeries {
         let stats = Statistics::from_errors(&errors)
             .ok_or_else(|| MetricError::Pairs("no error values to summarise".into()))?;
         Ok(ErrorSeries { errors, stats })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matchable_counts_the_estimate_inside_the_window_with_offset_and_max_diff() {
+        let mut est = Track::new();
+        for i in 0..11 {
+            est.push(
+                i as f64,
+                nalgebra::Vector3::zeros(),
+                UnitQuaternion::identity(),
+            );
+        }
+        let mut opts = PrepareOptions::default();
+        assert_eq!(opts.matchable(&est), 11);
+        opts.t_start = Some(3.0);
+        opts.t_end = Some(6.0);
+        opts.sync.max_diff = 0.5;
+        opts.sync.offset = 1.0;
+        // t + 1 in [2.5, 6.5]: t = 2, 3, 4, 5.
+        assert_eq!(opts.matchable(&est), 4);
+        opts.t_end = None;
+        // t + 1 ≥ 2.5: t = 2 … 10.
+        assert_eq!(opts.matchable(&est), 9);
     }
 }
