@@ -21,7 +21,7 @@
 //!    `o_coarse = h·(j + (ρ₋ − ρ₊) / (2(ρ₋ − 2ρ₀ + ρ₊)))`.
 //! 2. **Fine — aligned ATE.** `f(o)` = rmse of the translation APE with each
 //!    window of the estimate (~[`FINE_WINDOW`] = 10 s, at least
-//!    [`MIN_WINDOW_POSES`] poses, [`fine_windows`]) aligned on its own by
+//!    [`MIN_WINDOW_POSES`] poses, `fine_windows`) aligned on its own by
 //!    Umeyama (Sim3, or SE3 when the evaluation aligns SE3), the
 //!    ground truth *interpolated* at `t + o` ([`SyncMethod::Interpolate`]:
 //!    re-associated at every `o`, so `f` is continuous in `o`, which nearest
@@ -51,7 +51,8 @@ use nalgebra::UnitQuaternion;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::metrics::rotation_angle;
+use crate::metrics::{rotation_angle, PrepareOptions};
+use crate::register::align::AlignMode;
 use crate::register::umeyama::umeyama;
 use crate::sync::{associate, slerp, SyncMethod, SyncOptions};
 use crate::track::Track;
@@ -369,7 +370,7 @@ pub const FINE_WINDOW: f64 = 10.0;
 
 /// Fewest poses a window of the fine stage's piecewise alignment holds: a
 /// shorter window (a ground-truth gap can leave a window nearly or wholly
-/// empty) is merged into its neighbour (see [`fine_windows`]).
+/// empty) is merged into its neighbour (see `fine_windows`).
 pub const MIN_WINDOW_POSES: usize = 10;
 
 /// The windows of the fine stage's piecewise alignment, as index ranges of the
@@ -380,8 +381,8 @@ pub const MIN_WINDOW_POSES: usize = 10;
 /// poses whose positions are not degenerate (not all coincident or
 /// collinear, so Umeyama has a unique answer); a remainder that never gets
 /// there joins the last window. Without the merge, a window inside a long
-/// ground-truth gap (TUM fr2/desk has one of 12 s) held no pose, its
-/// alignment failed and the ATE was undefined at every offset.
+/// ground-truth gap (TUM fr2/desk has one of 12 s) would hold no pose, its
+/// alignment would fail and the ATE would be undefined at every offset.
 fn fine_windows(est: &Track, with_scale: bool) -> Vec<std::ops::Range<usize>> {
     let n = est.len();
     if n == 0 {
@@ -571,6 +572,38 @@ pub fn estimate(
     })
 }
 
+/// The offset of an evaluation with `opts`, set into `opts.sync.offset`, and
+/// what was used: a fixed offset as given; `auto` [`estimate`]d on the ground
+/// truth cropped to `opts.t_start`/`t_end` as the evaluation crops it, its
+/// fine stage aligning SE3 when the evaluation does and Sim3 otherwise (an
+/// offset needs an alignment, whatever the evaluation's). evalctl's `ape`/`rpe`
+/// and the Python `ape`/`rpe`/`align`/`sync` resolve their offset here.
+pub fn resolve(
+    spec: OffsetSpec,
+    gt: &Track,
+    est: &Track,
+    opts: &mut PrepareOptions,
+) -> Result<OffsetReport, OffsetError> {
+    match spec {
+        OffsetSpec::Fixed(v) => {
+            opts.sync.offset = v;
+            Ok(OffsetReport::fixed(v))
+        }
+        OffsetSpec::Auto { max } => {
+            let cropped;
+            let g = if opts.t_start.is_some() || opts.t_end.is_some() {
+                cropped = gt.crop(opts.t_start, opts.t_end);
+                &cropped
+            } else {
+                gt
+            };
+            let e = estimate(g, est, max, opts.align != AlignMode::Se3)?;
+            opts.sync.offset = e.value;
+            Ok(e.report())
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -662,8 +695,8 @@ mod data_tests {
     fn recovers_known_shifts_of_the_tum_estimate() {
         let gt = data("tum_fr1_xyz/groundtruth.txt");
         let est = data("tum_fr1_xyz/rgbdslam.txt");
-        // Unshifted, this real estimate's ATE is smallest at +5.6 ms (measured;
-        // evo agrees in direction: the fixture's reference table has a lower ATE at --t_offset
+        // Unshifted, this real estimate's ATE is smallest at +5.6 ms (evo
+        // agrees in direction: the fixture's reference table has a lower ATE at --t_offset
         // 0.005 than at 0): less than a sixth of its 33 ms frame interval. The
         // data do not pin its offset down to 2 ms (docs/analysis.md, "Automatic time
         // offset": the minimiser is smooth and unique, but the halves of the
@@ -827,9 +860,10 @@ mod desk_tests {
     //! A track shaped like TUM fr2/desk with ORB-SLAM2 RGB-D (evo's test data
     //! `fr2_desk_groundtruth.txt` / `fr2_desk_ORB.txt`), generated from a fixed
     //! seed: 99 s of slow desk motion, mostly translational; the ground truth
-    //! at 100 Hz with ~200 short gaps, a few long ones and one of 12 s (which
-    //! left a whole window of the fine stage's piecewise alignment empty, so
-    //! the aligned ATE was undefined at every offset), one duplicate stamp; the
+    //! at 100 Hz with ~200 short gaps, a few long ones and one of 12 s (which,
+    //! without the merge of [`fine_windows`], leaves a whole window of the fine
+    //! stage's piecewise alignment empty and the aligned ATE undefined at
+    //! every offset), one duplicate stamp; the
     //! estimate at 30 Hz with jitter and dropped frames, its last stamp after
     //! the ground truth's end, and a true offset of 0.
     use super::*;
@@ -955,6 +989,40 @@ mod desk_tests {
             .filter(|&&t| t < gt.stamps[0] || t > gt.stamps[gt.len() - 1])
             .count();
         assert_eq!(outside, 1);
+    }
+
+    /// `resolve` sets the offset it reports into the options: a fixed one as
+    /// given; `auto` estimated on the ground truth cropped to the evaluation's
+    /// window, Sim3 in the fine stage unless the evaluation aligns SE3.
+    #[test]
+    fn resolve_crops_the_ground_truth_and_picks_the_fine_alignment() {
+        let (gt, est) = desk();
+        let est = shifted(&est, 0.1);
+        let mut opts = PrepareOptions::default();
+        let r = resolve(OffsetSpec::Fixed(0.25), &gt, &est, &mut opts).expect("fixed");
+        assert_eq!(opts.sync.offset, 0.25);
+        assert_eq!(r.value, 0.25);
+        assert_eq!(r.method, OffsetReport::fixed(0.25).method);
+        let t_start = Some(T0 + 30.0);
+        for (align, with_scale) in [(AlignMode::Se3, false), (AlignMode::Sim3, true)] {
+            let mut opts = PrepareOptions {
+                align,
+                t_start,
+                ..Default::default()
+            };
+            let r = resolve(OffsetSpec::Auto { max: 1.0 }, &gt, &est, &mut opts).expect("auto");
+            let want = estimate(&gt.crop(t_start, None), &est, 1.0, with_scale).expect("offset");
+            assert_eq!(r.value.to_bits(), want.value.to_bits(), "{align:?}");
+            assert_eq!(opts.sync.offset.to_bits(), want.value.to_bits());
+            assert_eq!(r.coarse.map(f64::to_bits), Some(want.coarse.to_bits()));
+            let uncropped = estimate(&gt, &est, 1.0, with_scale).expect("offset");
+            let other = estimate(&gt.crop(t_start, None), &est, 1.0, !with_scale).expect("offset");
+            assert!(
+                uncropped.value != want.value && other.value != want.value,
+                "the crop and the fine alignment each change the value: {uncropped:?} {other:?}"
+            );
+            assert!((r.value + 0.1).abs() < 0.002, "{r:?}");
+        }
     }
 
     #[test]

@@ -19,9 +19,12 @@ use std::path::Path;
 
 use nalgebra::{Quaternion, Vector3};
 
-use super::{
-    for_each_row_with_text, parse_f64, Format, Input, Loaded, ReadError, RowError, TrackBuilder,
-};
+use super::builder::TrackBuilder;
+use super::error::{ReadError, RowError};
+use super::format::Format;
+use super::loaded::Loaded;
+use super::number::parse_f64;
+use super::rows::{for_each_row_with_text, Input};
 use crate::track::Track;
 
 /// Read a EuRoC csv file.
@@ -126,8 +129,8 @@ mod tests {
         assert!(e.contains("d.csv:1: found 3 columns, expected 8 or 17"));
     }
 
-    /// B2: a TUM file read with `--format euroc` used to give "matched 788 of
-    /// 788" and a wrong rmse (seconds read as ns, `x y z w` as `w x y z`).
+    /// A TUM file read with `--format euroc` would otherwise give "matched 788
+    /// of 788" and a wrong rmse (seconds read as ns, `x y z w` as `w x y z`).
     #[test]
     fn refuses_space_separated_rows_naming_file_line_and_the_fix() {
         let e = parse(

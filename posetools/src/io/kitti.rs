@@ -14,10 +14,12 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::{
-    for_each_numeric_row, for_each_row, parse_f64, Format, Input, Loaded, ReadError, RowError,
-    TrackBuilder,
-};
+use super::builder::TrackBuilder;
+use super::error::{ReadError, RowError};
+use super::format::Format;
+use super::loaded::Loaded;
+use super::number::parse_f64;
+use super::rows::{for_each_numeric_row, for_each_row, Input};
 use crate::track::Track;
 
 /// Read a KITTI poses file; time is the frame index.
@@ -141,8 +143,9 @@ pub fn times_to_string(track: &Track) -> String {
 mod tests {
     use super::*;
 
-    /// Found by `fuzz/` (trajectory_kitti): a rotation entry of 3.3e59 made the
-    /// projection onto SO(3) loop forever; it is now a row error naming the column.
+    /// A rotation entry of 3.3e59 (a case of the `trajectory_kitti` fuzz
+    /// target) would make the projection onto SO(3) loop forever: it is a row
+    /// error naming the column.
     #[test]
     fn a_huge_rotation_entry_is_an_error_not_a_hang() {
         let text = format!("1 0 0 0 0 1 0 0 0 {} 1 0\n", "3".repeat(60));

@@ -9,7 +9,11 @@ use std::path::Path;
 
 use nalgebra::{Quaternion, Vector3};
 
-use super::{for_each_numeric_row, Format, Input, Loaded, ReadError, TrackBuilder};
+use super::builder::TrackBuilder;
+use super::error::ReadError;
+use super::format::Format;
+use super::loaded::Loaded;
+use super::rows::{for_each_numeric_row, Input};
 use crate::track::Track;
 
 /// Read a TUM file.
@@ -87,7 +91,7 @@ pub fn to_string_fixed(track: &Track, stamp_digits: usize, digits: usize) -> Str
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::Warning;
+    use crate::io::loaded::Warning;
 
     #[test]
     fn parses_separators_and_comments() {
