@@ -7,8 +7,8 @@
 //! (640×480, 30 Hz), not a TUM one: the manifest's camera when the sequence
 //! names one, else [`CAMERA`], the calibration published on the dataset page.
 
+use super::prelude::*;
 use super::tum::{copy_tum_layout, TumLayout};
-use super::*;
 
 /// The published colour calibration (fx fy cx cy, radtan k1 k2 p1 p2 k3).
 pub const CAMERA: Camera = Camera {

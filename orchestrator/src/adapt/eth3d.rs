@@ -7,8 +7,8 @@
 //! distortion. The test sequences (tag `test`) come without ground truth.
 
 use super::bonn::tum_conventions;
+use super::prelude::*;
 use super::tum::{copy_tum_layout, TumLayout};
-use super::*;
 
 /// `fx fy cx cy` from ETH3D's `calibration.txt`.
 pub fn read_calibration_txt(path: &Path) -> Result<(f64, f64, f64, f64), AdaptError> {

@@ -12,7 +12,7 @@
 
 use serde::Deserialize;
 
-use super::*;
+use super::prelude::*;
 
 #[derive(Debug, Deserialize)]
 struct Matrix {

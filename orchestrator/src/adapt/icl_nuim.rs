@@ -9,7 +9,7 @@
 //! y axis points up); we do not flip it, because flipping would silently change
 //! the meaning of the ground truth — runners that need fy > 0 must handle it.
 
-use super::*;
+use super::prelude::*;
 
 /// The ICL-NUIM renderer's frame rate.
 pub const RATE_HZ: f64 = 30.0;

@@ -9,7 +9,7 @@
 //! fx = P0[0], fy = P0[5], cx = P0[2], cy = P0[6]; images are rectified, so no
 //! distortion. Sequences 11–21 have no poses.
 
-use super::*;
+use super::prelude::*;
 
 /// P0 → (fx, fy, cx, cy) from a KITTI `calib.txt` (`P0: 12 numbers`).
 pub fn intrinsics_from_calib(path: &Path) -> Result<(f64, f64, f64, f64), AdaptError> {

@@ -10,7 +10,7 @@
 
 use sha2::Digest;
 
-use super::*;
+use super::prelude::*;
 
 pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
     let src = input.raw;

@@ -14,8 +14,8 @@
 
 use serde::Deserialize;
 
+use super::prelude::*;
 use super::seven_scenes::matrix_to_tum;
-use super::*;
 
 /// Assumed frame rate of the index-timed renderings.
 pub const RATE_HZ: f64 = 30.0;

@@ -11,7 +11,7 @@
 //! cy 240), from the manifest camera or built in. Each pose becomes TUM
 //! `t tx ty tz qx qy qz qw` (rotation projected onto SO(3) by nalgebra).
 
-use super::*;
+use super::prelude::*;
 
 /// The Kinect's frame rate, assumed for the index-timed frames.
 pub const RATE_HZ: f64 = 30.0;

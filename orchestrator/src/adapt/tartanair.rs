@@ -18,7 +18,7 @@
 //!   1000); depths ≤ 0, non-finite or beyond 65.535 m (the sky, ~10 km) become 0
 //!   (no depth).
 
-use super::*;
+use super::prelude::*;
 
 /// Assumed frame rate (TartanAir publishes no timestamps).
 pub const RATE_HZ: f64 = 10.0;

@@ -7,7 +7,7 @@
 //! The camera comes from the manifest (`freiburg1/2/3`, the published
 //! calibration; fr3 is undistorted). Depth: 16-bit PNG, 5000 per metre.
 
-use super::*;
+use super::prelude::*;
 
 pub fn adapt(input: &AdaptInput) -> Result<Adapted, AdaptError> {
     let root = find_dir(input.raw, 4, &|d| d.join("rgb.txt").is_file()).ok_or_else(|| {

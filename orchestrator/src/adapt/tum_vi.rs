@@ -18,7 +18,7 @@
 use serde::Deserialize;
 
 use super::euroc::{read_asl_camera, read_asl_poses};
-use super::*;
+use super::prelude::*;
 
 #[derive(Debug, Deserialize)]
 struct KalibrCam {

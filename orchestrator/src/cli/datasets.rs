@@ -563,7 +563,7 @@ fn run_verify(common: &Common, only: Option<&str>) -> anyhow::Result<ExitCode> {
         lock_path: common.lock.clone(),
         ..FetchOptions::default()
     };
-    let lock = fetch::LockFile::load(&fetch::lock_path(&m, &opts))?;
+    let lock = fetch::Pins::load(&fetch::lock_path(&m, &opts))?;
     let mut bad = 0usize;
     let mut checked = 0usize;
     for (name, d) in &m.datasets {

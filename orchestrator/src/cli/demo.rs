@@ -267,7 +267,8 @@ fn vocabulary_line(o: &crate::demo::DemoOptions) -> Option<String> {
             None => format!(
                 "{} (sha256 {})",
                 path.display(),
-                vocab::sha256_file(&path).unwrap_or_else(|_| "unreadable".into())
+                crate::fetch::hash::sha256_file_memoized(&path)
+                    .unwrap_or_else(|_| "unreadable".into())
             ),
         });
     }

@@ -1,5 +1,5 @@
 //! One algorithm asset (the ORB vocabulary archive, an image's upstream
-//! source): fetched by [`super::fetch_file`] (mirror first, then the URLs in
+//! source): fetched by [`super::route::fetch_file`] (mirror first, then the URLs in
 //! order, resumable, sha256 from the manifest or the lock), checked by the
 //! caller, and only then trusted on first use in `algorithms.lock`.
 //!
@@ -14,7 +14,12 @@ use std::time::Duration;
 
 use anyhow::Context;
 
-use super::{Fetched, LockEntry, LockFile};
+use super::blocking::off_runtime;
+use super::download::Fetched;
+use super::options::{http_client, FetchOptions};
+use super::pins::{Pin, Pins};
+use super::progress::Progress;
+use super::route::fetch_file;
 use crate::manifest::datasets::Download;
 
 /// How an asset is fetched: bounded, so an offline machine gives up within
@@ -58,7 +63,7 @@ pub struct Describe<'a> {
 /// indicatif bar for the download (hidden when stderr is no terminal).
 struct Bar(indicatif::ProgressBar);
 
-impl super::Progress for Bar {
+impl Progress for Bar {
     fn set_total(&self, total: Option<u64>) {
         if let Some(t) = total {
             self.0.set_length(t);
@@ -83,19 +88,19 @@ pub fn fetch_checked<T>(
     describe: &Describe<'_>,
     check: impl FnOnce(&Fetched, Option<String>) -> anyhow::Result<T>,
 ) -> anyhow::Result<(T, Fetched)> {
-    let opts = super::FetchOptions {
+    let opts = FetchOptions {
         connect_timeout: settings.connect_timeout,
         stall_timeout: settings.stall_timeout,
         retries: settings.retries,
         backoff_base: Duration::from_millis(200),
         backoff_cap: Duration::from_secs(2),
         update_lock: settings.update_lock,
-        ..super::FetchOptions::default()
+        ..FetchOptions::default()
     };
-    let mut real_lock = LockFile::load(&settings.lock_path)?;
+    let mut real_lock = Pins::load(&settings.lock_path)?;
     let known = real_lock.get(key).cloned();
     let lock_dir = tempfile::tempdir().context("temporary folder for the lock")?;
-    let mut scratch = LockFile::load(&lock_dir.path().join("algorithms.lock"))?;
+    let mut scratch = Pins::load(&lock_dir.path().join("algorithms.lock"))?;
     match &known {
         Some(e) if !settings.update_lock => scratch
             .record(key, e.clone())
@@ -129,17 +134,17 @@ pub fn fetch_checked<T>(
     // Ctrl-C / SIGTERM: stop with the partial download kept as a resumable
     // `.part` (like `evalctl fetch`), exit 130.
     let fetch = async {
-        let client = super::http_client(&opts)?;
+        let client = http_client(&opts)?;
         let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
         tokio::select! {
-            r = super::fetch_file(&client, dl, key, dest, &opts, &lock, &progress) => {
+            r = fetch_file(&client, dl, key, dest, &opts, &lock, &progress) => {
                 r.map_err(anyhow::Error::from)
             }
             _ = tokio::signal::ctrl_c() => Err(interrupted()),
             _ = term.recv() => Err(interrupted()),
         }
     };
-    let fetched = super::off_runtime(|| {
+    let fetched = off_runtime(|| {
         tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()?
@@ -170,7 +175,7 @@ pub fn fetch_checked<T>(
             return Err(e);
         }
     };
-    let entry = LockEntry {
+    let entry = Pin {
         size: fetched.size,
         sha256: fetched.sha256.clone(),
         url,

@@ -1,4 +1,5 @@
-//! The streaming SHA-256 of downloads.
+//! The crate's SHA-256: the streaming hash of downloads, and the lowercase-hex
+//! digest of a file or of bytes (ORB vocabularies, wheels, build contexts).
 //!
 //! SHA-256 is a Merkle–Damgård chain: one stream cannot be hashed in parallel,
 //! so the hash rate of one core bounds a verified download's rate. We use
@@ -10,7 +11,7 @@
 //! The benchmark measures both side by side.
 
 use std::io::Read;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// An incremental SHA-256 (cheap to clone: the state is a few words).
 #[derive(Clone)]
@@ -61,6 +62,41 @@ pub fn hash_file(path: &Path, limit: Option<u64>) -> std::io::Result<(Sha256Stre
     Ok((h, n_total))
 }
 
+/// The sha256 of `data`, lowercase hex.
+pub fn sha256_hex(data: &[u8]) -> String {
+    let mut h = Sha256Stream::new();
+    h.update(data);
+    h.finish_hex()
+}
+
+/// The sha256 of the file at `path`, lowercase hex (read in 1 MiB blocks).
+pub fn sha256_file(path: &Path) -> std::io::Result<String> {
+    Ok(hash_file(path, None)?.0.finish_hex())
+}
+
+/// [`sha256_file`], remembered per process by (path, length, mtime): a plan
+/// of many runs, or a check of the cache after installing, hashes a 145 MB
+/// official ORB vocabulary once, not once per call.
+pub fn sha256_file_memoized(path: &Path) -> std::io::Result<String> {
+    use std::collections::HashMap;
+    use std::sync::Mutex;
+    type Key = (PathBuf, u64, Option<std::time::SystemTime>);
+    static MEMO: Mutex<Option<HashMap<Key, String>>> = Mutex::new(None);
+    let meta = std::fs::metadata(path)?;
+    let key: Key = (path.to_path_buf(), meta.len(), meta.modified().ok());
+    if let Ok(m) = MEMO.lock() {
+        if let Some(d) = m.as_ref().and_then(|m| m.get(&key)) {
+            return Ok(d.clone());
+        }
+    }
+    let digest = sha256_file(path)?;
+    if let Ok(mut m) = MEMO.lock() {
+        m.get_or_insert_with(HashMap::new)
+            .insert(key, digest.clone());
+    }
+    Ok(digest)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,5 +132,20 @@ mod tests {
         assert_eq!(n, data.len() as u64);
         let want = hex::encode(ring::digest::digest(&ring::digest::SHA256, &data).as_ref());
         assert_eq!(h.finish_hex(), want);
+    }
+
+    #[test]
+    fn file_and_bytes_digests_agree() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("f");
+        std::fs::write(&p, b"abc").expect("write");
+        let abc = "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad";
+        assert_eq!(sha256_hex(b"abc"), abc);
+        assert_eq!(sha256_file(&p).expect("hash"), abc);
+        assert_eq!(sha256_file_memoized(&p).expect("hash"), abc);
+        // Another length is another key: the memo never answers for a changed file.
+        std::fs::write(&p, b"abcd").expect("write");
+        assert_eq!(sha256_file_memoized(&p).expect("hash"), sha256_hex(b"abcd"));
+        assert!(sha256_file(&dir.path().join("missing")).is_err());
     }
 }

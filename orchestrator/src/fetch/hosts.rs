@@ -7,7 +7,7 @@
 //! errors — resets, stalls, timeouts, 5xx — are not marked: they keep the
 //! per-file retries of [`super::download`].
 //!
-//! The registry lives in [`super::FetchOptions::hosts`] (an `Arc`), so every
+//! The registry lives in [`super::options::FetchOptions::hosts`] (an `Arc`), so every
 //! clone of the options of one batch shares it.
 
 use std::collections::BTreeMap;

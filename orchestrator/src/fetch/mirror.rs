@@ -9,12 +9,9 @@
 //! (`Download::cache_name`: a dataset archive's, `ORBvoc.txt.tar.gz`, a
 //! source's `<name>-<commit>.tar.gz`).
 //!
-//! This module is the hook where a download's URL list is built
-//! ([`fetch_file`] wraps [`super::download::fetch_file_for`]): a server mirror
-//! becomes the first URL; a folder mirror's file is copied to the download's
-//! final path (temporary name, then rename) and then verified by the
-//! downloader exactly like a file already downloaded: against the manifest's
-//! sha256, else `*.lock` (trust on first use). A copy that does not match is
+//! [`super::route`] puts the mirror first in a download's list of places: a
+//! copy from it is verified like any download, against the manifest's sha256,
+//! else the pins in `*.lock` (trust on first use); one that does not match is
 //! discarded and the URLs are tried. When every place fails, the error lists
 //! the mirror's failure with the URLs' and says how to set a mirror
 //! ([`hint`]).
@@ -23,10 +20,7 @@
 //! folder with a `SHA256SUMS` (sha256sum format), for an offline cluster.
 
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, OnceLock};
-
-use super::{FetchError, FetchOptions, Fetched, LockFile, MirrorFailure, Progress};
-use crate::manifest::datasets::Download;
+use std::sync::OnceLock;
 
 /// The environment variable naming the mirror.
 pub const ENV: &str = "EVALCTL_MIRROR";
@@ -100,126 +94,6 @@ pub fn hint(key: &str) -> String {
              (`evalctl mirror export DIR` on a connected machine)"
         ),
     }
-}
-
-/// [`super::download::fetch_file_for`] with the mirror in effect tried first and the
-/// extraction estimated from the manifest (`opts.extract`).
-pub async fn fetch_file(
-    client: &reqwest::Client,
-    dl: &Download,
-    key: &str,
-    dest: &Path,
-    opts: &FetchOptions,
-    lock: &Mutex<LockFile>,
-    progress: &dyn Progress,
-) -> Result<Fetched, FetchError> {
-    let extraction = if opts.extract {
-        super::space::extraction_estimate(dl)
-    } else {
-        super::space::Extraction::None
-    };
-    fetch_file_for(client, dl, key, dest, opts, &extraction, lock, progress).await
-}
-
-/// [`super::download::fetch_file_for`] (what extracting it will need, for the
-/// free-space check) with the mirror in effect tried first: every download of
-/// evalctl — dataset archives, vocabularies, image sources — goes through here.
-#[allow(clippy::too_many_arguments)]
-pub(crate) async fn fetch_file_for(
-    client: &reqwest::Client,
-    dl: &Download,
-    key: &str,
-    dest: &Path,
-    opts: &FetchOptions,
-    extraction: &super::space::Extraction,
-    lock: &Mutex<LockFile>,
-    progress: &dyn Progress,
-) -> Result<Fetched, FetchError> {
-    let name = dl.cache_name();
-    let mut with = dl.clone();
-    // The cache name must not change when a mirror URL comes first.
-    with.file_name = Some(name.clone());
-    let dir = match current() {
-        None => None,
-        Some(Mirror::Url(_)) => {
-            let m = current().map(|m| m.location(&name)).unwrap_or_default();
-            with.urls.insert(0, m);
-            None
-        }
-        Some(Mirror::Dir(d)) => Some(d.join(&name)),
-    };
-    let Some(src) = dir else {
-        return super::download::fetch_file_for(
-            client, &with, key, dest, opts, extraction, lock, progress,
-        )
-        .await;
-    };
-    let mut staged = false;
-    if !dest.exists() && src.is_file() {
-        progress.message("copying from the mirror");
-        stage(&src, dest).await?;
-        staged = true;
-    }
-    let mut r =
-        super::download::fetch_file_for(client, &with, key, dest, opts, extraction, lock, progress)
-            .await;
-    // A stale file at `dest` was discarded without the mirror being tried.
-    if !staged && src.is_file() && !dest.exists() && r.is_err() {
-        stage(&src, dest).await?;
-        staged = true;
-        r = super::download::fetch_file_for(
-            client, &with, key, dest, opts, extraction, lock, progress,
-        )
-        .await;
-    }
-    match r {
-        Ok(mut f) => {
-            if f.url.is_none() && staged {
-                let abs = std::path::absolute(&src).unwrap_or(src);
-                f.url = Some(format!("file://{}", abs.display()));
-            }
-            Ok(f)
-        }
-        Err(FetchError::AllMirrorsFailed { key, mut failures }) => {
-            let reason = if staged {
-                "its copy does not match the manifest's or the lock's size/sha256 (discarded)"
-            } else {
-                "no such file in the mirror folder"
-            };
-            failures.insert(
-                0,
-                MirrorFailure {
-                    url: src.display().to_string(),
-                    reason: reason.into(),
-                    unreachable: None,
-                },
-            );
-            Err(FetchError::AllMirrorsFailed { key, failures })
-        }
-        Err(e) => Err(e),
-    }
-}
-
-/// Copy `src` to `dest` under a temporary name, then rename (never half-visible).
-async fn stage(src: &Path, dest: &Path) -> Result<(), FetchError> {
-    let (src, dest) = (src.to_path_buf(), dest.to_path_buf());
-    let d2 = dest.clone();
-    tokio::task::spawn_blocking(move || -> std::io::Result<()> {
-        let parent = dest.parent().unwrap_or(Path::new("."));
-        std::fs::create_dir_all(parent)?;
-        let tmp = tempfile::Builder::new()
-            .prefix(".mirror-")
-            .tempfile_in(parent)?;
-        std::fs::copy(&src, tmp.path())?;
-        tmp.persist(&dest).map_err(|e| e.error)?;
-        Ok(())
-    })
-    .await
-    .map_err(|e| FetchError::Io {
-        path: d2.clone(),
-        source: std::io::Error::other(e.to_string()),
-    })?
-    .map_err(|source| FetchError::Io { path: d2, source })
 }
 
 /// One file a mirror export found in a cache.

@@ -21,7 +21,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::FetchError;
+use super::error::FetchError;
 use crate::manifest::datasets::Download;
 
 /// Bytes kept free beyond what a fetch needs (64 MiB).

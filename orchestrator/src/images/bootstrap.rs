@@ -19,7 +19,8 @@ use bollard::query_parameters::CreateImageOptions;
 use futures_util::StreamExt;
 use tokio::io::AsyncReadExt;
 
-use super::{ImageError, Images};
+use super::engine::Images;
+use super::image::{ImageError, BASE_IMAGE};
 
 /// What to bootstrap.
 #[derive(Debug, Clone)]
@@ -38,7 +39,7 @@ pub struct BootstrapOptions {
 impl Default for BootstrapOptions {
     fn default() -> Self {
         BootstrapOptions {
-            image: super::BASE_IMAGE.to_string(),
+            image: BASE_IMAGE.to_string(),
             suite: "bookworm".into(),
             mirror: None,
             include: vec!["python3".into()],

@@ -15,10 +15,9 @@
 //! `<runner>` is `<name>` unless `dockerfiles/<name>/context.yaml` says
 //! `runner: <other>` (the built-in ORB-SLAM3 image `orb_slam3_wheel` reuses
 //! `runners/orb_slam3`). Shared Dockerfile parts live in
-//! `dockerfiles/fragments/`; a Dockerfile line `# evalctl-include: <file>` is
-//! replaced by that fragment's text (recursively, cycles refused) — the
-//! thesis's docker toolkit concatenated fragments the same way. The line is a
-//! comment to Docker, so an unexpanded Dockerfile still parses.
+//! `dockerfiles/fragments/`, pulled in by `# evalctl-include: <file>` lines
+//! ([`super::include`]) — the thesis's docker toolkit concatenated fragments
+//! the same way.
 //!
 //! **The tag.** `evalctl/<name>:<h>` where `h` is the first 16 hex digits of a
 //! SHA-256 over a version line, every context file (path, executable bit,
@@ -52,49 +51,15 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
-use sha2::{Digest, Sha256};
-use thiserror::Error;
+
+use super::context_error::io_err;
+pub use super::context_error::ContextError;
+use super::include::{expand_dockerfile, FRAGMENTS_DIR};
+use crate::fetch::hash::{sha256_hex, Sha256Stream};
 
 /// The folder of an image's patches, present in every context tar (see the
 /// module docs).
 pub const PATCHES_DIR: &str = "patches/";
-
-/// Name of the folder under `dockerfiles/` holding shared fragments.
-pub const FRAGMENTS_DIR: &str = "fragments";
-/// The include directive recognised in Dockerfiles and fragments.
-pub const INCLUDE_DIRECTIVE: &str = "# evalctl-include:";
-
-/// Errors while assembling a build context.
-#[derive(Debug, Error)]
-pub enum ContextError {
-    #[error("no build context {path}: expected a folder with a Dockerfile (image names are folders under dockerfiles/)")]
-    Missing { path: PathBuf },
-    #[error("cannot read {path}: {source}")]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error("{path}:{line}: {message}")]
-    Dockerfile {
-        path: PathBuf,
-        line: usize,
-        message: String,
-    },
-    #[error("{path}: {message}")]
-    ContextYaml { path: PathBuf, message: String },
-    #[error("wheel {file}: {message}")]
-    Wheel { file: String, message: String },
-    #[error("source {name}: {message}")]
-    Source { name: String, message: String },
-}
-
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ContextError + '_ {
-    move |source| ContextError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
 
 /// `dockerfiles/<name>/context.yaml` (optional).
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -208,7 +173,7 @@ impl BuildContext {
                     name: hf.dest.clone(),
                     commit: None,
                     url: None,
-                    sha256: Some(hex::encode(Sha256::digest(&f.bytes))),
+                    sha256: Some(sha256_hex(&f.bytes)),
                 });
             }
         }
@@ -224,7 +189,7 @@ impl BuildContext {
             .iter()
             .find(|h| h.dest.rsplit('/').next() == Some("ORBvoc.txt"))?;
         let f = self.files.iter().find(|f| f.path == hf.dest)?;
-        Some(hex::encode(Sha256::digest(&f.bytes)))
+        Some(sha256_hex(&f.bytes))
     }
 
     /// Assemble the context of image `name` from the repository at `repo`
@@ -432,7 +397,7 @@ impl BuildContext {
             for w in &self.spec.wheels {
                 let p = wd.join(&w.file);
                 let bytes = std::fs::read(&p).map_err(io_err(&p))?;
-                let got = hex::encode(Sha256::digest(&bytes));
+                let got = sha256_hex(&bytes);
                 if !got.eq_ignore_ascii_case(&w.sha256) {
                     return Err(ContextError::Wheel {
                         file: w.file.clone(),
@@ -554,7 +519,7 @@ fn context_hash<'a>(
     build_args: &BTreeMap<String, String>,
     sources: &[SourcePin],
 ) -> String {
-    let mut h = Sha256::new();
+    let mut h = Sha256Stream::new();
     h.update(b"evalctl-image-context v1\n");
     let mut files: Vec<&ContextFile> = files.collect();
     files.sort_by(|a, b| a.path.cmp(&b.path));
@@ -592,7 +557,7 @@ fn context_hash<'a>(
         }
         h.update(b"\n");
     }
-    hex::encode(h.finalize())
+    h.finish_hex()
 }
 
 /// Names skipped everywhere: caches and editor/VCS droppings that must not
@@ -659,64 +624,6 @@ fn collect_inner(
         }
     }
     Ok(())
-}
-
-/// Expand `# evalctl-include: <fragment>` lines of `dockerfile` with files
-/// from `dockerfiles/fragments/`.
-/// `dockerfiles` are the folders fragments are looked up in, in order (a
-/// workspace's `dockerfiles/`, then the built-in one).
-pub fn expand_dockerfile(
-    dockerfiles: &[PathBuf],
-    dockerfile: &Path,
-) -> Result<String, ContextError> {
-    let mut stack = Vec::new();
-    expand_inner(dockerfiles, dockerfile, &mut stack)
-}
-
-fn expand_inner(
-    dockerfiles: &[PathBuf],
-    file: &Path,
-    stack: &mut Vec<PathBuf>,
-) -> Result<String, ContextError> {
-    let text = std::fs::read_to_string(file).map_err(io_err(file))?;
-    let mut out = String::with_capacity(text.len());
-    stack.push(file.to_path_buf());
-    for (i, line) in text.lines().enumerate() {
-        let t = line.trim_start();
-        if let Some(rest) = t.strip_prefix(INCLUDE_DIRECTIVE) {
-            let frag = rest.trim();
-            let bad = |message: String| ContextError::Dockerfile {
-                path: file.to_path_buf(),
-                line: i + 1,
-                message,
-            };
-            if frag.is_empty() || frag.contains('/') || frag.starts_with('.') {
-                return Err(bad(format!(
-                    "include {frag:?}: name a file in dockerfiles/{FRAGMENTS_DIR}/"
-                )));
-            }
-            let candidates = dockerfiles.iter().map(|d| d.join(FRAGMENTS_DIR).join(frag));
-            let p = candidates
-                .clone()
-                .find(|p| p.is_file())
-                .or_else(|| candidates.clone().next())
-                .unwrap_or_else(|| PathBuf::from(FRAGMENTS_DIR).join(frag));
-            if !p.is_file() {
-                return Err(bad(format!("no fragment {}", p.display())));
-            }
-            if stack.contains(&p) {
-                return Err(bad(format!("fragment {frag} includes itself")));
-            }
-            out.push_str(&format!("# ---- begin fragment {frag}\n"));
-            out.push_str(&expand_inner(dockerfiles, &p, stack)?);
-            out.push_str(&format!("# ---- end fragment {frag}\n"));
-        } else {
-            out.push_str(line);
-            out.push('\n');
-        }
-    }
-    stack.pop();
-    Ok(out)
 }
 
 #[cfg(test)]
@@ -1035,7 +942,7 @@ mod tests {
         let d = repo();
         let p = d.path();
         let wheel = b"not really a wheel";
-        let sha = hex::encode(Sha256::digest(wheel));
+        let sha = sha256_hex(wheel);
         std::fs::write(
             p.join("dockerfiles/toy/context.yaml"),
             format!("runner: toy\nwheels:\n  - {{ file: a-1-py3-none-any.whl, requirement: a==1, sha256: {sha} }}\n"),

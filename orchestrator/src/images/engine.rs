@@ -1,4 +1,4 @@
-//! The engine half of [`super`] (feature `docker`): connecting to dockerd,
+//! The engine half of the images stage (feature `docker`): connecting to dockerd,
 //! building images through the Engine API (bollard) and listing them.
 
 use std::collections::{BTreeMap, HashMap};
@@ -9,9 +9,11 @@ use bollard::query_parameters::{BuildImageOptionsBuilder, ListImagesOptionsBuild
 use bollard::Docker;
 use futures_util::StreamExt;
 
-use super::{
-    sources, wheels, BuildContext, BuildOutcome, ImageError, ImageRow, LABEL_HASH, LABEL_IMAGE,
+use super::context::BuildContext;
+use super::image::{
+    BuildOutcome, ImageError, ImageRow, LABEL_HASH, LABEL_IMAGE, LABEL_SOURCES, LABEL_VOCABULARY,
 };
+use super::{sources, wheels};
 use crate::manifest::algorithms::Source;
 
 /// Connect to the engine named by `DOCKER_HOST` (default: the local socket)
@@ -70,7 +72,7 @@ impl Images {
         build_args: &BTreeMap<String, String>,
         sources: &[Source],
     ) -> Result<Option<String>, ImageError> {
-        let lock = crate::fetch::LockFile::load(&self.fetch.lock_path)
+        let lock = crate::fetch::Pins::load(&self.fetch.lock_path)
             .map_err(|e| ImageError::Source(format!("{e:#}")))?;
         let Some(pins) = sources
             .iter()
@@ -133,7 +135,7 @@ impl Images {
         sources: &[Source],
         progress: Option<&indicatif::ProgressBar>,
     ) -> Result<BuildOutcome, ImageError> {
-        let lock = crate::fetch::LockFile::load(&self.fetch.lock_path)
+        let lock = crate::fetch::Pins::load(&self.fetch.lock_path)
             .map_err(|e| ImageError::Source(format!("{e:#}")))?;
         let mut trees: BTreeMap<String, sources::SourceTree> = BTreeMap::new();
         let mut pins = Vec::new();
@@ -211,12 +213,12 @@ impl Images {
             (LABEL_IMAGE.to_string(), ctx.name.clone()),
             (LABEL_HASH.to_string(), ctx.hash.clone()),
             (
-                super::LABEL_SOURCES.to_string(),
+                LABEL_SOURCES.to_string(),
                 serde_json::to_string(&ctx.pins()).unwrap_or_else(|_| "[]".into()),
             ),
         ]);
         if let Some(v) = ctx.vocabulary_sha256() {
-            labels.insert(super::LABEL_VOCABULARY.to_string(), v);
+            labels.insert(LABEL_VOCABULARY.to_string(), v);
         }
         let args: HashMap<String, String> = ctx.build_args.clone().into_iter().collect();
         let opts = BuildImageOptionsBuilder::default()

@@ -22,7 +22,7 @@ use anyhow::Context;
 
 use super::context::SourcePin;
 use crate::fetch::asset::{Describe, FetchSettings};
-use crate::fetch::LockFile;
+use crate::fetch::Pins;
 use crate::manifest::algorithms::Source;
 
 /// Where source archives are cached: `<cache>/sources/`.
@@ -32,11 +32,11 @@ pub fn cache_dir() -> PathBuf {
 
 /// The pin of `source` if its digest is known now (the manifest's sha256,
 /// else the lock's entry); `None` before its first download.
-pub fn pin(source: &Source, lock: &LockFile) -> Option<SourcePin> {
+pub fn pin(source: &Source, lock: &Pins) -> Option<SourcePin> {
     let sha = source
         .sha256
         .clone()
-        .or_else(|| lock.get(&source.lock_key()).map(|e| e.sha256.clone()))?;
+        .or_else(|| lock.get(&source.pin_key()).map(|e| e.sha256.clone()))?;
     Some(pin_with(source, sha))
 }
 
@@ -80,7 +80,7 @@ pub fn fetch(
     };
     let ((scratch, root), fetched) = crate::fetch::asset::fetch_checked(
         &source.download(),
-        &source.lock_key(),
+        &source.pin_key(),
         &dest,
         settings,
         &describe,

@@ -13,9 +13,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use sha2::{Digest, Sha256};
-
 use super::context::{ContextError, WheelPin};
+use crate::fetch::hash::sha256_file;
 
 /// The wheel cache folder.
 pub fn cache_dir() -> PathBuf {
@@ -23,10 +22,6 @@ pub fn cache_dir() -> PathBuf {
         return PathBuf::from(p);
     }
     crate::cache::cache_root().join("wheels")
-}
-
-fn sha256_file(p: &Path) -> std::io::Result<String> {
-    Ok(hex::encode(Sha256::digest(std::fs::read(p)?)))
 }
 
 /// The tags of a wheel file name (PEP 427): `(python, abi, platforms)`.
@@ -167,7 +162,7 @@ mod tests {
             file: "a-1-py3-none-any.whl".into(),
             // A requirement pip could never satisfy: proves no download happened.
             requirement: "evalctl-no-such-package==0".into(),
-            sha256: hex::encode(Sha256::digest(b"abc")),
+            sha256: crate::fetch::hash::sha256_hex(b"abc"),
         };
         fetch(&[pin], d.path()).expect("cached");
     }

@@ -593,7 +593,7 @@ mod tests {
     /// (Moved from `algos`: it plans runs, and `plan` depends on `algos`.)
     #[test]
     fn the_vocabulary_digest_is_part_of_the_run_key_and_build_identity() {
-        use crate::algos::{vocab, vocabulary_binding};
+        use crate::algos::vocabulary_binding;
         use crate::manifest::algorithms::AlgorithmsManifest;
         use sha2::{Digest, Sha256};
         use std::path::{Path, PathBuf};
@@ -646,7 +646,7 @@ mod tests {
                 );
                 assert_eq!(
                     env.get("EVALCTL_ORB_VOCAB_SHA256").cloned(),
-                    vocab::sha256_file(voc).ok()
+                    crate::fetch::hash::sha256_file_memoized(voc).ok()
                 );
             }
             (runs[0].key.clone(), runs[0].spec.build_identity.clone())

@@ -38,12 +38,13 @@ use anyhow::{bail, Context};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::adapt::{AdaptError, AdaptInput, Adapted, Calibration, SequenceMeta};
+use crate::adapt::canonical::{adapter_version, Calibration, SequenceMeta};
+use crate::adapt::input::{AdaptError, AdaptInput, Adapted};
 use crate::fsutil::{write_atomic, write_json_atomic};
 use crate::manifest::datasets::DatasetKind;
 use sha2::{Digest, Sha256};
 
-/// The canonical calibration of a configuration (schema of [`crate::adapt::Calibration`]).
+/// The canonical calibration of a configuration (schema of [`Calibration`]).
 pub fn calibration(config: &SynthConfig) -> Calibration {
     let cam = config.camera();
     Calibration {
@@ -263,7 +264,7 @@ pub fn generate(
         dataset: "synthetic".into(),
         sequence: seq,
         kind: DatasetKind::Synthetic,
-        adapter_version: crate::adapt::adapter_version(DatasetKind::Synthetic),
+        adapter_version: adapter_version(DatasetKind::Synthetic),
         tags: vec!["synthetic".into()],
         source_url: None,
         sha256: r.content_sha256.clone(),

@@ -55,6 +55,11 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use super::ManifestError;
 use crate::signals::ladder::SignalLadder;
 
+mod images;
+mod validate;
+
+pub use images::{ImageSpec, Source};
+
 /// The whole `algorithms.yaml`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -77,130 +82,6 @@ pub struct AlgorithmsManifest {
     /// one (not part of the YAML; an absent name is [`super::Origin::Own`]).
     #[serde(skip)]
     pub origins: BTreeMap<String, super::Origin>,
-}
-
-/// `images.<name>:` — what the build context `dockerfiles/<name>/` needs
-/// besides its own files.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ImageSpec {
-    /// Upstream source archives, fetched on the host (the datasets'
-    /// downloader: mirrors, resume, sha256 or trust on first use in
-    /// `algorithms.lock` under `sources/<file name>`), extracted safely and put
-    /// into the build context at their `into` path.
-    #[serde(default)]
-    pub sources: Vec<serde_saphyr::Spanned<Source>>,
-}
-
-/// One upstream source archive of an image (`images.<name>.sources[i]`).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Source {
-    /// Unique within the image; the default file name's stem.
-    pub name: String,
-    /// Mirrors in order (the GitHub archive of the commit first).
-    pub urls: Vec<String>,
-    /// The pinned upstream commit (40 hex digits).
-    pub commit: String,
-    /// sha256 of the archive; absent: trust on first use (`algorithms.lock`,
-    /// key `sources/<file name>`, recorded only after a safe extraction).
-    #[serde(default)]
-    pub sha256: Option<String>,
-    /// Size of the archive in bytes, when known.
-    #[serde(default)]
-    pub size: Option<u64>,
-    /// The archive's top folder, whose contents go to `into` (absent: the
-    /// archive's root is the tree).
-    #[serde(default)]
-    pub strip: Option<String>,
-    /// Where the tree goes inside the build context: `src/<...>`.
-    pub into: String,
-    /// Cache and mirror file name (default `<name>-<commit>.tar.gz`).
-    #[serde(default)]
-    pub file_name: Option<String>,
-}
-
-impl Source {
-    /// The file the cache and a mirror hold: `file_name`, else `<name>-<commit>.tar.gz`.
-    pub fn file_name(&self) -> String {
-        self.file_name
-            .clone()
-            .unwrap_or_else(|| format!("{}-{}.tar.gz", self.name, self.commit))
-    }
-
-    /// The download as the fetcher sees it.
-    pub fn download(&self) -> crate::manifest::datasets::Download {
-        crate::manifest::datasets::Download {
-            urls: self.urls.clone(),
-            sha256: self.sha256.as_ref().map(|s| s.to_ascii_lowercase()),
-            size: self.size,
-            file_name: Some(self.file_name()),
-            extracted_size: None,
-        }
-    }
-
-    /// Its key in `algorithms.lock`: `sources/<file name>`.
-    pub fn lock_key(&self) -> String {
-        format!("sources/{}", self.file_name())
-    }
-
-    fn validate(&self) -> Result<(), String> {
-        let plain = |s: &str| {
-            !s.is_empty()
-                && !s.starts_with('.')
-                && s.chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "._-".contains(c))
-        };
-        if !plain(&self.name) {
-            return Err(format!(
-                "name {:?} may use letters, digits, '_', '-', '.' only (it names the cached file)",
-                self.name
-            ));
-        }
-        if self.urls.is_empty() {
-            return Err("`urls` is empty; list at least one mirror".into());
-        }
-        for u in &self.urls {
-            if !(u.starts_with("https://") || u.starts_with("http://")) {
-                return Err(format!("url {u:?} must start with https:// or http://"));
-            }
-        }
-        if !(self.commit.len() == 40 && self.commit.chars().all(|c| c.is_ascii_hexdigit())) {
-            return Err(format!(
-                "commit {:?} must be the full 40-hex-digit commit id",
-                self.commit
-            ));
-        }
-        crate::manifest::datasets::check_sha(self.sha256.as_deref())?;
-        if let Some(f) = &self.file_name {
-            if !plain(f) {
-                return Err(format!(
-                    "file_name {f:?} must be one plain file name (letters, digits, '_', '-', '.')"
-                ));
-            }
-        }
-        if let Some(s) = &self.strip {
-            if crate::archive::clean_rel(s).is_none_or(|p| p.components().count() != 1) {
-                return Err(format!(
-                    "strip {s:?} must be the archive's top folder (one path component)"
-                ));
-            }
-        }
-        let into_ok = !self.into.starts_with('/')
-            && self
-                .into
-                .split('/')
-                .all(|c| !c.is_empty() && c != "." && c != "..")
-            && self.into.split('/').count() >= 2
-            && self.into.starts_with("src/");
-        if !into_ok {
-            return Err(format!(
-                "into {:?} must be a path under src/ (e.g. src/{}) without `..`",
-                self.into, self.name
-            ));
-        }
-        Ok(())
-    }
 }
 
 /// The camera setup an algorithm consumes.
@@ -369,7 +250,7 @@ impl Asset {
     }
 
     /// Its key in `algorithms.lock`: `assets/<cache file name>`.
-    pub fn lock_key(&self) -> String {
+    pub fn pin_key(&self) -> String {
         format!("assets/{}", self.download().cache_name())
     }
 
@@ -705,224 +586,6 @@ impl AlgorithmsManifest {
         self.images = images;
     }
 
-    /// Cross-field rules serde cannot express.
-    pub fn validate(&self, label: &str) -> Result<(), ManifestError> {
-        let bad = |name: &str, message: String| ManifestError::Invalid {
-            path: label.to_string(),
-            message: format!("algorithm {name:?}: {message}"),
-        };
-        for (group, members) in &self.groups {
-            let bad = |message: String| ManifestError::Invalid {
-                path: label.to_string(),
-                message: format!("groups.{group}: {message}"),
-            };
-            if self.algorithms.contains_key(group) {
-                return Err(bad("is also an algorithm's name; rename one".into()));
-            }
-            if members.is_empty() {
-                return Err(bad("has no member".into()));
-            }
-            if let Some(m) = members.iter().find(|m| !self.algorithms.contains_key(*m)) {
-                return Err(bad(format!(
-                    "member {m:?} is not an algorithm of this manifest"
-                )));
-            }
-        }
-        for (name, a) in &self.algorithms {
-            if name.is_empty()
-                || !name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
-                || name.starts_with('.')
-            {
-                return Err(bad(
-                    name,
-                    "names may use letters, digits, '_', '-', '.' only (they become folder names)"
-                        .into(),
-                ));
-            }
-            if a.executors.is_empty() {
-                return Err(bad(
-                    name,
-                    "`executors` is empty; list local and/or docker".into(),
-                ));
-            }
-            if a.supports(Engine::Local) {
-                match &a.local {
-                    None => {
-                        return Err(bad(
-                            name,
-                            "executors lists `local` but there is no `local: { command: [...] }`"
-                                .into(),
-                        ))
-                    }
-                    Some(l) if l.command.is_empty() || l.command[0].is_empty() => {
-                        return Err(bad(name, "`local.command` is empty".into()))
-                    }
-                    _ => {}
-                }
-            }
-            if a.supports(Engine::Docker) && a.docker.is_none() {
-                return Err(bad(
-                    name,
-                    "executors lists `docker` but there is no `docker: { image: ... }`".into(),
-                ));
-            }
-            a.ladder.validate().map_err(|m| bad(name, m))?;
-            if !(a.timeout.factor.is_finite()
-                && a.timeout.factor >= 0.0
-                && a.timeout.constant.is_finite()
-                && a.timeout.constant > 0.0)
-            {
-                return Err(bad(
-                    name,
-                    "`timeout` needs factor ≥ 0 and constant > 0 (seconds)".into(),
-                ));
-            }
-            if let Some(w) = a.watchdog {
-                if !(w.idle.is_finite() && w.idle > 0.0) {
-                    return Err(bad(name, "`watchdog.idle` must be > 0 seconds".into()));
-                }
-            }
-            if let Some(c) = a.limits.cpus {
-                if !(c.is_finite() && c > 0.0) {
-                    return Err(bad(name, "`limits.cpus` must be > 0".into()));
-                }
-            }
-            glob_set(&a.sequences.include).map_err(|m| bad(name, m))?;
-            glob_set(&a.sequences.exclude).map_err(|m| bad(name, m))?;
-            for (role, asset) in &a.assets {
-                asset
-                    .validate()
-                    .map_err(|m| bad(name, format!("asset {role:?}: {m}")))?;
-            }
-            if a.assets
-                .values()
-                .filter(|x| x.kind == AssetKind::OrbVocabulary)
-                .count()
-                > 1
-            {
-                return Err(bad(
-                    name,
-                    "more than one `orb_vocabulary` asset (the runner reads one)".into(),
-                ));
-            }
-        }
-        self.validate_images(label)?;
-        // One download file, one definition: assets share the download cache
-        // and the lock by file name, so two different definitions under one
-        // name would fight over both.
-        let mut seen: BTreeMap<String, (&str, &Asset)> = BTreeMap::new();
-        for (name, a) in &self.algorithms {
-            for (role, asset) in &a.assets {
-                let key = asset.lock_key();
-                match seen.get(&key) {
-                    Some((other, first)) if *first != asset => {
-                        return Err(bad(
-                            name,
-                            format!(
-                                "asset {role:?} downloads {key} like algorithm {other:?} \
-                                 but is defined differently; make the two definitions \
-                                 identical or give one a `file_name`"
-                            ),
-                        ));
-                    }
-                    Some(_) => {}
-                    None => {
-                        seen.insert(key, (name.as_str(), asset));
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// The `images:` rules: context names, each source valid, names and
-    /// `into` paths unique in an image (no `into` inside another), and one
-    /// definition per cached file name across images (they share the cache
-    /// and the lock). Errors name `file:line:column` of the source entry.
-    fn validate_images(&self, label: &str) -> Result<(), ManifestError> {
-        let at = |loc: &serde_saphyr::Location, what: String| {
-            let path = if loc.line() > 0 {
-                format!("{label}:{}:{}", loc.line(), loc.column())
-            } else {
-                label.to_string()
-            };
-            ManifestError::Invalid {
-                path,
-                message: what,
-            }
-        };
-        let mut files: BTreeMap<String, (String, &Source)> = BTreeMap::new();
-        for (image, spec) in &self.images {
-            if image.is_empty()
-                || image.starts_with('.')
-                || image == "fragments"
-                || !image
-                    .chars()
-                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "_-.".contains(c))
-            {
-                return Err(ManifestError::Invalid {
-                    path: label.to_string(),
-                    message: format!(
-                        "images.{image}: image names are folders under dockerfiles/ \
-                         (lower-case letters, digits, '_', '-', '.')"
-                    ),
-                });
-            }
-            let mut names: Vec<&str> = Vec::new();
-            let mut intos: Vec<&str> = Vec::new();
-            for (i, sp) in spec.sources.iter().enumerate() {
-                let s = &sp.value;
-                let loc = &sp.referenced;
-                let here = format!("images.{image}.sources[{i}] ({})", s.name);
-                s.validate().map_err(|m| at(loc, format!("{here}: {m}")))?;
-                if names.contains(&s.name.as_str()) {
-                    return Err(at(
-                        loc,
-                        format!("{here}: another source of image {image:?} has this name"),
-                    ));
-                }
-                names.push(&s.name);
-                let nested = |a: &str, b: &str| a == b || a.starts_with(&format!("{b}/"));
-                if let Some(o) = intos
-                    .iter()
-                    .find(|o| nested(&s.into, o) || nested(o, &s.into))
-                {
-                    return Err(at(
-                        loc,
-                        format!(
-                            "{here}: into {:?} overlaps {o:?} of another source of image {image:?}",
-                            s.into
-                        ),
-                    ));
-                }
-                intos.push(&s.into);
-                let f = s.file_name();
-                match files.get(&f) {
-                    Some((other, first))
-                        if (&first.commit, &first.sha256, first.size)
-                            != (&s.commit, &s.sha256, s.size) =>
-                    {
-                        return Err(at(
-                            loc,
-                            format!(
-                                "{here}: file name {f:?} is also used by {other} with another \
-                                 commit, sha256 or size; they share the cache and \
-                                 algorithms.lock: give one a different `file_name`"
-                            ),
-                        ));
-                    }
-                    Some(_) => {}
-                    None => {
-                        files.insert(f, (here.clone(), s));
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// The sources of build context `image` (none when it has no `images:` entry).
     pub fn sources_of(&self, image: &str) -> Vec<Source> {
         self.images
@@ -1150,7 +813,7 @@ algorithms:
             v.expect.map(|e| (e.k, e.levels, e.nodes)),
             Some((10, 6, None))
         );
-        assert_eq!(v.lock_key(), "assets/ORBvoc.txt.tar.gz");
+        assert_eq!(v.pin_key(), "assets/ORBvoc.txt.tar.gz");
         assert_eq!(v.download().urls.len(), 2);
         assert!(m.get("depth").unwrap().vocabulary_asset().is_none());
 
@@ -1242,7 +905,7 @@ images:
             "Up-0123456789abcdef0123456789abcdef01234567.tar.gz"
         );
         assert_eq!(
-            s[0].lock_key(),
+            s[0].pin_key(),
             "sources/Up-0123456789abcdef0123456789abcdef01234567.tar.gz"
         );
         assert_eq!(s[1].download().sha256.as_deref().map(str::len), Some(64));

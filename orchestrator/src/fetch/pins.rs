@@ -1,4 +1,7 @@
-//! `datasets.lock`: trust on first use for files whose manifest entry has no sha256.
+//! Checksum pins: trust on first use for files whose manifest entry has no
+//! sha256, kept in `datasets.lock` (and `algorithms.lock` for algorithm
+//! assets). The files keep their `.lock` names, as `Cargo.lock` does; in the
+//! code "lock" means only the results mutex (`crate::store::lock`).
 //!
 //! No dataset publishes checksums, so the first complete download of a file
 //! records its size and sha256 here, keyed `<dataset>/<cache file name>`; every
@@ -12,10 +15,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-/// One locked file.
+/// One pinned file: the size and digest its first complete download had.
 #[derive(Debug, Clone, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct LockEntry {
+pub struct Pin {
     pub size: u64,
     pub sha256: String,
     /// The mirror the locked copy came from (informational).
@@ -25,24 +28,24 @@ pub struct LockEntry {
 
 #[derive(Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct LockDoc {
+struct PinsDoc {
     version: u32,
-    files: BTreeMap<String, LockEntry>,
+    files: BTreeMap<String, Pin>,
 }
 
-/// The lock file in memory, with the path it is saved to.
+/// The pins file in memory, with the path it is saved to.
 #[derive(Debug)]
-pub struct LockFile {
+pub struct Pins {
     path: PathBuf,
-    files: BTreeMap<String, LockEntry>,
+    files: BTreeMap<String, Pin>,
 }
 
-impl LockFile {
-    /// Read `path`; a missing file is an empty lock.
+impl Pins {
+    /// Read `path`; a missing file pins nothing.
     pub fn load(path: &Path) -> anyhow::Result<Self> {
         let files = match std::fs::read_to_string(path) {
             Ok(text) => {
-                let doc: LockDoc = serde_json::from_str(&text).map_err(|e| {
+                let doc: PinsDoc = serde_json::from_str(&text).map_err(|e| {
                     anyhow::anyhow!(
                         "{}:{}:{}: cannot parse lock file: {e} (delete it to re-record checksums)",
                         path.display(),
@@ -65,14 +68,14 @@ impl LockFile {
         &self.path
     }
 
-    pub fn get(&self, key: &str) -> Option<&LockEntry> {
+    pub fn get(&self, key: &str) -> Option<&Pin> {
         self.files.get(key)
     }
 
-    /// Record (or replace) an entry and save the file atomically.
-    pub fn record(&mut self, key: &str, entry: LockEntry) -> std::io::Result<()> {
+    /// Record (or replace) a pin and save the file atomically.
+    pub fn record(&mut self, key: &str, entry: Pin) -> std::io::Result<()> {
         self.files.insert(key.to_string(), entry);
-        let doc = LockDoc {
+        let doc = PinsDoc {
             version: 1,
             files: self.files.clone(),
         };
@@ -88,17 +91,17 @@ mod tests {
     fn records_and_reloads() {
         let dir = tempfile::tempdir().expect("tempdir");
         let p = dir.path().join("datasets.lock");
-        let mut l = LockFile::load(&p).expect("missing is empty");
+        let mut l = Pins::load(&p).expect("missing is empty");
         assert!(l.get("a/b").is_none());
-        let e = LockEntry {
+        let e = Pin {
             size: 3,
             sha256: "ab".repeat(32),
             url: None,
         };
         l.record("a/b", e.clone()).expect("save");
-        assert_eq!(LockFile::load(&p).expect("reload").get("a/b"), Some(&e));
+        assert_eq!(Pins::load(&p).expect("reload").get("a/b"), Some(&e));
         std::fs::write(&p, "{ nope").expect("write");
-        let msg = LockFile::load(&p).expect_err("bad json").to_string();
+        let msg = Pins::load(&p).expect_err("bad json").to_string();
         assert!(msg.contains("datasets.lock:1:"), "{msg}");
     }
 }
