@@ -1,4 +1,4 @@
-# algorithms.yaml — the algorithm manifest (schema: orchestrator/src/manifest/algorithms.rs).
+# algorithms.yaml — the algorithm manifest (schema: orchestrator/src/manifest/algorithms/mod.rs).
 #
 # One entry per algorithm under `algorithms:`, keyed by its name (used by
 # `evalctl run --algo NAME` and as the folder results/<dataset>/<sequence>/<NAME>/).
