@@ -3,7 +3,7 @@
 //! the peak RSS from `/usr/bin/time -v`. Meant for a release build.
 //!
 //! `evalctl bench sampling`: what the resource sampler costs a CPU-bound
-//! runner ([`crate::exec::sample::benchmark`]).
+//! runner ([`crate::exec::sampling_bench::benchmark`]).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -52,7 +52,7 @@ pub struct SamplingArgs {
 pub fn run_sampling(a: SamplingArgs) -> anyhow::Result<ExitCode> {
     crate::exec::install_interrupt_handler();
     let scratch = tempfile::tempdir()?;
-    let r = crate::exec::sample::benchmark(scratch.path(), a.iterations, a.runs.max(1))?;
+    let r = crate::exec::sampling_bench::benchmark(scratch.path(), a.iterations, a.runs.max(1))?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {

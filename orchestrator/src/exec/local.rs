@@ -53,13 +53,13 @@ use nix::sys::wait::{waitid, Id, WaitPidFlag, WaitStatus};
 use nix::unistd::Pid;
 use sha2::{Digest, Sha256};
 
-use super::{
-    supervise, ExecError, Executor, OutputWatch, Prepared, RunJob, RunOutcome, StartInfo,
-    Supervised,
-};
-use crate::exec::contain;
-use crate::exec::ladder::LadderTarget;
+use super::accounting::{rusage_times, CpuTimes};
+use super::contain;
+use super::contract::{ExecError, Executor, Prepared, RunJob, RunOutcome, StartInfo};
+use super::sample::{Measured, Usage};
+use super::supervision::{supervise, OutputWatch, Supervised};
 use crate::manifest::algorithms::{resolve_command, Algorithm, Engine};
+use crate::signals::ladder::LadderTarget;
 use crate::store::{self, ExitStatus, Invocation};
 
 /// The local engine (stateless; one instance serves every worker thread).
@@ -153,9 +153,9 @@ impl Executor for LocalExecutor {
             pids: job.spec.limits.pids,
         };
         let (cgroup, fallback) =
-            match contain::Plan::prepare(choice, limits).map_err(ExecError::Start)? {
-                contain::Plan::Cgroup(c) => (Some(c), None),
-                contain::Plan::Subreaper(why) => {
+            match contain::ContainmentDecision::decide(choice, limits).map_err(ExecError::Start)? {
+                contain::ContainmentDecision::Cgroup(c) => (Some(c), None),
+                contain::ContainmentDecision::Subreaper(why) => {
                     contain::become_subreaper();
                     (None, why)
                 }
@@ -286,7 +286,7 @@ impl Executor for LocalExecutor {
             peak_memory_bytes: peak,
             poses_idle_at_stop_s: sup.poses_idle_at_stop_s,
             containment: Some(containment),
-            measured: super::sample::Measured {
+            measured: Measured {
                 cpu,
                 source: Some(source),
                 series: sup.series,
@@ -438,7 +438,7 @@ impl RunProcesses {
 
     /// Reap the leader; returns its `ru_maxrss` in bytes and its CPU times
     /// (with those of the descendants it waited for).
-    fn reap(&mut self) -> Option<(u64, super::sample::CpuTimes)> {
+    fn reap(&mut self) -> Option<(u64, CpuTimes)> {
         if self.reaped {
             return None;
         }
@@ -472,10 +472,7 @@ impl RunProcesses {
                 };
             }
             // Linux reports ru_maxrss in kilobytes.
-            Some((
-                (usage.ru_maxrss.max(0) as u64) * 1024,
-                super::sample::rusage_times(&usage),
-            ))
+            Some(((usage.ru_maxrss.max(0) as u64) * 1024, rusage_times(&usage)))
         } else {
             None
         }
@@ -551,13 +548,13 @@ impl Supervised for RunProcesses {
         self.tree.cgroup().is_some_and(|c| c.oom_kills() > 0)
     }
 
-    fn usage(&mut self) -> super::sample::Usage {
+    fn usage(&mut self) -> Usage {
         // The tree is scanned every TREE_SCAN anyway: a sample reuses that
         // scan (at most one period old) instead of paying for one.
         let m = self
             .tree
             .members_aged(TREE_SCAN + Duration::from_millis(10));
-        super::sample::Usage {
+        Usage {
             cpu_s: m.cpu_s,
             memory_bytes: Some(m.memory_bytes),
         }

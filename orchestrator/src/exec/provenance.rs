@@ -1,6 +1,6 @@
 //! Where and with what a run was made: run.json `provenance`
 //! ([`crate::store::resources::Provenance`], docs/runner-api.md "Cost and
-//! provenance"), gathered by [`super::execute_run`] on the machine that
+//! provenance"), gathered by `execute_run` (lifecycle.rs) on the machine that
 //! executes the run — the Slurm node for `exec-run` — so the host is the one
 //! the numbers were measured on.
 //!

@@ -56,7 +56,8 @@ pub use reconcile::{reconcile_run, Reconciled};
 pub use state::SlurmState;
 pub use submit::{submit, SubmitItem, SubmitOptions};
 
-use super::{BatchEnd, CancelToken};
+use super::contract::CancelToken;
+use super::pool::{Batch, BatchEnd};
 use crate::store::RunState;
 
 /// Options of `evalctl run --executor slurm`.
@@ -238,7 +239,7 @@ fn reconcile_root_with(
 /// per resource shape), then follow until every task ended (or return at
 /// once with `--detach`). Ctrl-C (`cancel`) cancels the arrays.
 pub fn run_batch(
-    batch: &super::Batch,
+    batch: &Batch,
     opts: &SlurmOptions,
     cancel: &CancelToken,
 ) -> anyhow::Result<BatchEnd> {

@@ -7,7 +7,7 @@
 //! `MinJobAge` seconds (default 300); within that window
 //! `scontrol show job -o <id>` gives the final state and exit code of every
 //! array task, which is all the follower needs. After it, the run directories
-//! are the only record (see `super::reconcile`).
+//! are the only record (see reconcile.rs).
 //!
 //! Parsing `scontrol show job -o`: one line per job record, `Key=Value` pairs
 //! separated by spaces. Values of some later keys (`Command=`, `WorkDir=`,

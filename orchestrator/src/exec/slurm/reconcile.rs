@@ -54,7 +54,7 @@ pub struct Reconciled {
 /// run exec-run here?" matters.
 ///
 /// The caller passes the task of the *latest* batch that lists the run
-/// directory ([`super::reconcile_root`]): a finished task of an older job
+/// directory (`reconcile_root` in slurm.rs): a finished task of an older job
 /// says nothing about a run that was submitted again since.
 pub fn reconcile_run(
     run_dir: &Path,
@@ -221,8 +221,8 @@ fn mark(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::exec::ladder::SignalLadder;
     use crate::manifest::algorithms::{Alignment, Limits};
+    use crate::signals::ladder::SignalLadder;
     use crate::store::{Invocation, RunSpec};
 
     fn spec() -> RunSpec {
@@ -358,7 +358,7 @@ mod tests {
 
     /// `sh -c 'sleep 600'` under Slurm's time limit: Slurm signals the
     /// shell and `sleep`; when `sleep` dies first the shell exits 143 and
-    /// exec-run records `failed` (seen in CI). A runner that failed by
+    /// exec-run records `failed`. A runner that failed by
     /// itself (exit 3) stays failed whatever Slurm says afterwards.
     #[test]
     fn shell_exit_128_plus_slurm_signal_is_the_slurm_stop() {

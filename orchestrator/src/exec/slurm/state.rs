@@ -10,7 +10,7 @@
 //! The mapping ([`SlurmState::run_state_without_record`]) is only used for
 //! what the run directory cannot say by itself: `run.json` is the truth
 //! whenever `evalctl exec-run` managed to write a final state there (see
-//! `super::reconcile`).
+//! reconcile.rs).
 
 use std::fmt;
 

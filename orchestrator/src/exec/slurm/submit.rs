@@ -266,8 +266,8 @@ pub fn submit(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::exec::ladder::SignalLadder;
     use crate::manifest::algorithms::{Alignment, ByteSize, Limits};
+    use crate::signals::ladder::SignalLadder;
     use crate::store::Invocation;
 
     fn spec(timeout_s: f64, cpus: Option<f64>, memory: Option<u64>) -> RunSpec {
