@@ -10,6 +10,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use bollard::models::ContainerCreateBody;
 use bollard::query_parameters::{CreateContainerOptionsBuilder, RemoveContainerOptionsBuilder};
 use bollard::Docker;
 use chrono::Utc;
@@ -162,7 +163,18 @@ impl Executor for DockerExecutor {
         if lent {
             lend_dir(&job.paths.output_dir, user)?;
         }
-        let outcome = self.execute_container(job, image, runner, *network, env, &seq, &out, user);
+        let body = container_body(
+            job,
+            image,
+            runner,
+            *network,
+            env,
+            &seq,
+            &out,
+            user,
+            &self.instance,
+        );
+        let outcome = self.execute_container(job, image, body);
         if lent {
             for e in reclaim_tree(&job.paths.output_dir, (uid, gid)) {
                 eprintln!("evalctl: warning: cannot give back to uid {uid}: {e}");
@@ -173,17 +185,12 @@ impl Executor for DockerExecutor {
 }
 
 impl DockerExecutor {
-    #[allow(clippy::too_many_arguments)]
+    /// Create the container `body` of `image`, follow it to its end, remove it.
     fn execute_container(
         &self,
         job: &RunJob<'_>,
         image: &str,
-        runner: &str,
-        network: bool,
-        env: &BTreeMap<String, String>,
-        seq: &str,
-        out: &str,
-        user: (u32, u32),
+        body: ContainerCreateBody,
     ) -> Result<RunOutcome, ExecError> {
         let create_log = |name: &str| {
             std::fs::File::create(job.run_dir.join(name))
@@ -191,17 +198,6 @@ impl DockerExecutor {
         };
         let mut stdout_f = create_log(store::STDOUT_LOG)?;
         let mut stderr_f = create_log(store::STDERR_LOG)?;
-        let body = container_body(
-            job,
-            image,
-            runner,
-            network,
-            env,
-            seq,
-            out,
-            user,
-            &self.instance,
-        );
         let name = container_name(job.run_key);
         let opts = CreateContainerOptionsBuilder::default().name(&name).build();
         let created = self

@@ -5,6 +5,7 @@
 
 use std::collections::HashMap;
 
+use bollard::models::ContainerSummary;
 use bollard::query_parameters::{ListContainersOptionsBuilder, RemoveContainerOptionsBuilder};
 use bollard::Docker;
 use chrono::Utc;
@@ -44,18 +45,24 @@ fn engine_err(e: impl std::fmt::Display) -> ExecError {
     ExecError::Engine(format!("Docker engine: {e}"))
 }
 
-/// Remove (force: kill + remove) every evalctl container whose owning
-/// evalctl process is dead on this host. Returns how many were removed.
-pub async fn remove_orphans(docker: &Docker) -> Result<usize, ExecError> {
-    let filters = HashMap::from([("label", vec![LABEL_INSTANCE])]);
+/// Every container, running or not, that carries `label` (`key` or
+/// `key=value`).
+async fn containers_labelled(
+    docker: &Docker,
+    label: &str,
+) -> Result<Vec<ContainerSummary>, ExecError> {
+    let filters = HashMap::from([("label", vec![label])]);
     let opts = ListContainersOptionsBuilder::default()
         .all(true)
         .filters(&filters)
         .build();
-    let list = docker
-        .list_containers(Some(opts))
-        .await
-        .map_err(engine_err)?;
+    docker.list_containers(Some(opts)).await.map_err(engine_err)
+}
+
+/// Remove (force: kill + remove) every evalctl container whose owning
+/// evalctl process is dead on this host. Returns how many were removed.
+pub async fn remove_orphans(docker: &Docker) -> Result<usize, ExecError> {
+    let list = containers_labelled(docker, LABEL_INSTANCE).await?;
     let mut n = 0;
     for c in list {
         let (Some(id), Some(labels)) = (c.id, c.labels) else {
@@ -82,15 +89,7 @@ pub async fn remove_orphans(docker: &Docker) -> Result<usize, ExecError> {
 /// The containers of the evalctl instance `instance` still present.
 pub async fn own_containers(docker: &Docker, instance: &str) -> Result<Vec<String>, ExecError> {
     let label = format!("{LABEL_INSTANCE}={instance}");
-    let filters = HashMap::from([("label", vec![label.as_str()])]);
-    let opts = ListContainersOptionsBuilder::default()
-        .all(true)
-        .filters(&filters)
-        .build();
-    let list = docker
-        .list_containers(Some(opts))
-        .await
-        .map_err(engine_err)?;
+    let list = containers_labelled(docker, &label).await?;
     Ok(list.into_iter().filter_map(|c| c.id).collect())
 }
 
