@@ -6,16 +6,17 @@
 //! `evalctl fetch` and checks the canonical sequence number by number; and each
 //! has one deliberately wrong layout that must fail naming the expected file.
 
+use crate::support::archives::{tar_of_files, zip_of_files};
+use crate::support::bin::{evalctl, text};
+use crate::support::canonical::{calib, read, seq_json};
+use crate::support::checkout;
+use crate::support::frames::png;
 use crate::support::http_server;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use http_server::{Resource, Server};
-
-fn evalctl() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_evalctl"))
-}
 
 /// A temporary workspace: a manifest and a data root.
 struct Work {
@@ -52,15 +53,6 @@ impl Work {
     }
 }
 
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
 /// A fetch that must fail because the adapter did not find `expected`.
 fn assert_expected_file(o: &Output, expected: &str) {
     let err = String::from_utf8_lossy(&o.stderr);
@@ -69,55 +61,6 @@ fn assert_expected_file(o: &Output, expected: &str) {
         "want `expected {expected}`: {}",
         text(o)
     );
-}
-
-fn png(width: u32, height: u32, gray: bool, sixteen: bool, shade: u8) -> Vec<u8> {
-    let mut out = Vec::new();
-    {
-        let mut e = png::Encoder::new(&mut out, width, height);
-        e.set_color(if gray {
-            png::ColorType::Grayscale
-        } else {
-            png::ColorType::Rgb
-        });
-        e.set_depth(if sixteen {
-            png::BitDepth::Sixteen
-        } else {
-            png::BitDepth::Eight
-        });
-        let mut w = e.write_header().expect("png header");
-        let ch = if gray { 1 } else { 3 } * if sixteen { 2 } else { 1 };
-        let data = vec![shade; (width * height) as usize * ch];
-        w.write_image_data(&data).expect("png data");
-    }
-    out
-}
-
-fn tar_of(files: &[(String, Vec<u8>)]) -> Vec<u8> {
-    let mut b = tar::Builder::new(Vec::new());
-    for (name, data) in files {
-        let mut h = tar::Header::new_gnu();
-        h.set_size(data.len() as u64);
-        h.set_mode(0o644);
-        h.set_entry_type(tar::EntryType::Regular);
-        b.append_data(&mut h, name, &data[..]).expect("tar entry");
-    }
-    b.into_inner().expect("tar")
-}
-
-fn zip_of(files: &[(String, Vec<u8>)]) -> Vec<u8> {
-    let mut z = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let opt = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
-    for (name, data) in files {
-        z.start_file(name.as_str(), opt).expect("zip entry");
-        std::io::Write::write_all(&mut z, data).expect("zip data");
-    }
-    z.finish().expect("zip").into_inner()
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 fn lines(p: &Path) -> Vec<String> {
@@ -138,14 +81,6 @@ fn assert_close(got: &[f64], want: &[f64], tol: f64) {
     for (g, w) in got.iter().zip(want) {
         assert!((g - w).abs() <= tol, "{got:?} vs {want:?}");
     }
-}
-
-fn seq_json(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&read(&dir.join("sequence.json"))).expect("sequence.json")
-}
-
-fn calib(dir: &Path) -> evalctl::adapt::Calibration {
-    evalctl::adapt::Calibration::load(&dir.join("calibration.yaml")).expect("calibration.yaml")
 }
 
 /// Serve `bytes` at `path` and return a manifest `urls:` value for it.
@@ -197,7 +132,7 @@ fn eth3d_zip(seq: &str, with_calibration: bool, with_gt: bool) -> Vec<u8> {
             b"726.28741455078 726.28741455078 354.6496887207 186.46566772461\n".to_vec(),
         ));
     }
-    zip_of(&files)
+    zip_of_files(&files)
 }
 
 #[test]
@@ -315,7 +250,7 @@ fn bonn_zip(root: &str, with_gt: bool) -> Vec<u8> {
                 .to_vec(),
         ));
     }
-    zip_of(&files)
+    zip_of_files(&files)
 }
 
 #[test]
@@ -433,8 +368,8 @@ fn seven_scenes_zip(with_poses: bool) -> Vec<u8> {
             ));
         }
     }
-    zip_of(&[
-        ("chess/seq-01.zip".into(), zip_of(&inner)),
+    zip_of_files(&[
+        ("chess/seq-01.zip".into(), zip_of_files(&inner)),
         ("chess/TrainSplit.txt".into(), b"sequence1\n".to_vec()),
         ("chess/TestSplit.txt".into(), b"sequence2\n".to_vec()),
     ])
@@ -561,7 +496,7 @@ fn replica_zip(with_traj: bool) -> Vec<u8> {
         }
         files.push((format!("Replica/{scene}_mesh.ply"), b"ply\n".to_vec()));
     }
-    zip_of(&files)
+    zip_of_files(&files)
 }
 
 #[test]
@@ -701,12 +636,12 @@ fn tartanair_ned_poses_become_camera_frame_tum_and_npy_depth_becomes_png() {
     let img = serve(
         &server,
         &format!("/tartanair/{env}/{diff}/image_left.zip"),
-        zip_of(&images_good),
+        zip_of_files(&images_good),
     );
     let dep = serve(
         &server,
         &format!("/tartanair/{env}/{diff}/depth_left.zip"),
-        zip_of(&depths),
+        zip_of_files(&depths),
     );
     let w = Work::new(&manifest(&img, &dep));
     let out = w.fetch("tartanair");
@@ -781,7 +716,7 @@ fn tartanair_ned_poses_become_camera_frame_tum_and_npy_depth_becomes_png() {
     ] {
         let mut files = images.clone();
         files.push((format!("{base}/pose_left.txt"), poses.into_bytes()));
-        let img = serve(&server, "/short/image_left.zip", zip_of(&files));
+        let img = serve(&server, "/short/image_left.zip", zip_of_files(&files));
         let w = Work::new(&manifest(&img, &dep));
         let o = w.fetch("tartanair");
         assert!(
@@ -792,7 +727,7 @@ fn tartanair_ned_poses_become_camera_frame_tum_and_npy_depth_becomes_png() {
     }
 
     // An image archive without pose_left.txt (and a depth archive without one either).
-    let img = serve(&server, "/bad/image_left.zip", zip_of(&images));
+    let img = serve(&server, "/bad/image_left.zip", zip_of_files(&images));
     let w = Work::new(&manifest(&img, &dep));
     assert_expected_file(&w.fetch("tartanair"), "Pnnn/pose_left.txt");
 }
@@ -874,7 +809,7 @@ fn tumvi_tar(root: &str, with_camchain: bool) -> Vec<u8> {
             b"accelerometer_noise_density: 0.0028\n".to_vec(),
         ));
     }
-    tar_of(&files)
+    tar_of_files(&files)
 }
 
 // The camchain's published digits, parsed like the adapter parses them.
@@ -1033,7 +968,7 @@ fn pinhole_only_runners_refuse_an_equidistant_calibration() {
         .output()
         .expect("python3");
     let prefix = String::from_utf8_lossy(&prefix.stdout).trim().to_string();
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let repo = checkout::repo();
     for runner in ["orb_slam2", "lsd_slam", "orb_slam3", "colmap_sfm"] {
         let out = dir.path().join(format!("out_{runner}"));
         std::fs::create_dir_all(&out).expect("out");
@@ -1059,7 +994,7 @@ fn pinhole_only_runners_refuse_an_equidistant_calibration() {
 /// The shipped manifest lists every sequence of the six datasets under its adapter.
 #[test]
 fn the_shipped_manifest_lists_the_six_new_datasets_with_every_sequence() {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets.yaml");
+    let manifest = checkout::repo().join("datasets.yaml");
     let o = evalctl()
         .args(["datasets", "list", "--manifest"])
         .arg(&manifest)

@@ -4,28 +4,23 @@
 //! TUM scripts) through `evalctl ape|rpe --json`; the full table is covered by
 //! posetools' unit tests (`metrics::reference_tests`).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use crate::support::bin::{evalctl_in, outcome};
+use crate::support::shared;
 
+use std::path::{Path, PathBuf};
+
+/// The real TUM fr1/xyz fixture: ground truth, estimates and evo's reference table.
 fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/tum_fr1_xyz")
+    shared::data_file("tum_fr1_xyz")
 }
 
-fn evalctl(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
-        .args(args)
-        .current_dir(data())
-        .output()
-        .expect("spawn evalctl");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+/// `evalctl ARGS` run in the fixture's folder (so its files go by their names).
+fn in_fixture(args: &[&str]) -> (bool, String, String) {
+    outcome(evalctl_in(&data()).args(args))
 }
 
 fn json(args: &[&str]) -> serde_json::Value {
-    let (ok, out, err) = evalctl(args);
+    let (ok, out, err) = in_fixture(args);
     assert!(ok, "evalctl {args:?} failed: {err}");
     serde_json::from_str(out.trim()).unwrap_or_else(|e| panic!("bad JSON {e}: {out}"))
 }
@@ -233,7 +228,7 @@ fn rpe_rows_through_the_binary() {
     assert_eq!(v["unit"], "m", "{v}");
     let rot = v["rotation"]["rmse"].as_f64().expect("rot").to_degrees();
     assert!((rot - 0.824441961).abs() < 1e-6 * 0.82);
-    let (ok, table, err) = evalctl(&[
+    let (ok, table, err) = in_fixture(&[
         "rpe",
         "groundtruth.txt",
         "rgbdslam_drift.txt",
@@ -255,7 +250,7 @@ fn save_registered_writes_the_aligned_estimate_and_table_output_reads() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("registered.txt");
     let out_s = out.to_str().expect("utf-8 path");
-    let (ok, table, err) = evalctl(&[
+    let (ok, table, err) = in_fixture(&[
         "ape",
         "groundtruth.txt",
         "rgbdslam_drift.txt",
@@ -285,7 +280,7 @@ fn bad_input_fails_with_file_line_and_reason() {
     )
     .expect("write");
     let bad_s = bad.to_str().expect("utf-8");
-    let (ok, _, err) = evalctl(&["ape", "groundtruth.txt", bad_s, "--format", "tum"]);
+    let (ok, _, err) = in_fixture(&["ape", "groundtruth.txt", bad_s, "--format", "tum"]);
     assert!(!ok);
     assert!(
         err.contains("bad.txt:2: column 4: \"x\" is not a number"),
@@ -298,7 +293,7 @@ fn bad_input_fails_with_file_line_and_reason() {
         "1305031102160407000 1 2 3 0 0 0 1\n1305031102194330000 1 2 3 0 0 0 1\n",
     )
     .expect("write");
-    let (ok, _, err) = evalctl(&[
+    let (ok, _, err) = in_fixture(&[
         "ape",
         "groundtruth.txt",
         ns.to_str().expect("utf-8"),
@@ -309,7 +304,7 @@ fn bad_input_fails_with_file_line_and_reason() {
     assert!(err.contains("nanoseconds"), "{err}");
     // B2: TUM files read as EuRoC used to "match 788 of 788" with a wrong rmse
     // (seconds taken for nanoseconds, x y z w for w x y z); now refused.
-    let (ok, out, err) = evalctl(&[
+    let (ok, out, err) = in_fixture(&[
         "ape",
         "groundtruth.txt",
         "rgbdslam_drift.txt",
@@ -324,7 +319,7 @@ fn bad_input_fails_with_file_line_and_reason() {
         "{err}"
     );
     assert!(err.contains("use --format tum"), "{err}");
-    let (ok, _, err) = evalctl(&[
+    let (ok, _, err) = in_fixture(&[
         "ape",
         "groundtruth.txt",
         "rgbdslam_drift.txt",
@@ -339,7 +334,7 @@ fn bad_input_fails_with_file_line_and_reason() {
 
 #[test]
 fn kitti_poses_with_times_against_their_tum_conversion() {
-    let k = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    let k = shared::data_file("kitti07_first160");
     let poses = k.join("raw/07_gt_poses_full.txt");
     let times = k.join("raw/times.txt");
     let tum = k.join("groundtruth_full_seq07.txt");
@@ -369,7 +364,7 @@ fn kitti_poses_with_times_against_their_tum_conversion() {
 /// and the likely cause); a normal evaluation does not.
 #[test]
 fn few_matched_poses_warn_and_a_normal_evaluation_does_not() {
-    let k = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    let k = shared::data_file("kitti07_first160");
     let poses = k.join("raw/07_gt_poses_full.txt");
     let times = k.join("raw/times.txt");
     let tum = k.join("groundtruth_full_seq07.txt");
@@ -380,7 +375,7 @@ fn few_matched_poses_warn_and_a_normal_evaluation_does_not() {
     );
     for cmd in ["ape", "rpe"] {
         // KITTI ground truth without its times (time = frame index) vs TUM.
-        let (ok, out, err) = evalctl(&[cmd, p, t, "--json"]);
+        let (ok, out, err) = in_fixture(&[cmd, p, t, "--json"]);
         assert!(ok, "{err}");
         let v: serde_json::Value = serde_json::from_str(out.trim()).expect("json");
         let matched = v["matched"].as_u64().expect("matched");
@@ -389,7 +384,7 @@ fn few_matched_poses_warn_and_a_normal_evaluation_does_not() {
         assert!(err.contains(&want), "{cmd}: {err}");
         assert!(err.contains("--gt-times/--est-times"), "{err}");
         // With the times file everything matches: no warning.
-        let (ok, _, err) = evalctl(&[cmd, p, t, "--gt-times", e, "--json"]);
+        let (ok, _, err) = in_fixture(&[cmd, p, t, "--gt-times", e, "--json"]);
         assert!(ok, "{err}");
         assert!(!err.contains("warning"), "{cmd}: {err}");
     }
@@ -407,13 +402,13 @@ fn few_matched_poses_warn_and_a_normal_evaluation_does_not() {
             "se3",
         ];
         args.extend_from_slice(extra);
-        let (ok, out, err) = evalctl(&args);
+        let (ok, out, err) = in_fixture(&args);
         assert!(ok, "{err}");
         assert!(out.contains("matched"), "{out}");
         assert!(!err.contains("warning"), "{args:?}: {err}");
     }
     // A too-tight --max-diff that drops most pairs (155 of 788) warns.
-    let (ok, _, err) = evalctl(&[
+    let (ok, _, err) = in_fixture(&[
         "ape",
         "groundtruth.txt",
         "rgbdslam_drift.txt",
@@ -462,7 +457,7 @@ fn planar_tracks_are_reported_and_collinear_ones_refused() {
     assert!(v["geometry"]["spreads"][2].as_f64().expect("spread") < 1e-9);
     assert!(v["rmse"].as_f64().expect("rmse") < 1e-9, "{v}");
     assert!((v["alignment"]["scale"].as_f64().expect("scale") - 2.0).abs() < 1e-9);
-    let (ok, table, err) = evalctl(&["ape", &p("gt.txt"), &p("est.txt"), "--align", "se3"]);
+    let (ok, table, err) = in_fixture(&["ape", &p("gt.txt"), &p("est.txt"), "--align", "se3"]);
     assert!(ok, "{err}");
     assert!(table.contains("planar"), "{table}");
 
@@ -476,7 +471,7 @@ fn planar_tracks_are_reported_and_collinear_ones_refused() {
     ]);
     assert_eq!(v["geometry"]["kind"], "volumetric", "{v}");
 
-    let (ok, _, err) = evalctl(&["ape", &p("gt.txt"), &p("line.txt"), "--align", "se3"]);
+    let (ok, _, err) = in_fixture(&["ape", &p("gt.txt"), &p("line.txt"), "--align", "se3"]);
     assert!(!ok);
     assert!(err.contains("collinear"), "{err}");
 }
@@ -536,7 +531,7 @@ fn offset_auto_recovers_a_shift_and_its_ate_equals_the_fixed_offset() {
     }
     // The table says which offset was used.
     let est = shifted_copy(&data().join("rgbdslam.txt"), 0.3, tmp.path());
-    let (ok, out, err) = evalctl(&[
+    let (ok, out, err) = in_fixture(&[
         "ape",
         gt.to_str().expect("utf8"),
         est.to_str().expect("utf8"),
@@ -609,12 +604,12 @@ fn offset_auto_refuses_a_track_without_rotation() {
     }
     std::fs::write(&p, &s).expect("write");
     let f = p.to_str().expect("utf8");
-    let (ok, _, err) = evalctl(&["ape", f, f, "--align", "sim3", "--offset", "auto"]);
+    let (ok, _, err) = in_fixture(&["ape", f, f, "--align", "sim3", "--offset", "auto"]);
     assert!(!ok);
     assert!(
         err.contains("too little rotation") && err.contains("--offset S"),
         "{err}"
     );
-    let (ok, _, err) = evalctl(&["ape", f, f, "--offset", "auto:zero"]);
+    let (ok, _, err) = in_fixture(&["ape", f, f, "--offset", "auto:zero"]);
     assert!(!ok && err.contains("auto:MAX_S"), "{err}");
 }

@@ -9,109 +9,27 @@
 //! `T/canary`. A refused case must leave `canary/` as it was, no target, no
 //! staging folder and nothing else in `T`.
 
+use crate::support::archives::{dir, file, hard, sym, tar_gz_of, tar_of, zip_of, Member};
+use crate::support::bin::{evalctl, text};
+use crate::support::files::walk;
 use crate::support::http_server;
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 
 use evalctl::archive::{extract, ArchiveError, Limits, Stats};
 use http_server::{Resource, Server};
-
-/// One archive member.
-#[derive(Clone, Debug)]
-enum M {
-    Dir(String),
-    File(String, Vec<u8>),
-    Sym(String, String),
-    Hard(String, String),
-}
-
-use M::*;
-
-fn dir(n: &str) -> M {
-    Dir(n.to_string())
-}
-fn file(n: &str, b: &str) -> M {
-    File(n.to_string(), b.as_bytes().to_vec())
-}
-fn sym(n: &str, t: &str) -> M {
-    Sym(n.to_string(), t.to_string())
-}
-fn hard(n: &str, t: &str) -> M {
-    Hard(n.to_string(), t.to_string())
-}
 
 /// `n` times `../`.
 fn ups(n: usize) -> String {
     "../".repeat(n)
 }
 
-/// A tar built with the tar crate's writer (link names may hold `..` and be long).
-fn tar_of(members: &[M]) -> Vec<u8> {
-    let mut b = tar::Builder::new(Vec::new());
-    for m in members {
-        let mut h = tar::Header::new_gnu();
-        h.set_mode(0o644);
-        match m {
-            Dir(n) => {
-                h.set_entry_type(tar::EntryType::Directory);
-                h.set_mode(0o755);
-                h.set_size(0);
-                b.append_data(&mut h, n, &[][..]).expect("tar dir");
-            }
-            File(n, data) => {
-                h.set_entry_type(tar::EntryType::Regular);
-                h.set_size(data.len() as u64);
-                b.append_data(&mut h, n, &data[..]).expect("tar file");
-            }
-            Sym(n, t) => {
-                h.set_entry_type(tar::EntryType::Symlink);
-                h.set_size(0);
-                b.append_link(&mut h, n, t).expect("tar symlink");
-            }
-            Hard(n, t) => {
-                h.set_entry_type(tar::EntryType::Link);
-                h.set_size(0);
-                b.append_link(&mut h, n, t).expect("tar hard link");
-            }
-        }
-    }
-    b.into_inner().expect("tar")
-}
-
-fn targz_of(members: &[M]) -> Vec<u8> {
-    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-    gz.write_all(&tar_of(members)).expect("gz");
-    gz.finish().expect("gz")
-}
-
-/// A zip (zips have no hard links: those members are left out).
-fn zip_of(members: &[M]) -> Vec<u8> {
-    let mut z = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let opt = zip::write::SimpleFileOptions::default();
-    for m in members {
-        match m {
-            Dir(n) => z.add_directory(n.as_str(), opt).expect("zip dir"),
-            File(n, data) => {
-                z.start_file(n.as_str(), opt).expect("zip file");
-                z.write_all(data).expect("zip data");
-            }
-            Sym(n, t) => z
-                .add_symlink(n.as_str(), t.as_str(), opt)
-                .expect("zip symlink"),
-            Hard(..) => {}
-        }
-    }
-    z.finish().expect("zip").into_inner()
-}
-
 /// A zip holding `inner/h.zip` (the zip of `members`) and one harmless file.
-fn zip_in_zip(members: &[M]) -> Vec<u8> {
+fn zip_in_zip(members: &[Member]) -> Vec<u8> {
     let inner = zip_of(members);
     zip_of(&[
         file("README.txt", "outer"),
-        File("inner/h.zip".to_string(), inner),
+        Member::File("inner/h.zip".to_string(), inner),
     ])
 }
 
@@ -134,10 +52,10 @@ impl Kind {
             Kind::ZipInZip => "outer.zip",
         }
     }
-    fn bytes(self, members: &[M]) -> Vec<u8> {
+    fn bytes(self, members: &[Member]) -> Vec<u8> {
         match self {
             Kind::Tar => tar_of(members),
-            Kind::TarGz => targz_of(members),
+            Kind::TarGz => tar_gz_of(members),
             Kind::Zip => zip_of(members),
             Kind::ZipInZip => zip_in_zip(members),
         }
@@ -169,7 +87,7 @@ impl Case {
     fn target(&self) -> PathBuf {
         self.t.path().join("data/ds/target")
     }
-    fn run(&self, kind: Kind, members: &[M]) -> Result<Stats, ArchiveError> {
+    fn run(&self, kind: Kind, members: &[Member]) -> Result<Stats, ArchiveError> {
         let a = self.t.path().join("in").join(kind.file_name());
         std::fs::write(&a, kind.bytes(members)).expect("write archive");
         extract(&a, &self.target(), &[], &Limits::default())
@@ -208,20 +126,6 @@ impl Case {
     }
 }
 
-/// Every path under `p`, never following links (a link is listed, not entered).
-fn walk(p: &Path) -> Vec<PathBuf> {
-    let mut v = Vec::new();
-    if let Ok(rd) = std::fs::read_dir(p) {
-        for e in rd.flatten() {
-            v.push(e.path());
-            if e.file_type().map(|t| t.is_dir()).unwrap_or(false) {
-                v.extend(walk(&e.path()));
-            }
-        }
-    }
-    v
-}
-
 /// The refusal's message; anything else (success, an I/O error) fails the test.
 fn refused(r: Result<Stats, ArchiveError>, what: &str) -> String {
     match r {
@@ -235,7 +139,7 @@ fn refused(r: Result<Stats, ArchiveError>, what: &str) -> String {
 fn refused_everywhere(
     name: &str,
     kinds: &[Kind],
-    members: impl Fn(usize) -> Vec<M>,
+    members: impl Fn(usize) -> Vec<Member>,
     words: &[&str],
 ) {
     for &kind in kinds {
@@ -251,13 +155,13 @@ fn refused_everywhere(
 }
 
 /// `c1/c2/c3/c4/up -> ../../../..`: a link that itself stays inside (it is the root).
-fn up_link() -> Vec<M> {
+fn up_link() -> Vec<Member> {
     vec![dir("c1/c2/c3/c4/"), sym("c1/c2/c3/c4/up", "../../../..")]
 }
 
 /// A folder `x` replaced by a link through `up`, then `x/PWNED`: an extractor that
 /// remembers folders between members writes `T/canary/PWNED`.
-fn write_through_replaced_folder(d: usize) -> Vec<M> {
+fn write_through_replaced_folder(d: usize) -> Vec<Member> {
     let mut m = up_link();
     m.extend([
         dir("x/"),
@@ -532,7 +436,10 @@ fn evalctl_fetch_refuses_a_hostile_tgz_and_installs_nothing() {
     // The staging root during `fetch` is data/<dataset>/.staging-*/raw/.extract-*: five
     // steps below T. Both archives above, the first one also in a nested case.
     let archives = [
-        ("write-through", targz_of(&write_through_replaced_folder(5))),
+        (
+            "write-through",
+            tar_gz_of(&write_through_replaced_folder(5)),
+        ),
         ("rgb-link", {
             let mut m = up_link();
             m.extend([
@@ -542,7 +449,7 @@ fn evalctl_fetch_refuses_a_hostile_tgz_and_installs_nothing() {
                     &format!("../../c1/c2/c3/c4/up/{}canary", ups(5)),
                 ),
             ]);
-            targz_of(&m)
+            tar_gz_of(&m)
         }),
     ];
     let server = Server::start();
@@ -558,7 +465,7 @@ fn evalctl_fetch_refuses_a_hostile_tgz_and_installs_nothing() {
             ),
         )
         .expect("manifest");
-        let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+        let out = evalctl()
             .args([
                 "fetch",
                 "--dataset",
@@ -573,12 +480,7 @@ fn evalctl_fetch_refuses_a_hostile_tgz_and_installs_nothing() {
             .arg(&data)
             .output()
             .expect("run evalctl");
-        let text = format!(
-            "{name}: status {:?}\nstdout:\n{}\nstderr:\n{}",
-            out.status,
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let text = format!("{name}: {}", text(&out));
         assert!(!out.status.success(), "{text}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains("refused") && err.contains("outside"), "{text}");

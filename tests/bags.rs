@@ -11,55 +11,30 @@
 //! chain through a static link; `convert`; truncated and damaged files are
 //! errors with an offset; a missing topic lists the topics.
 
+use crate::support::bin::{ok_json, run_evalctl};
+use crate::support::venv::venv;
+use crate::support::{checkout, shared};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 use std::sync::OnceLock;
 
 use serde_json::Value;
 
+/// A file of the real TUM fr1/xyz fixture.
 fn data(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/data/tum_fr1_xyz")
-        .join(rel)
-}
-
-/// The test venv, or `None` (skip) outside CI when it is not installed.
-fn venv() -> Option<PathBuf> {
-    let v = std::env::var_os("EVALCTL_BAGS_VENV")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            let home = std::env::var_os("HOME")
-                .map(PathBuf::from)
-                .unwrap_or_default();
-            std::env::var_os("XDG_CACHE_HOME")
-                .map(PathBuf::from)
-                .unwrap_or_else(|| home.join(".cache"))
-                .join("evalctl-ci/venv-bags")
-        });
-    if v.join("bin/evo_ape").is_file() {
-        return Some(v);
-    }
-    assert!(
-        std::env::var("CI").is_err(),
-        "the bag test venv is missing under CI (.ci/setup.d/60-bags.sh creates it): {}",
-        v.display()
-    );
-    eprintln!(
-        "skipping: no bag test venv at {} (source .ci/setup.d/60-bags.sh)",
-        v.display()
-    );
-    None
+    shared::data_file("tum_fr1_xyz").join(rel)
 }
 
 /// The recordings, written once per test run.
 fn bags() -> Option<&'static Path> {
     static DIR: OnceLock<Option<PathBuf>> = OnceLock::new();
     DIR.get_or_init(|| {
-        let venv = venv()?;
+        let venv = venv(&["evo_ape"])?;
         let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bags-fixtures");
         let _ = std::fs::remove_dir_all(&dir);
         let out = Command::new(venv.join("bin/python"))
-            .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/support/make_bags.py"))
+            .arg(checkout::repo().join("tests/support/make_bags.py"))
             .arg(data("groundtruth.txt"))
             .arg(data("rgbdslam_drift.txt"))
             .arg(&dir)
@@ -75,30 +50,8 @@ fn bags() -> Option<&'static Path> {
     .as_deref()
 }
 
-fn evalctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_evalctl"))
-        .args(args)
-        .output()
-        .expect("evalctl runs")
-}
-
-fn ok_json(args: &[&str]) -> Value {
-    let out = evalctl(args);
-    assert!(
-        out.status.success(),
-        "evalctl {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "evalctl {args:?}: not JSON ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
-
 fn err_of(args: &[&str]) -> String {
-    let out = evalctl(args);
+    let out = run_evalctl(args);
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(!out.status.success(), "evalctl {args:?} succeeded");
     assert!(
@@ -148,7 +101,7 @@ fn evo_ape(venv: &Path, mode: &str, file: &Path, gt: &str, est: &str) -> Value {
 #[test]
 fn every_container_gives_the_numbers_of_the_tum_files_and_of_evo() {
     let Some(dir) = bags() else { return };
-    let venv = venv().expect("venv");
+    let venv = venv(&["evo_ape"]).expect("venv");
     let gt = data("groundtruth.txt");
     let est = data("rgbdslam_drift.txt");
     let tum = ok_json(&["ape", s(&gt), s(&est), "--align", "sim3", "--json"]);
@@ -224,12 +177,12 @@ fn every_container_gives_the_numbers_of_the_tum_files_and_of_evo() {
     }
     let tmp = tempfile::tempdir().expect("tempdir");
     let (r1, r2) = (tmp.path().join("r1.txt"), tmp.path().join("r2.txt"));
-    assert!(evalctl(&["register", s(&gt), s(&est), s(&r1)])
+    assert!(run_evalctl(&["register", s(&gt), s(&est), s(&r1)])
         .status
         .success());
     let mut a = vec!["register", s(&bag), s(&bag), s(&r2)];
     a.extend(topics);
-    assert!(evalctl(&a).status.success());
+    assert!(run_evalctl(&a).status.success());
     assert_eq!(
         std::fs::read_to_string(&r1).expect("r1"),
         std::fs::read_to_string(&r2).expect("r2")
@@ -279,7 +232,7 @@ fn a_tf_chain_through_a_static_link_is_the_ground_truth() {
     for file in ["tf.bag", "ros2_sqlite"] {
         let p = dir.join(file);
         let out = tmp.path().join(format!("{file}.txt"));
-        let o = evalctl(&["convert", s(&p), s(&out), "--tf", "world:base_link"]);
+        let o = run_evalctl(&["convert", s(&p), s(&out), "--tf", "world:base_link"]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert_same_track(&rows(&out), &gt, 1e-9, file);
         let v = ok_json(&[
@@ -296,7 +249,7 @@ fn a_tf_chain_through_a_static_link_is_the_ground_truth() {
         assert!(f(&v, "max") < 1e-9, "{file}: {v}");
         // The inverse direction is the inverse pose.
         let inv = tmp.path().join(format!("{file}-inv.txt"));
-        let o = evalctl(&["convert", s(&p), s(&inv), "--tf", "base_link:world"]);
+        let o = run_evalctl(&["convert", s(&p), s(&inv), "--tf", "base_link:world"]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert_eq!(rows(&inv).len(), gt.len());
         // Frames that are not there are named, with the frames that are.
@@ -321,12 +274,12 @@ fn convert_writes_a_topic_as_a_text_track_and_bag_time_is_the_record_time() {
     let est = rows(&data("rgbdslam_drift.txt"));
     for file in ["ros1.bag", "ros2_mcap", "standalone.mcap"] {
         let out = tmp.path().join("est.txt");
-        let o = evalctl(&["convert", s(&dir.join(file)), s(&out), "--topic", "/est"]);
+        let o = run_evalctl(&["convert", s(&dir.join(file)), s(&out), "--topic", "/est"]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert!(String::from_utf8_lossy(&o.stdout).contains("wrote 788 poses"));
         assert_same_track(&rows(&out), &est, 1e-9, file);
         // The recorder wrote every message 2.5 ms after its header stamp.
-        let o = evalctl(&[
+        let o = run_evalctl(&[
             "convert",
             s(&dir.join(file)),
             s(&out),
@@ -347,7 +300,7 @@ fn convert_writes_a_topic_as_a_text_track_and_bag_time_is_the_record_time() {
     }
     // EuRoC and KITTI output, read back.
     let csv = tmp.path().join("est.csv");
-    let o = evalctl(&[
+    let o = run_evalctl(&[
         "convert",
         s(&dir.join("ros1.bag")),
         s(&csv),
@@ -445,7 +398,7 @@ fn truncated_and_damaged_recordings_are_errors_with_an_offset() {
         }
         let p = tmp.path().join(format!("bad.{ext}"));
         std::fs::write(&p, &bad).expect("write");
-        let out = evalctl(&[
+        let out = run_evalctl(&[
             "ape",
             s(&p),
             s(&p),

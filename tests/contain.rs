@@ -15,9 +15,8 @@ use std::process::{Command, Output, Stdio};
 
 use evalctl::store::{self, Containment, RunRecord, RunState, StopReason};
 
-fn bin() -> PathBuf {
-    PathBuf::from(env!("CARGO_BIN_EXE_evalctl"))
-}
+use crate::support::bin::BIN;
+use crate::support::files::write_executable;
 
 /// SIGINT 0.3 s → SIGTERM 0.3 s → SIGKILL 0.5 s.
 const LADDER: &str =
@@ -61,10 +60,7 @@ impl Fx {
     /// `runners/<name>`: `/bin/sh` with `$3` = the run directory.
     fn runner(&self, name: &str, body: &str) {
         let path = self.root.join("runners").join(name);
-        std::fs::write(&path, format!("#!/bin/sh\nset -u\n{body}\n")).expect("runner");
-        let mut perm = std::fs::metadata(&path).expect("meta").permissions();
-        std::os::unix::fs::PermissionsExt::set_mode(&mut perm, 0o755);
-        std::fs::set_permissions(&path, perm).expect("chmod");
+        write_executable(&path, &format!("#!/bin/sh\nset -u\n{body}\n"));
     }
 
     fn manifest(&self, entries: &[(&str, &str)]) {
@@ -82,7 +78,7 @@ impl Fx {
     }
 
     fn run(&self, algos: &str, containment: &str) -> Output {
-        Command::new(bin())
+        Command::new(BIN)
             .args(["run", "--algo", algos, "--dataset", "toy", "--jobs", "4"])
             .arg("--manifest")
             .arg(self.root.join("algorithms.yaml"))
@@ -394,7 +390,7 @@ fn the_next_evalctl_empties_and_removes_a_dead_evalctls_cgroup() {
         ("orphaned", "timeout: { factor: 0, constant: 60 }"),
         ("quick", ""),
     ]);
-    let mut first = Command::new(bin())
+    let mut first = Command::new(BIN)
         .args(["run", "--algo", "orphaned", "--dataset", "toy"])
         .arg("--manifest")
         .arg(fx.root.join("algorithms.yaml"))

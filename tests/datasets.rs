@@ -3,7 +3,13 @@
 //! manifests written to a temporary folder, and the archive extractor against
 //! hostile archives built on the fly.
 
+use crate::support::archives::{stored_zip_of_files, tar_gz_of_files, zip_of_files};
+use crate::support::bin::{evalctl, text};
+use crate::support::canonical::{calib, read, seq_json};
+use crate::support::files::walk;
+use crate::support::frames::png;
 use crate::support::http_server;
+use crate::support::{checkout, shared};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -11,10 +17,6 @@ use std::time::{Duration, Instant};
 
 use http_server::{seeded_sha256, Faults, Resource, Server, CHUNK};
 use sha2::Digest;
-
-fn evalctl() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_evalctl"))
-}
 
 fn sha256_of(path: &Path) -> String {
     let (h, _) = evalctl::fetch::hash::hash_file(path, None).expect("hash file");
@@ -72,15 +74,6 @@ impl Work {
             .output()
             .expect("run evalctl")
     }
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
 }
 
 /// A manifest with one dataset whose one sequence downloads `urls`.
@@ -500,7 +493,7 @@ fn a_closed_output_pipe_ends_quietly_and_missing_files_are_named_once() {
     // evalctl writes (the read end is closed here first, so no race).
     let (reader, writer) = std::io::pipe().expect("pipe");
     drop(reader);
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets.yaml");
+    let manifest = checkout::repo().join("datasets.yaml");
     let out = evalctl()
         .args(["datasets", "show", "tum_rgbd", "--manifest"])
         .arg(&manifest)
@@ -972,7 +965,7 @@ fn free_space_counts_the_extraction_on_a_small_tmpfs() {
     // (c) a small zip holding 120 MB (zeros): the download fits, its central
     // directory does not; refused before extracting, the download kept.
     let zeros = vec![0u8; 120_000_000];
-    let z = zip_of(&[("big/zeros.bin".to_string(), zeros)], false);
+    let z = zip_of_files(&[("big/zeros.bin".to_string(), zeros)]);
     let zlen = z.len() as u64;
     server.put("/c.zip", Resource::bytes(z));
     let (out, data, _, _w, _fs) = fetch_into(&format!(
@@ -1026,7 +1019,7 @@ fn manifest_errors_name_line_and_column() {
 
 #[test]
 fn the_shipped_manifest_lists_and_shows() {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets.yaml");
+    let manifest = checkout::repo().join("datasets.yaml");
     let out = evalctl()
         .args(["datasets", "list", "--manifest"])
         .arg(&manifest)
@@ -1122,19 +1115,6 @@ mod hostile {
             want.sort();
             assert_eq!(all, want, "left behind: {all:?}");
         }
-    }
-
-    fn walk(p: &Path) -> Vec<PathBuf> {
-        let mut v = Vec::new();
-        if let Ok(rd) = std::fs::read_dir(p) {
-            for e in rd.flatten() {
-                v.push(e.path());
-                if e.file_type().map(|t| t.is_dir()).unwrap_or(false) {
-                    v.extend(walk(&e.path()));
-                }
-            }
-        }
-        v
     }
 
     fn refused(r: Result<evalctl::archive::Stats, ArchiveError>, what: &str) -> String {
@@ -1372,67 +1352,6 @@ mod hostile {
 // Adapters, each on an archive generated in the dataset's native layout,
 // fetched over HTTP and adapted by `evalctl fetch`.
 
-fn png(width: u32, height: u32, gray: bool, sixteen: bool, shade: u8) -> Vec<u8> {
-    let mut out = Vec::new();
-    {
-        let mut e = png::Encoder::new(&mut out, width, height);
-        e.set_color(if gray {
-            png::ColorType::Grayscale
-        } else {
-            png::ColorType::Rgb
-        });
-        e.set_depth(if sixteen {
-            png::BitDepth::Sixteen
-        } else {
-            png::BitDepth::Eight
-        });
-        let mut w = e.write_header().expect("png header");
-        let ch = if gray { 1 } else { 3 } * if sixteen { 2 } else { 1 };
-        let data = vec![shade; (width * height) as usize * ch];
-        w.write_image_data(&data).expect("png data");
-    }
-    out
-}
-
-fn targz(files: &[(String, Vec<u8>)]) -> Vec<u8> {
-    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-    let mut b = tar::Builder::new(gz);
-    for (name, data) in files {
-        let mut h = tar::Header::new_gnu();
-        h.set_size(data.len() as u64);
-        h.set_mode(0o644);
-        h.set_entry_type(tar::EntryType::Regular);
-        b.append_data(&mut h, name, &data[..]).expect("tar entry");
-    }
-    b.into_inner().expect("tar").finish().expect("gz")
-}
-
-fn zip_of(files: &[(String, Vec<u8>)], stored: bool) -> Vec<u8> {
-    let mut z = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let opt = zip::write::SimpleFileOptions::default().compression_method(if stored {
-        zip::CompressionMethod::Stored
-    } else {
-        zip::CompressionMethod::Deflated
-    });
-    for (name, data) in files {
-        z.start_file(name.as_str(), opt).expect("zip entry");
-        std::io::Write::write_all(&mut z, data).expect("zip data");
-    }
-    z.finish().expect("zip").into_inner()
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
-
-fn seq_json(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&read(&dir.join("sequence.json"))).expect("sequence.json")
-}
-
-fn calib(dir: &Path) -> evalctl::adapt::Calibration {
-    evalctl::adapt::Calibration::load(&dir.join("calibration.yaml")).expect("calibration.yaml")
-}
-
 #[test]
 fn tum_archives_including_a_validation_one_adapt_to_the_canonical_layout() {
     let stamps = [
@@ -1491,11 +1410,11 @@ fn tum_archives_including_a_validation_one_adapt_to_the_canonical_layout() {
     let server = Server::start();
     server.put(
         "/rgbd/dataset/freiburg1/rgbd_dataset_freiburg1_xyz.tgz",
-        Resource::bytes(targz(&files)),
+        Resource::bytes(tar_gz_of_files(&files)),
     );
     server.put(
         "/rgbd/dataset/freiburg3/rgbd_dataset_freiburg3_walking_xyz_validation.tgz",
-        Resource::bytes(targz(&vfiles)),
+        Resource::bytes(tar_gz_of_files(&vfiles)),
     );
     let w = Work::new();
     w.manifest(&format!(
@@ -1549,7 +1468,7 @@ fn tum_archives_including_a_validation_one_adapt_to_the_canonical_layout() {
     );
     assert_eq!(
         m["sha256"],
-        hex::encode(sha2::Sha256::digest(targz(&files)))
+        hex::encode(sha2::Sha256::digest(tar_gz_of_files(&files)))
     );
     // Nothing but the sequences and the download cache under the dataset folder.
     let names: Vec<String> = std::fs::read_dir(w.data().join("tum_rgbd"))
@@ -1631,7 +1550,7 @@ fn icl_nuim_frame_indices_become_30_hz_times_and_fy_stays_negative() {
     let server = Server::start();
     server.put(
         "/~ahanda/living_room_traj0_frei_png.tar.gz",
-        Resource::bytes(targz(&files)),
+        Resource::bytes(tar_gz_of_files(&files)),
     );
     server.put(
         "/~ahanda/VaFRIC/livingRoom0.gt.freiburg",
@@ -1702,21 +1621,18 @@ fn euroc_room_zip_with_inner_zips_adapts_ns_and_wxyz() {
     inner.push(("mav0/cam0/sensor.yaml".into(), b"# General sensor definitions.\nsensor_type: camera\ncomment: VI-Sensor cam0 (MT9M034)\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975,\n         0.999557249008, 0.0149672133247, 0.025715529948, -0.064676986768,\n        -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949,\n         0.0, 0.0, 0.0, 1.0]\n\n# Camera specific definitions.\nrate_hz: 20\nresolution: [752, 480]\ncamera_model: pinhole\nintrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv\ndistortion_model: radial-tangential\ndistortion_coefficients: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]\n".to_vec()));
     inner.push(("mav0/imu0/data.csv".into(), b"#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n1403636579758555392,-0.099134701513277898,0.14730578886832138,0.02722713633111154,8.1476917083333333,-0.37592158333333331,-2.4026292499999999\n".to_vec()));
     inner.push(("mav0/state_groundtruth_estimate0/data.csv".into(), format!("#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], b_w_RS_S_y [rad s^-1], b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], b_a_RS_S_z [m s^-2]\n{},4.688319,-1.786938,0.783338,0.534108,-0.153029,-0.827383,-0.082152,-0.027876,0.033207,0.800006,-0.003172,0.021267,0.078502,-0.025266,0.136696,0.075593\n", t0 + 20_000_000).into_bytes()));
-    let inner_zip = zip_of(&inner, true);
-    let room = zip_of(
-        &[
-            (
-                "machine_hall/MH_01_easy/MH_01_easy.zip".into(),
-                inner_zip.clone(),
-            ),
-            (
-                "machine_hall/MH_01_easy/MH_01_easy.bag".into(),
-                vec![1u8; 1000],
-            ),
-            ("machine_hall/MH_02_easy/MH_02_easy.zip".into(), inner_zip),
-        ],
-        true,
-    );
+    let inner_zip = stored_zip_of_files(&inner);
+    let room = stored_zip_of_files(&[
+        (
+            "machine_hall/MH_01_easy/MH_01_easy.zip".into(),
+            inner_zip.clone(),
+        ),
+        (
+            "machine_hall/MH_01_easy/MH_01_easy.bag".into(),
+            vec![1u8; 1000],
+        ),
+        ("machine_hall/MH_02_easy/MH_02_easy.zip".into(), inner_zip),
+    ]);
     let server = Server::start();
     server.put(
         "/server/api/core/bitstreams/7b2419c1/content",
@@ -1816,20 +1732,17 @@ fn kitti_odometry_zips_adapt_times_poses_and_p0() {
         pose_line(0.85, a / 2.0),
         pose_line(1.7, a)
     );
-    let poses = zip_of(
-        &[
-            ("dataset/poses/00.txt".into(), poses00.into_bytes()),
-            (
-                "dataset/poses/01.txt".into(),
-                pose_line(0.0, 0.0).repeat(3).into_bytes(),
-            ),
-        ],
-        false,
-    );
+    let poses = zip_of_files(&[
+        ("dataset/poses/00.txt".into(), poses00.into_bytes()),
+        (
+            "dataset/poses/01.txt".into(),
+            pose_line(0.0, 0.0).repeat(3).into_bytes(),
+        ),
+    ]);
     let server = Server::start();
     server.put(
         "/avg-kitti/data_odometry_gray.zip",
-        Resource::bytes(zip_of(&gray, false)),
+        Resource::bytes(zip_of_files(&gray)),
     );
     server.put("/avg-kitti/data_odometry_poses.zip", Resource::bytes(poses));
     let w = Work::new();
@@ -1905,7 +1818,7 @@ fn kitti_odometry_zips_adapt_times_poses_and_p0() {
 
 #[test]
 fn a_local_kitti_folder_becomes_a_canonical_sequence() {
-    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    let fixture = shared::data_file("kitti07_first160");
     assert!(
         fixture.join("rgb.txt").is_file(),
         "fixture missing: {}",

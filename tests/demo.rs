@@ -26,21 +26,15 @@ use std::sync::Mutex;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use sha2::{Digest, Sha256};
 
+use crate::support::archives::tar_gz_of_files;
+use crate::support::bin::{evalctl, evalctl_in, outcome};
+use crate::support::checkout::repo;
 use crate::support::http_server;
 use crate::support::results as results_fixture;
+use crate::support::shared;
 use http_server::{Resource, Server};
 
 static HEAVY: Mutex<()> = Mutex::new(());
-
-fn evalctl() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_evalctl"));
-    c.current_dir(repo());
-    c
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 /// Every path under `dir` with its size (sorted), `None` when it does not exist:
 /// the checkout's `results/` and `data/` before and after a command.
@@ -97,7 +91,7 @@ fn rendered_marker_lands_at_its_projected_pixel() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let seq = tmp.path().join("room");
     run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args([
                 "synth", "--seed", "5", "--frames", "80", "--fps", "4", "--noise", "0", "--out",
             ])
@@ -189,7 +183,7 @@ fn synthetic_sequences_are_deterministic_for_a_seed() {
     let tmp = tempfile::tempdir().expect("tempdir");
     for name in ["a", "b"] {
         run_ok(
-            evalctl()
+            evalctl_in(&repo())
                 .args([
                     "synth",
                     "--seed",
@@ -258,7 +252,7 @@ fn trained_vocabulary_loads_back_with_declared_k_l_and_nodes() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let out = tmp.path().join("voc.txt");
     let stdout = run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args(["vocab", "train", "--synthetic-frames", "24", "--out"])
             .arg(&out),
     );
@@ -407,7 +401,7 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let (results, data) = (tmp.path().join("results"), tmp.path().join("data"));
     let before = checkout_state();
-    let out = evalctl()
+    let out = evalctl_in(&repo())
         .arg("demo")
         .current_dir(tmp.path())
         .output()
@@ -471,7 +465,7 @@ fn demo_tracks_the_synthetic_room_with_orb_slam3_mono_and_rgbd() {
         .expect("entry")
         .path();
     results_fixture::plant_stale_run(&algo_dir, &first);
-    let again = run_ok(evalctl().arg("demo").current_dir(tmp.path()));
+    let again = run_ok(evalctl_in(&repo()).arg("demo").current_dir(tmp.path()));
     let summary = std::fs::read_to_string(results.join("reports/demo/summary.md")).expect("md");
     assert_eq!(
         summary.matches(" | 3/3 | ").count(),
@@ -495,9 +489,9 @@ fn kitti07_first160_tracks_in_at_least_9_of_10_trials() {
     // manifest is a copy of the shipped one so the repository stays untouched.
     let manifest = tmp.path().join("datasets.yaml");
     std::fs::copy(repo().join("datasets.yaml"), &manifest).expect("copy datasets.yaml");
-    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    let fixture = shared::data_file("kitti07_first160");
     run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args(["datasets", "add", "kitti_local", "--path"])
             .arg(&fixture)
             .args([
@@ -510,7 +504,7 @@ fn kitti07_first160_tracks_in_at_least_9_of_10_trials() {
             .arg(&manifest),
     );
     run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args([
                 "demo",
                 "--dataset",
@@ -570,13 +564,13 @@ fn colmap_sfm_registers_the_synthetic_room() {
     let out = tmp.path().join("out");
     std::fs::create_dir_all(&out).expect("out dir");
     run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args([
                 "synth", "--seed", "4", "--frames", "60", "--fps", "5", "--out",
             ])
             .arg(&seq),
     );
-    run_ok(evalctl().args(["algorithms", "install", "colmap_sfm"]));
+    run_ok(evalctl_in(&repo()).args(["algorithms", "install", "colmap_sfm"]));
     let params = tmp.path().join("params.yaml");
     std::fs::write(&params, "every: 3\nmax_images: 20\n").expect("params");
     // The runner API directly (the run pipeline is exercised by the ORB-SLAM3 tests).
@@ -595,7 +589,7 @@ fn colmap_sfm_registers_the_synthetic_room() {
         String::from_utf8_lossy(&run.stderr)
     );
     let ape = run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .arg("ape")
             .arg(seq.join("groundtruth.txt"))
             .arg(out.join("poses.txt"))
@@ -649,20 +643,6 @@ fn small_vocabulary(seed: u64, levels: u32) -> String {
     lines.join("\n")
 }
 
-/// A .tar.gz of (name, bytes) entries, as `tar czf` would make it.
-fn tar_gz(entries: &[(&str, &[u8])]) -> Vec<u8> {
-    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
-    let mut t = tar::Builder::new(gz);
-    for (name, bytes) in entries {
-        let mut h = tar::Header::new_gnu();
-        h.set_size(bytes.len() as u64);
-        h.set_mode(0o644);
-        h.set_cksum();
-        t.append_data(&mut h, name, *bytes).expect("tar entry");
-    }
-    t.into_inner().expect("tar").finish().expect("gzip")
-}
-
 fn sha256_hex(b: &[u8]) -> String {
     hex::encode(Sha256::digest(b))
 }
@@ -687,15 +667,6 @@ fn vocab_manifest(dir: &Path, urls: &[String], levels: u32, nodes: Option<usize>
     p
 }
 
-fn output(c: &mut Command) -> (bool, String, String) {
-    let o = c.output().expect("start evalctl");
-    (
-        o.status.success(),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
-
 fn json(p: &Path) -> serde_json::Value {
     serde_json::from_str(
         &std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())),
@@ -708,9 +679,9 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
     let _g = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = tempfile::tempdir().expect("tempdir");
     let text = small_vocabulary(1, 2);
-    let tgz = tar_gz(&[
-        ("README.txt", b"not the vocabulary".as_slice()),
-        ("ORBvoc.txt", text.as_bytes()),
+    let tgz = tar_gz_of_files(&[
+        ("README.txt".into(), b"not the vocabulary".to_vec()),
+        ("ORBvoc.txt".into(), text.clone().into_bytes()),
     ]);
     let server = Server::start();
     server.put("/uz/ORBvoc.txt.tar.gz", Resource::bytes(tgz.clone()));
@@ -723,7 +694,7 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
     let manifest = vocab_manifest(&mdir, &urls, 2, Some(110));
     let out = tmp.path().join("a/ORBvoc.txt");
     let stdout = run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args(["vocab", "fetch", "--manifest"])
             .arg(&manifest)
             .arg("--out")
@@ -768,7 +739,7 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
     // A cached official vocabulary is used as it is, without a request.
     for source in ["auto", "official"] {
         let stdout = run_ok(
-            evalctl()
+            evalctl_in(&repo())
                 .args(["vocab", "ensure", "--source", source, "--manifest"])
                 .arg(&manifest)
                 .arg("--out")
@@ -785,8 +756,8 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
     // The wrong shape (the manifest expects L = 6) is refused; nothing is installed.
     let m2 = vocab_manifest(&tmp.path().join("m2"), &urls[1..], 6, None);
     let bad = tmp.path().join("c/ORBvoc.txt");
-    let (ok, _, stderr) = output(
-        evalctl()
+    let (ok, _, stderr) = outcome(
+        evalctl_in(&repo())
             .args(["vocab", "fetch", "--manifest"])
             .arg(&m2)
             .arg("--out")
@@ -813,8 +784,8 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
         vec!["vocab", "fetch"],
         vec!["vocab", "ensure", "--source", "official"],
     ] {
-        let (ok, _, stderr) = output(
-            evalctl()
+        let (ok, _, stderr) = outcome(
+            evalctl_in(&repo())
                 .args(&args)
                 .arg("--manifest")
                 .arg(&manifest)
@@ -839,8 +810,8 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
     );
     // Even --update-lock does not record bytes that fail the checks ...
     let fetch_update = |out: &Path| {
-        output(
-            evalctl()
+        outcome(
+            evalctl_in(&repo())
                 .args(["vocab", "fetch", "--update-lock", "--manifest"])
                 .arg(&manifest)
                 .arg("--out")
@@ -852,10 +823,10 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
     assert_eq!(json(&mdir.join("algorithms.lock")), lock);
     // ... but accepts a changed upstream that passes them.
     let text3 = small_vocabulary(3, 2);
-    let tgz3 = tar_gz(&[("ORBvoc.txt", text3.as_bytes())]);
+    let tgz3 = tar_gz_of_files(&[("ORBvoc.txt".into(), text3.clone().into_bytes())]);
     server.put("/uz/ORBvoc.txt.tar.gz", Resource::bytes(tgz3.clone()));
-    let (ok, _, stderr) = output(
-        evalctl()
+    let (ok, _, stderr) = outcome(
+        evalctl_in(&repo())
             .args(["vocab", "fetch", "--manifest"])
             .arg(&manifest)
             .arg("--out")
@@ -875,7 +846,7 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
     let requests = server.log().len();
     let trained = tmp.path().join("t/ORBvoc.txt");
     let stdout = run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args([
                 "vocab",
                 "ensure",
@@ -900,8 +871,8 @@ fn official_vocabulary_asset_is_fetched_verified_extracted_and_locked() {
     );
 
     // A bad source name is an error naming the variable.
-    let (ok, _, stderr) = output(
-        evalctl()
+    let (ok, _, stderr) = outcome(
+        evalctl_in(&repo())
             .args(["vocab", "ensure", "--manifest"])
             .arg(&manifest)
             .arg("--out")
@@ -925,8 +896,8 @@ fn unreachable_official_vocabulary_falls_back_to_training_only_when_allowed() {
     let manifest = vocab_manifest(&tmp.path().join("m"), std::slice::from_ref(&url), 6, None);
     let out = tmp.path().join("v/ORBvoc.txt");
     let ensure = |source: &str| {
-        output(
-            evalctl()
+        outcome(
+            evalctl_in(&repo())
                 .args([
                     "vocab",
                     "ensure",
@@ -991,7 +962,7 @@ fn unreachable_official_vocabulary_falls_back_to_training_only_when_allowed() {
     // (before ORB-SLAM3 starts): results never land under the wrong key.
     let seq = tmp.path().join("seq");
     run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args(["synth", "--frames", "3", "--out"])
             .arg(&seq),
     );
@@ -1017,7 +988,7 @@ fn unreachable_official_vocabulary_falls_back_to_training_only_when_allowed() {
 
 /// The run key printed by `evalctl run --dry-run` for one planned run.
 fn dry_run_key(manifest: &Path, data: &Path, results: &Path, vocab: Option<&Path>) -> String {
-    let mut c = evalctl();
+    let mut c = evalctl_in(&repo());
     c.args([
         "run",
         "--algo",
@@ -1056,7 +1027,7 @@ fn the_vocabulary_digest_enters_the_run_key() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let data = tmp.path().join("data");
     run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args(["synth", "--frames", "3", "--out"])
             .arg(data.join("vk/room")),
     );
@@ -1109,7 +1080,7 @@ fn ctrl_c_during_vocabulary_training_stops_cleanly() {
     let scratch = tmp.path().join("scratch");
     std::fs::create_dir(&scratch).expect("mkdir");
     let out = tmp.path().join("voc.txt");
-    let mut child = evalctl()
+    let mut child = evalctl_in(&repo())
         .args(["vocab", "train", "--synthetic-frames", "24", "--out"])
         .arg(&out)
         .env("TMPDIR", &scratch)
@@ -1161,9 +1132,9 @@ fn ctrl_c_during_the_official_download_keeps_a_resumable_part() {
     // Incompressible padding makes the archive large enough to interrupt at 200 kB/s.
     let mut big = vec![0u8; 600_000];
     http_server::fill(7, 0, &mut big);
-    let tgz = tar_gz(&[
-        ("noise.bin", big.as_slice()),
-        ("ORBvoc.txt", text.as_bytes()),
+    let tgz = tar_gz_of_files(&[
+        ("noise.bin".into(), big),
+        ("ORBvoc.txt".into(), text.clone().into_bytes()),
     ]);
     let server = Server::start();
     let mut slow = Resource::bytes(tgz.clone());
@@ -1172,7 +1143,7 @@ fn ctrl_c_during_the_official_download_keeps_a_resumable_part() {
     let urls = [server.url("/v/ORBvoc.txt.tar.gz")];
     let manifest = vocab_manifest(&tmp.path().join("m"), &urls, 2, None);
     let out = tmp.path().join("a/ORBvoc.txt");
-    let mut child = evalctl()
+    let mut child = evalctl_in(&repo())
         .args(["vocab", "ensure", "--source", "auto", "--manifest"])
         .arg(&manifest)
         .arg("--out")
@@ -1214,7 +1185,7 @@ fn ctrl_c_during_the_official_download_keeps_a_resumable_part() {
     // Resume: the rest is fetched from where the part ends.
     server.update("/v/ORBvoc.txt.tar.gz", |r| r.faults.bytes_per_sec = None);
     run_ok(
-        evalctl()
+        evalctl_in(&repo())
             .args(["vocab", "ensure", "--source", "auto", "--manifest"])
             .arg(&manifest)
             .arg("--out")
@@ -1240,7 +1211,7 @@ fn demo_checks_its_prerequisites_first_and_names_the_missing_packages() {
     // From a folder without manifests (the built-in ones, extracted into
     // EVALCTL_CACHE), a PATH without python3, and (through the library-folder
     // seam) none of the wheel's GL/X libraries.
-    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+    let out = evalctl()
         .arg("demo")
         .current_dir(&empty)
         .env("EVALCTL_CACHE", &cache)
@@ -1287,7 +1258,7 @@ fn demo_checks_its_prerequisites_first_and_names_the_missing_packages() {
     assert_eq!(checkout_state(), before);
     let (results, data) = (tmp.path().join("results"), tmp.path().join("data"));
     // With this machine's python3 (and its venv) only the libraries are missing.
-    let out = evalctl()
+    let out = evalctl_in(&repo())
         .arg("demo")
         .arg("--results")
         .arg(&results)
@@ -1320,7 +1291,7 @@ fn algorithms_list_outside_a_checkout_reads_the_builtin_manifest() {
     let (work, cache) = (tmp.path().join("work"), tmp.path().join("cache"));
     std::fs::create_dir_all(&work).expect("work dir");
     let before = checkout_state();
-    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+    let out = evalctl()
         .args(["algorithms", "list"])
         .current_dir(&work)
         .env("EVALCTL_CACHE", &cache)

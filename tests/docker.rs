@@ -17,39 +17,12 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_evalctl");
-
-fn base_image() -> String {
-    std::env::var("EVALCTL_BASE_IMAGE").unwrap_or_else(|_| "evalctl/base:bookworm".into())
-}
-
-/// Is the engine there, with the base image? Under CI its absence is a failure.
-fn docker_ready() -> bool {
-    let info = Command::new("docker").arg("info").output();
-    let engine = info.map(|o| o.status.success()).unwrap_or(false);
-    let base = engine
-        && Command::new("docker")
-            .args(["image", "inspect", &base_image()])
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-    if engine && base {
-        return true;
-    }
-    let why = if engine {
-        format!(
-            "the base image {} is missing (source .ci/setup)",
-            base_image()
-        )
-    } else {
-        "no Docker engine (source .ci/setup)".to_string()
-    };
-    if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("docker tests need the engine under CI: {why}");
-    }
-    eprintln!("skipping docker test: {why}");
-    false
-}
+use crate::support::bin::{evalctl_in, text};
+use crate::support::burn::BURN_PY;
+use crate::support::checkout;
+use crate::support::docker::{base_image, docker_ready};
+use crate::support::files::write_executable;
+use crate::support::sequence::write_helix_sequence;
 
 /// evalctl's cache for these tests (wheels, build logs, vocabulary): kept
 /// between runs in cargo's test scratch folder.
@@ -57,51 +30,30 @@ fn test_cache() -> PathBuf {
     PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("docker-cache")
 }
 
-fn evalctl(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
+/// `evalctl` in `dir` with these tests' cache and no stdin.
+fn cached_evalctl(dir: &Path) -> Command {
+    let mut c = evalctl_in(dir);
+    c.env("EVALCTL_CACHE", test_cache()).stdin(Stdio::null());
+    c
+}
+
+/// [`cached_evalctl`] on `args`, run to its end.
+fn run_cached(dir: &Path, args: &[&str]) -> Output {
+    cached_evalctl(dir)
         .args(args)
-        .current_dir(dir)
-        .env("EVALCTL_CACHE", test_cache())
-        .stdin(Stdio::null())
         .output()
         .expect("run evalctl")
 }
 
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\n--- stdout\n{}\n--- stderr\n{}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
 /// The misbehaving runner. POSIX sh (dash in the base image); the mode is the
-/// `mode:` line of params.yaml (the fourth argument).
+/// `mode:` line of params.yaml (the fourth argument). Its `burn` mode runs
+/// [`BURN_PY`], put in place of `@BURN_PY@` by [`runner`].
 const RUNNER: &str = r##"#!/bin/sh
 # Misbehaving runner for the docker executor's tests.
 seq="$1"; out="$3"; params="$4"
 # Allocates and touches 300 MiB, burns CPU until the process has used 2
 # CPU-seconds in all, writes poses and unpaced frame times of i ms.
-BURN_PY='
-import sys, time, os, shutil
-seq, out = sys.argv[1], sys.argv[3]
-n = 300 << 20
-b = bytearray(n)
-for i in range(0, n, 4096):
-    b[i] = 1
-x = 0
-while time.process_time() < 2.0:
-    for _ in range(1000):
-        x += 1
-shutil.copy(seq + "/groundtruth.txt", out + "/poses.txt")
-os.makedirs(out + "/extra", exist_ok=True)
-with open(out + "/extra/frame_times.txt", "w") as f:
-    f.write("# paced: no\n")
-    for i, l in enumerate(l for l in open(seq + "/rgb.txt") if not l.startswith("#")):
-        f.write("%s 0.%03d\n" % (l.split()[0], i + 1))
-print(len(b), x > 0)
-'
+BURN_PY='@BURN_PY@'
 mode=$(sed -n 's/^mode: *//p' "$params" | tr -d "\"'")
 echo "runner: mode=$mode uid=$(id -u) gid=$(id -g)"
 echo "runner: this goes to stderr" >&2
@@ -146,6 +98,11 @@ case "$mode" in
 esac
 "##;
 
+/// [`RUNNER`] with the burn program in place.
+fn runner() -> String {
+    RUNNER.replace("@BURN_PY@", BURN_PY)
+}
+
 /// Algorithm entries: name → (mode, extra YAML lines).
 fn algorithms_yaml(entries: &[(&str, &str, &str)]) -> String {
     let mut s = String::from("algorithms:\n");
@@ -156,26 +113,6 @@ fn algorithms_yaml(entries: &[(&str, &str, &str)]) -> String {
     }
     s
 }
-
-/// A helix ground truth of `n` frames at 10 Hz (not degenerate for SE3/Sim3).
-fn groundtruth(n: usize) -> String {
-    let mut s = String::new();
-    for i in 0..n {
-        let t = 1.0 + i as f64 * 0.1;
-        let a = i as f64 * 0.3;
-        s.push_str(&format!(
-            "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.6} {:.6}\n",
-            a.cos(),
-            a.sin(),
-            0.05 * i as f64,
-            (a / 2.0).sin(),
-            (a / 2.0).cos()
-        ));
-    }
-    s
-}
-
-const CALIBRATION: &str = "schema: 1\ncamera_model: pinhole\nwidth: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 320\ncy: 240\ndistortion_model: radtan\nk1: 0\nk2: 0\np1: 0\np2: 0\nk3: 0\nfps: 10\ndepth_factor: null\ncolor: gray\n";
 
 /// A repository with the `misbehave` image and a dataset `ds` with `seqs`.
 fn fixture(entries: &[(&str, &str, &str)], seqs: &[&str]) -> tempfile::TempDir {
@@ -191,26 +128,10 @@ fn fixture(entries: &[(&str, &str, &str)], seqs: &[&str]) -> tempfile::TempDir {
         ),
     )
     .unwrap();
-    std::fs::write(p.join("runners/misbehave/run"), RUNNER).unwrap();
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(
-        p.join("runners/misbehave/run"),
-        std::fs::Permissions::from_mode(0o755),
-    )
-    .unwrap();
+    write_executable(&p.join("runners/misbehave/run"), &runner());
     std::fs::write(p.join("algorithms.yaml"), algorithms_yaml(entries)).unwrap();
     for s in seqs {
-        let sd = p.join("data/ds").join(s);
-        std::fs::create_dir_all(&sd).unwrap();
-        let gt = groundtruth(20);
-        let rgb: String = gt
-            .lines()
-            .enumerate()
-            .map(|(i, l)| format!("{} rgb/{i:03}.png\n", l.split(' ').next().unwrap_or("0")))
-            .collect();
-        std::fs::write(sd.join("rgb.txt"), rgb).unwrap();
-        std::fs::write(sd.join("groundtruth.txt"), gt).unwrap();
-        std::fs::write(sd.join("calibration.yaml"), CALIBRATION).unwrap();
+        write_helix_sequence(&p.join("data/ds").join(s), 20);
     }
     d
 }
@@ -286,7 +207,7 @@ const LADDER: &str = "    ladder: [ { signal: SIGINT, grace: 1 }, { signal: SIGT
 
 #[test]
 fn misbehaving_runners_end_in_the_right_state_inside_containers() {
-    if !docker_ready() {
+    if !docker_ready("docker") {
         return;
     }
     let t3 = format!("    timeout: {{ factor: 0, constant: 3 }}\n{LADDER}");
@@ -316,7 +237,7 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
     let names: Vec<&str> = entries.iter().map(|e| e.0).collect();
     // No --executor: the default (auto) runs each algorithm on the first engine
     // it lists, docker for these.
-    let o = evalctl(
+    let o = run_cached(
         p,
         &[
             "run",
@@ -489,13 +410,13 @@ fn misbehaving_runners_end_in_the_right_state_inside_containers() {
 
 #[test]
 fn unchanged_images_are_not_rebuilt_and_touched_runners_are() {
-    if !docker_ready() {
+    if !docker_ready("docker") {
         return;
     }
     let repo = fixture(&[("good", "good", "")], &["seq1"]);
     let p = repo.path();
     let build = || {
-        evalctl(
+        run_cached(
             p,
             &[
                 "images",
@@ -544,7 +465,7 @@ fn unchanged_images_are_not_rebuilt_and_touched_runners_are() {
     assert_ne!(tag3, tag1);
     assert_ne!(image_id(&tag3), id1);
     // `images list` shows the new tag as current, the old one not.
-    let l = evalctl(
+    let l = run_cached(
         p,
         &["images", "list", "--manifest", "algorithms.yaml", "--json"],
     );
@@ -564,7 +485,7 @@ fn unchanged_images_are_not_rebuilt_and_touched_runners_are() {
 /// `ORBvoc.txt`) come back from its labels.
 #[test]
 fn resources_and_provenance_inside_containers() {
-    if !docker_ready() {
+    if !docker_ready("docker") {
         return;
     }
     let repo = fixture(&[("burn", "burn", ""), ("paced", "paced", "")], &["seq1"]);
@@ -581,7 +502,7 @@ fn resources_and_provenance_inside_containers() {
         "host_files:\n  - { cache: resources-test/ORBvoc.txt, dest: vocab/ORBvoc.txt }\n  - { cache: resources-test/pin.txt, dest: pin.txt }\n",
     )
     .unwrap();
-    let o = evalctl(
+    let o = run_cached(
         p,
         &[
             "run",
@@ -684,7 +605,7 @@ fn image_id(tag: &str) -> String {
 
 #[test]
 fn sigkill_of_evalctl_leaves_orphans_that_the_next_start_removes_and_resumes() {
-    if !docker_ready() {
+    if !docker_ready("docker") {
         return;
     }
     let long = "    timeout: { factor: 0, constant: 120 }\n";
@@ -711,11 +632,8 @@ fn sigkill_of_evalctl_leaves_orphans_that_the_next_start_removes_and_resumes() {
         "--results",
         "results",
     ];
-    let mut child = Command::new(BIN)
+    let mut child = cached_evalctl(p)
         .args(args)
-        .current_dir(p)
-        .env("EVALCTL_CACHE", test_cache())
-        .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -760,7 +678,7 @@ fn sigkill_of_evalctl_leaves_orphans_that_the_next_start_removes_and_resumes() {
         );
     }
     // The next start removes the orphans and resumes the two runs.
-    let o = evalctl(p, &args);
+    let o = run_cached(p, &args);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     for id in &ids {
         assert!(!container_exists(id), "orphan {id} was not removed");
@@ -785,7 +703,7 @@ fn sigkill_of_evalctl_leaves_orphans_that_the_next_start_removes_and_resumes() {
 /// helpers they share (runners/common).
 #[test]
 fn runner_conversions_are_right_without_the_algorithms() {
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let repo = checkout::repo();
     for (algo, file) in [
         ("common", "test_evalctl_runner.py"),
         ("orb_slam2", "test_convert.py"),
@@ -813,18 +731,17 @@ fn runner_conversions_are_right_without_the_algorithms() {
 /// the local executor's (same metrics.json keys, same run.json fields).
 #[test]
 fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
-    if !docker_ready() {
+    if !docker_ready("docker") {
         return;
     }
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let repo = checkout::repo();
     let manifest = repo.join("algorithms.yaml");
     let d = tempfile::tempdir().expect("tempdir");
     let p = d.path();
     // The real cache (shared with the demo tests): the vocabulary and wheels.
     let run = |args: &[&str]| {
-        Command::new(BIN)
+        evalctl_in(p)
             .args(args)
-            .current_dir(p)
             .stdin(Stdio::null())
             .output()
             .expect("evalctl")
@@ -954,7 +871,7 @@ fn builtin_orb_slam3_image_runs_a_synthetic_sequence_end_to_end() {
 /// ladder, marked `interrupted`, removed, and evalctl exits 130.
 #[test]
 fn interrupting_evalctl_stops_and_removes_its_containers() {
-    if !docker_ready() {
+    if !docker_ready("docker") {
         return;
     }
     let long = format!("    timeout: {{ factor: 0, constant: 120 }}\n{LADDER}");
@@ -966,7 +883,7 @@ fn interrupting_evalctl_stops_and_removes_its_containers() {
         &["seq1"],
     );
     let p = repo.path();
-    let mut child = Command::new(BIN)
+    let mut child = cached_evalctl(p)
         .args([
             "run",
             "--executor",
@@ -982,9 +899,6 @@ fn interrupting_evalctl_stops_and_removes_its_containers() {
             "--results",
             "results",
         ])
-        .current_dir(p)
-        .env("EVALCTL_CACHE", test_cache())
-        .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()

@@ -11,8 +11,13 @@
 //! 127.0.0.1 by tests/support/http_server.rs with connection cuts. Under CI
 //! (`CI=true`) a missing engine fails the tests; elsewhere they are skipped.
 
+use crate::support::bin::{evalctl_in, text};
+use crate::support::docker::{base_image, docker_ready};
+use crate::support::files::write_executable;
 use crate::support::http_server;
+use crate::support::sequence::write_helix_sequence;
 use crate::support::tum_fixture;
+use crate::support::{checkout, shared};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -21,57 +26,18 @@ use std::time::{Duration, Instant};
 use http_server::{Resource, Server};
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_evalctl");
 const COMMIT: &str = "5ca1ab1e0ddba11c0ffee0123456789abcdef012";
 
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn base_image() -> String {
-    std::env::var("EVALCTL_BASE_IMAGE").unwrap_or_else(|_| "evalctl/base:bookworm".into())
-}
-
-/// Is the engine there, with the base image? Under CI its absence is a failure.
-fn docker_ready() -> bool {
-    let ok = |args: &[&str]| {
-        Command::new("docker")
-            .args(args)
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false)
-    };
-    if ok(&["info"]) && ok(&["image", "inspect", &base_image()]) {
-        return true;
-    }
-    if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!(
-            "image tests need the engine and {} under CI (source .ci/setup)",
-            base_image()
-        );
-    }
-    eprintln!("skipping image test: no Docker engine or base image (source .ci/setup)");
-    false
-}
-
-fn evalctl(dir: &Path, cache: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
+/// `evalctl ARGS` in `dir` with the cache `cache` and no mirror from the
+/// environment, run to its end.
+fn run_without_mirror(dir: &Path, cache: &Path, args: &[&str]) -> Output {
+    evalctl_in(dir)
         .args(args)
-        .current_dir(dir)
         .env("EVALCTL_CACHE", cache)
         .env_remove("EVALCTL_MIRROR")
         .stdin(Stdio::null())
         .output()
         .expect("run evalctl")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\n--- stdout\n{}\n--- stderr\n{}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
 }
 
 fn sha256_hex(b: &[u8]) -> String {
@@ -235,26 +201,6 @@ fn patch_of(header: &str, from: &str, to: &str) -> String {
     format!("{header}\n\n{}", String::from_utf8_lossy(&o.stdout))
 }
 
-const CALIBRATION: &str = "schema: 1\ncamera_model: pinhole\nwidth: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 320\ncy: 240\ndistortion_model: radtan\nk1: 0\nk2: 0\np1: 0\np2: 0\nk3: 0\nfps: 10\ndepth_factor: null\ncolor: gray\n";
-
-/// A helix ground truth of `n` frames at 10 Hz.
-fn groundtruth(n: usize) -> String {
-    (0..n)
-        .map(|i| {
-            let t = 1.0 + i as f64 * 0.1;
-            let a = i as f64 * 0.3;
-            format!(
-                "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.6} {:.6}\n",
-                a.cos(),
-                a.sin(),
-                0.05 * i as f64,
-                (a / 2.0).sin(),
-                (a / 2.0).cos()
-            )
-        })
-        .collect()
-}
-
 /// The test repository: the toyslam algorithm and image (the real fragments),
 /// its source served at `url`, one patch, and the sequence data/ds/seq1.
 fn repository(url: &str) -> tempfile::TempDir {
@@ -270,7 +216,7 @@ fn repository(url: &str) -> tempfile::TempDir {
     }
     for f in ["cv-dev.dockerfile", "apply-patches.dockerfile"] {
         std::fs::copy(
-            repo_root().join("dockerfiles/fragments").join(f),
+            checkout::repo().join("dockerfiles/fragments").join(f),
             p.join("dockerfiles/fragments").join(f),
         )
         .unwrap();
@@ -297,17 +243,10 @@ fn repository(url: &str) -> tempfile::TempDir {
         good,
     )
     .unwrap();
-    std::fs::write(
-        p.join("runners/toyslam/run"),
+    write_executable(
+        &p.join("runners/toyslam/run"),
         "#!/bin/sh\n# runner API: run SEQUENCE CALIBRATION OUTPUT PARAMS\nexec /opt/toyslam/bin/toyslam \"$1\" \"$3\"\n",
-    )
-    .unwrap();
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(
-        p.join("runners/toyslam/run"),
-        std::fs::Permissions::from_mode(0o755),
-    )
-    .unwrap();
+    );
     std::fs::write(
         p.join("algorithms.yaml"),
         format!(
@@ -318,16 +257,7 @@ fn repository(url: &str) -> tempfile::TempDir {
         ),
     )
     .unwrap();
-    let sd = p.join("data/ds/seq1");
-    let gt = groundtruth(40);
-    let rgb: String = gt
-        .lines()
-        .enumerate()
-        .map(|(i, l)| format!("{} rgb/{i:03}.png\n", l.split(' ').next().unwrap()))
-        .collect();
-    std::fs::write(sd.join("rgb.txt"), rgb).unwrap();
-    std::fs::write(sd.join("groundtruth.txt"), gt).unwrap();
-    std::fs::write(sd.join("calibration.yaml"), CALIBRATION).unwrap();
+    write_helix_sequence(&p.join("data/ds/seq1"), 40);
     d
 }
 
@@ -380,7 +310,7 @@ fn analysed_ate(results: &Path) -> (Value, f64) {
 
 #[test]
 fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
-    if !docker_ready() {
+    if !docker_ready("image") {
         return;
     }
     remove_images("toyslam");
@@ -399,7 +329,7 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
 
     // 1. Fetched through two cuts (resumed), locked after a safe extraction,
     //    patched, built on the base with the cv-dev layer.
-    let o = evalctl(p, &cache, &["images", "build", "--algo", "toyslam"]);
+    let o = run_without_mirror(p, &cache, &["images", "build", "--algo", "toyslam"]);
     assert!(o.status.success(), "{}", text(&o));
     assert!(
         String::from_utf8_lossy(&o.stdout).contains("built"),
@@ -441,7 +371,7 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
         .to_string();
     // The same again: nothing fetched, nothing built.
     let served = server.log().len();
-    let o = evalctl(p, &cache, &["images", "build", "--algo", "toyslam"]);
+    let o = run_without_mirror(p, &cache, &["images", "build", "--algo", "toyslam"]);
     assert!(o.status.success(), "{}", text(&o));
     assert!(
         String::from_utf8_lossy(&o.stdout).contains("up to date"),
@@ -462,7 +392,7 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
     ];
     let mut a = run.to_vec();
     a.extend(["--results", "results"]);
-    let o = evalctl(p, &cache, &a);
+    let o = run_without_mirror(p, &cache, &a);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let (rec, ate) = analysed_ate(&p.join("results"));
     assert_eq!(rec["state"], "analysed", "{rec}");
@@ -480,7 +410,7 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
     );
     let bad = p.join("dockerfiles/toyslam/patches/toyslam/0002-other-version.patch");
     std::fs::write(&bad, broken).unwrap();
-    let o = evalctl(p, &cache, &["images", "build", "--algo", "toyslam"]);
+    let o = run_without_mirror(p, &cache, &["images", "build", "--algo", "toyslam"]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -492,7 +422,7 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
 
     // 4. Export a mirror: every cached asset + SHA256SUMS that sha256sum accepts.
     let mirror = p.join("mirror");
-    let o = evalctl(p, &cache, &["mirror", "export", mirror.to_str().unwrap()]);
+    let o = run_without_mirror(p, &cache, &["mirror", "export", mirror.to_str().unwrap()]);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(std::fs::read(mirror.join(&file)).unwrap(), archive);
     let sums = std::fs::read_to_string(mirror.join("SHA256SUMS")).unwrap();
@@ -513,7 +443,7 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
     let mut tampered = archive.clone();
     tampered[1000] ^= 0xff;
     std::fs::write(mirror.join(&file), &tampered).unwrap();
-    let o = evalctl(
+    let o = run_without_mirror(
         p,
         &cache2,
         &["--mirror", m, "images", "build", "--algo", "toyslam"],
@@ -529,9 +459,8 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
     // A server mirror (EVALCTL_MIRROR=URL) is tried first, under the same checks.
     let bad_mirror = Server::start();
     bad_mirror.put(&format!("/m/{file}"), Resource::bytes(tampered.clone()));
-    let o = Command::new(BIN)
+    let o = evalctl_in(p)
         .args(["images", "build", "--algo", "toyslam"])
-        .current_dir(p)
         .env("EVALCTL_CACHE", &cache2)
         .env("EVALCTL_MIRROR", bad_mirror.url("/m"))
         .stdin(Stdio::null())
@@ -553,7 +482,7 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
     let mut a = vec!["--mirror", m];
     a.extend(run);
     a.extend(["--results", "results2"]);
-    let o = evalctl(p, &cache2, &a);
+    let o = run_without_mirror(p, &cache2, &a);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let (rec, ate) = analysed_ate(&p.join("results2"));
     assert_eq!(rec["state"], "analysed", "{rec}");
@@ -579,12 +508,12 @@ fn sources_are_fetched_locked_patched_built_run_and_served_from_a_mirror() {
 /// `images build` and from `run` (the docker executor builds the image).
 #[test]
 fn offline_orb_slam2_fails_in_seconds_naming_the_source_its_urls_and_the_mirror() {
-    if !docker_ready() {
+    if !docker_ready("image") {
         return;
     }
     let d = tempfile::tempdir().unwrap();
     let cache = d.path().join("cache");
-    let manifest = repo_root().join("algorithms.yaml");
+    let manifest = checkout::repo().join("algorithms.yaml");
     let m = manifest.to_str().unwrap();
     let url = "https://github.com/raulmur/ORB_SLAM2/archive/f2e6f51cdc8d067655d90a78c06261378e07e8f3.tar.gz";
     let check = |o: &Output, code: i32, took: Duration| {
@@ -602,7 +531,7 @@ fn offline_orb_slam2_fails_in_seconds_naming_the_source_its_urls_and_the_mirror(
         assert!(took < Duration::from_secs(30), "took {took:?}: {}", text(o));
     };
     let t = Instant::now();
-    let o = evalctl(
+    let o = run_without_mirror(
         d.path(),
         &cache,
         &[
@@ -616,7 +545,7 @@ fn offline_orb_slam2_fails_in_seconds_naming_the_source_its_urls_and_the_mirror(
     );
     check(&o, 1, t.elapsed());
     let t = Instant::now();
-    let o = evalctl(
+    let o = run_without_mirror(
         d.path(),
         &cache,
         &[
@@ -666,7 +595,7 @@ fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
     .unwrap();
     let m = mirror.to_str().unwrap();
     let fetch = ["fetch", "--dataset", "blob", "--download-only"];
-    let o = evalctl(p, &cache, &fetch);
+    let o = run_without_mirror(p, &cache, &fetch);
     assert_ne!(o.status.code(), Some(0), "{}", text(&o));
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("--mirror"),
@@ -675,7 +604,7 @@ fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
     );
     let mut a = vec!["--mirror", m];
     a.extend(fetch);
-    let o = evalctl(p, &cache, &a);
+    let o = run_without_mirror(p, &cache, &a);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(
         std::fs::read(p.join("data/blob/.downloads/blob.bin")).unwrap(),
@@ -727,7 +656,7 @@ fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
     let vf = ["vocab", "fetch"];
     let mut a = vec!["--mirror", m];
     a.extend(vf);
-    let o = evalctl(p, &cache, &a);
+    let o = run_without_mirror(p, &cache, &a);
     assert_ne!(o.status.code(), Some(0), "{}", text(&o));
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("ORBvoc.txt"),
@@ -743,7 +672,7 @@ fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
         "a refused download must not be trusted"
     );
     std::fs::write(mirror.join("ORBvoc.txt.tar.gz"), &voc_tgz).unwrap();
-    let o = evalctl(p, &cache, &a);
+    let o = run_without_mirror(p, &cache, &a);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), voc);
     let lock = std::fs::read_to_string(p.join("algorithms.lock")).unwrap();
@@ -754,7 +683,7 @@ fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
 
     // Export collects both from the caches.
     let again = p.join("again");
-    let o = evalctl(p, &cache, &["mirror", "export", again.to_str().unwrap()]);
+    let o = run_without_mirror(p, &cache, &["mirror", "export", again.to_str().unwrap()]);
     assert!(o.status.success(), "{}", text(&o));
     let sums = std::fs::read_to_string(again.join("SHA256SUMS")).unwrap();
     let voc_sha = sha256_hex(&voc_tgz);
@@ -770,7 +699,7 @@ fn dataset_archives_and_the_vocabulary_come_from_the_mirror_too() {
 /// out, and the build fail at once: "stat patches/: file does not exist").
 #[test]
 fn an_image_without_patches_builds_with_the_apply_patches_fragment() {
-    if !docker_ready() {
+    if !docker_ready("image") {
         return;
     }
     let d = tempfile::tempdir().unwrap();
@@ -780,7 +709,7 @@ fn an_image_without_patches_builds_with_the_apply_patches_fragment() {
     std::fs::create_dir_all(p.join("dockerfiles/fragments")).unwrap();
     std::fs::write(p.join("dockerfiles/nopatch/patches/.keep"), "").unwrap();
     std::fs::copy(
-        repo_root().join("dockerfiles/fragments/apply-patches.dockerfile"),
+        checkout::repo().join("dockerfiles/fragments/apply-patches.dockerfile"),
         p.join("dockerfiles/fragments/apply-patches.dockerfile"),
     )
     .unwrap();
@@ -798,7 +727,7 @@ fn an_image_without_patches_builds_with_the_apply_patches_fragment() {
     .unwrap();
     remove_images("nopatch");
     let cache = p.join("cache");
-    let o = evalctl(p, &cache, &["images", "build", "--algo", "nopatch"]);
+    let o = run_without_mirror(p, &cache, &["images", "build", "--algo", "nopatch"]);
     assert!(o.status.success(), "{}", text(&o));
     assert!(
         String::from_utf8_lossy(&o.stdout).contains("built"),
@@ -930,12 +859,12 @@ fn latency(times: &[f64]) -> (f64, f64, f64) {
 /// per-frame times (`extra/frame_times.txt`); their median and p95 per algorithm are printed.
 #[test]
 fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
-    if !docker_ready() {
+    if !docker_ready("image") {
         return;
     }
-    let repo = repo_root().canonicalize().unwrap();
-    let sources = tum_fixture::shared_sources(&repo);
-    let fixture = tum_fixture::first150(&repo);
+    let repo = checkout::repo().canonicalize().unwrap();
+    let sources = shared::sources();
+    let fixture = tum_fixture::first150();
     let d = tempfile::tempdir().unwrap();
     let p = d.path();
     for f in ["algorithms.yaml", "datasets.yaml"] {
@@ -973,9 +902,8 @@ fn seed_images_build_from_the_pinned_sources_and_track_real_frames() {
     // Python environment it may be trained in are shared with the other real-data tests.
     let run = |args: &[&str]| {
         let t0 = Instant::now();
-        let o = Command::new(BIN)
+        let o = evalctl_in(p)
             .args(args)
-            .current_dir(p)
             .env_remove("EVALCTL_MIRROR")
             .stdin(Stdio::null())
             .output()

@@ -5,8 +5,11 @@
 //! their precedence, `--version`, completions sourced in a real bash, man
 //! pages, the `--json` outputs.
 
+use crate::support::bin::{text, BIN};
+use crate::support::files::{walk, write_executable};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 /// An installed evalctl: `<tmp>/bin/evalctl`, a home, XDG folders, a cache.
 struct Installed {
@@ -39,7 +42,7 @@ impl Installed {
         let root = tmp.path().to_path_buf();
         let bin = root.join("bin/evalctl");
         std::fs::create_dir_all(bin.parent().unwrap()).unwrap();
-        std::fs::copy(env!("CARGO_BIN_EXE_evalctl"), &bin).expect("copy evalctl");
+        std::fs::copy(BIN, &bin).expect("copy evalctl");
         let (home, config, cache) = (root.join("home"), root.join("config"), root.join("cache"));
         for d in [&home, &config, &cache] {
             std::fs::create_dir_all(d).unwrap();
@@ -90,28 +93,12 @@ impl Installed {
     }
 }
 
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
 /// Every path under `dir`, relative, sorted.
 fn listing(dir: &Path) -> Vec<PathBuf> {
-    fn go(root: &Path, dir: &Path, out: &mut Vec<PathBuf>) {
-        for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-            let p = e.path();
-            out.push(p.strip_prefix(root).unwrap().to_path_buf());
-            if p.is_dir() && !p.is_symlink() {
-                go(root, &p, out);
-            }
-        }
-    }
-    let mut v = Vec::new();
-    go(dir, dir, &mut v);
+    let mut v: Vec<PathBuf> = walk(dir)
+        .iter()
+        .map(|p| p.strip_prefix(dir).unwrap().to_path_buf())
+        .collect();
     v.sort();
     v
 }
@@ -158,13 +145,7 @@ fn a_workspace_made_by_init_runs_its_own_algorithm_on_its_own_dataset() {
 
     // The user's own algorithm (and one replacing a built-in name) and dataset.
     std::fs::create_dir_all(ws.join("runners/noisy")).unwrap();
-    std::fs::write(ws.join("runners/noisy/run"), RUNNER).unwrap();
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(
-        ws.join("runners/noisy/run"),
-        std::fs::Permissions::from_mode(0o755),
-    )
-    .unwrap();
+    write_executable(&ws.join("runners/noisy/run"), RUNNER);
     let algos = std::fs::read_to_string(ws.join("algorithms.yaml")).unwrap();
     let own = "algorithms:\n  noisy:\n    description: ground truth +/- 1 cm\n    sensor: rgbd\n    \
                executors: [local]\n    local: {command: [runners/noisy/run]}\n    alignment: none\n  \

@@ -9,24 +9,21 @@
 //! from; the 3D view is opened in headless Chromium (Debian's `chromium`,
 //! `.ci/setup.d/40-chromium.sh`) and its screenshots decoded with `png`.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-use evalctl::exec::ladder::{SignalLadder, SignalName, SignalSent};
-use evalctl::manifest::algorithms::{Alignment, Limits};
-use evalctl::store::{ExitStatus, Invocation, RunRecord, RunSpec, RunState, StopReason};
+use evalctl::exec::ladder::{SignalName, SignalSent};
+use evalctl::manifest::algorithms::Alignment;
+use evalctl::store::{ExitStatus, RunRecord, RunSpec, RunState, StopReason};
 use nalgebra::{UnitQuaternion, Vector3};
 use posetools::{Sim3, Track};
 use rand::{Rng, SeedableRng};
 use serde_json::Value;
 
-fn evalctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_evalctl"))
-        .args(args)
-        .output()
-        .expect("start evalctl")
-}
+use crate::support::bin::{evalctl_in, run_evalctl};
+use crate::support::chromium;
+use crate::support::results::synth_run_spec;
+use crate::support::sequence::write_synthetic_track_sequence;
 
 fn ok(out: &Output) -> String {
     assert!(
@@ -37,49 +34,8 @@ fn ok(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// The sequence: 240 frames at 10 Hz, a smooth 3D path (posetools' seeded
-/// synthetic track). Returns (sequence folder, ground truth).
-fn write_sequence(root: &Path) -> (PathBuf, Track) {
-    let dir = root.join("data/synth/loop");
-    std::fs::create_dir_all(&dir).expect("mkdir");
-    let gt = Track::synthetic(240, 10.0, 100.0, 5);
-    let rgb: String = gt
-        .stamps
-        .iter()
-        .map(|t| format!("{t:.6} rgb/{t:.6}.png\n"))
-        .collect();
-    std::fs::write(dir.join("rgb.txt"), rgb).expect("rgb.txt");
-    std::fs::write(
-        dir.join("groundtruth.txt"),
-        posetools::io::tum::to_string(&gt),
-    )
-    .expect("groundtruth.txt");
-    (dir, gt)
-}
-
 fn spec(algo: &str, trial: u32, seq_dir: &Path, alignment: Alignment) -> RunSpec {
-    RunSpec {
-        algorithm: algo.into(),
-        build_identity: "test".into(),
-        params_hash: "0".into(),
-        parameters: BTreeMap::new(),
-        dataset: "synth".into(),
-        sequence: "loop".into(),
-        sequence_sha256: "0".into(),
-        trial,
-        sequence_dir: seq_dir.to_path_buf(),
-        sequence_duration_s: 24.0,
-        invocation: Invocation::Local {
-            command: vec!["true".into()],
-            env: BTreeMap::new(),
-        },
-        timeout_s: 60.0,
-        idle_s: None,
-        ladder: SignalLadder::default(),
-        limits: Limits::default(),
-        alignment,
-        analysis: Default::default(),
-    }
+    synth_run_spec(algo, "loop", trial, seq_dir, 24.0, alignment)
 }
 
 /// stdout.log of a run: 100 numbered lines, one of them hostile markup and
@@ -99,7 +55,7 @@ fn stdout_text(key: &str) -> String {
 /// The fixture tree; returns the results root.
 fn write_tree(root: &Path) -> PathBuf {
     let results = root.join("results");
-    let (seq_dir, gt) = write_sequence(root);
+    let (seq_dir, gt) = write_synthetic_track_sequence(root);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
     // (algorithm, alignment, frame of the estimate, noise σ in metres)
     let algos = [
@@ -201,7 +157,7 @@ fn write_tree(root: &Path) -> PathBuf {
 }
 
 fn report(results: &Path) -> PathBuf {
-    ok(&evalctl(&[
+    ok(&run_evalctl(&[
         "report",
         "--results",
         results.to_str().expect("utf8"),
@@ -447,9 +403,8 @@ fn every_run_and_sequence_has_its_page_with_the_facts_of_its_files() {
     }
 
     // A relative --results root gives the same pages (folders shown absolute).
-    let rel = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+    let rel = evalctl_in(tmp.path())
         .args(["report", "--results", "results", "--name", "rel"])
-        .current_dir(tmp.path())
         .output()
         .expect("start evalctl");
     ok(&rel);
@@ -512,7 +467,7 @@ fn plot_ref_registers_every_track_as_ape_does() {
     let fb = tum(tmp.path(), "b.txt", &b);
     let svg = tmp.path().join("ref.svg");
     for align in ["none", "se3", "sim3"] {
-        let out = ok(&evalctl(&[
+        let out = ok(&run_evalctl(&[
             "plot",
             &fa,
             &fb,
@@ -531,7 +486,7 @@ fn plot_ref_registers_every_track_as_ape_does() {
             "the reference is drawn"
         );
         for (name, file) in [("alpha", &fa), ("beta", &fb)] {
-            let ape: Value = serde_json::from_str(&ok(&evalctl(&[
+            let ape: Value = serde_json::from_str(&ok(&run_evalctl(&[
                 "ape", &g, file, "--align", align, "--json",
             ])))
             .expect("ape json");
@@ -558,9 +513,10 @@ fn plot_ref_registers_every_track_as_ape_does() {
     }
     // sim3 registers both onto the truth; none leaves them metres away.
     let ate_of = |align: &str, f: &str| -> f64 {
-        let v: Value =
-            serde_json::from_str(&ok(&evalctl(&["ape", &g, f, "--align", align, "--json"])))
-                .expect("json");
+        let v: Value = serde_json::from_str(&ok(&run_evalctl(&[
+            "ape", &g, f, "--align", align, "--json",
+        ])))
+        .expect("json");
         v["rmse"].as_f64().expect("rmse")
     };
     assert!(ate_of("sim3", &fb) < 0.06 && ate_of("none", &fb) > 0.5);
@@ -583,7 +539,7 @@ fn plot_ref_registers_every_track_as_ape_does() {
     }
     let fc = tmp.path().join("a.csv");
     std::fs::write(&fc, csv).expect("csv");
-    let out = ok(&evalctl(&[
+    let out = ok(&run_evalctl(&[
         "plot",
         fc.to_str().expect("utf8"),
         "--ref",
@@ -596,7 +552,7 @@ fn plot_ref_registers_every_track_as_ape_does() {
     assert!(out.contains("a.csv: ATE rmse "), "{out}");
 
     // Errors name the file and what to do.
-    let bad = evalctl(&["plot", &fa, "--align", "se3"]);
+    let bad = run_evalctl(&["plot", &fa, "--align", "se3"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--ref"));
     let far = tum(tmp.path(), "late.txt", &{
@@ -604,66 +560,10 @@ fn plot_ref_registers_every_track_as_ape_does() {
         t.shift_time(1e4);
         t
     });
-    let bad = evalctl(&["plot", &far, "--ref", &g, "--align", "se3"]);
+    let bad = run_evalctl(&["plot", &far, "--ref", &g, "--align", "se3"]);
     assert!(!bad.status.success());
     let e = String::from_utf8_lossy(&bad.stderr);
     assert!(e.contains("late.txt") && e.contains("gt.txt"), "{e}");
-}
-
-fn chromium() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
-        .iter()
-        .map(PathBuf::from)
-        .find(|p| p.is_file())
-}
-
-/// Headless Chromium with a fresh profile, no background networking and
-/// software WebGL (SwiftShader); killed after 90 s.
-fn run_chromium(bin: &Path, args: &[&str], tmp: &Path) -> Output {
-    let profile = tempfile::tempdir_in(tmp).expect("profile dir");
-    let mut cmd = Command::new(bin);
-    cmd.args([
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--use-angle=swiftshader",
-        "--enable-unsafe-swiftshader",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--hide-scrollbars",
-    ])
-    .arg(format!("--user-data-dir={}", profile.path().display()))
-    .args(args)
-    .stdout(std::process::Stdio::piped())
-    .stderr(std::process::Stdio::piped());
-    let child = cmd.spawn().expect("start chromium");
-    let pid = child.id();
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(child.wait_with_output());
-    });
-    match rx.recv_timeout(std::time::Duration::from_secs(90)) {
-        Ok(out) => {
-            let out = out.expect("chromium output");
-            assert!(
-                out.status.success(),
-                "chromium failed: {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            out
-        }
-        Err(_) => {
-            // Our own child only, by pid.
-            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
-            panic!("chromium did not finish within 90 s");
-        }
-    }
 }
 
 /// An RGB screenshot of `url` at `w`×`h`.
@@ -677,7 +577,7 @@ impl Shot {
         let path = tmp.join(format!("shot-{}.png", rand::random::<u32>()));
         let shot = format!("--screenshot={}", path.display());
         let size = format!("--window-size={w},{h}");
-        run_chromium(bin, &[&shot, &size, url], tmp);
+        chromium::run_with_software_webgl(bin, &[&shot, &size, url], tmp);
         let bytes = std::fs::read(&path).expect("screenshot written");
         if let Some(k) = keep {
             std::fs::write(k, &bytes).expect("keep screenshot");
@@ -739,12 +639,7 @@ fn hex(s: &str) -> [u8; 3] {
 /// sequence-page screenshots are kept there (docs/img/ holds the ones docs/results.md shows).
 #[test]
 fn the_3d_view_draws_follows_the_fragment_and_toggles_in_headless_chromium() {
-    let Some(bin) = chromium() else {
-        assert!(
-            std::env::var("CI").is_err(),
-            "chromium is missing under CI (.ci/setup.d/40-chromium.sh installs it)"
-        );
-        eprintln!("skipping: no chromium (apt-get install chromium)");
+    let Some(bin) = chromium::find_or_skip() else {
         return;
     };
     let tmp = tempfile::tempdir().expect("tempdir");
@@ -768,7 +663,11 @@ fn the_3d_view_draws_follows_the_fragment_and_toggles_in_headless_chromium() {
     let url = format!("file://{}", page_path.display());
 
     // The script ran and drew (its element says so in the rendered DOM).
-    let dom = run_chromium(&bin, &["--dump-dom", &format!("{url}#full=1")], tmp.path());
+    let dom = chromium::run_with_software_webgl(
+        &bin,
+        &["--dump-dom", &format!("{url}#full=1")],
+        tmp.path(),
+    );
     let dom = String::from_utf8_lossy(&dom.stdout);
     assert!(
         dom.contains("data-state=\"drawn\""),

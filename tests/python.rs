@@ -11,43 +11,12 @@
 //! build compiled (posetools-py/Cargo.toml pins their features): what it
 //! compiles is PyO3, rust-numpy and the bindings.
 
+use crate::support::bin::BIN;
+use crate::support::venv::venv;
+use crate::support::{checkout, shared};
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-/// The test venv, or `None` (skip) outside CI when it is not installed.
-fn venv() -> Option<PathBuf> {
-    let v = std::env::var_os("EVALCTL_BAGS_VENV")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            let home = std::env::var_os("HOME")
-                .map(PathBuf::from)
-                .unwrap_or_default();
-            std::env::var_os("XDG_CACHE_HOME")
-                .map(PathBuf::from)
-                .unwrap_or_else(|| home.join(".cache"))
-                .join("evalctl-ci/venv-bags")
-        });
-    if v.join("bin/maturin").is_file() && v.join("bin/pytest").is_file() {
-        return Some(v);
-    }
-    assert!(
-        std::env::var("CI").is_err(),
-        "the test venv with maturin and pytest is missing under CI (.ci/setup.d/60-bags.sh \
-         creates it): {}",
-        v.display()
-    );
-    eprintln!(
-        "skipping: no test venv with maturin and pytest at {} (source .ci/setup.d/60-bags.sh)",
-        v.display()
-    );
-    None
-}
-
-fn shared_data() -> PathBuf {
-    std::env::var_os("EVALCTL_SHARED_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data"))
-}
 
 fn tail(bytes: &[u8], lines: usize) -> String {
     let s = String::from_utf8_lossy(bytes);
@@ -57,8 +26,10 @@ fn tail(bytes: &[u8], lines: usize) -> String {
 
 #[test]
 fn the_wheel_builds_from_the_checkout_and_passes_its_evo_parity_tests() {
-    let Some(venv) = venv() else { return };
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let Some(venv) = venv(&["maturin", "pytest"]) else {
+        return;
+    };
+    let root = checkout::repo();
     let tmp = Path::new(env!("CARGO_TARGET_TMPDIR")).join("python-wheel");
     let _ = std::fs::remove_dir_all(&tmp);
     let wheels = tmp.join("wheels");
@@ -143,8 +114,8 @@ fn the_wheel_builds_from_the_checkout_and_passes_its_evo_parity_tests() {
         .arg(root.join("posetools-py/tests"))
         .env("PYTHONPATH", &site)
         .env("PYTHONDONTWRITEBYTECODE", "1")
-        .env("EVALCTL_BIN", env!("CARGO_BIN_EXE_evalctl"))
-        .env("POSETOOLS_TEST_DATA", shared_data())
+        .env("EVALCTL_BIN", BIN)
+        .env("POSETOOLS_TEST_DATA", shared::data())
         .current_dir(&tmp)
         .output()
         .expect("run pytest");

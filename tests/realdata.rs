@@ -16,23 +16,17 @@
 //! cache, as for tests/demo.rs (installed on first use: the pinned wheels from
 //! PyPI; the official vocabulary, else a trained one).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 use std::time::Instant;
 
+use crate::support::bin::evalctl;
+use crate::support::checkout;
 use crate::support::http_server;
 use crate::support::tum_fixture;
 use http_server::{Resource, Server};
 use tum_fixture::{data_lines, pack_tum_tgz};
 
 const SEQUENCE: &str = "rgbd_dataset_freiburg1_xyz";
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .canonicalize()
-        .expect("repository root")
-}
 
 fn metrics(results: &Path, dataset: &str, algorithm: &str) -> Vec<serde_json::Value> {
     let dir = results.join(dataset).join(SEQUENCE).join(algorithm);
@@ -48,7 +42,8 @@ fn metrics(results: &Path, dataset: &str, algorithm: &str) -> Vec<serde_json::Va
 
 #[test]
 fn real_tum_frames_are_fetched_adapted_run_and_analysed_with_both_orb_slam3_variants() {
-    let fixture = tum_fixture::first150(&repo());
+    let repo = checkout::repo().canonicalize().expect("repository root");
+    let fixture = tum_fixture::first150();
     let frames = data_lines(&fixture.join("rgb.txt"));
     assert_eq!(frames, 150, "the fixture's rgb.txt");
 
@@ -65,9 +60,9 @@ fn real_tum_frames_are_fetched_adapted_run_and_analysed_with_both_orb_slam3_vari
     // `orb_slam3` group), its runners through a link, and beside it a datasets
     // manifest whose TUM entry points at the local server: the camera is the
     // published Freiburg 1 calibration, as in the repository's datasets.yaml.
-    std::fs::copy(repo().join("algorithms.yaml"), root.join("algorithms.yaml"))
+    std::fs::copy(repo.join("algorithms.yaml"), root.join("algorithms.yaml"))
         .expect("copy algorithms.yaml");
-    std::os::unix::fs::symlink(repo().join("runners"), root.join("runners")).expect("link runners");
+    std::os::unix::fs::symlink(repo.join("runners"), root.join("runners")).expect("link runners");
     let url = server.url(&path);
     std::fs::write(
         root.join("datasets.yaml"),
@@ -87,7 +82,7 @@ fn real_tum_frames_are_fetched_adapted_run_and_analysed_with_both_orb_slam3_vari
 
     let (data, results) = (root.join("data"), root.join("results"));
     let started = Instant::now();
-    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+    let out = evalctl()
         .args([
             "run",
             "--algo",

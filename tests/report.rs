@@ -9,22 +9,18 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-use evalctl::exec::ladder::SignalLadder;
-use evalctl::manifest::algorithms::{Alignment, Limits};
-use evalctl::store::{ErrorStats, Invocation, Metrics, RunRecord, RunSpec, RunState};
+use evalctl::manifest::algorithms::Alignment;
+use evalctl::store::{ErrorStats, Metrics, RunRecord, RunState};
 use rand::{Rng, SeedableRng};
 use serde_json::Value;
 
+use crate::support::bin::{evalctl_in, run_evalctl};
+use crate::support::chromium;
+use crate::support::files::write_executable;
 use crate::support::results as results_fixture;
-
-fn evalctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_evalctl"))
-        .args(args)
-        .output()
-        .expect("start evalctl")
-}
+use crate::support::sequence::{write_sinusoid_sequence, Z_LIKE_XY};
 
 fn stats(rng: &mut impl Rng, scale: f64) -> ErrorStats {
     let rmse = scale * rng.random_range(0.8..1.2);
@@ -57,28 +53,14 @@ fn write_run(
     rng: &mut impl Rng,
 ) -> PathBuf {
     let key = format!("{algo}-{seq}-{trial}-{:08x}", rng.random::<u32>());
-    let spec = RunSpec {
-        algorithm: algo.into(),
-        build_identity: "test".into(),
-        params_hash: "0".into(),
-        parameters: BTreeMap::new(),
-        dataset: "synth".into(),
-        sequence: seq.into(),
-        sequence_sha256: "0".into(),
+    let spec = results_fixture::synth_run_spec(
+        algo,
+        seq,
         trial,
-        sequence_dir: root.join("data").join(seq),
-        sequence_duration_s: 10.0,
-        invocation: Invocation::Local {
-            command: vec!["true".into()],
-            env: BTreeMap::new(),
-        },
-        timeout_s: 60.0,
-        idle_s: None,
-        ladder: SignalLadder::default(),
-        limits: Limits::default(),
-        alignment: Alignment::Sim3,
-        analysis: Default::default(),
-    };
+        &root.join("data").join(seq),
+        10.0,
+        Alignment::Sim3,
+    );
     let mut rec = RunRecord::planned(key.clone(), spec, "local");
     let dir = evalctl::store::run_dir(root, "synth", seq, algo, &key);
     match outcome {
@@ -230,7 +212,7 @@ fn rows(html: &str) -> Vec<(String, Vec<String>)> {
 }
 
 fn generate(root: &Path) -> PathBuf {
-    let out = evalctl(&[
+    let out = run_evalctl(&[
         "report",
         "--results",
         root.to_str().expect("utf8"),
@@ -439,16 +421,11 @@ fn the_html_report_is_self_contained_and_renders_in_headless_chromium() {
     }
     assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 2);
 
-    let Some(chromium) = chromium() else {
-        assert!(
-            std::env::var("CI").is_err(),
-            "chromium is missing under CI (.ci/setup.d/40-chromium.sh installs it)"
-        );
-        eprintln!("skipping: no chromium (apt-get install chromium)");
+    let Some(bin) = chromium::find_or_skip() else {
         return;
     };
     let url = format!("file://{}", html_path.display());
-    let dom = run_chromium(&chromium, &["--dump-dom", &url], tmp.path());
+    let dom = chromium::run(&bin, &["--dump-dom", &url], tmp.path());
     let dom = String::from_utf8_lossy(&dom.stdout);
     assert_eq!(
         dom.matches("data-run-key=").count(),
@@ -460,11 +437,7 @@ fn the_html_report_is_self_contained_and_renders_in_headless_chromium() {
 
     let shot = tmp.path().join("shot.png");
     let arg = format!("--screenshot={}", shot.display());
-    run_chromium(
-        &chromium,
-        &[&arg, "--window-size=1400,2400", &url],
-        tmp.path(),
-    );
+    chromium::run(&bin, &[&arg, "--window-size=1400,2400", &url], tmp.path());
     let bytes = std::fs::read(&shot).expect("screenshot written");
     let mut reader = png::Decoder::new(std::io::Cursor::new(&bytes))
         .read_info()
@@ -482,60 +455,6 @@ fn the_html_report_is_self_contained_and_renders_in_headless_chromium() {
         ink > 20_000,
         "only {ink} dark pixels: the page did not render"
     );
-}
-
-fn chromium() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
-        .iter()
-        .map(PathBuf::from)
-        .find(|p| p.is_file())
-}
-
-/// Run headless Chromium with a fresh profile and no background networking;
-/// killed after 90 s.
-fn run_chromium(bin: &Path, args: &[&str], tmp: &Path) -> Output {
-    let profile = tempfile::tempdir_in(tmp).expect("profile dir");
-    let mut cmd = Command::new(bin);
-    cmd.args([
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--hide-scrollbars",
-    ])
-    .arg(format!("--user-data-dir={}", profile.path().display()))
-    .args(args)
-    .stdout(std::process::Stdio::piped())
-    .stderr(std::process::Stdio::piped());
-    let child = cmd.spawn().expect("start chromium");
-    let pid = child.id();
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(child.wait_with_output());
-    });
-    match rx.recv_timeout(std::time::Duration::from_secs(90)) {
-        Ok(out) => {
-            let out = out.expect("chromium output");
-            assert!(
-                out.status.success(),
-                "chromium failed: {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            out
-        }
-        Err(_) => {
-            // Our own child only, by pid.
-            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
-            panic!("chromium did not finish within 90 s");
-        }
-    }
 }
 
 #[test]
@@ -559,7 +478,7 @@ fn plot_draws_several_tracks() {
         paths.push(p.to_str().expect("utf8").to_string());
     }
     let svg = tmp.path().join("both.svg");
-    let out = evalctl(&[
+    let out = run_evalctl(&[
         "plot",
         &paths[0],
         &paths[1],
@@ -581,14 +500,14 @@ fn plot_draws_several_tracks() {
     assert!(text.matches("<polyline").count() >= 44);
 
     let png = tmp.path().join("both.png");
-    let out = evalctl(&["plot", &paths[0], "--out", png.to_str().expect("utf8")]);
+    let out = run_evalctl(&["plot", &paths[0], "--out", png.to_str().expect("utf8")]);
     assert!(out.status.success());
     assert_eq!(&std::fs::read(&png).expect("png")[1..4], b"PNG");
 
-    let bad = evalctl(&["plot", &paths[0], &paths[1], "--names", "one"]);
+    let bad = run_evalctl(&["plot", &paths[0], &paths[1], "--names", "one"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("one name per track"));
-    let missing = evalctl(&["plot", "/nonexistent/track.txt"]);
+    let missing = run_evalctl(&["plot", "/nonexistent/track.txt"]);
     assert!(!missing.status.success());
     assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/track.txt"));
 }
@@ -600,7 +519,7 @@ fn report_warns_when_an_algorithm_has_runs_of_several_configurations() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let root = tmp.path();
     let dirs = write_batch(root, 3, false);
-    let quiet = evalctl(&["report", "--results", root.to_str().expect("utf8")]);
+    let quiet = run_evalctl(&["report", "--results", root.to_str().expect("utf8")]);
     assert!(quiet.status.success());
     assert!(
         !String::from_utf8_lossy(&quiet.stderr).contains("configurations"),
@@ -616,7 +535,7 @@ fn report_warns_when_an_algorithm_has_runs_of_several_configurations() {
             .expect("json");
     rec["spec"]["build_identity"] = "test+vocabulary:sha256:00".into();
     std::fs::write(good.join("run.json"), rec.to_string()).expect("write");
-    let out = evalctl(&["report", "--results", root.to_str().expect("utf8")]);
+    let out = run_evalctl(&["report", "--results", root.to_str().expect("utf8")]);
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -629,45 +548,9 @@ fn report_warns_when_an_algorithm_has_runs_of_several_configurations() {
 #[test]
 fn report_of_an_empty_tree_is_a_clear_error() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    let out = evalctl(&["report", "--results", tmp.path().to_str().expect("utf8")]);
+    let out = run_evalctl(&["report", "--results", tmp.path().to_str().expect("utf8")]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no run found"));
-}
-
-/// A canonical sequence: `n` frames at 10 Hz, a seeded smooth 3D ground truth.
-fn write_sequence(data: &Path, name: &str, n: usize, seed: u64) {
-    let dir = data.join("synth").join(name);
-    std::fs::create_dir_all(dir.join("rgb")).expect("sequence dir");
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let amp: Vec<f64> = (0..3).map(|_| rng.random_range(0.5..2.0)).collect();
-    let freq: Vec<f64> = (0..3).map(|_| rng.random_range(0.2..0.8)).collect();
-    let mut rgb = String::from("# timestamp filename\n");
-    let mut gt = String::from("# timestamp tx ty tz qx qy qz qw\n");
-    for i in 0..n {
-        let t = 100.0 + i as f64 * 0.1;
-        rgb += &format!("{t:.6} rgb/{t:.6}.png\n");
-        let p: Vec<f64> = (0..3).map(|k| amp[k] * (freq[k] * t).sin()).collect();
-        let yaw: f64 = 0.3 * (0.5 * t).sin();
-        gt += &format!(
-            "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.9} {:.9}\n",
-            p[0],
-            p[1],
-            p[2],
-            (yaw / 2.0).sin(),
-            (yaw / 2.0).cos()
-        );
-    }
-    std::fs::write(dir.join("rgb.txt"), rgb).expect("rgb.txt");
-    std::fs::write(dir.join("groundtruth.txt"), gt).expect("groundtruth.txt");
-    std::fs::write(
-        dir.join("calibration.yaml"),
-        "model: pinhole\nwidth: 64\nheight: 48\nfx: 50.0\nfy: 50.0\ncx: 32.0\ncy: 24.0\ndistortion: [0, 0, 0, 0, 0]\nfps: 10\n",
-    )
-    .expect("calibration.yaml");
-    let meta = serde_json::json!({
-        "dataset": "synth", "sequence": name, "sha256": format!("{seed:064x}"), "adapter_version": 1,
-    });
-    std::fs::write(dir.join("sequence.json"), meta.to_string()).expect("sequence.json");
 }
 
 /// A runner that "tracks" by copying the ground truth with seeded uniform noise
@@ -682,10 +565,7 @@ fn write_noise_runner(path: &Path, noise_file: &Path) {
          $4 + n*(2*rand()-1), $5, $6, $7, $8 }}' \"$1/groundtruth.txt\" > \"$3/poses.txt\"\n",
         noise_file.display()
     );
-    std::fs::write(path, script).expect("write runner");
-    let mut perm = std::fs::metadata(path).expect("meta").permissions();
-    std::os::unix::fs::PermissionsExt::set_mode(&mut perm, 0o755);
-    std::fs::set_permissions(path, perm).expect("chmod");
+    write_executable(path, &script);
 }
 
 fn nightly(config: &Path) -> (i32, String) {
@@ -694,10 +574,9 @@ fn nightly(config: &Path) -> (i32, String) {
 
 /// `evalctl nightly --config CONFIG` run in working directory `cwd`.
 fn nightly_in(cwd: &Path, config: &Path) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_evalctl"))
+    let out = evalctl_in(cwd)
         .args(["nightly", "--config"])
         .arg(config)
-        .current_dir(cwd)
         .stdin(std::process::Stdio::null())
         .output()
         .expect("start evalctl nightly");
@@ -714,7 +593,15 @@ fn a_degraded_algorithm_is_flagged_by_the_second_nightly() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let root = tmp.path();
     for (i, seq) in ["seq_a", "seq_b"].iter().enumerate() {
-        write_sequence(&root.join("data"), seq, 60, 40 + i as u64);
+        write_sinusoid_sequence(
+            &root.join("data"),
+            "synth",
+            seq,
+            60,
+            40 + i as u64,
+            Z_LIKE_XY,
+            &[],
+        );
     }
     std::fs::create_dir_all(root.join("runners")).expect("runners");
     for algo in ["steady", "drifty"] {
@@ -1046,7 +933,7 @@ fn report_tex_compiles_on_portrait_a4_without_overfull_boxes() {
         if let Some(c) = columns {
             args.extend(["--columns", c]);
         }
-        let out = evalctl(&args);
+        let out = run_evalctl(&args);
         assert!(
             out.status.success(),
             "{}",
@@ -1079,7 +966,7 @@ fn report_tex_compiles_on_portrait_a4_without_overfull_boxes() {
         );
     }
     // An unknown column is a clear error naming the accepted ones.
-    let out = evalctl(&[
+    let out = run_evalctl(&[
         "report",
         "--results",
         root.to_str().expect("utf8"),

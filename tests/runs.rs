@@ -12,13 +12,15 @@ use std::time::{Duration, Instant};
 
 use evalctl::store::{self, Metrics, RunRecord, RunState, StopReason};
 use http_server::{Resource, Server};
-use rand::{Rng, SeedableRng};
 
+use crate::support::archives::tar_gz_of_files;
+use crate::support::bin::BIN;
+use crate::support::burn::burn_runner_body;
+use crate::support::files::write_executable;
+use crate::support::frames::png;
 use crate::support::http_server;
-
-fn bin() -> PathBuf {
-    PathBuf::from(env!("CARGO_BIN_EXE_evalctl"))
-}
+use crate::support::sequence::{write_sinusoid_sequence, Z_FLAT};
+use crate::support::shared;
 
 /// A scratch repository: data root, results root, runners, manifest.
 struct Fx {
@@ -57,10 +59,7 @@ impl Fx {
         let text = format!(
             "#!/bin/sh\nset -u\necho started >> \"$3/../$(basename \"$3\").count\"\n{body}\n"
         );
-        std::fs::write(&path, text).expect("write runner");
-        let mut perm = std::fs::metadata(&path).expect("meta").permissions();
-        std::os::unix::fs::PermissionsExt::set_mode(&mut perm, 0o755);
-        std::fs::set_permissions(&path, perm).expect("chmod");
+        write_executable(&path, &text);
     }
 
     /// Write algorithms.yaml with one entry per (name, runner, extra yaml lines).
@@ -79,7 +78,7 @@ impl Fx {
     }
 
     fn evalctl(&self, args: &[&str]) -> Command {
-        let mut c = Command::new(bin());
+        let mut c = Command::new(BIN);
         c.args(args)
             .arg("--manifest")
             .arg(&self.manifest)
@@ -131,52 +130,6 @@ fn count(dir: &Path) -> usize {
     let key = dir.file_name().expect("key").to_string_lossy().into_owned();
     let f = dir.parent().expect("algo dir").join(format!("{key}.count"));
     std::fs::read_to_string(f).map_or(0, |s| s.lines().count())
-}
-
-/// A tiny canonical sequence: `n` frames at 10 Hz, ground truth from a seeded
-/// smooth trajectory (sinusoids + yaw), calibration.yaml, sequence.json.
-fn write_sequence(data: &Path, dataset: &str, name: &str, n: usize, seed: u64, tags: &[&str]) {
-    let dir = data.join(dataset).join(name);
-    std::fs::create_dir_all(dir.join("rgb")).expect("sequence dir");
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let amp: [f64; 3] = [
-        rng.random_range(0.5..2.0),
-        rng.random_range(0.5..2.0),
-        rng.random_range(0.1..0.5),
-    ];
-    let freq: [f64; 3] = [
-        rng.random_range(0.2..0.8),
-        rng.random_range(0.2..0.8),
-        rng.random_range(0.2..0.8),
-    ];
-    let mut rgb = String::from("# timestamp filename\n");
-    let mut gt = String::from("# timestamp tx ty tz qx qy qz qw\n");
-    for i in 0..n {
-        let t = 100.0 + i as f64 * 0.1;
-        rgb += &format!("{t:.6} rgb/{t:.6}.png\n");
-        let p: Vec<f64> = (0..3).map(|k| amp[k] * (freq[k] * t).sin()).collect();
-        let yaw = 0.3 * (0.5 * t).sin();
-        gt += &format!(
-            "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.9} {:.9}\n",
-            p[0],
-            p[1],
-            p[2],
-            (yaw / 2.0).sin(),
-            (yaw / 2.0).cos()
-        );
-    }
-    std::fs::write(dir.join("rgb.txt"), rgb).expect("rgb.txt");
-    std::fs::write(dir.join("groundtruth.txt"), gt).expect("groundtruth.txt");
-    std::fs::write(
-        dir.join("calibration.yaml"),
-        "model: pinhole\nwidth: 64\nheight: 48\nfx: 50.0\nfy: 50.0\ncx: 32.0\ncy: 24.0\ndistortion: [0, 0, 0, 0, 0]\nfps: 10\n",
-    )
-    .expect("calibration.yaml");
-    let meta = serde_json::json!({
-        "dataset": dataset, "sequence": name, "sha256": format!("{seed:064x}"),
-        "adapter_version": 1, "tags": tags,
-    });
-    std::fs::write(dir.join("sequence.json"), meta.to_string()).expect("sequence.json");
 }
 
 /// Processes (not zombies) whose process group is `pgid`.
@@ -235,7 +188,7 @@ fn wait_until(what: &str, limit: Duration, mut f: impl FnMut() -> bool) {
 #[test]
 fn misbehaving_runners_end_in_the_right_state() {
     let fx = Fx::new();
-    write_sequence(&fx.data, "toy", "seq_a", 20, 7, &[]);
+    write_sinusoid_sequence(&fx.data, "toy", "seq_a", 20, 7, Z_FLAT, &[]);
     fx.runner(
         "behave",
         "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"\necho done",
@@ -522,7 +475,7 @@ fn misbehaving_runners_end_in_the_right_state() {
     }
 
     // status shows the matrix.
-    let st = Command::new(bin())
+    let st = Command::new(BIN)
         .arg("status")
         .arg("--results")
         .arg(&fx.results)
@@ -551,7 +504,7 @@ fn misbehaving_runners_end_in_the_right_state() {
 fn sigkill_of_evalctl_resumes_exactly_the_unfinished_runs() {
     let fx = Fx::new();
     for (i, s) in ["s0", "s1", "s2", "s3"].iter().enumerate() {
-        write_sequence(&fx.data, "toy", s, 12, 100 + i as u64, &[]);
+        write_sinusoid_sequence(&fx.data, "toy", s, 12, 100 + i as u64, Z_FLAT, &[]);
     }
     fx.runner(
         "slow",
@@ -677,7 +630,7 @@ fn sigkill_of_evalctl_resumes_exactly_the_unfinished_runs() {
 #[test]
 fn resume_stops_the_runner_of_a_record_left_planned_by_a_killed_evalctl() {
     let fx = Fx::new();
-    write_sequence(&fx.data, "toy", "s0", 12, 7, &[]);
+    write_sinusoid_sequence(&fx.data, "toy", "s0", 12, 7, Z_FLAT, &[]);
     fx.runner("ok", "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"");
     fx.manifest(&[("a", "ok", "timeout: { factor: 0, constant: 30 }")]);
     let args = ["--algo", "a", "--dataset", "toy"];
@@ -748,9 +701,9 @@ fn resume_stops_the_runner_of_a_record_left_planned_by_a_killed_evalctl() {
 #[test]
 fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_evalctl() {
     let fx = Fx::new();
-    write_sequence(&fx.data, "toy", "s0", 10, 1, &[]);
-    write_sequence(&fx.data, "toy", "s1", 10, 2, &[]);
-    write_sequence(&fx.data, "toy", "s2", 10, 3, &[]);
+    write_sinusoid_sequence(&fx.data, "toy", "s0", 10, 1, Z_FLAT, &[]);
+    write_sinusoid_sequence(&fx.data, "toy", "s1", 10, 2, Z_FLAT, &[]);
+    write_sinusoid_sequence(&fx.data, "toy", "s2", 10, 3, Z_FLAT, &[]);
     fx.runner("sleeper", "sleep 600");
     // `trapped` in the output folder says the trap is installed: a SIGINT
     // that arrives before the shell reached `trap` ends it at the first rung.
@@ -834,8 +787,8 @@ fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_e
 #[test]
 fn dry_run_tags_exec_run_and_status() {
     let fx = Fx::new();
-    write_sequence(&fx.data, "toy", "seq_easy", 10, 11, &["easy"]);
-    write_sequence(&fx.data, "toy", "seq_hard", 10, 12, &["hard"]);
+    write_sinusoid_sequence(&fx.data, "toy", "seq_easy", 10, 11, Z_FLAT, &["easy"]);
+    write_sinusoid_sequence(&fx.data, "toy", "seq_hard", 10, 12, Z_FLAT, &["hard"]);
     fx.runner("behave", "cp \"$1/groundtruth.txt\" \"$3/poses.txt\"");
     fx.runner("fail", "exit 4");
     fx.manifest(&[
@@ -871,7 +824,7 @@ fn dry_run_tags_exec_run_and_status() {
     assert_eq!(failed.len(), 2);
 
     // exec-run: a finished run is left alone; a failed one runs again.
-    let st = Command::new(bin())
+    let st = Command::new(BIN)
         .arg("exec-run")
         .arg(&good_dir)
         .output()
@@ -879,7 +832,7 @@ fn dry_run_tags_exec_run_and_status() {
     assert!(st.status.success());
     assert_eq!(count(&good_dir), 1);
     let (bad_dir, _) = &failed[0];
-    let st = Command::new(bin())
+    let st = Command::new(BIN)
         .arg("exec-run")
         .arg(bad_dir)
         .output()
@@ -964,7 +917,7 @@ fn dry_run_fetches_copies_and_writes_nothing() {
             "assets: {{ vocab: {{ kind: orb_vocabulary, urls: [\"http://127.0.0.1:{port}/ORBvoc.txt.tar.gz\"] }} }}"
         ),
     )]);
-    let kitti = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/kitti07_first160");
+    let kitti = shared::data_file("kitti07_first160");
     let kitti = kitti.canonicalize().expect("the kitti07_first160 fixture");
     let digest = "ab".repeat(32);
     std::fs::write(
@@ -1099,17 +1052,7 @@ fn row_free(text: &str, seq: &str) -> bool {
 
 /// A TUM-layout `.tgz` of `n` tiny frames at 10 Hz with ground truth.
 fn tum_targz(root: &str, n: usize) -> Vec<u8> {
-    let files = tum_files(root, n);
-    let gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-    let mut b = tar::Builder::new(gz);
-    for (name, data) in &files {
-        let mut h = tar::Header::new_gnu();
-        h.set_size(data.len() as u64);
-        h.set_mode(0o644);
-        h.set_entry_type(tar::EntryType::Regular);
-        b.append_data(&mut h, name, &data[..]).expect("tar entry");
-    }
-    b.into_inner().expect("tar").finish().expect("gz")
+    tar_gz_of_files(&tum_files(root, n))
 }
 
 /// The files of a TUM-layout sequence folder `root` (rgb.txt and
@@ -1129,16 +1072,10 @@ fn tum_files(root: &str, n: usize) -> Vec<(String, Vec<u8>)> {
             0.03 * x * x,
             0.2 * x.sin()
         );
-        let mut png = Vec::new();
-        {
-            let mut e = png::Encoder::new(&mut png, 64, 48);
-            e.set_color(png::ColorType::Rgb);
-            e.set_depth(png::BitDepth::Eight);
-            let mut w = e.write_header().expect("png header");
-            w.write_image_data(&vec![(i * 20) as u8; 64 * 48 * 3])
-                .expect("png data");
-        }
-        files.push((format!("{root}/rgb/{t:.6}.png"), png));
+        files.push((
+            format!("{root}/rgb/{t:.6}.png"),
+            png(64, 48, false, false, (i * 20) as u8),
+        ));
     }
     files.push((format!("{root}/rgb.txt"), rgb.into_bytes()));
     files.push((format!("{root}/groundtruth.txt"), gt.into_bytes()));
@@ -1170,7 +1107,7 @@ fn datasets_add_checks_the_folder_and_its_run_line_runs_it() {
     }
     let folder_s = folder.display().to_string();
     let evalctl = |args: &[&str]| -> Output {
-        Command::new(bin())
+        Command::new(BIN)
             .args(args)
             .arg("--manifest")
             .arg(&shipped)
@@ -1302,7 +1239,7 @@ fn datasets_add_checks_the_folder_and_its_run_line_runs_it() {
         .unwrap_or_else(|| panic!("no run line: {stdout}"));
     assert!(line.contains("--dataset lab --sequence lab_walk"), "{line}");
     let args: Vec<&str> = line.split_whitespace().skip(1).collect();
-    let out = Command::new(bin())
+    let out = Command::new(BIN)
         .args(&args)
         .arg("--data-root")
         .arg(&fx.data)
@@ -1460,7 +1397,7 @@ fn unreachable_sequences_become_unavailable_runs_and_the_rest_runs() {
     )
     .expect("write datasets.yaml");
     // The present sequence, fetched earlier.
-    let out = Command::new(bin())
+    let out = Command::new(BIN)
         .args([
             "fetch",
             "--dataset",
@@ -1545,7 +1482,7 @@ fn unreachable_sequences_become_unavailable_runs_and_the_rest_runs() {
     }
 
     // status shows them.
-    let st = Command::new(bin())
+    let st = Command::new(BIN)
         .args(["status", "--results"])
         .arg(&fx.results)
         .output()
@@ -1581,7 +1518,7 @@ fn unreachable_sequences_become_unavailable_runs_and_the_rest_runs() {
     )
     .expect("nightly.yaml");
     let t0 = Instant::now();
-    let out = Command::new(bin())
+    let out = Command::new(BIN)
         .args(["nightly", "--config"])
         .arg(fx.root.join("nightly.yaml"))
         .current_dir(&fx.root)
@@ -1646,30 +1583,6 @@ fn unreachable_sequences_become_unavailable_runs_and_the_rest_runs() {
     assert_eq!(records.len(), 14);
 }
 
-/// The burn runner: allocates and touches 300 MiB, then burns CPU until the
-/// process has used 2 CPU-seconds in all (startup included), writes poses
-/// and per-frame times without pacing.
-const BURN: &str = r##"exec python3 -S -c '
-import sys, time
-seq, out = sys.argv[1], sys.argv[3]
-n = 300 << 20
-b = bytearray(n)
-for i in range(0, n, 4096):
-    b[i] = 1
-x = 0
-while time.process_time() < 2.0:
-    for _ in range(1000):
-        x += 1
-import shutil, os
-shutil.copy(seq + "/groundtruth.txt", out + "/poses.txt")
-os.makedirs(out + "/extra", exist_ok=True)
-with open(out + "/extra/frame_times.txt", "w") as f:
-    f.write("# paced: no\n")
-    for i, l in enumerate(l for l in open(seq + "/rgb.txt") if not l.startswith("#")):
-        f.write("%s 0.%03d\n" % (l.split()[0], i + 1))
-print(len(b), x > 0)
-' "$@""##;
-
 /// Frame times of frame i (1-based) are i ms; `$PACE` sleeps per frame.
 fn frame_runner(paced: bool, file: &str) -> String {
     let (sleep, mark) = if paced {
@@ -1688,7 +1601,7 @@ fn resources_latency_rtf_and_provenance_of_local_runs() {
     let fx = Fx::new();
     let sub = Fx::new();
     for f in [&fx, &sub] {
-        write_sequence(&f.data, "toy", "seq_a", 20, 11, &[]);
+        write_sinusoid_sequence(&f.data, "toy", "seq_a", 20, 11, Z_FLAT, &[]);
         // The sequence came from a download: its archive is in sequence.json.
         let meta = serde_json::json!({
             "dataset": "toy", "sequence": "seq_a", "sha256": format!("{:064x}", 11),
@@ -1697,7 +1610,7 @@ fn resources_latency_rtf_and_provenance_of_local_runs() {
                          "sha256": "ab".repeat(32), "size": 10}],
         });
         std::fs::write(f.data.join("toy/seq_a/sequence.json"), meta.to_string()).expect("meta");
-        f.runner("burn", BURN);
+        f.runner("burn", &burn_runner_body());
     }
     fx.runner("paced", &frame_runner(true, "extra/frame_times.txt"));
     fx.runner("unpaced", &frame_runner(false, "extra/frame_times.txt"));

@@ -2,42 +2,16 @@
 //! `bench-registration`) through the real `evalctl` binary, on hand-built
 //! tracks with known answers and on the real fixtures in `../shared/data`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use crate::support::bin::{ok_json, run_evalctl};
+use crate::support::shared;
+
+use std::path::Path;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use posetools::io::Format;
 use posetools::register::Sim3;
 use posetools::track::Track;
 use serde_json::Value;
-
-fn evalctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_evalctl"))
-        .args(args)
-        .output()
-        .expect("evalctl runs")
-}
-
-fn ok_json(args: &[&str]) -> Value {
-    let out = evalctl(args);
-    assert!(
-        out.status.success(),
-        "evalctl {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "evalctl {args:?}: not JSON ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
-
-fn data(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/data")
-        .join(rel)
-}
 
 fn read(path: &Path) -> Track {
     posetools::io::read(path, Some(Format::Tum))
@@ -66,8 +40,8 @@ fn s(p: &Path) -> &str {
 
 #[test]
 fn kitti_on_the_first_160_frames_has_no_100m_segment() {
-    let gt = data("kitti07_first160/groundtruth.txt");
-    let out = evalctl(&["kitti", s(&gt), s(&gt), "--json"]);
+    let gt = shared::data_file("kitti07_first160/groundtruth.txt");
+    let out = run_evalctl(&["kitti", s(&gt), s(&gt), "--json"]);
     assert!(out.status.success());
     let v: Value = serde_json::from_slice(&out.stdout).expect("json");
     assert_eq!(v["segments"], 0);
@@ -97,7 +71,7 @@ fn kitti_on_the_first_160_frames_has_no_100m_segment() {
 /// against an independent reading of the devkit's rules on the ground truth.
 #[test]
 fn kitti_on_full_seq07_with_known_rotation_drift() {
-    let gt_path = data("kitti07_first160/groundtruth_full_seq07.txt");
+    let gt_path = shared::data_file("kitti07_first160/groundtruth_full_seq07.txt");
     let gt = read(&gt_path);
     assert_eq!(gt.len(), 1101);
     let w = 2e-4;
@@ -156,7 +130,7 @@ fn kitti_on_full_seq07_with_known_rotation_drift() {
 fn kitti_with_a_known_scale_drift_and_the_table_output() {
     // Scale drift of +2 %: E_k = 1.02·p(G_k), same orientation. P has no
     // rotation and ‖t(P)‖ = 0.02·‖p_l − p_f‖, so t_err ≤ 2 % · (len + one step)/len.
-    let gt_path = data("kitti07_first160/groundtruth_full_seq07.txt");
+    let gt_path = shared::data_file("kitti07_first160/groundtruth_full_seq07.txt");
     let gt = read(&gt_path);
     let mut est = gt.clone();
     for p in est.positions.iter_mut() {
@@ -185,7 +159,7 @@ fn kitti_with_a_known_scale_drift_and_the_table_output() {
     let v = ok_json(&["kitti", s(&gt_path), &est_path, "--json", "--align", "sim3"]);
     assert!(f(&v, "t_err_percent") < 1e-7, "{v}");
     // The readable table names the columns.
-    let out = evalctl(&["kitti", s(&gt_path), &est_path]);
+    let out = run_evalctl(&["kitti", s(&gt_path), &est_path]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success());
     assert!(text.contains("t_err") && text.contains("deg/100m") && text.contains("800"));
@@ -202,9 +176,9 @@ fn kitti_with_a_known_scale_drift_and_the_table_output() {
 #[test]
 fn scoring_commands_take_times_files_and_warn_on_few_matches() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let poses = data("kitti07_first160/raw/07_gt_poses_full.txt");
-    let times = data("kitti07_first160/raw/times.txt");
-    let tum = data("kitti07_first160/groundtruth_full_seq07.txt");
+    let poses = shared::data_file("kitti07_first160/raw/07_gt_poses_full.txt");
+    let times = shared::data_file("kitti07_first160/raw/times.txt");
+    let tum = shared::data_file("kitti07_first160/groundtruth_full_seq07.txt");
     let out = dir.path().join("reg.txt");
     for (cmd, extra) in [
         ("kitti", vec!["--json"]),
@@ -213,7 +187,7 @@ fn scoring_commands_take_times_files_and_warn_on_few_matches() {
     ] {
         let mut args = vec![cmd, s(&poses), s(&tum)];
         args.extend_from_slice(&extra);
-        let o = evalctl(&args);
+        let o = run_evalctl(&args);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{cmd}: {err}");
         assert!(
@@ -221,7 +195,7 @@ fn scoring_commands_take_times_files_and_warn_on_few_matches() {
             "{cmd}: {err}"
         );
         args.extend_from_slice(&["--gt-times", s(&times)]);
-        let o = evalctl(&args);
+        let o = run_evalctl(&args);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{cmd}: {err}");
         assert!(!err.contains("warning"), "{cmd}: {err}");
@@ -233,7 +207,7 @@ fn scoring_commands_take_times_files_and_warn_on_few_matches() {
         }
     }
     // A times file with --format tum is refused, not ignored.
-    let o = evalctl(&[
+    let o = run_evalctl(&[
         "kitti",
         s(&tum),
         s(&tum),
@@ -249,7 +223,7 @@ fn scoring_commands_take_times_files_and_warn_on_few_matches() {
 /// D4/D5: `register --help` offers exactly the values it accepts.
 #[test]
 fn register_help_lists_the_accepted_align_and_scale_values() {
-    let o = evalctl(&["register", "--help"]);
+    let o = run_evalctl(&["register", "--help"]);
     assert!(o.status.success());
     let help = String::from_utf8_lossy(&o.stdout);
     let values = |flag: &str| -> String {
@@ -269,11 +243,11 @@ fn register_help_lists_the_accepted_align_and_scale_values() {
         "{scale}"
     );
     // `none` is refused by the parser (exit 2, the valid values named).
-    let gt = data("tum_fr1_xyz/groundtruth.txt");
-    let est = data("tum_fr1_xyz/rgbdslam_drift.txt");
+    let gt = shared::data_file("tum_fr1_xyz/groundtruth.txt");
+    let est = shared::data_file("tum_fr1_xyz/rgbdslam_drift.txt");
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("r.txt");
-    let o = evalctl(&["register", s(&gt), s(&est), s(&out), "--align", "none"]);
+    let o = run_evalctl(&["register", s(&gt), s(&est), s(&out), "--align", "none"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("'none'") && err.contains("se3, sim3"), "{err}");
@@ -281,7 +255,7 @@ fn register_help_lists_the_accepted_align_and_scale_values() {
     // The scale estimators, by name and by an alias, give different scales.
     let scale_of = |name: &str| {
         let tf = dir.path().join(format!("{name}.json"));
-        let o = evalctl(&[
+        let o = run_evalctl(&[
             "register",
             s(&gt),
             s(&est),
@@ -382,7 +356,7 @@ fn metrics_by_hand() {
         "{v}"
     );
     // The table labels m as the frame count, not as ground-truth poses (D9).
-    let out = evalctl(&["metrics", &g, &e, "--align", "none", "--frames", s(&frames)]);
+    let out = run_evalctl(&["metrics", &g, &e, "--align", "none", "--frames", s(&frames)]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("m = 8 frames of ") && text.contains("(ground truth 15 poses)"),
@@ -397,7 +371,7 @@ fn metrics_by_hand() {
     assert_eq!(f(&v, "m2_u1"), 0.0);
     assert_eq!(f(&v, "m2_u2"), 1.0);
     // The readable form prints M1 as a percentage and "–" for M6.
-    let out = evalctl(&["metrics", &g, &e, "--align", "none", "--u1", "0.001"]);
+    let out = run_evalctl(&["metrics", &g, &e, "--align", "none", "--u1", "0.001"]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("33.33 %"), "{text}");
     assert!(text.contains("m = ground truth 15 poses"), "{text}");
@@ -406,8 +380,8 @@ fn metrics_by_hand() {
 
 #[test]
 fn metrics_on_tum_fr1_xyz_match_evo_and_are_consistent() {
-    let gt = data("tum_fr1_xyz/groundtruth.txt");
-    let est = data("tum_fr1_xyz/rgbdslam_drift.txt");
+    let gt = shared::data_file("tum_fr1_xyz/groundtruth.txt");
+    let est = shared::data_file("tum_fr1_xyz/rgbdslam_drift.txt");
     let v = ok_json(&["metrics", s(&gt), s(&est), "--json"]);
     // The fixture's evo reference row ape_fr1drift_sim3: evo_ape -as → 785 pairs, rmse 0.0133894162.
     assert_eq!(v["n_matched"], 785);
@@ -436,12 +410,12 @@ fn metrics_reports_bad_input_with_the_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let bad = dir.path().join("bad.txt");
     std::fs::write(&bad, "0 1 2 3 0 0 0 1\n0.1 1 2 nan 0 0 0 1\n").expect("write");
-    let gt = data("tum_fr1_xyz/groundtruth.txt");
-    let out = evalctl(&["metrics", s(&gt), s(&bad)]);
+    let gt = shared::data_file("tum_fr1_xyz/groundtruth.txt");
+    let out = run_evalctl(&["metrics", s(&gt), s(&bad)]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.txt") && err.contains(":2"), "{err}");
-    let out = evalctl(&["metrics", s(&gt), s(&gt), "--u1", "0.2", "--u2", "0.1"]);
+    let out = run_evalctl(&["metrics", s(&gt), s(&gt), "--u1", "0.2", "--u2", "0.1"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("u1 < u2"));
 }
@@ -451,7 +425,7 @@ fn metrics_reports_bad_input_with_the_file() {
 
 #[test]
 fn register_recovers_a_transform_stores_and_reuses_it() {
-    let gt = read(&data("tum_fr1_xyz/groundtruth.txt"));
+    let gt = read(&shared::data_file("tum_fr1_xyz/groundtruth.txt"));
     // The estimate: every 3rd ground-truth pose through a known Sim3, with
     // 10 % gross outliers, which LS would follow but a robust preset must not.
     let keep: Vec<usize> = (0..gt.len()).step_by(3).collect();
@@ -471,7 +445,7 @@ fn register_recovers_a_transform_stores_and_reuses_it() {
     let e = write(dir.path(), "est.txt", &est);
     let out1 = dir.path().join("reg.txt");
     let tf_file = dir.path().join("tf.json");
-    let r = evalctl(&[
+    let r = run_evalctl(&[
         "register",
         &g,
         &e,
@@ -498,7 +472,7 @@ fn register_recovers_a_transform_stores_and_reuses_it() {
     assert_eq!(stored["method"], "sim3+gransac-5cm");
     // Reusing the stored transform gives the same file, without the GT.
     let out2 = dir.path().join("reg2.txt");
-    let r = evalctl(&[
+    let r = run_evalctl(&[
         "register",
         "/nonexistent",
         &e,
@@ -515,7 +489,9 @@ fn register_recovers_a_transform_stores_and_reuses_it() {
     }
     // Plain LS is pulled by the outliers.
     let out3 = dir.path().join("reg3.txt");
-    assert!(evalctl(&["register", &g, &e, s(&out3)]).status.success());
+    assert!(run_evalctl(&["register", &g, &e, s(&out3)])
+        .status
+        .success());
     let ls = read(&out3);
     assert!((ls.positions[0] - gt.positions[0]).norm() > 1e-3);
 }
@@ -535,7 +511,7 @@ fn register_reports_degenerate_geometry() {
     let g = write(dir.path(), "gt.txt", &gt);
     let out = dir.path().join("o.txt");
     for method in ["ls", "gransac-5cm"] {
-        let r = evalctl(&["register", &g, &g, s(&out), "--method", method]);
+        let r = run_evalctl(&["register", &g, &g, s(&out), "--method", method]);
         assert!(!r.status.success(), "{method}");
         let err = String::from_utf8_lossy(&r.stderr);
         assert!(
@@ -555,17 +531,17 @@ fn register_refuses_a_transform_that_is_not_a_similarity() {
         r#"{"rotation": [[2,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0], "scale": 1}"#,
     )
     .expect("write");
-    let est = data("tum_fr1_xyz/rgbdslam.txt");
+    let est = shared::data_file("tum_fr1_xyz/rgbdslam.txt");
     let out = dir.path().join("o.txt");
-    let r = evalctl(&["register", "gt", s(&est), s(&out), "--use-tf", s(&tf)]);
+    let r = run_evalctl(&["register", "gt", s(&est), s(&out), "--use-tf", s(&tf)]);
     assert!(!r.status.success());
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("tf.json") && err.contains("rotation"), "{err}");
     assert!(!out.exists(), "no output on error");
     std::fs::write(&tf, "{").expect("write");
-    let r = evalctl(&["register", "gt", s(&est), s(&out), "--use-tf", s(&tf)]);
+    let r = run_evalctl(&["register", "gt", s(&est), s(&out), "--use-tf", s(&tf)]);
     assert!(!r.status.success());
-    let r = evalctl(&["register", "gt", s(&est), s(&out), "--method", "nope"]);
+    let r = run_evalctl(&["register", "gt", s(&est), s(&out), "--method", "nope"]);
     assert!(!r.status.success());
     assert!(String::from_utf8_lossy(&r.stderr).contains("gransac2-star-25pct"));
 }
@@ -581,7 +557,7 @@ fn register_refuses_a_transform_that_is_not_a_similarity() {
 fn bench_registration_reproduces_the_appendix_findings() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("study");
-    let r = evalctl(&[
+    let r = run_evalctl(&[
         "bench-registration",
         "--tracks",
         "10",
@@ -649,7 +625,7 @@ fn bench_registration_reproduces_the_appendix_findings() {
     // Deterministic for a seed, and a cell does not depend on the rest of the
     // grid: a second run of two cells reproduces those rows exactly.
     let out2 = dir.path().join("again");
-    let r = evalctl(&[
+    let r = run_evalctl(&[
         "bench-registration",
         "--tracks",
         "10",
@@ -682,7 +658,7 @@ fn bench_registration_reproduces_the_appendix_findings() {
 
 #[test]
 fn bench_registration_rejects_bad_grids() {
-    let r = evalctl(&[
+    let r = run_evalctl(&[
         "bench-registration",
         "--outliers",
         "120",
@@ -691,7 +667,7 @@ fn bench_registration_rejects_bad_grids() {
     ]);
     assert!(!r.status.success());
     assert!(String::from_utf8_lossy(&r.stderr).contains("[0, 100]"));
-    let r = evalctl(&["bench-registration", "--tracks", "0"]);
+    let r = run_evalctl(&["bench-registration", "--tracks", "0"]);
     assert!(!r.status.success());
 }
 
@@ -701,7 +677,7 @@ fn bench_registration_rejects_bad_grids() {
 #[test]
 fn metrics_and_kitti_estimate_the_offset() {
     let tmp = tempfile::tempdir().expect("tmp");
-    let gt_path = data("kitti07_first160/groundtruth_full_seq07.txt");
+    let gt_path = shared::data_file("kitti07_first160/groundtruth_full_seq07.txt");
     let gt = read(&gt_path);
     let tf = Sim3::new(
         UnitQuaternion::from_euler_angles(0.1, 0.2, -0.7),

@@ -12,6 +12,10 @@ use std::time::{Duration, Instant};
 use evalctl::exec::slurm::{SlurmClient, SlurmState, TaskInfo};
 use evalctl::store::RunState;
 
+use crate::support::bin::{evalctl_in, text as output_text};
+use crate::support::files::{walk, write_executable};
+use crate::support::sequence::write_phased_helix_sequence;
+
 /// True when a Slurm controller answers; panics under CI when none does.
 fn cluster_up() -> bool {
     let ok = Command::new("scontrol")
@@ -63,10 +67,8 @@ fn wait_running(client: &SlurmClient, job: u64, task: u32, limit: Duration) {
 }
 
 fn write_script(dir: &Path, name: &str, text: &str) -> PathBuf {
-    use std::os::unix::fs::PermissionsExt;
     let p = dir.join(name);
-    std::fs::write(&p, text).expect("write script");
-    std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755)).expect("chmod");
+    write_executable(&p, text);
     p
 }
 
@@ -147,35 +149,6 @@ mkdir -p "$out/extra"
 awk 'BEGIN { print "# paced: no" } !/^#/ && NF == 2 { i++; printf "%s 0.%03d\n", $1, i }' "$seq/rgb.txt" > "$out/extra/frame_times.txt"
 "##;
 
-/// A canonical sequence: 60 frames at 10 Hz on a helix (fixed, no randomness
-/// needed), `rgb.txt`, `groundtruth.txt`, `calibration.yaml`.
-fn write_sequence(dir: &Path, phase: f64) {
-    std::fs::create_dir_all(dir.join("rgb")).expect("mkdir");
-    let mut rgb = String::from("# timestamp filename\n");
-    let mut gt = String::from("# timestamp tx ty tz qx qy qz qw\n");
-    for i in 0..60 {
-        let t = 100.0 + i as f64 * 0.1;
-        let a = phase + i as f64 * 0.05;
-        let half = a / 2.0;
-        rgb.push_str(&format!("{t:.6} rgb/{t:.6}.png\n"));
-        gt.push_str(&format!(
-            "{t:.6} {:.6} {:.6} {:.6} 0 0 {:.9} {:.9}\n",
-            a.cos(),
-            a.sin(),
-            0.02 * i as f64,
-            half.sin(),
-            half.cos()
-        ));
-    }
-    std::fs::write(dir.join("rgb.txt"), rgb).expect("rgb.txt");
-    std::fs::write(dir.join("groundtruth.txt"), gt).expect("groundtruth.txt");
-    std::fs::write(
-        dir.join("calibration.yaml"),
-        "model: pinhole\nwidth: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 320\ncy: 240\nfps: 10\n",
-    )
-    .expect("calibration.yaml");
-}
-
 /// A workspace: data root with `dataset` and `sequences`, a manifest with
 /// `algos` (name, amp), the runner.
 struct Workspace {
@@ -188,7 +161,7 @@ impl Workspace {
         let tmp = tempfile::tempdir().expect("tempdir");
         let root = tmp.path().to_path_buf();
         for (i, s) in sequences.iter().enumerate() {
-            write_sequence(&root.join("data").join(dataset).join(s), i as f64 * 0.7);
+            write_phased_helix_sequence(&root.join("data").join(dataset).join(s), i as f64 * 0.7);
         }
         write_script(&root, "runner.sh", RUNNER);
         let mut yaml = String::from("algorithms:\n");
@@ -202,8 +175,8 @@ impl Workspace {
     }
 
     fn evalctl(&self) -> Command {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_evalctl"));
-        c.current_dir(&self.root).env_remove("EVALCTL_TEST_HEALED");
+        let mut c = evalctl_in(&self.root);
+        c.env_remove("EVALCTL_TEST_HEALED");
         c
     }
 
@@ -237,33 +210,10 @@ fn records(results: &Path) -> Vec<(PathBuf, serde_json::Value)> {
     out
 }
 
-fn walk(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    if let Ok(rd) = std::fs::read_dir(dir) {
-        for e in rd.flatten() {
-            let p = e.path();
-            if e.file_type().is_ok_and(|t| t.is_dir()) {
-                out.extend(walk(&p));
-            }
-            out.push(p);
-        }
-    }
-    out
-}
-
 fn batches(results: &Path) -> Vec<evalctl::exec::slurm::SlurmBatch> {
     let (b, warnings) = evalctl::exec::slurm::list_batches(results);
     assert!(warnings.is_empty(), "{warnings:?}");
     b
-}
-
-fn output_text(o: &std::process::Output) -> String {
-    format!(
-        "status {}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
 }
 
 /// 2 algorithms × 4 sequences with `--max-parallel 2` through Slurm

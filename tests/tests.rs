@@ -1,7 +1,7 @@
 //! evalctl's integration tests: one crate, a module per area, each driving
 //! the real `evalctl` binary (`CARGO_BIN_EXE_evalctl`) or the library's public
 //! API. `cargo test -p evalctl --test tests AREA::` runs one area.
-//! Shared helpers live in `support/` (included by the areas that use them).
+//! Shared helpers live in `support/`, a file per idea (`support/mod.rs` lists them).
 
 mod adapters;
 mod analysis;

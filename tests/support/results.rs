@@ -1,6 +1,12 @@
-//! Results-tree fixtures shared by the end-to-end tests.
+//! Results-tree fixtures shared by the end-to-end tests: run specs and runs
+//! planted beside the ones a test made.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+use evalctl::exec::ladder::SignalLadder;
+use evalctl::manifest::algorithms::{Alignment, Limits};
+use evalctl::store::{Invocation, RunSpec};
 
 /// Plant, beside the runs in `algo_dir` (`<results>/<dataset>/<sequence>/<algo>`),
 /// a run of an earlier configuration: a copy of the record of one of them with
@@ -31,3 +37,39 @@ pub fn plant_stale_run(algo_dir: &Path, metrics_from: &Path) -> PathBuf {
 
 /// The run key of [`plant_stale_run`]'s run.
 pub const STALE_KEY: &str = "0000000000000000";
+
+/// The spec of a fixture run of `algo` on `synth/<seq>` (its folder
+/// `seq_dir`, `duration_s` long) through the local executor, with a fixed
+/// build identity and parameters: what a results-tree fixture records when the
+/// run itself is not the subject.
+pub fn synth_run_spec(
+    algo: &str,
+    seq: &str,
+    trial: u32,
+    seq_dir: &Path,
+    duration_s: f64,
+    alignment: Alignment,
+) -> RunSpec {
+    RunSpec {
+        algorithm: algo.into(),
+        build_identity: "test".into(),
+        params_hash: "0".into(),
+        parameters: BTreeMap::new(),
+        dataset: "synth".into(),
+        sequence: seq.into(),
+        sequence_sha256: "0".into(),
+        trial,
+        sequence_dir: seq_dir.to_path_buf(),
+        sequence_duration_s: duration_s,
+        invocation: Invocation::Local {
+            command: vec!["true".into()],
+            env: BTreeMap::new(),
+        },
+        timeout_s: 60.0,
+        idle_s: None,
+        ladder: SignalLadder::default(),
+        limits: Limits::default(),
+        alignment,
+        analysis: Default::default(),
+    }
+}

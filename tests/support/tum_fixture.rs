@@ -1,28 +1,16 @@
 //! The real TUM fixture `../shared/data/tum_fr1_xyz_first150` as tests use it:
 //! where it is, and packed as the TUM server's `.tgz` (shared by the real-data
-//! tests of several test binaries).
+//! tests of several areas).
 
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 
-/// `../shared/data` beside the repository; `EVALCTL_SHARED_DATA` names it
-/// elsewhere (a git worktree whose parent folder is not the one holding shared/).
-pub fn shared_data(repo: &Path) -> PathBuf {
-    std::env::var_os("EVALCTL_SHARED_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo.join("../shared/data"))
-}
-
-/// The pinned upstream source archives beside the shared data (`../shared/sources`).
-pub fn shared_sources(repo: &Path) -> PathBuf {
-    shared_data(repo).join("../sources")
-}
+use super::shared;
 
 /// The first 150 real frames of TUM fr1/xyz in the dataset's native layout.
-pub fn first150(repo: &Path) -> PathBuf {
-    shared_data(repo)
-        .join("tum_fr1_xyz_first150")
+pub fn first150() -> PathBuf {
+    shared::data_file("tum_fr1_xyz_first150")
         .canonicalize()
         .expect("the tum_fr1_xyz_first150 fixture in ../shared/data (or $EVALCTL_SHARED_DATA)")
 }
