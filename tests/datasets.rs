@@ -1050,33 +1050,8 @@ fn the_shipped_manifest_lists_and_shows() {
 
 mod hostile {
     use super::*;
+    use crate::support::archives::{raw_header, tar_of_raw_headers};
     use evalctl::archive::{extract, ArchiveError, Limits};
-
-    /// A raw tar header with any name/type, bypassing the tar crate's path checks.
-    fn header(name: &str, kind: u8, size: u64, link: &str) -> [u8; 512] {
-        let mut h = tar::Header::new_gnu();
-        {
-            let b = h.as_mut_bytes();
-            b[..name.len()].copy_from_slice(name.as_bytes());
-            b[157..157 + link.len()].copy_from_slice(link.as_bytes());
-        }
-        h.set_mode(0o644);
-        h.set_size(size);
-        h.set_entry_type(tar::EntryType::new(kind));
-        h.set_cksum();
-        *h.as_bytes()
-    }
-
-    fn tar_of(entries: &[([u8; 512], Vec<u8>)]) -> Vec<u8> {
-        let mut out = Vec::new();
-        for (h, data) in entries {
-            out.extend_from_slice(h);
-            out.extend_from_slice(data);
-            out.resize(out.len().div_ceil(512) * 512, 0);
-        }
-        out.extend_from_slice(&[0u8; 1024]);
-        out
-    }
 
     struct Case {
         root: tempfile::TempDir,
@@ -1129,9 +1104,12 @@ mod hostile {
     #[test]
     fn path_traversal_is_refused() {
         let c = Case::new();
-        let t = tar_of(&[
-            (header("ok.txt", b'0', 2, ""), b"ok".to_vec()),
-            (header("a/../../../evil.txt", b'0', 4, ""), b"evil".to_vec()),
+        let t = tar_of_raw_headers(&[
+            (raw_header("ok.txt", b'0', 2, ""), b"ok".to_vec()),
+            (
+                raw_header("a/../../../evil.txt", b'0', 4, ""),
+                b"evil".to_vec(),
+            ),
         ]);
         let msg = refused(c.run("t.tar", &t), "traversal");
         assert!(msg.contains("..") && msg.contains("evil.txt"), "{msg}");
@@ -1142,8 +1120,8 @@ mod hostile {
     fn absolute_paths_are_refused() {
         let c = Case::new();
         let outside = c.root.path().join("abs.txt");
-        let t = tar_of(&[(
-            header(&outside.display().to_string(), b'0', 3, ""),
+        let t = tar_of_raw_headers(&[(
+            raw_header(&outside.display().to_string(), b'0', 3, ""),
             b"abs".to_vec(),
         )]);
         let msg = refused(c.run("t.tar", &t), "absolute");
@@ -1165,24 +1143,27 @@ mod hostile {
     #[test]
     fn escaping_symlinks_are_refused_and_inner_ones_kept() {
         let c = Case::new();
-        let t = tar_of(&[
-            (header("seq/link", b'2', 0, "../../.."), Vec::new()),
-            (header("seq/link/evil.txt", b'0', 4, ""), b"evil".to_vec()),
+        let t = tar_of_raw_headers(&[
+            (raw_header("seq/link", b'2', 0, "../../.."), Vec::new()),
+            (
+                raw_header("seq/link/evil.txt", b'0', 4, ""),
+                b"evil".to_vec(),
+            ),
         ]);
         let msg = refused(c.run("t.tar", &t), "symlink");
         assert!(msg.contains("symlink") && msg.contains("outside"), "{msg}");
         c.assert_nothing_written("t.tar");
 
         let c = Case::new();
-        let t = tar_of(&[(header("seq/abs", b'2', 0, "/etc"), Vec::new())]);
+        let t = tar_of_raw_headers(&[(raw_header("seq/abs", b'2', 0, "/etc"), Vec::new())]);
         refused(c.run("t.tar", &t), "absolute symlink");
         c.assert_nothing_written("t.tar");
 
         // A link that stays inside is fine, but nothing is written through it.
         let c = Case::new();
-        let t = tar_of(&[
-            (header("seq/rgb/1.png", b'0', 1, ""), b"p".to_vec()),
-            (header("seq/latest", b'2', 0, "rgb/1.png"), Vec::new()),
+        let t = tar_of_raw_headers(&[
+            (raw_header("seq/rgb/1.png", b'0', 1, ""), b"p".to_vec()),
+            (raw_header("seq/latest", b'2', 0, "rgb/1.png"), Vec::new()),
         ]);
         c.run("t.tar", &t).expect("inner symlink accepted");
         let target = c.root.path().join("work/target");
@@ -1191,9 +1172,9 @@ mod hostile {
             b"p"
         );
         let c = Case::new();
-        let t = tar_of(&[
-            (header("seq/dir", b'2', 0, "."), Vec::new()),
-            (header("seq/dir/x", b'0', 1, ""), b"x".to_vec()),
+        let t = tar_of_raw_headers(&[
+            (raw_header("seq/dir", b'2', 0, "."), Vec::new()),
+            (raw_header("seq/dir/x", b'0', 1, ""), b"x".to_vec()),
         ]);
         let msg = refused(c.run("t.tar", &t), "write through link");
         assert!(msg.contains("not a folder"), "{msg}");
@@ -1204,19 +1185,19 @@ mod hostile {
     fn hard_links_outside_are_refused() {
         let c = Case::new();
         std::fs::write(c.root.path().join("secret"), b"s").expect("secret");
-        let t = tar_of(&[(header("seq/hl", b'1', 0, "../secret"), Vec::new())]);
+        let t = tar_of_raw_headers(&[(raw_header("seq/hl", b'1', 0, "../secret"), Vec::new())]);
         let msg = refused(c.run("t.tar", &t), "hard link ..");
         assert!(msg.contains("hard link"), "{msg}");
-        let t = tar_of(&[(header("seq/hl", b'1', 0, "/etc/passwd"), Vec::new())]);
+        let t = tar_of_raw_headers(&[(raw_header("seq/hl", b'1', 0, "/etc/passwd"), Vec::new())]);
         refused(c.run("t2.tar", &t), "hard link absolute");
         std::fs::remove_file(c.root.path().join("secret")).expect("rm");
         std::fs::remove_file(c.root.path().join("t.tar")).expect("rm");
         c.assert_nothing_written("t2.tar");
         // To an earlier entry inside: fine.
         let c = Case::new();
-        let t = tar_of(&[
-            (header("a.txt", b'0', 1, ""), b"a".to_vec()),
-            (header("b.txt", b'1', 0, "a.txt"), Vec::new()),
+        let t = tar_of_raw_headers(&[
+            (raw_header("a.txt", b'0', 1, ""), b"a".to_vec()),
+            (raw_header("b.txt", b'1', 0, "a.txt"), Vec::new()),
         ]);
         c.run("t.tar", &t).expect("inner hard link");
         assert_eq!(
@@ -1229,7 +1210,10 @@ mod hostile {
     fn device_nodes_and_fifos_are_refused() {
         for (kind, name) in [(b'3', "char"), (b'4', "block"), (b'6', "fifo")] {
             let c = Case::new();
-            let t = tar_of(&[(header(&format!("dev/{name}"), kind, 0, ""), Vec::new())]);
+            let t = tar_of_raw_headers(&[(
+                raw_header(&format!("dev/{name}"), kind, 0, ""),
+                Vec::new(),
+            )]);
             let msg = refused(c.run("t.tar", &t), name);
             assert!(msg.contains("device node or fifo"), "{msg}");
             c.assert_nothing_written("t.tar");
@@ -1259,7 +1243,7 @@ mod hostile {
             g.realsize.copy_from_slice(rs.as_bytes());
         }
         h.set_cksum();
-        tar_of(&[(*h.as_bytes(), vec![b'x'; 512])])
+        tar_of_raw_headers(&[(*h.as_bytes(), vec![b'x'; 512])])
     }
 
     /// A gzip'd tar holding one 10 GB file of zeros, built by repeating one
@@ -1269,7 +1253,7 @@ mod hostile {
         use flate2::{Compress, Compression, Crc, FlushCompress};
         const SEG: usize = 8 << 20;
         let total: u64 = 10 * 1000 * 1000 * 1000 / SEG as u64 * SEG as u64;
-        let head = header("zeros.bin", b'0', total, "");
+        let head = raw_header("zeros.bin", b'0', total, "");
         let deflate = |data: &[u8]| -> Vec<u8> {
             let mut c = Compress::new(Compression::best(), false);
             let mut out = Vec::with_capacity(data.len() / 500 + 1024);

@@ -1,8 +1,9 @@
 //! Archives built on the fly, in the formats the datasets' servers use: tar,
 //! tar.gz and zip. The adapters' tests pack plain files (a name and its bytes);
-//! the extractor's hostile cases also pack folders, symbolic and hard links, so
-//! there are two kinds of builders, named after what they pack, sharing how one
-//! file is written.
+//! the extractor's hostile cases also pack folders, symbolic and hard links,
+//! and tar headers no well-behaved writer makes. So there are three kinds of
+//! builders, named after what they pack; the first two share how one file is
+//! written.
 
 use std::io::Write;
 
@@ -140,4 +141,32 @@ type ZipBuffer = zip::ZipWriter<std::io::Cursor<Vec<u8>>>;
 fn add_zip_file(z: &mut ZipBuffer, name: &str, data: &[u8], opt: zip::write::SimpleFileOptions) {
     z.start_file(name, opt).expect("zip file");
     z.write_all(data).expect("zip data");
+}
+
+/// A raw tar header with any name/type, bypassing the tar crate's path checks.
+pub fn raw_header(name: &str, kind: u8, size: u64, link: &str) -> [u8; 512] {
+    let mut h = tar::Header::new_gnu();
+    {
+        let b = h.as_mut_bytes();
+        b[..name.len()].copy_from_slice(name.as_bytes());
+        b[157..157 + link.len()].copy_from_slice(link.as_bytes());
+    }
+    h.set_mode(0o644);
+    h.set_size(size);
+    h.set_entry_type(tar::EntryType::new(kind));
+    h.set_cksum();
+    *h.as_bytes()
+}
+
+/// A tar of raw headers, each followed by its data padded to 512 bytes,
+/// and the two zero blocks that end an archive.
+pub fn tar_of_raw_headers(entries: &[([u8; 512], Vec<u8>)]) -> Vec<u8> {
+    let mut out = Vec::new();
+    for (h, data) in entries {
+        out.extend_from_slice(h);
+        out.extend_from_slice(data);
+        out.resize(out.len().div_ceil(512) * 512, 0);
+    }
+    out.extend_from_slice(&[0u8; 1024]);
+    out
 }
