@@ -1,5 +1,5 @@
 //! End-to-end tests: the scoring commands (`kitti`, `metrics`, `register`,
-//! `bench-registration`) through the real `evalctl` binary, on hand-built
+//! `bench registration`) and the `bench` family's names through the real `evalctl` binary, on hand-built
 //! tracks with known answers and on the real fixtures in `../shared/data`.
 
 use std::path::{Path, PathBuf};
@@ -571,7 +571,7 @@ fn register_refuses_a_transform_that_is_not_a_similarity() {
 }
 
 // ---------------------------------------------------------------------------
-// bench-registration
+// bench registration (and its older name bench-registration)
 
 /// The appendix's findings on a reduced study (the debug build; the default
 /// 100 × 20 is a release-mode command): 10 × 10 trials per cell, the full
@@ -582,7 +582,8 @@ fn bench_registration_reproduces_the_appendix_findings() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("study");
     let r = evalctl(&[
-        "bench-registration",
+        "bench",
+        "registration",
         "--tracks",
         "10",
         "--transforms",
@@ -647,7 +648,8 @@ fn bench_registration_reproduces_the_appendix_findings() {
     }
 
     // Deterministic for a seed, and a cell does not depend on the rest of the
-    // grid: a second run of two cells reproduces those rows exactly.
+    // grid: a second run of two cells reproduces those rows exactly (under
+    // the older name, which scripts still use).
     let out2 = dir.path().join("again");
     let r = evalctl(&[
         "bench-registration",
@@ -693,6 +695,62 @@ fn bench_registration_rejects_bad_grids() {
     assert!(String::from_utf8_lossy(&r.stderr).contains("[0, 100]"));
     let r = evalctl(&["bench-registration", "--tracks", "0"]);
     assert!(!r.status.success());
+    let r = evalctl(&["bench", "registration", "--outliers", "120"]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("[0, 100]"));
+}
+
+/// One `bench` family: `bench runs` and its older name `bench-runs` run the
+/// same benchmark (a tiny one: 2 sequences × 1 algorithm × 2 trials, 3 runner
+/// starts); the older names are hidden from `--help` and still have theirs.
+#[test]
+fn bench_family_takes_the_new_and_the_old_names() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for (i, name) in [&["bench", "runs"][..], &["bench-runs"][..]]
+        .iter()
+        .enumerate()
+    {
+        let scratch = dir.path().join(format!("runs{i}"));
+        let mut args = name.to_vec();
+        args.extend([
+            "--sequences",
+            "2",
+            "--algorithms",
+            "1",
+            "--trials",
+            "2",
+            "--executions",
+            "3",
+            "--dir",
+            s(&scratch),
+        ]);
+        let r = evalctl(&args);
+        let out = String::from_utf8_lossy(&r.stdout);
+        assert!(
+            r.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+        assert!(out.contains("planning + resume scan of 4 runs"), "{out}");
+        assert!(out.contains("local executor, 3 runs"), "{out}");
+    }
+    let help = String::from_utf8_lossy(&evalctl(&["bench", "--help"]).stdout).to_string();
+    for sub in ["analysis", "runs", "registration", "sampling"] {
+        assert!(help.contains(&format!("\n  {sub} ")), "{sub}: {help}");
+    }
+    let top = String::from_utf8_lossy(&evalctl(&["--help"]).stdout).to_string();
+    assert!(top.contains("\n  bench "), "{top}");
+    assert!(
+        !top.contains("bench-runs") && !top.contains("bench-registration"),
+        "{top}"
+    );
+    for old in ["bench-runs", "bench-registration"] {
+        let r = evalctl(&[old, "--help"]);
+        assert!(r.status.success());
+        assert!(
+            String::from_utf8_lossy(&r.stdout).contains("--seed") == (old == "bench-registration")
+        );
+    }
 }
 
 /// `metrics` and `kitti` take `--offset auto` too: KITTI 07's ground truth

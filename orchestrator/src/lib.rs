@@ -11,11 +11,14 @@
 //! errors), and the pipeline modules added beside them.
 
 pub mod adapt;
+pub mod algo_setup;
 pub mod algos;
+pub mod analysis_bench;
 pub mod archive;
 pub mod batch;
 pub mod builtin;
 pub mod cache;
+pub mod catalog;
 pub mod cli;
 pub mod config;
 pub mod demo;
@@ -25,6 +28,8 @@ pub mod evaluate;
 pub mod exec;
 pub mod fetch;
 pub mod fsutil;
+#[cfg(feature = "docker")]
+pub mod image_builds;
 pub mod images;
 pub mod manifest;
 #[cfg(test)]
@@ -32,7 +37,9 @@ mod module_graph;
 pub mod nightly;
 pub mod plan;
 pub mod report;
+pub mod scoring;
 pub mod signals;
 pub mod store;
 pub mod study;
+pub mod track_file;
 pub mod workspace;

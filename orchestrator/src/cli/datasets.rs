@@ -1,16 +1,15 @@
-//! Dataset commands: `fetch`, `datasets list|show|verify|add`.
+//! Dataset commands: `fetch`, `datasets list|show|verify|add` — argument
+//! types and the calls into [`crate::catalog`].
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
-use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 
-use crate::fetch::{self, FetchOptions, SequenceSelection};
-use crate::manifest::datasets::{
-    user_manifest_path, Camera, Dataset, DatasetKind, DatasetsManifest, Sequence,
-};
+use crate::catalog::{self, add::AddRequest, fetching::Fetched};
+use crate::fetch::{FetchOptions, SequenceSelection};
+use crate::manifest::datasets::{DatasetKind, DatasetsManifest};
 
 /// Dataset subcommands.
 #[derive(Debug, Subcommand)]
@@ -165,207 +164,11 @@ impl AddKind {
     }
 }
 
-/// `fx,fy,cx,cy[,k1,k2,p1,p2,k3]` → a manifest camera.
-fn parse_camera(text: &str, fps: Option<f64>) -> anyhow::Result<Camera> {
-    let v: Vec<f64> = text
-        .split(',')
-        .map(|t| {
-            let t = t.trim();
-            t.parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| anyhow::anyhow!("--camera: `{t}` is not a finite number"))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    if v.len() != 4 && v.len() != 9 {
-        bail!(
-            "--camera takes fx,fy,cx,cy or fx,fy,cx,cy,k1,k2,p1,p2,k3 (4 or 9 numbers), got {}",
-            v.len()
-        );
-    }
-    if let Some(f) = fps {
-        if !(f.is_finite() && f > 0.0) {
-            bail!("--fps must be a positive number of frames per second, got {f}");
-        }
-    }
-    let k = |i: usize| v.get(i).copied().unwrap_or(0.0);
-    Ok(Camera {
-        fx: v[0],
-        fy: v[1],
-        cx: v[2],
-        cy: v[3],
-        k1: k(4),
-        k2: k(5),
-        p1: k(6),
-        p2: k(7),
-        k3: k(8),
-        fps,
-        ..Camera::default()
-    })
-}
-
-fn run_add(a: AddArgs) -> anyhow::Result<ExitCode> {
-    let shipped = &a.common.manifest;
-    let user_path = user_manifest_path(shipped);
-    // The working directory's own manifest (never the built-in tree in the
-    // cache: the user manifest is written beside it).
-    let all = DatasetsManifest::load(shipped)?;
-    if all.knows(&a.name) {
-        let owner = match all.origin(&all.canonical_name(&a.name)) {
-            crate::manifest::Origin::Builtin => "evalctl's built-in datasets.yaml".to_string(),
-            crate::manifest::Origin::Local => user_path.display().to_string(),
-            _ => shipped.display().to_string(),
-        };
-        bail!(
-            "dataset `{}` already exists in {owner}: choose another name (names may not collide)",
-            a.name,
-        );
-    }
-    let folder =
-        std::fs::canonicalize(&a.path).with_context(|| format!("--path {}", a.path.display()))?;
-    if !folder.is_dir() {
-        bail!("--path {}: not a folder", folder.display());
-    }
-    let seq_name = match &a.sequence {
-        Some(s) => s.clone(),
-        None => folder
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-    };
-    let camera = a
-        .camera
-        .as_deref()
-        .map(|c| parse_camera(c, a.fps))
-        .transpose()?;
-    let mut cameras = std::collections::BTreeMap::new();
-    if let Some(c) = camera {
-        cameras.insert(a.name.clone(), c);
-    }
-    let dataset = Dataset {
-        kind: a.kind.kind(),
-        aliases: Vec::new(),
-        description: Some(format!(
-            "added by `evalctl datasets add` from {}",
-            folder.display()
-        )),
-        licence: None,
-        homepage: None,
-        archives: Default::default(),
-        sequences: vec![Sequence {
-            name: seq_name.clone(),
-            camera: (!cameras.is_empty()).then(|| a.name.clone()),
-            tags: vec!["user".into()],
-            path: Some(folder.clone()),
-            ..Sequence::default()
-        }],
-        cameras,
-    };
-    // The user manifest as it is on disk (not merged), plus the new entry.
-    let mut user = if user_path.is_file() {
-        DatasetsManifest::load_one(&user_path)?
-    } else {
-        DatasetsManifest {
-            extends: None,
-            datasets: Default::default(),
-            source_path: Some(user_path.clone()),
-            origins: Default::default(),
-        }
-    };
-    user.datasets.insert(a.name.clone(), dataset);
-    user.validate(&user_path.display().to_string())?;
-    let d = &user.datasets[&a.name];
-    // The adapter of the layout checks the folder (into a throw-away output).
-    let scratch = tempfile::tempdir().context("cannot create a temporary folder")?;
-    let out = scratch.path().join("out");
-    std::fs::create_dir_all(&out)?;
-    let meta =
-        crate::adapt::adapt_folder(&a.name, d, &d.sequences[0], &folder, scratch.path(), &out)
-            .with_context(|| {
-                format!(
-                    "{} is not a usable `{}` sequence folder",
-                    folder.display(),
-                    d.kind.as_str()
-                )
-            })?;
-    let text = format!(
-        "# {}: your own sequences, written by `evalctl datasets add` (schema: the\n\
-         # comments of {}), read together with it; names may not collide.\n{}",
-        user_path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        shipped.display(),
-        user.to_yaml()?
-    );
-    crate::fsutil::write_atomic(&user_path, text.as_bytes())
-        .with_context(|| format!("cannot write {}", user_path.display()))?;
-    println!(
-        "added {}/{} ({} frames, {:.1} s, ground truth: {}, depth: {}) to {}",
-        a.name,
-        seq_name,
-        meta.frames,
-        meta.duration,
-        if meta.has_groundtruth { "yes" } else { "no" },
-        if meta.has_depth { "yes" } else { "no" },
-        user_path.display()
-    );
-    let dir = shipped.parent().filter(|p| !p.as_os_str().is_empty());
-    let manifest_arg = match dir {
-        Some(d) => format!(" --manifest {}", d.join("algorithms.yaml").display()),
-        None => String::new(),
-    };
-    println!(
-        "run it with:\n  evalctl run --algo orb_slam3_mono --dataset {} --sequence {seq_name}{manifest_arg}",
-        a.name
-    );
-    Ok(ExitCode::SUCCESS)
-}
-
 /// The dataset manifest of a command: `--manifest`, else `datasets.yaml` of
 /// the working directory, else evalctl's built-in one.
 fn load(common: &Common) -> anyhow::Result<DatasetsManifest> {
     let path = crate::builtin::datasets_manifest(&common.manifest)?;
     Ok(DatasetsManifest::load(&path)?)
-}
-
-/// Where a sequence's data comes from, for people.
-fn source_text(s: &Sequence) -> String {
-    if !s.urls.is_empty() {
-        s.urls.join(" | ")
-    } else if !s.from.is_empty() {
-        s.from
-            .iter()
-            .map(|r| format!("{}{:?}", r.archive, r.members))
-            .collect::<Vec<_>>()
-            .join(" + ")
-    } else if let Some(p) = &s.path {
-        p.display().to_string()
-    } else {
-        "synthetic".into()
-    }
-}
-
-/// One dataset of `datasets list --json`.
-#[derive(serde::Serialize)]
-struct ListRow<'a> {
-    name: &'a str,
-    kind: &'a str,
-    sequences: usize,
-    fetched: usize,
-    origin: crate::manifest::Origin,
-    aliases: &'a [String],
-    description: Option<&'a str>,
-}
-
-/// One sequence of `datasets show --json`.
-#[derive(serde::Serialize)]
-struct ShowSequence<'a> {
-    name: &'a str,
-    fetched: bool,
-    tags: &'a [String],
-    source: String,
-    path: PathBuf,
 }
 
 impl Command {
@@ -374,107 +177,38 @@ impl Command {
             Command::Fetch(a) => run_fetch(a),
             Command::Datasets { command } => match command {
                 DatasetsCommand::List { common, json } => {
-                    let m = load(&common)?;
-                    let mut rows = Vec::new();
-                    for (name, d) in &m.datasets {
-                        let present = d
-                            .sequences
-                            .iter()
-                            .filter(|s| {
-                                fetch::is_present(
-                                    &common.data_root.join(name).join(&s.name),
-                                    d.kind,
-                                )
-                            })
-                            .count();
-                        rows.push(ListRow {
-                            name,
-                            kind: d.kind.as_str(),
-                            sequences: d.sequences.len(),
-                            fetched: present,
-                            origin: m.origin(name),
-                            aliases: &d.aliases,
-                            description: d.description.as_deref(),
-                        });
-                    }
-                    if json {
-                        println!("{}", serde_json::to_string_pretty(&rows)?);
-                        return Ok(ExitCode::SUCCESS);
-                    }
-                    for r in &rows {
-                        println!(
-                            "{:14} {:10} {:3} sequences ({} fetched)  [{}]  {}",
-                            r.name,
-                            r.kind,
-                            r.sequences,
-                            r.fetched,
-                            r.origin.label(),
-                            r.description.unwrap_or("")
-                        );
-                    }
+                    catalog::listing::list(&load(&common)?, &common.data_root, json)?;
                     Ok(ExitCode::SUCCESS)
                 }
                 DatasetsCommand::Show { common, name, json } => {
-                    let m = load(&common)?;
-                    let name = m.canonical_name(&name);
-                    let d = m.dataset(&name)?;
-                    let seqs: Vec<ShowSequence> = d
-                        .sequences
-                        .iter()
-                        .map(|s| {
-                            let dir = common.data_root.join(&name).join(&s.name);
-                            ShowSequence {
-                                name: &s.name,
-                                fetched: fetch::is_present(&dir, d.kind),
-                                tags: &s.tags,
-                                source: source_text(s),
-                                path: dir,
-                            }
-                        })
-                        .collect();
-                    if json {
-                        let v = serde_json::json!({
-                            "name": name,
-                            "kind": d.kind.as_str(),
-                            "origin": m.origin(&name),
-                            "aliases": d.aliases,
-                            "description": d.description,
-                            "licence": d.licence,
-                            "homepage": d.homepage,
-                            "sequences": seqs,
-                        });
-                        println!("{}", serde_json::to_string_pretty(&v)?);
-                        return Ok(ExitCode::SUCCESS);
-                    }
-                    println!(
-                        "{name}: kind {} [{}]",
-                        d.kind.as_str(),
-                        m.origin(&name).label()
-                    );
-                    for (k, v) in [
-                        ("description", &d.description),
-                        ("licence", &d.licence),
-                        ("homepage", &d.homepage),
-                    ] {
-                        if let Some(v) = v {
-                            println!("  {k}: {v}");
-                        }
-                    }
-                    for s in &seqs {
-                        let state = if s.fetched { "fetched" } else { "-" };
-                        println!(
-                            "  {:48} {:8} [{}] {}",
-                            s.name,
-                            state,
-                            s.tags.join(","),
-                            s.source
-                        );
-                    }
+                    catalog::listing::show(&load(&common)?, &common.data_root, &name, json)?;
                     Ok(ExitCode::SUCCESS)
                 }
-                DatasetsCommand::Add(a) => run_add(a),
+                DatasetsCommand::Add(a) => {
+                    catalog::add::add(&AddRequest {
+                        manifest: a.common.manifest,
+                        name: a.name,
+                        path: a.path,
+                        kind: a.kind.kind(),
+                        sequence: a.sequence,
+                        camera: a.camera,
+                        fps: a.fps,
+                    })?;
+                    Ok(ExitCode::SUCCESS)
+                }
                 DatasetsCommand::Verify { common, dataset } => {
-                    run_verify(&common, dataset.as_deref())
+                    let m = load(&common)?;
+                    let ok = catalog::verify::verify(
+                        &m,
+                        &common.data_root,
+                        common.lock.clone(),
+                        dataset.as_deref(),
+                    )?;
+                    Ok(if ok {
+                        ExitCode::SUCCESS
+                    } else {
+                        ExitCode::from(1)
+                    })
                 }
             },
         }
@@ -506,152 +240,10 @@ fn run_fetch(a: FetchArgs) -> anyhow::Result<ExitCode> {
         excludes: a.excludes.clone(),
         tags: a.tags.clone(),
     };
-    let dataset = manifest.canonical_name(&a.dataset);
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(2)
-        .enable_all()
-        .build()?;
-    if a.download_only {
-        let result = rt.block_on(async {
-            tokio::select! {
-                r = fetch::download_sequences_async(&manifest, &dataset, &selection, &opts) => Some(r),
-                _ = tokio::signal::ctrl_c() => None,
-            }
-        });
-        return match result {
-            None => Ok(interrupted()),
-            Some(r) => {
-                for f in r? {
-                    println!("downloaded {} {} {}", f.sha256, f.size, f.path.display());
-                }
-                Ok(ExitCode::SUCCESS)
-            }
-        };
-    }
-    let result = rt.block_on(async {
-        tokio::select! {
-            r = fetch::ensure_sequences_async(&manifest, &dataset, &selection, &opts) => Some(r),
-            _ = tokio::signal::ctrl_c() => None,
-        }
-    });
-    match result {
-        None => Ok(interrupted()),
-        Some(r) => {
-            let dirs = r?;
-            for d in dirs {
-                println!(
-                    "{} {}",
-                    if d.fetched { "fetched" } else { "present" },
-                    d.path.display()
-                );
-            }
-            Ok(ExitCode::SUCCESS)
-        }
-    }
-}
-
-fn interrupted() -> ExitCode {
-    eprintln!("evalctl: interrupted; partial downloads are kept as .part files, run the same command to resume");
-    ExitCode::from(130)
-}
-
-fn run_verify(common: &Common, only: Option<&str>) -> anyhow::Result<ExitCode> {
-    let m = load(common)?;
-    let only = only.map(|o| m.canonical_name(o));
-    let only = only.as_deref();
-    let opts = FetchOptions {
-        lock_path: common.lock.clone(),
-        ..FetchOptions::default()
-    };
-    let lock = fetch::LockFile::load(&fetch::lock_path(&m, &opts))?;
-    let mut bad = 0usize;
-    let mut checked = 0usize;
-    for (name, d) in &m.datasets {
-        if only.is_some_and(|o| o != name) {
-            continue;
-        }
-        let downloads = common.data_root.join(name).join(".downloads");
-        let mut dls: Vec<crate::manifest::datasets::Download> =
-            d.archives.values().cloned().collect();
-        dls.extend(d.sequences.iter().filter_map(|s| s.own_download()));
-        for dl in dls {
-            let file = downloads.join(dl.cache_name());
-            if !file.is_file() {
-                continue;
-            }
-            checked += 1;
-            let key = format!("{name}/{}", dl.cache_name());
-            let (h, size) = fetch::hash::hash_file(&file, None)
-                .with_context(|| format!("cannot read {}", file.display()))?;
-            let digest = h.finish_hex();
-            let want = dl
-                .sha256
-                .clone()
-                .map(|s| (s, "manifest"))
-                .or_else(|| lock.get(&key).map(|e| (e.sha256.clone(), "datasets.lock")));
-            match want {
-                Some((w, _)) if w.eq_ignore_ascii_case(&digest) => {
-                    println!("ok       {} ({size} bytes)", file.display())
-                }
-                Some((w, src)) => {
-                    bad += 1;
-                    println!(
-                        "MISMATCH {}: expected {w} ({src}), actual {digest}",
-                        file.display()
-                    );
-                }
-                None => println!(
-                    "unlocked {}: sha256 {digest} (not in manifest or lock)",
-                    file.display()
-                ),
-            }
-        }
-        for s in &d.sequences {
-            let dir = common.data_root.join(name).join(&s.name);
-            if !dir.exists() {
-                continue;
-            }
-            checked += 1;
-            match check_sequence(&dir) {
-                Ok(n) => println!("ok       {} ({n} frames)", dir.display()),
-                Err(e) => {
-                    bad += 1;
-                    println!("BROKEN   {}: {e:#}", dir.display());
-                }
-            }
-        }
-    }
-    println!("{checked} checked, {bad} failed");
-    Ok(if bad == 0 {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
+    let fetched =
+        catalog::fetching::fetch(&manifest, &a.dataset, &selection, &opts, a.download_only)?;
+    Ok(match fetched {
+        Fetched::Done => ExitCode::SUCCESS,
+        Fetched::Interrupted => ExitCode::from(130),
     })
-}
-
-/// A canonical sequence folder is complete: sequence.json, calibration.yaml, and every listed image.
-fn check_sequence(dir: &Path) -> anyhow::Result<usize> {
-    let meta = crate::adapt::SequenceMeta::load(&dir.join("sequence.json"))?;
-    crate::adapt::Calibration::load(&dir.join("calibration.yaml"))?;
-    let list = dir.join("rgb.txt");
-    let text = std::fs::read_to_string(&list)
-        .with_context(|| format!("cannot read {}", list.display()))?;
-    let mut n = 0;
-    for (i, l) in text.lines().enumerate() {
-        let mut it = l.split_whitespace();
-        let (Some(_), Some(p)) = (it.next(), it.next()) else {
-            continue;
-        };
-        if !dir.join(p).is_file() {
-            anyhow::bail!("{}:{}: image {p} is missing", list.display(), i + 1);
-        }
-        n += 1;
-    }
-    if n != meta.frames {
-        anyhow::bail!(
-            "rgb.txt lists {n} frames, sequence.json says {}",
-            meta.frames
-        );
-    }
-    Ok(n)
 }

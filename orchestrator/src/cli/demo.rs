@@ -1,5 +1,7 @@
 //! The built-in default: `synth`, `demo`, `algorithms install|list`,
-//! `vocab train|fetch|ensure|show`.
+//! `vocab train|fetch|ensure|show` — argument types and the calls into
+//! [`crate::demo`], [`crate::algo_setup`], [`crate::algos`] and
+//! [`crate::adapt::synth`].
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -8,8 +10,8 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::adapt::synth::{self, SynthConfig};
+use crate::algo_setup;
 use crate::algos::vocab::{self, VocabSource};
-use crate::manifest::algorithms::AlgorithmsManifest;
 
 /// Options of `evalctl synth`.
 #[derive(Debug, Args)]
@@ -228,77 +230,6 @@ pub enum Command {
     Vocab(VocabCommand),
 }
 
-/// Progress lines: above the spinner on a terminal, plain stderr otherwise.
-fn say(bar: &ProgressBar) -> impl Fn(&str) + '_ {
-    move |m: &str| {
-        if bar.is_hidden() {
-            eprintln!("{m}");
-        } else {
-            bar.println(m);
-        }
-    }
-}
-
-fn manifest_dir(manifest: &std::path::Path) -> PathBuf {
-    let d = manifest
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    std::path::absolute(d).unwrap_or_else(|_| d.to_path_buf())
-}
-
-/// The vocabulary the algorithms of the demo read, described from its record.
-fn vocabulary_line(o: &crate::demo::DemoOptions) -> Option<String> {
-    let m = AlgorithmsManifest::load(&o.repo.join("algorithms.yaml")).ok()?;
-    let mut lines = std::collections::BTreeSet::new();
-    for name in &o.algorithms {
-        let Ok(algo) = m.get(name) else { continue };
-        if !crate::algos::needs_vocabulary(algo, &o.repo) {
-            continue;
-        }
-        let env = algo
-            .local
-            .as_ref()
-            .map(|l| l.env.clone())
-            .unwrap_or_default();
-        let path = vocab::runner_vocabulary(&algo.parameters, &env);
-        lines.insert(match vocab::cached(&path) {
-            Some(r) => r.describe(),
-            None => format!(
-                "{} (sha256 {})",
-                path.display(),
-                vocab::sha256_file(&path).unwrap_or_else(|_| "unreadable".into())
-            ),
-        });
-    }
-    (!lines.is_empty()).then(|| lines.into_iter().collect::<Vec<_>>().join("; "))
-}
-
-/// The algorithm's managed environment and vocabulary asset.
-fn orb_parts(
-    manifest: &std::path::Path,
-    algo: &str,
-) -> anyhow::Result<(
-    crate::algos::PythonEnv,
-    Option<crate::manifest::algorithms::Asset>,
-)> {
-    let m = AlgorithmsManifest::load(manifest)?;
-    let a = m.get(algo).map_err(anyhow::Error::msg)?;
-    let env = crate::algos::env_for_algorithm(a, &manifest_dir(manifest)).ok_or_else(|| {
-        anyhow::anyhow!(
-            "{algo} has no managed environment in {}",
-            manifest.display()
-        )
-    })?;
-    Ok((env, a.vocabulary_asset().cloned()))
-}
-
-fn spinner() -> ProgressBar {
-    let bar = ProgressBar::new_spinner();
-    bar.enable_steady_tick(std::time::Duration::from_millis(120));
-    bar
-}
-
 /// A frame progress bar on stderr.
 pub fn frame_bar(len: u64, what: &str) -> ProgressBar {
     let bar = ProgressBar::new(len);
@@ -345,22 +276,18 @@ impl Command {
                     o.report_name = r;
                 }
                 o.datasets_manifest = a.manifest;
-                let bar = spinner();
-                say(&bar)(&format!("manifests: {}", repo.describe()));
-                let out = crate::demo::run(&o, &say(&bar))?;
+                let bar = algo_setup::spinner();
+                algo_setup::say(&bar)(&format!("manifests: {}", repo.describe()));
+                let out = crate::demo::run(&o, &algo_setup::say(&bar))?;
                 bar.finish_and_clear();
                 println!(
                     "\n{} / {} — median [min–max] over trials, ranked by M3:\n",
                     o.dataset, o.sequence
                 );
                 print!("{}", crate::demo::summary_table(&out.rows));
-                if let Some(v) = vocabulary_line(&o) {
+                if let Some(v) = algo_setup::vocabulary_line(&o) {
                     println!("\nORB vocabulary: {v}");
-                    // The record of the summary says which vocabulary the figures are for.
-                    if let Ok(md) = std::fs::read_to_string(&out.summary) {
-                        let md = format!("{}\nORB vocabulary: {v}\n", md.trim_end());
-                        crate::fsutil::write_atomic(&out.summary, md.as_bytes())?;
-                    }
+                    algo_setup::record_vocabulary(&out.summary, &v)?;
                 }
                 match &out.html {
                     Some(h) => println!(
@@ -382,59 +309,12 @@ impl Command {
                 if let Some(v) = source {
                     vocab::set_source(v);
                 }
-                let m = crate::manifest::algorithms::AlgorithmsManifest::load(&manifest)?;
-                let dir = manifest_dir(&manifest);
-                let bar = spinner();
-                for n in &names {
-                    let algo = m.get(n).map_err(anyhow::Error::msg)?;
-                    crate::algos::prepare(n, algo, &dir, &say(&bar))?;
-                    let vocab_note = if crate::algos::needs_vocabulary(algo, &dir) {
-                        let env = algo
-                            .local
-                            .as_ref()
-                            .map(|l| l.env.clone())
-                            .unwrap_or_default();
-                        vocab::cached(&vocab::runner_vocabulary(&algo.parameters, &env))
-                            .map(|r| format!(" (vocabulary: {})", r.describe()))
-                            .unwrap_or_default()
-                    } else {
-                        String::new()
-                    };
-                    bar.println(format!("{n}: ready{vocab_note}"));
-                }
-                bar.finish_and_clear();
+                algo_setup::install(&manifest, &names)?;
                 Ok(ExitCode::SUCCESS)
             }
             Command::Algorithms(AlgorithmsCommand::List { manifest }) => {
                 let manifest = crate::builtin::algorithms_manifest(&manifest)?;
-                let m = crate::manifest::algorithms::AlgorithmsManifest::load(&manifest)?;
-                let dir = manifest_dir(&manifest);
-                for (name, algo) in &m.algorithms {
-                    let env = crate::algos::env_for_algorithm(algo, &dir);
-                    let state = match &env {
-                        Some(e) if e.is_installed() => format!("installed ({})", e.dir.display()),
-                        Some(e) => format!("not installed (venv {})", e.dir.display()),
-                        None => "no managed environment".into(),
-                    };
-                    println!(
-                        "{name:<20} {:<6} {:<10} {state}",
-                        format!("{:?}", algo.sensor).to_lowercase(),
-                        format!("[{}]", m.origin(name).label())
-                    );
-                }
-                if m.algorithms
-                    .values()
-                    .any(|a| crate::algos::needs_vocabulary(a, &dir))
-                {
-                    let p = vocab::default_path();
-                    match vocab::cached(&p) {
-                        Some(r) => println!("ORB vocabulary {}: {}", p.display(), r.describe()),
-                        None => println!(
-                            "ORB vocabulary {}: none cached (installed on first use)",
-                            p.display()
-                        ),
-                    }
-                }
+                algo_setup::list(&manifest)?;
                 Ok(ExitCode::SUCCESS)
             }
             Command::Vocab(VocabCommand::Train {
@@ -456,9 +336,9 @@ impl Command {
                         vec![src.display().to_string()],
                     )?
                 } else {
-                    let (env, _) = orb_parts(&manifest, "orb_slam3_mono")?;
-                    let bar = spinner();
-                    crate::algos::ensure_env(&env, &say(&bar))?;
+                    let (env, _) = algo_setup::orb_parts(&manifest, "orb_slam3_mono")?;
+                    let bar = algo_setup::spinner();
+                    crate::algos::ensure_env(&env, &algo_setup::say(&bar))?;
                     let opts = crate::algos::vocab::TrainOptions {
                         synthetic_frames,
                         images,
@@ -466,7 +346,7 @@ impl Command {
                         levels,
                         ..Default::default()
                     };
-                    let r = crate::algos::vocab::train(&env, &out, &opts, &say(&bar))?;
+                    let r = crate::algos::vocab::train(&env, &out, &opts, &algo_setup::say(&bar))?;
                     bar.finish_and_clear();
                     r
                 };
@@ -489,15 +369,16 @@ impl Command {
             }) => {
                 let manifest = crate::builtin::algorithms_manifest(&manifest)?;
                 let out = out.unwrap_or_else(vocab::default_path);
-                let (_, asset) = orb_parts(&manifest, &algo)?;
+                let (_, asset) = algo_setup::orb_parts(&manifest, &algo)?;
                 let asset = asset.ok_or_else(|| {
                     anyhow::anyhow!(
                         "{algo} declares no `orb_vocabulary` asset in {}",
                         manifest.display()
                     )
                 })?;
-                let mut settings =
-                    vocab::FetchSettings::new(vocab::lock_path_for(&manifest_dir(&manifest)));
+                let mut settings = vocab::FetchSettings::new(vocab::lock_path_for(
+                    &algo_setup::manifest_dir(&manifest),
+                ));
                 settings.update_lock = update_lock;
                 let rec = vocab::fetch_official(&asset, &out, &settings, &|m| eprintln!("{m}"))?;
                 println!("{}: {}", out.display(), rec.describe());
@@ -518,11 +399,11 @@ impl Command {
                     Some(s) => s,
                     None => vocab::source()?,
                 };
-                let (env, asset) = orb_parts(&manifest, &algo)?;
-                let bar = spinner();
+                let (env, asset) = algo_setup::orb_parts(&manifest, &algo)?;
+                let bar = algo_setup::spinner();
                 if source != VocabSource::Official {
                     // Training (a possible fallback) runs in the algorithm's environment.
-                    crate::algos::ensure_env(&env, &say(&bar))?;
+                    crate::algos::ensure_env(&env, &algo_setup::say(&bar))?;
                 }
                 let opts = vocab::TrainOptions {
                     synthetic_frames,
@@ -535,9 +416,11 @@ impl Command {
                     asset.as_ref(),
                     &out,
                     source,
-                    &vocab::FetchSettings::new(vocab::lock_path_for(&manifest_dir(&manifest))),
+                    &vocab::FetchSettings::new(vocab::lock_path_for(&algo_setup::manifest_dir(
+                        &manifest,
+                    ))),
                     &opts,
-                    &say(&bar),
+                    &algo_setup::say(&bar),
                 )?;
                 bar.finish_and_clear();
                 println!("{}: {}", out.display(), rec.describe());

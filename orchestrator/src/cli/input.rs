@@ -2,14 +2,22 @@
 //! for recordings (ROS 1 bag, ROS 2 bag, MCAP), the topic to take
 //! (`--gt-topic`/`--est-topic`), the tf transform to follow (`--tf`) and the
 //! stamp source (`--bag-time`). Shared by ape, rpe, kitti, metrics, register,
-//! plot and convert; the readers are `posetools::io`.
+//! plot and convert; the readers are `posetools::io` (through
+//! [`crate::track_file`]).
+//!
+//! How the two tracks are brought together is here too, once for every
+//! command: `--align` ([`AlignArg`]) and `--sync` ([`SyncArg`]).
 
+use std::ffi::OsStr;
 use std::path::Path;
 
-use anyhow::bail;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, ValueEnum};
 use posetools::io::bag::Selection;
-use posetools::io::{self, Format, Loaded};
+use posetools::io::{Format, Loaded};
+use posetools::register::align::AlignMode;
+use posetools::register::scale::{Fit, ScaleEstimator};
+use posetools::sync::SyncMethod;
 
 /// `--format`: a text track or a recording (auto: detect by magic bytes, layout, content).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -37,6 +45,127 @@ impl FormatArg {
             FormatArg::Bag => Some(Format::Bag),
             FormatArg::Bag2 => Some(Format::Bag2),
             FormatArg::Mcap => Some(Format::Mcap),
+        }
+    }
+}
+
+/// `--align`: what is fitted to bring the estimate onto the ground truth.
+///
+/// One type for every command; `ape`, `rpe` and `plot` accept every value,
+/// `kitti` and `metrics` only the registrations and `none`
+/// ([`AlignArg::REGISTRATIONS`]), `register` only the registrations
+/// ([`AlignArg::ESTIMATED`]), each through [`AlignArg::among`] so that its
+/// help and its errors name exactly the values it takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AlignArg {
+    None,
+    Origin,
+    Se3,
+    Sim3,
+    Scale,
+    Posyaw,
+}
+
+impl AlignArg {
+    /// The values of `kitti --align` and `metrics --align`: they score after a
+    /// registration (or none), and the other alignments are no registration.
+    pub const REGISTRATIONS: &'static [AlignArg] = &[AlignArg::None, AlignArg::Se3, AlignArg::Sim3];
+
+    /// The values of `register --align`: it always estimates a transform (or
+    /// takes `--use-tf`), so `none` has no meaning there.
+    pub const ESTIMATED: &'static [AlignArg] = &[AlignArg::Se3, AlignArg::Sim3];
+
+    /// The posetools alignment of the option.
+    pub fn mode(self) -> AlignMode {
+        match self {
+            AlignArg::None => AlignMode::None,
+            AlignArg::Origin => AlignMode::Origin,
+            AlignArg::Se3 => AlignMode::Se3,
+            AlignArg::Sim3 => AlignMode::Sim3,
+            AlignArg::Scale => AlignMode::Scale,
+            AlignArg::Posyaw => AlignMode::PosYaw,
+        }
+    }
+
+    /// The registration fit of one of [`AlignArg::REGISTRATIONS`] (`None` for
+    /// `none`); the other alignments are refused (their parsers do not
+    /// accept them, so this is a guard, not a path users reach).
+    pub fn fit(self, scale: ScaleEstimator) -> anyhow::Result<Option<Fit>> {
+        match self {
+            AlignArg::None => Ok(None),
+            AlignArg::Se3 => Ok(Some(Fit {
+                with_scale: false,
+                scale,
+            })),
+            AlignArg::Sim3 => Ok(Some(Fit {
+                with_scale: true,
+                scale,
+            })),
+            other => anyhow::bail!(
+                "--align {} is no registration: use none, se3 or sim3",
+                other.mode().name()
+            ),
+        }
+    }
+
+    /// The parser of an `--align` that accepts only `values`: clap's own
+    /// parser of the enum, narrowed, so help, completion and the error of a
+    /// refused value list exactly these.
+    pub fn among(values: &'static [AlignArg]) -> AlignAmong {
+        AlignAmong(values)
+    }
+}
+
+/// The value parser of [`AlignArg::among`].
+#[derive(Debug, Clone, Copy)]
+pub struct AlignAmong(&'static [AlignArg]);
+
+impl TypedValueParser for AlignAmong {
+    type Value = AlignArg;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> Result<AlignArg, clap::Error> {
+        // clap's parser of these names checks the value and words the error;
+        // the name it accepts is then one of ours.
+        let names = PossibleValuesParser::new(self.possible_values().into_iter().flatten());
+        let name = names.parse_ref(cmd, arg, value)?;
+        let ignore_case = arg.is_some_and(|a| a.is_ignore_case_set());
+        self.0
+            .iter()
+            .copied()
+            .find(|v| {
+                v.to_possible_value()
+                    .is_some_and(|p| p.matches(&name, ignore_case))
+            })
+            .ok_or_else(|| clap::Error::new(clap::error::ErrorKind::InvalidValue).with_cmd(cmd))
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(
+            self.0.iter().filter_map(|v| v.to_possible_value()),
+        ))
+    }
+}
+
+/// `--sync`: how the estimate's poses are matched to the ground truth's in time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SyncArg {
+    Nearest,
+    OneToOne,
+    Interpolate,
+}
+
+impl SyncArg {
+    /// The posetools association method of the option.
+    pub fn method(self) -> SyncMethod {
+        match self {
+            SyncArg::Nearest => SyncMethod::Nearest,
+            SyncArg::OneToOne => SyncMethod::OneToOne,
+            SyncArg::Interpolate => SyncMethod::Interpolate,
         }
     }
 }
@@ -110,26 +239,13 @@ pub fn selection(
     }
 }
 
-/// Read one track as the analysis commands do: the format (or detection), a
-/// KITTI times file, a recording's topic; warnings go to stderr.
+/// Read one track as the analysis commands do ([`crate::track_file::load`]
+/// with the format of `--format`).
 pub fn load(
     path: &Path,
     format: FormatArg,
     times: Option<&Path>,
     sel: &Selection,
 ) -> anyhow::Result<Loaded> {
-    let f = format.format();
-    let loaded = match times {
-        Some(t) => {
-            if matches!(f, Some(x) if x != Format::Kitti) {
-                bail!("a times file (--gt-times/--est-times) only applies to KITTI poses");
-            }
-            io::kitti::read_with_times(path, t)?
-        }
-        None => io::read_with(path, f, sel)?,
-    };
-    for w in &loaded.warnings {
-        eprintln!("evalctl: warning: {}: {w}", path.display());
-    }
-    Ok(loaded)
+    crate::track_file::load(path, format.format(), times, sel)
 }

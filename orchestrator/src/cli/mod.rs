@@ -26,6 +26,7 @@ pub mod images;
 pub mod input;
 pub mod mirror;
 pub mod plot;
+pub mod print;
 pub mod report;
 pub mod runs;
 pub mod scoring;
@@ -79,6 +80,8 @@ pub enum Command {
     #[command(flatten)]
     Analysis(analysis::Command),
     #[command(flatten)]
+    Bench(bench::Command),
+    #[command(flatten)]
     Datasets(datasets::Command),
     #[command(flatten)]
     Demo(demo::Command),
@@ -103,6 +106,7 @@ impl Command {
     pub fn run(self) -> anyhow::Result<ExitCode> {
         match self {
             Command::Analysis(c) => c.run(),
+            Command::Bench(c) => c.run(),
             Command::Datasets(c) => c.run(),
             Command::Demo(c) => c.run(),
             Command::Images(c) => c.run(),
@@ -116,7 +120,8 @@ impl Command {
     }
 }
 
-/// The top-level commands as people look for them (`evalctl --help`).
+/// The top-level commands as people look for them (`evalctl --help`); the
+/// hidden ones (older names kept as aliases) are in none.
 pub const GROUPS: &[(&str, &[&str])] = &[
     ("Start", &["demo", "init", "config", "algorithms", "vocab"]),
     (
@@ -129,7 +134,7 @@ pub const GROUPS: &[(&str, &[&str])] = &[
     ("Runs", &["run", "status", "exec-run", "nightly"]),
     ("Images", &["images"]),
     ("Report", &["report"]),
-    ("Bench", &["bench", "bench-runs", "bench-registration"]),
+    ("Bench", &["bench"]),
     ("Shell", &["completions", "man"]),
 ];
 
@@ -311,7 +316,7 @@ mod tests {
                 assert!(seen.insert(*n, *g).is_none(), "{n} is in two groups");
             }
         }
-        for sc in cmd.get_subcommands() {
+        for sc in cmd.get_subcommands().filter(|s| !s.is_hide_set()) {
             assert!(
                 seen.contains_key(sc.get_name()),
                 "{} is in no group of cli::GROUPS",

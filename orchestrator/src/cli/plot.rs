@@ -16,11 +16,11 @@ use clap::Args;
 use posetools::metrics::PrepareOptions;
 use posetools::plot::tracks::{register_onto, TracksFigure};
 use posetools::plot::Figure;
-use posetools::sync::{SyncMethod, SyncOptions};
+use posetools::sync::SyncOptions;
 use posetools::Track;
 
-use super::analysis::{load_one, AlignArg, FormatArg, SyncArg};
-use super::input::{parse_tf, selection};
+use super::analysis::{load_one, FormatArg};
+use super::input::{parse_tf, selection, AlignArg, SyncArg};
 
 /// Options of `evalctl plot`.
 #[derive(Debug, Args)]
@@ -130,11 +130,7 @@ pub fn run(a: PlotArgs) -> anyhow::Result<ExitCode> {
         Some((r, path)) => {
             let opts = PrepareOptions {
                 sync: SyncOptions {
-                    method: match a.sync {
-                        SyncArg::Nearest => SyncMethod::Nearest,
-                        SyncArg::OneToOne => SyncMethod::OneToOne,
-                        SyncArg::Interpolate => SyncMethod::Interpolate,
-                    },
+                    method: a.sync.method(),
                     max_diff: a.max_diff,
                     ..SyncOptions::default()
                 },

@@ -15,7 +15,6 @@ use std::process::ExitCode;
 use clap::Subcommand;
 
 use crate::exec::{self, CancelToken};
-use crate::plan;
 use crate::store::{self, scan, Metrics, RunRecord, RunState};
 
 // The batch itself (`evalctl run`) lives in `crate::batch`, so that `demo` and
@@ -37,22 +36,6 @@ pub enum Command {
     ExecRun {
         /// A run directory `<results>/<dataset>/<sequence>/<algorithm>/<key>/`.
         run_dir: PathBuf,
-    },
-    /// Benchmark the execution core: planning + resume scan of a synthetic
-    /// results tree, and the local executor's per-run overhead.
-    BenchRuns {
-        #[arg(long, default_value_t = 50)]
-        sequences: usize,
-        #[arg(long, default_value_t = 10)]
-        algorithms: usize,
-        #[arg(long, default_value_t = 20)]
-        trials: u32,
-        /// Runner invocations for the overhead measurement.
-        #[arg(long, default_value_t = 200)]
-        executions: usize,
-        /// Scratch directory (default: a temporary one, removed afterwards).
-        #[arg(long)]
-        dir: Option<PathBuf>,
     },
 }
 
@@ -76,28 +59,6 @@ impl Command {
             }
             Command::Status(a) => status(a),
             Command::ExecRun { run_dir } => exec_run(&run_dir),
-            Command::BenchRuns {
-                sequences,
-                algorithms,
-                trials,
-                executions,
-                dir,
-            } => {
-                let sizes = plan::bench::BenchSizes {
-                    sequences,
-                    algorithms,
-                    trials,
-                    executions,
-                };
-                match dir {
-                    Some(d) => plan::bench::run(&d, sizes)?,
-                    None => {
-                        let tmp = tempfile::tempdir()?;
-                        plan::bench::run(tmp.path(), sizes)?;
-                    }
-                }
-                Ok(ExitCode::SUCCESS)
-            }
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Benchmarks of the execution core (`evalctl bench-runs`), not tests.
+//! Benchmarks of the execution core (`evalctl bench runs`), not tests.
 //!
 //! 1. **Planning + resume scan** of a synthetic results tree: `S` sequences ×
 //!    `A` algorithms × `T` trials (default 50 × 10 × 20 = 10 000 runs), every

@@ -1,4 +1,4 @@
-//! The registration study: the thesis's appendix A, reproduced (`evalctl bench-registration`).
+//! The registration study: the thesis's appendix A, reproduced (`evalctl bench registration`).
 //!
 //! The question: how do the registration methods of [`posetools::register::presets`]
 //! behave as noise and outliers grow? The experiment, as the appendix describes it:
@@ -60,6 +60,7 @@
 //! is deterministic for a seed: every random stream is derived from
 //! `(seed, track, transform)` and every RANSAC seed from the cell and method.
 
+pub mod session;
 pub mod surface;
 pub mod tables;
 

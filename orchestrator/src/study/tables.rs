@@ -5,7 +5,7 @@
 //!   (metres) and the mean residual `‖T̂·T − I‖_F`, in Markdown and CSV.
 //! - `cells.csv`: every cell of the grid with all summaries.
 //! - [`findings`]: the three statements of the appendix, each checked on the
-//!   computed table (used by `bench-registration`'s summary and by its test).
+//!   computed table (used by `bench registration`'s summary and by its test).
 
 use std::fmt::Write as _;
 
