@@ -319,7 +319,6 @@ pub fn cycles(g: &Graph) -> Vec<Vec<String>> {
     t.out
 }
 
-
 /// A module path: `["report", "format", "html"]`; the crate root is `[]`.
 type ModPath = Vec<String>;
 /// Edges between module files.
@@ -374,8 +373,8 @@ fn file_references(src: &str, path: &[String], mods: &BTreeSet<ModPath>) -> BTre
     let mut inline: Vec<usize> = vec![];
     let mut i = 0;
     while i < s.len() {
-        let boundary = i == 0
-            || !(s[i - 1].is_ascii_alphanumeric() || s[i - 1] == b'_' || s[i - 1] == b':');
+        let boundary =
+            i == 0 || !(s[i - 1].is_ascii_alphanumeric() || s[i - 1] == b'_' || s[i - 1] == b':');
         match s[i] {
             b'{' => depth += 1,
             b'}' => {
@@ -602,7 +601,10 @@ fn file_graph_resolves_paths_and_ignores_the_face_of_the_folder() {
         std::fs::write(f, s).expect("write");
     };
     w("lib.rs", "pub mod r; pub mod u;");
-    w("r/mod.rs", "mod html; mod pages; pub struct Thing; pub fn x() { html::render(); }");
+    w(
+        "r/mod.rs",
+        "mod html; mod pages; pub struct Thing; pub fn x() { html::render(); }",
+    );
     w(
         "r/html.rs",
         "use super::pages::run; use super::Thing;\nfn f() { crate::u::leaf::esc(); }",
@@ -613,12 +615,19 @@ fn file_graph_resolves_paths_and_ignores_the_face_of_the_folder() {
         "use crate::r::html::esc;\nmod tests { use super::*; use super::super::Q; }",
     );
     w("u/mod.rs", "pub mod leaf;");
-    w("u/leaf.rs", "// crate::r::html\nconst S: &str = \"crate::r\";");
+    w(
+        "u/leaf.rs",
+        "// crate::r::html\nconst S: &str = \"crate::r\";",
+    );
     let g = file_graph(d.path());
     let p = |s: &str| -> ModPath { s.split("::").map(str::to_string).collect() };
     let set = |v: &[&str]| -> BTreeSet<ModPath> { v.iter().map(|s| p(s)).collect() };
     assert_eq!(g[&p("r")], set(&["r::html"]), "{g:?}");
-    assert_eq!(g[&p("r::html")], set(&["r::pages::run", "u::leaf"]), "{g:?}");
+    assert_eq!(
+        g[&p("r::html")],
+        set(&["r::pages::run", "u::leaf"]),
+        "{g:?}"
+    );
     // a `mod` declaration alone names nothing
     assert!(g[&p("r::pages")].is_empty(), "{g:?}");
     assert_eq!(g[&p("r::pages::run")], set(&["r::html"]), "{g:?}");
@@ -638,7 +647,11 @@ fn declared_layers_are_read_from_the_layering_section_and_checked() {
     let names = |v: &[&str]| -> BTreeSet<String> { v.iter().map(|s| s.to_string()).collect() };
     assert_eq!(
         layers,
-        vec![names(&["fsutil", "cache"]), names(&["store"]), names(&["cli"])]
+        vec![
+            names(&["fsutil", "cache"]),
+            names(&["store"]),
+            names(&["cli"])
+        ]
     );
     assert_eq!(
         declared_layers(doc, "posetools"),
