@@ -132,6 +132,22 @@ fn group_heads(s: &[u8], mut i: usize) -> Vec<String> {
     out
 }
 
+/// At `mod` (`s[i..]`): an inline `mod name {` opens at brace depth `depth + 1`.
+fn open_inline_mod(s: &[u8], i: usize, depth: usize, inline: &mut Vec<usize>) {
+    let skip = |mut j: usize| {
+        while j < s.len() && s[j].is_ascii_whitespace() {
+            j += 1;
+        }
+        j
+    };
+    let j = skip(i + 3);
+    let name = ident_at(s, j);
+    let j = skip(j + name.len());
+    if !name.is_empty() && s.get(j) == Some(&b'{') {
+        inline.push(depth + 1);
+    }
+}
+
 /// Top-level modules named by `src` (the file of module path `path`).
 fn references(src: &str, path: &[String], tops: &BTreeSet<String>) -> BTreeSet<String> {
     let s = src.as_bytes();
@@ -149,20 +165,7 @@ fn references(src: &str, path: &[String], tops: &BTreeSet<String>) -> BTreeSet<S
                 }
                 depth = depth.saturating_sub(1);
             }
-            _ if boundary && ident_at(s, i) == "mod" => {
-                let mut j = i + 3;
-                while j < s.len() && s[j].is_ascii_whitespace() {
-                    j += 1;
-                }
-                let name = ident_at(s, j);
-                j += name.len();
-                while j < s.len() && s[j].is_ascii_whitespace() {
-                    j += 1;
-                }
-                if !name.is_empty() && s.get(j) == Some(&b'{') {
-                    inline.push(depth + 1);
-                }
-            }
+            _ if boundary && ident_at(s, i) == "mod" => open_inline_mod(s, i, depth, &mut inline),
             _ if boundary && (s[i..].starts_with(b"crate::") || s[i..].starts_with(b"super::")) => {
                 let mut j = i;
                 let mut supers = 0;
@@ -383,20 +386,7 @@ fn file_references(src: &str, path: &[String], mods: &BTreeSet<ModPath>) -> BTre
                 }
                 depth = depth.saturating_sub(1);
             }
-            _ if boundary && ident_at(s, i) == "mod" => {
-                let mut j = i + 3;
-                while j < s.len() && s[j].is_ascii_whitespace() {
-                    j += 1;
-                }
-                let name = ident_at(s, j);
-                j += name.len();
-                while j < s.len() && s[j].is_ascii_whitespace() {
-                    j += 1;
-                }
-                if !name.is_empty() && s.get(j) == Some(&b'{') {
-                    inline.push(depth + 1);
-                }
-            }
+            _ if boundary && ident_at(s, i) == "mod" => open_inline_mod(s, i, depth, &mut inline),
             _ if boundary && s[i].is_ascii_alphabetic() => {
                 let id = ident_at(s, i);
                 let after = i + id.len();
