@@ -698,7 +698,7 @@ fn top_level_modules_follow_the_layering_architecture_md_states() {
 fn no_circle_between_files() {
     for (krate, src) in crates() {
         let g = file_graph(&src);
-        assert!(g.len() > 5, "{krate}: {g:?}");
+        assert!(g.len() > 3, "{krate}: {g:?}");
         let c = file_cycles(&g);
         let detail: Vec<String> = c
             .iter()

@@ -58,6 +58,8 @@ pub mod column;
 pub mod compare;
 pub mod confidence;
 pub mod cost;
+#[cfg(test)]
+mod cost_tests;
 pub mod error;
 pub mod escape;
 pub mod format;
