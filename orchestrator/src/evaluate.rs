@@ -168,7 +168,7 @@ fn score(
 /// alignment (Umeyama, Sim3 or SE3) on all pairs; then ATE = APE of the
 /// translation part (evo `ape -a [-s]`), RPE = translation part over
 /// consecutive pairs (evo `rpe --delta 1 --delta_unit f`), and M1–M6 from the
-/// same per-pose errors d_i, counted per frame (see [`score`]; metrics.json
+/// same per-pose errors d_i, counted per frame (see `score`; metrics.json
 /// `counted` says what m and n counted).
 pub fn analyse(run_dir: &Path, record: &RunRecord) -> Result<Metrics, String> {
     let spec = &record.spec;

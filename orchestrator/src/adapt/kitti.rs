@@ -6,7 +6,7 @@
 //! in the first camera's frame (camera-to-world), which becomes TUM
 //! `t tx ty tz qx qy qz qw` with t from times.txt of the same line. The
 //! intrinsics are P0 of calib.txt (the rectified left grey camera):
-//! fx = P0[0], fy = P0[5], cx = P0[2], cy = P0[6]; images are rectified, so no
+//! fx = `P0[0]`, fy = `P0[5]`, cx = `P0[2]`, cy = `P0[6]`; images are rectified, so no
 //! distortion. Sequences 11–21 have no poses.
 
 use super::prelude::*;

@@ -7,7 +7,7 @@
 //!
 //! Conversions:
 //! - poses: to the camera convention of docs/design.md (x right, y down, z forward)
-//!   by the change of axes `M` = [[0,0,1],[1,0,0],[0,1,0]] (columns: the camera
+//!   by the change of axes `M = [[0,0,1],[1,0,0],[0,1,0]]` (columns: the camera
 //!   axes in NED body axes) applied to both frames — `R' = Mᵀ·R·M`, `t' = Mᵀ·t`
 //!   (the same as tartanair_tools' `ned2cam`) — so the world is re-expressed
 //!   with x = NED east, y = NED down, z = NED north, and the identity pose looks

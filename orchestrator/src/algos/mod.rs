@@ -158,7 +158,7 @@ pub fn vocabulary_binding(
 
 /// Everything a built-in algorithm needs before its first run: its Python
 /// environment and, for ORB-SLAM3, a vocabulary (official asset or trained,
-/// by [`vocab::source`]). A no-op for algorithms without a managed
+/// by [`vocab::source`](mod@vocab::source)). A no-op for algorithms without a managed
 /// environment. Safe to call from several processes.
 pub fn prepare(
     name: &str,

@@ -34,9 +34,9 @@
 //! `members` restricts extraction to entries under the given path prefixes
 //! (KITTI's 22 GB zip holds all sequences; a sequence needs one folder).
 //!
-//! Files: [`tree`] holds the checks every member passes, whatever the
-//! format; [`untar`] and [`unzip`] read the two formats into it; [`bounds`]
-//! and [`error`] are what both share. This file detects the format and runs
+//! Files: `tree` holds the checks every member passes, whatever the
+//! format; `untar` and `unzip` read the two formats into it; `bounds`
+//! and `error` are what both share. This file detects the format and runs
 //! an extraction; the others never use it.
 
 mod bounds;

@@ -11,6 +11,10 @@
 //! their values the defaults of the flags they stand for, so a flag given on
 //! the command line always wins.
 
+// The doc comments of the argument types are the `--help` texts, where `<results>`,
+// `<name>` and the like are the usual placeholders, not HTML.
+#![allow(rustdoc::invalid_html_tags)]
+
 use std::collections::BTreeMap;
 use std::process::ExitCode;
 

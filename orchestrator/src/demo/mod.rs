@@ -19,7 +19,7 @@
 //!    metrics.json): per algorithm the median and min–max over trials of M1–M6 and ATE,
 //!    ranked by median M3 (ties: lower ATE), printed and written as Markdown
 //!    to `<results>/reports/<name>/summary.md`, beside the full HTML report
-//!    of [`crate::report::generate`] (every metric, charts).
+//!    of [`crate::report::generate`](fn@crate::report::generate) (every metric, charts).
 //!
 //! Resumable like `evalctl run`: a second demo skips the runs that already
 //! succeeded (their keys are unchanged) and only rebuilds the report.

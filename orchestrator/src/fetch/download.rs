@@ -46,7 +46,7 @@
 //! **The pipeline** (figures: docs/benchmarks.md). Receiving (hyper, on the
 //! download's own thread), hashing and writing cost similar CPU per byte, so
 //! they run on three threads: the receive loop here, and the hashing and
-//! writing threads of [`super::sink::Sink`].
+//! writing threads of `super::sink::Sink`.
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;

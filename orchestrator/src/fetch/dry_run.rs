@@ -9,7 +9,7 @@ use super::pins::Pins;
 use super::sequences::{downloads_of, is_present, local_source, selected, seq_dir, SequenceDir};
 use crate::manifest::datasets::{DatasetKind, DatasetsManifest, SequenceSelection};
 
-/// What [`ensure_sequences`] would do with one selected sequence, found
+/// What [`ensure_sequences`](super::ensure_sequences) would do with one selected sequence, found
 /// without doing it: `evalctl run --dry-run` reports it and fetches nothing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PendingFetch {
@@ -33,7 +33,7 @@ pub struct PendingFetch {
     pub sha256: Option<String>,
 }
 
-/// The dry-run form of [`ensure_sequences`]: what it would fetch for the
+/// The dry-run form of [`ensure_sequences`](super::ensure_sequences): what it would fetch for the
 /// selection, reading only the manifest, the lock file and the data root —
 /// no network, nothing written.
 pub fn plan_sequences(

@@ -9,7 +9,7 @@
 //! 1. **download** its archives (its own `urls`, or the shared `archives` it
 //!    takes members `from`) into `<data_root>/<dataset>/.downloads/`, each
 //!    once, at most `jobs` at a time ([`workers`]), resumable and checksummed
-//!    ([`download::fetch_file_for`], the mirror of `--mirror` / `EVALCTL_MIRROR`
+//!    (`download::fetch_file_for`, the mirror of `--mirror` / `EVALCTL_MIRROR`
 //!    first: [`route`], [`mirror`]; the checksum pins are [`pins::Pins`]);
 //! 2. **extract** them as untrusted input ([`crate::archive`]) into a staging
 //!    directory beside the target;

@@ -2,7 +2,7 @@
 //! ([`super::mirror`]) first — a server mirror becomes the first URL, a folder
 //! mirror's file is copied to the download's final path (temporary name, then
 //! rename) and verified by the downloader like a file already downloaded —
-//! then the manifest's URLs ([`download::fetch_file_for`]). Every download of
+//! then the manifest's URLs (`download::fetch_file_for`). Every download of
 //! evalctl goes through here.
 
 use std::path::Path;
@@ -17,7 +17,7 @@ use super::progress::Progress;
 use super::space;
 use crate::manifest::datasets::Download;
 
-/// [`download::fetch_file_for`] with the mirror in effect tried first and the
+/// `download::fetch_file_for` with the mirror in effect tried first and the
 /// extraction estimated from the manifest (`opts.extract`).
 pub async fn fetch_file(
     client: &reqwest::Client,

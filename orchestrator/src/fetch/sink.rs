@@ -7,7 +7,7 @@
 //! the bottleneck, a `writev` of up to [`MAX_WRITE`] when the disk is — so
 //! every byte the process received is in the `.part` within one buffer's
 //! time, which bounds a SIGKILL's loss to what the kernel had accepted but not
-//! yet delivered (no user-space write buffer holds data back). Large files are written behind ([`WriteBehind`]): the page
+//! yet delivered (no user-space write buffer holds data back). Large files are written behind (`WriteBehind`): the page
 //! cache they occupy stays bounded. Figures: docs/benchmarks.md, "Dataset
 //! download throughput".
 

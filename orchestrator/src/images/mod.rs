@@ -24,7 +24,7 @@
 //! builds here start `FROM evalctl/base:bookworm`.
 
 //!
-//! [`image`] holds what both halves share; [`context`] (with [`include`] and
+//! [`image`] holds what both halves share; [`context`] (with [`include`](mod@include) and
 //! [`context_error`]), [`sources`] and [`wheels`] make a context; the engine
 //! half builds it. None of them uses this file.
 

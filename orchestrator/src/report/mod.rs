@@ -47,8 +47,8 @@
 //! computed from tables ([`pareto`], [`confidence`]) and [`compare`], then
 //! [`model`] (the [`Report`] and how it is built). The content of the pages
 //! ([`pages`], [`view3d`], the sections of [`compare`] and [`confidence`]) uses
-//! only those; the document writers ([`format`]) and [`charts`] call the
-//! content, never the other way; [`generate`] writes it all. Modules import
+//! only those; the document writers ([`format`](mod@format)) and [`charts`] call the
+//! content, never the other way; [`generate`](mod@generate) writes it all. Modules import
 //! each other by their own paths: the re-exports below are for the rest of the
 //! crate.
 

@@ -9,7 +9,7 @@
 //! renamed to the map's `three/core` (the core's `data:` URL) when the page is
 //! written (the vendored files stay byte-identical to the npm tarball).
 //!
-//! What the view does (all in the page's script, [`SCRIPT`]): ground truth
+//! What the view does (all in the page's script, `SCRIPT`): ground truth
 //! and every trial of every algorithm (the palette of the 2D plots) as
 //! lines with a dot per pose; orbit / zoom / pan (OrbitControls: left drag,
 //! wheel, right drag); a legend to toggle an algorithm or a single trial (the

@@ -2,14 +2,14 @@
 //!
 //! One idea per file:
 //!
-//! - [`format`]: the DBoW2 text format and its checks ([`VocabInfo`]);
+//! - [`format`](mod@format): the DBoW2 text format and its checks ([`VocabInfo`]);
 //! - [`record`]: the cached file `<cache>/vocab/ORBvoc.txt` and its record
 //!   `ORBvoc.json` ([`VocabRecord`]), and which file a runner reads;
-//! - [`source`]: where the vocabulary may come from ([`VocabSource`]: `--vocab`,
+//! - [`source`](mod@source): where the vocabulary may come from ([`VocabSource`]: `--vocab`,
 //!   `EVALCTL_VOCAB_SOURCE`);
 //! - [`official`]: fetching the official asset of `algorithms.yaml`;
 //! - [`training`]: training one in the algorithm's own environment;
-//! - [`ensure`]: deciding between them ([`VocabAction`]) and doing it.
+//! - [`ensure`](mod@ensure): deciding between them ([`VocabAction`]) and doing it.
 //!
 //! Which file a run used is part of its identity: [`runner_vocabulary`]
 //! resolves the file the runner will read exactly as the runner does, and the

@@ -6,7 +6,7 @@ use crate::report::metric::MetricId;
 use crate::report::model::Report;
 
 /// A text field (a name, a path, a state, a message; never a number: those
-/// are written by [`num`] as they are, `-0.5` included): quoted when it holds
+/// are written by `num` as they are, `-0.5` included): quoted when it holds
 /// a comma, a quote or a line break (RFC 4180), and prefixed with `'` when it
 /// starts with `=`, `+`, `-`, `@`, a tab or a carriage return, which a
 /// spreadsheet would read as the start of a formula (CSV injection, OWASP's
