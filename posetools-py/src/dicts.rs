@@ -14,15 +14,7 @@ pub(crate) type Dict<'py> = Bound<'py, PyDict>;
 
 pub(crate) fn stats_dict<'py>(py: Python<'py>, s: &Statistics) -> PyResult<Dict<'py>> {
     let d = PyDict::new(py);
-    for (k, v) in [
-        ("rmse", s.rmse),
-        ("mean", s.mean),
-        ("median", s.median),
-        ("std", s.std),
-        ("min", s.min),
-        ("max", s.max),
-        ("sse", s.sse),
-    ] {
+    for (k, v) in s.named() {
         d.set_item(k, v)?;
     }
     Ok(d)

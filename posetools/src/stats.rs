@@ -34,6 +34,20 @@ pub struct Statistics {
 }
 
 impl Statistics {
+    /// The seven statistics by evo's names, in evo's order (rmse, mean, median, std,
+    /// min, max, sse): what the CLI prints and the Python results hold.
+    pub fn named(&self) -> [(&'static str, f64); 7] {
+        [
+            ("rmse", self.rmse),
+            ("mean", self.mean),
+            ("median", self.median),
+            ("std", self.std),
+            ("min", self.min),
+            ("max", self.max),
+            ("sse", self.sse),
+        ]
+    }
+
     /// Statistics of `errors`; `None` for an empty series (no statistic is defined).
     ///
     /// Runs in O(n): the median uses selection, not a full sort.

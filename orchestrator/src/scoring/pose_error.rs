@@ -184,15 +184,7 @@ fn write_report(r: &Report, json: bool, out: &mut dyn Write) -> anyhow::Result<(
         }
     }
     let s = &r.stats;
-    for (name, v) in [
-        ("rmse", s.rmse),
-        ("mean", s.mean),
-        ("median", s.median),
-        ("std", s.std),
-        ("min", s.min),
-        ("max", s.max),
-        ("sse", s.sse),
-    ] {
+    for (name, v) in s.named() {
         writeln!(out, "  {name:>7}  {v:.9}")?;
     }
     if let Some(RotationStats { stats: rot, .. }) = r.rotation {
