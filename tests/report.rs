@@ -1361,3 +1361,78 @@ fn cost_columns_pareto_front_and_resource_series() {
     );
     assert!(!hostile.contains("data-series=\"memory\""));
 }
+
+#[test]
+fn an_interrupted_nightly_exits_130_and_writes_no_report_and_no_history() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let root = tmp.path();
+    write_sinusoid_sequence(&root.join("data"), "synth", "seq_a", 30, 7, Z_LIKE_XY, &[]);
+    std::fs::create_dir_all(root.join("runners")).expect("runners");
+    // Marks that it started, then runs until it is stopped.
+    write_executable(
+        &root.join("runners/sleeper"),
+        "#!/bin/sh\n: > \"$3/started\"\nexec sleep 600\n",
+    );
+    let ladder = "[ { signal: SIGINT, grace: 0.3 }, { signal: SIGTERM, grace: 0.3 }, { signal: SIGKILL, grace: 0.5 } ]";
+    std::fs::write(
+        root.join("algorithms.yaml"),
+        format!(
+            "algorithms:\n  sleeper:\n    description: never ends\n    sensor: mono\n    \
+             executors: [local]\n    local: {{ command: [runners/sleeper] }}\n    ladder: {ladder}\n"
+        ),
+    )
+    .expect("manifest");
+    let config = root.join("nightly.yaml");
+    std::fs::write(
+        &config,
+        "results: results\nalgorithms_manifest: algorithms.yaml\ndata_root: data\nverify_datasets: false\n\
+         matrix:\n  - algorithms: [sleeper]\n    dataset: synth\n    trials: 1\n",
+    )
+    .expect("config");
+    let results = root.join("results");
+    let child = evalctl_in(Path::new("."))
+        .args(["nightly", "--config"])
+        .arg(&config)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start evalctl nightly");
+    let t0 = std::time::Instant::now();
+    let started = loop {
+        let found = evalctl::store::scan::run_dirs(&results)
+            .into_iter()
+            .find(|d| d.join("started").exists());
+        if let Some(d) = found {
+            break d;
+        }
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(60),
+            "the run never started"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    nix::sys::signal::kill(
+        nix::unistd::Pid::from_raw(child.id() as i32),
+        nix::sys::signal::Signal::SIGINT,
+    )
+    .expect("SIGINT evalctl");
+    let out = child.wait_with_output().expect("evalctl ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "interrupted → 130: {err}");
+    assert!(err.contains("interrupted"), "{err}");
+    assert!(
+        !err.contains("error:"),
+        "an interruption is no error: {err}"
+    );
+    assert!(
+        !results.join("nightly/history.jsonl").exists(),
+        "no history for an interrupted night"
+    );
+    let reports = std::fs::read_dir(results.join("reports")).map_or(0, |d| d.count());
+    assert_eq!(reports, 0, "no report for an interrupted night");
+    let runs = evalctl::store::scan::scan(&results);
+    assert_eq!(runs.len(), 1);
+    let rec = runs[0].record.as_ref().expect("run.json");
+    assert_eq!(rec.state, RunState::Interrupted, "{}", started.display());
+}

@@ -420,6 +420,29 @@ fn metrics_reports_bad_input_with_the_file() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("u1 < u2"));
 }
 
+#[test]
+fn metrics_refuses_a_frame_list_stamp_that_is_not_a_finite_number() {
+    // `nan` and `inf` parse as f64: a frame list holding them was once taken,
+    // and the NaN frame silently left out of m.
+    let (gt, est) = hand_tracks(&[0.01, 0.02]);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let g = write(dir.path(), "gt.txt", &gt);
+    let e = write(dir.path(), "est.txt", &est);
+    for bad in ["nan", "inf", "-infinity", "x"] {
+        let frames = dir.path().join("rgb.txt");
+        let text = format!("# timestamp filename\n101.0 rgb/a.png\n{bad} rgb/b.png\n");
+        std::fs::write(&frames, text).expect("frames");
+        let out = run_evalctl(&["metrics", &g, &e, "--align", "none", "--frames", s(&frames)]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!("rgb.txt:3: \"{bad}\" is not a timestamp")),
+            "{err}"
+        );
+        assert!(err.contains("frame list"), "{err}");
+    }
+}
+
 // ---------------------------------------------------------------------------
 // register
 

@@ -12,7 +12,7 @@ use pyo3::types::PyDict;
 use crate::arrays::{index_array, rows, track_tuple};
 use crate::dicts::{common, prepared_dict, stats_dict};
 use crate::error::{detached, Fail};
-use crate::input::{load_pair, Pair, Source};
+use crate::input::{Pair, Source, Tracks};
 use crate::options::{
     parse_delta_unit, parse_offset, parse_relation, parse_sync, prepare_options, Opts,
 };
@@ -31,7 +31,7 @@ pub(crate) fn ape_py<'py>(
     let popts = prepare_options(&o)?;
     let spec = parse_offset(&o)?;
     let rel = parse_relation(o.string("pose_relation")?.as_deref().unwrap_or("trans"))?;
-    let pair = Pair::new(gt, est, &o)?.map_err(|e| e.into_py(py))?;
+    let pair = Pair::new(py, gt, est, &o)?;
     let names = pair.names.clone();
     let label = pair.label();
     let (r, series) = detached(py, || {
@@ -67,14 +67,13 @@ pub(crate) fn rpe_py<'py>(
         rel_tol: o.f64("delta_tol")?.unwrap_or(0.1),
         relation: rel,
     };
-    let pair = Pair::new(gt, est, &o)?.map_err(|e| e.into_py(py))?;
+    let pair = Pair::new(py, gt, est, &o)?;
     let names = pair.names.clone();
     let label = pair.label();
     if o.bool("tum_fixed_delta")? {
         let mut popts = popts;
         let (out, offset, n_gt, n_est, warnings) = detached(py, || {
-            let ((gt, mut warnings), (est, we)) = load_pair(pair.gt, pair.est)?;
-            warnings.extend(we);
+            let Tracks { gt, est, warnings } = pair.load()?;
             let offset = resolve_offset(spec, &gt, &est, &mut popts)?;
             let r = rpe::tum_fixed_delta(&gt, &est, ro.delta, ro.unit, popts.sync.offset, 1.0)
                 .map_err(|e| Fail::from(e).context(&label))?;
@@ -138,7 +137,7 @@ pub(crate) fn align_py<'py>(
     let o = Opts(&opts);
     let popts = prepare_options(&o)?;
     let spec = parse_offset(&o)?;
-    let pair = Pair::new(gt, est, &o)?.map_err(|e| e.into_py(py))?;
+    let pair = Pair::new(py, gt, est, &o)?;
     let names = pair.names.clone();
     let (r, whole) = detached(py, || {
         let mut r = prepare(pair, popts, spec, true)?;
@@ -188,12 +187,15 @@ pub(crate) fn sync_py<'py>(
         ..Default::default()
     };
     let spec = parse_offset(&o)?;
-    let pair = Pair::new(gt, est, &o)?.map_err(|e| e.into_py(py))?;
+    let pair = Pair::new(py, gt, est, &o)?;
     let names = pair.names.clone();
     let label = pair.label();
     let (a, offset, n_gt, n_est, warnings) = detached(py, || {
-        let ((gt, mut warnings), (est, we)) = load_pair(pair.gt, pair.est)?;
-        warnings.extend(we);
+        let Tracks {
+            gt,
+            est,
+            mut warnings,
+        } = pair.load()?;
         let offset = resolve_offset(spec, &gt, &est, &mut popts).map_err(|e| e.context(&label))?;
         let (n_gt, n_est) = (gt.len(), est.len());
         let a = sync::associate_owned(gt, est, &popts.sync)
@@ -222,10 +224,10 @@ pub(crate) fn offset_py<'py>(
     let o = Opts(&opts);
     let max = o.f64("max")?.unwrap_or(posetools::offset::DEFAULT_MAX);
     let with_scale = o.bool("with_scale")?;
-    let pair = Pair::new(gt, est, &o)?.map_err(|e| e.into_py(py))?;
+    let pair = Pair::new(py, gt, est, &o)?;
     let label = pair.label();
     let e = detached(py, || {
-        let ((gt, _), (est, _)) = load_pair(pair.gt, pair.est)?;
+        let Tracks { gt, est, .. } = pair.load()?;
         posetools::offset::estimate(&gt, &est, max, with_scale)
             .map_err(|e| Fail::Other(format!("{label}: {e}")))
     })?;

@@ -121,18 +121,6 @@ pub(crate) fn read_path(path: &Path, spec: &ReadSpec) -> Res<Loaded> {
 /// A loaded track and its reader's warnings.
 pub(crate) type Loaded = (Track, Vec<String>);
 
-/// Both tracks, read side by side (parsing dominates on large files).
-pub(crate) fn load_pair(gt: Input, est: Input) -> Res<(Loaded, Loaded)> {
-    std::thread::scope(|s| {
-        let g = s.spawn(move || gt.load());
-        let e = est.load();
-        let g = g
-            .join()
-            .unwrap_or_else(|_| Err(Fail::Other("the reader thread panicked".into())));
-        Ok((g?, e?))
-    })
-}
-
 /// The two inputs of an evaluation, from the Python call.
 pub(crate) struct Pair {
     pub(crate) gt: Input,
@@ -140,8 +128,17 @@ pub(crate) struct Pair {
     pub(crate) names: (String, String),
 }
 
+/// Both tracks of a pair, loaded, and their readers' warnings (the ground
+/// truth's first).
+pub(crate) struct Tracks {
+    pub(crate) gt: Track,
+    pub(crate) est: Track,
+    pub(crate) warnings: Vec<String>,
+}
+
 impl Pair {
-    pub(crate) fn new(gt: Source<'_>, est: Source<'_>, o: &Opts) -> PyResult<Res<Pair>> {
+    /// The pair of a call; arrays are checked and copied here, with the GIL.
+    pub(crate) fn new(py: Python<'_>, gt: Source<'_>, est: Source<'_>, o: &Opts) -> PyResult<Pair> {
         let gspec = ReadSpec::from_opts(o.dict("ref_read")?)?;
         let espec = ReadSpec::from_opts(o.dict("est_read")?)?;
         let build = || -> Res<Pair> {
@@ -150,10 +147,25 @@ impl Pair {
             let names = (gt.name("reference"), est.name("estimate"));
             Ok(Pair { gt, est, names })
         };
-        Ok(build())
+        build().map_err(|e| e.into_py(py))
     }
 
     pub(crate) fn label(&self) -> String {
         format!("{} vs {}", self.names.0, self.names.1)
+    }
+
+    /// Both tracks, read side by side (parsing dominates on large files).
+    pub(crate) fn load(self) -> Res<Tracks> {
+        let (gt, est) = (self.gt, self.est);
+        std::thread::scope(|s| {
+            let g = s.spawn(move || gt.load());
+            let e = est.load();
+            let (gt, mut warnings) = g
+                .join()
+                .unwrap_or_else(|_| Err(Fail::Other("the reader thread panicked".into())))?;
+            let (est, we) = e?;
+            warnings.extend(we);
+            Ok(Tracks { gt, est, warnings })
+        })
     }
 }

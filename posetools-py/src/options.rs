@@ -8,8 +8,8 @@ use posetools::metrics::rpe::DeltaUnit;
 use posetools::metrics::{Plane, PoseRelation, PrepareOptions};
 use posetools::offset::OffsetSpec;
 use posetools::register::align::{AlignMode, AlignWindow};
-use posetools::register::presets::{Preset, RegistrationMethod};
-use posetools::register::scale::{Fit, ScaleEstimator};
+use posetools::register::presets::{fit_of, Preset, RegistrationMethod};
+use posetools::register::scale::ScaleEstimator;
 use posetools::sync::{SyncMethod, SyncOptions, DEFAULT_MAX_DIFF};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -259,28 +259,13 @@ pub(crate) fn method_of(o: &Opts, default: &str) -> PyResult<(RegistrationMethod
         .map(|n| n.parse::<Preset>().map_err(value_err))
         .transpose()?;
     let seed = o.u64("seed")?.unwrap_or(0);
-    let fit = match align {
-        AlignMode::None => None,
-        AlignMode::Se3 => Some(Fit {
-            with_scale: false,
-            scale: ScaleEstimator::Projection,
-        }),
-        AlignMode::Sim3 => Some(Fit {
-            with_scale: true,
-            scale: ScaleEstimator::Projection,
-        }),
-        other => {
-            return Err(value_err(format!(
-                "align {:?}: this metric registers with none, se3 or sim3",
-                other.name()
-            )))
-        }
-    };
-    let m = match (fit, robust) {
-        (None, None) => RegistrationMethod::Identity,
-        (None, Some(_)) => return Err(value_err("robust needs align=\"se3\" or \"sim3\"")),
-        (Some(fit), None) => RegistrationMethod::LeastSquares(fit),
-        (Some(fit), Some(preset)) => RegistrationMethod::Robust { preset, fit, seed },
-    };
+    let fit = fit_of(align, ScaleEstimator::Projection).map_err(|mode| {
+        value_err(format!(
+            "align {:?}: this metric registers with none, se3 or sim3",
+            mode.name()
+        ))
+    })?;
+    let m = RegistrationMethod::of(fit, robust, seed)
+        .ok_or_else(|| value_err("robust needs align=\"se3\" or \"sim3\""))?;
     Ok((m, align))
 }

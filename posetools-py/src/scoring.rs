@@ -1,7 +1,7 @@
 //! The scoring commands' metrics: the KITTI odometry metric and the thesis
 //! metrics M1–M6 with the ATE (evalctl `kitti`, `metrics`).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use numpy::{IntoPyArray, PyArray1};
 use posetools::metrics::kitti::{kitti_tracks, KittiConfig, KITTI_LENGTHS, KITTI_STEP};
@@ -13,8 +13,8 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::arrays::{matrix4, track_tuple};
 use crate::dicts::{common, stats_dict};
-use crate::error::{detached, Fail, Res};
-use crate::input::{load_pair, Pair, Source};
+use crate::error::{detached, Fail};
+use crate::input::{Pair, Source, Tracks};
 use crate::options::{method_of, parse_offset, parse_sync, Opts};
 use crate::steps::{score_sync, sparse_warning};
 
@@ -37,12 +37,15 @@ pub(crate) fn kitti_py<'py>(
             .unwrap_or_else(|| KITTI_LENGTHS.to_vec()),
         step: o.usize("step")?.unwrap_or(KITTI_STEP),
     };
-    let pair = Pair::new(gt, est, &o)?.map_err(|e| e.into_py(py))?;
+    let pair = Pair::new(py, gt, est, &o)?;
     let names = pair.names.clone();
     let label = pair.label();
     let (reg, r, offset, n_gt, n_est, warnings) = detached(py, || {
-        let ((gt, mut warnings), (est, we)) = load_pair(pair.gt, pair.est)?;
-        warnings.extend(we);
+        let Tracks {
+            gt,
+            est,
+            mut warnings,
+        } = pair.load()?;
         let (sync, offset) =
             score_sync(sync, spec, &gt, &est, align).map_err(|e| e.context(&label))?;
         let reg = register_associated(&gt, &est, &sync, &method)
@@ -93,52 +96,6 @@ pub(crate) fn kitti_py<'py>(
     Ok(d.into_any())
 }
 
-/// Frame stamps of an `rgb.txt`-like file: the first number of every data line.
-pub(crate) fn read_frame_stamps(path: &Path) -> Res<Vec<f64>> {
-    const MAX: u64 = 256 << 20;
-    let name = path.display().to_string();
-    let read_err = |e: std::io::Error| Fail::Read {
-        msg: format!("cannot read the frame list {name}: {e}"),
-        file: name.clone(),
-        line: None,
-        offset: None,
-    };
-    let len = std::fs::metadata(path).map_err(read_err)?.len();
-    if len > MAX {
-        return Err(Fail::Read {
-            msg: format!("{name}: {len} bytes is more than a frame list can be ({MAX} bytes)"),
-            file: name.clone(),
-            line: None,
-            offset: None,
-        });
-    }
-    let text = std::fs::read_to_string(path).map_err(read_err)?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let first = line.split_whitespace().next().unwrap_or("");
-        match first.parse::<f64>() {
-            Ok(t) if t.is_finite() => out.push(t),
-            _ => {
-                return Err(Fail::Read {
-                    msg: format!(
-                        "{name}:{}: {first:?} is not a timestamp (expected \"timestamp path\" \
-                         lines, as rgb.txt)",
-                        i + 1
-                    ),
-                    file: name.clone(),
-                    line: Some(i + 1),
-                    offset: None,
-                })
-            }
-        }
-    }
-    Ok(out)
-}
-
 /// The thesis metrics M1–M6, M3* and the ATE (evalctl metrics).
 #[pyfunction]
 #[pyo3(name = "metrics")]
@@ -158,16 +115,19 @@ pub(crate) fn metrics_py<'py>(
     };
     let frames_path = o.string("frames_path")?.map(PathBuf::from);
     let frames = o.f64_list("frames")?;
-    let pair = Pair::new(gt, est, &o)?.map_err(|e| e.into_py(py))?;
+    let pair = Pair::new(py, gt, est, &o)?;
     let names = pair.names.clone();
     let label = pair.label();
     let (s, sync, offset, n_gt, warnings) = detached(py, || {
-        let ((gt, mut warnings), (est, we)) = load_pair(pair.gt, pair.est)?;
-        warnings.extend(we);
+        let Tracks {
+            gt,
+            est,
+            mut warnings,
+        } = pair.load()?;
         let (sync, offset) =
             score_sync(sync, spec, &gt, &est, align).map_err(|e| e.context(&label))?;
         let frames = match frames_path {
-            Some(p) => Some(read_frame_stamps(&p)?),
+            Some(p) => Some(posetools::io::frames::read_stamps(&p)?),
             None => frames,
         };
         let opts = ScoreOptions {

@@ -9,7 +9,7 @@ use posetools::sync::{self, SyncOptions};
 use posetools::Track;
 
 use crate::error::{Fail, Res};
-use crate::input::{load_pair, Pair};
+use crate::input::{Pair, Tracks};
 
 /// `offset="auto"` resolved on the loaded tracks (the ground truth cropped to
 /// t_start/t_end as the evaluation is), as evalctl's `resolve_offset`.
@@ -53,8 +53,11 @@ pub(crate) fn prepare(
     keep: bool,
 ) -> Res<Prepared> {
     let label = pair.label();
-    let ((gt, mut warnings), (est, we)) = load_pair(pair.gt, pair.est)?;
-    warnings.extend(we);
+    let Tracks {
+        gt,
+        est,
+        mut warnings,
+    } = pair.load()?;
     let offset = resolve_offset(spec, &gt, &est, &mut opts).map_err(|e| e.context(&label))?;
     let (n_gt, n_est, n_matchable) = (gt.len(), est.len(), opts.matchable(&est));
     let whole = keep.then(|| est.clone());

@@ -16,6 +16,7 @@ use clap::{Args, ValueEnum};
 use posetools::io::bag::Selection;
 use posetools::io::{Format, Loaded};
 use posetools::register::align::AlignMode;
+use posetools::register::presets::fit_of;
 use posetools::register::scale::{Fit, ScaleEstimator};
 use posetools::sync::SyncMethod;
 
@@ -91,21 +92,12 @@ impl AlignArg {
     /// `none`); the other alignments are refused (their parsers do not
     /// accept them, so this is a guard, not a path users reach).
     pub fn fit(self, scale: ScaleEstimator) -> anyhow::Result<Option<Fit>> {
-        match self {
-            AlignArg::None => Ok(None),
-            AlignArg::Se3 => Ok(Some(Fit {
-                with_scale: false,
-                scale,
-            })),
-            AlignArg::Sim3 => Ok(Some(Fit {
-                with_scale: true,
-                scale,
-            })),
-            other => anyhow::bail!(
+        fit_of(self.mode(), scale).map_err(|mode| {
+            anyhow::anyhow!(
                 "--align {} is no registration: use none, se3 or sim3",
-                other.mode().name()
-            ),
-        }
+                mode.name()
+            )
+        })
     }
 
     /// The parser of an `--align` that accepts only `values`: clap's own

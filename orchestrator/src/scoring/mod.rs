@@ -106,18 +106,15 @@ impl PairInput {
     }
 }
 
-/// The registration behind `--align` (`fit`, `None` for `none`) and `--robust`.
+/// The registration behind `--align` (`fit`, `None` for `none`) and `--robust`
+/// ([`RegistrationMethod::of`]).
 pub fn registration_method(
     fit: Option<Fit>,
     robust: Option<Preset>,
     seed: u64,
 ) -> anyhow::Result<RegistrationMethod> {
-    Ok(match (fit, robust) {
-        (None, None) => RegistrationMethod::Identity,
-        (None, Some(_)) => bail!("--robust needs a registration: use --align se3 or sim3"),
-        (Some(fit), None) => RegistrationMethod::LeastSquares(fit),
-        (Some(fit), Some(preset)) => RegistrationMethod::Robust { preset, fit, seed },
-    })
+    RegistrationMethod::of(fit, robust, seed)
+        .context("--robust needs a registration: use --align se3 or sim3")
 }
 
 /// Print the association's warning when fewer than half of the estimate's

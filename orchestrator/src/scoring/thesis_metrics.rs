@@ -30,30 +30,6 @@ pub struct MetricsOptions<'a> {
     pub seed: u64,
 }
 
-/// Frame stamps from an `rgb.txt`-like file: the first number of every
-/// non-comment line.
-fn read_frame_stamps(path: &Path) -> anyhow::Result<Vec<f64>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read the frame list {}", path.display()))?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let first = line.split_whitespace().next().unwrap_or("");
-        let t: f64 = first.parse().map_err(|_| {
-            anyhow::anyhow!(
-                "{}:{}: {first:?} is not a timestamp (expected \"timestamp path\" lines, as rgb.txt)",
-                path.display(),
-                i + 1
-            )
-        })?;
-        out.push(t);
-    }
-    Ok(out)
-}
-
 /// Score `est_path` against `gt_path` with the thesis metrics and write the
 /// result to `out` (`json`: one object; else the table).
 pub fn metrics(
@@ -74,7 +50,10 @@ pub fn metrics(
     let gt = input.read_gt(gt_path)?;
     let est = input.read_est(est_path)?;
     let (sync, offset) = input.sync_for(&gt, &est, fit)?;
-    let frame_stamps = frames.map(read_frame_stamps).transpose()?;
+    let frame_stamps = frames
+        .map(posetools::io::frames::read_stamps)
+        .transpose()
+        .context("cannot read the frame list (--frames)")?;
     let opts = ScoreOptions {
         sync,
         registration: registration_method(fit, robust, seed)?,

@@ -31,6 +31,11 @@ pub enum RowError {
     #[error("the file is not UTF-8 text")]
     NotUtf8,
     #[error(
+        "{text:?} is not a timestamp: a frame list has a finite number of seconds first on \
+         every line (`timestamp path`, as rgb.txt)"
+    )]
+    NotAFrameStamp { text: String },
+    #[error(
         "no comma in this row: EuRoC csv is comma-separated with integer nanosecond stamps; \
          this looks like a TUM trajectory (space-separated, seconds, `t x y z qx qy qz qw`): \
          use --format tum"

@@ -37,6 +37,7 @@ mod error;
 pub mod euroc;
 mod fields;
 mod format;
+pub mod frames;
 pub mod kitti;
 mod loaded;
 mod number;

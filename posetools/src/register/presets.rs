@@ -30,10 +30,11 @@ use std::str::FromStr;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::align::AlignMode;
 use super::gnc::GncConfig;
 use super::ransac::{Fitness, RansacConfig, Threshold};
 use super::robust::{filtered_least_squares, least_squares, OutlierFilter, Registration};
-use super::scale::Fit;
+use super::scale::{Fit, ScaleEstimator};
 use super::umeyama::RegistrationError;
 use super::Sim3;
 
@@ -277,7 +278,39 @@ pub enum RegistrationMethod {
     Fixed(Sim3),
 }
 
+/// The least-squares fit a scoring command's alignment names: `Ok(None)` for
+/// `none` (no registration), SE(3) or Sim(3) with `scale`; `Err(mode)` for the
+/// alignments that are no registration of their own (origin, scale, posyaw).
+/// The command line and the Python layer both choose through this.
+pub fn fit_of(mode: AlignMode, scale: ScaleEstimator) -> Result<Option<Fit>, AlignMode> {
+    match mode {
+        AlignMode::None => Ok(None),
+        AlignMode::Se3 => Ok(Some(Fit {
+            with_scale: false,
+            scale,
+        })),
+        AlignMode::Sim3 => Ok(Some(Fit {
+            with_scale: true,
+            scale,
+        })),
+        other => Err(other),
+    }
+}
+
 impl RegistrationMethod {
+    /// The method of a scoring command's choices: `fit` (`None`: no
+    /// registration, the identity), a robust `preset` on top of it and the
+    /// seed of its sampling. `None` when a robust preset is asked for without
+    /// a fit: a robust method refines a fit, it has none of its own.
+    pub fn of(fit: Option<Fit>, robust: Option<Preset>, seed: u64) -> Option<Self> {
+        match (fit, robust) {
+            (None, None) => Some(RegistrationMethod::Identity),
+            (None, Some(_)) => None,
+            (Some(fit), None) => Some(RegistrationMethod::LeastSquares(fit)),
+            (Some(fit), Some(preset)) => Some(RegistrationMethod::Robust { preset, fit, seed }),
+        }
+    }
+
     /// Estimate the transform from matched positions (`src` estimate, `dst` ground truth).
     pub fn estimate(
         &self,
@@ -325,6 +358,37 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use rand_distr::{Distribution, Normal, UnitSphere};
+
+    #[test]
+    fn a_scoring_command_s_choices_name_one_method() {
+        let p = ScaleEstimator::Projection;
+        assert_eq!(fit_of(AlignMode::None, p), Ok(None));
+        let se3 = fit_of(AlignMode::Se3, p).unwrap().unwrap();
+        let sim3 = fit_of(AlignMode::Sim3, p).unwrap().unwrap();
+        assert_eq!((se3.with_scale, sim3.with_scale), (false, true));
+        assert_eq!((se3.scale, sim3.scale), (p, p));
+        for other in [AlignMode::Origin, AlignMode::Scale, AlignMode::PosYaw] {
+            assert_eq!(fit_of(other, p), Err(other));
+        }
+        let preset = Preset::ALL[0];
+        assert_eq!(
+            RegistrationMethod::of(None, None, 7),
+            Some(RegistrationMethod::Identity)
+        );
+        assert_eq!(RegistrationMethod::of(None, Some(preset), 7), None);
+        assert_eq!(
+            RegistrationMethod::of(Some(sim3), None, 7),
+            Some(RegistrationMethod::LeastSquares(sim3))
+        );
+        assert_eq!(
+            RegistrationMethod::of(Some(se3), Some(preset), 7),
+            Some(RegistrationMethod::Robust {
+                preset,
+                fit: se3,
+                seed: 7
+            })
+        );
+    }
 
     #[test]
     fn names_round_trip() {
