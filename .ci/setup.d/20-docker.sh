@@ -48,4 +48,23 @@ if ! docker image inspect "$EVALCTL_BASE_IMAGE" >/dev/null 2>&1; then
     rm -rf "$_dk_root"
     echo "setup: base image $EVALCTL_BASE_IMAGE bootstrapped in $(( $(date +%s) - _dk_t0 )) s"
 fi
-unset _dk_state _dk_mirror _dk_root _dk_t0 _i
+
+# The build layer the C++ seed images share (dockerfiles/fragments/cv-dev.dockerfile: apt-get of
+# ~2 GB of Debian build packages, mostly download). Built here, beside the lints of .ci/run,
+# instead of inside the images test; the engine's layer cache then serves the images' builds
+# (classic builder, as evalctl's own builds: same parent and same instruction text, the same
+# layer). A no-op when the layer is cached; a failure only costs that time later.
+_dk_fragment="$_ci_dir/../dockerfiles/fragments/cv-dev.dockerfile"
+if [ -f "$_dk_fragment" ]; then
+    _dk_warm="$(mktemp -d /tmp/evalctl-cv-dev.XXXXXX)"
+    { echo "FROM $EVALCTL_BASE_IMAGE"; cat "$_dk_fragment"; } >"$_dk_warm/Dockerfile"
+    _dk_t0=$(date +%s)
+    if DOCKER_BUILDKIT=0 docker build -q -t evalctl-ci/cv-dev-layer "$_dk_warm" \
+        >"$_dk_state/cv-dev.log" 2>&1; then
+        echo "setup: the images' shared cv-dev layer ready in $(( $(date +%s) - _dk_t0 )) s"
+    else
+        echo "setup: warning: the cv-dev layer did not build here (see $_dk_state/cv-dev.log); the images test builds it" >&2
+    fi
+    rm -rf "$_dk_warm"
+fi
+unset _dk_state _dk_mirror _dk_root _dk_t0 _i _dk_fragment _dk_warm
