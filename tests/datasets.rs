@@ -4,7 +4,7 @@
 //! hostile archives built on the fly.
 
 use crate::support::archives::{stored_zip_of_files, tar_gz_of_files, zip_of_files};
-use crate::support::bin::{evalctl, text};
+use crate::support::bin::{evalctl, interrupt, text};
 use crate::support::canonical::{calib, read, seq_json};
 use crate::support::files::walk;
 use crate::support::frames::png;
@@ -263,11 +263,7 @@ fn ctrl_c_exits_130_and_leaves_a_resumable_part() {
         assert!(t0.elapsed() < Duration::from_secs(30), "no progress");
         std::thread::sleep(Duration::from_millis(20));
     }
-    nix::sys::signal::kill(
-        nix::unistd::Pid::from_raw(child.id() as i32),
-        nix::sys::signal::Signal::SIGINT,
-    )
-    .expect("SIGINT");
+    interrupt(&child);
     let out = child.wait_with_output().expect("wait");
     assert_eq!(out.status.code(), Some(130), "{}", text(&out));
     assert!(String::from_utf8_lossy(&out.stderr).contains("resume"));

@@ -27,7 +27,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use sha2::{Digest, Sha256};
 
 use crate::support::archives::tar_gz_of_files;
-use crate::support::bin::{evalctl, evalctl_in, outcome};
+use crate::support::bin::{evalctl, evalctl_in, interrupt, outcome};
 use crate::support::checkout::repo;
 use crate::support::http_server;
 use crate::support::results as results_fixture;
@@ -1100,11 +1100,7 @@ fn ctrl_c_during_vocabulary_training_stops_cleanly() {
         }
         std::thread::sleep(std::time::Duration::from_millis(100));
     }
-    nix::sys::signal::kill(
-        nix::unistd::Pid::from_raw(child.id() as i32),
-        nix::sys::signal::Signal::SIGINT,
-    )
-    .expect("SIGINT");
+    interrupt(&child);
     let res = child.wait_with_output().expect("wait");
     let stderr = String::from_utf8_lossy(&res.stderr);
     assert_eq!(res.status.code(), Some(130), "{stderr}");
@@ -1165,11 +1161,7 @@ fn ctrl_c_during_the_official_download_keeps_a_resumable_part() {
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    nix::sys::signal::kill(
-        nix::unistd::Pid::from_raw(child.id() as i32),
-        nix::sys::signal::Signal::SIGINT,
-    )
-    .expect("SIGINT");
+    interrupt(&child);
     let res = child.wait_with_output().expect("wait");
     let stderr = String::from_utf8_lossy(&res.stderr);
     assert_eq!(res.status.code(), Some(130), "{stderr}");

@@ -16,7 +16,7 @@ use evalctl::store::{ErrorStats, Metrics, RunRecord, RunState};
 use rand::{Rng, SeedableRng};
 use serde_json::Value;
 
-use crate::support::bin::{evalctl_in, run_evalctl};
+use crate::support::bin::{evalctl_in, interrupt, run_evalctl};
 use crate::support::chromium;
 use crate::support::files::write_executable;
 use crate::support::results as results_fixture;
@@ -1412,11 +1412,7 @@ fn an_interrupted_nightly_exits_130_and_writes_no_report_and_no_history() {
         );
         std::thread::sleep(std::time::Duration::from_millis(50));
     };
-    nix::sys::signal::kill(
-        nix::unistd::Pid::from_raw(child.id() as i32),
-        nix::sys::signal::Signal::SIGINT,
-    )
-    .expect("SIGINT evalctl");
+    interrupt(&child);
     let out = child.wait_with_output().expect("evalctl ends");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "interrupted → 130: {err}");

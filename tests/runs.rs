@@ -14,7 +14,7 @@ use evalctl::store::{self, Metrics, RunRecord, RunState, StopReason};
 use http_server::{Resource, Server};
 
 use crate::support::archives::tar_gz_of_files;
-use crate::support::bin::BIN;
+use crate::support::bin::{interrupt, BIN};
 use crate::support::burn::burn_runner_body;
 use crate::support::files::write_executable;
 use crate::support::frames::png;
@@ -753,11 +753,7 @@ fn interrupt_stops_every_run_through_the_ladder_and_the_lock_excludes_a_second_e
     let msg = String::from_utf8_lossy(&second.stderr);
     assert!(msg.contains("in use by evalctl pid"), "{msg}");
 
-    nix::sys::signal::kill(
-        nix::unistd::Pid::from_raw(child.id() as i32),
-        nix::sys::signal::Signal::SIGINT,
-    )
-    .expect("SIGINT evalctl");
+    interrupt(&child);
     let status = child.wait().expect("evalctl ends");
     assert_eq!(status.code(), Some(130), "interrupted → 130");
     let recs = fx.records();

@@ -3,7 +3,7 @@
 //! the path and the common ways of running it live here once.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output};
 
 /// The binary cargo built for these tests.
 pub const BIN: &str = env!("CARGO_BIN_EXE_evalctl");
@@ -60,4 +60,14 @@ pub fn ok_json(args: &[&str]) -> serde_json::Value {
             String::from_utf8_lossy(&out.stdout)
         )
     })
+}
+
+/// Ctrl-C to an `evalctl` the test started: SIGINT to its process, as a
+/// terminal sends it.
+pub fn interrupt(child: &Child) {
+    nix::sys::signal::kill(
+        nix::unistd::Pid::from_raw(child.id() as i32),
+        nix::sys::signal::Signal::SIGINT,
+    )
+    .expect("SIGINT evalctl");
 }
