@@ -16,7 +16,7 @@ use evalctl::store::{ErrorStats, Metrics, RunRecord, RunState};
 use rand::{Rng, SeedableRng};
 use serde_json::Value;
 
-use crate::support::bin::{evalctl_in, interrupt, run_evalctl};
+use crate::support::bin::{evalctl_in, interrupt, run_evalctl, wait_until};
 use crate::support::chromium;
 use crate::support::files::write_executable;
 use crate::support::results as results_fixture;
@@ -1398,20 +1398,18 @@ fn an_interrupted_nightly_exits_130_and_writes_no_report_and_no_history() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("start evalctl nightly");
-    let t0 = std::time::Instant::now();
-    let started = loop {
-        let found = evalctl::store::scan::run_dirs(&results)
-            .into_iter()
-            .find(|d| d.join("started").exists());
-        if let Some(d) = found {
-            break d;
-        }
-        assert!(
-            t0.elapsed() < std::time::Duration::from_secs(60),
-            "the run never started"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    };
+    let mut started = None;
+    wait_until(
+        "the run to start",
+        std::time::Duration::from_secs(60),
+        || {
+            started = evalctl::store::scan::run_dirs(&results)
+                .into_iter()
+                .find(|d| d.join("started").exists());
+            started.is_some()
+        },
+    );
+    let started = started.expect("started");
     interrupt(&child);
     let out = child.wait_with_output().expect("evalctl ends");
     let err = String::from_utf8_lossy(&out.stderr);

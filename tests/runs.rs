@@ -14,7 +14,7 @@ use evalctl::store::{self, Metrics, RunRecord, RunState, StopReason};
 use http_server::{Resource, Server};
 
 use crate::support::archives::tar_gz_of_files;
-use crate::support::bin::{interrupt, BIN};
+use crate::support::bin::{interrupt, wait_until, BIN};
 use crate::support::burn::burn_runner_body;
 use crate::support::files::write_executable;
 use crate::support::frames::png;
@@ -175,14 +175,6 @@ fn assert_stopped_in_time(rec: &RunRecord) {
 
 fn signals(rec: &RunRecord) -> Vec<&'static str> {
     rec.signals_sent.iter().map(|s| s.signal.as_str()).collect()
-}
-
-fn wait_until(what: &str, limit: Duration, mut f: impl FnMut() -> bool) {
-    let t0 = Instant::now();
-    while !f() {
-        assert!(t0.elapsed() < limit, "timed out waiting for {what}");
-        std::thread::sleep(Duration::from_millis(20));
-    }
 }
 
 #[test]

@@ -71,3 +71,12 @@ pub fn interrupt(child: &Child) {
     )
     .expect("SIGINT evalctl");
 }
+
+/// Poll `f` every 20 ms until it holds; fail naming `what` after `limit`.
+pub fn wait_until(what: &str, limit: std::time::Duration, mut f: impl FnMut() -> bool) {
+    let t0 = std::time::Instant::now();
+    while !f() {
+        assert!(t0.elapsed() < limit, "timed out waiting for {what}");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
